@@ -14,12 +14,15 @@ pub struct BenchHullArgs {
     /// Distributions (comma separated); all five by default.
     #[arg(long, value_delimiter = ',')]
     pub dists: Vec<String>,
-    /// Backends (comma separated).
-    #[arg(long, value_delimiter = ',', default_value = "rbtree,btree,trie,ephemeral")]
+    /// Engines: `lean` (the fast engine) and reference-engine backends (comma separated).
+    #[arg(long, value_delimiter = ',', default_value = "lean")]
     pub backends: Vec<String>,
     /// Seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Interleaved rounds; each figure is the best of them.
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
 }
 
 /// qconvex's own "CPU seconds to compute hull (after input)", in ms, or None when not installed.
@@ -45,55 +48,64 @@ pub fn qconvex_ms(pts: &[Point]) -> Option<f64> {
     Some(secs * 1e3)
 }
 
+fn min(a: f64, b: f64) -> f64 {
+    if a.is_nan() { b } else { a.min(b) }
+}
+
 pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
     let dists: Vec<Distribution> = if a.dists.is_empty() {
         Distribution::ALL.to_vec()
     } else {
         a.dists.iter().map(|d| dist(d)).collect::<Result<_, _>>()?
     };
-    println!("ptri bench hull: n = {}, seed {}; build time in ms (after input), one run each", a.n, a.seed);
+    let rounds = a.repeat.max(1);
+    println!(
+        "ptri bench hull: n = {}, seed {}; build time in ms (after input), best of {rounds} interleaved rounds",
+        a.n, a.seed
+    );
     println!();
     let mut header = String::from("| distribution |");
     let mut rule = String::from("|---|");
     for b in &a.backends {
-        header += &format!(" {b} none | {b} full |");
-        rule += "---:|---:|";
+        header += &format!(" {b} none | {b} full | {b} full B/step |");
+        rule += "---:|---:|---:|";
     }
-    header += " qconvex Qt | trie none / qconvex | trie full / qconvex | trie none / ephemeral none |";
-    rule += "---:|---:|---:|---:|";
+    let first = a.backends.first().cloned().unwrap_or_default();
+    header += &format!(" qconvex Qt | {first} none / qconvex | {first} full / qconvex |");
+    rule += "---:|---:|---:|";
     println!("{header}\n{rule}");
     for d in dists {
         let pts = d.points(a.n, a.seed);
-        let mut row = format!("| {} |", d.paper_name());
-        let mut trie = (f64::NAN, f64::NAN);
-        let mut eph = f64::NAN;
-        for b in &a.backends {
-            let none = build_named(b, pts.clone(), &BuildOptions { seed: a.seed, retention: Retention::None }, false)?
-                .stats
-                .build_ms;
-            // an ephemeral map copies the whole table per kept version: O(n^2), not run
-            let full = if b == "ephemeral" {
-                f64::NAN
-            } else {
-                build_named(b, pts.clone(), &BuildOptions { seed: a.seed, retention: Retention::FULL }, false)?
+        let mut best: Vec<(f64, f64, f64)> = vec![(f64::NAN, f64::NAN, f64::NAN); a.backends.len()];
+        let mut q = f64::NAN;
+        for _ in 0..rounds {
+            for (k, b) in a.backends.iter().enumerate() {
+                let none = build_named(b, pts.clone(), &BuildOptions { seed: a.seed, retention: Retention::None }, false)?
                     .stats
-                    .build_ms
-            };
-            if b == "trie" {
-                trie = (none, full);
+                    .build_ms;
+                // an ephemeral map copies the whole table per kept version: O(n^2), not run
+                let (full, bytes) = if b == "ephemeral" {
+                    (f64::NAN, f64::NAN)
+                } else {
+                    let r = build_named(b, pts.clone(), &BuildOptions { seed: a.seed, retention: Retention::FULL }, true)?;
+                    (r.stats.build_ms, r.retained_bytes as f64 / r.stats.steps.max(1) as f64)
+                };
+                best[k] = (min(best[k].0, none), min(best[k].1, full), bytes);
             }
-            if b == "ephemeral" {
-                eph = none;
-            }
-            row += &format!(" {} | {} |", fmt(none), fmt(full));
+            q = min(q, qconvex_ms(&pts).unwrap_or(f64::NAN));
         }
-        let q = qconvex_ms(&pts).unwrap_or(f64::NAN);
-        row += &format!(" {} | {} | {} | {} |", fmt(q), ratio(trie.0, q), ratio(trie.1, q), ratio(trie.0, eph));
+        let mut row = format!("| {} |", d.paper_name());
+        for &(none, full, bytes) in &best {
+            row += &format!(" {} | {} | {} |", fmt(none), fmt(full), fmt(bytes));
+        }
+        let (n0, f0, _) = best.first().copied().unwrap_or((f64::NAN, f64::NAN, f64::NAN));
+        row += &format!(" {} | {} | {} |", fmt(q), ratio(n0, q), ratio(f0, q));
         println!("{row}");
     }
     println!();
     println!(
-        "n/a: not run (the ephemeral map cannot keep versions cheaply) or qconvex not installed (Debian: qhull-bin)."
+        "B/step: bytes retained by the full history per step (allocator count). n/a: not run (the ephemeral \
+         map cannot keep versions cheaply) or qconvex not installed (Debian: qhull-bin)."
     );
     Ok(())
 }

@@ -10,7 +10,7 @@ mod terrain;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use ptri_complex::backend::{BTree, Backend, Ephemeral, RbTree, Trie};
-use ptri_hull::{BuildOptions, Degenerate, Distribution, Hull, HullError, Point, Retention, build};
+use ptri_hull::{BuildOptions, Degenerate, Distribution, Hull, HullError, Point, Retention, build, reference};
 use std::io::{Read, Write};
 use std::process::ExitCode;
 
@@ -96,8 +96,9 @@ struct HullArgs {
     /// Print one JSON object of counters on stderr.
     #[arg(long)]
     stats: bool,
-    /// Vertex-map backend: trie, rbtree, btree, ephemeral.
-    #[arg(long, default_value = "trie")]
+    /// Engine: `lean` (the fast engine, default), or the reference engine on the paper's complex
+    /// with vertex-map backend trie, rbtree, btree or ephemeral (same hull, its own counters).
+    #[arg(long, default_value = "lean")]
     backend: String,
     /// Versions kept: full, none, or every:K.
     #[arg(long, default_value = "full")]
@@ -173,11 +174,28 @@ pub(crate) struct Built {
     pub retained_bytes: i64,
 }
 
-pub(crate) fn build_with<B: Backend>(pts: Vec<Point>, opts: &BuildOptions, count: bool) -> Result<Built, HullError> {
+fn degenerate_built(d: Degenerate, retained: i64) -> Built {
+    let hull_vertices = match &d {
+        Degenerate::Empty => 0,
+        Degenerate::Point(_) => 1,
+        Degenerate::Segment(_) => 2,
+        Degenerate::Polygon { vertices, .. } => vertices.len(),
+    };
+    Built {
+        hull_vertices,
+        faces: Vec::new(),
+        degenerate: Some(d),
+        stats: Default::default(),
+        versions: 1,
+        retained_bytes: retained,
+    }
+}
+
+/// A build on the fast engine (the default, `--backend lean`).
+pub(crate) fn build_lean(pts: Vec<Point>, opts: &BuildOptions, count: bool) -> Result<Built, HullError> {
     let pts: std::sync::Arc<[Point]> = pts.into();
-    let (hull, retained) = alloc::retained(count, || build::<B>(std::sync::Arc::clone(&pts), opts));
-    let hull = hull?;
-    Ok(match hull {
+    let (hull, retained) = alloc::retained(count, || build(std::sync::Arc::clone(&pts), opts));
+    Ok(match hull? {
         Hull::Polytope(h) => {
             let last = h.last();
             Built {
@@ -189,22 +207,27 @@ pub(crate) fn build_with<B: Backend>(pts: Vec<Point>, opts: &BuildOptions, count
                 retained_bytes: retained,
             }
         }
-        Hull::Degenerate(d) => {
-            let hull_vertices = match &d {
-                Degenerate::Empty => 0,
-                Degenerate::Point(_) => 1,
-                Degenerate::Segment(_) => 2,
-                Degenerate::Polygon { vertices, .. } => vertices.len(),
-            };
+        Hull::Degenerate(d) => degenerate_built(d, retained),
+    })
+}
+
+/// A build on the reference engine over the paper's complex with vertex-map backend `B`.
+pub(crate) fn build_with<B: Backend>(pts: Vec<Point>, opts: &BuildOptions, count: bool) -> Result<Built, HullError> {
+    let pts: std::sync::Arc<[Point]> = pts.into();
+    let (hull, retained) = alloc::retained(count, || reference::build::<B>(std::sync::Arc::clone(&pts), opts));
+    Ok(match hull? {
+        reference::Hull::Polytope(h) => {
+            let last = h.last();
             Built {
-                hull_vertices,
-                faces: Vec::new(),
-                degenerate: Some(d),
-                stats: Default::default(),
-                versions: 1,
+                hull_vertices: last.vertex_count(),
+                faces: last.faces(),
+                degenerate: None,
+                stats: h.stats(),
+                versions: h.len(),
                 retained_bytes: retained,
             }
         }
+        reference::Hull::Degenerate(d) => degenerate_built(d, retained),
     })
 }
 
@@ -215,13 +238,14 @@ pub(crate) fn build_named(
     count: bool,
 ) -> Result<Built, UserError> {
     let r = match backend {
+        "lean" => build_lean(pts, opts, count),
         "trie" => build_with::<Trie>(pts, opts, count),
         "rbtree" => build_with::<RbTree>(pts, opts, count),
         "btree" => build_with::<BTree>(pts, opts, count),
         "ephemeral" => build_with::<Ephemeral>(pts, opts, count),
         _ => {
             return Err(UserError(format!(
-                "--backend '{backend}': expected one of {}",
+                "--backend '{backend}': expected one of lean, {}",
                 ptri_complex::backend::NAMES.join(", ")
             )));
         }

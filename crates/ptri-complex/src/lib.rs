@@ -22,6 +22,7 @@
 pub mod backend;
 mod complex;
 pub mod counters;
+pub mod lean;
 mod error;
 mod simplex;
 mod vertex;

@@ -5,13 +5,16 @@
 //! | name | what |
 //! |---|---|
 //! | `on-sphere` | uniform on the unit sphere |
-//! | `eq-heavy` | on the unit sphere, denser towards the equator (`z ↦ z³`) |
-//! | `pol-heavy` | on the unit sphere, denser towards the poles (`z ↦ sign(z)(1 - (1 - abs z)³)`) |
+//! | `eq-heavy` | sphere points with x and y stretched by 100, scaled back to length 1 (crowd the equator) |
+//! | `pol-heavy` | sphere points with z stretched by 100, scaled back to length 1 (crowd the poles) |
 //! | `in-ball` | uniform in the unit ball |
-//! | `bord-heavy` | in the unit ball, denser towards its border (radius `r ↦ 1 - (1 - r)³`) |
+//! | `bord-heavy` | ball points `(x, y, z)` mapped to `(x, y, x² + y² + z²)` |
 //!
-//! The paper names these five but its text gives no formulas we could recover; the mappings above
-//! are our reading of the names, documented so that they can be compared.
+//! These are the paper's definitions (Section 4, "In our experiments we used the following 5
+//! distributions"): EqHeavy stretches the equator "(x and y coordinates) by a factor of 100 ... and
+//! then projecting the points back down onto a sphere by scaling their length to one"; PolHeavy
+//! stretches "the poles (z coordinate) by a factor of 100"; BordHeavy maps each ball point
+//! `(x, y, z)` to `(x, y, x² + y² + z²)`, whose hull has `Θ(n^{1/2})` expected size per the paper.
 
 use crate::Point;
 use std::fmt;
@@ -62,13 +65,13 @@ impl SplitMix64 {
 pub enum Distribution {
     /// Uniform on the unit sphere.
     OnSphere,
-    /// On the sphere, denser at the equator.
+    /// On the sphere, x and y stretched by 100 and rescaled to length 1: crowds the equator.
     EqHeavy,
-    /// On the sphere, denser at the poles.
+    /// On the sphere, z stretched by 100 and rescaled to length 1: crowds the poles.
     PolHeavy,
     /// Uniform in the unit ball.
     InBall,
-    /// In the ball, denser at the border.
+    /// Ball points `(x, y, z)` mapped to `(x, y, x² + y² + z²)`.
     BordHeavy,
 }
 
@@ -122,33 +125,27 @@ impl Distribution {
     fn sample(self, rng: &mut SplitMix64) -> Point {
         match self {
             Distribution::OnSphere => on_sphere(rng),
-            Distribution::EqHeavy => loop {
+            Distribution::EqHeavy => {
                 let [x, y, z] = on_sphere(rng);
-                if let Some(p) = with_height(x, y, z * z * z) {
-                    break p;
-                }
-            },
-            Distribution::PolHeavy => loop {
+                unit(100.0 * x, 100.0 * y, z)
+            }
+            Distribution::PolHeavy => {
                 let [x, y, z] = on_sphere(rng);
-                let a = 1.0 - z.abs();
-                let h = 1.0 - a * a * a;
-                if let Some(p) = with_height(x, y, if z < 0.0 { -h } else { h }) {
-                    break p;
-                }
-            },
+                unit(x, y, 100.0 * z)
+            }
             Distribution::InBall => in_ball(rng).0,
-            Distribution::BordHeavy => loop {
-                let ([x, y, z], r2) = in_ball(rng);
-                if r2 == 0.0 {
-                    continue;
-                }
-                let r = r2.sqrt();
-                let a = 1.0 - r;
-                let s = (1.0 - a * a * a) / r;
-                break [x * s, y * s, z * s];
-            },
+            Distribution::BordHeavy => {
+                let ([x, y, _], r2) = in_ball(rng);
+                [x, y, r2]
+            }
         }
     }
+}
+
+/// `(x, y, z)` scaled to length 1 (not all zero).
+fn unit(x: f64, y: f64, z: f64) -> Point {
+    let s = 1.0 / (x * x + y * y + z * z).sqrt();
+    [x * s, y * s, z * s]
 }
 
 /// A point of the unit ball by rejection from the cube, and its squared radius.
@@ -170,16 +167,6 @@ fn on_sphere(rng: &mut SplitMix64) -> Point {
             return [x * s, y * s, z * s];
         }
     }
-}
-
-/// The point of the unit sphere at height `h` in the direction of `(x, y)`.
-fn with_height(x: f64, y: f64, h: f64) -> Option<Point> {
-    let r2 = x * x + y * y;
-    if r2 == 0.0 {
-        return None;
-    }
-    let s = ((1.0 - h * h) / r2).sqrt();
-    Some([x * s, y * s, h])
 }
 
 /// An unknown distribution name.
@@ -235,6 +222,11 @@ mod test {
             assert_ne!(a, d.points(2000, 10));
             for p in &a {
                 let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+                if d == Distribution::BordHeavy {
+                    // (x, y, x² + y² + z²) of a ball point: z' in [0, 1], x² + y² <= z'
+                    assert!((0.0..=1.0).contains(&p[2]) && p[0] * p[0] + p[1] * p[1] <= p[2] + 1e-15, "{d}: {p:?}");
+                    continue;
+                }
                 assert!(r <= 1.0 + 1e-12, "{d}: radius {r}");
                 if matches!(d, Distribution::OnSphere | Distribution::EqHeavy | Distribution::PolHeavy) {
                     assert!((r - 1.0).abs() < 1e-12, "{d}: radius {r}");
@@ -251,9 +243,14 @@ mod test {
         };
         let uniform = mean_abs_z(Distribution::OnSphere);
         assert!((uniform - 0.5).abs() < 0.01);
-        assert!(mean_abs_z(Distribution::EqHeavy) < uniform - 0.2);
-        assert!(mean_abs_z(Distribution::PolHeavy) > uniform + 0.2);
-        assert!(mean_r(Distribution::BordHeavy) > mean_r(Distribution::InBall) + 0.1);
+        // stretched by 100: |z| ~ 1/100 of its share on the sphere, most points near the equator;
+        // PolHeavy puts most points within a few degrees of the poles
+        assert!(mean_abs_z(Distribution::EqHeavy) < 0.05);
+        assert!(mean_abs_z(Distribution::PolHeavy) > 0.95);
+        // BordHeavy: z' = r² of a uniform ball point has mean 3/5
+        let mean_z = Distribution::BordHeavy.points(20_000, 3).iter().map(|p| p[2]).sum::<f64>() / 20_000.0;
+        assert!((mean_z - 0.6).abs() < 0.01, "{mean_z}");
+        assert!(mean_r(Distribution::InBall) > 0.7);
     }
 
     /// The first bits of the generator are a contract (the CLI and WASM print the same points).

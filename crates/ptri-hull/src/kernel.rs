@@ -135,3 +135,128 @@ pub fn push_side(c: &Point, p: &Point, w: &Point, q: &Point) -> i32 {
     }
     wd(0)
 }
+
+/// Counts `n` plane-side tests made by a filtered test that did not call [`orient`] (the counts
+/// stay those of the exact test, so the paper's experiment counts the same tests).
+#[inline]
+pub(crate) fn charge_tests(n: u64) {
+    charge(n, n * FLOPS_ORIENT3D);
+}
+
+/// The static error bound of a plane test, relative to its permanent: Shewchuk's bound for the
+/// filtered `orient3d` is `(7 + 56ε)ε` with `ε = 2⁻⁵³`; we use `8ε`, above it.
+const PLANE_ERR: f64 = 4.0 * f64::EPSILON;
+/// Below this bound the products may have lost bits to underflow: always ask the exact test.
+const PLANE_TINY: f64 = 1e-250;
+
+/// The plane of a triangle `(a, b, c)`, kept to test many points against it: the normal
+/// `(b - a) × (c - a)` and the permanent of the determinant, each computed once in floating
+/// point. [`side`](Plane::side) is a dot product and a static error bound (the bound of the
+/// filtered stage of Shewchuk's `orient3d`, with the difference vectors taken from `a`); it
+/// answers only when the sign is certain and leaves the rest to the exact, perturbed predicates.
+/// A test checks it against exact `orient` on every call (`verify_filter`).
+#[derive(Copy, Clone, Debug)]
+pub struct Plane {
+    a: Point,
+    n: Point,
+    perm: Point,
+    #[cfg(test)]
+    pts: [Point; 3],
+}
+
+impl Plane {
+    /// The plane of `(a, b, c)`.
+    #[inline]
+    #[must_use]
+    pub fn new(a: &Point, b: &Point, c: &Point) -> Plane {
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let (yz, zy) = (u[1] * v[2], u[2] * v[1]);
+        let (zx, xz) = (u[2] * v[0], u[0] * v[2]);
+        let (xy, yx) = (u[0] * v[1], u[1] * v[0]);
+        Plane {
+            a: *a,
+            n: [yz - zy, zx - xz, xy - yx],
+            perm: [yz.abs() + zy.abs(), zx.abs() + xz.abs(), xy.abs() + yx.abs()],
+            #[cfg(test)]
+            pts: [*a, *b, *c],
+        }
+    }
+
+    /// The sign of `orient(a, b, c, q)` when the floating-point value is certain, else `None`.
+    #[inline]
+    #[must_use]
+    pub fn side(&self, q: &Point) -> Option<i32> {
+        let w = [q[0] - self.a[0], q[1] - self.a[1], q[2] - self.a[2]];
+        let det = w[0] * self.n[0] + w[1] * self.n[1] + w[2] * self.n[2];
+        let bound =
+            PLANE_ERR * (w[0].abs() * self.perm[0] + w[1].abs() * self.perm[1] + w[2].abs() * self.perm[2]);
+        let r = if det > bound && bound > PLANE_TINY {
+            Some(1)
+        } else if det < -bound && bound > PLANE_TINY {
+            Some(-1)
+        } else {
+            None
+        };
+        #[cfg(test)]
+        if let Some(s) = r {
+            filter_check::record(&self.pts, q, s);
+        }
+        r
+    }
+}
+
+/// `orient(a, b, c, d)` through the filter: the floating-point sign where certain, the exact
+/// predicate otherwise. Counted as one test either way.
+#[inline]
+#[must_use]
+pub fn orient_filtered(a: &Point, b: &Point, c: &Point, d: &Point) -> i32 {
+    match Plane::new(a, b, c).side(d) {
+        Some(s) => {
+            charge_tests(1);
+            s
+        }
+        None => orient(a, b, c, d),
+    }
+}
+
+/// [`orient_perturbed`] through the filter.
+#[inline]
+#[must_use]
+pub fn orient_perturbed_filtered(c: &Point, u: &Point, v: &Point, x: &Point) -> i32 {
+    let o = orient_filtered(c, u, v, x);
+    if o != 0 { o } else { normal_sign(c, u, v) }
+}
+
+/// [`push_side`] with the plane `(c, p, w)` given: the filter first, the exact perturbed test
+/// only where the filter cannot tell.
+#[inline]
+#[must_use]
+pub fn push_side_plane(plane: &Plane, c: &Point, p: &Point, w: &Point, q: &Point) -> i32 {
+    match plane.side(q) {
+        Some(s) => {
+            charge_tests(1);
+            s
+        }
+        None => push_side(c, p, w, q),
+    }
+}
+
+/// In tests every answer of the filter is checked against the exact predicate, on every call.
+#[cfg(test)]
+pub(crate) mod filter_check {
+    use std::cell::Cell;
+    thread_local! {
+        static CHECKED: Cell<u64> = const { Cell::new(0) };
+    }
+    /// Filter answers checked on this thread so far.
+    pub fn checked() -> u64 {
+        CHECKED.with(Cell::get)
+    }
+    pub fn record(pts: &[super::Point; 3], q: &super::Point, s: i32) {
+        let o = robust::orient3d(super::c3(&pts[0]), super::c3(&pts[1]), super::c3(&pts[2]), super::c3(q));
+        let exact = if o < 0.0 { 1 } else if o > 0.0 { -1 } else { 0 };
+        assert_eq!(exact, s, "the plane filter said {s} for {q:?} against {pts:?}; the exact sign is {exact}");
+        CHECKED.with(|c| c.set(c.get() + 1));
+    }
+}

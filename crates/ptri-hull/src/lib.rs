@@ -16,10 +16,9 @@
 //!
 //! ```
 //! use ptri_hull::{build, BuildOptions, Distribution, Hull};
-//! use ptri_complex::backend::Trie;
 //! # fn main() -> Result<(), ptri_hull::HullError> {
 //! let pts = Distribution::OnSphere.points(1000, 1);
-//! let Hull::Polytope(h) = build::<Trie>(pts, &BuildOptions::default())? else { unreachable!() };
+//! let Hull::Polytope(h) = build(pts, &BuildOptions::default())? else { unreachable!() };
 //! let last = h.last();
 //! assert_eq!(last.vertex_count(), 1000);           // every point of a sphere is extreme
 //! assert_eq!(last.face_count(), 2 * 1000 - 4);     // Euler: F = 2V - 4
@@ -31,18 +30,18 @@
 
 mod build;
 pub mod dist;
+mod engine;
 mod error;
 mod history;
 pub mod kernel;
+pub mod reference;
 pub mod verify;
 
 pub use build::{Degenerate, FaceData, HullComplex, StepRecord, WorkCounts};
 pub use dist::Distribution;
 pub use error::HullError;
-pub use history::{
-    BuildOptions, Construction, Diff, Edit, History, Hull, HullStats, PointState, Retention, Snapshot, Started,
-    StepCounters, build, canon, start_build,
-};
+pub use history::{Construction, History, Hull, Snapshot, Started, build, start_build};
+pub use reference::{BuildOptions, Diff, Edit, HullStats, PointState, Retention, StepCounters, canon};
 pub use kernel::Point;
 
 /// The largest coordinate magnitude accepted: products of three coordinate differences must not

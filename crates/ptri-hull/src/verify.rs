@@ -19,6 +19,52 @@ use crate::{Point, PointState, Snapshot};
 use ptri_complex::Vertex;
 use ptri_complex::backend::Backend;
 
+/// A version to check: the fast engine's [`Snapshot`] or the reference engine's.
+pub trait Checkable {
+    /// The backend of its complex.
+    type B: Backend;
+    /// Its faces as the paper's complex (internal ids).
+    fn hull_complex(&self) -> std::borrow::Cow<'_, HullComplex<Self::B>>;
+    /// The points, internal numbering.
+    fn internal_points(&self) -> &[Point];
+    /// The center.
+    fn center(&self) -> Point;
+    /// Every point's state, internal numbering.
+    fn internal_states(&self) -> Vec<PointState>;
+}
+
+impl Checkable for Snapshot {
+    type B = ptri_complex::backend::Trie;
+    fn hull_complex(&self) -> std::borrow::Cow<'_, HullComplex<Self::B>> {
+        std::borrow::Cow::Owned(self.to_complex())
+    }
+    fn internal_points(&self) -> &[Point] {
+        Snapshot::internal_points(self)
+    }
+    fn center(&self) -> Point {
+        Snapshot::center(self)
+    }
+    fn internal_states(&self) -> Vec<PointState> {
+        Snapshot::internal_states(self)
+    }
+}
+
+impl<B: Backend> Checkable for crate::reference::Snapshot<B> {
+    type B = B;
+    fn hull_complex(&self) -> std::borrow::Cow<'_, HullComplex<B>> {
+        std::borrow::Cow::Borrowed(self.complex())
+    }
+    fn internal_points(&self) -> &[Point] {
+        crate::reference::Snapshot::internal_points(self)
+    }
+    fn center(&self) -> Point {
+        crate::reference::Snapshot::center(self)
+    }
+    fn internal_states(&self) -> Vec<PointState> {
+        crate::reference::Snapshot::internal_states(self)
+    }
+}
+
 fn faces<B: Backend>(c: &HullComplex<B>) -> Vec<[u32; 3]> {
     c.simplices(2)
         .unwrap_or_default()
@@ -34,8 +80,9 @@ fn faces<B: Backend>(c: &HullComplex<B>) -> Vec<[u32; 3]> {
 ///
 /// # Errors
 /// A message naming the first violation.
-pub fn check_snapshot<B: Backend>(s: &Snapshot<B>) -> Result<(), String> {
-    let c = s.complex();
+pub fn check_snapshot<S: Checkable>(s: &S) -> Result<(), String> {
+    let c = s.hull_complex();
+    let c = &*c;
     let pts = s.internal_points();
     let cen = s.center();
     check_surface(c, pts, &cen)?;
@@ -124,11 +171,11 @@ pub fn check_surface<B: Backend>(c: &HullComplex<B>, pts: &[Point], cen: &Point)
 ///
 /// # Errors
 /// A message naming the first point above a face.
-pub fn check_brute<B: Backend>(s: &Snapshot<B>) -> Result<(), String> {
+pub fn check_brute<S: Checkable>(s: &S) -> Result<(), String> {
     let pts = s.internal_points();
     let at = |i: u32| &pts[i as usize];
     let states = s.internal_states();
-    for f in faces(s.complex()) {
+    for f in faces(&s.hull_complex()) {
         for (q, st) in states.iter().enumerate() {
             if matches!(st, PointState::Pending(_) | PointState::Removed) {
                 continue;

@@ -2,7 +2,6 @@
 //! target in `fuzz/` runs the same check on raw bytes).
 
 use proptest::prelude::*;
-use ptri_complex::backend::Trie;
 use ptri_hull::verify::{check_brute, check_snapshot};
 use ptri_hull::{BuildOptions, Degenerate, Hull, Point, Retention, build, kernel};
 
@@ -34,7 +33,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
     #[test]
     fn any_points_give_an_exact_hull(pts in points(), seed in 0u64..4) {
-        match build::<Trie>(pts.clone(), &BuildOptions { seed, retention: Retention::Every(3) }).unwrap() {
+        match build(pts.clone(), &BuildOptions { seed, retention: Retention::Every(3) }).unwrap() {
             Hull::Polytope(h) => {
                 for k in 0..h.len() {
                     let s = h.snapshot(k).unwrap();

@@ -1,14 +1,14 @@
 //! Time travel, multiple futures, unions and parallel futures.
 
-use ptri_complex::backend::{Backend, RbTree, Trie};
+use ptri_complex::backend::RbTree;
 use ptri_hull::verify::check_snapshot;
 use ptri_hull::{
     BuildOptions, Distribution, Edit, History, Hull, HullError, Point, PointState, Retention, Snapshot, build,
 };
 use std::collections::BTreeSet;
 
-fn polytope<B: Backend>(pts: Vec<Point>, seed: u64, retention: Retention) -> History<B> {
-    match build::<B>(pts, &BuildOptions { seed, retention }).unwrap() {
+fn polytope(pts: Vec<Point>, seed: u64, retention: Retention) -> History {
+    match build(pts, &BuildOptions { seed, retention }).unwrap() {
         Hull::Polytope(h) => h,
         Hull::Degenerate(d) => panic!("degenerate {d:?}"),
     }
@@ -17,12 +17,12 @@ fn polytope<B: Backend>(pts: Vec<Point>, seed: u64, retention: Retention) -> His
 /// A snapshot's observable content: faces and pending points.
 type Content = (Vec<[u32; 3]>, Vec<(u32, [u32; 3])>);
 
-fn content<B: Backend>(s: &Snapshot<B>) -> Content {
+fn content(s: &Snapshot) -> Content {
     (s.faces(), s.pending())
 }
 
 /// Faces as sets of coordinates, to compare hulls of differently indexed point sets.
-fn geometric_faces<B: Backend>(s: &Snapshot<B>) -> BTreeSet<[[u64; 3]; 3]> {
+fn geometric_faces(s: &Snapshot) -> BTreeSet<[[u64; 3]; 3]> {
     s.faces()
         .iter()
         .map(|f| {
@@ -37,20 +37,20 @@ fn geometric_faces<B: Backend>(s: &Snapshot<B>) -> BTreeSet<[[u64; 3]; 3]> {
 #[test]
 fn sparse_retention_replays_exactly() {
     let pts = Distribution::BordHeavy.points(3000, 1);
-    let full = polytope::<Trie>(pts.clone(), 3, Retention::FULL);
-    let every7 = polytope::<Trie>(pts.clone(), 3, Retention::Every(7));
+    let full = polytope(pts.clone(), 3, Retention::FULL);
+    let every7 = polytope(pts.clone(), 3, Retention::Every(7));
     assert_eq!(full.len(), every7.len());
     for k in (0..full.len()).step_by(5) {
         assert_eq!(content(&full.snapshot(k).unwrap()), content(&every7.snapshot(k).unwrap()), "step {k}");
     }
-    let none = polytope::<Trie>(pts, 3, Retention::None);
+    let none = polytope(pts, 3, Retention::None);
     assert_eq!(content(&none.last()), content(&full.last()));
     assert_eq!(none.snapshot(full.len() / 2).unwrap().faces(), full.snapshot(full.len() / 2).unwrap().faces());
 }
 
 #[test]
 fn snapshots_are_the_hulls_so_far_and_records_explain_them() {
-    let h = polytope::<Trie>(Distribution::InBall.points(2000, 9), 1, Retention::FULL);
+    let h = polytope(Distribution::InBall.points(2000, 9), 1, Retention::FULL);
     for k in 1..h.len() {
         let (a, b) = (h.snapshot(k - 1).unwrap(), h.snapshot(k).unwrap());
         let r = h.record(k).unwrap();
@@ -91,7 +91,7 @@ fn snapshots_are_the_hulls_so_far_and_records_explain_them() {
 #[test]
 fn forks_share_the_past_and_never_change_their_parent() {
     let pts = Distribution::OnSphere.points(3000, 2);
-    let parent = polytope::<Trie>(pts.clone(), 1, Retention::FULL);
+    let parent = polytope(pts.clone(), 1, Retention::FULL);
     let before: Vec<_> = (0..parent.len()).step_by(97).map(|k| content(&parent.snapshot(k).unwrap())).collect();
     let k = 400;
     let s = parent.snapshot(k).unwrap();
@@ -100,7 +100,7 @@ fn forks_share_the_past_and_never_change_their_parent() {
     let reseeded = parent.fork(k, &Edit { reseed: Some(99), ..Edit::default() }).unwrap();
     for j in [0, 100, k] {
         assert!(
-            reseeded.snapshot(j).unwrap().complex().ptr_eq(parent.snapshot(j).unwrap().complex()),
+            reseeded.snapshot(j).unwrap().shares_storage_with(&parent.snapshot(j).unwrap()),
             "step {j} shared"
         );
     }
@@ -109,7 +109,7 @@ fn forks_share_the_past_and_never_change_their_parent() {
     // removing pending points
     let removed = parent.fork(k, &Edit { remove_points: pending.clone(), ..Edit::default() }).unwrap();
     let kept: Vec<Point> = (0..pts.len() as u32).filter(|i| !pending.contains(i)).map(|i| pts[i as usize]).collect();
-    let fresh = polytope::<Trie>(kept, 5, Retention::None);
+    let fresh = polytope(kept, 5, Retention::None);
     assert_eq!(geometric_faces(&removed.last()), geometric_faces(&fresh.last()));
     check_snapshot(&removed.last()).unwrap();
     // moving pending points outward and adding new points
@@ -123,7 +123,7 @@ fn forks_share_the_past_and_never_change_their_parent() {
     }
     all.extend(extra);
     assert_eq!(edited.points().len(), all.len());
-    assert_eq!(edited.last().faces(), polytope::<Trie>(all, 5, Retention::None).last().faces());
+    assert_eq!(edited.last().faces(), polytope(all, 5, Retention::None).last().faces());
     for j in (k..edited.len()).step_by(211) {
         check_snapshot(&edited.snapshot(j).unwrap()).unwrap_or_else(|e| panic!("fork step {j}: {e}"));
     }
@@ -141,7 +141,7 @@ fn forks_share_the_past_and_never_change_their_parent() {
 
 #[test]
 fn edits_of_points_that_are_not_pending_are_errors() {
-    let parent = polytope::<Trie>(Distribution::InBall.points(500, 2), 1, Retention::FULL);
+    let parent = polytope(Distribution::InBall.points(500, 2), 1, Retention::FULL);
     let s = parent.snapshot(20).unwrap();
     let states = s.point_states();
     let on_hull = states.iter().position(|x| *x == PointState::OnHull).unwrap() as u32;
@@ -162,13 +162,13 @@ fn union_of_two_snapshots_is_the_hull_of_both_point_sets() {
     let a_pts = Distribution::InBall.points(2000, 1);
     let b_pts: Vec<Point> =
         Distribution::OnSphere.points(1500, 2).into_iter().map(|p| [p[0] + 0.8, p[1], p[2] * 0.5]).collect();
-    let a = polytope::<Trie>(a_pts.clone(), 1, Retention::FULL);
-    let b = polytope::<Trie>(b_pts.clone(), 1, Retention::FULL);
+    let a = polytope(a_pts.clone(), 1, Retention::FULL);
+    let b = polytope(b_pts.clone(), 1, Retention::FULL);
     // from the middle of a's build and the end of b's
     let (u, origin) = a.union_with(300, &b.last()).unwrap();
     let mut both = a_pts.clone();
     both.extend(b_pts.iter().copied());
-    let fresh = polytope::<Trie>(both, 4, Retention::None);
+    let fresh = polytope(both, 4, Retention::None);
     assert_eq!(geometric_faces(&u.last()), geometric_faces(&fresh.last()));
     assert_eq!(origin.len(), u.points().len() - a_pts.len());
     check_snapshot(&u.last()).unwrap();
@@ -180,10 +180,11 @@ fn union_of_two_snapshots_is_the_hull_of_both_point_sets() {
 #[test]
 fn futures_build_in_parallel_without_touching_the_shared_past() {
     fn assert_send_sync<T: Send + Sync>() {}
-    assert_send_sync::<History<Trie>>();
-    assert_send_sync::<Snapshot<RbTree>>();
+    assert_send_sync::<History>();
+    assert_send_sync::<Snapshot>();
+    assert_send_sync::<ptri_hull::reference::Snapshot<RbTree>>();
     let pts = Distribution::EqHeavy.points(4000, 3);
-    let parent = polytope::<Trie>(pts, 2, Retention::FULL);
+    let parent = polytope(pts, 2, Retention::FULL);
     let k = 1000;
     let shared = parent.snapshot(k).unwrap();
     let before = content(&shared);
@@ -203,7 +204,7 @@ fn futures_build_in_parallel_without_touching_the_shared_past() {
     assert_eq!(content(&shared), before);
     for (f, e) in futures.iter().zip(&edits) {
         let f = f.as_ref().unwrap();
-        assert!(f.snapshot(k).unwrap().complex().len() == shared.complex().len());
+        assert!(f.snapshot(k).unwrap().face_count() == shared.face_count());
         let seq = parent.fork(k, e).unwrap();
         assert_eq!(f.last().faces(), seq.last().faces(), "parallel and sequential futures agree");
         check_snapshot(&f.last()).unwrap();

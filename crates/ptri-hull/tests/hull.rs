@@ -2,19 +2,20 @@
 //! against qconvex's extreme points where qconvex is installed.
 
 use ptri_complex::backend::{BTree, Backend, Ephemeral, RbTree, Trie};
+use ptri_hull::{Edit, reference};
 use ptri_hull::verify::{check_brute, check_snapshot};
 use ptri_hull::{BuildOptions, Degenerate, Distribution, History, Hull, HullError, Point, Retention, build};
 use std::collections::BTreeSet;
 use std::process::{Command, Stdio};
 
-fn polytope<B: Backend>(pts: Vec<Point>, seed: u64) -> History<B> {
-    match build::<B>(pts, &BuildOptions { seed, retention: Retention::FULL }).unwrap() {
+fn polytope(pts: Vec<Point>, seed: u64) -> History {
+    match build(pts, &BuildOptions { seed, retention: Retention::FULL }).unwrap() {
         Hull::Polytope(h) => h,
         Hull::Degenerate(d) => panic!("unexpectedly degenerate: {d:?}"),
     }
 }
 
-fn check_all_versions<B: Backend>(h: &History<B>, stride: usize, brute: bool) {
+fn check_all_versions(h: &History, stride: usize, brute: bool) {
     for k in (0..h.len()).step_by(stride.max(1)).chain([h.len() - 1]) {
         let s = h.snapshot(k).unwrap();
         check_snapshot(&s).unwrap_or_else(|e| panic!("step {k}: {e}"));
@@ -50,7 +51,7 @@ fn qconvex_extremes(pts: &[Point]) -> Option<BTreeSet<u32>> {
     Some(text.split_whitespace().skip(1).map(|t| t.parse().unwrap()).collect())
 }
 
-fn compare_with_qconvex<B: Backend>(h: &History<B>) {
+fn compare_with_qconvex(h: &History) {
     if let Some(q) = qconvex_extremes(h.points()) {
         // compare points, not indices: with duplicates either copy may be reported
         let key = |i: &u32| h.points()[*i as usize].map(f64::to_bits);
@@ -67,7 +68,7 @@ fn compare_with_qconvex<B: Backend>(h: &History<B>) {
 fn five_distributions_every_version() {
     for d in Distribution::ALL {
         for n in [4, 50, 2000] {
-            let h = polytope::<Trie>(d.points(n, 11), 5);
+            let h = polytope(d.points(n, 11), 5);
             check_all_versions(&h, 13, n <= 50);
             compare_with_qconvex(&h);
         }
@@ -77,7 +78,7 @@ fn five_distributions_every_version() {
 #[test]
 fn larger_builds_match_qconvex() {
     for d in [Distribution::OnSphere, Distribution::InBall, Distribution::BordHeavy] {
-        let h = polytope::<Trie>(d.points(30_000, 2), 2);
+        let h = polytope(d.points(30_000, 2), 2);
         check_snapshot(&h.last()).unwrap();
         compare_with_qconvex(&h);
     }
@@ -149,7 +150,7 @@ fn degenerate_families() -> Vec<(&'static str, Vec<Point>)> {
 fn degenerate_families_are_exact() {
     for (name, pts) in degenerate_families() {
         for seed in [1, 2, 3] {
-            let h = polytope::<Trie>(pts.clone(), seed);
+            let h = polytope(pts.clone(), seed);
             check_all_versions(&h, 5, true);
             compare_with_qconvex(&h);
             let _ = name;
@@ -164,7 +165,7 @@ fn scales_from_1e_minus_9_to_1e9() {
             degenerate_families().into_iter().take(3).chain([("sphere", Distribution::OnSphere.points(500, 8))])
         {
             let pts: Vec<Point> = pts.iter().map(|p| [p[0] * scale, p[1] * scale, p[2] * scale]).collect();
-            let h = polytope::<Trie>(pts, 7);
+            let h = polytope(pts, 7);
             check_all_versions(&h, 17, false);
             check_brute(&h.last()).unwrap_or_else(|e| panic!("{name} x{scale}: {e}"));
             compare_with_qconvex(&h);
@@ -172,20 +173,58 @@ fn scales_from_1e_minus_9_to_1e9() {
     }
 }
 
+/// The fast engine takes the reference engine's steps: the same records, faces, pending lists and
+/// counted plane-side tests at every version, on every backend of the reference, and in a fork.
+fn same_as_reference<B: Backend>(pts: &[Point], seed: u64, stride: usize) {
+    let opts = BuildOptions { seed, retention: Retention::FULL };
+    let fast = polytope(pts.to_vec(), seed);
+    let Ok(reference::Hull::Polytope(slow)) = reference::build::<B>(pts.to_vec(), &opts) else { panic!() };
+    assert_eq!(fast.len(), slow.len(), "{}", B::NAME);
+    let (fs, ss) = (fast.stats(), slow.stats());
+    assert_eq!((fs.plane_side_tests, fs.flops, fs.point_moves, fs.faces_created), (ss.plane_side_tests, ss.flops, ss.point_moves, ss.faces_created));
+    for k in (0..fast.len()).step_by(stride).chain([fast.len() - 1]) {
+        let (a, b) = (fast.snapshot(k).unwrap(), slow.snapshot(k).unwrap());
+        assert_eq!(a.faces(), b.faces(), "{} step {k}", B::NAME);
+        assert_eq!(a.pending(), b.pending(), "{} step {k}", B::NAME);
+        if k > 0 {
+            assert_eq!(fast.record(k).unwrap(), slow.record(k).unwrap(), "{} step {k}", B::NAME);
+        }
+    }
+    // a fork: removed and added points, a new seed
+    let step = fast.len() / 3;
+    let pending: Vec<u32> = fast.snapshot(step).unwrap().pending().iter().map(|&(q, _)| q).take(5).collect();
+    let edit = Edit { add_points: vec![[0.3, 1.7, -0.2], [0.0, 0.0, 0.1]], remove_points: pending, reseed: Some(4), ..Edit::default() };
+    let (ff, sf) = (fast.fork(step, &edit).unwrap(), slow.fork(step, &edit).unwrap());
+    assert_eq!(ff.len(), sf.len());
+    for k in (step..ff.len()).step_by(stride).chain([ff.len() - 1]) {
+        assert_eq!(ff.snapshot(k).unwrap().faces(), sf.snapshot(k).unwrap().faces(), "fork step {k}");
+        assert_eq!(ff.snapshot(k).unwrap().pending(), sf.snapshot(k).unwrap().pending(), "fork step {k}");
+    }
+}
+
 #[test]
-fn every_backend_builds_the_same_hull() {
+fn the_fast_engine_takes_the_reference_engines_steps() {
+    for d in Distribution::ALL {
+        same_as_reference::<Trie>(&d.points(2000, 5), 9, 37);
+    }
     let pts = Distribution::BordHeavy.points(3000, 5);
-    let a = polytope::<Trie>(pts.clone(), 9).last().faces();
-    assert_eq!(polytope::<RbTree>(pts.clone(), 9).last().faces(), a);
-    assert_eq!(polytope::<BTree>(pts.clone(), 9).last().faces(), a);
-    let e = build::<Ephemeral>(pts, &BuildOptions { seed: 9, retention: Retention::None }).unwrap();
-    let Hull::Polytope(e) = e else { panic!() };
-    assert_eq!(e.last().faces(), a);
+    same_as_reference::<RbTree>(&pts, 9, 101);
+    same_as_reference::<BTree>(&pts, 9, 101);
+    for (name, pts) in degenerate_families() {
+        if pts.len() < 4000 {
+            same_as_reference::<Trie>(&pts, 3, 53);
+        }
+        let _ = name;
+    }
+    // the ephemeral reference keeps no versions cheaply: compare the final hull
+    let e = reference::build::<Ephemeral>(pts.clone(), &BuildOptions { seed: 9, retention: Retention::None }).unwrap();
+    let reference::Hull::Polytope(e) = e else { panic!() };
+    assert_eq!(e.last().faces(), polytope(pts, 9).last().faces());
 }
 
 #[test]
 fn lower_dimensional_inputs_are_typed_results() {
-    let d = |pts: Vec<Point>| match build::<Trie>(pts, &BuildOptions::default()).unwrap() {
+    let d = |pts: Vec<Point>| match build(pts, &BuildOptions::default()).unwrap() {
         Hull::Degenerate(d) => d,
         Hull::Polytope(_) => panic!("expected a degenerate result"),
     };
@@ -222,24 +261,24 @@ fn bad_coordinates_are_errors_naming_the_point() {
     pts[7][1] = f64::NAN;
     pts[8][0] = f64::INFINITY;
     assert_eq!(
-        build::<Trie>(pts.clone(), &BuildOptions::default()).err(),
+        build(pts.clone(), &BuildOptions::default()).err(),
         Some(HullError::NonFinite { index: 7, axis: 1 })
     );
     pts[7][1] = 0.0;
     assert_eq!(
-        build::<Trie>(pts.clone(), &BuildOptions::default()).err(),
+        build(pts.clone(), &BuildOptions::default()).err(),
         Some(HullError::NonFinite { index: 8, axis: 0 })
     );
     pts[8][0] = 1e200;
-    assert_eq!(build::<Trie>(pts, &BuildOptions::default()).err(), Some(HullError::OutOfRange { index: 8, axis: 0 }));
+    assert_eq!(build(pts, &BuildOptions::default()).err(), Some(HullError::OutOfRange { index: 8, axis: 0 }));
 }
 
 #[test]
 fn same_seed_same_history() {
     let pts = Distribution::EqHeavy.points(2000, 3);
-    let a = polytope::<Trie>(pts.clone(), 4);
-    let b = polytope::<Trie>(pts.clone(), 4);
-    let c = polytope::<Trie>(pts, 5);
+    let a = polytope(pts.clone(), 4);
+    let b = polytope(pts.clone(), 4);
+    let c = polytope(pts, 5);
     assert_eq!(a.len(), b.len());
     for k in 1..a.len() {
         assert_eq!(a.record(k).unwrap(), b.record(k).unwrap());

@@ -3,7 +3,6 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use ptri_complex::backend::Trie;
 use ptri_hull::verify::{check_brute, check_snapshot};
 use ptri_hull::{BuildOptions, Hull, Retention, build};
 
@@ -25,7 +24,7 @@ fuzz_target!(|data: &[u8]| {
             break;
         }
     }
-    if let Ok(Hull::Polytope(h)) = build::<Trie>(pts, &BuildOptions { seed: 1, retention: Retention::Every(2) }) {
+    if let Ok(Hull::Polytope(h)) = build(pts, &BuildOptions { seed: 1, retention: Retention::Every(2) }) {
         for k in 0..h.len() {
             let s = h.snapshot(k).expect("every step is reachable");
             check_snapshot(&s).unwrap_or_else(|e| panic!("step {k}: {e}"));

@@ -1,0 +1,566 @@
+//! The lean persistent record: the same complex as [`Complex`](crate::Complex) (a map from an apex
+//! vertex to its association list `second → (third, data)`, every triangle under its three
+//! rotations), stored without reference counts in arenas of `u32` that a history owns.
+//!
+//! ```text
+//!   Store (one per history, shared by its forks chunk by chunk)
+//!   ├── nodes: Pool<[u32; 16]>   16-way radix trie over vertex ids; a leaf slot holds a list run
+//!   └── runs:  RunPool           association lists, `[d, second, third, data, ...]`, 12 B an entry
+//!   Version { root, height, triangles, vertices }   16 bytes, Copy: one version of the complex
+//! ```
+//!
+//! - **Persistence by a watermark.** Everything below [`Store::freeze`]'s watermark belongs to a
+//!   kept version and is never written again: a change path-copies those nodes (as the `Arc` trie
+//!   does). Nodes and runs above it belong only to the working version and are changed in place,
+//!   so a build that keeps no versions (or every K-th) copies nothing it need not, and frees the
+//!   association lists it replaces for reuse.
+//! - **Sharing between histories.** A [`Pool`] is a vector of `Arc` chunks. [`Store::fork`] clones
+//!   the vector (one reference count per chunk, not per node); the first write into a shared chunk
+//!   copies that chunk. Dropping a history drops its chunks: its memory comes back, while chunks
+//!   a fork still uses stay alive.
+//! - **Data** on a triangle is a `u32` (a face id for the hull; the caller keeps what it indexes).
+
+use std::sync::Arc;
+
+/// The empty slot / no value.
+pub const NIL: u32 = u32::MAX;
+
+/// A chunked arena of `Copy` values addressed by `u32`, shared between forks chunk by chunk.
+#[derive(Clone, Debug)]
+pub struct Pool<T: Copy + Default, const BITS: u32> {
+    chunks: Vec<Arc<[T]>>,
+    len: u32,
+}
+
+impl<T: Copy + Default, const BITS: u32> Default for Pool<T, BITS> {
+    fn default() -> Self {
+        Pool { chunks: Vec::new(), len: 0 }
+    }
+}
+
+impl<T: Copy + Default, const BITS: u32> Pool<T, BITS> {
+    const CHUNK: u32 = 1 << BITS;
+    const MASK: u32 = (1 << BITS) - 1;
+
+    /// The number of slots handed out.
+    #[must_use]
+    pub fn len(&self) -> u32 {
+        self.len
+    }
+
+    /// Whether no slot has been handed out.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The value at `i` (`i < len`).
+    #[inline]
+    #[must_use]
+    pub fn get(&self, i: u32) -> T {
+        self.chunks[(i >> BITS) as usize][(i & Self::MASK) as usize]
+    }
+
+    /// `n` values from `i`, within one chunk.
+    #[inline]
+    #[must_use]
+    pub fn slice(&self, i: u32, n: u32) -> &[T] {
+        let o = (i & Self::MASK) as usize;
+        &self.chunks[(i >> BITS) as usize][o..o + n as usize]
+    }
+
+    /// The chunk holding `i`, writable (a chunk shared with another history is copied first).
+    #[inline]
+    fn chunk_mut(&mut self, c: usize) -> &mut [T] {
+        let arc = &mut self.chunks[c];
+        if Arc::get_mut(arc).is_none() {
+            *arc = Arc::from(&arc[..]);
+        }
+        Arc::get_mut(arc).unwrap_or(&mut [])
+    }
+
+    /// The value at `i`, writable.
+    #[inline]
+    pub fn get_mut(&mut self, i: u32) -> &mut T {
+        let o = (i & Self::MASK) as usize;
+        &mut self.chunk_mut((i >> BITS) as usize)[o]
+    }
+
+    /// `n` values from `i` (one chunk), writable.
+    #[inline]
+    pub fn slice_mut(&mut self, i: u32, n: u32) -> &mut [T] {
+        let o = (i & Self::MASK) as usize;
+        &mut self.chunk_mut((i >> BITS) as usize)[o..o + n as usize]
+    }
+
+    /// Hands out `n` (`1 ..= 2^BITS`) consecutive slots in one chunk, default-initialised.
+    pub fn alloc(&mut self, n: u32) -> u32 {
+        debug_assert!(n >= 1 && n <= Self::CHUNK);
+        let off = self.len & Self::MASK;
+        if self.len > 0 && off != 0 && off + n > Self::CHUNK {
+            // does not fit in the rest of this chunk: start the next one
+            self.len = (self.len | Self::MASK) + 1;
+        }
+        let start = self.len;
+        let end = start + n;
+        let c = (start >> BITS) as usize;
+        let need = ((end - 1) & Self::MASK) as usize + 1;
+        if c == self.chunks.len() {
+            let size = need.next_power_of_two().max(16).min(Self::CHUNK as usize);
+            self.chunks.push(Arc::from(vec![T::default(); size]));
+        } else if self.chunks[c].len() < need {
+            // the last chunk grows by doubling up to its full size
+            let size = need.next_power_of_two().min(Self::CHUNK as usize);
+            let mut v = Vec::with_capacity(size);
+            v.extend_from_slice(&self.chunks[c]);
+            v.resize(size, T::default());
+            self.chunks[c] = Arc::from(v);
+        }
+        self.len = end;
+        start
+    }
+
+    /// Appends one value; its index.
+    pub fn push(&mut self, v: T) -> u32 {
+        let i = self.alloc(1);
+        *self.get_mut(i) = v;
+        i
+    }
+
+    /// Bytes held by the chunks (shared chunks counted in full).
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.chunks.iter().map(|c| c.len() * std::mem::size_of::<T>()).sum()
+    }
+}
+
+/// Runs of `u32` (a length word, then the values) in a [`Pool`], with free lists for the runs the
+/// working version gives up. Runs longer than a chunk live in their own allocations.
+#[derive(Clone, Debug, Default)]
+pub struct RunPool {
+    pool: Pool<u32, 14>,
+    big: Vec<Arc<[u32]>>,
+    free: Vec<Vec<u32>>,
+    frozen: u32,
+    frozen_big: u32,
+}
+
+const BIG: u32 = 1 << 31;
+const EXACT_CLASSES: u32 = 256;
+
+impl RunPool {
+    /// The size class of a run of `n` words (header included), and its rounded size.
+    fn class(n: u32) -> (usize, u32) {
+        if n <= EXACT_CLASSES { (n as usize, n) } else { ((EXACT_CLASSES + n.div_ceil(64)) as usize, n.div_ceil(64) * 64) }
+    }
+
+    /// The values of run `r` (`NIL`: none).
+    #[inline]
+    #[must_use]
+    pub fn get(&self, r: u32) -> &[u32] {
+        if r == NIL {
+            return &[];
+        }
+        if r & BIG != 0 {
+            let b = &self.big[(r & !BIG) as usize];
+            return &b[1..];
+        }
+        let n = self.pool.get(r);
+        self.pool.slice(r + 1, n)
+    }
+
+    /// A new run holding `values`; its handle (`NIL` for no values).
+    pub fn put(&mut self, values: &[u32]) -> u32 {
+        if values.is_empty() {
+            return NIL;
+        }
+        let n = values.len() as u32 + 1;
+        if n > (1 << 14) {
+            let mut v = Vec::with_capacity(values.len() + 1);
+            v.push(values.len() as u32);
+            v.extend_from_slice(values);
+            self.big.push(Arc::from(v));
+            return BIG | (self.big.len() as u32 - 1);
+        }
+        let (class, size) = Self::class(n);
+        let r = match self.free.get_mut(class).and_then(Vec::pop) {
+            Some(r) => r,
+            None => self.pool.alloc(size),
+        };
+        let s = self.pool.slice_mut(r, n);
+        s[0] = values.len() as u32;
+        s[1..].copy_from_slice(values);
+        r
+    }
+
+    /// Gives run `r` back when no kept version can see it (it was made after the last freeze).
+    pub fn release(&mut self, r: u32) {
+        if r == NIL {
+            return;
+        }
+        if r & BIG != 0 {
+            let i = r & !BIG;
+            if i >= self.frozen_big {
+                self.big[i as usize] = Arc::from([]);
+            }
+            return;
+        }
+        if r < self.frozen {
+            return;
+        }
+        let (class, _) = Self::class(self.pool.get(r) + 1);
+        if self.free.len() <= class {
+            self.free.resize_with(class + 1, Vec::new);
+        }
+        self.free[class].push(r);
+    }
+
+    /// Whether run `r` may be changed in place (no kept version can see it).
+    #[must_use]
+    pub fn is_own(&self, r: u32) -> bool {
+        r != NIL && if r & BIG != 0 { r & !BIG >= self.frozen_big } else { r >= self.frozen }
+    }
+
+    /// The values of an own run, writable.
+    pub fn get_mut(&mut self, r: u32) -> &mut [u32] {
+        if r & BIG != 0 {
+            let b = &mut self.big[(r & !BIG) as usize];
+            if Arc::get_mut(b).is_none() {
+                *b = Arc::from(&b[..]);
+            }
+            return Arc::get_mut(b).map_or(&mut [], |s| &mut s[1..]);
+        }
+        let n = self.pool.get(r);
+        self.pool.slice_mut(r + 1, n)
+    }
+
+    /// Makes every run made so far immutable (part of a kept version).
+    pub fn freeze(&mut self) {
+        self.frozen = self.pool.len();
+        self.frozen_big = self.big.len() as u32;
+        // the free runs stay free: no version refers to them
+    }
+
+    /// A copy that shares every run; writes go to new chunks (or copies of shared ones).
+    #[must_use]
+    pub fn fork(&self) -> RunPool {
+        let mut f = self.clone();
+        f.freeze();
+        f.free.clear();
+        f
+    }
+
+    /// Bytes held.
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.pool.bytes() + self.big.iter().map(|b| b.len() * 4 + 16).sum::<usize>()
+    }
+}
+
+/// One version of a lean complex: 16 bytes, `Copy`. Read it through the [`Store`] it was made in
+/// (or a fork of that store).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Version {
+    root: u32,
+    height: u32,
+    triangles: u32,
+    vertices: u32,
+}
+
+impl Default for Version {
+    fn default() -> Self {
+        Version { root: NIL, height: 0, triangles: 0, vertices: 0 }
+    }
+}
+
+impl Version {
+    /// The empty complex.
+    #[must_use]
+    pub fn empty() -> Self {
+        Self::default()
+    }
+    /// The number of triangles.
+    #[must_use]
+    pub fn triangles(&self) -> usize {
+        self.triangles as usize
+    }
+    /// The number of vertices.
+    #[must_use]
+    pub fn vertices(&self) -> usize {
+        self.vertices as usize
+    }
+    /// Sets the triangle count (the caller's replace knows it).
+    pub fn set_triangles(&mut self, t: usize) {
+        self.triangles = t as u32;
+    }
+}
+
+const W: u32 = 4;
+const SLOTS: usize = 1 << W;
+type Node = [u32; SLOTS];
+
+#[inline]
+fn digit(k: u32, level: u32) -> usize {
+    ((u64::from(k) >> (W * level)) & (SLOTS as u64 - 1)) as usize
+}
+
+/// The arenas of a family of lean complexes (one history and what it shares with its forks).
+#[derive(Clone, Debug, Default)]
+pub struct Store {
+    nodes: Pool<Node, 10>,
+    frozen_nodes: u32,
+    /// The association lists: runs of `(second, third, data)` triples.
+    pub lists: RunPool,
+}
+
+impl Store {
+    /// An empty store.
+    #[must_use]
+    pub fn new() -> Self {
+        Store::default()
+    }
+
+    /// Makes every node and list made so far part of the kept versions: later changes copy them.
+    pub fn freeze(&mut self) {
+        self.frozen_nodes = self.nodes.len();
+        self.lists.freeze();
+    }
+
+    /// A store sharing every version of this one (O(chunks)); its changes are its own.
+    #[must_use]
+    pub fn fork(&self) -> Store {
+        Store { nodes: self.nodes.clone(), frozen_nodes: self.nodes.len(), lists: self.lists.fork() }
+    }
+
+    /// Bytes held by the arenas.
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.nodes.bytes() + self.lists.bytes()
+    }
+
+    /// The list run of vertex `a` in `v` (`NIL` if `a` is not a vertex).
+    #[inline]
+    #[must_use]
+    pub fn run(&self, v: &Version, a: u32) -> u32 {
+        if v.root == NIL || (W * (v.height + 1) < 32 && a >> (W * (v.height + 1)) != 0) {
+            return NIL;
+        }
+        let mut x = v.root;
+        let mut level = v.height;
+        while level > 0 {
+            x = self.nodes.get(x)[digit(a, level)];
+            if x == NIL {
+                return NIL;
+            }
+            level -= 1;
+        }
+        self.nodes.get(x)[digit(a, 0)]
+    }
+
+    /// The association list of `a`: `(second, third, data)` triples, flat.
+    #[inline]
+    #[must_use]
+    pub fn list(&self, v: &Version, a: u32) -> &[u32] {
+        self.lists.get(self.run(v, a))
+    }
+
+    /// The triangle `(a, b, w)` on the oriented edge `(a, b)`: `(w, data)`.
+    #[inline]
+    #[must_use]
+    pub fn find_edge(&self, v: &Version, a: u32, b: u32) -> Option<(u32, u32)> {
+        self.list(v, a).chunks_exact(3).find(|e| e[0] == b).map(|e| (e[1], e[2]))
+    }
+
+    fn new_node(&mut self, n: Node) -> u32 {
+        self.nodes.push(n)
+    }
+
+    /// Sets vertex `a`'s list run to `run` (`NIL` removes `a`); returns the run it had. Copies
+    /// the frozen nodes on the path, changes own nodes in place.
+    pub fn set_run(&mut self, v: &mut Version, a: u32, run: u32) -> u32 {
+        if v.root == NIL {
+            if run == NIL {
+                return NIL;
+            }
+            v.height = 0;
+            v.root = self.new_node([NIL; SLOTS]);
+        }
+        while W * (v.height + 1) < 32 && a >> (W * (v.height + 1)) != 0 {
+            let mut n = [NIL; SLOTS];
+            n[0] = v.root;
+            v.root = self.new_node(n);
+            v.height += 1;
+        }
+        if v.root < self.frozen_nodes {
+            let n = self.nodes.get(v.root);
+            v.root = self.new_node(n);
+        }
+        let mut x = v.root;
+        let mut level = v.height;
+        while level > 0 {
+            let d = digit(a, level);
+            let mut c = self.nodes.get(x)[d];
+            if c == NIL {
+                if run == NIL {
+                    return NIL;
+                }
+                c = self.new_node([NIL; SLOTS]);
+                self.nodes.get_mut(x)[d] = c;
+            } else if c < self.frozen_nodes {
+                let n = self.nodes.get(c);
+                c = self.new_node(n);
+                self.nodes.get_mut(x)[d] = c;
+            }
+            x = c;
+            level -= 1;
+        }
+        let slot = &mut self.nodes.get_mut(x)[digit(a, 0)];
+        let old = std::mem::replace(slot, run);
+        match (old == NIL, run == NIL) {
+            (true, false) => v.vertices += 1,
+            (false, true) => v.vertices -= 1,
+            _ => {}
+        }
+        old
+    }
+
+    /// Replaces `a`'s list by `entries` (flat triples; empty removes `a`), giving back the old
+    /// list's run when no kept version sees it.
+    pub fn set_list(&mut self, v: &mut Version, a: u32, entries: &[u32]) {
+        let run = self.lists.put(entries);
+        let old = self.set_run(v, a, run);
+        self.lists.release(old);
+    }
+
+    /// Calls `f(apex, run)` for every vertex in ascending order.
+    pub fn for_each_run(&self, v: &Version, f: &mut dyn FnMut(u32, u32)) {
+        fn walk(s: &Store, x: u32, base: u32, level: u32, f: &mut dyn FnMut(u32, u32)) {
+            let n = s.nodes.get(x);
+            for (i, &c) in n.iter().enumerate() {
+                if c == NIL {
+                    continue;
+                }
+                let k = base | ((i as u64) << (W * level)) as u32;
+                if level == 0 { f(k, c) } else { walk(s, c, k, level - 1, f) }
+            }
+        }
+        if v.root != NIL {
+            walk(self, v.root, 0, v.height, f);
+        }
+    }
+
+    /// Every triangle once, as `([a, b, c], data)` with `a` its smallest vertex, in the order of
+    /// [`Complex::triangles_with_data`](crate::Complex::triangles_with_data): by apex, then list.
+    pub fn for_each_triangle(&self, v: &Version, f: &mut dyn FnMut([u32; 3], u32)) {
+        self.for_each_run(v, &mut |a, run| {
+            for e in self.lists.get(run).chunks_exact(3) {
+                if a < e[0] && a < e[1] {
+                    f([a, e[0], e[1]], e[2]);
+                }
+            }
+        });
+    }
+
+    /// The vertices, ascending.
+    #[must_use]
+    pub fn vertex_ids(&self, v: &Version) -> Vec<u32> {
+        let mut out = Vec::with_capacity(v.vertices());
+        self.for_each_run(v, &mut |a, _| out.push(a));
+        out
+    }
+
+    /// Adds triangle `(a, b, c)` with `data` (three rotations appended to their lists). For
+    /// building small complexes; the caller keeps the complex valid.
+    pub fn add_triangle(&mut self, v: &mut Version, t: [u32; 3], data: u32) {
+        let [a, b, c] = t;
+        for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
+            let mut l = self.list(v, x).to_vec();
+            l.extend_from_slice(&[y, z, data]);
+            self.set_list(v, x, &l);
+        }
+        v.triangles += 1;
+    }
+
+    /// Sets the data of triangle `t` under all three rotations, in place in each list.
+    /// Whether the triangle was there.
+    pub fn update_data(&mut self, v: &mut Version, t: [u32; 3], data: u32) -> bool {
+        let [a, b, c] = t;
+        let mut found = true;
+        for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
+            let mut l = self.list(v, x).to_vec();
+            match l.chunks_exact_mut(3).find(|e| e[0] == y && e[1] == z) {
+                Some(e) => e[2] = data,
+                None => found = false,
+            }
+            self.set_list(v, x, &l);
+        }
+        found
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn versions_survive_changes_and_forks() {
+        let mut s = Store::new();
+        let mut v = Version::empty();
+        let faces = [[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]];
+        for (i, f) in faces.iter().enumerate() {
+            s.add_triangle(&mut v, *f, i as u32);
+        }
+        s.freeze();
+        let v1 = v;
+        assert_eq!(s.find_edge(&v1, 1, 2), Some((0, 0)));
+        // a change after the freeze leaves v1 alone
+        let mut v2 = v1;
+        s.update_data(&mut v2, [0, 1, 2], 99);
+        assert_eq!(s.find_edge(&v1, 1, 2), Some((0, 0)));
+        assert_eq!(s.find_edge(&v2, 2, 0), Some((1, 99)));
+        // large ids grow the trie; the old versions keep their shape
+        let mut v3 = v2;
+        s.add_triangle(&mut v3, [5000, 70_000, 1 << 30], 7);
+        assert_eq!(v3.vertices(), 7);
+        assert_eq!(s.find_edge(&v3, 70_000, 1 << 30), Some((5000, 7)));
+        assert_eq!(s.find_edge(&v2, 70_000, 1 << 30), None);
+        // a fork shares, then diverges
+        let mut f = s.fork();
+        let mut w = v3;
+        f.update_data(&mut w, [0, 1, 2], 5);
+        assert_eq!(f.find_edge(&w, 0, 1), Some((2, 5)));
+        assert_eq!(s.find_edge(&v3, 0, 1), Some((2, 99)));
+        assert_eq!(f.find_edge(&v1, 0, 1), Some((2, 0)));
+        let mut tris = Vec::new();
+        s.for_each_triangle(&v1, &mut |t, d| tris.push((t, d)));
+        assert_eq!(tris.len(), 4);
+    }
+
+    #[test]
+    fn working_versions_reuse_their_runs() {
+        let mut s = Store::new();
+        let mut v = Version::empty();
+        s.set_list(&mut v, 3, &[1, 2, 0]);
+        s.set_list(&mut v, 3, &[1, 2, 1]);
+        let before = s.lists.pool.len();
+        for i in 0..100 {
+            s.set_list(&mut v, 3, &[1, 2, i]);
+        }
+        // each replaced run is given back and reused: no growth
+        assert_eq!(s.lists.pool.len(), before);
+        // after a freeze the kept run is not given back; the free one is reused
+        s.freeze();
+        let kept = v;
+        s.set_list(&mut v, 3, &[1, 2, 5]);
+        s.set_list(&mut v, 3, &[1, 2, 6]);
+        assert_eq!(s.find_edge(&kept, 3, 1), Some((2, 99)));
+        assert_eq!(s.find_edge(&v, 3, 1), Some((2, 6)));
+        assert_eq!(s.lists.pool.len(), before + 4);
+        // a big run lives on its own
+        let big: Vec<u32> = (0..60_000).collect();
+        s.set_list(&mut v, 4, &big);
+        assert_eq!(s.list(&v, 4).len(), 60_000);
+        s.set_list(&mut v, 4, &[]);
+        assert_eq!(v.vertices(), 1);
+    }
+}

@@ -1,0 +1,711 @@
+//! The fast engine's step: the bulldozer step of [`crate::build`] on the lean persistent record
+//! (`ptri_complex::lean`), with the same choices in the same order, so it makes the same faces,
+//! ids and pending lists as the reference engine.
+//!
+//! What differs is the cost:
+//! - **Numerics**: plane-side tests go through [`Plane`]: each plane a step tests many points
+//!   against (the push planes `(c, p, w)` and each tent face's plane at the horizon) is computed
+//!   once; a test is a dot product with a static error bound, and only tests inside the bound run
+//!   the exact, perturbed predicates. The tests counted are the same tests.
+//! - **The surface update**: no sort, no validation or undo log, no returned data: per touched
+//!   vertex its list is built once from the old one (removals as `swap_remove`, in the reference's
+//!   order, then the tent rotations) and written as one run.
+//! - **Sets of the step**: lit faces and touched vertices are found in small open-addressing
+//!   tables sized to the step, not in arrays indexed by every face id.
+//! - **Point lists** live outside the complex, one run per face id, written once; the complex's
+//!   entries are `(second, third, face id)`: 12 bytes, no reference counts.
+
+use crate::build::{StepRecord, WorkCounts};
+use crate::kernel::{self, Plane, orient, orient_filtered, orient_perturbed_filtered, push_side_plane};
+use crate::{HullError, Point};
+use ptri_complex::lean::{NIL, Pool, RunPool, Store, Version};
+
+/// The arenas of a history: the complex, the face table (face id → its pending points) and the
+/// point lists. Shared with forks chunk by chunk.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Surface {
+    pub store: Store,
+    pub faces: Pool<u32, 12>,
+    pub points: RunPool,
+}
+
+impl Surface {
+    pub fn fork(&self) -> Surface {
+        Surface { store: self.store.fork(), faces: self.faces.clone(), points: self.points.fork() }
+    }
+
+    /// Everything made so far belongs to kept versions from now on.
+    pub fn freeze(&mut self) {
+        self.store.freeze();
+        self.points.freeze();
+    }
+
+    /// The run of face `id`'s points.
+    #[inline]
+    pub fn face_run(&self, id: u32) -> u32 {
+        if id < self.faces.len() { self.faces.get(id) } else { NIL }
+    }
+
+    /// The pending points of face `id`.
+    #[inline]
+    pub fn face_points(&self, id: u32) -> &[u32] {
+        self.points.get(self.face_run(id))
+    }
+
+    /// Gives face `id` its points (ids are fresh: each is written once).
+    pub fn set_face(&mut self, id: u32, pts: &[u32]) {
+        while self.faces.len() <= id {
+            self.faces.push(NIL);
+        }
+        let run = self.points.put(pts);
+        *self.faces.get_mut(id) = run;
+    }
+
+    /// Bytes held by the arenas.
+    pub fn bytes(&self) -> usize {
+        self.store.bytes() + self.faces.bytes() + self.points.bytes()
+    }
+}
+
+/// A small open-addressing map `u32 → u32` cleared in O(1) per step by an epoch.
+#[derive(Default)]
+pub(crate) struct SmallMap {
+    slots: Vec<(u32, u32, u32)>,
+    epoch: u32,
+    len: usize,
+}
+
+impl SmallMap {
+    pub fn clear(&mut self, expect: usize) {
+        let want = (expect * 4).next_power_of_two().max(64);
+        if self.slots.len() < want || self.epoch == u32::MAX {
+            self.slots = vec![(0, 0, 0); want];
+            self.epoch = 0;
+        }
+        self.epoch += 1;
+        self.len = 0;
+    }
+
+    #[inline]
+    fn hash(k: u32, mask: usize) -> usize {
+        (k.wrapping_mul(0x9e37_79b1) >> 7) as usize & mask
+    }
+
+    #[inline]
+    pub fn get(&self, k: u32) -> Option<u32> {
+        let mask = self.slots.len() - 1;
+        let mut i = Self::hash(k, mask);
+        loop {
+            let (key, val, ep) = self.slots[i];
+            if ep != self.epoch {
+                return None;
+            }
+            if key == k {
+                return Some(val);
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    #[inline]
+    pub fn insert(&mut self, k: u32, v: u32) {
+        if 2 * (self.len + 1) > self.slots.len() {
+            self.grow();
+        }
+        let mask = self.slots.len() - 1;
+        let mut i = Self::hash(k, mask);
+        loop {
+            let (key, _, ep) = self.slots[i];
+            if ep != self.epoch {
+                self.slots[i] = (k, v, self.epoch);
+                self.len += 1;
+                return;
+            }
+            if key == k {
+                self.slots[i].1 = v;
+                return;
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    fn grow(&mut self) {
+        let old = std::mem::take(&mut self.slots);
+        let epoch = self.epoch;
+        self.slots = vec![(0, 0, 0); old.len() * 2];
+        self.epoch = 1;
+        self.len = 0;
+        for (k, v, e) in old {
+            if e == epoch {
+                self.insert(k, v);
+            }
+        }
+    }
+}
+
+const NONE: u32 = u32::MAX;
+const UNLIT: u32 = u32::MAX;
+
+#[derive(Default)]
+struct Lit {
+    v: [u32; 3],
+    id: u32,
+    nbr: [u32; 3],
+    dir: [i8; 3],
+    incoming: Vec<u32>,
+    tent: [Vec<u32>; 3],
+}
+
+/// Buffers reused from step to step.
+#[derive(Default)]
+pub(crate) struct Scratch {
+    lit: Vec<Lit>,
+    faces: SmallMap,
+    verts: SmallMap,
+    order: Vec<usize>,
+    indeg: Vec<u8>,
+    horizon: Vec<(usize, usize)>,
+    /// Per touched vertex: (vertex, first op, last op).
+    touched: Vec<(u32, u32, u32)>,
+    /// Ops: (second, third, data or NIL for a removal, next op of the same vertex).
+    ops: Vec<(u32, u32, u32, u32)>,
+    list: Vec<u32>,
+    pub removed_with_points: Vec<u32>,
+    pub added_with_points: Vec<([u32; 3], u32)>,
+    /// Operations on the lean record in the last step: edge lookups, list reads and writes.
+    pub dict_ops: u64,
+}
+
+/// How a lit face sends a point on (see `crate::build`), with its planes computed once.
+enum Chooser {
+    One(usize),
+    Two { k: usize, w: Point, plane: Plane, reference: i32 },
+    Three { v: [Point; 3], planes: [Plane; 3], r_xy: i32, r_yx: i32, r_zx: i32 },
+}
+
+impl Chooser {
+    fn new(v: [&Point; 3], dir: [i8; 3], c: &Point, p: &Point) -> Chooser {
+        let outs = [dir[0] > 0, dir[1] > 0, dir[2] > 0];
+        match outs.iter().filter(|&&o| o).count() {
+            1 => Chooser::One(outs.iter().position(|&o| o).unwrap_or(0)),
+            2 => {
+                let missing = outs.iter().position(|&o| !o).unwrap_or(0);
+                let k = (missing + 1) % 3;
+                let (x, w) = (v[k], v[(k + 1) % 3]);
+                let plane = Plane::new(c, p, w);
+                Chooser::Two { k, w: *w, plane, reference: push_side_plane(&plane, c, p, w, x) }
+            }
+            _ => {
+                let planes = [Plane::new(c, p, v[0]), Plane::new(c, p, v[1]), Plane::new(c, p, v[2])];
+                Chooser::Three {
+                    v: [*v[0], *v[1], *v[2]],
+                    r_xy: push_side_plane(&planes[0], c, p, v[0], v[1]),
+                    r_yx: push_side_plane(&planes[1], c, p, v[1], v[0]),
+                    r_zx: push_side_plane(&planes[2], c, p, v[2], v[0]),
+                    planes,
+                }
+            }
+        }
+    }
+
+    #[inline]
+    fn edge(&self, c: &Point, p: &Point, q: &Point) -> usize {
+        match self {
+            Chooser::One(k) => *k,
+            Chooser::Two { k, w, plane, reference } => {
+                if push_side_plane(plane, c, p, w, q) == *reference {
+                    *k
+                } else {
+                    (k + 1) % 3
+                }
+            }
+            Chooser::Three { v, planes, r_xy, r_yx, r_zx } => {
+                if push_side_plane(&planes[0], c, p, &v[0], q) == *r_xy {
+                    if push_side_plane(&planes[1], c, p, &v[1], q) == *r_yx { 0 } else { 1 }
+                } else if push_side_plane(&planes[2], c, p, &v[2], q) == *r_zx {
+                    2
+                } else {
+                    1
+                }
+            }
+        }
+    }
+}
+
+/// A step's record, lean: the horizon cycle and the removed faces in one shared buffer.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct LeanRecord {
+    pub light: u32,
+    pub first_face: [u32; 3],
+    pub first_face_id: u32,
+    pub discarded: u32,
+    /// Offset in the records' buffer: `horizon` vertex starts, then `3 * removed` face vertices.
+    pub off: u32,
+    pub horizon: u32,
+    pub removed: u32,
+}
+
+impl LeanRecord {
+    /// The full record, from the shared buffer.
+    pub fn expand(&self, buf: &[u32]) -> StepRecord {
+        let o = self.off as usize;
+        let h = self.horizon as usize;
+        let hv = &buf[o..o + h];
+        let horizon: Vec<[u32; 2]> = (0..h).map(|i| [hv[i], hv[(i + 1) % h]]).collect();
+        let added = horizon.iter().map(|e| [e[0], e[1], self.light]).collect();
+        let removed =
+            buf[o + h..o + h + 3 * self.removed as usize].chunks_exact(3).map(|f| [f[0], f[1], f[2]]).collect();
+        StepRecord {
+            light: self.light,
+            first_face: self.first_face,
+            removed,
+            added,
+            first_face_id: self.first_face_id,
+            horizon,
+            discarded: self.discarded,
+        }
+    }
+}
+
+/// Runs one step on version `ver` of `s` (changed in place): light source `p` on face `f0`
+/// (face id `id0`), new faces numbered from `first_face_id`. Appends the record's variable part
+/// to `rec_buf`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn step(
+    s: &mut Surface,
+    ver: &mut Version,
+    pts: &[Point],
+    c: &Point,
+    p: u32,
+    f0: [u32; 3],
+    id0: u32,
+    first_face_id: u32,
+    scratch: &mut Scratch,
+    rec_buf: &mut Vec<u32>,
+) -> Result<(LeanRecord, WorkCounts), HullError> {
+    let pp = &pts[p as usize];
+    let at = |i: u32| &pts[i as usize];
+    let Scratch {
+        lit,
+        faces,
+        verts,
+        order,
+        indeg,
+        horizon,
+        touched,
+        ops,
+        list,
+        removed_with_points,
+        added_with_points,
+        dict_ops,
+    } = scratch;
+    *dict_ops = 0;
+    removed_with_points.clear();
+    added_with_points.clear();
+    faces.clear(16);
+    let mut n = 0usize;
+    let push_lit = |lit: &mut Vec<Lit>, n: &mut usize, v: [u32; 3], id: u32| {
+        if *n == lit.len() {
+            lit.push(Lit::default());
+        }
+        let l = &mut lit[*n];
+        l.v = v;
+        l.id = id;
+        l.nbr = [NONE; 3];
+        l.dir = [0; 3];
+        l.incoming.clear();
+        for t in &mut l.tent {
+            t.clear();
+        }
+        *n += 1;
+    };
+
+    // 1. The lit faces, by a search from f0 (p is on or above each of them).
+    faces.insert(id0, 0);
+    push_lit(lit, &mut n, f0, id0);
+    let mut i = 0;
+    while i < n {
+        let v = lit[i].v;
+        for k in 0..3 {
+            if lit[i].nbr[k] != NONE {
+                continue;
+            }
+            let (a, b) = (v[k], v[(k + 1) % 3]);
+            *dict_ops += 1;
+            let (w, g) = s
+                .store
+                .find_edge(ver, b, a)
+                .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
+            match faces.get(g) {
+                Some(UNLIT) => {}
+                Some(j) => lit[i].nbr[k] = j,
+                None => {
+                    if orient_filtered(at(b), at(a), at(w), pp) >= 0 {
+                        let j = n as u32;
+                        faces.insert(g, j);
+                        push_lit(lit, &mut n, [b, a, w], g);
+                        lit[i].nbr[k] = j;
+                        lit[j as usize].nbr[0] = i as u32;
+                    } else {
+                        faces.insert(g, UNLIT);
+                    }
+                }
+            }
+        }
+        i += 1;
+    }
+    let lit = &mut lit[..n];
+
+    // 2. The DAG: one test orient(c, u, v, p) per lit edge.
+    indeg.clear();
+    indeg.resize(n, 0);
+    for i in 0..n {
+        for k in 0..3 {
+            let j = lit[i].nbr[k];
+            if j == NONE {
+                lit[i].dir[k] = 1;
+                continue;
+            }
+            let j = j as usize;
+            if j < i {
+                let kj = (0..3).find(|&kk| lit[j].nbr[kk] == i as u32).unwrap_or(0);
+                lit[i].dir[k] = -lit[j].dir[kj];
+            } else {
+                let (a, b) = (lit[i].v[k], lit[i].v[(k + 1) % 3]);
+                lit[i].dir[k] = if orient_perturbed_filtered(c, at(a), at(b), pp) > 0 { 1 } else { -1 };
+            }
+            if lit[i].dir[k] < 0 {
+                indeg[i] += 1;
+            }
+        }
+    }
+
+    // 3. Topological order, pushing points outward.
+    order.clear();
+    order.extend((0..n).filter(|&i| indeg[i] == 0));
+    if order.len() != 1 {
+        return Err(HullError::Internal(format!("{} sources in the lit DAG of step {p}", order.len())));
+    }
+    let mut work = WorkCounts::default();
+    let mut discarded = 0u32;
+    let mut head = 0;
+    while head < order.len() {
+        let i = order[head];
+        head += 1;
+        work.faces_visited += 1;
+        let v = lit[i].v;
+        let dir = lit[i].dir;
+        let nbr = lit[i].nbr;
+        let chooser = Chooser::new([at(v[0]), at(v[1]), at(v[2])], dir, c, pp);
+        let own = s.face_points(lit[i].id);
+        let incoming = std::mem::take(&mut lit[i].incoming);
+        let mut tent_planes: [Option<Plane>; 3] = [None; 3];
+        for &q in own.iter().chain(incoming.iter()) {
+            if q == p {
+                continue;
+            }
+            let qq = at(q);
+            let k = chooser.edge(c, pp, qq);
+            let j = nbr[k];
+            if j != NONE {
+                work.point_moves += 1;
+                lit[j as usize].incoming.push(q);
+                continue;
+            }
+            let (a, b) = (at(v[k]), at(v[(k + 1) % 3]));
+            let plane = tent_planes[k].get_or_insert_with(|| Plane::new(a, b, pp));
+            let above = match plane.side(qq) {
+                Some(sgn) => {
+                    kernel::charge_tests(1);
+                    sgn > 0
+                }
+                None => orient(a, b, pp, qq) > 0,
+            };
+            if above {
+                lit[i].tent[k].push(q);
+            } else {
+                discarded += 1;
+            }
+        }
+        lit[i].incoming = incoming;
+        for k in 0..3 {
+            let j = nbr[k];
+            if dir[k] > 0 && j != NONE {
+                indeg[j as usize] -= 1;
+                if indeg[j as usize] == 0 {
+                    order.push(j as usize);
+                }
+            }
+        }
+    }
+    if order.len() != n {
+        return Err(HullError::Internal(format!("the lit DAG of step {p} has a cycle")));
+    }
+    work.points_discarded = u64::from(discarded);
+
+    // 4. The horizon as a cycle, in the reference's order.
+    horizon.clear();
+    for (i, f) in lit.iter().enumerate() {
+        for k in 0..3 {
+            if f.nbr[k] == NONE {
+                horizon.push((i, k));
+            }
+        }
+    }
+    order_cycle(lit, horizon, verts);
+    let h = horizon.len();
+
+    // the record: horizon starts, then the removed faces
+    let off = rec_buf.len() as u32;
+    rec_buf.extend(horizon.iter().map(|&(i, k)| lit[i].v[k]));
+    for f in lit.iter() {
+        rec_buf.extend_from_slice(&f.v);
+    }
+
+    // 5. The surface update. Ops per vertex, in the reference's order: removals (lit order,
+    // rotations), then additions (tent order, rotations).
+    verts.clear(3 * n + 1);
+    touched.clear();
+    ops.clear();
+    let mut add_op = |verts: &mut SmallMap, touched: &mut Vec<(u32, u32, u32)>, x: u32, op: (u32, u32, u32)| {
+        let o = ops.len() as u32;
+        ops.push((op.0, op.1, op.2, NONE));
+        match verts.get(x) {
+            Some(t) => {
+                let last = touched[t as usize].2;
+                ops[last as usize].3 = o;
+                touched[t as usize].2 = o;
+            }
+            None => {
+                verts.insert(x, touched.len() as u32);
+                touched.push((x, o, o));
+            }
+        }
+    };
+    for f in lit.iter() {
+        let [a, b, cc] = f.v;
+        for (x, y, z) in [(a, b, cc), (b, cc, a), (cc, a, b)] {
+            add_op(verts, touched, x, (y, z, NIL));
+        }
+        let run = s.face_run(f.id);
+        if run != NIL {
+            removed_with_points.push(f.id);
+            s.points.release(run);
+        }
+    }
+    for (t, &(i, k)) in horizon.iter().enumerate() {
+        let (a, b) = (lit[i].v[k], lit[i].v[(k + 1) % 3]);
+        let id = first_face_id + t as u32;
+        for (x, y, z) in [(a, b, p), (b, p, a), (p, a, b)] {
+            add_op(verts, touched, x, (y, z, id));
+        }
+        let tl = &lit[i].tent[k];
+        s.set_face(id, tl);
+        if !tl.is_empty() {
+            added_with_points.push(([a, b, p], id));
+        }
+    }
+    *dict_ops += 2 * touched.len() as u64;
+    for &(x, first, _) in touched.iter() {
+        list.clear();
+        list.extend_from_slice(s.store.list(ver, x));
+        let mut o = first;
+        while o != NONE {
+            let (y, z, d, next) = ops[o as usize];
+            if d == NIL {
+                let pos = list
+                    .chunks_exact(3)
+                    .position(|e| e[0] == y && e[1] == z)
+                    .ok_or_else(|| HullError::Internal(format!("face ({x}, {y}, {z}) is not in the hull")))?;
+                let last = list.len() - 3;
+                if 3 * pos != last {
+                    list.copy_within(last..last + 3, 3 * pos);
+                }
+                list.truncate(last);
+            } else {
+                list.extend_from_slice(&[y, z, d]);
+            }
+            o = next;
+        }
+        s.store.set_list(ver, x, list);
+    }
+    ver.set_triangles(ver.triangles() + h - n);
+    let record = LeanRecord {
+        light: p,
+        first_face: f0,
+        first_face_id,
+        discarded,
+        off,
+        horizon: h as u32,
+        removed: n as u32,
+    };
+    Ok((record, work))
+}
+
+/// Sorts the horizon edges into a cycle, as the reference does (each edge starting where the
+/// previous one ended): by a table of starts when every start is distinct (a simple cycle, the
+/// usual case), else by the reference's own search.
+fn order_cycle(lit: &[Lit], edges: &mut [(usize, usize)], starts: &mut SmallMap) {
+    let start = |&(i, k): &(usize, usize)| lit[i].v[k];
+    let end = |&(i, k): &(usize, usize)| lit[i].v[(k + 1) % 3];
+    let m = edges.len();
+    if m <= 8 {
+        reference_order(edges, start, end);
+        return;
+    }
+    starts.clear(m);
+    for (j, e) in edges.iter().enumerate() {
+        if starts.get(start(e)).is_some() {
+            reference_order(edges, start, end);
+            return;
+        }
+        starts.insert(start(e), j as u32);
+    }
+    let mut out = Vec::with_capacity(m);
+    out.push(edges[0]);
+    let mut cur = edges[0];
+    for _ in 1..m {
+        match starts.get(end(&cur)) {
+            Some(j) if j != 0 => {
+                cur = edges[j as usize];
+                out.push(cur);
+            }
+            _ => {
+                reference_order(edges, start, end);
+                return;
+            }
+        }
+    }
+    edges.copy_from_slice(&out);
+}
+
+fn reference_order(
+    edges: &mut [(usize, usize)],
+    start: impl Fn(&(usize, usize)) -> u32,
+    end: impl Fn(&(usize, usize)) -> u32,
+) {
+    for n in 1..edges.len() {
+        let want = end(&edges[n - 1]);
+        if let Some(m) = (n..edges.len()).find(|&m| start(&edges[m]) == want) {
+            edges.swap(n, m);
+        }
+    }
+}
+
+/// The face through which the ray from `c` through `q` leaves the hull (as the reference's
+/// `locate`: a walk from the first face in map order, then a scan).
+pub(crate) fn locate(s: &Surface, ver: &Version, pts: &[Point], c: &Point, q: &Point) -> Result<[u32; 3], HullError> {
+    let at = |i: u32| &pts[i as usize];
+    let mut tris = Vec::with_capacity(ver.triangles());
+    s.store.for_each_triangle(ver, &mut |t, _| tris.push(t));
+    let mut f = *tris.first().ok_or_else(|| HullError::Internal("empty hull".into()))?;
+    let mut rng = crate::dist::SplitMix64::new(u64::from(f[0]) ^ 0x5eed);
+    for _ in 0..4 * tris.len() + 16 {
+        let bad: Vec<usize> = (0..3).filter(|&k| orient(c, at(f[k]), at(f[(k + 1) % 3]), q) < 0).collect();
+        if bad.is_empty() {
+            return Ok(f);
+        }
+        let k = bad[rng.below(bad.len())];
+        let (a, b) = (f[k], f[(k + 1) % 3]);
+        let (w, _) = s.store.find_edge(ver, b, a).ok_or_else(|| HullError::Internal("open hull".into()))?;
+        f = [b, a, w];
+    }
+    for f in tris {
+        if (0..3).all(|k| orient(c, at(f[k]), at(f[(k + 1) % 3]), q) >= 0) {
+            return Ok(f);
+        }
+    }
+    Err(HullError::Internal("no face contains the ray".into()))
+}
+
+/// [`crate::build::assign_initial`] with the planes of the tetrahedron computed once.
+pub(crate) fn assign_initial(pts: &[Point], faces: &[[u32; 3]; 4], c: &Point, skip: &[u32; 4]) -> ([Vec<u32>; 4], u64) {
+    let mut lists: [Vec<u32>; 4] = Default::default();
+    let mut discarded = 0;
+    let at = |i: u32| &pts[i as usize];
+    let side = |pl: &Plane, a: &Point, b: &Point, cc: &Point, q: &Point| match pl.side(q) {
+        Some(sgn) => {
+            kernel::charge_tests(1);
+            sgn
+        }
+        None => orient(a, b, cc, q),
+    };
+    let cone: Vec<[Plane; 3]> = faces
+        .iter()
+        .map(|f| std::array::from_fn(|k| Plane::new(c, at(f[k]), at(f[(k + 1) % 3]))))
+        .collect();
+    let own: Vec<Plane> = faces.iter().map(|f| Plane::new(at(f[0]), at(f[1]), at(f[2]))).collect();
+    for (q, qq) in pts.iter().enumerate() {
+        let q = q as u32;
+        if skip.contains(&q) {
+            continue;
+        }
+        let f = faces.iter().enumerate().position(|(j, f)| {
+            (0..3).all(|k| side(&cone[j][k], c, at(f[k]), at(f[(k + 1) % 3]), qq) >= 0)
+        });
+        match f {
+            Some(k) if side(&own[k], at(faces[k][0]), at(faces[k][1]), at(faces[k][2]), qq) > 0 => lists[k].push(q),
+            _ => discarded += 1,
+        }
+    }
+    (lists, discarded)
+}
+
+#[cfg(test)]
+mod test {
+    use crate::kernel::filter_check;
+    use crate::{BuildOptions, Distribution, Hull, Point, Retention, build};
+
+    fn grid(k: i32) -> Vec<Point> {
+        let mut v = Vec::new();
+        for x in 0..k {
+            for y in 0..k {
+                for z in 0..k {
+                    v.push([f64::from(x), f64::from(y), f64::from(z)]);
+                }
+            }
+        }
+        v
+    }
+
+    /// Every answer the plane filter gives is checked against exact `orient3d` (in test builds
+    /// `Plane::side` asserts it on every call): over the five distributions, scaled inputs and
+    /// degenerate families (grids, cube surfaces, duplicates, cocircular and nearly flat sets).
+    #[test]
+    fn the_plane_filter_agrees_with_exact_orient_on_every_call() {
+        let mut inputs: Vec<Vec<Point>> = Distribution::ALL.iter().map(|d| d.points(3000, 7)).collect();
+        inputs.push(grid(7));
+        let mut cube = Vec::new();
+        for i in 0..=6 {
+            for j in 0..=6 {
+                let (a, b) = (f64::from(i), f64::from(j));
+                cube.extend([[a, b, 0.0], [a, b, 6.0], [a, 0.0, b], [a, 6.0, b], [0.0, a, b], [6.0, a, b]]);
+            }
+        }
+        inputs.push(cube);
+        let mut dup = Distribution::OnSphere.points(400, 3);
+        dup.extend_from_within(..);
+        inputs.push(dup);
+        // nearly flat: a disk with heights of 1e-12, and points near a sphere's surface (1 ulp)
+        inputs.push(Distribution::InBall.points(2000, 5).into_iter().map(|p| [p[0], p[1], p[2] * 1e-12]).collect());
+        inputs.push(
+            Distribution::OnSphere
+                .points(2000, 6)
+                .into_iter()
+                .flat_map(|p| [p, p.map(|x| x * (1.0 + f64::EPSILON))])
+                .collect(),
+        );
+        for scale in [1e-9, 1e9] {
+            inputs.push(Distribution::InBall.points(1000, 8).into_iter().map(|p| p.map(|x| x * scale)).collect());
+        }
+        let before = filter_check::checked();
+        for pts in inputs {
+            let r = build(pts, &BuildOptions { seed: 3, retention: Retention::Every(5) }).unwrap();
+            let Hull::Polytope(h) = r else { continue };
+            // and the replayed versions go through the filter too
+            let _ = h.snapshot(h.len() / 2).unwrap();
+        }
+        let checked = filter_check::checked() - before;
+        assert!(checked > 1_000_000, "only {checked} filter answers checked");
+    }
+}
