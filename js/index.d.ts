@@ -107,6 +107,11 @@ export interface BuildOptions {
   seed?: number;
   /** 'full' (every version), 'none' (records only) or 'every:K'. */
   history?: 'full' | 'none' | `every:${number}`;
+  /**
+   * The light source of each step: 'random' (a random point of a random face: the paper's rule,
+   * the default) or 'furthest' (that face's point furthest above it: qhull's rule, fewer tests).
+   */
+  light?: 'random' | 'furthest';
 }
 
 /** The convex hull of `points` (xyz interleaved) with its full history. */

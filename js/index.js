@@ -325,11 +325,14 @@ const HISTORY = new Set(['full', 'none']);
 function hullArgs(pts, options) {
   needInit();
   const xyz = floats(pts, 'points');
-  const { seed = 1, history = 'full' } = options;
+  const { seed = 1, history = 'full', light = 'random' } = options;
   if (typeof history !== 'string' || !(HISTORY.has(history) || /^every:[1-9][0-9]*$/.test(history))) {
     throw new TypeError(`history must be 'full', 'none' or 'every:K', got ${String(history)}`);
   }
-  return [xyz, seed, history];
+  if (light !== 'random' && light !== 'furthest') {
+    throw new TypeError(`light must be 'random' or 'furthest', got ${String(light)}`);
+  }
+  return [xyz, seed, history, light];
 }
 
 /** The wasm arguments of a terrain build, checked: heights, width, height and the three limits. */
@@ -346,7 +349,7 @@ function terrainArgs(heights, width, height, options) {
 
 /**
  * Builds the convex hull of `pts` (Float64Array, xyz interleaved) with the bulldozer algorithm.
- * Options: { seed = 1, history = 'full' | 'none' | 'every:K' }.
+ * Options: { seed = 1, history = 'full' | 'none' | 'every:K', light = 'random' | 'furthest' }.
  */
 export function buildHull(pts, options = {}) {
   return new History(wasm.wasmBuildHull(...hullArgs(pts, options)));

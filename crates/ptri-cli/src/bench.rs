@@ -23,6 +23,9 @@ pub struct BenchHullArgs {
     /// Interleaved rounds; each figure is the best of them.
     #[arg(long, default_value_t = 3)]
     pub repeat: usize,
+    /// Also time the lean engine with `--light furthest` (no history).
+    #[arg(long)]
+    pub furthest: bool,
 }
 
 /// qconvex's own "CPU seconds to compute hull (after input)", in ms, or None when not installed.
@@ -71,23 +74,46 @@ pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
         rule += "---:|---:|---:|";
     }
     let first = a.backends.first().cloned().unwrap_or_default();
+    if a.furthest {
+        header += " lean none, furthest |";
+        rule += "---:|";
+    }
     header += &format!(" qconvex Qt | {first} none / qconvex | {first} full / qconvex |");
     rule += "---:|---:|---:|";
+    if a.furthest {
+        header += " furthest / qconvex |";
+        rule += "---:|";
+    }
     println!("{header}\n{rule}");
     for d in dists {
         let pts = d.points(a.n, a.seed);
         let mut best: Vec<(f64, f64, f64)> = vec![(f64::NAN, f64::NAN, f64::NAN); a.backends.len()];
         let mut q = f64::NAN;
+        let mut far = f64::NAN;
         for _ in 0..rounds {
+            if a.furthest {
+                let o = BuildOptions { seed: a.seed, retention: Retention::None, light: ptri_hull::Light::Furthest };
+                far = min(far, build_named("lean", pts.clone(), &o, false)?.stats.build_ms);
+            }
             for (k, b) in a.backends.iter().enumerate() {
-                let none = build_named(b, pts.clone(), &BuildOptions { seed: a.seed, retention: Retention::None }, false)?
-                    .stats
-                    .build_ms;
+                let none = build_named(
+                    b,
+                    pts.clone(),
+                    &BuildOptions { seed: a.seed, retention: Retention::None, ..BuildOptions::default() },
+                    false,
+                )?
+                .stats
+                .build_ms;
                 // an ephemeral map copies the whole table per kept version: O(n^2), not run
                 let (full, bytes) = if b == "ephemeral" {
                     (f64::NAN, f64::NAN)
                 } else {
-                    let r = build_named(b, pts.clone(), &BuildOptions { seed: a.seed, retention: Retention::FULL }, true)?;
+                    let r = build_named(
+                        b,
+                        pts.clone(),
+                        &BuildOptions { seed: a.seed, retention: Retention::FULL, ..BuildOptions::default() },
+                        true,
+                    )?;
                     (r.stats.build_ms, r.retained_bytes as f64 / r.stats.steps.max(1) as f64)
                 };
                 best[k] = (min(best[k].0, none), min(best[k].1, full), bytes);
@@ -99,7 +125,13 @@ pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
             row += &format!(" {} | {} | {} |", fmt(none), fmt(full), fmt(bytes));
         }
         let (n0, f0, _) = best.first().copied().unwrap_or((f64::NAN, f64::NAN, f64::NAN));
+        if a.furthest {
+            row += &format!(" {} |", fmt(far));
+        }
         row += &format!(" {} | {} | {} |", fmt(q), ratio(n0, q), ratio(f0, q));
+        if a.furthest {
+            row += &format!(" {} |", ratio(far, q));
+        }
         println!("{row}");
     }
     println!();

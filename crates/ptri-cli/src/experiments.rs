@@ -66,7 +66,8 @@ fn io(e: std::io::Error) -> UserError {
 
 fn counts(dist: Distribution, n: usize, seed: u64) -> Result<Row, UserError> {
     let pts = dist.points(n, seed);
-    let b = build_named("trie", pts, &BuildOptions { seed, retention: Retention::None }, false)?;
+    let b =
+        build_named("trie", pts, &BuildOptions { seed, retention: Retention::None, ..BuildOptions::default() }, false)?;
     Ok(Row {
         dist,
         n,
@@ -168,7 +169,14 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
             eprintln!("figure 6: {} n = {n}", d.paper_name());
             let pts = d.points(n, a.seed);
             let t = |b: &str, r: Retention| -> Result<f64, UserError> {
-                Ok(build_named(b, pts.clone(), &BuildOptions { seed: a.seed, retention: r }, false)?.stats.build_ms)
+                Ok(build_named(
+                    b,
+                    pts.clone(),
+                    &BuildOptions { seed: a.seed, retention: r, ..BuildOptions::default() },
+                    false,
+                )?
+                .stats
+                .build_ms)
             };
             let row = [
                 t("trie", Retention::None)?,

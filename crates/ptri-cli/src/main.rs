@@ -103,6 +103,10 @@ struct HullArgs {
     /// Versions kept: full, none, or every:K.
     #[arg(long, default_value = "full")]
     history: String,
+    /// Light source of each step: `random` (a random point of a random face, the paper's rule)
+    /// or `furthest` (that face's point furthest above it, qhull's rule; the lean engine only).
+    #[arg(long, default_value = "random")]
+    light: String,
 }
 
 /// A user error: exit status 2, one line.
@@ -262,7 +266,14 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
     };
     let n = pts.len();
     let keep = if a.format == Format::Off { Some(pts.clone()) } else { None };
-    let b = build_named(&a.backend, pts, &BuildOptions { seed: a.seed, retention }, a.stats)?;
+    let light: ptri_hull::Light = a.light.parse().map_err(|e: String| UserError(format!("--{e}")))?;
+    if light != ptri_hull::Light::Random && a.backend != "lean" {
+        return Err(UserError(format!(
+            "--light {}: only the lean engine has it (not --backend {})",
+            a.light, a.backend
+        )));
+    }
+    let b = build_named(&a.backend, pts, &BuildOptions { seed: a.seed, retention, light }, a.stats)?;
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
     match a.format {

@@ -151,7 +151,11 @@ const EXACT_CLASSES: u32 = 256;
 impl RunPool {
     /// The size class of a run of `n` words (header included), and its rounded size.
     fn class(n: u32) -> (usize, u32) {
-        if n <= EXACT_CLASSES { (n as usize, n) } else { ((EXACT_CLASSES + n.div_ceil(64)) as usize, n.div_ceil(64) * 64) }
+        if n <= EXACT_CLASSES {
+            (n as usize, n)
+        } else {
+            ((EXACT_CLASSES + n.div_ceil(64)) as usize, n.div_ceil(64) * 64)
+        }
     }
 
     /// The values of run `r` (`NIL`: none).

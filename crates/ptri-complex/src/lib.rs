@@ -22,8 +22,8 @@
 pub mod backend;
 mod complex;
 pub mod counters;
-pub mod lean;
 mod error;
+pub mod lean;
 mod simplex;
 mod vertex;
 

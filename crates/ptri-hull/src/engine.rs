@@ -162,6 +162,8 @@ pub(crate) struct Scratch {
     lit: Vec<Lit>,
     faces: SmallMap,
     verts: SmallMap,
+    /// Vertex → its list run, as found in this step (each list looked up once).
+    runs: SmallMap,
     order: Vec<usize>,
     indeg: Vec<u8>,
     horizon: Vec<(usize, usize)>,
@@ -176,7 +178,9 @@ pub(crate) struct Scratch {
     pub dict_ops: u64,
 }
 
-/// How a lit face sends a point on (see `crate::build`), with its planes computed once.
+/// How a lit face sends a point on (see `crate::build`), with its planes computed once. One lives
+/// on the stack per lit face: its size is no cost, a box would be an allocation per face.
+#[allow(clippy::large_enum_variant)]
 enum Chooser {
     One(usize),
     Two { k: usize, w: Point, plane: Plane, reference: i32 },
@@ -184,7 +188,7 @@ enum Chooser {
 }
 
 impl Chooser {
-    fn new(v: [&Point; 3], dir: [i8; 3], c: &Point, p: &Point) -> Chooser {
+    fn new(v: [&Point; 3], dir: [i8; 3], c: &Point, p: &Point, t: &mut u64) -> Chooser {
         let outs = [dir[0] > 0, dir[1] > 0, dir[2] > 0];
         match outs.iter().filter(|&&o| o).count() {
             1 => Chooser::One(outs.iter().position(|&o| o).unwrap_or(0)),
@@ -193,15 +197,15 @@ impl Chooser {
                 let k = (missing + 1) % 3;
                 let (x, w) = (v[k], v[(k + 1) % 3]);
                 let plane = Plane::new(c, p, w);
-                Chooser::Two { k, w: *w, plane, reference: push_side_plane(&plane, c, p, w, x) }
+                Chooser::Two { k, w: *w, plane, reference: push_side_plane(&plane, c, p, w, x, t) }
             }
             _ => {
                 let planes = [Plane::new(c, p, v[0]), Plane::new(c, p, v[1]), Plane::new(c, p, v[2])];
                 Chooser::Three {
                     v: [*v[0], *v[1], *v[2]],
-                    r_xy: push_side_plane(&planes[0], c, p, v[0], v[1]),
-                    r_yx: push_side_plane(&planes[1], c, p, v[1], v[0]),
-                    r_zx: push_side_plane(&planes[2], c, p, v[2], v[0]),
+                    r_xy: push_side_plane(&planes[0], c, p, v[0], v[1], t),
+                    r_yx: push_side_plane(&planes[1], c, p, v[1], v[0], t),
+                    r_zx: push_side_plane(&planes[2], c, p, v[2], v[0], t),
                     planes,
                 }
             }
@@ -209,23 +213,73 @@ impl Chooser {
     }
 
     #[inline]
-    fn edge(&self, c: &Point, p: &Point, q: &Point) -> usize {
+    fn edge(&self, c: &Point, p: &Point, q: &Point, t: &mut u64) -> usize {
         match self {
             Chooser::One(k) => *k,
             Chooser::Two { k, w, plane, reference } => {
-                if push_side_plane(plane, c, p, w, q) == *reference {
+                if push_side_plane(plane, c, p, w, q, t) == *reference {
                     *k
                 } else {
                     (k + 1) % 3
                 }
             }
             Chooser::Three { v, planes, r_xy, r_yx, r_zx } => {
-                if push_side_plane(&planes[0], c, p, &v[0], q) == *r_xy {
-                    if push_side_plane(&planes[1], c, p, &v[1], q) == *r_yx { 0 } else { 1 }
-                } else if push_side_plane(&planes[2], c, p, &v[2], q) == *r_zx {
+                if push_side_plane(&planes[0], c, p, &v[0], q, t) == *r_xy {
+                    if push_side_plane(&planes[1], c, p, &v[1], q, t) == *r_yx { 0 } else { 1 }
+                } else if push_side_plane(&planes[2], c, p, &v[2], q, t) == *r_zx {
                     2
                 } else {
                     1
+                }
+            }
+        }
+    }
+}
+
+/// The push of one lit face's points: each to the next lit face or to a tent face (or discarded).
+struct Push<'a> {
+    lit: &'a mut [Lit],
+    i: usize,
+    nbr: [u32; 3],
+    tent_planes: [Plane; 3],
+    pts: &'a [Point],
+    p: u32,
+    work: &'a mut WorkCounts,
+    discarded: &'a mut u32,
+    filtered: &'a mut u64,
+}
+
+impl Push<'_> {
+    #[inline(always)]
+    fn run(&mut self, own: &[u32], incoming: &[u32], choose: impl Fn(&Point, &mut u64) -> usize) {
+        for list in [own, incoming] {
+            for &q in list {
+                if q == self.p {
+                    continue;
+                }
+                let qq = &self.pts[q as usize];
+                let k = choose(qq, self.filtered);
+                let j = self.nbr[k];
+                if j != NONE {
+                    self.work.point_moves += 1;
+                    self.lit[j as usize].incoming.push(q);
+                    continue;
+                }
+                let above = match self.tent_planes[k].side(qq) {
+                    Some(sgn) => {
+                        *self.filtered += 1;
+                        sgn > 0
+                    }
+                    None => {
+                        let v = self.lit[self.i].v;
+                        let at = |x: u32| &self.pts[x as usize];
+                        orient(at(v[k]), at(v[(k + 1) % 3]), at(self.p), qq) > 0
+                    }
+                };
+                if above {
+                    self.lit[self.i].tent[k].push(q);
+                } else {
+                    *self.discarded += 1;
                 }
             }
         }
@@ -289,6 +343,7 @@ pub(crate) fn step(
         lit,
         faces,
         verts,
+        runs,
         order,
         indeg,
         horizon,
@@ -303,6 +358,7 @@ pub(crate) fn step(
     removed_with_points.clear();
     added_with_points.clear();
     faces.clear(16);
+    runs.clear(16);
     let mut n = 0usize;
     let push_lit = |lit: &mut Vec<Lit>, n: &mut usize, v: [u32; 3], id: u32| {
         if *n == lit.len() {
@@ -332,9 +388,21 @@ pub(crate) fn step(
             }
             let (a, b) = (v[k], v[(k + 1) % 3]);
             *dict_ops += 1;
+            let run = match runs.get(b) {
+                Some(r) => r,
+                None => {
+                    let r = s.store.run(ver, b);
+                    runs.insert(b, r);
+                    r
+                }
+            };
             let (w, g) = s
                 .store
-                .find_edge(ver, b, a)
+                .lists
+                .get(run)
+                .chunks_exact(3)
+                .find(|e| e[0] == a)
+                .map(|e| (e[1], e[2]))
                 .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
             match faces.get(g) {
                 Some(UNLIT) => {}
@@ -388,6 +456,7 @@ pub(crate) fn step(
     }
     let mut work = WorkCounts::default();
     let mut discarded = 0u32;
+    let mut filtered = 0u64;
     let mut head = 0;
     while head < order.len() {
         let i = order[head];
@@ -396,36 +465,30 @@ pub(crate) fn step(
         let v = lit[i].v;
         let dir = lit[i].dir;
         let nbr = lit[i].nbr;
-        let chooser = Chooser::new([at(v[0]), at(v[1]), at(v[2])], dir, c, pp);
+        let chooser = Chooser::new([at(v[0]), at(v[1]), at(v[2])], dir, c, pp, &mut filtered);
         let own = s.face_points(lit[i].id);
         let incoming = std::mem::take(&mut lit[i].incoming);
-        let mut tent_planes: [Option<Plane>; 3] = [None; 3];
-        for &q in own.iter().chain(incoming.iter()) {
-            if q == p {
-                continue;
-            }
-            let qq = at(q);
-            let k = chooser.edge(c, pp, qq);
-            let j = nbr[k];
-            if j != NONE {
-                work.point_moves += 1;
-                lit[j as usize].incoming.push(q);
-                continue;
-            }
-            let (a, b) = (at(v[k]), at(v[(k + 1) % 3]));
-            let plane = tent_planes[k].get_or_insert_with(|| Plane::new(a, b, pp));
-            let above = match plane.side(qq) {
-                Some(sgn) => {
-                    kernel::charge_tests(1);
-                    sgn > 0
-                }
-                None => orient(a, b, pp, qq) > 0,
-            };
-            if above {
-                lit[i].tent[k].push(q);
-            } else {
-                discarded += 1;
-            }
+        // the tent planes of this face's horizon edges, made once
+        let tent_planes: [Plane; 3] = std::array::from_fn(|k| {
+            if nbr[k] == NONE { Plane::new(at(v[k]), at(v[(k + 1) % 3]), pp) } else { Plane::ZERO }
+        });
+        let mut ctx = Push {
+            lit: &mut *lit,
+            i,
+            nbr,
+            tent_planes,
+            pts,
+            p,
+            work: &mut work,
+            discarded: &mut discarded,
+            filtered: &mut filtered,
+        };
+        match &chooser {
+            Chooser::One(k) => ctx.run(own, &incoming, |_, _| *k),
+            Chooser::Two { k, w, plane, reference } => ctx.run(own, &incoming, |q, t| {
+                if push_side_plane(plane, c, pp, w, q, t) == *reference { *k } else { (k + 1) % 3 }
+            }),
+            three => ctx.run(own, &incoming, |q, t| three.edge(c, pp, q, t)),
         }
         lit[i].incoming = incoming;
         for k in 0..3 {
@@ -438,6 +501,7 @@ pub(crate) fn step(
             }
         }
     }
+    kernel::charge_tests(filtered);
     if order.len() != n {
         return Err(HullError::Internal(format!("the lit DAG of step {p} has a cycle")));
     }
@@ -508,7 +572,8 @@ pub(crate) fn step(
     *dict_ops += 2 * touched.len() as u64;
     for &(x, first, _) in touched.iter() {
         list.clear();
-        list.extend_from_slice(s.store.list(ver, x));
+        let run = runs.get(x).unwrap_or_else(|| s.store.run(ver, x));
+        list.extend_from_slice(s.store.lists.get(run));
         let mut o = first;
         while o != NONE {
             let (y, z, d, next) = ops[o as usize];
@@ -530,15 +595,8 @@ pub(crate) fn step(
         s.store.set_list(ver, x, list);
     }
     ver.set_triangles(ver.triangles() + h - n);
-    let record = LeanRecord {
-        light: p,
-        first_face: f0,
-        first_face_id,
-        discarded,
-        off,
-        horizon: h as u32,
-        removed: n as u32,
-    };
+    let record =
+        LeanRecord { light: p, first_face: f0, first_face_id, discarded, off, horizon: h as u32, removed: n as u32 };
     Ok((record, work))
 }
 
@@ -623,31 +681,32 @@ pub(crate) fn assign_initial(pts: &[Point], faces: &[[u32; 3]; 4], c: &Point, sk
     let mut lists: [Vec<u32>; 4] = Default::default();
     let mut discarded = 0;
     let at = |i: u32| &pts[i as usize];
+    let filtered = std::cell::Cell::new(0u64);
     let side = |pl: &Plane, a: &Point, b: &Point, cc: &Point, q: &Point| match pl.side(q) {
         Some(sgn) => {
-            kernel::charge_tests(1);
+            filtered.set(filtered.get() + 1);
             sgn
         }
         None => orient(a, b, cc, q),
     };
-    let cone: Vec<[Plane; 3]> = faces
-        .iter()
-        .map(|f| std::array::from_fn(|k| Plane::new(c, at(f[k]), at(f[(k + 1) % 3]))))
-        .collect();
+    let cone: Vec<[Plane; 3]> =
+        faces.iter().map(|f| std::array::from_fn(|k| Plane::new(c, at(f[k]), at(f[(k + 1) % 3])))).collect();
     let own: Vec<Plane> = faces.iter().map(|f| Plane::new(at(f[0]), at(f[1]), at(f[2]))).collect();
     for (q, qq) in pts.iter().enumerate() {
         let q = q as u32;
         if skip.contains(&q) {
             continue;
         }
-        let f = faces.iter().enumerate().position(|(j, f)| {
-            (0..3).all(|k| side(&cone[j][k], c, at(f[k]), at(f[(k + 1) % 3]), qq) >= 0)
-        });
+        let f = faces
+            .iter()
+            .enumerate()
+            .position(|(j, f)| (0..3).all(|k| side(&cone[j][k], c, at(f[k]), at(f[(k + 1) % 3]), qq) >= 0));
         match f {
             Some(k) if side(&own[k], at(faces[k][0]), at(faces[k][1]), at(faces[k][2]), qq) > 0 => lists[k].push(q),
             _ => discarded += 1,
         }
     }
+    kernel::charge_tests(filtered.get());
     (lists, discarded)
 }
 
@@ -700,7 +759,8 @@ mod test {
         }
         let before = filter_check::checked();
         for pts in inputs {
-            let r = build(pts, &BuildOptions { seed: 3, retention: Retention::Every(5) }).unwrap();
+            let r = build(pts, &BuildOptions { seed: 3, retention: Retention::Every(5), ..BuildOptions::default() })
+                .unwrap();
             let Hull::Polytope(h) = r else { continue };
             // and the replayed versions go through the filter too
             let _ = h.snapshot(h.len() / 2).unwrap();

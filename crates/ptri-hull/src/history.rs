@@ -11,8 +11,8 @@ use crate::dist::SplitMix64;
 use crate::engine::{self, LeanRecord, Scratch, Surface};
 use crate::kernel::{self, orient};
 use crate::reference::{
-    BuildOptions, Clock, Diff, Edit, Frame, HullStats, NEXT_FUTURE_ID, Perm, PointState, Retention, StepCounters, canon,
-    map_record, morton_order,
+    BuildOptions, Clock, Diff, Edit, Frame, HullStats, Light, NEXT_FUTURE_ID, Perm, PointState, Retention,
+    StepCounters, canon, map_record, morton_order,
 };
 use crate::{HullComplex, HullError, Point};
 use ptri_complex::backend::Trie;
@@ -39,6 +39,7 @@ struct Inner {
     rec_buf: Vec<u32>,
     kept: Vec<Option<Version>>,
     retention: Retention,
+    light: Light,
     seed: u64,
     stats: HullStats,
     per_step: Vec<StepCounters>,
@@ -273,6 +274,9 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
     let t = t.map(|i| to_internal[i as usize]);
     let perm = Arc::new(Perm { to_input, to_internal });
     let before = kernel::counts();
+    if std::env::var_os("PTRI_PHASES").is_some() {
+        eprintln!("morton+perm {:.1} ms", started.ms());
+    }
     let (faces, center) = tetrahedron(&points, t)?;
     let (lists, discarded) = engine::assign_initial(&points, &faces, &center, &t);
     let mut surface = Surface::default();
@@ -282,6 +286,9 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
         surface.set_face(k as u32, &l);
     }
     surface.freeze();
+    if std::env::var_os("PTRI_PHASES").is_some() {
+        eprintln!("initial {:.1} ms", started.ms());
+    }
     let after = kernel::counts();
     let mut init = HullStats {
         plane_side_tests: after.0 - before.0,
@@ -293,7 +300,7 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
     };
     init.build_ms = started.ms();
     let frame = Frame { points, input_points, perm, removed: Arc::from([]), center };
-    Ok(Started::Construction(Box::new(Construction::new(
+    let mut c = Construction::new(
         None,
         String::from("root"),
         frame,
@@ -305,7 +312,9 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
         opts.retention,
         init,
         discarded,
-    ))))
+    );
+    c.light = opts.light;
+    Ok(Started::Construction(Box::new(c)))
 }
 
 /// A build in progress: [`advance`](Construction::advance) it some steps at a time, then
@@ -320,6 +329,7 @@ pub struct Construction {
     base_next_face: u32,
     seed: u64,
     retention: Retention,
+    light: Light,
     stats: HullStats,
     initial_discarded: u64,
     surface: Surface,
@@ -364,6 +374,7 @@ impl Construction {
             base_next_face: next_face,
             seed,
             retention,
+            light: Light::Random,
             stats,
             initial_discarded,
             surface,
@@ -420,7 +431,22 @@ impl Construction {
         }
         let (id, f) = self.nonempty[self.rng.below(self.nonempty.len())];
         let pts = self.surface.face_points(id);
-        Some((pts[self.rng.below(pts.len())], f, id))
+        let q = match self.light {
+            Light::Random => pts[self.rng.below(pts.len())],
+            Light::Furthest => {
+                let at = |i: u32| &self.frame.points[i as usize];
+                let plane = kernel::Plane::new(at(f[0]), at(f[1]), at(f[2]));
+                let mut best = (f64::NEG_INFINITY, pts[0]);
+                for &q in pts {
+                    let h = plane.height(at(q));
+                    if h > best.0 {
+                        best = (h, q);
+                    }
+                }
+                best.1
+            }
+        };
+        Some((q, f, id))
     }
 
     /// Takes up to `max_steps` more steps; returns how many it took (fewer only at the end).
@@ -579,6 +605,7 @@ impl Construction {
                 rec_buf: self.rec_buf,
                 kept: self.kept,
                 retention: self.retention,
+                light: self.light,
                 seed: self.seed,
                 stats: self.stats,
                 per_step: self.per_step,
@@ -648,6 +675,12 @@ impl History {
     #[must_use]
     pub fn retention(&self) -> Retention {
         self.inner.retention
+    }
+
+    /// The light-source rule (its forks use the same).
+    #[must_use]
+    pub fn light(&self) -> Light {
+        self.inner.light
     }
 
     /// Points discarded when assigning points to the first tetrahedron (root histories).
@@ -913,6 +946,7 @@ impl History {
             stats,
             0,
         );
+        c.light = self.inner.light;
         c.base_is_parents = ver == snap.version
             && edit.add_points.is_empty()
             && edit.remove_points.is_empty()

@@ -165,6 +165,15 @@ pub struct Plane {
 }
 
 impl Plane {
+    /// A placeholder that answers nothing (never tested).
+    pub const ZERO: Plane = Plane {
+        a: [0.0; 3],
+        n: [0.0; 3],
+        perm: [0.0; 3],
+        #[cfg(test)]
+        pts: [[0.0; 3]; 3],
+    };
+
     /// The plane of `(a, b, c)`.
     #[inline]
     #[must_use]
@@ -183,14 +192,21 @@ impl Plane {
         }
     }
 
+    /// `(q - a) · n` in floating point: the height of `q` above the plane times `|n|` (for
+    /// choosing a point, never for a decision that must be exact).
+    #[inline]
+    #[must_use]
+    pub fn height(&self, q: &Point) -> f64 {
+        (q[0] - self.a[0]) * self.n[0] + (q[1] - self.a[1]) * self.n[1] + (q[2] - self.a[2]) * self.n[2]
+    }
+
     /// The sign of `orient(a, b, c, q)` when the floating-point value is certain, else `None`.
     #[inline]
     #[must_use]
     pub fn side(&self, q: &Point) -> Option<i32> {
         let w = [q[0] - self.a[0], q[1] - self.a[1], q[2] - self.a[2]];
         let det = w[0] * self.n[0] + w[1] * self.n[1] + w[2] * self.n[2];
-        let bound =
-            PLANE_ERR * (w[0].abs() * self.perm[0] + w[1].abs() * self.perm[1] + w[2].abs() * self.perm[2]);
+        let bound = PLANE_ERR * (w[0].abs() * self.perm[0] + w[1].abs() * self.perm[1] + w[2].abs() * self.perm[2]);
         let r = if det > bound && bound > PLANE_TINY {
             Some(1)
         } else if det < -bound && bound > PLANE_TINY {
@@ -229,13 +245,14 @@ pub fn orient_perturbed_filtered(c: &Point, u: &Point, v: &Point, x: &Point) -> 
 }
 
 /// [`push_side`] with the plane `(c, p, w)` given: the filter first, the exact perturbed test
-/// only where the filter cannot tell.
+/// only where the filter cannot tell. Tests the filter answers are added to `filtered` (the
+/// caller charges them with [`charge_tests`] in one go); the exact ones count themselves.
 #[inline]
 #[must_use]
-pub fn push_side_plane(plane: &Plane, c: &Point, p: &Point, w: &Point, q: &Point) -> i32 {
+pub fn push_side_plane(plane: &Plane, c: &Point, p: &Point, w: &Point, q: &Point, filtered: &mut u64) -> i32 {
     match plane.side(q) {
         Some(s) => {
-            charge_tests(1);
+            *filtered += 1;
             s
         }
         None => push_side(c, p, w, q),
@@ -255,7 +272,13 @@ pub(crate) mod filter_check {
     }
     pub fn record(pts: &[super::Point; 3], q: &super::Point, s: i32) {
         let o = robust::orient3d(super::c3(&pts[0]), super::c3(&pts[1]), super::c3(&pts[2]), super::c3(q));
-        let exact = if o < 0.0 { 1 } else if o > 0.0 { -1 } else { 0 };
+        let exact = if o < 0.0 {
+            1
+        } else if o > 0.0 {
+            -1
+        } else {
+            0
+        };
         assert_eq!(exact, s, "the plane filter said {s} for {q:?} against {pts:?}; the exact sign is {exact}");
         CHECKED.with(|c| c.set(c.get() + 1));
     }

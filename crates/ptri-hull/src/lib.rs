@@ -41,8 +41,8 @@ pub use build::{Degenerate, FaceData, HullComplex, StepRecord, WorkCounts};
 pub use dist::Distribution;
 pub use error::HullError;
 pub use history::{Construction, History, Hull, Snapshot, Started, build, start_build};
-pub use reference::{BuildOptions, Diff, Edit, HullStats, PointState, Retention, StepCounters, canon};
 pub use kernel::Point;
+pub use reference::{BuildOptions, Diff, Edit, HullStats, Light, PointState, Retention, StepCounters, canon};
 
 /// The largest coordinate magnitude accepted: products of three coordinate differences must not
 /// overflow `f64` in the exact predicates.

@@ -90,11 +90,37 @@ pub struct BuildOptions {
     pub seed: u64,
     /// Which versions to keep.
     pub retention: Retention,
+    /// Which point of the random face is the light source (the fast engine; the reference engine
+    /// always takes the paper's random point).
+    pub light: Light,
 }
 
 impl Default for BuildOptions {
     fn default() -> Self {
-        BuildOptions { seed: 1, retention: Retention::FULL }
+        BuildOptions { seed: 1, retention: Retention::FULL, light: Light::Random }
+    }
+}
+
+/// The light source of a step: a point of a random face that has points.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Light {
+    /// A random point of it: the paper's rule, whose expected-time analysis (backwards analysis
+    /// over a random insertion order) the counts in `docs/experiments.md` follow. The default.
+    #[default]
+    Random,
+    /// Its point furthest above its plane (qhull's rule; ties by list order): fewer point moves
+    /// and discards in practice, but not the paper's analysis.
+    Furthest,
+}
+
+impl std::str::FromStr for Light {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "random" => Ok(Light::Random),
+            "furthest" => Ok(Light::Furthest),
+            _ => Err(format!("light '{s}': expected 'random' or 'furthest'")),
+        }
     }
 }
 

@@ -8,7 +8,7 @@ use ptri_hull::{
 use std::collections::BTreeSet;
 
 fn polytope(pts: Vec<Point>, seed: u64, retention: Retention) -> History {
-    match build(pts, &BuildOptions { seed, retention }).unwrap() {
+    match build(pts, &BuildOptions { seed, retention, ..BuildOptions::default() }).unwrap() {
         Hull::Polytope(h) => h,
         Hull::Degenerate(d) => panic!("degenerate {d:?}"),
     }
@@ -99,10 +99,7 @@ fn forks_share_the_past_and_never_change_their_parent() {
     // a reseed: the same points, another order
     let reseeded = parent.fork(k, &Edit { reseed: Some(99), ..Edit::default() }).unwrap();
     for j in [0, 100, k] {
-        assert!(
-            reseeded.snapshot(j).unwrap().shares_storage_with(&parent.snapshot(j).unwrap()),
-            "step {j} shared"
-        );
+        assert!(reseeded.snapshot(j).unwrap().shares_storage_with(&parent.snapshot(j).unwrap()), "step {j} shared");
     }
     assert_eq!(reseeded.last().faces(), parent.last().faces());
     assert_ne!(reseeded.record(k + 1).unwrap().light, parent.record(k + 1).unwrap().light);

@@ -2,14 +2,14 @@
 //! against qconvex's extreme points where qconvex is installed.
 
 use ptri_complex::backend::{BTree, Backend, Ephemeral, RbTree, Trie};
-use ptri_hull::{Edit, reference};
 use ptri_hull::verify::{check_brute, check_snapshot};
 use ptri_hull::{BuildOptions, Degenerate, Distribution, History, Hull, HullError, Point, Retention, build};
+use ptri_hull::{Edit, reference};
 use std::collections::BTreeSet;
 use std::process::{Command, Stdio};
 
 fn polytope(pts: Vec<Point>, seed: u64) -> History {
-    match build(pts, &BuildOptions { seed, retention: Retention::FULL }).unwrap() {
+    match build(pts, &BuildOptions { seed, retention: Retention::FULL, ..BuildOptions::default() }).unwrap() {
         Hull::Polytope(h) => h,
         Hull::Degenerate(d) => panic!("unexpectedly degenerate: {d:?}"),
     }
@@ -176,12 +176,15 @@ fn scales_from_1e_minus_9_to_1e9() {
 /// The fast engine takes the reference engine's steps: the same records, faces, pending lists and
 /// counted plane-side tests at every version, on every backend of the reference, and in a fork.
 fn same_as_reference<B: Backend>(pts: &[Point], seed: u64, stride: usize) {
-    let opts = BuildOptions { seed, retention: Retention::FULL };
+    let opts = BuildOptions { seed, retention: Retention::FULL, ..BuildOptions::default() };
     let fast = polytope(pts.to_vec(), seed);
     let Ok(reference::Hull::Polytope(slow)) = reference::build::<B>(pts.to_vec(), &opts) else { panic!() };
     assert_eq!(fast.len(), slow.len(), "{}", B::NAME);
     let (fs, ss) = (fast.stats(), slow.stats());
-    assert_eq!((fs.plane_side_tests, fs.flops, fs.point_moves, fs.faces_created), (ss.plane_side_tests, ss.flops, ss.point_moves, ss.faces_created));
+    assert_eq!(
+        (fs.plane_side_tests, fs.flops, fs.point_moves, fs.faces_created),
+        (ss.plane_side_tests, ss.flops, ss.point_moves, ss.faces_created)
+    );
     for k in (0..fast.len()).step_by(stride).chain([fast.len() - 1]) {
         let (a, b) = (fast.snapshot(k).unwrap(), slow.snapshot(k).unwrap());
         assert_eq!(a.faces(), b.faces(), "{} step {k}", B::NAME);
@@ -193,7 +196,12 @@ fn same_as_reference<B: Backend>(pts: &[Point], seed: u64, stride: usize) {
     // a fork: removed and added points, a new seed
     let step = fast.len() / 3;
     let pending: Vec<u32> = fast.snapshot(step).unwrap().pending().iter().map(|&(q, _)| q).take(5).collect();
-    let edit = Edit { add_points: vec![[0.3, 1.7, -0.2], [0.0, 0.0, 0.1]], remove_points: pending, reseed: Some(4), ..Edit::default() };
+    let edit = Edit {
+        add_points: vec![[0.3, 1.7, -0.2], [0.0, 0.0, 0.1]],
+        remove_points: pending,
+        reseed: Some(4),
+        ..Edit::default()
+    };
     let (ff, sf) = (fast.fork(step, &edit).unwrap(), slow.fork(step, &edit).unwrap());
     assert_eq!(ff.len(), sf.len());
     for k in (step..ff.len()).step_by(stride).chain([ff.len() - 1]) {
@@ -217,7 +225,11 @@ fn the_fast_engine_takes_the_reference_engines_steps() {
         let _ = name;
     }
     // the ephemeral reference keeps no versions cheaply: compare the final hull
-    let e = reference::build::<Ephemeral>(pts.clone(), &BuildOptions { seed: 9, retention: Retention::None }).unwrap();
+    let e = reference::build::<Ephemeral>(
+        pts.clone(),
+        &BuildOptions { seed: 9, retention: Retention::None, ..BuildOptions::default() },
+    )
+    .unwrap();
     let reference::Hull::Polytope(e) = e else { panic!() };
     assert_eq!(e.last().faces(), polytope(pts, 9).last().faces());
 }
@@ -260,15 +272,9 @@ fn bad_coordinates_are_errors_naming_the_point() {
     let mut pts = Distribution::InBall.points(10, 1);
     pts[7][1] = f64::NAN;
     pts[8][0] = f64::INFINITY;
-    assert_eq!(
-        build(pts.clone(), &BuildOptions::default()).err(),
-        Some(HullError::NonFinite { index: 7, axis: 1 })
-    );
+    assert_eq!(build(pts.clone(), &BuildOptions::default()).err(), Some(HullError::NonFinite { index: 7, axis: 1 }));
     pts[7][1] = 0.0;
-    assert_eq!(
-        build(pts.clone(), &BuildOptions::default()).err(),
-        Some(HullError::NonFinite { index: 8, axis: 0 })
-    );
+    assert_eq!(build(pts.clone(), &BuildOptions::default()).err(), Some(HullError::NonFinite { index: 8, axis: 0 }));
     pts[8][0] = 1e200;
     assert_eq!(build(pts, &BuildOptions::default()).err(), Some(HullError::OutOfRange { index: 8, axis: 0 }));
 }

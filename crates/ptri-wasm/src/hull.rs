@@ -31,8 +31,9 @@ fn seed_of(seed: f64) -> Result<u64, JsError> {
 }
 
 /// The points and options of a build, checked.
-fn hull_input(xyz: &[f64], seed: f64, history: &str) -> Result<(Vec<[f64; 3]>, BuildOptions), JsError> {
-    Ok((flat_points(xyz, "points")?, BuildOptions { seed: seed_of(seed)?, retention: retention(history)? }))
+fn hull_input(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<(Vec<[f64; 3]>, BuildOptions), JsError> {
+    let light = light.parse().map_err(|e: String| JsError::new(&e))?;
+    Ok((flat_points(xyz, "points")?, BuildOptions { seed: seed_of(seed)?, retention: retention(history)?, light }))
 }
 
 enum Kind {
@@ -69,8 +70,8 @@ pub struct WasmSnapshot {
 /// # Errors
 /// A wrong array length, a non-finite coordinate (naming the point), a bad seed or history policy.
 #[wasm_bindgen(js_name = wasmBuildHull)]
-pub fn build_hull(xyz: &[f64], seed: f64, history: &str) -> Result<WasmHistory, JsError> {
-    let (pts, opts) = hull_input(xyz, seed, history)?;
+pub fn build_hull(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<WasmHistory, JsError> {
+    let (pts, opts) = hull_input(xyz, seed, history, light)?;
     let n = pts.len();
     let before = crate::alloc::net();
     let kind = match build(pts, &opts).map_err(err)? {
@@ -406,8 +407,8 @@ pub struct WasmConstruction {
 /// # Errors
 /// As `wasmBuildHull`.
 #[wasm_bindgen(js_name = wasmStartHull)]
-pub fn start_hull(xyz: &[f64], seed: f64, history: &str) -> Result<WasmConstruction, JsError> {
-    let (pts, opts) = hull_input(xyz, seed, history)?;
+pub fn start_hull(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<WasmConstruction, JsError> {
+    let (pts, opts) = hull_input(xyz, seed, history, light)?;
     let n = pts.len();
     let before = crate::alloc::net();
     Ok(match start_build(pts, &opts).map_err(err)? {
