@@ -66,8 +66,12 @@ fn io(e: std::io::Error) -> UserError {
 
 fn counts(dist: Distribution, n: usize, seed: u64) -> Result<Row, UserError> {
     let pts = dist.points(n, seed);
-    let b =
-        build_named("trie", pts, &BuildOptions { seed, retention: Retention::None, ..BuildOptions::default() }, false)?;
+    let b = build_named(
+        "rbtree",
+        pts,
+        &BuildOptions { seed, retention: Retention::None, ..BuildOptions::default() },
+        false,
+    )?;
     Ok(Row {
         dist,
         n,
@@ -161,10 +165,12 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
     std::fs::write(out.join("fig5.svg"), bars(&fig5)).map_err(io)?;
 
     // Figure 6
-    let mut csv6 = String::from("distribution,n,trie_none_ms,trie_full_ms,ephemeral_none_ms,qconvex_ms\n");
+    let mut csv6 = String::from(
+        "distribution,n,trie_none_ms,trie_full_ms,ephemeral_none_ms,qconvex_ms,lean_none_ms,lean_full_ms\n",
+    );
     let mut fig6: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for d in [Distribution::OnSphere, Distribution::InBall] {
-        let mut s: [Vec<(f64, f64)>; 4] = Default::default();
+        let mut s: [Vec<(f64, f64)>; 6] = Default::default();
         for &n in &ns {
             eprintln!("figure 6: {} n = {n}", d.paper_name());
             let pts = d.points(n, a.seed);
@@ -183,18 +189,36 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
                 t("trie", Retention::FULL)?,
                 t("ephemeral", Retention::None)?,
                 qconvex_ms(&pts).unwrap_or(f64::NAN),
+                t("lean", Retention::None)?,
+                t("lean", Retention::FULL)?,
             ];
-            let _ = writeln!(csv6, "{},{n},{:.2},{:.2},{:.2},{:.2}", d.paper_name(), row[0], row[1], row[2], row[3]);
+            let _ = writeln!(
+                csv6,
+                "{},{n},{:.2},{:.2},{:.2},{:.2},{:.2},{:.2}",
+                d.paper_name(),
+                row[0],
+                row[1],
+                row[2],
+                row[3],
+                row[4],
+                row[5]
+            );
             for (k, v) in row.iter().enumerate() {
                 if v.is_finite() {
                     s[k].push((n as f64, *v));
                 }
             }
         }
-        for (k, name) in
-            ["ptri persistent (trie)", "ptri persistent, full history", "ptri ephemeral baseline", "qconvex Qt"]
-                .iter()
-                .enumerate()
+        for (k, name) in [
+            "reference engine (trie)",
+            "reference engine (trie), full history",
+            "reference engine, ephemeral map",
+            "qconvex Qt",
+            "fast engine (lean)",
+            "fast engine (lean), full history",
+        ]
+        .iter()
+        .enumerate()
         {
             fig6.push((format!("{} {name}", d.paper_name()), std::mem::take(&mut s[k])));
         }
@@ -245,13 +269,46 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
         );
         let _ = writeln!(
             m,
-            "Floating-point operations are counted as 32 per `orient3d` plane-side test and 14 per 2D tie-break test (see `ptri_hull::kernel`); key comparisons are map nodes plus association-list entries visited.\n"
+            "Floating-point operations are counted as 32 per `orient3d` plane-side test and 14 per 2D tie-break test (see `ptri_hull::kernel`); key comparisons are red-black tree nodes plus association-list entries visited (the reference engine on `--backend rbtree`, the paper's dictionary), with the random light source (the paper's rule) for every figure.\n"
         );
         let _ = writeln!(m, "## Figure 4: key comparisons and flops against n\n\n![Figure 4]({rel}/fig4.svg)\n");
         m += &table(&csv);
         let _ = writeln!(m, "\n## Figure 5: the five distributions at n = {top}\n\n![Figure 5]({rel}/fig5.svg)\n");
         m += &table(&csv5);
-        let _ = writeln!(m, "\n## Figure 6: time against n (ms, after input)\n\n![Figure 6]({rel}/fig6.svg)\n");
+        let ratio_of = |name: &str| {
+            csv5.lines()
+                .find(|l| l.starts_with(&format!("{name},")))
+                .and_then(|l| l.split(',').nth(4)?.parse::<f64>().ok())
+        };
+        let _ = writeln!(
+            m,
+            "\nThe paper's finding (Section 4): key comparisons about equal to flops on the three sphere \
+             distributions, about 30× fewer than flops on InBall and about 10× fewer on BordHeavy. Ours, flops per \
+             key comparison: {}. Relative to OnSphere the drop is {:.1}× for InBall and {:.1}× for BordHeavy \
+             (the paper: ≈30× and ≈10×). Counts are those of the reference engine on the red-black tree (the \
+             paper's dictionary; a key comparison is a tree node or association-list entry visited) with the \
+             paper's random light source; the fast engine takes the same steps and the same plane-side tests. \
+             Where our absolute ratio differs from the paper's, the flop convention is the likely reason: we \
+             charge 32 flops per plane-side test (the filtered `orient3d`'s fast path), the paper does not \
+             state its figure.",
+            Distribution::ALL
+                .iter()
+                .map(|d| format!(
+                    "{} {}",
+                    d.paper_name(),
+                    ratio_of(d.paper_name()).map_or("n/a".into(), |r| format!("{r:.1}"))
+                ))
+                .collect::<Vec<_>>()
+                .join(", "),
+            ratio_of("InBall").zip(ratio_of("OnSphere")).map_or(f64::NAN, |(a, b)| a / b),
+            ratio_of("BordHeavy").zip(ratio_of("OnSphere")).map_or(f64::NAN, |(a, b)| a / b),
+        );
+        let _ = writeln!(
+            m,
+            "\n## Figure 6: time against n (ms, after input)\n\nWhole builds, timed: the reference engine on \
+             the trie and ephemeral maps, the fast engine (the default; `lean`), both with the random light \
+             source, and qconvex in the same run.\n\n![Figure 6]({rel}/fig6.svg)\n"
+        );
         m += &table(&csv6);
         let _ = writeln!(
             m,

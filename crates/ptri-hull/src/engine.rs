@@ -16,7 +16,7 @@
 //!   entries are `(second, third, face id)`: 12 bytes, no reference counts.
 
 use crate::build::{StepRecord, WorkCounts};
-use crate::kernel::{self, Plane, orient, orient_filtered, orient_perturbed_filtered, push_side_plane};
+use crate::kernel::{self, Plane, orient, orient_perturbed_filtered, push_side_plane};
 use crate::{HullError, Point};
 use ptri_complex::lean::{NIL, Pool, RunPool, Store, Version};
 
@@ -380,35 +380,61 @@ pub(crate) fn step(
     faces.insert(id0, 0);
     push_lit(lit, &mut n, f0, id0);
     let mut i = 0;
+    let mut lit_filtered = 0u64;
     while i < n {
         let v = lit[i].v;
+        let probe = [0, 1, 2].map(|k| lit[i].nbr[k] == NONE);
+        // the three probes are independent: their loads go out together (lists, then the far
+        // vertices and their filtered tests), before the sequential bookkeeping below
+        let mut run = [NIL; 3];
         for k in 0..3 {
-            if lit[i].nbr[k] != NONE {
+            if probe[k] {
+                let b = v[(k + 1) % 3];
+                run[k] = match runs.get(b) {
+                    Some(r) => r,
+                    None => {
+                        let r = s.store.run(ver, b);
+                        runs.insert(b, r);
+                        r
+                    }
+                };
+            }
+        }
+        let mut found = [(NIL, NIL); 3];
+        let mut side = [None; 3];
+        for k in 0..3 {
+            if probe[k] {
+                let (a, b) = (v[k], v[(k + 1) % 3]);
+                *dict_ops += 1;
+                found[k] = s
+                    .store
+                    .lists
+                    .get(run[k])
+                    .chunks_exact(3)
+                    .find(|e| e[0] == a)
+                    .map(|e| (e[1], e[2]))
+                    .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
+                side[k] = Plane::new(at(b), at(a), at(found[k].0)).side(pp);
+            }
+        }
+        for k in 0..3 {
+            if !probe[k] {
                 continue;
             }
             let (a, b) = (v[k], v[(k + 1) % 3]);
-            *dict_ops += 1;
-            let run = match runs.get(b) {
-                Some(r) => r,
-                None => {
-                    let r = s.store.run(ver, b);
-                    runs.insert(b, r);
-                    r
-                }
-            };
-            let (w, g) = s
-                .store
-                .lists
-                .get(run)
-                .chunks_exact(3)
-                .find(|e| e[0] == a)
-                .map(|e| (e[1], e[2]))
-                .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
+            let (w, g) = found[k];
             match faces.get(g) {
                 Some(UNLIT) => {}
                 Some(j) => lit[i].nbr[k] = j,
                 None => {
-                    if orient_filtered(at(b), at(a), at(w), pp) >= 0 {
+                    let o = match side[k] {
+                        Some(sgn) => {
+                            lit_filtered += 1;
+                            sgn
+                        }
+                        None => orient(at(b), at(a), at(w), pp),
+                    };
+                    if o >= 0 {
                         let j = n as u32;
                         faces.insert(g, j);
                         push_lit(lit, &mut n, [b, a, w], g);
@@ -422,6 +448,7 @@ pub(crate) fn step(
         }
         i += 1;
     }
+    kernel::charge_tests(lit_filtered);
     let lit = &mut lit[..n];
 
     // 2. The DAG: one test orient(c, u, v, p) per lit edge.
@@ -570,21 +597,24 @@ pub(crate) fn step(
         }
     }
     *dict_ops += 2 * touched.len() as u64;
-    for &(x, first, _) in touched.iter() {
-        list.clear();
+    // every new list first (the old lists' loads go out together), then the writes
+    list.clear();
+    for t in touched.iter_mut() {
+        let (x, first, _) = *t;
+        let start = list.len();
         let run = runs.get(x).unwrap_or_else(|| s.store.run(ver, x));
         list.extend_from_slice(s.store.lists.get(run));
         let mut o = first;
         while o != NONE {
             let (y, z, d, next) = ops[o as usize];
             if d == NIL {
-                let pos = list
+                let pos = list[start..]
                     .chunks_exact(3)
                     .position(|e| e[0] == y && e[1] == z)
                     .ok_or_else(|| HullError::Internal(format!("face ({x}, {y}, {z}) is not in the hull")))?;
                 let last = list.len() - 3;
-                if 3 * pos != last {
-                    list.copy_within(last..last + 3, 3 * pos);
+                if start + 3 * pos != last {
+                    list.copy_within(last..last + 3, start + 3 * pos);
                 }
                 list.truncate(last);
             } else {
@@ -592,7 +622,10 @@ pub(crate) fn step(
             }
             o = next;
         }
-        s.store.set_list(ver, x, list);
+        *t = (x, start as u32, (list.len() - start) as u32);
+    }
+    for &(x, start, len) in touched.iter() {
+        s.store.set_list(ver, x, &list[start as usize..(start + len) as usize]);
     }
     ver.set_triangles(ver.triangles() + h - n);
     let record =

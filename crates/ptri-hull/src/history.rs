@@ -586,6 +586,19 @@ impl Construction {
             self.advance(usize::MAX)?;
         }
         self.surface.freeze();
+        if std::env::var_os("PTRI_PHASES").is_some() {
+            let (nodes, lists) = self.surface.store.bytes_apart();
+            let steps = self.records.len().max(1);
+            eprintln!(
+                "per step: nodes {} lists {} faces {} points {} records {} rec_buf {}",
+                nodes / steps,
+                lists / steps,
+                self.surface.faces.bytes() / steps,
+                self.surface.points.bytes() / steps,
+                self.records.len() * std::mem::size_of::<LeanRecord>() / steps,
+                self.rec_buf.len() * 4 / steps
+            );
+        }
         self.records.shrink_to_fit();
         self.rec_buf.shrink_to_fit();
         self.kept.shrink_to_fit();
