@@ -61,6 +61,23 @@ describe('buildHull', () => {
     expect(buildHull(new Float64Array(0)).dimension).toBe(-1);
   });
 
+  it("takes qhull's light source when asked, with the same exact hull and fewer steps' tests", () => {
+    const pts = points('in-ball', 20000, 4);
+    const random = buildHull(pts, { seed: 3, history: 'none' });
+    const furthest = buildHull(pts, { seed: 3, history: 'none', light: 'furthest' });
+    const faces = (h: History) => canon(h.snapshot(h.length - 1).indices);
+    expect(faces(furthest)).toEqual(faces(random));
+    expect(furthest.verify(furthest.length - 1)).toBe(true);
+    expect(furthest.verify(Math.floor(furthest.length / 2))).toBe(true);
+    // the furthest point discards more points per step: fewer tests in all
+    expect(furthest.stats.planeSideTests).toBeLessThan(random.stats.planeSideTests);
+    // a fork keeps the rule
+    const f = furthest.fork(5, { reseed: 9 });
+    expect(faces(f)).toEqual(faces(random));
+    expect(() => buildHull(pts, { light: 'nearest' as never })).toThrow(TypeError);
+    for (const h of [random, furthest, f]) h.free();
+  });
+
   it('agrees with the native CLI (same seed, same triangles)', () => {
     const pts = points('bord-heavy', 3000, 5);
     const h = buildHull(pts, { seed: 1 });

@@ -123,7 +123,10 @@ fn formats_and_lower_dimensional_output() {
     assert_eq!(j["vertices"].as_array().unwrap().len(), 4);
     let none = ptri(&["hull", "--format", "none", "--dist", "on-sphere", "-n", "100"], None);
     assert!(none.status.success() && text(&none).is_empty());
-    for b in ["rbtree", "btree", "trie", "ephemeral"] {
+    let far = ptri(&["hull", "--dist", "in-ball", "-n", "3000", "--light", "furthest", "--history", "every:3"], None);
+    assert!(far.status.success(), "{}", err(&far));
+    assert_eq!(triangles(&text(&far)).0, triangles(&text(&ptri(&["hull", "--dist", "in-ball", "-n", "3000"], None))).0);
+    for b in ["lean", "rbtree", "btree", "trie", "ephemeral"] {
         for h in ["full", "none", "every:7"] {
             let o = ptri(&["hull", "--dist", "bord-heavy", "-n", "500", "--backend", b, "--history", h], None);
             assert!(o.status.success(), "{b} {h}: {}", err(&o));
@@ -145,6 +148,8 @@ fn bad_input_exits_2_with_one_line_naming_where() {
         (&["hull", "--input", "/nonexistent/file"], None, "/nonexistent/file"),
         (&["hull", "--backend", "splay"], Some("0 0 0\n"), "--backend 'splay'"),
         (&["hull", "--history", "every:0"], Some("0 0 0\n"), "--history"),
+        (&["hull", "--light", "nearest"], Some("0 0 0\n"), "--light 'nearest'"),
+        (&["hull", "--light", "furthest", "--backend", "rbtree"], Some("0 0 0\n"), "only the lean engine"),
         (&["points", "--dist", "cube", "-n", "3"], None, "unknown distribution 'cube'"),
         (&["hull"], Some("1e300 0 0\n0 1 0\n0 0 1\n1 1 1\n"), "point 0"),
     ];

@@ -207,3 +207,41 @@ fn futures_build_in_parallel_without_touching_the_shared_past() {
         check_snapshot(&f.last()).unwrap();
     }
 }
+
+#[test]
+fn the_furthest_light_source_gives_the_same_exact_hull() {
+    for d in Distribution::ALL {
+        let pts = d.points(3000, 8);
+        let random = polytope(pts.clone(), 2, Retention::Every(4));
+        let opts = BuildOptions { seed: 2, retention: Retention::Every(4), light: ptri_hull::Light::Furthest };
+        let Hull::Polytope(far) = build(pts, &opts).unwrap() else { panic!() };
+        assert_eq!(far.light(), ptri_hull::Light::Furthest);
+        assert_eq!(far.last().faces(), random.last().faces(), "{d}");
+        for k in [1, far.len() / 3, far.len() / 2 + 1, far.len() - 1] {
+            check_snapshot(&far.snapshot(k).unwrap()).unwrap_or_else(|e| panic!("{d} step {k}: {e}"));
+        }
+        // each light source is its face's point furthest above the face (in floating point)
+        for k in 1..far.len().min(200) {
+            let r = far.record(k).unwrap();
+            let s = far.snapshot(k - 1).unwrap();
+            let p = far.points();
+            let height = |q: u32| {
+                let [a, b, c] = r.first_face.map(|i| p[i as usize]);
+                let n = [
+                    (b[1] - a[1]) * (c[2] - a[2]) - (b[2] - a[2]) * (c[1] - a[1]),
+                    (b[2] - a[2]) * (c[0] - a[0]) - (b[0] - a[0]) * (c[2] - a[2]),
+                    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]),
+                ];
+                let q = p[q as usize];
+                (q[0] - a[0]) * n[0] + (q[1] - a[1]) * n[1] + (q[2] - a[2]) * n[2]
+            };
+            let face = ptri_hull::canon(r.first_face);
+            let best = s.pending().iter().filter(|(_, f)| *f == face).map(|&(q, _)| height(q)).fold(f64::MIN, f64::max);
+            assert!(height(r.light) >= best * (1.0 - 1e-9), "{d} step {k}");
+        }
+        // forks keep the rule
+        let f = far.fork(far.len() / 2, &Edit { reseed: Some(3), ..Edit::default() }).unwrap();
+        assert_eq!(f.light(), ptri_hull::Light::Furthest);
+        assert_eq!(f.last().faces(), random.last().faces());
+    }
+}
