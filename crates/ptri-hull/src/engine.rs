@@ -53,12 +53,17 @@ impl Surface {
     }
 
     /// Gives face `id` its points (ids are fresh: each is written once).
-    pub fn set_face(&mut self, id: u32, pts: &[u32]) {
-        while self.faces.len() <= id {
+    pub fn set_face(&mut self, id: u32, pts: &[u32]) -> u32 {
+        let run = self.points.put(pts);
+        while self.faces.len() < id {
             self.faces.push(NIL);
         }
-        let run = self.points.put(pts);
-        *self.faces.get_mut(id) = run;
+        if self.faces.len() == id {
+            self.faces.push(run);
+        } else {
+            *self.faces.get_mut(id) = run;
+        }
+        run
     }
 
     /// Bytes held by the arenas.
@@ -173,7 +178,8 @@ pub(crate) struct Scratch {
     ops: Vec<(u32, u32, u32, u32)>,
     list: Vec<u32>,
     pub removed_with_points: Vec<u32>,
-    pub added_with_points: Vec<([u32; 3], u32)>,
+    /// New faces that have points: (face, id, points run).
+    pub added_with_points: Vec<([u32; 3], u32, u32)>,
     /// Operations on the lean record in the last step: edge lookups, list reads and writes.
     pub dict_ops: u64,
 }
@@ -591,9 +597,9 @@ pub(crate) fn step(
             add_op(verts, touched, x, (y, z, id));
         }
         let tl = &lit[i].tent[k];
-        s.set_face(id, tl);
+        let run = s.set_face(id, tl);
         if !tl.is_empty() {
-            added_with_points.push(([a, b, p], id));
+            added_with_points.push(([a, b, p], id, run));
         }
     }
     *dict_ops += 2 * touched.len() as u64;

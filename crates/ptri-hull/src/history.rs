@@ -336,7 +336,8 @@ pub struct Construction {
     ver: Version,
     next_face: u32,
     rng: SplitMix64,
-    nonempty: Vec<(u32, [u32; 3])>,
+    /// Faces that have points: (id, face, points run).
+    nonempty: Vec<(u32, [u32; 3], u32)>,
     slot: Vec<u32>,
     scratch: Scratch,
     records: Vec<LeanRecord>,
@@ -394,20 +395,21 @@ impl Construction {
         let mut faces = Vec::new();
         c.surface.store.for_each_triangle(&c.ver, &mut |f, id| faces.push((f, id)));
         for (f, id) in faces {
-            if c.surface.face_run(id) != NIL {
-                c.index(f, id);
+            let run = c.surface.face_run(id);
+            if run != NIL {
+                c.index(f, id, run);
             }
         }
         c
     }
 
-    fn index(&mut self, f: [u32; 3], id: u32) {
+    fn index(&mut self, f: [u32; 3], id: u32, run: u32) {
         let i = id as usize;
         if i >= self.slot.len() {
             self.slot.resize((i + 1).max(self.slot.len() * 2), NO_SLOT);
         }
         self.slot[i] = self.nonempty.len() as u32;
-        self.nonempty.push((id, f));
+        self.nonempty.push((id, f, run));
     }
 
     fn unindex(&mut self, id: u32) {
@@ -418,7 +420,7 @@ impl Construction {
             return;
         }
         self.nonempty.swap_remove(s as usize);
-        if let Some(&(moved, _)) = self.nonempty.get(s as usize) {
+        if let Some(&(moved, _, _)) = self.nonempty.get(s as usize) {
             self.slot[moved as usize] = s;
         }
         self.slot[id as usize] = NO_SLOT;
@@ -429,8 +431,8 @@ impl Construction {
         if self.nonempty.is_empty() {
             return None;
         }
-        let (id, f) = self.nonempty[self.rng.below(self.nonempty.len())];
-        let pts = self.surface.face_points(id);
+        let (id, f, run) = self.nonempty[self.rng.below(self.nonempty.len())];
+        let pts = self.surface.points.get(run);
         let q = match self.light {
             Light::Random => pts[self.rng.below(pts.len())],
             Light::Furthest => {
@@ -498,8 +500,8 @@ impl Construction {
                 self.unindex(id);
             }
             for k in 0..self.scratch.added_with_points.len() {
-                let (f, id) = self.scratch.added_with_points[k];
-                self.index(f, id);
+                let (f, id, run) = self.scratch.added_with_points[k];
+                self.index(f, id, run);
             }
             let st = &mut self.stats;
             st.steps += 1;
@@ -547,7 +549,7 @@ impl Construction {
     /// Points still pending (not yet on the hull or discarded).
     #[must_use]
     pub fn pending_count(&self) -> usize {
-        self.nonempty.iter().map(|(id, _)| self.surface.face_points(*id).len()).sum()
+        self.nonempty.iter().map(|&(_, _, run)| self.surface.points.get(run).len()).sum()
     }
 
     /// What step `step` did, in input indices, for a step this construction has made.
