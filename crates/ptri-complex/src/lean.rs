@@ -106,15 +106,15 @@ impl<T: Copy + Default, const BITS: u32> Pool<T, BITS> {
         let c = (start >> BITS) as usize;
         let need = ((end - 1) & Self::MASK) as usize + 1;
         if c == self.chunks.len() {
-            let size = need.next_power_of_two().max(16).min(Self::CHUNK as usize);
-            self.chunks.push(Arc::from(vec![T::default(); size]));
+            // the first chunk starts small and grows (a small history stays small); later ones
+            // are made at full size, in one allocation
+            let size =
+                if c == 0 { need.next_power_of_two().max(16).min(Self::CHUNK as usize) } else { Self::CHUNK as usize };
+            self.chunks.push(std::iter::repeat_n(T::default(), size).collect());
         } else if self.chunks[c].len() < need {
-            // the last chunk grows by doubling up to its full size
             let size = need.next_power_of_two().min(Self::CHUNK as usize);
-            let mut v = Vec::with_capacity(size);
-            v.extend_from_slice(&self.chunks[c]);
-            v.resize(size, T::default());
-            self.chunks[c] = Arc::from(v);
+            let old = &self.chunks[c];
+            self.chunks[c] = old.iter().copied().chain(std::iter::repeat_n(T::default(), size - old.len())).collect();
         }
         self.len = end;
         start
