@@ -30,30 +30,51 @@ function nativeFull(dist, n) {
 const fmt = (x) => (Number.isFinite(x) ? x.toFixed(0) : 'n/a');
 const ratio = (a, b) => (Number.isFinite(a) && Number.isFinite(b) && b > 0 ? (a / b).toFixed(2) : 'n/a');
 
-console.log(`ptri bench (Node ${process.version}): ms per build, one run each, same points for every library`);
+console.log(
+  `ptri bench (Node ${process.version}): ms per build, best of ${process.env.PTRI_BENCH_ROUNDS ?? 3} interleaved rounds, same points for every library`,
+);
 console.log();
-console.log('| distribution | n | ptri wasm, full history | ptri wasm, no history | native ptri, full history | three.js ConvexHull | quickhull3d | three / ptri full | quickhull3d / ptri full | ptri wasm / native |');
-console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
+console.log(
+  '| distribution | n | ptri wasm, full history | ptri wasm, no history | ptri wasm, full, furthest light | native ptri, full history | three.js ConvexHull | quickhull3d | three / ptri full | quickhull3d / ptri full | three / ptri full furthest | ptri wasm / native |',
+);
+console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
+const rounds = Number(process.env.PTRI_BENCH_ROUNDS ?? 3);
 for (const dist of dists) {
   for (const n of sizes) {
     const pts = points(dist, n, 1);
-    const [full, h] = time(() => buildHull(pts, { seed: 1, history: 'full' }));
-    const faces = h.snapshot(h.length - 1).faceCount;
-    h.free();
-    const [none, h2] = time(() => buildHull(pts, { seed: 1, history: 'none' }));
-    h2.free();
     const vecs = [];
     for (let i = 0; i < n; i++) vecs.push(new Vector3(pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]));
-    const [three, th] = time(() => new ConvexHull().setFromPoints(vecs));
     const arr = [];
     for (let i = 0; i < n; i++) arr.push([pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]]);
-    const [qhm, qf] = time(() => quickhull(arr));
-    const nat = nativeFull(dist, n);
+    // best of `rounds` interleaved runs of each
+    let [full, none, three, qhm, nat, far] = [Infinity, Infinity, Infinity, Infinity, Infinity, Infinity];
+    let faces = 0;
+    let threeFaces = 0;
+    let qhFaces = 0;
+    for (let r = 0; r < rounds; r++) {
+      const [tf, h] = time(() => buildHull(pts, { seed: 1, history: 'full' }));
+      full = Math.min(full, tf);
+      faces = h.snapshot(h.length - 1).faceCount;
+      h.free();
+      const [tn, h2] = time(() => buildHull(pts, { seed: 1, history: 'none' }));
+      none = Math.min(none, tn);
+      h2.free();
+      const [tr, h3] = time(() => buildHull(pts, { seed: 1, history: 'full', light: 'furthest' }));
+      far = Math.min(far, tr);
+      h3.free();
+      const [tt, th] = time(() => new ConvexHull().setFromPoints(vecs));
+      three = Math.min(three, tt);
+      threeFaces = th.faces.length;
+      const [tq, qf] = time(() => quickhull(arr));
+      qhm = Math.min(qhm, tq);
+      qhFaces = qf.length;
+      nat = Math.min(nat, nativeFull(dist, n));
+    }
     console.log(
-      `| ${dist} | ${n} | ${fmt(full)} | ${fmt(none)} | ${fmt(nat)} | ${fmt(three)} | ${fmt(qhm)} | ${ratio(three, full)} | ${ratio(qhm, full)} | ${ratio(full, nat)} |`,
+      `| ${dist} | ${n} | ${fmt(full)} | ${fmt(none)} | ${fmt(far)} | ${fmt(nat)} | ${fmt(three)} | ${fmt(qhm)} | ${ratio(three, full)} | ${ratio(qhm, full)} | ${ratio(three, far)} | ${ratio(full, nat)} |`,
     );
-    if (Math.abs(th.faces.length - faces) > faces * 0.02 || Math.abs(qf.length - faces) > faces * 0.02) {
-      console.log(`  (face counts: ptri ${faces}, three.js ${th.faces.length}, quickhull3d ${qf.length})`);
+    if (Math.abs(threeFaces - faces) > faces * 0.02 || Math.abs(qhFaces - faces) > faces * 0.02) {
+      console.log(`  (face counts: ptri ${faces}, three.js ${threeFaces}, quickhull3d ${qhFaces})`);
     }
   }
 }
