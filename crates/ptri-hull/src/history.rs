@@ -274,9 +274,6 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
     let t = t.map(|i| to_internal[i as usize]);
     let perm = Arc::new(Perm { to_input, to_internal });
     let before = kernel::counts();
-    if std::env::var_os("PTRI_PHASES").is_some() {
-        eprintln!("morton+perm {:.1} ms", started.ms());
-    }
     let (faces, center) = tetrahedron(&points, t)?;
     let (lists, discarded) = engine::assign_initial(&points, &faces, &center, &t);
     let mut surface = Surface::default();
@@ -286,9 +283,6 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
         surface.set_face(k as u32, &l);
     }
     surface.freeze();
-    if std::env::var_os("PTRI_PHASES").is_some() {
-        eprintln!("initial {:.1} ms", started.ms());
-    }
     let after = kernel::counts();
     let mut init = HullStats {
         plane_side_tests: after.0 - before.0,
@@ -588,19 +582,6 @@ impl Construction {
             self.advance(usize::MAX)?;
         }
         self.surface.freeze();
-        if std::env::var_os("PTRI_PHASES").is_some() {
-            let (nodes, lists) = self.surface.store.bytes_apart();
-            let steps = self.records.len().max(1);
-            eprintln!(
-                "per step: nodes {} lists {} faces {} points {} records {} rec_buf {}",
-                nodes / steps,
-                lists / steps,
-                self.surface.faces.bytes() / steps,
-                self.surface.points.bytes() / steps,
-                self.records.len() * std::mem::size_of::<LeanRecord>() / steps,
-                self.rec_buf.len() * 4 / steps
-            );
-        }
         self.records.shrink_to_fit();
         self.rec_buf.shrink_to_fit();
         self.kept.shrink_to_fit();
