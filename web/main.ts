@@ -409,8 +409,19 @@ function randomPoints(dist: string, n: number, seed: number, scale: number): Flo
       z = 2 * rnd() - 1;
       r2 = x * x + y * y + z * z;
     } while (r2 > 1 || r2 < 1e-9);
-    const r = Math.sqrt(r2);
-    const k = dist === 'on-sphere' ? scale / r : dist === 'bord-heavy' ? (scale * (1 - (1 - r) ** 3)) / r : scale;
+    // the paper's shapes (crates/ptri-hull/src/dist.rs), at the explorer's scale
+    if (dist === 'bord-heavy') {
+      out.set([x * scale, y * scale, r2 * scale], 3 * i);
+      continue;
+    }
+    if (dist === 'eq-heavy' || dist === 'pol-heavy') {
+      const r = Math.sqrt(r2);
+      [x, y, z] = [x / r, y / r, z / r];
+      if (dist === 'eq-heavy') [x, y] = [100 * x, 100 * y];
+      else z = 100 * z;
+    }
+    const r = Math.sqrt(x * x + y * y + z * z);
+    const k = dist === 'in-ball' ? scale : scale / r;
     out.set([x * k, y * k, z * k], 3 * i);
   }
   return out;
