@@ -288,9 +288,11 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
              (the paper: ≈30× and ≈10×). Counts are those of the reference engine on the red-black tree (the \
              paper's dictionary; a key comparison is a tree node or association-list entry visited) with the \
              paper's random light source; the fast engine takes the same steps and the same plane-side tests. \
-             Where our absolute ratio differs from the paper's, the flop convention is the likely reason: we \
-             charge 32 flops per plane-side test (the filtered `orient3d`'s fast path), the paper does not \
-             state its figure.",
+             The relative drops match the paper's; our absolute ratio on the sphere (≈8 rather than ≈1) has \
+             two likely reasons the paper does not let us check: we charge 32 flops per plane-side test (the \
+             filtered `orient3d`'s fast path; the paper does not state its figure), and our tests per point \
+             (≈117 on OnSphere: ray association, two tests per pushed point, one at the horizon) may exceed \
+             its implementation's, which it does not report.",
             Distribution::ALL
                 .iter()
                 .map(|d| format!(
