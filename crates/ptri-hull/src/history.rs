@@ -24,6 +24,48 @@ use std::collections::HashMap;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
+/// The versions a history keeps: every `every`-th step's (dense, from `first`), and the last one.
+#[derive(Default)]
+struct Kept {
+    every: usize,
+    first: usize,
+    versions: Vec<Version>,
+    last: Option<(usize, Version)>,
+}
+
+impl Kept {
+    fn new(retention: Retention, start: usize) -> Kept {
+        let every = match retention {
+            Retention::None => 0,
+            Retention::Every(k) => k.max(1),
+        };
+        let first = if every == 0 { usize::MAX } else { (start / every + 1) * every };
+        Kept { every, first, versions: Vec::new(), last: None }
+    }
+
+    /// The version kept at `step`, if any.
+    fn get(&self, step: usize) -> Option<Version> {
+        if let Some((s, v)) = self.last
+            && s == step
+        {
+            return Some(v);
+        }
+        if self.every == 0 || step < self.first || !step.is_multiple_of(self.every) {
+            return None;
+        }
+        self.versions.get((step - self.first) / self.every).copied()
+    }
+
+    /// The nearest kept version before `step` (not the last one), with its step.
+    fn before(&self, step: usize) -> Option<(usize, Version)> {
+        if self.every == 0 || step <= self.first {
+            return None;
+        }
+        let j = (step - 1) / self.every * self.every;
+        self.versions.get((j - self.first) / self.every).map(|&v| (j, v))
+    }
+}
+
 struct Inner {
     id: u32,
     parent: Option<(History, usize)>,
@@ -37,7 +79,7 @@ struct Inner {
     surface: Arc<Surface>,
     records: Vec<LeanRecord>,
     rec_buf: Vec<u32>,
-    kept: Vec<Option<Version>>,
+    kept: Kept,
     retention: Retention,
     light: Light,
     seed: u64,
@@ -336,7 +378,7 @@ pub struct Construction {
     scratch: Scratch,
     records: Vec<LeanRecord>,
     rec_buf: Vec<u32>,
-    kept: Vec<Option<Version>>,
+    kept: Kept,
     per_step: Vec<StepCounters>,
     cumulative: StepCounters,
     done: bool,
@@ -381,7 +423,7 @@ impl Construction {
             scratch: Scratch::default(),
             records: Vec::new(),
             rec_buf: Vec::new(),
-            kept: Vec::new(),
+            kept: Kept::new(retention, start),
             per_step: Vec::new(),
             cumulative: StepCounters::default(),
             done: false,
@@ -467,11 +509,11 @@ impl Construction {
         while taken < max_steps {
             let Some((p, f0, id0)) = self.pick() else {
                 self.done = true;
-                if let Some(last) = self.kept.last_mut()
-                    && last.is_none()
-                {
+                let last = self.start + self.records.len();
+                if !self.records.is_empty() && self.kept.get(last).is_none() {
+                    // the final version is always kept
                     self.surface.freeze();
-                    *last = Some(self.ver);
+                    self.kept.last = Some((last, self.ver));
                 }
                 break;
             };
@@ -512,8 +554,8 @@ impl Construction {
             let keep = self.retention.keeps(step);
             if keep {
                 self.surface.freeze();
+                self.kept.versions.push(self.ver);
             }
-            self.kept.push(keep.then_some(self.ver));
             self.cumulative.plane_side_tests += kernel::counts().0 - t0;
             self.cumulative.dict_ops += ops;
             self.per_step.push(self.cumulative);
@@ -584,7 +626,7 @@ impl Construction {
         self.surface.freeze();
         self.records.shrink_to_fit();
         self.rec_buf.shrink_to_fit();
-        self.kept.shrink_to_fit();
+        self.kept.versions.shrink_to_fit();
         self.per_step.shrink_to_fit();
         Ok(History {
             inner: Arc::new(Inner {
@@ -751,16 +793,15 @@ impl History {
             return Ok(make(Arc::clone(&inner.surface), inner.base));
         }
         let i = step - inner.start - 1;
-        if let Some(v) = inner.kept[i] {
+        if let Some(v) = inner.kept.get(step) {
             return Ok(make(Arc::clone(&inner.surface), v));
         }
         // replay from the nearest kept version before it, on a fork of the arenas
-        let from = (0..i).rev().find(|&j| inner.kept[j].is_some());
-        let mut ver = from.and_then(|j| inner.kept[j]).unwrap_or(inner.base);
+        let (from, mut ver) = inner.kept.before(step).unwrap_or((inner.start, inner.base));
         let mut surface = inner.surface.fork();
         let mut scratch = Scratch::default();
         let mut buf = Vec::new();
-        for r in &inner.records[from.map_or(0, |j| j + 1)..=i] {
+        for r in &inner.records[from - inner.start..=i] {
             let (_, id0) = surface
                 .store
                 .find_edge(&ver, r.first_face[0], r.first_face[1])
