@@ -39,7 +39,7 @@ impl Kept {
             Retention::None => 0,
             Retention::Every(k) => k.max(1),
         };
-        let first = if every == 0 { usize::MAX } else { (start / every + 1) * every };
+        let first = start.checked_div(every).map_or(usize::MAX, |q| (q + 1) * every);
         Kept { every, first, versions: Vec::new(), last: None }
     }
 
