@@ -689,32 +689,6 @@ fn reference_order(
     }
 }
 
-/// The face through which the ray from `c` through `q` leaves the hull (as the reference's
-/// `locate`: a walk from the first face in map order, then a scan).
-pub(crate) fn locate(s: &Surface, ver: &Version, pts: &[Point], c: &Point, q: &Point) -> Result<[u32; 3], HullError> {
-    let at = |i: u32| &pts[i as usize];
-    let mut tris = Vec::with_capacity(ver.triangles());
-    s.store.for_each_triangle(ver, &mut |t, _| tris.push(t));
-    let mut f = *tris.first().ok_or_else(|| HullError::Internal("empty hull".into()))?;
-    let mut rng = crate::dist::SplitMix64::new(u64::from(f[0]) ^ 0x5eed);
-    for _ in 0..4 * tris.len() + 16 {
-        let bad: Vec<usize> = (0..3).filter(|&k| orient(c, at(f[k]), at(f[(k + 1) % 3]), q) < 0).collect();
-        if bad.is_empty() {
-            return Ok(f);
-        }
-        let k = bad[rng.below(bad.len())];
-        let (a, b) = (f[k], f[(k + 1) % 3]);
-        let (w, _) = s.store.find_edge(ver, b, a).ok_or_else(|| HullError::Internal("open hull".into()))?;
-        f = [b, a, w];
-    }
-    for f in tris {
-        if (0..3).all(|k| orient(c, at(f[k]), at(f[(k + 1) % 3]), q) >= 0) {
-            return Ok(f);
-        }
-    }
-    Err(HullError::Internal("no face contains the ray".into()))
-}
-
 /// [`crate::build::assign_initial`] with the planes of the tetrahedron computed once.
 pub(crate) fn assign_initial(pts: &[Point], faces: &[[u32; 3]; 4], c: &Point, skip: &[u32; 4]) -> ([Vec<u32>; 4], u64) {
     let mut lists: [Vec<u32>; 4] = Default::default();

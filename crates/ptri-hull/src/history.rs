@@ -9,10 +9,10 @@
 use crate::build::{Degenerate, StepRecord, initial_simplex, tetrahedron, validate};
 use crate::dist::SplitMix64;
 use crate::engine::{self, LeanRecord, Scratch, Surface};
-use crate::kernel::{self, orient};
+use crate::kernel;
 use crate::reference::{
-    BuildOptions, Clock, Diff, Edit, Frame, HullStats, Light, NEXT_FUTURE_ID, Perm, PointState, Retention,
-    StepCounters, canon, map_record, morton_order,
+    BuildOptions, Clock, Diff, Edit, EditPlan, FaceIndex, Frame, HullStats, Light, NEXT_FUTURE_ID, Perm, PointState,
+    Retention, StepCounters, canon, edited_lists, locate_in, map_record, morton_order, plan_edit,
 };
 use crate::{HullComplex, HullError, Point};
 use ptri_complex::backend::Trie;
@@ -372,9 +372,8 @@ pub struct Construction {
     ver: Version,
     next_face: u32,
     rng: SplitMix64,
-    /// Faces that have points: (id, face, points run).
-    nonempty: Vec<(u32, [u32; 3], u32)>,
-    slot: Vec<u32>,
+    /// Faces that have points, with their points runs.
+    nonempty: FaceIndex<u32>,
     scratch: Scratch,
     records: Vec<LeanRecord>,
     rec_buf: Vec<u32>,
@@ -383,8 +382,6 @@ pub struct Construction {
     cumulative: StepCounters,
     done: bool,
 }
-
-const NO_SLOT: u32 = u32::MAX;
 
 impl Construction {
     #[allow(clippy::too_many_arguments)]
@@ -418,8 +415,7 @@ impl Construction {
             ver: base,
             next_face,
             rng: SplitMix64::new(seed),
-            nonempty: Vec::new(),
-            slot: Vec::new(),
+            nonempty: FaceIndex::default(),
             scratch: Scratch::default(),
             records: Vec::new(),
             rec_buf: Vec::new(),
@@ -433,41 +429,15 @@ impl Construction {
         for (f, id) in faces {
             let run = c.surface.face_run(id);
             if run != NIL {
-                c.index(f, id, run);
+                c.nonempty.insert(id, f, run);
             }
         }
         c
     }
 
-    fn index(&mut self, f: [u32; 3], id: u32, run: u32) {
-        let i = id as usize;
-        if i >= self.slot.len() {
-            self.slot.resize((i + 1).max(self.slot.len() * 2), NO_SLOT);
-        }
-        self.slot[i] = self.nonempty.len() as u32;
-        self.nonempty.push((id, f, run));
-    }
-
-    fn unindex(&mut self, id: u32) {
-        let Some(&s) = self.slot.get(id as usize) else {
-            return;
-        };
-        if s == NO_SLOT {
-            return;
-        }
-        self.nonempty.swap_remove(s as usize);
-        if let Some(&(moved, _, _)) = self.nonempty.get(s as usize) {
-            self.slot[moved as usize] = s;
-        }
-        self.slot[id as usize] = NO_SLOT;
-    }
-
     /// A random face that has points, and a random point of it.
     fn pick(&mut self) -> Option<(u32, [u32; 3], u32)> {
-        if self.nonempty.is_empty() {
-            return None;
-        }
-        let (id, f, run) = self.nonempty[self.rng.below(self.nonempty.len())];
+        let &(id, f, run) = self.nonempty.random(&mut self.rng)?;
         let pts = self.surface.points.get(run);
         let q = match self.light {
             Light::Random => pts[self.rng.below(pts.len())],
@@ -533,11 +503,11 @@ impl Construction {
             self.next_face += rec.horizon;
             for k in 0..self.scratch.removed_with_points.len() {
                 let id = self.scratch.removed_with_points[k];
-                self.unindex(id);
+                self.nonempty.remove(id);
             }
             for k in 0..self.scratch.added_with_points.len() {
                 let (f, id, run) = self.scratch.added_with_points[k];
-                self.index(f, id, run);
+                self.nonempty.insert(id, f, run);
             }
             let st = &mut self.stats;
             st.steps += 1;
@@ -585,7 +555,7 @@ impl Construction {
     /// Points still pending (not yet on the hull or discarded).
     #[must_use]
     pub fn pending_count(&self) -> usize {
-        self.nonempty.iter().map(|&(_, _, run)| self.surface.points.get(run).len()).sum()
+        self.nonempty.entries.iter().map(|&(_, _, run)| self.surface.points.get(run).len()).sum()
     }
 
     /// What step `step` did, in input indices, for a step this construction has made.
@@ -881,75 +851,29 @@ impl History {
     /// As [`fork`](Self::fork).
     pub fn fork_start(&self, step: usize, edit: &Edit) -> Result<Construction, HullError> {
         let snap = self.snapshot(step)?;
-        let base = &snap.frame;
-        let old_n = base.input_points.len();
-        let perm = base.perm.extended(edit.add_points.len());
-        let mut input_points: Vec<Point> = base.input_points.to_vec();
-        let mut points: Vec<Point> = base.points.to_vec();
-        for &(i, p) in &edit.move_points {
-            if (i as usize) < old_n {
-                input_points[i as usize] = p;
-                points[perm.to_internal[i as usize] as usize] = p;
-            }
-        }
-        input_points.extend_from_slice(&edit.add_points);
-        points.extend_from_slice(&edit.add_points);
-        validate(&input_points)?;
-        let states = snap.internal_states();
-        let internal = |i: u32| if (i as usize) < old_n { perm.internal(i) } else { None };
-        let state_of = |i: u32| internal(i).and_then(|k| states.get(k as usize).copied());
-        let mut drop: Vec<u32> = Vec::new();
-        for &i in edit.remove_points.iter().chain(edit.move_points.iter().map(|(i, _)| i)) {
-            match state_of(i) {
-                Some(PointState::Pending(_)) => drop.extend(internal(i)),
-                Some(s) => return Err(HullError::NotPending { index: i as usize, state: s.name() }),
-                None => return Err(HullError::NotPending { index: i as usize, state: "not a point" }),
-            }
-        }
-        let insert: Vec<u32> = edit
-            .move_points
-            .iter()
-            .filter_map(|(i, _)| internal(*i))
-            .chain((old_n..points.len()).map(|i| i as u32))
-            .collect();
-        let points: Arc<[Point]> = points.into();
-        let mut removed: Vec<u32> = base.removed.to_vec();
-        removed.extend(edit.remove_points.iter().filter_map(|&i| internal(i)));
-        removed.sort_unstable();
-        removed.dedup();
-        let frame = Frame {
-            points: Arc::clone(&points),
-            input_points: input_points.into(),
-            perm: Arc::new(perm),
-            removed: removed.into(),
-            center: base.center,
-        };
-        let center = base.center;
+        let EditPlan { frame, states, drop, insert } = plan_edit(&snap.frame, snap.internal_states(), edit)?;
+        let points = Arc::clone(&frame.points);
+        let center = frame.center;
         let before = kernel::counts();
         let mut surface = snap.surface.fork();
         let mut ver = snap.version;
         let mut next_face = self.next_face_after(step)?;
-        let face_points = |surface: &Surface, ver: &Version, f: [u32; 3]| -> Vec<u32> {
-            surface.store.find_edge(ver, f[0], f[1]).map(|(_, id)| surface.face_points(id).to_vec()).unwrap_or_default()
-        };
-        let mut lists: HashMap<[u32; 3], Vec<u32>> = HashMap::new();
-        for &i in &drop {
-            if let Some(PointState::Pending(f)) = states.get(i as usize).copied() {
-                lists.entry(canon(f)).or_insert_with(|| face_points(&surface, &ver, f)).retain(|&q| q != i);
-            }
-        }
-        let mut discarded = 0;
-        for &q in &insert {
-            let f = engine::locate(&surface, &ver, &points, &center, &points[q as usize])?;
-            let at = |i: u32| &points[i as usize];
-            if orient(at(f[0]), at(f[1]), at(f[2]), at(q)) > 0 {
-                lists.entry(canon(f)).or_insert_with(|| face_points(&surface, &ver, f)).push(q);
-            } else {
-                discarded += 1;
-            }
-        }
-        let mut changed: Vec<_> = lists.into_iter().collect();
-        changed.sort_unstable_by_key(|(f, _)| *f);
+        let mut tris = Vec::with_capacity(ver.triangles());
+        surface.store.for_each_triangle(&ver, &mut |t, _| tris.push(t));
+        let (changed, discarded) = edited_lists(
+            &points,
+            &states,
+            &drop,
+            &insert,
+            |f| {
+                surface
+                    .store
+                    .find_edge(&ver, f[0], f[1])
+                    .map(|(_, id)| surface.face_points(id).to_vec())
+                    .unwrap_or_default()
+            },
+            |q| locate_in(&tris, |a, b| surface.store.find_edge(&ver, a, b).map(|(w, _)| w), &points, &center, q),
+        )?;
         let mut dict_ops = 0;
         for (f, l) in changed {
             // a face whose list changes gets a new id, so no two versions disagree on an id

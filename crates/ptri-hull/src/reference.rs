@@ -725,10 +725,10 @@ impl<B: Backend> Construction<B> {
             let out = apply_step(&mut b.complex, &points, &center, p, f0, b.next_face, Some(d0), &mut b.scratch)?;
             b.next_face += out.record.added.len() as u32;
             for id in &out.removed_ids {
-                b.unindex(*id);
+                b.nonempty.remove(*id);
             }
             for (f, d) in out.added_with_points {
-                b.index(f, d);
+                b.nonempty.insert(d.id, f, d);
             }
             let st = &mut self.stats;
             st.steps += 1;
@@ -770,7 +770,7 @@ impl<B: Backend> Construction<B> {
     /// Points still pending (not yet on the hull or discarded).
     #[must_use]
     pub fn pending_count(&self) -> usize {
-        self.builder.nonempty.iter().map(|(_, _, d)| d.points().len()).sum()
+        self.builder.nonempty.entries.iter().map(|(_, _, d)| d.points().len()).sum()
     }
 
     /// What step `step` did, in input indices, for a step this construction has made.
@@ -830,17 +830,60 @@ impl<B: Backend> Construction<B> {
     }
 }
 
+/// The faces that have points, for picking one at random: entries `(face id, face, data)` in a
+/// vector, and each id's slot in it, so a face leaves in O(1) (by swap-remove). Both engines pick
+/// from it in the same order.
+pub(crate) struct FaceIndex<D> {
+    pub(crate) entries: Vec<(u32, [u32; 3], D)>,
+    slot: Vec<u32>,
+}
+
+const NO_SLOT: u32 = u32::MAX;
+
+impl<D> Default for FaceIndex<D> {
+    fn default() -> Self {
+        FaceIndex { entries: Vec::new(), slot: Vec::new() }
+    }
+}
+
+impl<D> FaceIndex<D> {
+    pub(crate) fn insert(&mut self, id: u32, f: [u32; 3], d: D) {
+        let i = id as usize;
+        if i >= self.slot.len() {
+            self.slot.resize((i + 1).max(self.slot.len() * 2), NO_SLOT);
+        }
+        self.slot[i] = self.entries.len() as u32;
+        self.entries.push((id, f, d));
+    }
+
+    pub(crate) fn remove(&mut self, id: u32) {
+        let Some(&s) = self.slot.get(id as usize) else {
+            return;
+        };
+        if s == NO_SLOT {
+            return;
+        }
+        self.entries.swap_remove(s as usize);
+        if let Some(&(moved, _, _)) = self.entries.get(s as usize) {
+            self.slot[moved as usize] = s;
+        }
+        self.slot[id as usize] = NO_SLOT;
+    }
+
+    /// A uniformly random entry.
+    pub(crate) fn random(&self, rng: &mut SplitMix64) -> Option<&(u32, [u32; 3], D)> {
+        if self.entries.is_empty() { None } else { self.entries.get(rng.below(self.entries.len())) }
+    }
+}
+
 /// The forward build: the working complex and the index of faces that have points.
 struct Builder<B: Backend> {
     complex: HullComplex<B>,
     next_face: u32,
     rng: SplitMix64,
-    nonempty: Vec<(u32, [u32; 3], FaceData)>,
-    slot: Vec<u32>,
+    nonempty: FaceIndex<FaceData>,
     scratch: Scratch,
 }
-
-const NO_SLOT: u32 = u32::MAX;
 
 impl<B: Backend> Builder<B> {
     fn new(complex: HullComplex<B>, next_face: u32, seed: u64) -> Self {
@@ -848,8 +891,7 @@ impl<B: Backend> Builder<B> {
             complex,
             next_face,
             rng: SplitMix64::new(seed),
-            nonempty: Vec::new(),
-            slot: Vec::new(),
+            nonempty: FaceIndex::default(),
             scratch: Scratch::default(),
         };
         let faces: Vec<([u32; 3], FaceData)> = b
@@ -863,40 +905,14 @@ impl<B: Backend> Builder<B> {
             })
             .collect();
         for (f, d) in faces {
-            b.index(f, d);
+            b.nonempty.insert(d.id, f, d);
         }
         b
     }
 
-    fn index(&mut self, f: [u32; 3], d: FaceData) {
-        let i = d.id as usize;
-        if i >= self.slot.len() {
-            self.slot.resize((i + 1).max(self.slot.len() * 2), NO_SLOT);
-        }
-        self.slot[i] = self.nonempty.len() as u32;
-        self.nonempty.push((d.id, f, d));
-    }
-
-    fn unindex(&mut self, id: u32) {
-        let Some(&s) = self.slot.get(id as usize) else {
-            return;
-        };
-        if s == NO_SLOT {
-            return;
-        }
-        self.nonempty.swap_remove(s as usize);
-        if let Some(&(moved, _, _)) = self.nonempty.get(s as usize) {
-            self.slot[moved as usize] = s;
-        }
-        self.slot[id as usize] = NO_SLOT;
-    }
-
     /// A random face that has points, and a random point of it (and the face's data).
     fn pick(&mut self) -> Option<(u32, [u32; 3], FaceData)> {
-        if self.nonempty.is_empty() {
-            return None;
-        }
-        let (_, f, d) = &self.nonempty[self.rng.below(self.nonempty.len())];
+        let (_, f, d) = self.nonempty.random(&mut self.rng)?;
         let pts = d.points();
         Some((pts[self.rng.below(pts.len())], *f, d.clone()))
     }
@@ -1104,75 +1120,23 @@ impl<B: Backend> History<B> {
     /// As [`fork`](Self::fork).
     pub fn fork_start(&self, step: usize, edit: &Edit) -> Result<Construction<B>, HullError> {
         let snap = self.snapshot(step)?;
-        let base = &snap.frame;
-        let old_n = base.input_points.len();
-        let perm = base.perm.extended(edit.add_points.len());
-        // both numberings of the edited points; edit indices are input indices
-        let mut input_points: Vec<Point> = base.input_points.to_vec();
-        let mut points: Vec<Point> = base.points.to_vec();
-        for &(i, p) in &edit.move_points {
-            if (i as usize) < old_n {
-                input_points[i as usize] = p;
-                points[perm.to_internal[i as usize] as usize] = p;
-            }
-        }
-        input_points.extend_from_slice(&edit.add_points);
-        points.extend_from_slice(&edit.add_points);
-        validate(&input_points)?;
-        let states = snap.internal_states();
-        let internal = |i: u32| if (i as usize) < old_n { perm.internal(i) } else { None };
-        let state_of = |i: u32| internal(i).and_then(|k| states.get(k as usize).copied());
-        let mut drop: Vec<u32> = Vec::new();
-        for &i in edit.remove_points.iter().chain(edit.move_points.iter().map(|(i, _)| i)) {
-            match state_of(i) {
-                Some(PointState::Pending(_)) => drop.extend(internal(i)),
-                Some(s) => return Err(HullError::NotPending { index: i as usize, state: s.name() }),
-                None => return Err(HullError::NotPending { index: i as usize, state: "not a point" }),
-            }
-        }
-        let insert: Vec<u32> = edit
-            .move_points
-            .iter()
-            .filter_map(|(i, _)| internal(*i))
-            .chain((old_n..points.len()).map(|i| i as u32))
-            .collect();
-        let points: Arc<[Point]> = points.into();
-        let mut removed: Vec<u32> = base.removed.to_vec();
-        removed.extend(edit.remove_points.iter().filter_map(|&i| internal(i)));
-        removed.sort_unstable();
-        removed.dedup();
-        let frame = Frame {
-            points: Arc::clone(&points),
-            input_points: input_points.into(),
-            perm: Arc::new(perm),
-            removed: removed.into(),
-            center: base.center,
-        };
-        let center = base.center;
-        let states = &states;
+        let EditPlan { frame, states, drop, insert } = plan_edit(&snap.frame, snap.internal_states(), edit)?;
+        let points = Arc::clone(&frame.points);
+        let center = frame.center;
         let before = kernel::counts();
         let (made, cmp) = counters::measure(|| -> Result<_, HullError> {
             let mut complex = snap.complex.clone();
             let mut next_face = self.next_face_after(step)?;
-            // new point lists of the faces that change
-            let mut lists: HashMap<[u32; 3], Vec<u32>> = HashMap::new();
-            for &i in &drop {
-                if let Some(PointState::Pending(f)) = states.get(i as usize).copied() {
-                    lists.entry(canon(f)).or_insert_with(|| face_points(&complex, f)).retain(|&q| q != i);
-                }
-            }
-            let mut discarded = 0;
-            for &q in &insert {
-                let f = locate(&complex, &points, &center, &points[q as usize])?;
-                let at = |i: u32| &points[i as usize];
-                if orient(at(f[0]), at(f[1]), at(f[2]), at(q)) > 0 {
-                    lists.entry(canon(f)).or_insert_with(|| face_points(&complex, f)).push(q);
-                } else {
-                    discarded += 1;
-                }
-            }
-            let mut changed: Vec<_> = lists.into_iter().collect();
-            changed.sort_unstable_by_key(|(f, _)| *f);
+            let tris = triangles(&complex)?;
+            let third = |a: u32, b: u32| complex.find_edge(Vertex::from_id(a), Vertex::from_id(b)).map(|(w, _)| w.id());
+            let (changed, discarded) = edited_lists(
+                &points,
+                &states,
+                &drop,
+                &insert,
+                |f| face_points(&complex, f),
+                |q| locate_in(&tris, third, &points, &center, q),
+            )?;
             for (f, l) in changed {
                 // a face whose list changes gets a new id, so no two versions disagree on an id
                 let data = FaceData { id: next_face, points: (!l.is_empty()).then(|| Arc::from(l)) };
@@ -1278,12 +1242,31 @@ fn face_points<B: Backend>(c: &HullComplex<B>, f: [u32; 3]) -> Vec<u32> {
 
 /// The face through which the ray from `c` through `q` leaves the hull: a walk across the faces
 /// (each step towards the ray's side), falling back to a scan of all faces.
-fn locate<B: Backend>(complex: &HullComplex<B>, pts: &[Point], c: &Point, q: &Point) -> Result<[u32; 3], HullError> {
+/// The faces of `complex` in map order.
+fn triangles<B: Backend>(complex: &HullComplex<B>) -> Result<Vec<[u32; 3]>, HullError> {
+    Ok(complex
+        .simplices(2)
+        .map_err(|e| HullError::Internal(e.to_string()))?
+        .iter()
+        .map(|t| {
+            let v = t.vertices();
+            [v[0].id(), v[1].id(), v[2].id()]
+        })
+        .collect())
+}
+
+/// The face of `tris` (a closed hull, in map order) through which the ray from `c` through `q`
+/// leaves: a walk from the first face, each step across an edge that the ray is beyond (chosen at
+/// random among them), then a scan. `third(a, b)` is the third vertex of the face on edge `(a, b)`.
+pub(crate) fn locate_in(
+    tris: &[[u32; 3]],
+    third: impl Fn(u32, u32) -> Option<u32>,
+    pts: &[Point],
+    c: &Point,
+    q: &Point,
+) -> Result<[u32; 3], HullError> {
     let at = |i: u32| &pts[i as usize];
-    let tris = complex.simplices(2).map_err(|e| HullError::Internal(e.to_string()))?;
-    let first = tris.first().ok_or_else(|| HullError::Internal("empty hull".into()))?;
-    let v = first.vertices();
-    let mut f = [v[0].id(), v[1].id(), v[2].id()];
+    let mut f = *tris.first().ok_or_else(|| HullError::Internal("empty hull".into()))?;
     let mut rng = SplitMix64::new(u64::from(f[0]) ^ 0x5eed);
     for _ in 0..4 * tris.len() + 16 {
         let bad: Vec<usize> = (0..3).filter(|&k| orient(c, at(f[k]), at(f[(k + 1) % 3]), q) < 0).collect();
@@ -1292,17 +1275,102 @@ fn locate<B: Backend>(complex: &HullComplex<B>, pts: &[Point], c: &Point, q: &Po
         }
         let k = bad[rng.below(bad.len())];
         let (a, b) = (f[k], f[(k + 1) % 3]);
-        let (w, _) = complex
-            .find_edge(Vertex::from_id(b), Vertex::from_id(a))
-            .ok_or_else(|| HullError::Internal("open hull".into()))?;
-        f = [b, a, w.id()];
+        let w = third(b, a).ok_or_else(|| HullError::Internal("open hull".into()))?;
+        f = [b, a, w];
     }
-    for t in tris {
-        let v = t.vertices();
-        let f = [v[0].id(), v[1].id(), v[2].id()];
-        if (0..3).all(|k| orient(c, at(f[k]), at(f[(k + 1) % 3]), q) >= 0) {
-            return Ok(f);
+    tris.iter()
+        .copied()
+        .find(|f| (0..3).all(|k| orient(c, at(f[k]), at(f[(k + 1) % 3]), q) >= 0))
+        .ok_or_else(|| HullError::Internal("no face contains the ray".into()))
+}
+
+/// An edit of the pending points, checked and laid out: the future's points in both numberings,
+/// the states of the old points at the fork step, the pending points to drop from their faces and
+/// the points to insert (moved and added ones), internal indices.
+pub(crate) struct EditPlan {
+    pub(crate) frame: Frame,
+    pub(crate) states: Vec<PointState>,
+    pub(crate) drop: Vec<u32>,
+    pub(crate) insert: Vec<u32>,
+}
+
+/// [`EditPlan`] for `edit` applied to the points of `base` whose states are `states`.
+pub(crate) fn plan_edit(base: &Frame, states: Vec<PointState>, edit: &Edit) -> Result<EditPlan, HullError> {
+    let old_n = base.input_points.len();
+    let perm = base.perm.extended(edit.add_points.len());
+    // both numberings of the edited points; edit indices are input indices
+    let mut input_points: Vec<Point> = base.input_points.to_vec();
+    let mut points: Vec<Point> = base.points.to_vec();
+    for &(i, p) in &edit.move_points {
+        if (i as usize) < old_n {
+            input_points[i as usize] = p;
+            points[perm.to_internal[i as usize] as usize] = p;
         }
     }
-    Err(HullError::Internal("no face contains the ray".into()))
+    input_points.extend_from_slice(&edit.add_points);
+    points.extend_from_slice(&edit.add_points);
+    validate(&input_points)?;
+    let internal = |i: u32| if (i as usize) < old_n { perm.internal(i) } else { None };
+    let state_of = |i: u32| internal(i).and_then(|k| states.get(k as usize).copied());
+    let mut drop: Vec<u32> = Vec::new();
+    for &i in edit.remove_points.iter().chain(edit.move_points.iter().map(|(i, _)| i)) {
+        match state_of(i) {
+            Some(PointState::Pending(_)) => drop.extend(internal(i)),
+            Some(s) => return Err(HullError::NotPending { index: i as usize, state: s.name() }),
+            None => return Err(HullError::NotPending { index: i as usize, state: "not a point" }),
+        }
+    }
+    let insert: Vec<u32> = edit
+        .move_points
+        .iter()
+        .filter_map(|(i, _)| internal(*i))
+        .chain((old_n..points.len()).map(|i| i as u32))
+        .collect();
+    let mut removed: Vec<u32> = base.removed.to_vec();
+    removed.extend(edit.remove_points.iter().filter_map(|&i| internal(i)));
+    removed.sort_unstable();
+    removed.dedup();
+    let frame = Frame {
+        points: points.into(),
+        input_points: input_points.into(),
+        perm: Arc::new(perm),
+        removed: removed.into(),
+        center: base.center,
+    };
+    Ok(EditPlan { frame, states, drop, insert })
+}
+
+/// A face and its new point list.
+pub(crate) type FaceList = ([u32; 3], Vec<u32>);
+
+/// The new point lists of the faces an edit changes, sorted by face (smallest vertex first), and
+/// the number of inserted points found inside the hull. `face_points(f)` is face `f`'s list now;
+/// `locate(q)` the face `q`'s ray from the center leaves through.
+pub(crate) fn edited_lists(
+    points: &[Point],
+    states: &[PointState],
+    drop: &[u32],
+    insert: &[u32],
+    mut face_points: impl FnMut([u32; 3]) -> Vec<u32>,
+    mut locate: impl FnMut(&Point) -> Result<[u32; 3], HullError>,
+) -> Result<(Vec<FaceList>, u64), HullError> {
+    let mut lists: HashMap<[u32; 3], Vec<u32>> = HashMap::new();
+    for &i in drop {
+        if let Some(PointState::Pending(f)) = states.get(i as usize).copied() {
+            lists.entry(canon(f)).or_insert_with(|| face_points(f)).retain(|&q| q != i);
+        }
+    }
+    let mut discarded = 0;
+    let at = |i: u32| &points[i as usize];
+    for &q in insert {
+        let f = locate(at(q))?;
+        if orient(at(f[0]), at(f[1]), at(f[2]), at(q)) > 0 {
+            lists.entry(canon(f)).or_insert_with(|| face_points(f)).push(q);
+        } else {
+            discarded += 1;
+        }
+    }
+    let mut changed: Vec<_> = lists.into_iter().collect();
+    changed.sort_unstable_by_key(|(f, _)| *f);
+    Ok((changed, discarded))
 }
