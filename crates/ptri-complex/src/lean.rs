@@ -342,11 +342,6 @@ impl Store {
         self.nodes.bytes() + self.lists.bytes()
     }
 
-    /// Bytes of trie nodes and of list runs, apart.
-    #[must_use]
-    pub fn bytes_apart(&self) -> (usize, usize) {
-        (self.nodes.bytes(), self.lists.bytes())
-    }
 
     /// The list run of vertex `a` in `v` (`NIL` if `a` is not a vertex).
     #[inline]
