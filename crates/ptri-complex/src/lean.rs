@@ -342,7 +342,6 @@ impl Store {
         self.nodes.bytes() + self.lists.bytes()
     }
 
-
     /// The list run of vertex `a` in `v` (`NIL` if `a` is not a vertex).
     #[inline]
     #[must_use]
