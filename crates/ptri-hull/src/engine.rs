@@ -194,7 +194,7 @@ enum Chooser {
 }
 
 impl Chooser {
-    fn new(v: [&Point; 3], dir: [i8; 3], c: &Point, p: &Point, t: &mut u64) -> Chooser {
+    fn new(v: [&Point; 3], dir: [i8; 3], c: &Point, p: &Point, ext: &Point, t: &mut u64) -> Chooser {
         let outs = [dir[0] > 0, dir[1] > 0, dir[2] > 0];
         match outs.iter().filter(|&&o| o).count() {
             1 => Chooser::One(outs.iter().position(|&o| o).unwrap_or(0)),
@@ -202,11 +202,11 @@ impl Chooser {
                 let missing = outs.iter().position(|&o| !o).unwrap_or(0);
                 let k = (missing + 1) % 3;
                 let (x, w) = (v[k], v[(k + 1) % 3]);
-                let plane = Plane::new(c, p, w);
+                let plane = Plane::new(c, p, w, ext);
                 Chooser::Two { k, w: *w, plane, reference: push_side_plane(&plane, c, p, w, x, t) }
             }
             _ => {
-                let planes = [Plane::new(c, p, v[0]), Plane::new(c, p, v[1]), Plane::new(c, p, v[2])];
+                let planes = [Plane::new(c, p, v[0], ext), Plane::new(c, p, v[1], ext), Plane::new(c, p, v[2], ext)];
                 Chooser::Three {
                     v: [*v[0], *v[1], *v[2]],
                     r_xy: push_side_plane(&planes[0], c, p, v[0], v[1], t),
@@ -336,6 +336,7 @@ pub(crate) fn step(
     ver: &mut Version,
     pts: &[Point],
     c: &Point,
+    ext: &Point,
     p: u32,
     f0: [u32; 3],
     id0: u32,
@@ -420,7 +421,7 @@ pub(crate) fn step(
                     .find(|e| e[0] == a)
                     .map(|e| (e[1], e[2]))
                     .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
-                side[k] = Plane::new(at(b), at(a), at(found[k].0)).side(pp);
+                side[k] = Plane::side_once(at(b), at(a), at(found[k].0), pp);
             }
         }
         for k in 0..3 {
@@ -498,12 +499,12 @@ pub(crate) fn step(
         let v = lit[i].v;
         let dir = lit[i].dir;
         let nbr = lit[i].nbr;
-        let chooser = Chooser::new([at(v[0]), at(v[1]), at(v[2])], dir, c, pp, &mut filtered);
+        let chooser = Chooser::new([at(v[0]), at(v[1]), at(v[2])], dir, c, pp, ext, &mut filtered);
         let own = s.face_points(lit[i].id);
         let incoming = std::mem::take(&mut lit[i].incoming);
         // the tent planes of this face's horizon edges, made once
         let tent_planes: [Plane; 3] = std::array::from_fn(|k| {
-            if nbr[k] == NONE { Plane::new(at(v[k]), at(v[(k + 1) % 3]), pp) } else { Plane::ZERO }
+            if nbr[k] == NONE { Plane::new(at(v[k]), at(v[(k + 1) % 3]), pp, ext) } else { Plane::ZERO }
         });
         let mut ctx = Push {
             lit: &mut *lit,
@@ -702,9 +703,10 @@ pub(crate) fn assign_initial(pts: &[Point], faces: &[[u32; 3]; 4], c: &Point, sk
         }
         None => orient(a, b, cc, q),
     };
+    let ext = kernel::extent(pts.iter().chain([c]));
     let cone: Vec<[Plane; 3]> =
-        faces.iter().map(|f| std::array::from_fn(|k| Plane::new(c, at(f[k]), at(f[(k + 1) % 3])))).collect();
-    let own: Vec<Plane> = faces.iter().map(|f| Plane::new(at(f[0]), at(f[1]), at(f[2]))).collect();
+        faces.iter().map(|f| std::array::from_fn(|k| Plane::new(c, at(f[k]), at(f[(k + 1) % 3]), &ext))).collect();
+    let own: Vec<Plane> = faces.iter().map(|f| Plane::new(at(f[0]), at(f[1]), at(f[2]), &ext)).collect();
     for (q, qq) in pts.iter().enumerate() {
         let q = q as u32;
         if skip.contains(&q) {

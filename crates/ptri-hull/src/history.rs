@@ -335,7 +335,8 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
         ..HullStats::default()
     };
     init.build_ms = started.ms();
-    let frame = Frame { points, input_points, perm, removed: Arc::from([]), center };
+    let ext = kernel::extent(points.iter().chain([&center]));
+    let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext };
     let mut c = Construction::new(
         None,
         String::from("root"),
@@ -443,7 +444,7 @@ impl Construction {
             Light::Random => pts[self.rng.below(pts.len())],
             Light::Furthest => {
                 let at = |i: u32| &self.frame.points[i as usize];
-                let plane = kernel::Plane::new(at(f[0]), at(f[1]), at(f[2]));
+                let plane = kernel::Plane::new(at(f[0]), at(f[1]), at(f[2]), &self.frame.ext);
                 let mut best = (f64::NEG_INFINITY, pts[0]);
                 for &q in pts {
                     let h = plane.height(at(q));
@@ -493,6 +494,7 @@ impl Construction {
                 &mut self.ver,
                 &points,
                 &center,
+                &self.frame.ext,
                 p,
                 f0,
                 id0,
@@ -782,6 +784,7 @@ impl History {
                 &mut ver,
                 &inner.frame.points,
                 &inner.frame.center,
+                &inner.frame.ext,
                 r.light,
                 r.first_face,
                 id0,

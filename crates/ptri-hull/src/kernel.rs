@@ -149,17 +149,38 @@ const PLANE_ERR: f64 = 4.0 * f64::EPSILON;
 /// Below this bound the products may have lost bits to underflow: always ask the exact test.
 const PLANE_TINY: f64 = 1e-250;
 
+/// The extent of a point set for [`Plane::new`]: per axis, an upper bound on `|q - a|` as
+/// computed in floating point for any two points `q`, `a` of the set (and of its bounding box):
+/// `hi - lo` rounded, which rounding's monotonicity puts above every computed difference, with
+/// a margin.
+#[must_use]
+pub fn extent<'a>(pts: impl IntoIterator<Item = &'a Point>) -> Point {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in pts {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    std::array::from_fn(|k| if hi[k] >= lo[k] { (hi[k] - lo[k]) * (1.0 + 4.0 * f64::EPSILON) } else { 0.0 })
+}
+
 /// The plane of a triangle `(a, b, c)`, kept to test many points against it: the normal
-/// `(b - a) × (c - a)` and the permanent of the determinant, each computed once in floating
-/// point. [`side`](Plane::side) is a dot product and a static error bound (the bound of the
-/// filtered stage of Shewchuk's `orient3d`, with the difference vectors taken from `a`); it
-/// answers only when the sign is certain and leaves the rest to the exact, perturbed predicates.
-/// A test checks it against exact `orient` on every call (`verify_filter`).
+/// `(b - a) × (c - a)` and a static error bound, each computed once in floating point.
+/// [`side`](Plane::side) is a dot product and a comparison; it answers only when the sign is
+/// certain and leaves the rest to the exact, perturbed predicates.
+///
+/// The bound is that of the filtered stage of Shewchuk's `orient3d` (with the difference
+/// vectors taken from `a`), `8ε Σ_k |q_k - a_k| perm_k` with `perm` the permanent of the normal,
+/// made static by putting the point set's [`extent`] in place of `|q_k - a_k|`: larger, so still
+/// sound for every `q` of the set, and one comparison instead of seven flops per test. Tests check
+/// every answer against exact `orient` (`filter_check`).
 #[derive(Copy, Clone, Debug)]
 pub struct Plane {
     a: Point,
     n: Point,
-    perm: Point,
+    bound: f64,
     #[cfg(test)]
     pts: [Point; 3],
 }
@@ -169,24 +190,27 @@ impl Plane {
     pub const ZERO: Plane = Plane {
         a: [0.0; 3],
         n: [0.0; 3],
-        perm: [0.0; 3],
+        bound: f64::INFINITY,
         #[cfg(test)]
         pts: [[0.0; 3]; 3],
     };
 
-    /// The plane of `(a, b, c)`.
+    /// The plane of `(a, b, c)`, for testing points `q` with `|q_k - a_k| <= ext_k` (see [`extent`]).
     #[inline]
     #[must_use]
-    pub fn new(a: &Point, b: &Point, c: &Point) -> Plane {
+    pub fn new(a: &Point, b: &Point, c: &Point, ext: &Point) -> Plane {
         let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
         let (yz, zy) = (u[1] * v[2], u[2] * v[1]);
         let (zx, xz) = (u[2] * v[0], u[0] * v[2]);
         let (xy, yx) = (u[0] * v[1], u[1] * v[0]);
+        let perm = [yz.abs() + zy.abs(), zx.abs() + xz.abs(), xy.abs() + yx.abs()];
+        let bound = PLANE_ERR * (ext[0] * perm[0] + ext[1] * perm[1] + ext[2] * perm[2]);
         Plane {
             a: *a,
             n: [yz - zy, zx - xz, xy - yx],
-            perm: [yz.abs() + zy.abs(), zx.abs() + xz.abs(), xy.abs() + yx.abs()],
+            // below `PLANE_TINY` the products may have lost bits to underflow: ask the exact test
+            bound: if bound > PLANE_TINY { bound } else { f64::INFINITY },
             #[cfg(test)]
             pts: [*a, *b, *c],
         }
@@ -204,12 +228,10 @@ impl Plane {
     #[inline]
     #[must_use]
     pub fn side(&self, q: &Point) -> Option<i32> {
-        let w = [q[0] - self.a[0], q[1] - self.a[1], q[2] - self.a[2]];
-        let det = w[0] * self.n[0] + w[1] * self.n[1] + w[2] * self.n[2];
-        let bound = PLANE_ERR * (w[0].abs() * self.perm[0] + w[1].abs() * self.perm[1] + w[2].abs() * self.perm[2]);
-        let r = if det > bound && bound > PLANE_TINY {
+        let det = self.height(q);
+        let r = if det > self.bound {
             Some(1)
-        } else if det < -bound && bound > PLANE_TINY {
+        } else if det < -self.bound {
             Some(-1)
         } else {
             None
@@ -220,6 +242,13 @@ impl Plane {
         }
         r
     }
+
+    /// The sign of `orient(a, b, c, q)` through the filter for one point, when certain.
+    #[inline]
+    #[must_use]
+    pub fn side_once(a: &Point, b: &Point, c: &Point, q: &Point) -> Option<i32> {
+        Plane::new(a, b, c, &[(q[0] - a[0]).abs(), (q[1] - a[1]).abs(), (q[2] - a[2]).abs()]).side(q)
+    }
 }
 
 /// `orient(a, b, c, d)` through the filter: the floating-point sign where certain, the exact
@@ -227,7 +256,7 @@ impl Plane {
 #[inline]
 #[must_use]
 pub fn orient_filtered(a: &Point, b: &Point, c: &Point, d: &Point) -> i32 {
-    match Plane::new(a, b, c).side(d) {
+    match Plane::side_once(a, b, c, d) {
         Some(s) => {
             charge_tests(1);
             s

@@ -288,6 +288,8 @@ pub(crate) struct Frame {
     /// Points taken out by edits (internal indices, sorted).
     pub(crate) removed: Arc<[u32]>,
     pub(crate) center: Point,
+    /// [`kernel::extent`](crate::kernel::extent) of the points and the center.
+    pub(crate) ext: Point,
 }
 
 struct Inner<B: Backend> {
@@ -616,7 +618,8 @@ pub fn start_build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOpti
         ..HullStats::default()
     };
     init.build_ms = started.ms();
-    let frame = Frame { points, input_points, perm, removed: Arc::from([]), center };
+    let ext = crate::kernel::extent(points.iter().chain([&center]));
+    let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext };
     Ok(Started::Construction(Box::new(Construction::new(
         None,
         String::from("root"),
@@ -1330,12 +1333,14 @@ pub(crate) fn plan_edit(base: &Frame, states: Vec<PointState>, edit: &Edit) -> R
     removed.extend(edit.remove_points.iter().filter_map(|&i| internal(i)));
     removed.sort_unstable();
     removed.dedup();
+    let ext = crate::kernel::extent(points.iter().chain([&base.center]));
     let frame = Frame {
         points: points.into(),
         input_points: input_points.into(),
         perm: Arc::new(perm),
         removed: removed.into(),
         center: base.center,
+        ext,
     };
     Ok(EditPlan { frame, states, drop, insert })
 }
