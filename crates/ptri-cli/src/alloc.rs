@@ -8,6 +8,24 @@ use std::sync::atomic::{AtomicBool, AtomicI64, Ordering};
 
 pub struct Counting;
 
+// mimalloc's options (`mi_option_e` in its mimalloc.h, the same index in v2 and v3; the -sys crate
+// names only some of them)
+const MI_OPTION_PURGE_DELAY: i32 = 15;
+unsafe extern "C" {
+    fn mi_option_set(option: i32, value: std::ffi::c_long);
+}
+
+/// Sets the allocator up for builds: freed memory is kept for reuse instead of being purged back
+/// to the OS after 10 ms and faulted in again (and, with transparent huge pages, zeroed again 2 MiB
+/// at a time) by the next allocation. A build frees and reallocates list runs, chunks and vectors
+/// all the time; the measured cost of the purges was 1,198 huge-page faults in an OnSphere 512K
+/// build without history, against 302 with purging off. The memory is still freed for reuse in
+/// the process and given back at exit.
+pub fn configure() {
+    // SAFETY: a plain option setter of the linked allocator, called before any thread starts
+    unsafe { mi_option_set(MI_OPTION_PURGE_DELAY, -1) };
+}
+
 static ON: AtomicBool = AtomicBool::new(false);
 static NET: AtomicI64 = AtomicI64::new(0);
 

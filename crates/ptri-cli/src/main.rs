@@ -119,6 +119,7 @@ impl From<HullError> for UserError {
 }
 
 fn main() -> ExitCode {
+    alloc::configure();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

@@ -476,6 +476,15 @@ impl Construction {
     fn advance_inner(&mut self, max_steps: usize) -> Result<usize, HullError> {
         let points = Arc::clone(&self.frame.points);
         let center = self.frame.center;
+        if cfg!(not(target_arch = "wasm32")) && self.records.capacity() == 0 && max_steps > 1 {
+            // a build takes at most one step per point: room for all of them up front costs only
+            // address space natively (pages are touched as steps fill them), and saves copying
+            // the records, counters and record buffer as they grow (`finish` trims them)
+            let most = points.len().min(max_steps);
+            self.records.reserve(most);
+            self.per_step.reserve(most);
+            self.rec_buf.reserve(most * 20);
+        }
         let mut taken = 0;
         while taken < max_steps {
             let Some((p, f0, id0)) = self.pick() else {
