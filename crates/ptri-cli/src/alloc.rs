@@ -15,13 +15,22 @@ unsafe extern "C" {
     fn mi_option_set(option: i32, value: std::ffi::c_long);
 }
 
-/// Sets the allocator up for builds: freed memory is kept for reuse instead of being purged back
-/// to the OS after 10 ms and faulted in again (and, with transparent huge pages, zeroed again 2 MiB
-/// at a time) by the next allocation. A build frees and reallocates list runs, chunks and vectors
-/// all the time; the measured cost of the purges was 1,198 huge-page faults in an OnSphere 512K
-/// build without history, against 302 with purging off. The memory is still freed for reuse in
-/// the process and given back at exit.
+/// Sets the allocator up for builds, in code rather than by environment variables:
+/// - **No transparent huge pages.** On these VMs a huge-page fault zeroes 2 MiB at a time and
+///   costs far more than the 4 KiB faults it replaces: an OnSphere 512K build with full history
+///   took 5.4-5.8 s with THP and 3.6-3.7 s without, a fuji.png terrain build 2.0 s against
+///   1.2 s (same runs). mimalloc is built with `no_thp` (no `madvise(MADV_HUGEPAGE)`), and the
+///   process opts out of THP (`PR_SET_THP_DISABLE`) where the system default is `always`.
+/// - **No purging.** Freed memory is kept for reuse instead of being given back to the OS after
+///   10 ms and faulted in again by the next allocation (1,161-1,849 faults in an OnSphere 512K
+///   build without history, against ~275 with purging off). It is still reused in the process
+///   and given back at exit.
 pub fn configure() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: prctl with an integer option and integer arguments touches no memory of ours
+    unsafe {
+        libc::prctl(libc::PR_SET_THP_DISABLE, 1, 0, 0, 0);
+    }
     // SAFETY: a plain option setter of the linked allocator, called before any thread starts
     unsafe { mi_option_set(MI_OPTION_PURGE_DELAY, -1) };
 }

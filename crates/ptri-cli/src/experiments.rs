@@ -233,7 +233,8 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
     for (name, grid) in dems(&a.data)? {
         eprintln!("figure 9: {name}");
         let limits = ptri_terrain::Limits { max_error: 0.5, max_points: 300_000, ..Default::default() };
-        let t = ptri_terrain::Terrain::<ptri_complex::backend::Trie>::build(std::sync::Arc::new(grid), limits);
+        let t =
+            ptri_terrain::reference::Terrain::<ptri_complex::backend::Trie>::build(std::sync::Arc::new(grid), limits);
         let mut keys = Vec::new();
         let mut flops = Vec::new();
         let mut p = 256;

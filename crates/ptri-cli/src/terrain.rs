@@ -28,7 +28,8 @@ pub struct TerrainArgs {
     /// Stop before exceeding this many triangles.
     #[arg(long)]
     pub max_triangles: Option<usize>,
-    /// persistent (every version kept) or spade (ephemeral baseline).
+    /// persistent (every version kept, the fast core), reference (every version kept, every change
+    /// made on the paper's complex: the operations Figure 9 counts) or spade (ephemeral baseline).
     #[arg(long, default_value = "persistent")]
     pub backend: String,
     /// Output mesh (.obj, .stl, .ply or .glb).
@@ -121,9 +122,21 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
         max_points: a.max_points.unwrap_or(usize::MAX),
         max_triangles: a.max_triangles.unwrap_or(usize::MAX),
     };
+    // bytes the build retains (allocator count, grid excluded) and its versions
+    let mut retained = (0i64, 0usize);
     let (level, mesh, counters, ms) = match a.backend.as_str() {
         "persistent" => {
-            let t = Terrain::<Trie>::build(Arc::clone(&grid), limits);
+            let (t, held) = crate::alloc::retained(a.stats, || Terrain::build(Arc::clone(&grid), limits));
+            retained = (held, t.len());
+            let k = t.len() - 1;
+            let mesh = a.out.as_ref().map(|_| t.mesh(k));
+            (t.level(k), mesh, t.stats(), t.build_ms())
+        }
+        "reference" => {
+            let (t, held) = crate::alloc::retained(a.stats, || {
+                ptri_terrain::reference::Terrain::<Trie>::build(Arc::clone(&grid), limits)
+            });
+            retained = (held, t.len());
             let k = t.len() - 1;
             let mesh = a.out.as_ref().map(|_| t.mesh(k));
             (t.level(k), mesh, t.stats(), t.build_ms())
@@ -143,7 +156,7 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
             };
             (l, None, s.stats, s.build_ms)
         }
-        o => return Err(UserError(format!("--backend '{o}': expected persistent or spade"))),
+        o => return Err(UserError(format!("--backend '{o}': expected persistent, reference or spade"))),
     };
     if let (Some(out), Some(mesh)) = (&a.out, &mesh) {
         let o = ExportOptions { z_scale: a.exaggerate, skirt: a.skirt, base: a.base, ..ExportOptions::default() };
@@ -173,6 +186,9 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
             "key_comparisons": counters.key_comparisons,
             "flips": counters.flips,
             "build_ms": ms,
+            "versions": retained.1,
+            "retained_bytes": retained.0,
+            "bytes_per_version": if retained.1 > 0 { retained.0 as f64 / retained.1 as f64 } else { 0.0 },
         });
         eprintln!("{j}");
     }

@@ -261,6 +261,13 @@ impl RunPool {
     }
 }
 
+/// Buffers for [`Store::replace`], kept between calls.
+#[derive(Default, Debug)]
+pub struct ReplaceScratch {
+    touched: Vec<(u32, Vec<u32>, Vec<u32>)>,
+    list: Vec<u32>,
+}
+
 /// One version of a lean complex: 16 bytes, `Copy`. Read it through the [`Store`] it was made in
 /// (or a fork of that store).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -483,6 +490,62 @@ impl Store {
             self.set_list(v, x, &l);
         }
         v.triangles += 1;
+    }
+
+    /// One change of a complex made for the callers that know it whole: the triangles `removed`
+    /// (each present) go, the triangles `added` (`(t, data)`, each absent) come, and every
+    /// vertex they touch gets its new list built once, from its old list and its changes, and
+    /// written once. `scratch` is reused between calls (no allocation once it has grown).
+    pub fn replace(
+        &mut self,
+        v: &mut Version,
+        removed: &[[u32; 3]],
+        added: &[([u32; 3], u32)],
+        scratch: &mut ReplaceScratch,
+    ) {
+        let ReplaceScratch { touched, list } = scratch;
+        // per vertex: the (second, third) pairs to drop, and the triples to add (entries reused
+        // from call to call, their vectors kept)
+        let mut used = 0usize;
+        let slot = |x: u32, touched: &mut Vec<(u32, Vec<u32>, Vec<u32>)>, used: &mut usize| -> usize {
+            if let Some(i) = touched[..*used].iter().position(|t| t.0 == x) {
+                return i;
+            }
+            if *used == touched.len() {
+                touched.push((x, Vec::new(), Vec::new()));
+            }
+            let t = &mut touched[*used];
+            t.0 = x;
+            t.1.clear();
+            t.2.clear();
+            *used += 1;
+            *used - 1
+        };
+        for &[a, b, c] in removed {
+            for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
+                let i = slot(x, touched, &mut used);
+                touched[i].1.extend_from_slice(&[y, z]);
+            }
+        }
+        for &([a, b, c], d) in added {
+            for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
+                let i = slot(x, touched, &mut used);
+                touched[i].2.extend_from_slice(&[y, z, d]);
+            }
+        }
+        for (x, drop, add) in &touched[..used] {
+            list.clear();
+            for e in self.list(v, *x).chunks_exact(3) {
+                if !drop.chunks_exact(2).any(|d| d[0] == e[0] && d[1] == e[1]) {
+                    list.extend_from_slice(e);
+                }
+            }
+            list.extend_from_slice(add);
+            let run = self.lists.put(list);
+            let old = self.set_run(v, *x, run);
+            self.lists.release(old);
+        }
+        v.triangles = v.triangles + added.len() as u32 - removed.len() as u32;
     }
 
     /// Sets the data of triangle `t` under all three rotations, in place in each list.

@@ -17,10 +17,19 @@
 #![deny(unsafe_code)]
 
 pub mod export;
+mod fast;
 pub mod grid;
 pub mod spade_baseline;
 mod tin;
 pub mod verify;
 
+pub use fast::{Terrain, TerrainBuild};
 pub use grid::{Grid, GridError, PngEncoding, read_asc, read_png};
-pub use tin::{Level, Limits, Mesh, Terrain, TerrainBuild, TinStats, TriInfo};
+pub use tin::{Level, Limits, Mesh, TinStats, TriInfo};
+
+/// The reference build: greedy insertion with every triangle change made on the paper's
+/// persistent complex (`Complex<TriInfo, B>`), the operations Figure 9 counts. Same meshes as
+/// [`Terrain`], slower.
+pub mod reference {
+    pub use crate::tin::{Terrain, TerrainBuild};
+}

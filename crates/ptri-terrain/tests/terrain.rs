@@ -2,15 +2,17 @@
 //! the persistent and spade backends agreeing, real and synthetic grids, and bad files.
 
 use ptri_complex::backend::Trie;
-use ptri_terrain::verify::check_version;
-use ptri_terrain::{Grid, GridError, Limits, PngEncoding, Terrain, read_asc, read_png, spade_baseline};
+use ptri_terrain::verify::{check_reference_version, check_version};
+use ptri_terrain::{
+    Grid, GridError, Limits, PngEncoding, Terrain, TerrainBuild, read_asc, read_png, reference, spade_baseline,
+};
 use std::sync::Arc;
 
 fn data(name: &str) -> Vec<u8> {
     std::fs::read(format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()
 }
 
-fn check_many(t: &Terrain<Trie>, every: usize) {
+fn check_many(t: &Terrain, every: usize) {
     for k in (0..t.len()).step_by(every.max(1)).chain([t.len() - 1]) {
         check_version(t, k).unwrap_or_else(|e| panic!("version {k}: {e}"));
     }
@@ -25,7 +27,7 @@ fn synthetic(w: usize, h: usize, f: impl Fn(usize, usize) -> f64) -> Arc<Grid> {
 fn jacksboro_every_version_is_delaunay_with_true_errors() {
     let g = Arc::new(read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap());
     assert_eq!((g.width, g.height), (403, 344));
-    let t = Terrain::<Trie>::build(Arc::clone(&g), Limits { max_error: 5.0, ..Limits::default() });
+    let t = Terrain::build(Arc::clone(&g), Limits { max_error: 5.0, ..Limits::default() });
     check_many(&t, 97);
     let last = t.level(t.len() - 1);
     assert!(last.max_error <= 5.0);
@@ -50,7 +52,7 @@ fn persistent_and_spade_agree() {
     let (lo, hi) = g.range();
     assert!(lo > 10.0 && hi < 300.0, "heights {lo}..{hi}");
     for e in [5.0, 2.0] {
-        let t = Terrain::<Trie>::build(Arc::clone(&g), Limits { max_error: e, ..Limits::default() });
+        let t = Terrain::build(Arc::clone(&g), Limits { max_error: e, ..Limits::default() });
         let s = spade_baseline::build(Arc::clone(&g), Limits { max_error: e, ..Limits::default() });
         let p = t.level(t.len() - 1).points as f64;
         // the same algorithm; ties between cocircular samples may be triangulated either way, so the
@@ -64,7 +66,7 @@ fn persistent_and_spade_agree() {
 fn spade_is_the_delaunay_oracle_on_a_generic_surface() {
     // heights with no symmetry: then the greedy choices coincide and the meshes are the same
     let g = synthetic(65, 49, |x, y| ((x * 7919 + y * 104_729) % 1009) as f64 * 0.01 + (x as f64 * 0.3).sin() * 5.0);
-    let t = Terrain::<Trie>::build(Arc::clone(&g), Limits { max_points: 400, ..Limits::default() });
+    let t = Terrain::build(Arc::clone(&g), Limits { max_points: 400, ..Limits::default() });
     let s = spade_baseline::build(Arc::clone(&g), Limits { max_points: 400, ..Limits::default() });
     let m = t.mesh(t.len() - 1);
     let mut ours: Vec<[u32; 3]> = m
@@ -85,33 +87,33 @@ fn spade_is_the_delaunay_oracle_on_a_generic_surface() {
 #[test]
 fn synthetic_grids() {
     let flat = synthetic(33, 17, |_, _| 4.0);
-    let t = Terrain::<Trie>::build(flat, Limits::default());
+    let t = Terrain::build(flat, Limits::default());
     assert_eq!(t.len(), 1, "a flat grid needs only the corners");
     check_many(&t, 1);
     let spike = synthetic(31, 31, |x, y| if (x, y) == (15, 15) { 100.0 } else { 0.0 });
-    let t = Terrain::<Trie>::build(spike, Limits::default());
+    let t = Terrain::build(spike, Limits::default());
     check_many(&t, 1);
     assert_eq!(t.level(t.len() - 1).max_error, 0.0);
     let ramp = synthetic(40, 20, |x, y| x as f64 * 2.0 + y as f64);
-    let t = Terrain::<Trie>::build(ramp, Limits::default());
+    let t = Terrain::build(ramp, Limits::default());
     assert_eq!(t.len(), 1, "a plane is exact with two triangles");
     let holes = synthetic(50, 40, |x, y| {
         if (10..20).contains(&x) && (5..30).contains(&y) { f64::NAN } else { ((x * y) as f64).sqrt() }
     });
-    let t = Terrain::<Trie>::build(holes, Limits { max_error: 0.5, ..Limits::default() });
+    let t = Terrain::build(holes, Limits { max_error: 0.5, ..Limits::default() });
     check_many(&t, 11);
     for (w, h) in [(1, 50), (50, 1), (1, 1)] {
         let line = synthetic(w, h, |x, y| (x + y) as f64);
-        let t = Terrain::<Trie>::build(line, Limits::default());
+        let t = Terrain::build(line, Limits::default());
         assert_eq!(t.level(0).triangles, 0);
         assert_eq!(t.level(0).points, w * h);
         check_version(&t, 0).unwrap();
     }
     // limits: points and triangles
     let g = synthetic(64, 64, |x, y| ((x as f64) * 0.2).sin() * ((y as f64) * 0.3).cos() * 10.0);
-    let t = Terrain::<Trie>::build(Arc::clone(&g), Limits { max_points: 100, ..Limits::default() });
+    let t = Terrain::build(Arc::clone(&g), Limits { max_points: 100, ..Limits::default() });
     assert_eq!(t.level(t.len() - 1).points, 100);
-    let t = Terrain::<Trie>::build(g, Limits { max_triangles: 150, ..Limits::default() });
+    let t = Terrain::build(g, Limits { max_triangles: 150, ..Limits::default() });
     assert!(t.level(t.len() - 1).triangles <= 150);
 }
 
@@ -146,7 +148,7 @@ fn regression_huge_asc_header_is_an_error_not_an_overflow() {
 fn spade_triangulates_each_versions_points_into_the_same_mesh_up_to_cocircular_ties() {
     use spade::{DelaunayTriangulation, Point2, Triangulation};
     let g = Arc::new(read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap());
-    let t = Terrain::<Trie>::build(Arc::clone(&g), Limits { max_error: 15.0, ..Limits::default() });
+    let t = Terrain::build(Arc::clone(&g), Limits { max_error: 15.0, ..Limits::default() });
     let uv = |s: u32| -> (f64, f64) { ((s as usize % g.width) as f64, (g.height - 1 - s as usize / g.width) as f64) };
     for k in [10, 200, t.len() / 2, t.len() - 1] {
         let m = t.mesh(k);
@@ -190,4 +192,144 @@ fn spade_triangulates_each_versions_points_into_the_same_mesh_up_to_cocircular_t
         }
         assert!(ties * 10 < ours.len(), "version {k}: {ties} of {} triangles differ", ours.len());
     }
+}
+
+/// The fast core takes the reference build's insertions and flips: the same mesh at every
+/// version, the same points, triangles and max errors, RMSEs equal to rounding (the reference's
+/// running sum drifts; the fast one's does not), the same orient and incircle tests and flips.
+#[test]
+fn the_fast_core_makes_the_reference_builds_meshes() {
+    let jacksboro = Arc::new(read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap());
+    let bay = Arc::new(read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap());
+    let holes = synthetic(50, 40, |x, y| {
+        if (10..20).contains(&x) && (5..30).contains(&y) { f64::NAN } else { ((x * y) as f64).sqrt() }
+    });
+    let grid = synthetic(33, 33, |x, y| ((x / 4 + y / 4) % 3) as f64); // cocircular ties everywhere
+    for (name, g, e) in [("jacksboro", jacksboro, 10.0), ("bay", bay, 2.0), ("holes", holes, 0.1), ("steps", grid, 0.0)]
+    {
+        let limits = Limits { max_error: e, ..Limits::default() };
+        let f = Terrain::build(Arc::clone(&g), limits);
+        let r = reference::Terrain::<Trie>::build(Arc::clone(&g), limits);
+        assert_eq!(f.len(), r.len(), "{name}: versions");
+        for k in (0..f.len()).step_by((f.len() / 40).max(1)).chain([f.len() - 1]) {
+            let (a, b) = (f.level(k), r.level(k));
+            assert_eq!(
+                (a.points, a.triangles, a.max_error),
+                (b.points, b.triangles, b.max_error),
+                "{name} version {k}"
+            );
+            assert!(
+                (a.rmse - b.rmse).abs() <= 1e-9 * (1.0 + b.rmse),
+                "{name} version {k}: rmse {} vs {}",
+                a.rmse,
+                b.rmse
+            );
+            assert_eq!(f.mesh(k).indices, r.mesh(k).indices, "{name} version {k}: mesh");
+            assert_eq!(f.mesh(k).samples, r.mesh(k).samples, "{name} version {k}: mesh");
+        }
+        let (a, b) = (f.stats(), r.stats());
+        assert_eq!((a.orient_tests, a.incircle_tests, a.flips), (b.orient_tests, b.incircle_tests, b.flips), "{name}");
+        assert!(a.samples_scanned < b.samples_scanned, "{name}: deferred scans scan fewer samples");
+        check_version(&f, f.len() - 1).unwrap();
+        check_reference_version(&r, r.len() / 2).unwrap();
+    }
+}
+
+/// Every version is a complete complex of its own: checked exactly at many versions after the
+/// build has gone far past them, and the working triangulation always equals the record's.
+#[test]
+fn versions_stay_complete_and_the_working_state_matches_the_record() {
+    let g = Arc::new(read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap());
+    let mut b = TerrainBuild::new(Arc::clone(&g), Limits { max_error: 1.0, ..Limits::default() });
+    while b.advance(97) {
+        assert!(b.working_matches_record());
+    }
+    assert!(b.working_matches_record());
+    let t = b.finish();
+    check_many(&t, (t.len() / 25).max(1));
+}
+
+/// A build resumed at version k rebuilds its working state from version k: with the same limits
+/// it makes the same versions as the build that went on; with other limits it goes further, and
+/// the original's versions are untouched.
+#[test]
+fn a_build_resumed_at_a_version_goes_on_from_it() {
+    let g = Arc::new(read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap());
+    let coarse = Terrain::build(Arc::clone(&g), Limits { max_error: 20.0, ..Limits::default() });
+    let fine = Terrain::build(Arc::clone(&g), Limits { max_error: 5.0, ..Limits::default() });
+    let k = coarse.len() - 1;
+    let before: Vec<_> = (0..coarse.len()).step_by(50).map(|j| coarse.mesh(j)).collect();
+    let mut b = coarse.resume(k, Limits { max_error: 5.0, ..Limits::default() });
+    while b.advance(1000) {}
+    let resumed = b.finish();
+    assert_eq!(resumed.len(), fine.len());
+    for j in [0, k / 2, k, k + 1, (k + fine.len()) / 2, fine.len() - 1] {
+        assert_eq!(resumed.mesh(j).indices, fine.mesh(j).indices, "version {j}");
+        assert_eq!(resumed.level(j).points, fine.level(j).points);
+        assert!((resumed.level(j).rmse - fine.level(j).rmse).abs() <= 1e-12 * fine.level(j).rmse);
+    }
+    check_version(&resumed, resumed.len() - 1).unwrap();
+    check_version(&resumed, k + 3).unwrap();
+    // the original is as it was
+    for (i, j) in (0..coarse.len()).step_by(50).enumerate() {
+        assert_eq!(coarse.mesh(j), before[i]);
+    }
+    check_version(&coarse, k).unwrap();
+}
+
+/// The RMSE of a version is its samples' RMSE: the last version of fuji.png at max error 0.2,
+/// reached through ~250,000 insertions, against a sum over its triangles from scratch.
+#[test]
+fn the_rmse_does_not_drift_over_a_long_build() {
+    let g = Arc::new(read_png(&data("fuji.png"), PngEncoding::TerrainRgb).unwrap());
+    let t = Terrain::build(Arc::clone(&g), Limits { max_error: 0.2, ..Limits::default() });
+    let k = t.len() - 1;
+    assert!(k > 200_000, "{k} insertions");
+    let m = t.mesh(k);
+    // from scratch: every valid sample's error against the mesh, by barycentric interpolation in
+    // the triangle that owns it, summed in a compensated sum
+    let mut sse = 0.0f64;
+    let mut c = 0.0f64;
+    let valid = g.heights.iter().filter(|h| !h.is_nan()).count() as f64;
+    let (w, h) = (g.width as i64, g.height as i64);
+    let uv = |s: u32| ((s as i64) % w, h - 1 - (s as i64) / w);
+    let mut owned = vec![false; g.heights.len()];
+    for f in m.indices.chunks_exact(3) {
+        let s = [m.samples[f[0] as usize], m.samples[f[1] as usize], m.samples[f[2] as usize]];
+        let p = s.map(uv);
+        let z = s.map(|i| g.heights[i as usize]);
+        let area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
+        let (u0, u1) = (p.iter().map(|q| q.0).min().unwrap(), p.iter().map(|q| q.0).max().unwrap());
+        let (v0, v1) = (p.iter().map(|q| q.1).min().unwrap(), p.iter().map(|q| q.1).max().unwrap());
+        for v in v0..=v1 {
+            for u in u0..=u1 {
+                let e: [i64; 3] = std::array::from_fn(|k| {
+                    let (a, b) = (p[(k + 1) % 3], p[(k + 2) % 3]);
+                    (b.0 - a.0) * (v - a.1) - (b.1 - a.1) * (u - a.0)
+                });
+                if e.iter().any(|&x| x < 0) {
+                    continue;
+                }
+                let i = ((h - 1 - v) * w + u) as usize;
+                if owned[i] {
+                    continue; // on a shared edge: counted once
+                }
+                owned[i] = true;
+                let hgt = g.heights[i];
+                if hgt.is_nan() {
+                    continue;
+                }
+                let interp = (e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2]) / area as f64;
+                let d = (hgt - interp) * (hgt - interp);
+                // Neumaier
+                let t = sse + d;
+                c += if sse.abs() >= d { (sse - t) + d } else { (d - t) + sse };
+                sse = t;
+            }
+        }
+    }
+    assert_eq!(owned.iter().filter(|&&o| o).count(), g.heights.len(), "the mesh covers the grid");
+    let rmse = ((sse + c) / valid).sqrt();
+    let got = t.level(k).rmse;
+    assert!((got - rmse).abs() <= 1e-9 * rmse, "rmse {got} against {rmse} from scratch");
 }

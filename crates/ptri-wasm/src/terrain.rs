@@ -1,6 +1,5 @@
 //! The terrain binding: every resolution of a greedy-insertion TIN, and DEM decoding from bytes.
 
-use ptri_complex::backend::Trie;
 use ptri_terrain::{Grid, Limits, PngEncoding, Terrain, TerrainBuild, read_asc, read_png};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
@@ -8,7 +7,7 @@ use wasm_bindgen::prelude::*;
 /// A terrain's versions.
 #[wasm_bindgen]
 pub struct WasmTerrain {
-    t: Terrain<Trie>,
+    t: Terrain,
 }
 
 /// One resolution.

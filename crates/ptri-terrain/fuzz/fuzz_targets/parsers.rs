@@ -3,7 +3,6 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use ptri_complex_trie::backend as ptri_complex_trie_backend;
 use ptri_terrain::{Limits, PngEncoding, Terrain, read_asc, read_png};
 use std::sync::Arc;
 
@@ -15,7 +14,7 @@ fuzz_target!(|data: &[u8]| {
         && let Ok(g) = read_asc(text)
         && g.width * g.height <= 4096
     {
-        let t = Terrain::<ptri_complex_trie_backend::Trie>::build(Arc::new(g), Limits::default());
+        let t = Terrain::build(Arc::new(g), Limits::default());
         ptri_terrain::verify::check_version(&t, t.len() - 1).expect("exact terrain");
     }
 });

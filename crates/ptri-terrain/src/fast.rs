@@ -1,0 +1,829 @@
+//! The fast greedy core: the same insertions, flips and meshes as the reference build on the
+//! paper's complex ([`crate::reference`]), with the working triangulation flat and each version a
+//! persistent commit.
+//!
+//! - **Working state.** Triangles in flat arrays (vertices, the three neighbours across their
+//!   edges, their scan figures); an indexed max-heap of the live triangles that have a candidate
+//!   (no stale entries, no lookups to validate them); each insertion's new triangles scanned once
+//!   its flips have settled (the reference scans every triangle it makes, also those the next
+//!   flip destroys); scans by row spans with exact integer edge functions.
+//! - **Versions.** After each insertion, the triangles it removed and those it made go into the
+//!   lean record ([`ptri_complex::lean`], the one the hull uses) in one [`Store::replace`]: each
+//!   touched vertex's association list is written once, and [`Store::freeze`] makes the version
+//!   immutable. Every version is a complete complex (apex → `second → (third, data)`, three
+//!   rotations per triangle; the data is the triangle's worst sample), answering `find_edge` in
+//!   O(log n). A build resumed at version `k` ([`Terrain::resume`]) rebuilds its working state
+//!   from version `k` and shares every version before it.
+//! - **Exact figures.** The sum of squared errors of a version is kept as a double-double sum of
+//!   its live triangles' sums: it does not drift over a million additions and subtractions.
+
+use crate::grid::Grid;
+use crate::tin::{FLOPS_SAMPLE, Geo, Level, Limits, Mesh, TinStats, TriInfo, clock, since};
+use ptri_complex::lean::{ReplaceScratch, Store, Version};
+use std::sync::Arc;
+
+const NONE: u32 = u32::MAX;
+
+/// A sum kept as an unevaluated pair `hi + lo` (Knuth's two-sum): adding and subtracting the
+/// same values leaves no residue, so the sum of a version is its live triangles' sum, not the
+/// history of its changes.
+#[derive(Clone, Copy, Debug, Default)]
+struct Sum {
+    hi: f64,
+    lo: f64,
+}
+
+impl Sum {
+    fn add(&mut self, x: f64) {
+        let s = self.hi + x;
+        let bp = s - self.hi;
+        let err = (self.hi - (s - bp)) + (x - bp);
+        self.hi = s;
+        self.lo += err;
+        // renormalise so `lo` stays small
+        let s2 = self.hi + self.lo;
+        self.lo -= s2 - self.hi;
+        self.hi = s2;
+    }
+    fn value(self) -> f64 {
+        self.hi + self.lo
+    }
+}
+
+/// An indexed binary max-heap of triangle slots, by error (larger first), ties by the smaller
+/// sample index (the order of the reference build's heap).
+#[derive(Default, Clone)]
+struct Heap {
+    h: Vec<u32>,
+    pos: Vec<u32>,
+}
+
+impl Heap {
+    #[inline]
+    fn above(info: &[TriInfo], a: u32, b: u32) -> bool {
+        let (x, y) = (&info[a as usize], &info[b as usize]);
+        match x.err.total_cmp(&y.err) {
+            std::cmp::Ordering::Greater => true,
+            std::cmp::Ordering::Less => false,
+            std::cmp::Ordering::Equal => x.cand < y.cand,
+        }
+    }
+    fn up(&mut self, info: &[TriInfo], mut i: usize) {
+        let s = self.h[i];
+        while i > 0 {
+            let parent = (i - 1) / 2;
+            let q = self.h[parent];
+            if !Self::above(info, s, q) {
+                break;
+            }
+            self.h[i] = q;
+            self.pos[q as usize] = i as u32;
+            i = parent;
+        }
+        self.h[i] = s;
+        self.pos[s as usize] = i as u32;
+    }
+    fn down(&mut self, info: &[TriInfo], mut i: usize) {
+        let s = self.h[i];
+        let n = self.h.len();
+        loop {
+            let l = 2 * i + 1;
+            if l >= n {
+                break;
+            }
+            let r = l + 1;
+            let c = if r < n && Self::above(info, self.h[r], self.h[l]) { r } else { l };
+            if !Self::above(info, self.h[c], s) {
+                break;
+            }
+            self.h[i] = self.h[c];
+            self.pos[self.h[i] as usize] = i as u32;
+            i = c;
+        }
+        self.h[i] = s;
+        self.pos[s as usize] = i as u32;
+    }
+    /// Puts slot `s` where its (new) figures belong: in, moved, or out when it has no candidate.
+    fn update(&mut self, info: &[TriInfo], s: u32) {
+        if self.pos.len() <= s as usize {
+            self.pos.resize(s as usize + 1, NONE);
+        }
+        let at = self.pos[s as usize];
+        let has = info[s as usize].cand != NONE;
+        match (at == NONE, has) {
+            (true, false) => {}
+            (true, true) => {
+                self.h.push(s);
+                self.up(info, self.h.len() - 1);
+            }
+            (false, true) => {
+                self.up(info, at as usize);
+                let at = self.pos[s as usize] as usize;
+                self.down(info, at);
+            }
+            (false, false) => {
+                self.pos[s as usize] = NONE;
+                let last = self.h.pop().unwrap_or(s);
+                if last != s {
+                    self.h[at as usize] = last;
+                    self.pos[last as usize] = at;
+                    self.up(info, at as usize);
+                    let at = self.pos[last as usize] as usize;
+                    self.down(info, at);
+                }
+            }
+        }
+    }
+    fn top(&self) -> Option<u32> {
+        self.h.first().copied()
+    }
+}
+
+/// The working triangulation of a build.
+#[derive(Clone, Default)]
+struct Work {
+    /// Vertices of each triangle slot, counter-clockwise.
+    tv: Vec<[u32; 3]>,
+    /// `adj[t][k]`: the triangle across edge `(tv[t][k], tv[t][k+1])`, `NONE` on the border.
+    adj: Vec<[u32; 3]>,
+    /// Scan figures of each slot.
+    info: Vec<TriInfo>,
+    /// The insertion that made each slot's triangle (a slot made by the running insertion is not
+    /// in the record yet).
+    born: Vec<u32>,
+    heap: Heap,
+    sse: Sum,
+}
+
+/// Per-insertion buffers.
+#[derive(Default)]
+struct Buffers {
+    check: Vec<u32>,
+    made: Vec<u32>,
+    removed: Vec<[u32; 3]>,
+    removed_sse: Vec<f64>,
+    added: Vec<([u32; 3], u32)>,
+    replace: ReplaceScratch,
+}
+
+impl Work {
+    fn edge_of(&self, t: u32, a: u32, b: u32) -> usize {
+        let v = &self.tv[t as usize];
+        (0..3).find(|&k| v[k] == a && v[(k + 1) % 3] == b).unwrap_or(0)
+    }
+    /// Points `t`'s neighbour across edge `(a, b)` of `t` back to `t`.
+    fn relink(&mut self, t: u32, n: u32, a: u32, b: u32) {
+        if n != NONE {
+            let k = self.edge_of(n, b, a);
+            self.adj[n as usize][k] = t;
+        }
+    }
+    fn new_slot(&mut self) -> u32 {
+        self.tv.push([0; 3]);
+        self.adj.push([NONE; 3]);
+        self.info.push(TriInfo { cand: NONE, err: -1.0, sse: 0.0, count: 0 });
+        self.born.push(0);
+        (self.tv.len() - 1) as u32
+    }
+    /// Gives slot `s` the triangle `v` with neighbours `n`, made by insertion `now`; a triangle
+    /// there from an earlier insertion goes to `buf.removed` (it is in the record).
+    fn set(&mut self, s: u32, v: [u32; 3], n: [u32; 3], now: u32, buf: &mut Buffers, fresh: bool) {
+        let i = s as usize;
+        if !fresh && self.born[i] != now {
+            buf.removed.push(self.tv[i]);
+            buf.removed_sse.push(self.info[i].sse);
+        }
+        self.tv[i] = v;
+        self.adj[i] = n;
+        self.born[i] = now;
+        buf.made.push(s);
+    }
+}
+
+fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
+    // the same samples, order, ownership and arithmetic as `Geo::scan`, a row span at a time
+    let p = t.map(|i| geo.uv(i));
+    let (w, h) = (geo.grid.width as i64, geo.grid.height as i64);
+    let area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
+    let mut info = TriInfo { cand: NONE, err: -1.0, sse: 0.0, count: 0 };
+    if area <= 0 {
+        return info;
+    }
+    let on_border = |a: (i64, i64), b: (i64, i64)| {
+        (a.0 == b.0 && (a.0 == 0 || a.0 == w - 1)) || (a.1 == b.1 && (a.1 == 0 || a.1 == h - 1))
+    };
+    // edge k runs from p[k+1] to p[k+2]: e_k(u, v) = du (v - a.v) - dv (u - a.u) >= need_k
+    let mut need = [0i64; 3];
+    let mut du = [0i64; 3];
+    let mut dv = [0i64; 3];
+    for k in 0..3 {
+        let (a, b) = (p[(k + 1) % 3], p[(k + 2) % 3]);
+        du[k] = b.0 - a.0;
+        dv[k] = b.1 - a.1;
+        let owns_zero = on_border(a, b) || (dv[k] == 0 && du[k] < 0) || dv[k] < 0;
+        need[k] = i64::from(!owns_zero);
+    }
+    let z = t.map(|i| geo.z[i as usize]);
+    let umin = p[0].0.min(p[1].0).min(p[2].0);
+    let umax = p[0].0.max(p[1].0).max(p[2].0);
+    let vmin = p[0].1.min(p[1].1).min(p[2].1);
+    let vmax = p[0].1.max(p[1].1).max(p[2].1);
+    let inv = 1.0 / area as f64;
+    let heights = &geo.grid.heights;
+    let mut scanned = 0u64;
+    for v in vmin..=vmax {
+        // e_k(u) = c_k - dv_k u
+        let mut lo = umin;
+        let mut hi = umax;
+        let mut c = [0i64; 3];
+        for k in 0..3 {
+            let a = p[(k + 1) % 3];
+            c[k] = du[k] * (v - a.1) + dv[k] * a.0;
+            let r = c[k] - need[k]; // dv_k u <= r
+            if dv[k] == 0 {
+                if r < 0 {
+                    hi = lo - 1;
+                }
+            } else if dv[k] > 0 {
+                hi = hi.min(r.div_euclid(dv[k]));
+            } else {
+                // u >= r / dv_k, dv_k < 0
+                lo = lo.max(-(r.div_euclid(-dv[k])));
+            }
+        }
+        if lo > hi {
+            continue;
+        }
+        let row = (h - 1 - v) * w;
+        let mut e = [c[0] - dv[0] * lo, c[1] - dv[1] * lo, c[2] - dv[2] * lo];
+        for u in lo..=hi {
+            let zeros = u8::from(e[0] == 0) + u8::from(e[1] == 0) + u8::from(e[2] == 0);
+            if zeros < 2 {
+                let i = (row + u) as usize;
+                let hgt = heights[i];
+                scanned += 1;
+                if !hgt.is_nan() {
+                    let interp = (e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2]) * inv;
+                    let err = (hgt - interp).abs();
+                    info.sse += err * err;
+                    info.count += 1;
+                    if err > info.err {
+                        info.err = err;
+                        info.cand = i as u32;
+                    }
+                }
+            }
+            e[0] -= dv[0];
+            e[1] -= dv[1];
+            e[2] -= dv[2];
+        }
+    }
+    st.samples_scanned += scanned;
+    st.flops += FLOPS_SAMPLE * scanned;
+    info
+}
+
+/// Every resolution of a terrain, version `k` with the corners plus `k` inserted samples, each a
+/// complete immutable complex in the lean record.
+pub struct Terrain {
+    pub(crate) geo: Arc<Geo>,
+    store: Store,
+    versions: Vec<Version>,
+    levels: Vec<Level>,
+    best: Vec<f64>,
+    stats: TinStats,
+    build_ms: f64,
+}
+
+impl Terrain {
+    /// Greedy insertion on `grid` until `limits`; every version kept.
+    #[must_use]
+    pub fn build(grid: Arc<Grid>, limits: Limits) -> Terrain {
+        let mut b = TerrainBuild::new(grid, limits);
+        while b.advance(usize::MAX) {}
+        b.finish()
+    }
+
+    /// The number of versions.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.versions.len()
+    }
+
+    /// Always false: version 0 exists.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.versions.is_empty()
+    }
+
+    /// The figures of version `k` (clamped to the last).
+    #[must_use]
+    pub fn level(&self, k: usize) -> Level {
+        self.levels[k.min(self.levels.len() - 1)]
+    }
+
+    /// Every version's figures.
+    #[must_use]
+    pub fn levels(&self) -> &[Level] {
+        &self.levels
+    }
+
+    /// The version with `points` points (the finest if there are fewer): O(1).
+    #[must_use]
+    pub fn at_points(&self, points: usize) -> usize {
+        let base = self.levels[0].points;
+        points.saturating_sub(base).min(self.levels.len() - 1)
+    }
+
+    /// The coarsest version whose max error is at most `e` (the finest if none is): O(log n).
+    #[must_use]
+    pub fn at_error(&self, e: f64) -> usize {
+        let k = self.best.partition_point(|&m| m > e);
+        k.min(self.levels.len() - 1)
+    }
+
+    /// The grid.
+    #[must_use]
+    pub fn grid(&self) -> &Arc<Grid> {
+        &self.geo.grid
+    }
+
+    /// The counters of the build.
+    #[must_use]
+    pub fn stats(&self) -> TinStats {
+        self.stats
+    }
+
+    /// Wall time of the build in milliseconds.
+    #[must_use]
+    pub fn build_ms(&self) -> f64 {
+        self.build_ms
+    }
+
+    /// Bytes held by the record of all versions (arenas, version roots and figures).
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.store.bytes()
+            + self.versions.capacity() * std::mem::size_of::<Version>()
+            + self.levels.capacity() * std::mem::size_of::<Level>()
+            + self.best.capacity() * 8
+    }
+
+    fn version(&self, k: usize) -> &Version {
+        &self.versions[k.min(self.versions.len() - 1)]
+    }
+
+    /// The triangles of version `k`, each once with its smallest vertex first, and its data (its
+    /// worst sample, `u32::MAX` if none).
+    #[must_use]
+    pub fn triangles(&self, k: usize) -> Vec<([u32; 3], u32)> {
+        let v = self.version(k);
+        let big = big_grid(&self.geo);
+        let mut out = Vec::with_capacity(v.triangles());
+        self.store.for_each_triangle(v, &mut |t, d| out.push((t, decode(t, d, big).1)));
+        out
+    }
+
+    /// In version `k`, the third vertex of the triangle on the oriented edge `(a, b)`: O(log n).
+    #[must_use]
+    pub fn find_edge(&self, k: usize, a: u32, b: u32) -> Option<u32> {
+        self.store.find_edge(self.version(k), a, b).map(|(w, _)| w)
+    }
+
+    /// The vertices (grid samples) of version `k`, ascending.
+    #[must_use]
+    pub fn vertices(&self, k: usize) -> Vec<u32> {
+        self.store.vertex_ids(self.version(k))
+    }
+
+    /// The mesh of version `k` (as the reference build's: triangles sorted, vertices numbered in
+    /// order of first use).
+    #[must_use]
+    pub fn mesh(&self, k: usize) -> Mesh {
+        let k = k.min(self.versions.len() - 1);
+        let g = &self.geo.grid;
+        let mut tris: Vec<[u32; 3]> = self.triangles(k).into_iter().map(|(t, _)| t).collect();
+        tris.sort_unstable();
+        let mut index = std::collections::HashMap::with_capacity(tris.len() / 2 + 4);
+        let mut positions = Vec::new();
+        let mut samples = Vec::new();
+        let mut indices = Vec::with_capacity(3 * tris.len());
+        for t in tris {
+            for s in t {
+                let n = index.len() as u32;
+                let id = *index.entry(s).or_insert_with(|| {
+                    let (u, v) = self.geo.uv(s);
+                    positions.extend_from_slice(&[
+                        u as f64 * g.cell_size,
+                        v as f64 * g.cell_size,
+                        self.geo.z[s as usize],
+                    ]);
+                    samples.push(s);
+                    n
+                });
+                indices.push(id);
+            }
+        }
+        Mesh { positions, indices, samples, level: self.levels[k] }
+    }
+
+    /// A build that goes on from version `k` with new `limits`: it shares versions `0..=k` with
+    /// this terrain (their arenas, chunk by chunk) and rebuilds its working triangulation from
+    /// version `k` (O(triangles + samples)). Its versions after `k` are its own.
+    #[must_use]
+    pub fn resume(&self, k: usize, limits: Limits) -> TerrainBuild {
+        let k = k.min(self.versions.len() - 1);
+        let started = clock();
+        let mut store = self.store.fork();
+        store.freeze();
+        let ver = self.versions[k];
+        let mut w = Work::default();
+        let mut st = self.stats;
+        // the working state from version k: its triangles, their neighbours, their scans
+        let big = big_grid(&self.geo);
+        let mut tris = Vec::with_capacity(ver.triangles());
+        store.for_each_triangle(&ver, &mut |t, d| tris.push(decode(t, d, big).0));
+        let mut slot_of = std::collections::HashMap::with_capacity(tris.len() * 3);
+        for (s, t) in tris.iter().enumerate() {
+            for e in 0..3 {
+                slot_of.insert((t[e], t[(e + 1) % 3]), s as u32);
+            }
+        }
+        for t in &tris {
+            let s = w.new_slot();
+            w.tv[s as usize] = *t;
+            w.adj[s as usize] = std::array::from_fn(|e| slot_of.get(&(t[(e + 1) % 3], t[e])).copied().unwrap_or(NONE));
+            let info = scan_rows(&self.geo, *t, &mut st);
+            w.info[s as usize] = info;
+            w.sse.add(info.sse);
+            w.heap.update(&w.info, s);
+        }
+        let points = self.levels[k].points;
+        let more = k + 1 == self.levels.len() || limits_allow(&w, points, ver.triangles(), limits);
+        TerrainBuild {
+            geo: Arc::clone(&self.geo),
+            w,
+            store,
+            ver,
+            versions: self.versions[..=k].to_vec(),
+            levels: self.levels[..=k].to_vec(),
+            valid: valid_count(&self.geo),
+            points,
+            stats: st,
+            limits,
+            more,
+            ms: since(started),
+            buf: Buffers::default(),
+        }
+    }
+}
+
+/// A triangle's data in the record: its worst sample in the low 30 bits (all ones: none) and, in
+/// the top two, the rotation it was made in (where its smallest vertex was), so that a resumed
+/// build takes its flips in the original order. Grids of 2^30 samples or more keep the sample alone.
+const CAND_BITS: u32 = 30;
+const CAND_MASK: u32 = (1 << CAND_BITS) - 1;
+
+fn encode(t: [u32; 3], cand: u32) -> u32 {
+    let m = (0..3).min_by_key(|&k| t[k]).unwrap_or(0) as u32;
+    if cand == NONE {
+        CAND_MASK | m << CAND_BITS
+    } else if cand < CAND_MASK {
+        cand | m << CAND_BITS
+    } else {
+        cand
+    }
+}
+
+/// The worst sample and the triangle as it was made, from the record's `(smallest first, data)`.
+fn decode(c: [u32; 3], d: u32, big: bool) -> ([u32; 3], u32) {
+    if big {
+        return (c, d);
+    }
+    let m = (d >> CAND_BITS) as usize;
+    let cand = if d & CAND_MASK == CAND_MASK { NONE } else { d & CAND_MASK };
+    ([c[(3 - m) % 3], c[(4 - m) % 3], c[(5 - m) % 3]], cand)
+}
+
+fn big_grid(geo: &Geo) -> bool {
+    geo.grid.width as u64 * geo.grid.height as u64 >= u64::from(CAND_MASK)
+}
+
+fn valid_count(geo: &Geo) -> u64 {
+    geo.grid.heights.iter().filter(|h| !h.is_nan()).count() as u64
+}
+
+fn max_error(w: &Work) -> f64 {
+    w.heap.top().map_or(0.0, |s| w.info[s as usize].err)
+}
+
+fn limits_allow(w: &Work, points: usize, triangles: usize, limits: Limits) -> bool {
+    let err = max_error(w);
+    !(err <= limits.max_error || points >= limits.max_points || triangles + 2 > limits.max_triangles)
+}
+
+/// A terrain build in progress: [`advance`](TerrainBuild::advance) it some insertions at a time,
+/// then [`finish`](TerrainBuild::finish) it into a [`Terrain`].
+pub struct TerrainBuild {
+    geo: Arc<Geo>,
+    w: Work,
+    store: Store,
+    ver: Version,
+    versions: Vec<Version>,
+    levels: Vec<Level>,
+    valid: u64,
+    points: usize,
+    stats: TinStats,
+    limits: Limits,
+    more: bool,
+    ms: f64,
+    buf: Buffers,
+}
+
+impl TerrainBuild {
+    /// Sets up the build (the first version: the grid's two corner triangles).
+    #[must_use]
+    pub fn new(grid: Arc<Grid>, limits: Limits) -> Self {
+        let started = clock();
+        let geo = Arc::new(Geo::new(grid));
+        let mut b = TerrainBuild {
+            valid: valid_count(&geo),
+            geo,
+            w: Work::default(),
+            store: Store::new(),
+            ver: Version::empty(),
+            versions: Vec::new(),
+            levels: Vec::new(),
+            points: 0,
+            stats: TinStats::default(),
+            limits,
+            more: true,
+            ms: 0.0,
+            buf: Buffers::default(),
+        };
+        b.more = b.start();
+        b.ms = since(started);
+        b
+    }
+
+    fn start(&mut self) -> bool {
+        let g = Arc::clone(&self.geo);
+        let (w, h) = (g.grid.width as i64, g.grid.height as i64);
+        if w < 2 || h < 2 {
+            self.points = (w * h) as usize;
+            self.snapshot();
+            return false;
+        }
+        let (a, b, c, d) = (g.index(0, 0), g.index(w - 1, 0), g.index(w - 1, h - 1), g.index(0, h - 1));
+        self.points = 4;
+        let t0 = self.w.new_slot();
+        let t1 = self.w.new_slot();
+        self.w.tv[t0 as usize] = [a, b, c];
+        self.w.adj[t0 as usize] = [NONE, NONE, t1];
+        self.w.tv[t1 as usize] = [a, c, d];
+        self.w.adj[t1 as usize] = [t0, NONE, NONE];
+        let mut added = Vec::new();
+        for s in [t0, t1] {
+            let info = scan_rows(&g, self.w.tv[s as usize], &mut self.stats);
+            self.w.info[s as usize] = info;
+            self.w.sse.add(info.sse);
+            self.w.heap.update(&self.w.info, s);
+            added.push((self.w.tv[s as usize], encode(self.w.tv[s as usize], info.cand)));
+        }
+        self.store.replace(&mut self.ver, &[], &added, &mut self.buf.replace);
+        self.snapshot();
+        true
+    }
+
+    fn snapshot(&mut self) {
+        let rmse = if self.valid > 0 { (self.w.sse.value().max(0.0) / self.valid as f64).sqrt() } else { 0.0 };
+        self.levels.push(Level {
+            points: self.points,
+            triangles: self.ver.triangles(),
+            max_error: max_error(&self.w),
+            rmse,
+            flops: self.stats.flops,
+            key_comparisons: 0,
+        });
+        self.store.freeze();
+        self.versions.push(self.ver);
+    }
+
+    /// Up to `max` more insertions; false once a limit is reached (the build is complete).
+    pub fn advance(&mut self, max: usize) -> bool {
+        if !self.more {
+            return false;
+        }
+        let started = clock();
+        for _ in 0..max {
+            if !limits_allow(&self.w, self.points, self.ver.triangles(), self.limits) {
+                self.more = false;
+                break;
+            }
+            let Some(top) = self.w.heap.top() else {
+                self.more = false;
+                break;
+            };
+            let p = self.w.info[top as usize].cand;
+            self.insert(p, top);
+            self.points += 1;
+            self.snapshot();
+        }
+        self.ms += since(started);
+        self.more
+    }
+
+    /// The current version's figures.
+    #[must_use]
+    pub fn level(&self) -> Level {
+        self.levels[self.levels.len() - 1]
+    }
+
+    /// All versions made, as a [`Terrain`].
+    #[must_use]
+    pub fn finish(mut self) -> Terrain {
+        let mut best = Vec::with_capacity(self.levels.len());
+        let mut m = f64::INFINITY;
+        for l in &self.levels {
+            m = m.min(l.max_error);
+            best.push(m);
+        }
+        self.versions.shrink_to_fit();
+        self.levels.shrink_to_fit();
+        Terrain {
+            geo: self.geo,
+            store: self.store,
+            versions: self.versions,
+            levels: self.levels,
+            best,
+            stats: self.stats,
+            build_ms: self.ms,
+        }
+    }
+
+    /// Inserts sample `p`, which lies in (or on an edge of) triangle slot `t0`, and restores the
+    /// Delaunay property by flips, in the order of the reference build.
+    fn insert(&mut self, p: u32, t0: u32) {
+        let now = self.levels.len() as u32;
+        let g = Arc::clone(&self.geo);
+        let w = &mut self.w;
+        let buf = &mut self.buf;
+        let st = &mut self.stats;
+        buf.check.clear();
+        buf.made.clear();
+        buf.removed.clear();
+        buf.removed_sse.clear();
+        buf.added.clear();
+        let t = w.tv[t0 as usize];
+        let o: [f64; 3] = std::array::from_fn(|k| g.orient(t[k], t[(k + 1) % 3], p, st));
+        if let Some(k) = (0..3).find(|&k| o[k] == 0.0) {
+            // on edge (x, y): triangles (y, z, p), (z, x, p), and across it (x, q, p), (q, y, p)
+            let (x, y, z) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+            let n = w.adj[t0 as usize];
+            let (n_xy, n_yz, n_zx) = (n[k], n[(k + 1) % 3], n[(k + 2) % 3]);
+            let a = t0;
+            let b = w.new_slot();
+            let (c, d) = if n_xy == NONE { (NONE, NONE) } else { (n_xy, w.new_slot()) };
+            w.set(a, [y, z, p], [n_yz, b, d], now, buf, false);
+            w.set(b, [z, x, p], [n_zx, c, a], now, buf, true);
+            w.relink(b, n_zx, z, x);
+            buf.check.extend([a, b]);
+            if c != NONE {
+                let j = w.edge_of(c, y, x);
+                let q = w.tv[c as usize][(j + 2) % 3];
+                let m = w.adj[c as usize];
+                let (n_xq, n_qy) = (m[(j + 1) % 3], m[(j + 2) % 3]);
+                w.set(c, [x, q, p], [n_xq, d, b], now, buf, false);
+                w.set(d, [q, y, p], [n_qy, a, c], now, buf, true);
+                w.relink(d, n_qy, q, y);
+                buf.check.extend([c, d]);
+            }
+        } else {
+            let [a, b, c] = t;
+            let n = w.adj[t0 as usize];
+            let s1 = w.new_slot();
+            let s2 = w.new_slot();
+            w.set(t0, [a, b, p], [n[0], s1, s2], now, buf, false);
+            w.set(s1, [b, c, p], [n[1], s2, t0], now, buf, true);
+            w.set(s2, [c, a, p], [n[2], t0, s1], now, buf, true);
+            w.relink(s1, n[1], b, c);
+            w.relink(s2, n[2], c, a);
+            buf.check.extend([t0, s1, s2]);
+        }
+        while let Some(sa) = buf.check.pop() {
+            // triangle (u, v, p) in slot sa, unless a flip took it
+            let [u, v, pp] = w.tv[sa as usize];
+            if pp != p {
+                continue;
+            }
+            let sb = w.adj[sa as usize][0];
+            if sb == NONE {
+                continue;
+            }
+            let j = w.edge_of(sb, v, u);
+            let q = w.tv[sb as usize][(j + 2) % 3];
+            if g.incircle(u, v, p, q, st) > 0.0 {
+                st.flips += 1;
+                let na = w.adj[sa as usize];
+                let (n_vp, n_pu) = (na[1], na[2]);
+                let nb = w.adj[sb as usize];
+                let (n_uq, n_qv) = (nb[(j + 1) % 3], nb[(j + 2) % 3]);
+                w.set(sa, [u, q, p], [n_uq, sb, n_pu], now, buf, false);
+                w.set(sb, [q, v, p], [n_qv, n_vp, sa], now, buf, false);
+                w.relink(sa, n_uq, u, q);
+                w.relink(sb, n_vp, v, p);
+                buf.check.extend([sa, sb]);
+            }
+        }
+        // the insertion's triangles, settled: scanned once each, into the heap and the record
+        for &old in &buf.removed_sse {
+            w.sse.add(-old);
+        }
+        buf.made.sort_unstable();
+        buf.made.dedup();
+        for &s in &buf.made {
+            let tv = w.tv[s as usize];
+            let info = scan_rows(&g, tv, st);
+            w.info[s as usize] = info;
+            w.sse.add(info.sse);
+            w.heap.update(&w.info, s);
+            buf.added.push((tv, encode(tv, info.cand)));
+        }
+        st.dict_ops += (buf.removed.len() + buf.added.len()) as u64 * 3;
+        self.store.replace(&mut self.ver, &buf.removed, &buf.added, &mut buf.replace);
+    }
+}
+
+impl TerrainBuild {
+    /// A check used by tests: the working triangulation's triangles equal the
+    /// current version's in the record.
+    #[doc(hidden)]
+    #[must_use]
+    pub fn working_matches_record(&self) -> bool {
+        let mut rec = Vec::new();
+        self.store.for_each_triangle(&self.ver, &mut |t, d| rec.push((t, decode(t, d, big_grid(&self.geo)).1)));
+        let mut work: Vec<([u32; 3], u32)> = self
+            .w
+            .tv
+            .iter()
+            .zip(&self.w.info)
+            .map(|(t, i)| {
+                let m = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+                ([t[m], t[(m + 1) % 3], t[(m + 2) % 3]], i.cand)
+            })
+            .collect();
+        work.sort_unstable();
+        rec.sort_unstable();
+        work == rec
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn row_spans_scan_what_the_reference_scan_does() {
+        let (w, h) = (23usize, 17usize);
+        let heights: Vec<f64> =
+            (0..w * h).map(|i| if i % 37 == 5 { f64::NAN } else { ((i * 7919) % 101) as f64 * 0.37 }).collect();
+        let geo = Geo::new(Arc::new(Grid::new(w, h, heights).unwrap()));
+        let mut rng = 12345u64;
+        let mut next = |m: u64| {
+            rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (rng >> 33) % m
+        };
+        let mut tested = 0;
+        for _ in 0..20000 {
+            let t: [u32; 3] = std::array::from_fn(|_| next((w * h) as u64) as u32);
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                continue;
+            }
+            let (mut s1, mut s2) = (TinStats::default(), TinStats::default());
+            let a = geo.scan(t, &mut s1);
+            let b = scan_rows(&geo, t, &mut s2);
+            assert_eq!(
+                (a.cand, a.err.to_bits(), a.sse.to_bits(), a.count),
+                (b.cand, b.err.to_bits(), b.sse.to_bits(), b.count),
+                "{t:?}"
+            );
+            assert_eq!(s1.samples_scanned, s2.samples_scanned, "{t:?}");
+            tested += usize::from(a.count > 0);
+        }
+        assert!(tested > 1000);
+    }
+
+    #[test]
+    fn the_sum_does_not_drift() {
+        let mut s = Sum::default();
+        let xs: Vec<f64> = (0..100_000).map(|i| 1e11 / f64::from(i + 1) + 0.1).collect();
+        for &x in &xs {
+            s.add(x);
+        }
+        for &x in &xs {
+            s.add(-x);
+        }
+        s.add(207.25);
+        assert_eq!(s.value(), 207.25);
+    }
+}
