@@ -124,10 +124,12 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
     };
     // bytes the build retains (allocator count, grid excluded) and its versions
     let mut retained = (0i64, 0usize);
+    let mut record = (0usize, 0usize);
     let (level, mesh, counters, ms) = match a.backend.as_str() {
         "persistent" => {
             let (t, held) = crate::alloc::retained(a.stats, || Terrain::build(Arc::clone(&grid), limits));
             retained = (held, t.len());
+            record = t.record_bytes();
             let k = t.len() - 1;
             let mesh = a.out.as_ref().map(|_| t.mesh(k));
             (t.level(k), mesh, t.stats(), t.build_ms())
@@ -188,6 +190,8 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
             "build_ms": ms,
             "versions": retained.1,
             "retained_bytes": retained.0,
+            "record_node_bytes": record.0,
+            "record_list_bytes": record.1,
             "bytes_per_version": if retained.1 > 0 { retained.0 as f64 / retained.1 as f64 } else { 0.0 },
         });
         eprintln!("{j}");

@@ -349,6 +349,12 @@ impl Store {
         self.nodes.bytes() + self.lists.bytes()
     }
 
+    /// Bytes held by the trie's nodes and by the lists, apart.
+    #[must_use]
+    pub fn bytes_apart(&self) -> (usize, usize) {
+        (self.nodes.bytes(), self.lists.bytes())
+    }
+
     /// The list run of vertex `a` in `v` (`NIL` if `a` is not a vertex).
     #[inline]
     #[must_use]

@@ -283,13 +283,28 @@ fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
     info
 }
 
+/// A version's own figures (its point and triangle counts follow from `k` and its root): 24 bytes
+/// instead of a 48-byte [`Level`].
+#[derive(Clone, Copy, Debug)]
+struct Figures {
+    max_error: f64,
+    rmse: f64,
+    flops: u64,
+}
+
+fn level_of(base: usize, k: usize, ver: &Version, f: &Figures) -> Level {
+    Level { points: base + k, triangles: ver.triangles(), max_error: f.max_error, rmse: f.rmse, flops: f.flops, key_comparisons: 0 }
+}
+
 /// Every resolution of a terrain, version `k` with the corners plus `k` inserted samples, each a
 /// complete immutable complex in the lean record.
 pub struct Terrain {
     pub(crate) geo: Arc<Geo>,
     store: Store,
     versions: Vec<Version>,
-    levels: Vec<Level>,
+    figures: Vec<Figures>,
+    /// Points of version 0.
+    base: usize,
     best: Vec<f64>,
     stats: TinStats,
     build_ms: f64,
@@ -319,27 +334,27 @@ impl Terrain {
     /// The figures of version `k` (clamped to the last).
     #[must_use]
     pub fn level(&self, k: usize) -> Level {
-        self.levels[k.min(self.levels.len() - 1)]
+        let k = k.min(self.versions.len() - 1);
+        level_of(self.base, k, &self.versions[k], &self.figures[k])
     }
 
     /// Every version's figures.
     #[must_use]
-    pub fn levels(&self) -> &[Level] {
-        &self.levels
+    pub fn levels(&self) -> Vec<Level> {
+        (0..self.versions.len()).map(|k| self.level(k)).collect()
     }
 
     /// The version with `points` points (the finest if there are fewer): O(1).
     #[must_use]
     pub fn at_points(&self, points: usize) -> usize {
-        let base = self.levels[0].points;
-        points.saturating_sub(base).min(self.levels.len() - 1)
+        points.saturating_sub(self.base).min(self.versions.len() - 1)
     }
 
     /// The coarsest version whose max error is at most `e` (the finest if none is): O(log n).
     #[must_use]
     pub fn at_error(&self, e: f64) -> usize {
         let k = self.best.partition_point(|&m| m > e);
-        k.min(self.levels.len() - 1)
+        k.min(self.versions.len() - 1)
     }
 
     /// The grid.
@@ -365,8 +380,14 @@ impl Terrain {
     pub fn bytes(&self) -> usize {
         self.store.bytes()
             + self.versions.capacity() * std::mem::size_of::<Version>()
-            + self.levels.capacity() * std::mem::size_of::<Level>()
+            + self.figures.capacity() * std::mem::size_of::<Figures>()
             + self.best.capacity() * 8
+    }
+
+    /// Bytes of the record's trie nodes and association lists, apart.
+    #[must_use]
+    pub fn record_bytes(&self) -> (usize, usize) {
+        self.store.bytes_apart()
     }
 
     fn version(&self, k: usize) -> &Version {
@@ -379,21 +400,28 @@ impl Terrain {
     pub fn triangles(&self, k: usize) -> Vec<([u32; 3], u32)> {
         let v = self.version(k);
         let big = big_grid(&self.geo);
+        let ids = Ids::of(&self.geo);
         let mut out = Vec::with_capacity(v.triangles());
-        self.store.for_each_triangle(v, &mut |t, d| out.push((t, decode(t, d, big).1)));
+        self.store.for_each_triangle(v, &mut |t, d| {
+            out.push((smallest_first(t.map(|x| ids.sample(x))), decode(t, d, big).1));
+        });
         out
     }
 
     /// In version `k`, the third vertex of the triangle on the oriented edge `(a, b)`: O(log n).
     #[must_use]
     pub fn find_edge(&self, k: usize, a: u32, b: u32) -> Option<u32> {
-        self.store.find_edge(self.version(k), a, b).map(|(w, _)| w)
+        let ids = Ids::of(&self.geo);
+        self.store.find_edge(self.version(k), ids.key(a), ids.key(b)).map(|(w, _)| ids.sample(w))
     }
 
     /// The vertices (grid samples) of version `k`, ascending.
     #[must_use]
     pub fn vertices(&self, k: usize) -> Vec<u32> {
-        self.store.vertex_ids(self.version(k))
+        let ids = Ids::of(&self.geo);
+        let mut v: Vec<u32> = self.store.vertex_ids(self.version(k)).into_iter().map(|x| ids.sample(x)).collect();
+        v.sort_unstable();
+        v
     }
 
     /// The mesh of version `k` (as the reference build's: triangles sorted, vertices numbered in
@@ -424,7 +452,7 @@ impl Terrain {
                 indices.push(id);
             }
         }
-        Mesh { positions, indices, samples, level: self.levels[k] }
+        Mesh { positions, indices, samples, level: self.level(k) }
     }
 
     /// A build that goes on from version `k` with new `limits`: it shares versions `0..=k` with
@@ -442,7 +470,8 @@ impl Terrain {
         // the working state from version k: its triangles, their neighbours, their scans
         let big = big_grid(&self.geo);
         let mut tris = Vec::with_capacity(ver.triangles());
-        store.for_each_triangle(&ver, &mut |t, d| tris.push(decode(t, d, big).0));
+        let ids = Ids::of(&self.geo);
+        store.for_each_triangle(&ver, &mut |t, d| tris.push(decode(t, d, big).0.map(|x| ids.sample(x))));
         let mut slot_of = std::collections::HashMap::with_capacity(tris.len() * 3);
         for (s, t) in tris.iter().enumerate() {
             for e in 0..3 {
@@ -458,15 +487,16 @@ impl Terrain {
             w.sse.add(info.sse);
             w.heap.update(&w.info, s);
         }
-        let points = self.levels[k].points;
-        let more = k + 1 == self.levels.len() || limits_allow(&w, points, ver.triangles(), limits);
+        let points = self.base + k;
+        let more = k + 1 == self.versions.len() || limits_allow(&w, points, ver.triangles(), limits);
         TerrainBuild {
+            ids: Ids::of(&self.geo),
             geo: Arc::clone(&self.geo),
             w,
             store,
             ver,
             versions: self.versions[..=k].to_vec(),
-            levels: self.levels[..=k].to_vec(),
+            figures: self.figures[..=k].to_vec(),
             valid: valid_count(&self.geo),
             points,
             stats: st,
@@ -509,6 +539,60 @@ fn big_grid(geo: &Geo) -> bool {
     geo.grid.width as u64 * geo.grid.height as u64 >= u64::from(CAND_MASK)
 }
 
+/// Vertex ids in the record: the Morton code of a sample's (column, row), so that the vertices
+/// one insertion touches (near each other on the grid) share most of their trie path: fewer
+/// nodes copied per version, fewer cache misses. Grids wider or taller than 2^16 keep sample
+/// indices.
+#[derive(Clone, Copy)]
+struct Ids {
+    w: u32,
+    morton: bool,
+}
+
+impl Ids {
+    fn of(geo: &Geo) -> Ids {
+        let (w, h) = (geo.grid.width, geo.grid.height);
+        Ids { w: w as u32, morton: w <= 1 << 16 && h <= 1 << 16 }
+    }
+    #[inline]
+    fn key(self, s: u32) -> u32 {
+        if !self.morton {
+            return s;
+        }
+        fn spread(x: u32) -> u32 {
+            let mut x = x & 0xffff;
+            x = (x | x << 8) & 0x00ff_00ff;
+            x = (x | x << 4) & 0x0f0f_0f0f;
+            x = (x | x << 2) & 0x3333_3333;
+            (x | x << 1) & 0x5555_5555
+        }
+        spread(s % self.w) | spread(s / self.w) << 1
+    }
+    #[inline]
+    fn sample(self, k: u32) -> u32 {
+        if !self.morton {
+            return k;
+        }
+        fn compact(x: u32) -> u32 {
+            let mut x = x & 0x5555_5555;
+            x = (x | x >> 1) & 0x3333_3333;
+            x = (x | x >> 2) & 0x0f0f_0f0f;
+            x = (x | x >> 4) & 0x00ff_00ff;
+            (x | x >> 8) & 0xffff
+        }
+        compact(k >> 1) * self.w + compact(k)
+    }
+    fn keys(self, t: [u32; 3]) -> [u32; 3] {
+        t.map(|s| self.key(s))
+    }
+}
+
+/// `t` rotated to start at its smallest vertex.
+fn smallest_first(t: [u32; 3]) -> [u32; 3] {
+    let m = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+    [t[m], t[(m + 1) % 3], t[(m + 2) % 3]]
+}
+
 fn valid_count(geo: &Geo) -> u64 {
     geo.grid.heights.iter().filter(|h| !h.is_nan()).count() as u64
 }
@@ -526,11 +610,12 @@ fn limits_allow(w: &Work, points: usize, triangles: usize, limits: Limits) -> bo
 /// then [`finish`](TerrainBuild::finish) it into a [`Terrain`].
 pub struct TerrainBuild {
     geo: Arc<Geo>,
+    ids: Ids,
     w: Work,
     store: Store,
     ver: Version,
     versions: Vec<Version>,
-    levels: Vec<Level>,
+    figures: Vec<Figures>,
     valid: u64,
     points: usize,
     stats: TinStats,
@@ -547,13 +632,14 @@ impl TerrainBuild {
         let started = clock();
         let geo = Arc::new(Geo::new(grid));
         let mut b = TerrainBuild {
+            ids: Ids::of(&geo),
             valid: valid_count(&geo),
             geo,
             w: Work::default(),
             store: Store::new(),
             ver: Version::empty(),
             versions: Vec::new(),
-            levels: Vec::new(),
+            figures: Vec::new(),
             points: 0,
             stats: TinStats::default(),
             limits,
@@ -588,7 +674,8 @@ impl TerrainBuild {
             self.w.info[s as usize] = info;
             self.w.sse.add(info.sse);
             self.w.heap.update(&self.w.info, s);
-            added.push((self.w.tv[s as usize], encode(self.w.tv[s as usize], info.cand)));
+            let t = self.ids.keys(self.w.tv[s as usize]);
+            added.push((t, encode(t, info.cand)));
         }
         self.store.replace(&mut self.ver, &[], &added, &mut self.buf.replace);
         self.snapshot();
@@ -597,14 +684,7 @@ impl TerrainBuild {
 
     fn snapshot(&mut self) {
         let rmse = if self.valid > 0 { (self.w.sse.value().max(0.0) / self.valid as f64).sqrt() } else { 0.0 };
-        self.levels.push(Level {
-            points: self.points,
-            triangles: self.ver.triangles(),
-            max_error: max_error(&self.w),
-            rmse,
-            flops: self.stats.flops,
-            key_comparisons: 0,
-        });
+        self.figures.push(Figures { max_error: max_error(&self.w), rmse, flops: self.stats.flops });
         self.store.freeze();
         self.versions.push(self.ver);
     }
@@ -636,25 +716,28 @@ impl TerrainBuild {
     /// The current version's figures.
     #[must_use]
     pub fn level(&self) -> Level {
-        self.levels[self.levels.len() - 1]
+        let k = self.versions.len() - 1;
+        level_of(self.points - k, k, &self.versions[k], &self.figures[k])
     }
 
     /// All versions made, as a [`Terrain`].
     #[must_use]
     pub fn finish(mut self) -> Terrain {
-        let mut best = Vec::with_capacity(self.levels.len());
+        let mut best = Vec::with_capacity(self.figures.len());
         let mut m = f64::INFINITY;
-        for l in &self.levels {
+        for l in &self.figures {
             m = m.min(l.max_error);
             best.push(m);
         }
+        let base = self.points + 1 - self.versions.len();
         self.versions.shrink_to_fit();
-        self.levels.shrink_to_fit();
+        self.figures.shrink_to_fit();
         Terrain {
             geo: self.geo,
             store: self.store,
             versions: self.versions,
-            levels: self.levels,
+            figures: self.figures,
+            base,
             best,
             stats: self.stats,
             build_ms: self.ms,
@@ -664,7 +747,7 @@ impl TerrainBuild {
     /// Inserts sample `p`, which lies in (or on an edge of) triangle slot `t0`, and restores the
     /// Delaunay property by flips, in the order of the reference build.
     fn insert(&mut self, p: u32, t0: u32) {
-        let now = self.levels.len() as u32;
+        let now = self.versions.len() as u32;
         let g = Arc::clone(&self.geo);
         let w = &mut self.w;
         let buf = &mut self.buf;
@@ -747,7 +830,11 @@ impl TerrainBuild {
             w.info[s as usize] = info;
             w.sse.add(info.sse);
             w.heap.update(&w.info, s);
-            buf.added.push((tv, encode(tv, info.cand)));
+            let t = self.ids.keys(tv);
+            buf.added.push((t, encode(t, info.cand)));
+        }
+        for t in &mut buf.removed {
+            *t = self.ids.keys(*t);
         }
         st.dict_ops += (buf.removed.len() + buf.added.len()) as u64 * 3;
         self.store.replace(&mut self.ver, &buf.removed, &buf.added, &mut buf.replace);
@@ -761,7 +848,10 @@ impl TerrainBuild {
     #[must_use]
     pub fn working_matches_record(&self) -> bool {
         let mut rec = Vec::new();
-        self.store.for_each_triangle(&self.ver, &mut |t, d| rec.push((t, decode(t, d, big_grid(&self.geo)).1)));
+        let ids = self.ids;
+        self.store.for_each_triangle(&self.ver, &mut |t, d| {
+            rec.push((smallest_first(t.map(|x| ids.sample(x))), decode(t, d, big_grid(&self.geo)).1));
+        });
         let mut work: Vec<([u32; 3], u32)> = self
             .w
             .tv
