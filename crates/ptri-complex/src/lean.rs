@@ -509,6 +509,22 @@ impl Store {
         added: &[([u32; 3], u32)],
         scratch: &mut ReplaceScratch,
     ) {
+        self.replace_cached(v, removed, added, scratch, None);
+    }
+
+    /// [`replace`](Store::replace) with the caller's cache of each vertex's list run in `v`:
+    /// `cache.0[cache.1(x)]` is vertex `x`'s run, or [`NIL`] when not known (then it is looked
+    /// up); the runs written are put there. Valid only while `v` is changed through this cache
+    /// alone (a build's working version), it saves the trie walk that finds each old list.
+    #[allow(clippy::type_complexity)]
+    pub fn replace_cached(
+        &mut self,
+        v: &mut Version,
+        removed: &[[u32; 3]],
+        added: &[([u32; 3], u32)],
+        scratch: &mut ReplaceScratch,
+        mut cache: Option<(&mut [u32], &dyn Fn(u32) -> usize)>,
+    ) {
         let ReplaceScratch { touched, list } = scratch;
         // per vertex: the (second, third) pairs to drop, and the triples to add (entries reused
         // from call to call, their vectors kept)
@@ -541,7 +557,14 @@ impl Store {
         }
         for (x, drop, add) in &touched[..used] {
             list.clear();
-            for e in self.list(v, *x).chunks_exact(3) {
+            let old = match cache.as_mut() {
+                Some((c, at)) => match c[at(*x)] {
+                    NIL => self.run(v, *x),
+                    r => r,
+                },
+                None => self.run(v, *x),
+            };
+            for e in self.lists.get(old).chunks_exact(3) {
                 if !drop.chunks_exact(2).any(|d| d[0] == e[0] && d[1] == e[1]) {
                     list.extend_from_slice(e);
                 }
@@ -550,6 +573,9 @@ impl Store {
             let run = self.lists.put(list);
             let old = self.set_run(v, *x, run);
             self.lists.release(old);
+            if let Some((c, at)) = cache.as_mut() {
+                c[at(*x)] = run;
+            }
         }
         v.triangles = v.triangles + added.len() as u32 - removed.len() as u32;
     }

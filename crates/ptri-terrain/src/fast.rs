@@ -19,7 +19,7 @@
 
 use crate::grid::Grid;
 use crate::tin::{FLOPS_SAMPLE, Geo, Level, Limits, Mesh, TinStats, TriInfo, clock, since};
-use ptri_complex::lean::{ReplaceScratch, Store, Version};
+use ptri_complex::lean::{NIL, ReplaceScratch, Store, Version};
 use std::sync::Arc;
 
 const NONE: u32 = u32::MAX;
@@ -50,7 +50,10 @@ impl Sum {
     }
 }
 
-/// An indexed binary max-heap of triangle slots, by error (larger first), ties by the smaller
+/// Children per node of the heap: 4 (shallower than binary; a node's children share a cache line).
+const ARITY: usize = 2;
+
+/// An indexed 4-ary max-heap of triangle slots, by error (larger first), ties by the smaller
 /// sample index (the order of the reference build's heap).
 #[derive(Default, Clone)]
 struct Heap {
@@ -71,7 +74,7 @@ impl Heap {
     fn up(&mut self, info: &[TriInfo], mut i: usize) {
         let s = self.h[i];
         while i > 0 {
-            let parent = (i - 1) / 2;
+            let parent = (i - 1) / ARITY;
             let q = self.h[parent];
             if !Self::above(info, s, q) {
                 break;
@@ -87,12 +90,16 @@ impl Heap {
         let s = self.h[i];
         let n = self.h.len();
         loop {
-            let l = 2 * i + 1;
-            if l >= n {
+            let first = ARITY * i + 1;
+            if first >= n {
                 break;
             }
-            let r = l + 1;
-            let c = if r < n && Self::above(info, self.h[r], self.h[l]) { r } else { l };
+            let mut c = first;
+            for j in first + 1..(first + ARITY).min(n) {
+                if Self::above(info, self.h[j], self.h[c]) {
+                    c = j;
+                }
+            }
             if !Self::above(info, self.h[c], s) {
                 break;
             }
@@ -163,7 +170,6 @@ struct Buffers {
     removed: Vec<[u32; 3]>,
     removed_sse: Vec<f64>,
     added: Vec<([u32; 3], u32)>,
-    replace: ReplaceScratch,
 }
 
 impl Work {
@@ -293,7 +299,14 @@ struct Figures {
 }
 
 fn level_of(base: usize, k: usize, ver: &Version, f: &Figures) -> Level {
-    Level { points: base + k, triangles: ver.triangles(), max_error: f.max_error, rmse: f.rmse, flops: f.flops, key_comparisons: 0 }
+    Level {
+        points: base + k,
+        triangles: ver.triangles(),
+        max_error: f.max_error,
+        rmse: f.rmse,
+        flops: f.flops,
+        key_comparisons: 0,
+    }
 }
 
 /// Every resolution of a terrain, version `k` with the corners plus `k` inserted samples, each a
@@ -489,13 +502,21 @@ impl Terrain {
         }
         let points = self.base + k;
         let more = k + 1 == self.versions.len() || limits_allow(&w, points, ver.triangles(), limits);
-        TerrainBuild {
-            ids: Ids::of(&self.geo),
-            geo: Arc::clone(&self.geo),
-            w,
+        let rec = Recorder {
             store,
             ver,
             versions: self.versions[..=k].to_vec(),
+            ids,
+            runs: vec![NIL; self.geo.grid.heights.len()],
+            scratch: ReplaceScratch::default(),
+        };
+        TerrainBuild {
+            ids,
+            geo: Arc::clone(&self.geo),
+            w,
+            sink: Sink::new(rec),
+            batch: Batch::default(),
+            made: k + 1,
             figures: self.figures[..=k].to_vec(),
             valid: valid_count(&self.geo),
             points,
@@ -606,15 +627,139 @@ fn limits_allow(w: &Work, points: usize, triangles: usize, limits: Limits) -> bo
     !(err <= limits.max_error || points >= limits.max_points || triangles + 2 > limits.max_triangles)
 }
 
+/// The record side of a build: the lean store, the working version and every version made.
+struct Recorder {
+    store: Store,
+    ver: Version,
+    versions: Vec<Version>,
+    ids: Ids,
+    /// Each sample's list run in the working version (`NIL`: not a vertex, or not known).
+    runs: Vec<u32>,
+    scratch: ReplaceScratch,
+}
+
+impl Recorder {
+    /// One version: the triangles removed and added (keys), then frozen and kept.
+    fn commit(&mut self, removed: &[[u32; 3]], added: &[([u32; 3], u32)]) {
+        let ids = self.ids;
+        let at = move |k: u32| ids.sample(k) as usize;
+        self.store.replace_cached(&mut self.ver, removed, added, &mut self.scratch, Some((&mut self.runs, &at)));
+        self.store.freeze();
+        self.versions.push(self.ver);
+    }
+}
+
+/// Versions waiting to be committed: each insertion's removed and added triangles, flat.
+#[derive(Default)]
+struct Batch {
+    removed: Vec<[u32; 3]>,
+    added: Vec<([u32; 3], u32)>,
+    /// Per version, where its removed and added triangles end.
+    ends: Vec<(u32, u32)>,
+}
+
+impl Batch {
+    fn apply(&self, r: &mut Recorder) {
+        let (mut a, mut b) = (0usize, 0usize);
+        for &(ra, rb) in &self.ends {
+            r.commit(&self.removed[a..ra as usize], &self.added[b..rb as usize]);
+            (a, b) = (ra as usize, rb as usize);
+        }
+    }
+}
+
+/// Versions a batch collects before it goes to the record thread.
+const BATCH: usize = 256;
+
+/// Where versions go: committed in line (WASM, one core), or by a second thread that commits
+/// batches while this one goes on inserting (natively: versions are immutable once made, so the
+/// two sides share nothing but the batches).
+enum Sink {
+    Inline(Box<Recorder>),
+    #[cfg(not(target_arch = "wasm32"))]
+    Thread {
+        tx: std::sync::mpsc::SyncSender<Batch>,
+        done: std::thread::JoinHandle<Option<Recorder>>,
+    },
+    /// Only while switching.
+    Gone,
+}
+
+impl Sink {
+    fn new(r: Recorder) -> Sink {
+        #[cfg(not(target_arch = "wasm32"))]
+        if std::thread::available_parallelism().map_or(1, usize::from) > 1 {
+            let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(8);
+            let (give, take) = std::sync::mpsc::channel::<Recorder>();
+            let spawned = std::thread::Builder::new().name("ptri-terrain-record".into()).spawn(move || {
+                let mut r = take.recv().ok();
+                while let Ok(b) = rx.recv() {
+                    if let Some(r) = r.as_mut() {
+                        b.apply(r);
+                    }
+                }
+                r
+            });
+            // the recorder goes to the thread only once it runs: if none could start, it stays
+            if let Ok(done) = spawned {
+                if let Err(back) = give.send(r) {
+                    return Sink::Inline(Box::new(back.0));
+                }
+                return Sink::Thread { tx, done };
+            }
+        }
+        Sink::Inline(Box::new(r))
+    }
+
+    fn send(&mut self, b: Batch) {
+        match self {
+            Sink::Inline(r) => b.apply(r),
+            #[cfg(not(target_arch = "wasm32"))]
+            Sink::Thread { tx, .. } => {
+                if let Err(e) = tx.send(b) {
+                    // the record thread is gone (it panicked): say so where it is joined
+                    drop(e);
+                }
+            }
+            Sink::Gone => {}
+        }
+    }
+
+    /// Every version committed: the recorder back (the thread, if any, joined).
+    fn join(self) -> Recorder {
+        match self {
+            Sink::Inline(r) => *r,
+            #[cfg(not(target_arch = "wasm32"))]
+            Sink::Thread { tx, done } => {
+                drop(tx);
+                match done.join() {
+                    Ok(Some(r)) => r,
+                    Ok(None) => unreachable_recorder(),
+                    Err(e) => std::panic::resume_unwind(e),
+                }
+            }
+            Sink::Gone => unreachable_recorder(),
+        }
+    }
+}
+
+#[cold]
+fn unreachable_recorder() -> ! {
+    // the recorder is sent before the thread's handle is kept, and kept by the thread until it
+    // returns it: a bug if reached
+    panic!("ptri-terrain: internal error: the record of a build was lost")
+}
+
 /// A terrain build in progress: [`advance`](TerrainBuild::advance) it some insertions at a time,
 /// then [`finish`](TerrainBuild::finish) it into a [`Terrain`].
 pub struct TerrainBuild {
     geo: Arc<Geo>,
     ids: Ids,
     w: Work,
-    store: Store,
-    ver: Version,
-    versions: Vec<Version>,
+    sink: Sink,
+    batch: Batch,
+    /// Versions made (committed or in a batch).
+    made: usize,
     figures: Vec<Figures>,
     valid: u64,
     points: usize,
@@ -631,14 +776,23 @@ impl TerrainBuild {
     pub fn new(grid: Arc<Grid>, limits: Limits) -> Self {
         let started = clock();
         let geo = Arc::new(Geo::new(grid));
-        let mut b = TerrainBuild {
-            ids: Ids::of(&geo),
-            valid: valid_count(&geo),
-            geo,
-            w: Work::default(),
+        let ids = Ids::of(&geo);
+        let rec = Recorder {
             store: Store::new(),
             ver: Version::empty(),
             versions: Vec::new(),
+            ids,
+            runs: vec![NIL; geo.grid.heights.len()],
+            scratch: ReplaceScratch::default(),
+        };
+        let mut b = TerrainBuild {
+            ids,
+            valid: valid_count(&geo),
+            geo,
+            w: Work::default(),
+            sink: Sink::new(rec),
+            batch: Batch::default(),
+            made: 0,
             figures: Vec::new(),
             points: 0,
             stats: TinStats::default(),
@@ -677,7 +831,7 @@ impl TerrainBuild {
             let t = self.ids.keys(self.w.tv[s as usize]);
             added.push((t, encode(t, info.cand)));
         }
-        self.store.replace(&mut self.ver, &[], &added, &mut self.buf.replace);
+        self.batch.added.extend_from_slice(&added);
         self.snapshot();
         true
     }
@@ -685,8 +839,21 @@ impl TerrainBuild {
     fn snapshot(&mut self) {
         let rmse = if self.valid > 0 { (self.w.sse.value().max(0.0) / self.valid as f64).sqrt() } else { 0.0 };
         self.figures.push(Figures { max_error: max_error(&self.w), rmse, flops: self.stats.flops });
-        self.store.freeze();
-        self.versions.push(self.ver);
+        let b = &mut self.batch;
+        b.ends.push((b.removed.len() as u32, b.added.len() as u32));
+        self.made += 1;
+        if b.ends.len() >= BATCH {
+            let full = std::mem::take(b);
+            self.sink.send(full);
+        }
+    }
+
+    /// Sends the versions collected so far to the record.
+    fn flush(&mut self) {
+        if !self.batch.ends.is_empty() {
+            let b = std::mem::take(&mut self.batch);
+            self.sink.send(b);
+        }
     }
 
     /// Up to `max` more insertions; false once a limit is reached (the build is complete).
@@ -696,7 +863,7 @@ impl TerrainBuild {
         }
         let started = clock();
         for _ in 0..max {
-            if !limits_allow(&self.w, self.points, self.ver.triangles(), self.limits) {
+            if !limits_allow(&self.w, self.points, self.w.tv.len(), self.limits) {
                 self.more = false;
                 break;
             }
@@ -716,8 +883,16 @@ impl TerrainBuild {
     /// The current version's figures.
     #[must_use]
     pub fn level(&self) -> Level {
-        let k = self.versions.len() - 1;
-        level_of(self.points - k, k, &self.versions[k], &self.figures[k])
+        let k = self.made - 1;
+        let f = &self.figures[k];
+        Level {
+            points: self.points,
+            triangles: self.w.tv.len(),
+            max_error: f.max_error,
+            rmse: f.rmse,
+            flops: f.flops,
+            key_comparisons: 0,
+        }
     }
 
     /// All versions made, as a [`Terrain`].
@@ -729,13 +904,15 @@ impl TerrainBuild {
             m = m.min(l.max_error);
             best.push(m);
         }
-        let base = self.points + 1 - self.versions.len();
-        self.versions.shrink_to_fit();
+        let base = self.points + 1 - self.made;
+        self.flush();
+        let mut rec = std::mem::replace(&mut self.sink, Sink::Gone).join();
+        rec.versions.shrink_to_fit();
         self.figures.shrink_to_fit();
         Terrain {
             geo: self.geo,
-            store: self.store,
-            versions: self.versions,
+            store: rec.store,
+            versions: rec.versions,
             figures: self.figures,
             base,
             best,
@@ -747,7 +924,7 @@ impl TerrainBuild {
     /// Inserts sample `p`, which lies in (or on an edge of) triangle slot `t0`, and restores the
     /// Delaunay property by flips, in the order of the reference build.
     fn insert(&mut self, p: u32, t0: u32) {
-        let now = self.versions.len() as u32;
+        let now = self.made as u32;
         let g = Arc::clone(&self.geo);
         let w = &mut self.w;
         let buf = &mut self.buf;
@@ -833,11 +1010,10 @@ impl TerrainBuild {
             let t = self.ids.keys(tv);
             buf.added.push((t, encode(t, info.cand)));
         }
-        for t in &mut buf.removed {
-            *t = self.ids.keys(*t);
-        }
+        let ids = self.ids;
+        self.batch.removed.extend(buf.removed.iter().map(|&t| ids.keys(t)));
+        self.batch.added.extend_from_slice(&buf.added);
         st.dict_ops += (buf.removed.len() + buf.added.len()) as u64 * 3;
-        self.store.replace(&mut self.ver, &buf.removed, &buf.added, &mut buf.replace);
     }
 }
 
@@ -846,12 +1022,17 @@ impl TerrainBuild {
     /// current version's in the record.
     #[doc(hidden)]
     #[must_use]
-    pub fn working_matches_record(&self) -> bool {
+    pub fn working_matches_record(&mut self) -> bool {
+        // every version committed, the record thread joined (and started again after)
+        self.flush();
+        let r = std::mem::replace(&mut self.sink, Sink::Gone).join();
         let mut rec = Vec::new();
         let ids = self.ids;
-        self.store.for_each_triangle(&self.ver, &mut |t, d| {
+        r.store.for_each_triangle(&r.ver, &mut |t, d| {
             rec.push((smallest_first(t.map(|x| ids.sample(x))), decode(t, d, big_grid(&self.geo)).1));
         });
+        let all_there = r.versions.len() == self.made;
+        self.sink = Sink::new(r);
         let mut work: Vec<([u32; 3], u32)> = self
             .w
             .tv
@@ -864,7 +1045,7 @@ impl TerrainBuild {
             .collect();
         work.sort_unstable();
         rec.sort_unstable();
-        work == rec
+        all_there && work == rec
     }
 }
 
