@@ -1,19 +1,41 @@
-// npm run bench:terrain: ptri's greedy insertion (native CLI, persistent and spade backends) against
-// delatin (npm) on the same tiles at the same max error, in one run. A benchmark, not a test.
+// npm run bench:terrain: ptri's greedy insertion (WASM package and native CLI, every version kept)
+// against delatin (npm) on the same heights at the same max error, in one run. A benchmark, not a
+// test: it prints a table with ratios against delatin measured in the same run.
+//
+// Rows: bay.png and fuji.png (Terrain-RGB tiles, max error 1 and 0.2), the Jacksboro DEM (20, 5),
+// and a 4097 x 4097 fractal grid (diamond-square, seeded) to 0.1% of its range or 1,000,000
+// points. Env: PTRI_TILES (comma-separated subset of bay.png,fuji.png,jacksboro.asc,fractal),
+// PTRI_ROUNDS (best of N interleaved rounds, default 1), PTRI_REFERENCE=1 (also time the reference
+// build on the paper's complex, slow).
 import Delatin from 'delatin';
-import { buildTerrain, init } from '../js/index.js';
+import { buildTerrain, decodeDem, init, wasmMemoryBytes } from '../js/index.js';
 import { PNG } from 'pngjs';
 import { execFileSync } from 'node:child_process';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 
 await init();
 const native = new URL('../crates/target/release/ptri', import.meta.url).pathname;
-const tiles = (process.env.PTRI_TILES ?? 'bay.png,fuji.png').split(',');
-const errors = (process.env.PTRI_ERRORS ?? '1,0.2').split(',').map(Number);
 const dataDir = new URL('../../shared/data/', import.meta.url).pathname;
+const fixtures = new URL('../crates/ptri-terrain/tests/data/', import.meta.url).pathname;
+const tiles = (process.env.PTRI_TILES ?? 'bay.png,fuji.png,jacksboro.asc,fractal').split(',');
+const rounds = Number(process.env.PTRI_ROUNDS ?? 1);
+const withReference = process.env.PTRI_REFERENCE === '1';
+const tmp = mkdtempSync(join(tmpdir(), 'ptri-bench-'));
 
-function terrainRgb(file) {
-  const png = PNG.sync.read(readFileSync(file));
+function file(name) {
+  for (const d of [dataDir, fixtures]) {
+    try {
+      readFileSync(d + name, { flag: 'r' });
+      return d + name;
+    } catch {}
+  }
+  throw new Error(`bench:terrain: ${name} not found in ${dataDir} or ${fixtures}`);
+}
+
+function terrainRgb(path) {
+  const png = PNG.sync.read(readFileSync(path));
   const h = new Float64Array(png.width * png.height);
   for (let i = 0; i < h.length; i++) {
     const [r, g, b] = [png.data[4 * i], png.data[4 * i + 1], png.data[4 * i + 2]];
@@ -22,31 +44,118 @@ function terrainRgb(file) {
   return { width: png.width, height: png.height, h };
 }
 
-function ptri(file, e, backend) {
-  const out = execFileSync('sh', ['-c', `"${native}" terrain --input "${file}" --max-error ${e} --backend ${backend} --stats 2>&1 >/dev/null`], { encoding: 'utf8' });
-  return JSON.parse(out.trim());
+// diamond-square on a (2^k + 1)^2 grid, integer heights (so the .asc the CLI reads is exact)
+function fractal(k, seed) {
+  const n = (1 << k) + 1;
+  const h = new Float64Array(n * n);
+  let s = seed >>> 0;
+  const rnd = () => {
+    s = (Math.imul(s, 1664525) + 1013904223) >>> 0;
+    return s / 4294967296 - 0.5;
+  };
+  let amp = 4000;
+  for (let step = n - 1; step > 1; step >>= 1, amp *= 0.55) {
+    const half = step >> 1;
+    for (let y = half; y < n; y += step)
+      for (let x = half; x < n; x += step) {
+        const a = h[(y - half) * n + x - half], b = h[(y - half) * n + x + half];
+        const c = h[(y + half) * n + x - half], d = h[(y + half) * n + x + half];
+        h[y * n + x] = (a + b + c + d) / 4 + rnd() * amp;
+      }
+    for (let y = 0; y < n; y += half)
+      for (let x = (y / half) % 2 === 0 ? half : 0; x < n; x += step) {
+        let sum = 0, cnt = 0;
+        for (const [dx, dy] of [[-half, 0], [half, 0], [0, -half], [0, half]]) {
+          const xx = x + dx, yy = y + dy;
+          if (xx >= 0 && xx < n && yy >= 0 && yy < n) {
+            sum += h[yy * n + xx];
+            cnt++;
+          }
+        }
+        h[y * n + x] = sum / cnt + rnd() * amp;
+      }
+  }
+  for (let i = 0; i < h.length; i++) h[i] = Math.round(h[i]);
+  return { width: n, height: n, h };
 }
 
-console.log('ptri terrain vs delatin 0.2 (Node ' + process.version + '): ms per build, one run each');
-console.log();
-console.log('| tile | max error | delatin ms | delatin points | ptri wasm, every version kept, ms | points | ptri native persistent ms | points | spade backend ms | points | wasm / delatin | native / delatin | points vs delatin |');
-console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
+function writeAsc(path, { width, height, h }) {
+  const rows = [`ncols ${width}`, `nrows ${height}`, 'xllcorner 0', 'yllcorner 0', 'cellsize 1'];
+  for (let y = 0; y < height; y++) rows.push(Array.from(h.subarray(y * width, (y + 1) * width)).join(' '));
+  writeFileSync(path, rows.join('\n') + '\n');
+}
+
+function ptri(path, e, backend, maxPoints) {
+  const mp = maxPoints ? ` --max-points ${maxPoints}` : '';
+  // peak resident memory of the CLI process from GNU time, when there
+  const cmd = `/usr/bin/time -f 'peak_kb %M' "${native}" terrain --input "${path}" --max-error ${e}${mp} --backend ${backend} --stats 2>&1 >/dev/null`;
+  const out = execFileSync('sh', ['-c', cmd], { encoding: 'utf8', maxBuffer: 1 << 26 });
+  const json = out.split('\n').find((l) => l.startsWith('{'));
+  const peak = out.match(/peak_kb (\d+)/);
+  return { ...JSON.parse(json), peak_mb: peak ? Number(peak[1]) / 1024 : NaN };
+}
+
+const cases = [];
 for (const t of tiles) {
-  const file = dataDir + t;
-  const { width, height, h } = terrainRgb(file);
-  for (const e of errors) {
-    const t0 = performance.now();
-    const tin = new Delatin(h, width, height);
-    tin.run(e);
-    const dms = performance.now() - t0;
-    const dpts = tin.coords.length / 2;
-    const w0 = performance.now();
-    const wt = buildTerrain(h, width, height, { maxError: e });
-    const wms = performance.now() - w0;
-    const wpts = wt.meshAtError(e).points;
-    wt.free();
-    const p = ptri(file, e, 'persistent');
-    const s = ptri(file, e, 'spade');
-    console.log(`| ${t} | ${e} | ${dms.toFixed(0)} | ${dpts} | ${wms.toFixed(0)} | ${wpts} | ${p.build_ms.toFixed(0)} | ${p.points} | ${s.build_ms.toFixed(0)} | ${s.points} | ${(wms / dms).toFixed(2)} | ${(p.build_ms / dms).toFixed(2)} | ${(((p.points - dpts) / dpts) * 100).toFixed(1)}% |`);
+  if (t === 'fractal') {
+    const g = fractal(12, 7);
+    let lo = Infinity, hi = -Infinity;
+    for (const v of g.h) {
+      lo = Math.min(lo, v);
+      hi = Math.max(hi, v);
+    }
+    const path = join(tmp, 'fractal-4097.asc');
+    writeAsc(path, g);
+    cases.push({ name: 'fractal 4097²', path, grid: g, errors: [0.001 * (hi - lo)], maxPoints: 1_000_000 });
+  } else if (t.endsWith('.asc')) {
+    const path = file(t);
+    const d = decodeDem(readFileSync(path));
+    cases.push({ name: t, path, grid: { width: d.width, height: d.height, h: d.heights }, errors: [20, 5] });
+  } else {
+    const path = file(t);
+    cases.push({ name: t, path, grid: terrainRgb(path), errors: [1, 0.2] });
   }
 }
+
+console.log(`ptri terrain vs delatin 0.2 (Node ${process.version}): ms per build (after input), best of ${rounds} interleaved round(s)`);
+console.log();
+const refHead = withReference ? ' native reference ms |' : '';
+const refRule = withReference ? '---:|' : '';
+console.log(`| grid | max error | delatin ms | delatin points | ptri wasm ms | wasm points | ptri native ms | native points | native B/version | native peak MB |${refHead} wasm / delatin | native / delatin | points vs delatin |`);
+console.log(`|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|${refRule}---:|---:|---:|`);
+for (const c of cases) {
+  const { width, height, h } = c.grid;
+  for (const e of c.errors) {
+    let best = { d: Infinity, w: Infinity, n: Infinity, r: Infinity };
+    let dpts = 0, wpts = 0, p = null, r = null;
+    for (let round = 0; round < rounds; round++) {
+      const t0 = performance.now();
+      const tin = new Delatin(h, width, height);
+      if (c.maxPoints) {
+        while (tin.getMaxError() > e && tin.coords.length / 2 < c.maxPoints) tin.refine();
+      } else {
+        tin.run(e);
+      }
+      best.d = Math.min(best.d, performance.now() - t0);
+      dpts = tin.coords.length / 2;
+      const w0 = performance.now();
+      const wt = buildTerrain(h, width, height, { maxError: e, maxPoints: c.maxPoints ?? Infinity });
+      best.w = Math.min(best.w, performance.now() - w0);
+      const lv = wt.levels;
+      wpts = lv[lv.length - 1].points;
+      wt.free();
+      p = ptri(c.path, e, 'persistent', c.maxPoints);
+      best.n = Math.min(best.n, p.build_ms);
+      if (withReference && !c.maxPoints) {
+        r = ptri(c.path, e, 'reference', c.maxPoints);
+        best.r = Math.min(best.r, r.build_ms);
+      }
+    }
+    const refCell = withReference ? ` ${r ? best.r.toFixed(0) : 'n/a'} |` : '';
+    console.log(
+      `| ${c.name} | ${+e.toFixed(3)} | ${best.d.toFixed(0)} | ${dpts} | ${best.w.toFixed(0)} | ${wpts} | ${best.n.toFixed(0)} | ${p.points} | ${p.bytes_per_version.toFixed(0)} | ${p.peak_mb.toFixed(0)} |${refCell} ${(best.w / best.d).toFixed(2)} | ${(best.n / best.d).toFixed(2)} | ${(((p.points - dpts) / dpts) * 100).toFixed(1)}% |`,
+    );
+  }
+}
+console.log();
+console.log(`WASM memory after the run: ${(wasmMemoryBytes() / 1048576).toFixed(0)} MB. B/version: bytes the native build retains per version (allocator count, grid excluded). Peak MB: the CLI process's peak resident memory (input included).`);

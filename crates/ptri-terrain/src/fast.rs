@@ -229,7 +229,7 @@ fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
         let owns_zero = on_border(a, b) || (dv[k] == 0 && du[k] < 0) || dv[k] < 0;
         need[k] = i64::from(!owns_zero);
     }
-    let z = t.map(|i| geo.z[i as usize]);
+    let z = t.map(|i| geo.z(i));
     let umin = p[0].0.min(p[1].0).min(p[2].0);
     let umax = p[0].0.max(p[1].0).max(p[2].0);
     let vmin = p[0].1.min(p[1].1).min(p[2].1);
@@ -454,11 +454,7 @@ impl Terrain {
                 let n = index.len() as u32;
                 let id = *index.entry(s).or_insert_with(|| {
                     let (u, v) = self.geo.uv(s);
-                    positions.extend_from_slice(&[
-                        u as f64 * g.cell_size,
-                        v as f64 * g.cell_size,
-                        self.geo.z[s as usize],
-                    ]);
+                    positions.extend_from_slice(&[u as f64 * g.cell_size, v as f64 * g.cell_size, self.geo.z(s)]);
                     samples.push(s);
                     n
                 });

@@ -118,18 +118,24 @@ pub struct Mesh {
     pub level: Level,
 }
 
-/// The shared geometry of a build: the grid and the heights used for vertices (NODATA filled).
+/// The shared geometry of a build: the grid, and the height used for a NODATA vertex (the
+/// lowest valid height; no copy of the heights is kept).
 pub(crate) struct Geo {
     pub grid: Arc<Grid>,
-    pub z: Vec<f64>,
+    fill: f64,
 }
 
 impl Geo {
     pub fn new(grid: Arc<Grid>) -> Geo {
         let (lo, _) = grid.range();
         let fill = if lo == f64::MAX { 0.0 } else { lo };
-        let z = grid.heights.iter().map(|&h| if h.is_nan() { fill } else { h }).collect();
-        Geo { grid, z }
+        Geo { grid, fill }
+    }
+    /// The height of sample `i` as a vertex (NODATA filled).
+    #[inline]
+    pub fn z(&self, i: u32) -> f64 {
+        let h = self.grid.heights[i as usize];
+        if h.is_nan() { self.fill } else { h }
     }
     /// (u, v) integer coordinates of sample `i`: u = column, v = rows from the bottom (north up).
     #[inline]
@@ -177,7 +183,7 @@ impl Geo {
             let (du, dv) = (b.0 - a.0, b.1 - a.1);
             on_border(a, b) || (dv == 0 && du < 0) || dv < 0
         });
-        let z = t.map(|i| self.z[i as usize]);
+        let z = t.map(|i| self.z(i));
         let (umin, umax) = (p.iter().map(|q| q.0).min().unwrap_or(0), p.iter().map(|q| q.0).max().unwrap_or(0));
         let (vmin, vmax) = (p.iter().map(|q| q.1).min().unwrap_or(0), p.iter().map(|q| q.1).max().unwrap_or(0));
         let inv = 1.0 / area as f64;
@@ -348,11 +354,7 @@ impl<B: Backend> Terrain<B> {
                 let n = index.len() as u32;
                 let id = *index.entry(s).or_insert_with(|| {
                     let (u, v) = self.geo.uv(s);
-                    positions.extend_from_slice(&[
-                        u as f64 * g.cell_size,
-                        v as f64 * g.cell_size,
-                        self.geo.z[s as usize],
-                    ]);
+                    positions.extend_from_slice(&[u as f64 * g.cell_size, v as f64 * g.cell_size, self.geo.z(s)]);
                     samples.push(s);
                     n
                 });
