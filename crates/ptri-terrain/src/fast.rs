@@ -206,6 +206,39 @@ impl Work {
     }
 }
 
+/// `orient2d` on grid coordinates, exactly in integers (a grid with two rows and columns or more
+/// has sides below 2^31: the products and their difference fit in `i64`): the sign of `robust::orient2d`, counted the same.
+#[inline]
+fn orient_grid(geo: &Geo, a: u32, b: u32, c: u32, st: &mut TinStats) -> i64 {
+    st.orient_tests += 1;
+    st.flops += crate::tin::FLOPS_ORIENT2D;
+    let (pa, pb, pc) = (geo.uv(a), geo.uv(b), geo.uv(c));
+    ((pb.0 - pa.0) * (pc.1 - pa.1) - (pb.1 - pa.1) * (pc.0 - pa.0)).signum()
+}
+
+/// `incircle` on grid coordinates, exactly in `i128` (sides below 2^24, so every term is below
+/// 2^100; larger grids take `robust::incircle`): positive when `d` is strictly inside the circle through the counter-clockwise
+/// `a, b, c`, as `robust::incircle`, counted the same. No adaptive slow path for cocircular
+/// samples, which are common on grids.
+#[inline]
+fn incircle_grid(geo: &Geo, a: u32, b: u32, c: u32, d: u32, st: &mut TinStats) -> i32 {
+    if geo.grid.width.max(geo.grid.height) >= 1 << 24 {
+        // beyond i128 for the worst case: the adaptive predicate
+        return geo.incircle(a, b, c, d, st).partial_cmp(&0.0).map_or(0, |o| o as i32);
+    }
+    st.incircle_tests += 1;
+    st.flops += crate::tin::FLOPS_INCIRCLE;
+    let pd = geo.uv(d);
+    let rel = |x: u32| {
+        let p = geo.uv(x);
+        (i128::from(p.0 - pd.0), i128::from(p.1 - pd.1))
+    };
+    let (a, b, c) = (rel(a), rel(b), rel(c));
+    let lift = |p: (i128, i128)| p.0 * p.0 + p.1 * p.1;
+    let det = lift(a) * (b.0 * c.1 - b.1 * c.0) - lift(b) * (a.0 * c.1 - a.1 * c.0) + lift(c) * (a.0 * b.1 - a.1 * b.0);
+    det.signum() as i32
+}
+
 fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
     // the same samples, order, ownership and arithmetic as `Geo::scan`, a row span at a time
     let p = t.map(|i| geo.uv(i));
@@ -931,8 +964,8 @@ impl TerrainBuild {
         buf.removed_sse.clear();
         buf.added.clear();
         let t = w.tv[t0 as usize];
-        let o: [f64; 3] = std::array::from_fn(|k| g.orient(t[k], t[(k + 1) % 3], p, st));
-        if let Some(k) = (0..3).find(|&k| o[k] == 0.0) {
+        let o: [i64; 3] = std::array::from_fn(|k| orient_grid(&g, t[k], t[(k + 1) % 3], p, st));
+        if let Some(k) = (0..3).find(|&k| o[k] == 0) {
             // on edge (x, y): triangles (y, z, p), (z, x, p), and across it (x, q, p), (q, y, p)
             let (x, y, z) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
             let n = w.adj[t0 as usize];
@@ -978,7 +1011,7 @@ impl TerrainBuild {
             }
             let j = w.edge_of(sb, v, u);
             let q = w.tv[sb as usize][(j + 2) % 3];
-            if g.incircle(u, v, p, q, st) > 0.0 {
+            if incircle_grid(&g, u, v, p, q, st) > 0 {
                 st.flips += 1;
                 let na = w.adj[sa as usize];
                 let (n_vp, n_pu) = (na[1], na[2]);
@@ -1078,6 +1111,40 @@ mod test {
             tested += usize::from(a.count > 0);
         }
         assert!(tested > 1000);
+    }
+
+    #[test]
+    fn grid_predicates_agree_with_robust() {
+        let (w, h) = (300usize, 200usize);
+        let geo = Geo::new(Arc::new(Grid::new(w, h, vec![0.0; w * h]).unwrap()));
+        let mut rng = 99u64;
+        let mut next = |m: u64| {
+            rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (rng >> 33) % m
+        };
+        let mut st = TinStats::default();
+        let (mut zeros, mut cocircular) = (0, 0);
+        for _ in 0..200_000 {
+            // small neighbourhoods, so that collinear and cocircular cases are frequent
+            let base = next((w * h) as u64) as i64;
+            let q = |r: u64| {
+                (base + (r % 7) as i64 - 3 + ((r / 7 % 7) as i64 - 3) * w as i64).clamp(0, (w * h - 1) as i64) as u32
+            };
+            let (a, b, c, d) = (q(next(49)), q(next(49)), q(next(49)), q(next(49)));
+            let o = geo.orient(a, b, c, &mut st);
+            assert_eq!(orient_grid(&geo, a, b, c, &mut st), o.partial_cmp(&0.0).unwrap() as i64);
+            zeros += usize::from(o == 0.0);
+            if o > 0.0 {
+                let r = geo.incircle(a, b, c, d, &mut st);
+                assert_eq!(
+                    incircle_grid(&geo, a, b, c, d, &mut st),
+                    r.partial_cmp(&0.0).unwrap() as i32,
+                    "{a} {b} {c} {d}"
+                );
+                cocircular += usize::from(r == 0.0);
+            }
+        }
+        assert!(zeros > 1000 && cocircular > 100, "{zeros} collinear, {cocircular} cocircular");
     }
 
     #[test]
