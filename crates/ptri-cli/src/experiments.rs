@@ -228,22 +228,29 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
         .map_err(io)?;
 
     // Figure 9: terrain, key comparisons and flops against mesh size, on the real DEMs
-    let mut csv9 = String::from("dem,points,triangles,max_error,rmse,key_comparisons,flops\n");
+    let mut csv9 = String::from("dem,points,triangles,max_error,rmse,key_comparisons,flops,fast_flops\n");
     let mut fig9: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for (name, grid) in dems(&a.data)? {
         eprintln!("figure 9: {name}");
         let limits = ptri_terrain::Limits { max_error: 0.5, max_points: 300_000, ..Default::default() };
-        let t =
-            ptri_terrain::reference::Terrain::<ptri_complex::backend::Trie>::build(std::sync::Arc::new(grid), limits);
+        let grid = std::sync::Arc::new(grid);
+        let t = ptri_terrain::reference::Terrain::<ptri_complex::backend::Trie>::build(
+            std::sync::Arc::clone(&grid),
+            limits,
+        );
+        // the fast core makes the same versions; its flops are fewer (each new triangle scanned
+        // once, after the flips), and it makes no key comparisons (its record is a trie)
+        let fast = ptri_terrain::Terrain::build(grid, limits);
         let mut keys = Vec::new();
         let mut flops = Vec::new();
         let mut p = 256;
         while p < t.len() {
             let l = t.level(t.at_points(p));
+            let f = fast.level(fast.at_points(p));
             let _ = writeln!(
                 csv9,
-                "{name},{},{},{:.3},{:.3},{},{}",
-                l.points, l.triangles, l.max_error, l.rmse, l.key_comparisons, l.flops
+                "{name},{},{},{:.3},{:.3},{},{},{}",
+                l.points, l.triangles, l.max_error, l.rmse, l.key_comparisons, l.flops, f.flops
             );
             keys.push((l.points as f64, l.key_comparisons.max(1) as f64));
             flops.push((l.points as f64, l.flops.max(1) as f64));
@@ -317,7 +324,11 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
             m,
             "\n## Figure 9: terrain (greedy insertion), key comparisons and flops against mesh size\n\n\
              On the real DEMs of `shared/data`, built to max error 0.5 (at most 300,000 points); flops: 14 per \
-             `orient2d`, 48 per `incircle`, 10 per sample interpolated by scan conversion.\n\n![Figure 9]({rel}/fig9.svg)\n"
+             `orient2d`, 48 per `incircle`, 10 per sample interpolated by scan conversion. The counts are \
+             those of the reference build, every change made on the paper's complex (`--backend reference`, \
+             what the paper measures); `fast_flops` are the fast core's (the default build: the same \
+             versions, each new triangle scanned once after its insertion's flips, so fewer samples \
+             interpolated; it makes no key comparisons, its record being a trie).\n\n![Figure 9]({rel}/fig9.svg)\n"
         );
         m += &table(&csv9);
         std::fs::write(md_path, m).map_err(io)?;

@@ -61,6 +61,13 @@ impl<T: Copy + Default, const BITS: u32> Pool<T, BITS> {
         self.chunks[(i >> BITS) as usize][(i & Self::MASK) as usize]
     }
 
+    /// The value at `i` (`i < len`), by reference (no copy of a large `T`).
+    #[inline]
+    #[must_use]
+    pub fn at(&self, i: u32) -> &T {
+        &self.chunks[(i >> BITS) as usize][(i & Self::MASK) as usize]
+    }
+
     /// `n` values from `i`, within one chunk.
     #[inline]
     #[must_use]
@@ -365,13 +372,13 @@ impl Store {
         let mut x = v.root;
         let mut level = v.height;
         while level > 0 {
-            x = self.nodes.get(x)[digit(a, level)];
+            x = self.nodes.at(x)[digit(a, level)];
             if x == NIL {
                 return NIL;
             }
             level -= 1;
         }
-        self.nodes.get(x)[digit(a, 0)]
+        self.nodes.at(x)[digit(a, 0)]
     }
 
     /// The association list of `a`: `(second, third, data)` triples, flat.
@@ -416,7 +423,7 @@ impl Store {
         let mut level = v.height;
         while level > 0 {
             let d = digit(a, level);
-            let mut c = self.nodes.get(x)[d];
+            let mut c = self.nodes.at(x)[d];
             if c == NIL {
                 if run == NIL {
                     return NIL;

@@ -229,6 +229,19 @@ fn incircle_grid(geo: &Geo, a: u32, b: u32, c: u32, d: u32, st: &mut TinStats) -
     st.incircle_tests += 1;
     st.flops += crate::tin::FLOPS_INCIRCLE;
     let pd = geo.uv(d);
+    if geo.grid.width.max(geo.grid.height) < 1 << 14 {
+        // differences below 2^14: every term below 2^58, the sum below 2^61, in i64 (i128 is
+        // emulated in WASM)
+        let rel = |x: u32| {
+            let p = geo.uv(x);
+            (p.0 - pd.0, p.1 - pd.1)
+        };
+        let (a, b, c) = (rel(a), rel(b), rel(c));
+        let lift = |p: (i64, i64)| p.0 * p.0 + p.1 * p.1;
+        let det =
+            lift(a) * (b.0 * c.1 - b.1 * c.0) - lift(b) * (a.0 * c.1 - a.1 * c.0) + lift(c) * (a.0 * b.1 - a.1 * b.0);
+        return det.signum() as i32;
+    }
     let rel = |x: u32| {
         let p = geo.uv(x);
         (i128::from(p.0 - pd.0), i128::from(p.1 - pd.1))
