@@ -307,27 +307,32 @@ fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
             continue;
         }
         let row = (h - 1 - v) * w;
-        let mut e = [c[0] - dv[0] * lo, c[1] - dv[1] * lo, c[2] - dv[2] * lo];
-        for u in lo..=hi {
-            let zeros = u8::from(e[0] == 0) + u8::from(e[1] == 0) + u8::from(e[2] == 0);
-            if zeros < 2 {
-                let i = (row + u) as usize;
-                let hgt = heights[i];
+        // the edge functions as f64: integers below 2^53, so every step is exact and each value
+        // is the reference's `e as f64`, bit for bit
+        let mut e = [(c[0] - dv[0] * lo) as f64, (c[1] - dv[1] * lo) as f64, (c[2] - dv[2] * lo) as f64];
+        let step = [dv[0] as f64, dv[1] as f64, dv[2] as f64];
+        // a sample on two edge lines is a vertex (no error): only where a vertex is on this row
+        let vx = [0, 1, 2].map(|k| if p[k].1 == v { p[k].0 } else { i64::MIN });
+        let row_has_vertex = vx.iter().any(|&x| x != i64::MIN);
+        let cells = &heights[(row + lo) as usize..=(row + hi) as usize];
+        for (j, &hgt) in cells.iter().enumerate() {
+            let u = lo + j as i64;
+            if !(row_has_vertex && (u == vx[0] || u == vx[1] || u == vx[2])) {
                 scanned += 1;
                 if !hgt.is_nan() {
-                    let interp = (e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2]) * inv;
+                    let interp = (e[0] * z[0] + e[1] * z[1] + e[2] * z[2]) * inv;
                     let err = (hgt - interp).abs();
                     info.sse += err * err;
                     info.count += 1;
                     if err > info.err {
                         info.err = err;
-                        info.cand = i as u32;
+                        info.cand = (row + u) as u32;
                     }
                 }
             }
-            e[0] -= dv[0];
-            e[1] -= dv[1];
-            e[2] -= dv[2];
+            e[0] -= step[0];
+            e[1] -= step[1];
+            e[2] -= step[2];
         }
     }
     st.samples_scanned += scanned;
