@@ -8,6 +8,8 @@ cd "$ROOT"
 
 TARGET=wasm32-unknown-unknown
 OUT="$ROOT/dist/wasm"
+# where cargo builds (a packing test points a clean copy at this checkout's, to reuse its build)
+WASM_TARGET_DIR="${PTRI_WASM_TARGET_DIR:-$CRATES/target-wasm}"
 WBG_VERSION="$(wasm_bindgen_version)"
 WBG="$PTRI_CACHE_DIR/wasm-bindgen-cli-$WBG_VERSION/bin/wasm-bindgen"
 [ -x "$WBG" ] || die "wasm-bindgen $WBG_VERSION is missing." "Run scripts/setup.sh (npm start / npm test do) to install it."
@@ -58,17 +60,17 @@ fi
 
 if [ "$route" = rustup ]; then
   cargo build --quiet --manifest-path "$CRATES/Cargo.toml" -p ptri-wasm --target "$TARGET" \
-    --profile wasm --target-dir "$CRATES/target-wasm"
+    --profile wasm --target-dir "$WASM_TARGET_DIR"
 else
   # Debian's compiler, named explicitly (rustup's may come first on PATH); its own std sources.
   RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1 \
     CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER="$(wasm_linker)" \
     /usr/bin/cargo build --quiet --manifest-path "$CRATES/Cargo.toml" -p ptri-wasm --target "$TARGET" \
-    --profile wasm --target-dir "$CRATES/target-wasm-debian" -Z build-std=std,panic_abort
+    --profile wasm --target-dir "$WASM_TARGET_DIR-debian" -Z build-std=std,panic_abort
 fi
 
-tdir="$CRATES/target-wasm"
-[ "$route" = debian ] && tdir="$CRATES/target-wasm-debian"
+tdir="$WASM_TARGET_DIR"
+[ "$route" = debian ] && tdir="$WASM_TARGET_DIR-debian"
 mkdir -p "$OUT"
 "$WBG" --target web --out-dir "$OUT" "$tdir/$TARGET/wasm/ptri_wasm.wasm"
 say "built dist/wasm/ptri_wasm.wasm ($route toolchain, $(wc -c <"$OUT/ptri_wasm_bg.wasm") bytes)"

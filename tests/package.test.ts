@@ -12,7 +12,14 @@ let app = '';
 
 beforeAll(() => {
   const dir = mkdtempSync(join(tmpdir(), 'ptri-pack-'));
-  const out = execFileSync('npm', ['pack', '--pack-destination', dir, '--json'], { cwd: root, encoding: 'utf8' });
+  // packed from a clean copy of the checkout (its tracked and untracked, not ignored, files: what a
+  // fresh clone has, without dist/): `prepack` must build the wasm, or the package would be broken
+  const clean = join(dir, 'clean');
+  execFileSync('mkdir', ['-p', clean]);
+  execFileSync('sh', ['-c', `git ls-files -z -co --exclude-standard | xargs -0 tar -cf - | tar -xf - -C "${clean}"`], { cwd: root });
+  expect(existsSync(join(clean, 'dist'))).toBe(false);
+  const env = { ...process.env, PTRI_WASM_TARGET_DIR: join(root, 'crates', 'target-wasm') };
+  const out = execFileSync('npm', ['pack', '--pack-destination', dir, '--json'], { cwd: clean, encoding: 'utf8', env, stdio: ['ignore', 'pipe', 'inherit'] });
   const [{ filename, files }] = JSON.parse(out) as { filename: string; files: { path: string }[] }[];
   const paths = files.map((f) => f.path);
   expect(paths).toContain('dist/wasm/ptri_wasm_bg.wasm');
