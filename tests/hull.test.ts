@@ -173,7 +173,31 @@ describe('errors are JavaScript errors with messages', () => {
       const h = buildHull(p);
       expect(h.length).toBeGreaterThan(0);
     }
-    expect(() => buildHull(Float64Array.of(1e200, 0, 0))).toThrowError(/beyond/);
+    // every finite double is taken: a single far point is a point, not an error
+    expect(buildHull(Float64Array.of(1e200, 0, 0)).snapshot(0).dimension).toBe(0);
+    expect(() => buildHull(Float64Array.of(0, Number.NaN, 0))).toThrowError(/point 0 .*y/);
+  });
+
+  it('gives the same exact hull at every power-of-two scale', () => {
+    const p = points('in-ball', 2000, 4);
+    const vertexSet = (xyz: Float64Array) => {
+      const h = buildHull(xyz);
+      const last = h.snapshot(h.length - 1);
+      const v = [...new Set(last.indices)].sort((a, b) => a - b);
+      expect(h.verify(h.length - 1)).toBe(true);
+      h.free();
+      return v;
+    };
+    const want = vertexSet(p);
+    for (const k of [500, -500, 1000, -1000]) {
+      const f = 2 ** (k / 2);
+      const q = p.map((x) => x * f * f);
+      expect(vertexSet(q), `2^${k}`).toEqual(want);
+    }
+    // subnormal: integers times the smallest double
+    const ints = p.map((x) => Math.round(x * 1000));
+    const tiny = ints.map((x) => x * Number.MIN_VALUE);
+    expect(vertexSet(tiny)).toEqual(vertexSet(ints));
   });
 });
 

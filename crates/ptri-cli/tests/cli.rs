@@ -151,7 +151,7 @@ fn bad_input_exits_2_with_one_line_naming_where() {
         (&["hull", "--light", "nearest"], Some("0 0 0\n"), "--light 'nearest'"),
         (&["hull", "--light", "furthest", "--backend", "rbtree"], Some("0 0 0\n"), "only the lean engine"),
         (&["points", "--dist", "cube", "-n", "3"], None, "unknown distribution 'cube'"),
-        (&["hull"], Some("1e300 0 0\n0 1 0\n0 0 1\n1 1 1\n"), "point 0"),
+        (&["hull"], Some("1e400 0 0\n0 1 0\n0 0 1\n1 1 1\n"), "line 1"),
     ];
     for (args, stdin, want) in cases {
         let o = ptri(args, *stdin);

@@ -397,9 +397,6 @@ pub(crate) fn validate(points: &[Point]) -> Result<(), HullError> {
             if !x.is_finite() {
                 return Err(HullError::NonFinite { index, axis });
             }
-            if x.abs() > crate::MAX_COORD {
-                return Err(HullError::OutOfRange { index, axis });
-            }
         }
     }
     Ok(())

@@ -55,12 +55,9 @@ impl fmt::Display for HullError {
             HullError::NonFinite { index, axis } => {
                 write!(f, "point {index} has a non-finite {} coordinate (NaN or infinite)", AXES[*axis])
             }
-            HullError::OutOfRange { index, axis } => write!(
-                f,
-                "point {index} has an {} coordinate beyond ±{:e}, too large for exact predicates",
-                AXES[*axis],
-                crate::MAX_COORD
-            ),
+            HullError::OutOfRange { index, axis } => {
+                write!(f, "point {index} has an {} coordinate out of range", AXES[*axis])
+            }
             HullError::TooManyPoints(n) => {
                 write!(f, "{n} points: at most {} are supported", u32::MAX - 1)
             }

@@ -140,9 +140,15 @@ impl Snapshot {
     pub fn input_index(&self, v: u32) -> u32 {
         self.frame.perm.input(v)
     }
-    /// The center (strictly inside every version).
+    /// The center (strictly inside every version), in input coordinates.
     #[must_use]
     pub fn center(&self) -> Point {
+        kernel::scale_point(&self.frame.center, -self.frame.scale)
+    }
+    /// The center in internal coordinates (those of [`internal_points`](Self::internal_points):
+    /// the input scaled by a power of two where it lies beyond 2^±100).
+    #[must_use]
+    pub fn internal_center(&self) -> Point {
         self.frame.center
     }
     /// What the step that made this version did (`None` for version 0), in input indices.
@@ -277,7 +283,8 @@ pub enum Hull {
 /// Builds the hull of `points` with the bulldozer algorithm.
 ///
 /// # Errors
-/// [`HullError::NonFinite`] or [`HullError::OutOfRange`] naming the first offending point;
+/// [`HullError::NonFinite`] naming the first point with a NaN or infinite coordinate (every
+/// finite coordinate is accepted: sets beyond 2^±100 are scaled by an exact power of two);
 /// [`HullError::TooManyPoints`]; [`HullError::NoInteriorPoint`] for coordinates at the limits of
 /// `f64`.
 pub fn build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Hull, HullError> {
@@ -302,17 +309,24 @@ pub enum Started {
 pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Started, HullError> {
     let input_points: Arc<[Point]> = points.into();
     validate(&input_points)?;
-    let t = match initial_simplex(&input_points) {
+    // coordinates outside 2^±100 are scaled by a power of two (exact) for everything geometric
+    let k = crate::kernel::scale_exponent(&input_points);
+    let scaled: Arc<[Point]> = if k == 0 {
+        Arc::clone(&input_points)
+    } else {
+        input_points.iter().map(|p| crate::kernel::scale_point(p, k)).collect()
+    };
+    let t = match initial_simplex(&scaled) {
         Ok(t) => t,
         Err(d) => return Ok(Started::Degenerate(d)),
     };
     let started = Clock::now();
-    let to_input = morton_order(&input_points);
+    let to_input = morton_order(&scaled);
     let mut to_internal = vec![0u32; to_input.len()];
     for (k, &i) in to_input.iter().enumerate() {
         to_internal[i as usize] = k as u32;
     }
-    let points: Arc<[Point]> = to_input.iter().map(|&i| input_points[i as usize]).collect();
+    let points: Arc<[Point]> = to_input.iter().map(|&i| scaled[i as usize]).collect();
     let t = t.map(|i| to_internal[i as usize]);
     let perm = Arc::new(Perm { to_input, to_internal });
     let before = kernel::counts();
@@ -336,7 +350,7 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
     };
     init.build_ms = started.ms();
     let ext = kernel::extent(points.iter().chain([&center]));
-    let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext };
+    let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext, scale: k };
     let mut c = Construction::new(
         None,
         String::from("root"),
@@ -672,10 +686,10 @@ impl History {
         &self.inner.frame.input_points
     }
 
-    /// The center point.
+    /// The center point, in input coordinates.
     #[must_use]
     pub fn center(&self) -> Point {
-        self.inner.frame.center
+        kernel::scale_point(&self.inner.frame.center, -self.inner.frame.scale)
     }
 
     /// The counters of this future's own build.

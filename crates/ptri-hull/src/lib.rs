@@ -43,7 +43,3 @@ pub use error::HullError;
 pub use history::{Construction, History, Hull, Snapshot, Started, build, start_build};
 pub use kernel::Point;
 pub use reference::{BuildOptions, Diff, Edit, HullStats, Light, PointState, Retention, StepCounters, canon};
-
-/// The largest coordinate magnitude accepted: products of three coordinate differences must not
-/// overflow `f64` in the exact predicates.
-pub const MAX_COORD: f64 = 1e100;

@@ -290,6 +290,8 @@ pub(crate) struct Frame {
     pub(crate) center: Point,
     /// [`kernel::extent`](crate::kernel::extent) of the points and the center.
     pub(crate) ext: Point,
+    /// `points` and `center` are the input scaled by `2^scale` ([`crate::kernel::scale_exponent`]).
+    pub(crate) scale: i32,
 }
 
 struct Inner<B: Backend> {
@@ -414,7 +416,8 @@ impl<B: Backend> Snapshot<B> {
     pub fn input_index(&self, v: u32) -> u32 {
         self.frame.perm.input(v)
     }
-    /// The center (strictly inside every version).
+    /// The center (strictly inside every version), in internal coordinates (those of
+    /// `internal_points`: the input scaled by a power of two where it lies beyond 2^±100).
     #[must_use]
     pub fn center(&self) -> Point {
         self.frame.center
@@ -556,7 +559,8 @@ pub enum Hull<B: Backend = Trie> {
 /// Builds the hull of `points` with the bulldozer algorithm.
 ///
 /// # Errors
-/// [`HullError::NonFinite`] or [`HullError::OutOfRange`] naming the first offending point;
+/// [`HullError::NonFinite`] naming the first point with a NaN or infinite coordinate (every
+/// finite coordinate is accepted: sets beyond 2^±100 are scaled by an exact power of two);
 /// [`HullError::TooManyPoints`]; [`HullError::NoInteriorPoint`] for coordinates at the limits of
 /// `f64`.
 pub fn build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Hull<B>, HullError> {
@@ -582,17 +586,24 @@ pub enum Started<B: Backend = Trie> {
 pub fn start_build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Started<B>, HullError> {
     let input_points: Arc<[Point]> = points.into();
     validate(&input_points)?;
-    let t = match initial_simplex(&input_points) {
+    // coordinates outside 2^±100 are scaled by a power of two (exact) for everything geometric
+    let k = crate::kernel::scale_exponent(&input_points);
+    let scaled: Arc<[Point]> = if k == 0 {
+        Arc::clone(&input_points)
+    } else {
+        input_points.iter().map(|p| crate::kernel::scale_point(p, k)).collect()
+    };
+    let t = match initial_simplex(&scaled) {
         Ok(t) => t,
         Err(d) => return Ok(Started::Degenerate(d)),
     };
     let started = Clock::now();
-    let to_input = morton_order(&input_points);
+    let to_input = morton_order(&scaled);
     let mut to_internal = vec![0u32; to_input.len()];
     for (k, &i) in to_input.iter().enumerate() {
         to_internal[i as usize] = k as u32;
     }
-    let points: Arc<[Point]> = to_input.iter().map(|&i| input_points[i as usize]).collect();
+    let points: Arc<[Point]> = to_input.iter().map(|&i| scaled[i as usize]).collect();
     let t = t.map(|i| to_internal[i as usize]);
     let perm = Arc::new(Perm { to_input, to_internal });
     let before = kernel::counts();
@@ -619,7 +630,7 @@ pub fn start_build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOpti
     };
     init.build_ms = started.ms();
     let ext = crate::kernel::extent(points.iter().chain([&center]));
-    let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext };
+    let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext, scale: k };
     Ok(Started::Construction(Box::new(Construction::new(
         None,
         String::from("root"),
@@ -1307,11 +1318,11 @@ pub(crate) fn plan_edit(base: &Frame, states: Vec<PointState>, edit: &Edit) -> R
     for &(i, p) in &edit.move_points {
         if (i as usize) < old_n {
             input_points[i as usize] = p;
-            points[perm.to_internal[i as usize] as usize] = p;
+            points[perm.to_internal[i as usize] as usize] = crate::kernel::scale_point(&p, base.scale);
         }
     }
     input_points.extend_from_slice(&edit.add_points);
-    points.extend_from_slice(&edit.add_points);
+    points.extend(edit.add_points.iter().map(|p| crate::kernel::scale_point(p, base.scale)));
     validate(&input_points)?;
     let internal = |i: u32| if (i as usize) < old_n { perm.internal(i) } else { None };
     let state_of = |i: u32| internal(i).and_then(|k| states.get(k as usize).copied());
@@ -1341,6 +1352,7 @@ pub(crate) fn plan_edit(base: &Frame, states: Vec<PointState>, edit: &Edit) -> R
         removed: removed.into(),
         center: base.center,
         ext,
+        scale: base.scale,
     };
     Ok(EditPlan { frame, states, drop, insert })
 }

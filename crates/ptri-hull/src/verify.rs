@@ -27,7 +27,7 @@ pub trait Checkable {
     fn hull_complex(&self) -> std::borrow::Cow<'_, HullComplex<Self::B>>;
     /// The points, internal numbering.
     fn internal_points(&self) -> &[Point];
-    /// The center.
+    /// The center, in the coordinates of `internal_points`.
     fn center(&self) -> Point;
     /// Every point's state, internal numbering.
     fn internal_states(&self) -> Vec<PointState>;
@@ -42,7 +42,7 @@ impl Checkable for Snapshot {
         Snapshot::internal_points(self)
     }
     fn center(&self) -> Point {
-        Snapshot::center(self)
+        Snapshot::internal_center(self)
     }
     fn internal_states(&self) -> Vec<PointState> {
         Snapshot::internal_states(self)

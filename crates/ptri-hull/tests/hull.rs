@@ -275,8 +275,48 @@ fn bad_coordinates_are_errors_naming_the_point() {
     assert_eq!(build(pts.clone(), &BuildOptions::default()).err(), Some(HullError::NonFinite { index: 7, axis: 1 }));
     pts[7][1] = 0.0;
     assert_eq!(build(pts.clone(), &BuildOptions::default()).err(), Some(HullError::NonFinite { index: 8, axis: 0 }));
+    // every finite coordinate is accepted
     pts[8][0] = 1e200;
-    assert_eq!(build(pts, &BuildOptions::default()).err(), Some(HullError::OutOfRange { index: 8, axis: 0 }));
+    assert!(build(pts, &BuildOptions::default()).is_ok());
+}
+
+/// Exact predicates are invariant under scaling by a power of two, and so is the hull: points
+/// scaled by 2^±500, 2^±1000 and onto subnormals give the vertex set of the unscaled points (and,
+/// the build seeing the same scaled geometry, the same steps), checked exactly at every version.
+#[test]
+fn every_finite_scale_gives_the_same_exact_hull() {
+    let scale = |pts: &[Point], k: i32| -> Vec<Point> { pts.iter().map(|p| p.map(|x| x * 2f64.powi(k))).collect() };
+    for d in [Distribution::OnSphere, Distribution::InBall, Distribution::BordHeavy] {
+        let pts = d.points(1500, 3);
+        let base = polytope(pts.clone(), 1);
+        let want: BTreeSet<u32> = base.last().vertices().into_iter().collect();
+        for k in [500i32, -500, 1000, -1000] {
+            // 2^±1000 as two exact steps (2^1000 overflows powi's intermediate for the small side)
+            let scaled: Vec<Point> = if k.abs() == 1000 { scale(&scale(&pts, k / 2), k / 2) } else { scale(&pts, k) };
+            let h = polytope(scaled, 1);
+            let got: BTreeSet<u32> = h.last().vertices().into_iter().collect();
+            assert_eq!(got, want, "{d:?} scaled by 2^{k}");
+            assert_eq!(h.len(), base.len(), "{d:?} scaled by 2^{k}: the same steps");
+            for j in (0..h.len()).step_by(97).chain([h.len() - 1]) {
+                check_snapshot(&h.snapshot(j).unwrap()).unwrap_or_else(|e| panic!("{d:?} 2^{k} step {j}: {e}"));
+            }
+            let c = h.center();
+            let c0 = base.center();
+            let back =
+                c.map(|x| if k.abs() == 1000 { x * 2f64.powi(-k / 2) * 2f64.powi(-k / 2) } else { x * 2f64.powi(-k) });
+            assert_eq!(back, c0, "the center is reported in input coordinates");
+        }
+    }
+    // subnormal coordinates: integers times 2^-1074 against the same integers
+    let ints: Vec<Point> =
+        Distribution::InBall.points(800, 5).iter().map(|p| p.map(|x| (x * 1000.0).round())).collect();
+    let tiny: Vec<Point> = ints.iter().map(|p| p.map(|x| x * f64::from_bits(1))).collect();
+    assert!(tiny.iter().flatten().all(|&x| x == 0.0 || x.is_subnormal()));
+    let a: BTreeSet<u32> = polytope(ints, 2).last().vertices().into_iter().collect();
+    let h = polytope(tiny, 2);
+    let b: BTreeSet<u32> = h.last().vertices().into_iter().collect();
+    assert_eq!(a, b, "subnormal coordinates");
+    check_snapshot(&h.last()).unwrap();
 }
 
 #[test]
