@@ -18,7 +18,7 @@
 //!   its live triangles' sums: it does not drift over a million additions and subtractions.
 
 use crate::grid::Grid;
-use crate::tin::{FLOPS_SAMPLE, Geo, Level, Limits, Mesh, TinStats, TriInfo, clock, since};
+use crate::tin::{FLOPS_SAMPLE, Geo, Level, Limits, Mesh, TinStats, TriInfo, clock, pow2_scale, since};
 use ptri_complex::lean::{NIL, ReplaceScratch, Store, Version};
 use std::sync::Arc;
 
@@ -281,7 +281,7 @@ fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
     let vmin = p[0].1.min(p[1].1).min(p[2].1);
     let vmax = p[0].1.max(p[1].1).max(p[2].1);
     let inv = 1.0 / area as f64;
-    let heights = &geo.grid.heights;
+    let heights = geo.heights();
     let mut scanned = 0u64;
     for v in vmin..=vmax {
         // e_k(u) = c_k - dv_k u
@@ -520,6 +520,7 @@ impl Terrain {
     /// version `k` (O(triangles + samples)). Its versions after `k` are its own.
     #[must_use]
     pub fn resume(&self, k: usize, limits: Limits) -> TerrainBuild {
+        let limits = Limits { max_error: pow2_scale(limits.max_error, self.geo.k), ..limits };
         let k = k.min(self.versions.len() - 1);
         let started = clock();
         let mut store = self.store.fork();
@@ -822,7 +823,8 @@ impl TerrainBuild {
     #[must_use]
     pub fn new(grid: Arc<Grid>, limits: Limits) -> Self {
         let started = clock();
-        let geo = Arc::new(Geo::new(grid));
+        let geo = Arc::new(Geo::for_build(grid));
+        let limits = Limits { max_error: pow2_scale(limits.max_error, geo.k), ..limits };
         let ids = Ids::of(&geo);
         let rec = Recorder {
             store: Store::new(),
@@ -885,7 +887,9 @@ impl TerrainBuild {
 
     fn snapshot(&mut self) {
         let rmse = if self.valid > 0 { (self.w.sse.value().max(0.0) / self.valid as f64).sqrt() } else { 0.0 };
-        self.figures.push(Figures { max_error: max_error(&self.w), rmse, flops: self.stats.flops });
+        // the figures in the grid's units (the build's are scaled by 2^k where heights are extreme)
+        let (max_error, rmse) = (self.geo.unscale(max_error(&self.w)), self.geo.unscale(rmse));
+        self.figures.push(Figures { max_error, rmse, flops: self.stats.flops });
         let b = &mut self.batch;
         b.ends.push((b.removed.len() as u32, b.added.len() as u32));
         self.made += 1;

@@ -119,23 +119,76 @@ pub struct Mesh {
 }
 
 /// The shared geometry of a build: the grid, and the height used for a NODATA vertex (the
-/// lowest valid height; no copy of the heights is kept).
+/// lowest valid height). Heights whose largest magnitude lies outside 2^±200 are scaled by an exact
+/// power of two `2^k` for the build ([`Geo::for_build`]: the squared errors can then neither
+/// overflow nor underflow; the choices are those of the unscaled heights, exactly), and the
+/// figures it reports are scaled back.
 pub(crate) struct Geo {
     pub grid: Arc<Grid>,
     fill: f64,
+    /// The heights scanned: `grid.heights` scaled by `2^k`, when `k != 0`.
+    scaled: Option<Vec<f64>>,
+    pub k: i32,
+}
+
+/// `x * 2^k`, exactly when the result is normal (two steps where `2^k` is not a double).
+pub(crate) fn pow2_scale(x: f64, k: i32) -> f64 {
+    let pow = |k: i32| f64::from_bits(((1023 + k) as u64) << 52);
+    if k == 0 {
+        x
+    } else if (-1022..=1023).contains(&k) {
+        x * pow(k)
+    } else {
+        let h = k / 2;
+        x * pow(h) * pow(k - h)
+    }
 }
 
 impl Geo {
     pub fn new(grid: Arc<Grid>) -> Geo {
         let (lo, _) = grid.range();
         let fill = if lo == f64::MAX { 0.0 } else { lo };
-        Geo { grid, fill }
+        Geo { grid, fill, scaled: None, k: 0 }
     }
-    /// The height of sample `i` as a vertex (NODATA filled).
+    /// [`Geo::new`], with the heights scaled where they are beyond 2^±200.
+    pub fn for_build(grid: Arc<Grid>) -> Geo {
+        let mut g = Geo::new(grid);
+        let m = g.grid.heights.iter().filter(|h| !h.is_nan()).fold(0.0f64, |m, &h| m.max(h.abs()));
+        if m != 0.0 && !(2f64.powi(-200)..=2f64.powi(200)).contains(&m) {
+            // m = f 2^e: scale by 2^-e (subnormal m: its exponent from the leading zeros)
+            let bits = m.to_bits();
+            let biased = ((bits >> 52) & 0x7ff) as i32;
+            let e = if biased == 0 {
+                -1022 - ((bits & ((1 << 52) - 1)).leading_zeros() as i32 - 12) - 1
+            } else {
+                biased - 1023
+            };
+            g.k = -e;
+            g.scaled = Some(g.grid.heights.iter().map(|&h| pow2_scale(h, g.k)).collect());
+            g.fill = pow2_scale(g.fill, g.k);
+        }
+        g
+    }
+    /// The heights scanned (scaled by `2^k`).
+    #[inline]
+    pub fn heights(&self) -> &[f64] {
+        self.scaled.as_deref().unwrap_or(&self.grid.heights)
+    }
+    /// A figure of the build (an error, an RMSE) back in the grid's units.
+    #[inline]
+    pub fn unscale(&self, x: f64) -> f64 {
+        pow2_scale(x, -self.k)
+    }
+    /// The height of sample `i` as a vertex (NODATA filled), as scanned (scaled by `2^k`).
     #[inline]
     pub fn z(&self, i: u32) -> f64 {
-        let h = self.grid.heights[i as usize];
+        let h = self.heights()[i as usize];
         if h.is_nan() { self.fill } else { h }
+    }
+    /// The height of sample `i` as a vertex of an output mesh, in the grid's units.
+    #[inline]
+    pub fn z_out(&self, i: u32) -> f64 {
+        self.unscale(self.z(i))
     }
     /// (u, v) integer coordinates of sample `i`: u = column, v = rows from the bottom (north up).
     #[inline]
@@ -201,7 +254,7 @@ impl Geo {
                     continue; // a vertex: no error
                 }
                 let i = self.index(u, v);
-                let hgt = self.grid.heights[i as usize];
+                let hgt = self.heights()[i as usize];
                 scanned += 1;
                 if hgt.is_nan() {
                     continue;

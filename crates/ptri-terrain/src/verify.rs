@@ -98,10 +98,12 @@ fn check_parts(
     if count + vertices_valid != valid {
         return Err(format!("{count} samples owned by triangles + {vertices_valid} vertices != {valid} valid samples"));
     }
+    // the build's figures are in the grid's units; the scans here in the build's (scaled) ones
+    let max_err = geo.unscale(max_err);
     if (max_err - l.max_error).abs() > 1e-9 * (1.0 + max_err) {
         return Err(format!("the version reports max error {} but the samples give {max_err}", l.max_error));
     }
-    let rmse = (sse / f64::from(valid.max(1))).sqrt();
+    let rmse = geo.unscale((sse / f64::from(valid.max(1))).sqrt());
     if (rmse - l.rmse).abs() > 1e-6 * (1.0 + rmse) {
         return Err(format!("the version reports RMSE {} but the samples give {rmse}", l.rmse));
     }

@@ -333,3 +333,31 @@ fn the_rmse_does_not_drift_over_a_long_build() {
     let got = t.level(k).rmse;
     assert!((got - rmse).abs() <= 1e-9 * rmse, "rmse {got} against {rmse} from scratch");
 }
+
+/// Every finite height works: heights scaled by 2^±600 (and onto subnormals) give the same meshes
+/// as the heights themselves, with the errors scaled by exactly the same power of two, and every
+/// version checks out exactly.
+#[test]
+fn every_finite_height_scale_gives_the_same_terrain() {
+    let g = Arc::new(read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap());
+    let base = Terrain::build(Arc::clone(&g), Limits { max_error: 8.0, ..Limits::default() });
+    let last = base.len() - 1;
+    for k in [600i32, -600, -1060] {
+        let f = |x: f64| x * 2f64.powi(k / 2) * 2f64.powi(k - k / 2);
+        let scaled = Arc::new(Grid::new(g.width, g.height, g.heights.iter().map(|&h| f(h)).collect()).unwrap());
+        if k == -1060 {
+            assert!(scaled.heights.iter().all(|h| *h == 0.0 || h.is_subnormal()));
+        }
+        let t = Terrain::build(Arc::clone(&scaled), Limits { max_error: f(8.0), ..Limits::default() });
+        assert_eq!(t.len(), base.len(), "2^{k}: versions");
+        for j in [0, last / 3, last] {
+            assert_eq!(t.mesh(j).indices, base.mesh(j).indices, "2^{k} version {j}");
+            assert_eq!(t.level(j).max_error, f(base.level(j).max_error), "2^{k} version {j}");
+            let (a, b) = (t.level(j).rmse, f(base.level(j).rmse));
+            assert!((a - b).abs() <= 1e-12 * b.abs(), "2^{k} version {j}: rmse {a} vs {b}");
+        }
+        assert!(t.level(last).rmse.is_finite() && t.level(last).rmse > 0.0);
+        check_version(&t, last).unwrap();
+        check_version(&t, last / 2).unwrap();
+    }
+}
