@@ -505,7 +505,7 @@ impl Terrain {
                 let n = index.len() as u32;
                 let id = *index.entry(s).or_insert_with(|| {
                     let (u, v) = self.geo.uv(s);
-                    positions.extend_from_slice(&[u as f64 * g.cell_size, v as f64 * g.cell_size, self.geo.z(s)]);
+                    positions.extend_from_slice(&[u as f64 * g.cell_size, v as f64 * g.cell_size, self.geo.z_out(s)]);
                     samples.push(s);
                     n
                 });

@@ -351,7 +351,12 @@ fn every_finite_height_scale_gives_the_same_terrain() {
         let t = Terrain::build(Arc::clone(&scaled), Limits { max_error: f(8.0), ..Limits::default() });
         assert_eq!(t.len(), base.len(), "2^{k}: versions");
         for j in [0, last / 3, last] {
-            assert_eq!(t.mesh(j).indices, base.mesh(j).indices, "2^{k} version {j}");
+            let (m, m0) = (t.mesh(j), base.mesh(j));
+            assert_eq!(m.indices, m0.indices, "2^{k} version {j}");
+            // positions in the grid's units: heights as given
+            let z: Vec<f64> = m.positions.chunks_exact(3).map(|p| p[2]).collect();
+            let z0: Vec<f64> = m0.positions.chunks_exact(3).map(|p| f(p[2])).collect();
+            assert_eq!(z, z0, "2^{k} version {j}: mesh heights");
             assert_eq!(t.level(j).max_error, f(base.level(j).max_error), "2^{k} version {j}");
             let (a, b) = (t.level(j).rmse, f(base.level(j).rmse));
             assert!((a - b).abs() <= 1e-12 * b.abs(), "2^{k} version {j}: rmse {a} vs {b}");
