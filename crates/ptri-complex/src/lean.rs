@@ -271,7 +271,7 @@ impl RunPool {
 /// Buffers for [`Store::replace`], kept between calls.
 #[derive(Default, Debug)]
 pub struct ReplaceScratch {
-    touched: Vec<(u32, Vec<u32>, Vec<u32>)>,
+    ops: Vec<(u32, u32, u32, u32, bool)>,
     list: Vec<u32>,
 }
 
@@ -532,57 +532,48 @@ impl Store {
         scratch: &mut ReplaceScratch,
         mut cache: Option<(&mut [u32], &dyn Fn(u32) -> usize)>,
     ) {
-        let ReplaceScratch { touched, list } = scratch;
-        // per vertex: the (second, third) pairs to drop, and the triples to add (entries reused
-        // from call to call, their vectors kept)
-        let mut used = 0usize;
-        let slot = |x: u32, touched: &mut Vec<(u32, Vec<u32>, Vec<u32>)>, used: &mut usize| -> usize {
-            if let Some(i) = touched[..*used].iter().position(|t| t.0 == x) {
-                return i;
-            }
-            if *used == touched.len() {
-                touched.push((x, Vec::new(), Vec::new()));
-            }
-            let t = &mut touched[*used];
-            t.0 = x;
-            t.1.clear();
-            t.2.clear();
-            *used += 1;
-            *used - 1
-        };
+        let ReplaceScratch { ops, list } = scratch;
+        // every rotation's change, (vertex, second, third, data, added), grouped by vertex by a
+        // stable sort (a vertex's entries keep their order)
+        ops.clear();
         for &[a, b, c] in removed {
-            for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
-                let i = slot(x, touched, &mut used);
-                touched[i].1.extend_from_slice(&[y, z]);
-            }
+            ops.extend([(a, b, c, 0, false), (b, c, a, 0, false), (c, a, b, 0, false)]);
         }
         for &([a, b, c], d) in added {
-            for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
-                let i = slot(x, touched, &mut used);
-                touched[i].2.extend_from_slice(&[y, z, d]);
-            }
+            ops.extend([(a, b, c, d, true), (b, c, a, d, true), (c, a, b, d, true)]);
         }
-        for (x, drop, add) in &touched[..used] {
+        ops.sort_by_key(|o| o.0);
+        let mut i = 0;
+        while i < ops.len() {
+            let x = ops[i].0;
+            let mut j = i + 1;
+            while j < ops.len() && ops[j].0 == x {
+                j += 1;
+            }
+            let group = &ops[i..j];
             list.clear();
             let old = match cache.as_mut() {
-                Some((c, at)) => match c[at(*x)] {
-                    NIL => self.run(v, *x),
+                Some((c, at)) => match c[at(x)] {
+                    NIL => self.run(v, x),
                     r => r,
                 },
-                None => self.run(v, *x),
+                None => self.run(v, x),
             };
             for e in self.lists.get(old).chunks_exact(3) {
-                if !drop.chunks_exact(2).any(|d| d[0] == e[0] && d[1] == e[1]) {
+                if !group.iter().any(|o| !o.4 && o.1 == e[0] && o.2 == e[1]) {
                     list.extend_from_slice(e);
                 }
             }
-            list.extend_from_slice(add);
-            let run = self.lists.put(list);
-            let old = self.set_run(v, *x, run);
-            self.lists.release(old);
-            if let Some((c, at)) = cache.as_mut() {
-                c[at(*x)] = run;
+            for o in group.iter().filter(|o| o.4) {
+                list.extend_from_slice(&[o.1, o.2, o.3]);
             }
+            let run = self.lists.put(list);
+            let prev = self.set_run(v, x, run);
+            self.lists.release(prev);
+            if let Some((c, at)) = cache.as_mut() {
+                c[at(x)] = run;
+            }
+            i = j;
         }
         v.triangles = v.triangles + added.len() as u32 - removed.len() as u32;
     }
