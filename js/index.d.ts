@@ -112,9 +112,23 @@ export interface BuildOptions {
    * the default) or 'furthest' (that face's point furthest above it: qhull's rule, fewer tests).
    */
   light?: 'random' | 'furthest';
+  /**
+   * The most bytes the build may hold (default: no limit beyond what is left of WebAssembly's
+   * 4 GiB). Past it the build stops with a `BudgetError`, a RangeError carrying the history of the
+   * steps that fit.
+   */
+  maxBytes?: number;
 }
 
-/** The convex hull of `points` (xyz interleaved) with its full history. */
+/** Thrown by `buildHull` at the memory budget: the steps that fit are in `history`. */
+export interface BudgetError extends RangeError {
+  history: History;
+}
+
+/**
+ * The convex hull of `points` (xyz interleaved) with its full history.
+ * @throws {BudgetError} at the memory budget (`maxBytes`, or WebAssembly's 4 GiB).
+ */
 export function buildHull(points: Float64Array | number[], options?: BuildOptions): History;
 
 /** The hull of the union of two versions' point sets. */
@@ -146,6 +160,8 @@ export class Construction {
   readonly baseFaces: Uint32Array;
   takeRecords(): Records;
   finish(): History;
+  /** The history of the steps taken so far, without taking more (after a budget RangeError). */
+  finishHere(): History;
   free(): void;
   [Symbol.dispose](): void;
 }

@@ -268,10 +268,28 @@ export class Construction {
     if (!this.#inner) throw new Error('ptri: this Construction has been finished or freed');
     return this.#inner;
   }
-  /** Takes up to `steps` more steps; returns how many it took. */
+  /**
+   * Takes up to `steps` more steps; returns how many it took. At the memory budget (`maxBytes`, or
+   * what is left of WebAssembly's 4 GiB) it throws a RangeError and takes no more steps: the
+   * construction stays as it was, and `finishHere()` gives the history of the steps taken.
+   */
   advance(steps) {
     if (!Number.isInteger(steps) || steps < 0) throw new RangeError(`steps must be a non-negative integer, got ${steps}`);
-    return this.#live().advance(steps);
+    const inner = this.#live();
+    try {
+      return inner.advance(steps);
+    } catch (e) {
+      throw budgetError(e);
+    }
+  }
+  /** The History of the steps taken so far, without taking more (e.g. after a budget error). */
+  finishHere() {
+    const inner = this.#live();
+    registry?.unregister(this);
+    this.#inner = null;
+    const h = new History(inner.finishHere());
+    inner.free();
+    return h;
   }
   get done() {
     return this.#live().done;
@@ -321,18 +339,28 @@ export function startHull(pts, options = {}) {
 
 const HISTORY = new Set(['full', 'none']);
 
+/** A wasm error of a build's memory budget as a RangeError (the others unchanged). */
+function budgetError(e) {
+  const msg = e instanceof Error ? e.message : String(e);
+  if (!msg.startsWith('out of memory budget')) return e;
+  return new RangeError(`ptri: ${msg}`);
+}
+
 /** The wasm arguments of a hull build, checked: points, seed, history. */
 function hullArgs(pts, options) {
   needInit();
   const xyz = floats(pts, 'points');
-  const { seed = 1, history = 'full', light = 'random' } = options;
+  const { seed = 1, history = 'full', light = 'random', maxBytes = Infinity } = options;
+  if (typeof maxBytes !== 'number' || !(maxBytes > 0)) {
+    throw new RangeError(`maxBytes must be a positive number of bytes, got ${String(maxBytes)}`);
+  }
   if (typeof history !== 'string' || !(HISTORY.has(history) || /^every:[1-9][0-9]*$/.test(history))) {
     throw new TypeError(`history must be 'full', 'none' or 'every:K', got ${String(history)}`);
   }
   if (light !== 'random' && light !== 'furthest') {
     throw new TypeError(`light must be 'random' or 'furthest', got ${String(light)}`);
   }
-  return [xyz, seed, history, light];
+  return [xyz, seed, history, light, maxBytes];
 }
 
 /** The wasm arguments of a terrain build, checked: heights, width, height and the three limits. */
@@ -349,10 +377,21 @@ function terrainArgs(heights, width, height, options) {
 
 /**
  * Builds the convex hull of `pts` (Float64Array, xyz interleaved) with the bulldozer algorithm.
- * Options: { seed = 1, history = 'full' | 'none' | 'every:K', light = 'random' | 'furthest' }.
+ * Options: { seed = 1, history = 'full' | 'none' | 'every:K', light = 'random' | 'furthest',
+ * maxBytes = Infinity }. A build that would hold more than `maxBytes` (or than what is left of
+ * WebAssembly's 4 GiB) stops with a RangeError saying how far it got; its `history` property is
+ * the History of the steps that fit. The module and every other history stay usable.
  */
 export function buildHull(pts, options = {}) {
-  return new History(wasm.wasmBuildHull(...hullArgs(pts, options)));
+  const inner = wasm.wasmBuildHull(...hullArgs(pts, options));
+  const msg = inner.budgetError;
+  const h = new History(inner);
+  if (msg) {
+    const e = new RangeError(`ptri: ${msg}`);
+    e.history = h;
+    throw e;
+  }
+  return h;
 }
 
 /** The union of two snapshots' point sets, as a new history built from `a`'s version `stepA`. */

@@ -5,7 +5,7 @@ import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BufferGeometry } from 'three';
-import { DISTRIBUTIONS, History, PointState, buildHull, init, points, wasmMemoryBytes } from '../js/index.js';
+import { DISTRIBUTIONS, History, PointState, buildHull, init, points, startHull, wasmMemoryBytes } from '../js/index.js';
 import { applyDiff, geometryFaces, snapshotGeometry } from '../js/three.js';
 
 beforeAll(async () => {
@@ -177,6 +177,57 @@ describe('errors are JavaScript errors with messages', () => {
     expect(buildHull(Float64Array.of(1e200, 0, 0)).snapshot(0).dimension).toBe(0);
     expect(() => buildHull(Float64Array.of(0, Number.NaN, 0))).toThrowError(/point 0 .*y/);
   });
+
+  it('stops at its memory budget with the steps that fit, and the module goes on', () => {
+    const p = points('on-sphere', 20000, 1);
+    let caught: unknown;
+    try {
+      buildHull(p, { maxBytes: 4_000_000 });
+    } catch (e) {
+      caught = e;
+    }
+    expect(caught).toBeInstanceOf(RangeError);
+    const err = caught as RangeError & { history: History };
+    expect(err.message).toMatch(/out of memory budget: the build stopped after \d+ steps.*every:16/s);
+    const h = err.history;
+    expect(h.length).toBeGreaterThan(500);
+    expect(h.length).toBeLessThan(19000);
+    expect(h.verify(h.length - 1)).toBe(true);
+    // the same steps as a build without a budget
+    const full = buildHull(p);
+    const k = h.length - 1;
+    expect(h.snapshot(k).step).toEqual(full.snapshot(k).step);
+    expect(Array.from(h.snapshot(k).indices)).toEqual(Array.from(full.snapshot(k).indices));
+    // the module and other histories go on
+    const small = buildHull(points('in-ball', 1000, 2));
+    expect(small.verify(small.length - 1)).toBe(true);
+    // step by step: advance throws a RangeError and takes no step; finishHere keeps the steps
+    const c = startHull(p, { maxBytes: 4_000_000 });
+    expect(() => c.advance(1_000_000_000)).toThrowError(RangeError);
+    expect(() => c.advance(10)).toThrowError(/out of memory budget/);
+    const hh = c.finishHere();
+    expect(hh.length).toBe(h.length);
+    expect(() => buildHull(p, { maxBytes: -1 })).toThrowError(/maxBytes/);
+    for (const x of [h, full, small, hh]) x.free();
+  });
+
+  it.skipIf(!process.env.PTRI_BIG_TESTS)('stops before WebAssembly runs out of its 4 GiB (PTRI_BIG_TESTS=1)', () => {
+    const before = buildHull(points('in-ball', 2000, 1));
+    let caught: unknown;
+    try {
+      buildHull(points('on-sphere', 3_000_000, 1), { history: 'full' });
+    } catch (e) {
+      caught = e;
+    }
+    expect(caught).toBeInstanceOf(RangeError);
+    const h = (caught as { history: History }).history;
+    expect(h.length).toBeGreaterThan(100_000);
+    expect(h.verify(h.length - 1)).toBe(true);
+    expect(before.verify(before.length - 1)).toBe(true);
+    h.free();
+    const after = buildHull(points('in-ball', 2000, 1));
+    expect(after.verify(after.length - 1)).toBe(true);
+  }, 600_000);
 
   it('gives the same exact hull at every power-of-two scale', () => {
     const p = points('in-ball', 2000, 4);

@@ -13,8 +13,8 @@ pub enum HullError {
         /// Which coordinate (0 = x, 1 = y, 2 = z).
         axis: usize,
     },
-    /// A coordinate's magnitude exceeds [`MAX_COORD`](crate::MAX_COORD): the exact predicates would
-    /// overflow.
+    /// No longer produced: every finite coordinate is accepted (sets beyond 2^±100 are scaled by
+    /// an exact power of two). Kept so that code matching on it still compiles.
     OutOfRange {
         /// The index of the first offending point.
         index: usize,
@@ -44,6 +44,20 @@ pub enum HullError {
     /// No floating-point point strictly inside the first tetrahedron could be found (coordinates
     /// too close to the limits of `f64`).
     NoInteriorPoint,
+    /// A build reached its memory budget ([`Construction::set_max_bytes`](crate::Construction::set_max_bytes),
+    /// `maxBytes` in JS, `--max-bytes` in the CLI, or what is left of WASM's 4 GiB). The
+    /// construction stopped before the step that would have gone over: it can still be finished
+    /// into the history of the steps taken, every version as it was.
+    OverBudget {
+        /// Steps taken.
+        steps: usize,
+        /// Bytes the build holds.
+        held: u64,
+        /// Its budget.
+        limit: u64,
+        /// About how many more bytes the points still pending would take at this rate.
+        need: u64,
+    },
     /// An internal inconsistency: a bug. The message says where.
     Internal(String),
 }
@@ -74,6 +88,12 @@ impl fmt::Display for HullError {
             HullError::NoInteriorPoint => {
                 write!(f, "no floating-point point strictly inside the first tetrahedron was found")
             }
+            HullError::OverBudget { steps, held, limit, need } => write!(
+                f,
+                "out of memory budget: the build stopped after {steps} steps holding {held} bytes (budget \
+                 {limit}); the points still pending need about {need} bytes more at this rate. Keep fewer \
+                 versions (history 'every:16' or 'none') or allow more memory; the steps taken are kept"
+            ),
             HullError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }
     }

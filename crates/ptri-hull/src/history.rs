@@ -396,6 +396,8 @@ pub struct Construction {
     per_step: Vec<StepCounters>,
     cumulative: StepCounters,
     done: bool,
+    /// Bytes this build may hold ([`set_max_bytes`](Self::set_max_bytes)).
+    max_bytes: Option<u64>,
 }
 
 impl Construction {
@@ -438,6 +440,7 @@ impl Construction {
             per_step: Vec::new(),
             cumulative: StepCounters::default(),
             done: false,
+            max_bytes: None,
         };
         let mut faces = Vec::new();
         c.surface.store.for_each_triangle(&c.ver, &mut |f, id| faces.push((f, id)));
@@ -472,10 +475,44 @@ impl Construction {
         Some((q, f, id))
     }
 
+    /// Bytes this build holds: its arenas (shared chunks counted in full), step records and
+    /// per-step counters.
+    #[must_use]
+    pub fn held_bytes(&self) -> u64 {
+        // in WASM a vector's capacity is memory taken; natively the records are reserved up front
+        // as address space only, and their length is what is used
+        let wasm = cfg!(target_arch = "wasm32");
+        let n = |len: usize, cap: usize| if wasm { cap } else { len };
+        (self.surface.bytes()
+            + n(self.records.len(), self.records.capacity()) * std::mem::size_of::<LeanRecord>()
+            + n(self.rec_buf.len(), self.rec_buf.capacity()) * 4
+            + n(self.per_step.len(), self.per_step.capacity()) * std::mem::size_of::<StepCounters>()) as u64
+    }
+
+    /// Sets the memory budget: [`advance`](Self::advance) stops with
+    /// [`HullError::OverBudget`] before a step once the build holds more than `max` bytes
+    /// (checked every 64 steps and before the first). `None`: no budget.
+    pub fn set_max_bytes(&mut self, max: Option<u64>) {
+        self.max_bytes = max;
+    }
+
+    fn over_budget(&self) -> Option<HullError> {
+        let limit = self.max_bytes?;
+        let held = self.held_bytes();
+        if held <= limit {
+            return None;
+        }
+        let steps = self.records.len();
+        let per_step = held / (steps as u64).max(1);
+        Some(HullError::OverBudget { steps, held, limit, need: per_step * self.pending_count() as u64 })
+    }
+
     /// Takes up to `max_steps` more steps; returns how many it took (fewer only at the end).
     ///
     /// # Errors
-    /// An internal inconsistency ([`HullError::Internal`]): a bug.
+    /// [`HullError::OverBudget`] at the memory budget (the construction stays as it was after its
+    /// last step: finish it, or raise the budget and go on); an internal inconsistency
+    /// ([`HullError::Internal`]): a bug.
     pub fn advance(&mut self, max_steps: usize) -> Result<usize, HullError> {
         let started = Clock::now();
         let before = kernel::counts();
@@ -501,6 +538,12 @@ impl Construction {
         }
         let mut taken = 0;
         while taken < max_steps {
+            if self.max_bytes.is_some()
+                && self.records.len().is_multiple_of(64)
+                && let Some(e) = self.over_budget()
+            {
+                return Err(e);
+            }
             let Some((p, f0, id0)) = self.pick() else {
                 self.done = true;
                 let last = self.start + self.records.len();
@@ -618,12 +661,30 @@ impl Construction {
         if !self.done {
             self.advance(usize::MAX)?;
         }
+        Ok(self.into_history())
+    }
+
+    /// The history of the steps taken so far, without taking more (after
+    /// [`HullError::OverBudget`], say): every version up to the last step, its last version kept;
+    /// its last snapshot has the points still pending ([`Snapshot::is_complete`] is false until
+    /// the build is done).
+    #[must_use]
+    pub fn finish_here(mut self) -> History {
+        let last = self.start + self.records.len();
+        if !self.records.is_empty() && self.kept.get(last).is_none() {
+            self.surface.freeze();
+            self.kept.last = Some((last, self.ver));
+        }
+        self.into_history()
+    }
+
+    fn into_history(mut self) -> History {
         self.surface.freeze();
         self.records.shrink_to_fit();
         self.rec_buf.shrink_to_fit();
         self.kept.versions.shrink_to_fit();
         self.per_step.shrink_to_fit();
-        Ok(History {
+        History {
             inner: Arc::new(Inner {
                 id: NEXT_FUTURE_ID.fetch_add(1, Ordering::Relaxed),
                 parent: self.parent,
@@ -644,7 +705,7 @@ impl Construction {
                 per_step: self.per_step,
                 initial_discarded: self.initial_discarded,
             }),
-        })
+        }
     }
 }
 

@@ -332,3 +332,37 @@ fn same_seed_same_history() {
     assert_eq!(a.last().faces(), c.last().faces(), "the hull does not depend on the seed");
     assert!((1..a.len().min(c.len())).any(|k| a.record(k).unwrap().light != c.record(k).unwrap().light));
 }
+
+/// A build past its memory budget stops with a typed error before the step that would go over,
+/// and leaves its work usable: the history of the steps it took (the same steps as a build
+/// without a budget, every version checked), or, with more budget, the rest of the build.
+#[test]
+fn a_build_past_its_memory_budget_stops_with_its_steps_kept() {
+    let pts = Distribution::OnSphere.points(20_000, 1);
+    let start = || match ptri_hull::start_build(pts.clone(), &BuildOptions::default()).unwrap() {
+        ptri_hull::Started::Construction(c) => c,
+        ptri_hull::Started::Degenerate(d) => panic!("{d:?}"),
+    };
+    let mut c = start();
+    c.set_max_bytes(Some(4_000_000));
+    let e = c.advance(usize::MAX).unwrap_err();
+    let HullError::OverBudget { steps, held, limit, need } = e.clone() else { panic!("{e}") };
+    assert!(steps > 500 && steps < 19_000 && held > limit && need > 0, "{e}");
+    assert!(e.to_string().contains("every:16") && e.to_string().contains(&format!("{steps} steps")), "{e}");
+    assert!(matches!(c.advance(10), Err(HullError::OverBudget { steps: s, .. }) if s == steps), "still over");
+    let h = c.finish_here();
+    assert_eq!(h.len(), steps + 1);
+    assert!(!h.last().is_complete());
+    let full = polytope(pts.clone(), 1);
+    for k in (1..=steps).step_by(257).chain([steps]) {
+        assert_eq!(h.record(k).unwrap(), full.record(k).unwrap(), "step {k}");
+        check_snapshot(&h.snapshot(k).unwrap()).unwrap();
+    }
+    // more budget: it goes on to the end, the same hull
+    let mut c = start();
+    c.set_max_bytes(Some(4_000_000));
+    assert!(c.advance(usize::MAX).is_err());
+    c.set_max_bytes(None);
+    let rest = c.finish().unwrap();
+    assert_eq!(rest.last().faces(), full.last().faces());
+}

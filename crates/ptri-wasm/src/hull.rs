@@ -2,8 +2,7 @@
 //! JavaScript facade (`js/index.js`) turns them into the package's API.
 
 use ptri_hull::{
-    BuildOptions, Construction, Degenerate, Edit, History, Hull, HullError, PointState, Retention, Started, build,
-    start_build,
+    BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Retention, Started, start_build,
 };
 use wasm_bindgen::prelude::*;
 
@@ -47,6 +46,37 @@ pub struct WasmHistory {
     kind: Kind,
     /// Bytes its build allocated and kept (structure shared with a parent not counted again).
     retained: i64,
+    /// Why the build stopped early (its memory budget), if it did: the history holds the steps
+    /// taken.
+    budget_error: Option<String>,
+}
+
+/// Bytes of WebAssembly memory a build may still take: the 4 GiB a wasm32 module can address, less
+/// what live allocations hold (memory freed by dropped histories counts as free: the allocator
+/// reuses it) and 768 MiB of headroom (the allocator's fragmentation and the vectors' growth, the
+/// input copies of a one-shot build), so that a build stops with an error before an allocation
+/// would fail and trap the module.
+fn wasm_room() -> Option<u64> {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let live = crate::alloc::net().max(0) as u64;
+        Some((4u64 << 30).saturating_sub(768 << 20).saturating_sub(live))
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    None
+}
+
+/// The budget of a build: the caller's `maxBytes` (a positive number; `Infinity` for none) and
+/// what is left of WASM's address space, whichever is smaller.
+fn budget_of(max_bytes: f64) -> Result<Option<u64>, JsError> {
+    if max_bytes.is_nan() || max_bytes <= 0.0 {
+        return Err(JsError::new(&format!("maxBytes must be a positive number of bytes, got {max_bytes}")));
+    }
+    let user = max_bytes.is_finite().then_some(max_bytes as u64);
+    Ok(match (user, wasm_room()) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    })
 }
 
 /// One version of a hull.
@@ -70,15 +100,24 @@ pub struct WasmSnapshot {
 /// # Errors
 /// A wrong array length, a non-finite coordinate (naming the point), a bad seed or history policy.
 #[wasm_bindgen(js_name = wasmBuildHull)]
-pub fn build_hull(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<WasmHistory, JsError> {
+pub fn build_hull(xyz: &[f64], seed: f64, history: &str, light: &str, max_bytes: f64) -> Result<WasmHistory, JsError> {
     let (pts, opts) = hull_input(xyz, seed, history, light)?;
+    let budget = budget_of(max_bytes)?;
     let n = pts.len();
     let before = crate::alloc::net();
-    let kind = match build(pts, &opts).map_err(err)? {
-        Hull::Polytope(h) => Kind::Polytope(h),
-        Hull::Degenerate(d) => Kind::Degenerate(d, n),
+    let (kind, budget_error) = match start_build(pts, &opts).map_err(err)? {
+        Started::Construction(mut c) => {
+            c.set_max_bytes(budget);
+            match c.advance(usize::MAX) {
+                Ok(_) => (Kind::Polytope(c.finish().map_err(err)?), None),
+                // the steps that fit, kept: the error goes to the caller with them
+                Err(e @ HullError::OverBudget { .. }) => (Kind::Polytope(c.finish_here()), Some(e.to_string())),
+                Err(e) => return Err(err(e)),
+            }
+        }
+        Started::Degenerate(d) => (Kind::Degenerate(d, n), None),
     };
-    Ok(WasmHistory { kind, retained: crate::alloc::net() - before })
+    Ok(WasmHistory { kind, retained: crate::alloc::net() - before, budget_error })
 }
 
 fn flat3(v: &[[u32; 3]]) -> Vec<u32> {
@@ -92,6 +131,12 @@ impl WasmHistory {
     #[wasm_bindgen(getter, js_name = memoryBytes)]
     pub fn memory_bytes(&self) -> f64 {
         self.retained.max(0) as f64
+    }
+
+    /// Why the build stopped before the end (its memory budget), or an empty string.
+    #[wasm_bindgen(getter, js_name = budgetError)]
+    pub fn budget_error(&self) -> String {
+        self.budget_error.clone().unwrap_or_default()
     }
 
     /// Number of versions (steps + 1); 1 for a lower-dimensional result.
@@ -313,7 +358,7 @@ impl WasmHistory {
         let edit = make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)?;
         let before = crate::alloc::net();
         let kind = Kind::Polytope(h.fork(step as usize, &edit).map_err(err)?);
-        Ok(WasmHistory { kind, retained: crate::alloc::net() - before })
+        Ok(WasmHistory { kind, retained: crate::alloc::net() - before, budget_error: None })
     }
 
     /// The hull of the union of version `step` of this history and version `other_step` of `other`.
@@ -325,7 +370,7 @@ impl WasmHistory {
         let o = other.polytope()?.snapshot(other_step as usize).map_err(err)?;
         let before = crate::alloc::net();
         let (u, _) = h.union_with(step as usize, &o).map_err(err)?;
-        Ok(WasmHistory { kind: Kind::Polytope(u), retained: crate::alloc::net() - before })
+        Ok(WasmHistory { kind: Kind::Polytope(u), retained: crate::alloc::net() - before, budget_error: None })
     }
 }
 
@@ -407,12 +452,22 @@ pub struct WasmConstruction {
 /// # Errors
 /// As `wasmBuildHull`.
 #[wasm_bindgen(js_name = wasmStartHull)]
-pub fn start_hull(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<WasmConstruction, JsError> {
+pub fn start_hull(
+    xyz: &[f64],
+    seed: f64,
+    history: &str,
+    light: &str,
+    max_bytes: f64,
+) -> Result<WasmConstruction, JsError> {
     let (pts, opts) = hull_input(xyz, seed, history, light)?;
+    let budget = budget_of(max_bytes)?;
     let n = pts.len();
     let before = crate::alloc::net();
     Ok(match start_build(pts, &opts).map_err(err)? {
-        Started::Construction(c) => WasmConstruction { c: Some(*c), degenerate: None, before, sent: 0 },
+        Started::Construction(mut c) => {
+            c.set_max_bytes(budget);
+            WasmConstruction { c: Some(*c), degenerate: None, before, sent: 0 }
+        }
         Started::Degenerate(d) => WasmConstruction { c: None, degenerate: Some((d, n)), before, sent: 0 },
     })
 }
@@ -493,11 +548,36 @@ impl WasmConstruction {
     /// An internal error, or a construction already finished.
     pub fn finish(&mut self) -> Result<WasmHistory, JsError> {
         if let Some((d, n)) = self.degenerate.take() {
-            return Ok(WasmHistory { kind: Kind::Degenerate(d, n), retained: crate::alloc::net() - self.before });
+            return Ok(WasmHistory {
+                kind: Kind::Degenerate(d, n),
+                retained: crate::alloc::net() - self.before,
+                budget_error: None,
+            });
         }
         let c = self.c.take().ok_or_else(|| JsError::new("this construction has already been finished"))?;
         let h = c.finish().map_err(err)?;
-        Ok(WasmHistory { kind: Kind::Polytope(h), retained: crate::alloc::net() - self.before })
+        Ok(WasmHistory { kind: Kind::Polytope(h), retained: crate::alloc::net() - self.before, budget_error: None })
+    }
+
+    /// The history of the steps taken so far, without taking more (after a budget error).
+    ///
+    /// # Errors
+    /// A construction already finished.
+    #[wasm_bindgen(js_name = finishHere)]
+    pub fn finish_here(&mut self) -> Result<WasmHistory, JsError> {
+        if let Some((d, n)) = self.degenerate.take() {
+            return Ok(WasmHistory {
+                kind: Kind::Degenerate(d, n),
+                retained: crate::alloc::net() - self.before,
+                budget_error: None,
+            });
+        }
+        let c = self.c.take().ok_or_else(|| JsError::new("this construction has already been finished"))?;
+        Ok(WasmHistory {
+            kind: Kind::Polytope(c.finish_here()),
+            retained: crate::alloc::net() - self.before,
+            budget_error: None,
+        })
     }
 }
 
