@@ -134,10 +134,14 @@ impl<T: Copy + Default, const BITS: u32> Pool<T, BITS> {
         i
     }
 
-    /// Bytes held by the chunks (shared chunks counted in full).
+    /// Bytes held by the chunks (shared chunks counted in full). O(1): every chunk after the
+    /// first is made at full size.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        self.chunks.iter().map(|c| c.len() * std::mem::size_of::<T>()).sum()
+        match self.chunks.len() {
+            0 => 0,
+            n => (self.chunks[0].len() + (n - 1) * Self::CHUNK as usize) * std::mem::size_of::<T>(),
+        }
     }
 }
 
@@ -598,6 +602,18 @@ impl Store {
 #[cfg(test)]
 mod test {
     use super::*;
+
+    #[test]
+    fn pool_bytes_is_the_sum_of_its_chunks() {
+        // chunks of 64: the first grows from 16, and a run that does not fit starts the next
+        let mut p: Pool<u32, 6> = Pool::default();
+        for n in [1u32, 3, 16, 50, 40, 30, 64, 7, 60, 2, 50, 64] {
+            p.alloc(n);
+            let sum: usize = p.chunks.iter().map(|c| c.len() * 4).sum();
+            assert_eq!(p.bytes(), sum);
+        }
+        assert_eq!(p.chunks[0].len(), 32, "the first chunk left part-grown");
+    }
 
     #[test]
     fn versions_survive_changes_and_forks() {
