@@ -107,6 +107,10 @@ struct HullArgs {
     /// or `furthest` (that face's point furthest above it, qhull's rule; the lean engine only).
     #[arg(long, default_value = "random")]
     light: String,
+    /// Memory budget of the build in bytes (the lean engine): past it the build stops with an
+    /// error saying how far it got and how much more it would need.
+    #[arg(long)]
+    max_bytes: Option<u64>,
 }
 
 /// A user error: exit status 2, one line.
@@ -198,8 +202,30 @@ fn degenerate_built(d: Degenerate, retained: i64) -> Built {
 
 /// A build on the fast engine (the default, `--backend lean`).
 pub(crate) fn build_lean(pts: Vec<Point>, opts: &BuildOptions, count: bool) -> Result<Built, HullError> {
+    build_lean_budget(pts, opts, count, None)
+}
+
+/// [`build_lean`] within a memory budget (bytes the build may hold).
+pub(crate) fn build_lean_budget(
+    pts: Vec<Point>,
+    opts: &BuildOptions,
+    count: bool,
+    max_bytes: Option<u64>,
+) -> Result<Built, HullError> {
     let pts: std::sync::Arc<[Point]> = pts.into();
-    let (hull, retained) = alloc::retained(count, || build(std::sync::Arc::clone(&pts), opts));
+    let run = || -> Result<Hull, HullError> {
+        if max_bytes.is_none() {
+            return build(std::sync::Arc::clone(&pts), opts);
+        }
+        Ok(match ptri_hull::start_build(std::sync::Arc::clone(&pts), opts)? {
+            ptri_hull::Started::Construction(mut c) => {
+                c.set_max_bytes(max_bytes);
+                Hull::Polytope(c.finish()?)
+            }
+            ptri_hull::Started::Degenerate(d) => Hull::Degenerate(d),
+        })
+    };
+    let (hull, retained) = alloc::retained(count, run);
     Ok(match hull? {
         Hull::Polytope(h) => {
             let last = h.last();
@@ -274,7 +300,14 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
             a.light, a.backend
         )));
     }
-    let b = build_named(&a.backend, pts, &BuildOptions { seed: a.seed, retention, light }, a.stats)?;
+    let opts = BuildOptions { seed: a.seed, retention, light };
+    let b = match a.max_bytes {
+        None => build_named(&a.backend, pts, &opts, a.stats)?,
+        Some(_) if a.backend != "lean" => {
+            return Err(UserError(format!("--max-bytes: only the lean engine has it (not --backend {})", a.backend)));
+        }
+        Some(m) => build_lean_budget(pts, &opts, a.stats, Some(m))?,
+    };
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
     match a.format {

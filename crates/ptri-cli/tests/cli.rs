@@ -151,6 +151,12 @@ fn bad_input_exits_2_with_one_line_naming_where() {
         (&["hull", "--light", "nearest"], Some("0 0 0\n"), "--light 'nearest'"),
         (&["hull", "--light", "furthest", "--backend", "rbtree"], Some("0 0 0\n"), "only the lean engine"),
         (&["points", "--dist", "cube", "-n", "3"], None, "unknown distribution 'cube'"),
+        (
+            &["hull", "--dist", "on-sphere", "-n", "20000", "--max-bytes", "4000000"],
+            None,
+            "out of memory budget: the build stopped after",
+        ),
+        (&["hull", "--max-bytes", "100", "--backend", "rbtree"], Some("0 0 0\n"), "only the lean engine"),
         (&["hull"], Some("1e400 0 0\n0 1 0\n0 0 1\n1 1 1\n"), "line 1"),
     ];
     for (args, stdin, want) in cases {

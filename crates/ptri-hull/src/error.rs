@@ -92,7 +92,7 @@ impl fmt::Display for HullError {
                 f,
                 "out of memory budget: the build stopped after {steps} steps holding {held} bytes (budget \
                  {limit}); the points still pending need about {need} bytes more at this rate. Keep fewer \
-                 versions (history 'every:16' or 'none') or allow more memory; the steps taken are kept"
+                 versions (history 'every:16' or 'none') or allow more memory"
             ),
             HullError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }
