@@ -231,6 +231,7 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
       f.stats = m.stats;
       f.faces = m.faces;
       $('build-info').textContent = `${m.length} versions, ${(m.memoryBytes / 2 ** 20).toFixed(1)} MiB`;
+      if (m.warning) showError(`${m.warning} (the ${m.length} versions that fit stay scrubbable)`);
       send({ type: 'counters', local: m.local });
       if (current?.local === m.local) {
         if (pendingJump !== null && specQueue.length === 0) {

@@ -26,6 +26,8 @@ export type Reply =
       stats: Record<string, number>;
       memoryBytes: number;
       version0: Uint32Array;
+      /** Why the build stopped before the end (its memory budget): the steps that fit are kept. */
+      warning?: string;
     }
   | { type: 'states'; local: number; step: number; states: Uint8Array; pendingFaces: Uint32Array; faceCount: number }
   | { type: 'counters'; local: number; planeSideTests: Float64Array; keyComparisons: Float64Array }

@@ -22,8 +22,20 @@ function wire(steps: { light: number; removed: Uint32Array; added: Uint32Array }
 async function run(local: number, c: Construction, total: number, parent: number | null, forkStep: number, summary: string): Promise<void> {
   const chunk = 2000;
   let lastPost = 0;
+  let warning: string | undefined;
   for (;;) {
-    const taken = c.advance(chunk);
+    let taken: number;
+    try {
+      taken = c.advance(chunk);
+    } catch (e) {
+      // the memory budget: keep the steps that fit, scrubbable, and say why it stopped
+      if (!(e instanceof RangeError)) throw e;
+      warning = e.message;
+      const r = c.takeRecords();
+      const { steps, transfer } = wire(r.steps);
+      post({ type: 'steps', local, first: r.first, steps, pending: c.pendingCount, total }, transfer);
+      break;
+    }
     const now = performance.now();
     if (c.done || now - lastPost > 50) {
       const r = c.takeRecords();
@@ -34,11 +46,11 @@ async function run(local: number, c: Construction, total: number, parent: number
     }
     if (c.done || taken === 0) break;
   }
-  const h = c.finish();
+  const h = warning === undefined ? c.finish() : c.finishHere();
   histories.set(local, h);
   const s0 = h.snapshot(0);
   const faces = h.snapshot(h.length - 1).faceCount;
-  post({ type: 'done', local, id: h.id, parent, forkStep, summary, length: h.length, faces, stats: { ...h.stats }, memoryBytes: h.memoryBytes, version0: s0.indices });
+  post({ type: 'done', local, id: h.id, parent, forkStep, summary, length: h.length, faces, stats: { ...h.stats }, memoryBytes: h.memoryBytes, version0: s0.indices, warning });
 }
 
 async function handle(m: Request): Promise<void> {
