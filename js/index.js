@@ -284,12 +284,7 @@ export class Construction {
   }
   /** The History of the steps taken so far, without taking more (e.g. after a budget error). */
   finishHere() {
-    const inner = this.#live();
-    registry?.unregister(this);
-    this.#inner = null;
-    const h = new History(inner.finishHere());
-    inner.free();
-    return h;
+    return this.#end((inner) => inner.finishHere());
   }
   get done() {
     return this.#live().done;
@@ -314,10 +309,14 @@ export class Construction {
   }
   /** Runs to the end and returns the History. */
   finish() {
+    return this.#end((inner) => inner.finish());
+  }
+  /** The History `end` makes of the wasm construction, which is then freed. */
+  #end(end) {
     const inner = this.#live();
     registry?.unregister(this);
     this.#inner = null;
-    const h = new History(inner.finish());
+    const h = new History(end(inner));
     inner.free();
     return h;
   }

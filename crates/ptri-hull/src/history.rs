@@ -11,8 +11,8 @@ use crate::dist::SplitMix64;
 use crate::engine::{self, LeanRecord, Scratch, Surface};
 use crate::kernel;
 use crate::reference::{
-    BuildOptions, Clock, Diff, Edit, EditPlan, FaceIndex, Frame, HullStats, Light, NEXT_FUTURE_ID, Perm, PointState,
-    Retention, StepCounters, canon, edited_lists, locate_in, map_record, morton_order, plan_edit,
+    BuildOptions, Clock, Diff, Edit, EditPlan, FaceIndex, Frame, HullStats, Light, NEXT_FUTURE_ID, PointState,
+    Retention, StepCounters, canon, edited_lists, internal_order, locate_in, map_record, plan_edit, scaled_input,
 };
 use crate::{HullComplex, HullError, Point};
 use ptri_complex::backend::Trie;
@@ -309,26 +309,13 @@ pub enum Started {
 pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Started, HullError> {
     let input_points: Arc<[Point]> = points.into();
     validate(&input_points)?;
-    // coordinates outside 2^±100 are scaled by a power of two (exact) for everything geometric
-    let k = crate::kernel::scale_exponent(&input_points);
-    let scaled: Arc<[Point]> = if k == 0 {
-        Arc::clone(&input_points)
-    } else {
-        input_points.iter().map(|p| crate::kernel::scale_point(p, k)).collect()
-    };
+    let (k, scaled) = scaled_input(&input_points);
     let t = match initial_simplex(&scaled) {
         Ok(t) => t,
         Err(d) => return Ok(Started::Degenerate(d)),
     };
     let started = Clock::now();
-    let to_input = morton_order(&scaled);
-    let mut to_internal = vec![0u32; to_input.len()];
-    for (k, &i) in to_input.iter().enumerate() {
-        to_internal[i as usize] = k as u32;
-    }
-    let points: Arc<[Point]> = to_input.iter().map(|&i| scaled[i as usize]).collect();
-    let t = t.map(|i| to_internal[i as usize]);
-    let perm = Arc::new(Perm { to_input, to_internal });
+    let (points, t, perm) = internal_order(&scaled, t);
     let before = kernel::counts();
     let (faces, center) = tetrahedron(&points, t)?;
     let (lists, discarded) = engine::assign_initial(&points, &faces, &center, &t);

@@ -149,10 +149,6 @@ const PLANE_ERR: f64 = 4.0 * f64::EPSILON;
 /// Below this bound the products may have lost bits to underflow: always ask the exact test.
 const PLANE_TINY: f64 = 1e-250;
 
-/// Magnitudes the predicates and the filter take as they are; outside it a point set is scaled.
-const SAFE_LO: f64 = 1.0 / (1u128 << 100) as f64;
-const SAFE_HI: f64 = (1u128 << 100) as f64;
-
 /// The power of two, as an exponent `k`, that puts the largest coordinate magnitude of `pts` in
 /// `[1, 2)` when it is outside `[2^-100, 2^100]`, else 0 (no scaling: the usual case). Scaling by
 /// `2^k` is exact in floating point (no rounding, short of overflow or of going subnormal), and
@@ -162,31 +158,11 @@ const SAFE_HI: f64 = (1u128 << 100) as f64;
 #[must_use]
 pub fn scale_exponent(pts: &[Point]) -> i32 {
     let m = pts.iter().flat_map(|p| p.iter()).fold(0.0f64, |m, &x| m.max(x.abs()));
-    if m == 0.0 || (SAFE_LO..=SAFE_HI).contains(&m) {
-        return 0;
-    }
-    // m = f 2^e with f in [1, 2); subnormals have no implicit bit
-    let bits = m.to_bits();
-    let biased = ((bits >> 52) & 0x7ff) as i32;
-    let e =
-        if biased == 0 { -1022 - ((bits & ((1 << 52) - 1)).leading_zeros() as i32 - 12) - 1 } else { biased - 1023 };
-    -e
+    ptri_complex::pow2::exponent_to_fit(m, 100)
 }
 
-/// `x * 2^k`, exactly when the result is normal (in two steps where `2^k` itself is not a double).
-#[inline]
-#[must_use]
-pub fn scale(x: f64, k: i32) -> f64 {
-    let pow = |k: i32| f64::from_bits(((1023 + k) as u64) << 52);
-    if k == 0 {
-        x
-    } else if (-1022..=1023).contains(&k) {
-        x * pow(k)
-    } else {
-        let h = k / 2;
-        x * pow(h) * pow(k - h)
-    }
-}
+/// `x * 2^k`, exactly when the result is normal.
+pub use ptri_complex::pow2::scale;
 
 /// A point scaled by `2^k` (see [`scale_exponent`]).
 #[inline]

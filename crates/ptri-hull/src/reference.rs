@@ -267,6 +267,25 @@ mod test {
     }
 }
 
+/// The input as the engines see it: scaled by `2^k` where it lies beyond 2^±100
+/// ([`crate::kernel::scale_exponent`]; `k = 0` shares the input).
+pub(crate) fn scaled_input(input: &Arc<[Point]>) -> (i32, Arc<[Point]>) {
+    let k = crate::kernel::scale_exponent(input);
+    if k == 0 { (0, Arc::clone(input)) } else { (k, input.iter().map(|p| crate::kernel::scale_point(p, k)).collect()) }
+}
+
+/// The points in internal (Morton) order, the first tetrahedron `t` renumbered, and the numbering.
+pub(crate) fn internal_order(scaled: &[Point], t: [u32; 4]) -> (Arc<[Point]>, [u32; 4], Arc<Perm>) {
+    let to_input = morton_order(scaled);
+    let mut to_internal = vec![0u32; to_input.len()];
+    for (k, &i) in to_input.iter().enumerate() {
+        to_internal[i as usize] = k as u32;
+    }
+    let points: Arc<[Point]> = to_input.iter().map(|&i| scaled[i as usize]).collect();
+    let t = t.map(|i| to_internal[i as usize]);
+    (points, t, Arc::new(Perm { to_input, to_internal }))
+}
+
 pub(crate) fn map_record(r: &StepRecord, perm: &Perm) -> StepRecord {
     StepRecord {
         light: perm.input(r.light),
@@ -586,26 +605,13 @@ pub enum Started<B: Backend = Trie> {
 pub fn start_build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Started<B>, HullError> {
     let input_points: Arc<[Point]> = points.into();
     validate(&input_points)?;
-    // coordinates outside 2^±100 are scaled by a power of two (exact) for everything geometric
-    let k = crate::kernel::scale_exponent(&input_points);
-    let scaled: Arc<[Point]> = if k == 0 {
-        Arc::clone(&input_points)
-    } else {
-        input_points.iter().map(|p| crate::kernel::scale_point(p, k)).collect()
-    };
+    let (k, scaled) = scaled_input(&input_points);
     let t = match initial_simplex(&scaled) {
         Ok(t) => t,
         Err(d) => return Ok(Started::Degenerate(d)),
     };
     let started = Clock::now();
-    let to_input = morton_order(&scaled);
-    let mut to_internal = vec![0u32; to_input.len()];
-    for (k, &i) in to_input.iter().enumerate() {
-        to_internal[i as usize] = k as u32;
-    }
-    let points: Arc<[Point]> = to_input.iter().map(|&i| scaled[i as usize]).collect();
-    let t = t.map(|i| to_internal[i as usize]);
-    let perm = Arc::new(Perm { to_input, to_internal });
+    let (points, t, perm) = internal_order(&scaled, t);
     let before = kernel::counts();
     let (made, cmp) = counters::measure(|| -> Result<_, HullError> {
         let (faces, center) = tetrahedron(&points, t)?;

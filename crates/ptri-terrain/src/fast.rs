@@ -493,26 +493,7 @@ impl Terrain {
     #[must_use]
     pub fn mesh(&self, k: usize) -> Mesh {
         let k = k.min(self.versions.len() - 1);
-        let g = &self.geo.grid;
-        let mut tris: Vec<[u32; 3]> = self.triangles(k).into_iter().map(|(t, _)| t).collect();
-        tris.sort_unstable();
-        let mut index = std::collections::HashMap::with_capacity(tris.len() / 2 + 4);
-        let mut positions = Vec::new();
-        let mut samples = Vec::new();
-        let mut indices = Vec::with_capacity(3 * tris.len());
-        for t in tris {
-            for s in t {
-                let n = index.len() as u32;
-                let id = *index.entry(s).or_insert_with(|| {
-                    let (u, v) = self.geo.uv(s);
-                    positions.extend_from_slice(&[u as f64 * g.cell_size, v as f64 * g.cell_size, self.geo.z_out(s)]);
-                    samples.push(s);
-                    n
-                });
-                indices.push(id);
-            }
-        }
-        Mesh { positions, indices, samples, level: self.level(k) }
+        self.geo.mesh(self.triangles(k).into_iter().map(|(t, _)| t).collect(), self.level(k))
     }
 
     /// A build that goes on from version `k` with new `limits`: it shares versions `0..=k` with

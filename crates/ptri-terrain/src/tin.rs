@@ -131,18 +131,7 @@ pub(crate) struct Geo {
     pub k: i32,
 }
 
-/// `x * 2^k`, exactly when the result is normal (two steps where `2^k` is not a double).
-pub(crate) fn pow2_scale(x: f64, k: i32) -> f64 {
-    let pow = |k: i32| f64::from_bits(((1023 + k) as u64) << 52);
-    if k == 0 {
-        x
-    } else if (-1022..=1023).contains(&k) {
-        x * pow(k)
-    } else {
-        let h = k / 2;
-        x * pow(h) * pow(k - h)
-    }
-}
+pub(crate) use ptri_complex::pow2::scale as pow2_scale;
 
 impl Geo {
     pub fn new(grid: Arc<Grid>) -> Geo {
@@ -154,16 +143,8 @@ impl Geo {
     pub fn for_build(grid: Arc<Grid>) -> Geo {
         let mut g = Geo::new(grid);
         let m = g.grid.heights.iter().filter(|h| !h.is_nan()).fold(0.0f64, |m, &h| m.max(h.abs()));
-        if m != 0.0 && !(2f64.powi(-200)..=2f64.powi(200)).contains(&m) {
-            // m = f 2^e: scale by 2^-e (subnormal m: its exponent from the leading zeros)
-            let bits = m.to_bits();
-            let biased = ((bits >> 52) & 0x7ff) as i32;
-            let e = if biased == 0 {
-                -1022 - ((bits & ((1 << 52) - 1)).leading_zeros() as i32 - 12) - 1
-            } else {
-                biased - 1023
-            };
-            g.k = -e;
+        g.k = ptri_complex::pow2::exponent_to_fit(m, 200);
+        if g.k != 0 {
             g.scaled = Some(g.grid.heights.iter().map(|&h| pow2_scale(h, g.k)).collect());
             g.fill = pow2_scale(g.fill, g.k);
         }
@@ -189,6 +170,30 @@ impl Geo {
     #[inline]
     pub fn z_out(&self, i: u32) -> f64 {
         self.unscale(self.z(i))
+    }
+
+    /// The mesh of triangles `tris` (each with its smallest vertex first): sorted, vertices
+    /// numbered in order of first use, positions in the grid's units.
+    pub fn mesh(&self, mut tris: Vec<[u32; 3]>, level: Level) -> Mesh {
+        tris.sort_unstable();
+        let cell = self.grid.cell_size;
+        let mut index = std::collections::HashMap::with_capacity(tris.len() / 2 + 4);
+        let mut positions = Vec::new();
+        let mut samples = Vec::new();
+        let mut indices = Vec::with_capacity(3 * tris.len());
+        for t in tris {
+            for s in t {
+                let n = index.len() as u32;
+                let id = *index.entry(s).or_insert_with(|| {
+                    let (u, v) = self.uv(s);
+                    positions.extend_from_slice(&[u as f64 * cell, v as f64 * cell, self.z_out(s)]);
+                    samples.push(s);
+                    n
+                });
+                indices.push(id);
+            }
+        }
+        Mesh { positions, indices, samples, level }
     }
     /// (u, v) integer coordinates of sample `i`: u = column, v = rows from the bottom (north up).
     #[inline]
@@ -394,27 +399,8 @@ impl<B: Backend> Terrain<B> {
     #[must_use]
     pub fn mesh(&self, k: usize) -> Mesh {
         let k = k.min(self.versions.len() - 1);
-        let c = &self.versions[k];
-        let g = &self.geo.grid;
-        let mut index = std::collections::HashMap::new();
-        let mut positions = Vec::new();
-        let mut samples = Vec::new();
-        let mut indices = Vec::with_capacity(3 * c.len());
-        let mut tris: Vec<[u32; 3]> = c.simplices(2).unwrap_or_default().iter().map(verts).collect();
-        tris.sort_unstable();
-        for t in tris {
-            for s in t {
-                let n = index.len() as u32;
-                let id = *index.entry(s).or_insert_with(|| {
-                    let (u, v) = self.geo.uv(s);
-                    positions.extend_from_slice(&[u as f64 * g.cell_size, v as f64 * g.cell_size, self.geo.z_out(s)]);
-                    samples.push(s);
-                    n
-                });
-                indices.push(id);
-            }
-        }
-        Mesh { positions, indices, samples, level: self.levels[k] }
+        let tris: Vec<[u32; 3]> = self.versions[k].simplices(2).unwrap_or_default().iter().map(verts).collect();
+        self.geo.mesh(tris, self.levels[k])
     }
 }
 

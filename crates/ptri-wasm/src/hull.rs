@@ -547,16 +547,22 @@ impl WasmConstruction {
     /// # Errors
     /// An internal error, or a construction already finished.
     pub fn finish(&mut self) -> Result<WasmHistory, JsError> {
-        if let Some((d, n)) = self.degenerate.take() {
-            return Ok(WasmHistory {
-                kind: Kind::Degenerate(d, n),
-                retained: crate::alloc::net() - self.before,
-                budget_error: None,
-            });
-        }
-        let c = self.c.take().ok_or_else(|| JsError::new("this construction has already been finished"))?;
-        let h = c.finish().map_err(err)?;
-        Ok(WasmHistory { kind: Kind::Polytope(h), retained: crate::alloc::net() - self.before, budget_error: None })
+        self.finish_with(Construction::finish)
+    }
+
+    /// The construction's history by `end` (the degenerate result as it is).
+    fn finish_with(
+        &mut self,
+        end: impl FnOnce(Construction) -> Result<History, HullError>,
+    ) -> Result<WasmHistory, JsError> {
+        let kind = match self.degenerate.take() {
+            Some((d, n)) => Kind::Degenerate(d, n),
+            None => {
+                let c = self.c.take().ok_or_else(|| JsError::new("this construction has already been finished"))?;
+                Kind::Polytope(end(c).map_err(err)?)
+            }
+        };
+        Ok(WasmHistory { kind, retained: crate::alloc::net() - self.before, budget_error: None })
     }
 
     /// The history of the steps taken so far, without taking more (after a budget error).
@@ -565,19 +571,7 @@ impl WasmConstruction {
     /// A construction already finished.
     #[wasm_bindgen(js_name = finishHere)]
     pub fn finish_here(&mut self) -> Result<WasmHistory, JsError> {
-        if let Some((d, n)) = self.degenerate.take() {
-            return Ok(WasmHistory {
-                kind: Kind::Degenerate(d, n),
-                retained: crate::alloc::net() - self.before,
-                budget_error: None,
-            });
-        }
-        let c = self.c.take().ok_or_else(|| JsError::new("this construction has already been finished"))?;
-        Ok(WasmHistory {
-            kind: Kind::Polytope(c.finish_here()),
-            retained: crate::alloc::net() - self.before,
-            budget_error: None,
-        })
+        self.finish_with(|c| Ok(c.finish_here()))
     }
 }
 
