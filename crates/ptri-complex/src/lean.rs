@@ -277,6 +277,8 @@ impl RunPool {
 pub struct ReplaceScratch {
     ops: Vec<(u32, u32, u32, u32, bool)>,
     list: Vec<u32>,
+    /// Per touched vertex: `(vertex, first op, end of its ops, old run)`.
+    groups: Vec<(u32, u32, u32, u32)>,
 }
 
 /// One version of a lean complex: 16 bytes, `Copy`. Read it through the [`Store`] it was made in
@@ -318,52 +320,199 @@ impl Version {
 }
 
 const W: u32 = 4;
-const SLOTS: usize = 1 << W;
-type Node = [u32; SLOTS];
+const SLOTS: u32 = 1 << W;
 
 #[inline]
-fn digit(k: u32, level: u32) -> usize {
-    ((u64::from(k) >> (W * level)) & (SLOTS as u64 - 1)) as usize
+fn digit(k: u32, level: u32) -> u32 {
+    ((u64::from(k) >> (W * level)) & u64::from(SLOTS - 1)) as u32
+}
+
+/// A node with every slot.
+const FULL: u32 = (1 << SLOTS) - 1;
+
+/// The number of set bits of a 16-bit bitmap: WebAssembly has an instruction for it; a portable
+/// x86-64 build has none (no `popcnt` before x86-64-v2), so there it is two table loads.
+#[inline]
+fn ones(m: u32) -> u32 {
+    #[cfg(target_arch = "wasm32")]
+    {
+        m.count_ones()
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        const BYTE: [u8; 256] = {
+            let mut t = [0u8; 256];
+            let mut i = 0;
+            while i < 256 {
+                t[i] = (i as u32).count_ones() as u8;
+                i += 1;
+            }
+            t
+        };
+        u32::from(BYTE[(m & 0xff) as usize]) + u32::from(BYTE[(m >> 8 & 0xff) as usize])
+    }
+}
+
+/// The number of slots before `bit` in bitmap `bm`.
+#[inline]
+fn rank(bm: u32, bit: u32) -> u32 {
+    ones(bm & (bit - 1))
+}
+
+/// The trie's nodes, compressed: a node is `[bitmap, child...]`, one child per set bit of its
+/// 16-bit bitmap, in digit order (as in a hash array mapped trie), so that a sparse node costs
+/// what it holds: a copied path over scattered vertex ids is a few words a level, not 64 bytes.
+/// Nodes made after the freeze watermark are changed in place; a node that grows or shrinks
+/// moves, and its old place goes back to a free list of its size.
+#[derive(Clone, Debug, Default)]
+struct NodePool {
+    pool: Pool<u32, 14>,
+    free: [Vec<u32>; SLOTS as usize + 2],
+    frozen: u32,
+}
+
+impl NodePool {
+    #[inline]
+    fn size(&self, x: u32) -> u32 {
+        ones(self.pool.get(x)) + 1
+    }
+
+    /// A node holding `words` (`[bitmap, children...]`).
+    fn make(&mut self, words: &[u32]) -> u32 {
+        let n = words.len() as u32;
+        let x = match self.free[n as usize].pop() {
+            Some(x) => x,
+            None => self.pool.alloc(n),
+        };
+        self.pool.slice_mut(x, n).copy_from_slice(words);
+        x
+    }
+
+    /// Gives node `x` back if no kept version can see it.
+    fn release(&mut self, x: u32) {
+        if x >= self.frozen {
+            let n = self.size(x);
+            self.free[n as usize].push(x);
+        }
+    }
+
+    /// Node `x` with the slot for digit `bit` (absent) added, holding `child`: a new node; the
+    /// old one is released.
+    fn with_child(&mut self, x: u32, bit: u32, child: u32) -> u32 {
+        let mut w = [0u32; SLOTS as usize + 1];
+        let n = self.size(x) as usize;
+        w[..n].copy_from_slice(self.pool.slice(x, n as u32));
+        let rank = rank(w[0], bit) as usize + 1;
+        w.copy_within(rank..n, rank + 1);
+        w[rank] = child;
+        w[0] |= bit;
+        self.release(x);
+        self.make(&w[..=n])
+    }
+
+    /// Node `x` without the slot for digit `bit` (present): a new node; the old one released.
+    fn without_child(&mut self, x: u32, bit: u32) -> u32 {
+        let mut w = [0u32; SLOTS as usize + 1];
+        let n = self.size(x) as usize;
+        w[..n].copy_from_slice(self.pool.slice(x, n as u32));
+        let rank = rank(w[0], bit) as usize + 1;
+        w.copy_within(rank + 1..n, rank);
+        w[0] &= !bit;
+        self.release(x);
+        self.make(&w[..n - 1])
+    }
+
+    /// An own copy of node `x` (itself if it is own).
+    fn own(&mut self, x: u32) -> u32 {
+        if x >= self.frozen {
+            return x;
+        }
+        let mut w = [0u32; SLOTS as usize + 1];
+        let n = self.size(x) as usize;
+        w[..n].copy_from_slice(self.pool.slice(x, n as u32));
+        self.make(&w[..n])
+    }
+
+    /// The child of node `x` for digit `d`, `NIL` if none.
+    #[inline]
+    fn child(&self, x: u32, d: u32) -> u32 {
+        let bm = self.pool.get(x);
+        if bm == FULL {
+            // a full node (the usual one in a dense trie): no rank to count
+            return self.pool.get(x + 1 + d);
+        }
+        let bit = 1u32 << d;
+        if bm & bit == 0 {
+            return NIL;
+        }
+        self.pool.get(x + 1 + rank(bm, bit))
+    }
 }
 
 /// The arenas of a family of lean complexes (one history and what it shares with its forks).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Store {
-    nodes: Pool<Node, 10>,
-    frozen_nodes: u32,
-    /// The association lists: runs of `(second, third, data)` triples.
+    nodes: NodePool,
+    /// Words per list entry: 3 (`second, third, data`) or 2 (`second, third`: a complex whose
+    /// triangles carry no data).
+    stride: usize,
+    /// The association lists: runs of `(second, third, data)` triples (or pairs).
     pub lists: RunPool,
 }
 
+impl Default for Store {
+    fn default() -> Self {
+        Store { nodes: NodePool::default(), stride: 3, lists: RunPool::default() }
+    }
+}
+
 impl Store {
-    /// An empty store.
+    /// An empty store whose triangles each carry a `u32` of data.
     #[must_use]
     pub fn new() -> Self {
         Store::default()
     }
 
+    /// An empty store whose triangles carry no data (lists of `(second, third)` pairs, 8 bytes
+    /// an entry); [`find_edge`](Store::find_edge) and the walks give `NIL` for the data.
+    #[must_use]
+    pub fn without_data() -> Self {
+        Store { stride: 2, ..Store::default() }
+    }
+
+    /// Words per list entry (3 with data, 2 without).
+    #[must_use]
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+
     /// Makes every node and list made so far part of the kept versions: later changes copy them.
     pub fn freeze(&mut self) {
-        self.frozen_nodes = self.nodes.len();
+        self.nodes.frozen = self.nodes.pool.len();
         self.lists.freeze();
     }
 
     /// A store sharing every version of this one (O(chunks)); its changes are its own.
     #[must_use]
     pub fn fork(&self) -> Store {
-        Store { nodes: self.nodes.clone(), frozen_nodes: self.nodes.len(), lists: self.lists.fork() }
+        let mut nodes = self.nodes.clone();
+        nodes.frozen = nodes.pool.len();
+        for f in &mut nodes.free {
+            f.clear();
+        }
+        Store { nodes, stride: self.stride, lists: self.lists.fork() }
     }
 
     /// Bytes held by the arenas.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        self.nodes.bytes() + self.lists.bytes()
+        self.nodes.pool.bytes() + self.lists.bytes()
     }
 
     /// Bytes held by the trie's nodes and by the lists, apart.
     #[must_use]
     pub fn bytes_apart(&self) -> (usize, usize) {
-        (self.nodes.bytes(), self.lists.bytes())
+        (self.nodes.pool.bytes(), self.lists.bytes())
     }
 
     /// The list run of vertex `a` in `v` (`NIL` if `a` is not a vertex).
@@ -375,32 +524,29 @@ impl Store {
         }
         let mut x = v.root;
         let mut level = v.height;
-        while level > 0 {
-            x = self.nodes.at(x)[digit(a, level)];
-            if x == NIL {
-                return NIL;
+        loop {
+            x = self.nodes.child(x, digit(a, level));
+            if x == NIL || level == 0 {
+                return x;
             }
             level -= 1;
         }
-        self.nodes.at(x)[digit(a, 0)]
     }
 
-    /// The association list of `a`: `(second, third, data)` triples, flat.
+    /// The association list of `a`: `(second, third, data)` triples (pairs without data), flat.
     #[inline]
     #[must_use]
     pub fn list(&self, v: &Version, a: u32) -> &[u32] {
         self.lists.get(self.run(v, a))
     }
 
-    /// The triangle `(a, b, w)` on the oriented edge `(a, b)`: `(w, data)`.
+    /// The triangle `(a, b, w)` on the oriented edge `(a, b)`: `(w, data)` (`NIL` data in a store
+    /// without data).
     #[inline]
     #[must_use]
     pub fn find_edge(&self, v: &Version, a: u32, b: u32) -> Option<(u32, u32)> {
-        self.list(v, a).chunks_exact(3).find(|e| e[0] == b).map(|e| (e[1], e[2]))
-    }
-
-    fn new_node(&mut self, n: Node) -> u32 {
-        self.nodes.push(n)
+        let s = self.stride;
+        self.list(v, a).chunks_exact(s).find(|e| e[0] == b).map(|e| (e[1], if s == 3 { e[2] } else { NIL }))
     }
 
     /// Sets vertex `a`'s list run to `run` (`NIL` removes `a`); returns the run it had. Copies
@@ -411,45 +557,62 @@ impl Store {
                 return NIL;
             }
             v.height = 0;
-            v.root = self.new_node([NIL; SLOTS]);
+            v.root = self.nodes.make(&[0]);
         }
         while W * (v.height + 1) < 32 && a >> (W * (v.height + 1)) != 0 {
-            let mut n = [NIL; SLOTS];
-            n[0] = v.root;
-            v.root = self.new_node(n);
+            v.root = self.nodes.make(&[1, v.root]);
             v.height += 1;
         }
-        if v.root < self.frozen_nodes {
-            let n = self.nodes.get(v.root);
-            v.root = self.new_node(n);
-        }
+        v.root = self.nodes.own(v.root);
+        // `parent`: the word that points at `x` (NIL: the version's root)
+        let mut parent = NIL;
         let mut x = v.root;
         let mut level = v.height;
-        while level > 0 {
-            let d = digit(a, level);
-            let mut c = self.nodes.at(x)[d];
-            if c == NIL {
+        loop {
+            let bit = 1u32 << digit(a, level);
+            let bm = self.nodes.pool.get(x);
+            if bm & bit == 0 {
                 if run == NIL {
                     return NIL;
                 }
-                c = self.new_node([NIL; SLOTS]);
-                self.nodes.get_mut(x)[d] = c;
-            } else if c < self.frozen_nodes {
-                let n = self.nodes.get(c);
-                c = self.new_node(n);
-                self.nodes.get_mut(x)[d] = c;
+                // a new path down to the leaf slot
+                let mut child = run;
+                for l in 0..level {
+                    child = self.nodes.make(&[1 << digit(a, l), child]);
+                }
+                let nx = self.nodes.with_child(x, bit, child);
+                self.repoint(v, parent, nx);
+                v.vertices += 1;
+                return NIL;
             }
-            x = c;
+            let at = x + 1 + if bm == FULL { digit(a, level) } else { rank(bm, bit) };
+            let c = self.nodes.pool.get(at);
+            if level == 0 {
+                if run == NIL {
+                    let nx = self.nodes.without_child(x, bit);
+                    self.repoint(v, parent, nx);
+                    v.vertices -= 1;
+                } else {
+                    *self.nodes.pool.get_mut(at) = run;
+                }
+                return c;
+            }
+            let oc = self.nodes.own(c);
+            if oc != c {
+                *self.nodes.pool.get_mut(at) = oc;
+            }
+            parent = at;
+            x = oc;
             level -= 1;
         }
-        let slot = &mut self.nodes.get_mut(x)[digit(a, 0)];
-        let old = std::mem::replace(slot, run);
-        match (old == NIL, run == NIL) {
-            (true, false) => v.vertices += 1,
-            (false, true) => v.vertices -= 1,
-            _ => {}
+    }
+
+    fn repoint(&mut self, v: &mut Version, parent: u32, x: u32) {
+        if parent == NIL {
+            v.root = x;
+        } else {
+            *self.nodes.pool.get_mut(parent) = x;
         }
-        old
     }
 
     /// Replaces `a`'s list by `entries` (flat triples; empty removes `a`), giving back the old
@@ -463,12 +626,14 @@ impl Store {
     /// Calls `f(apex, run)` for every vertex in ascending order.
     pub fn for_each_run(&self, v: &Version, f: &mut dyn FnMut(u32, u32)) {
         fn walk(s: &Store, x: u32, base: u32, level: u32, f: &mut dyn FnMut(u32, u32)) {
-            let n = s.nodes.get(x);
-            for (i, &c) in n.iter().enumerate() {
-                if c == NIL {
-                    continue;
-                }
-                let k = base | ((i as u64) << (W * level)) as u32;
+            let mut bm = s.nodes.pool.get(x);
+            let mut at = x + 1;
+            while bm != 0 {
+                let i = bm.trailing_zeros();
+                bm &= bm - 1;
+                let c = s.nodes.pool.get(at);
+                at += 1;
+                let k = base | (u64::from(i) << (W * level)) as u32;
                 if level == 0 { f(k, c) } else { walk(s, c, k, level - 1, f) }
             }
         }
@@ -481,9 +646,9 @@ impl Store {
     /// [`Complex::triangles_with_data`](crate::Complex::triangles_with_data): by apex, then list.
     pub fn for_each_triangle(&self, v: &Version, f: &mut dyn FnMut([u32; 3], u32)) {
         self.for_each_run(v, &mut |a, run| {
-            for e in self.lists.get(run).chunks_exact(3) {
+            for e in self.lists.get(run).chunks_exact(self.stride) {
                 if a < e[0] && a < e[1] {
-                    f([a, e[0], e[1]], e[2]);
+                    f([a, e[0], e[1]], if self.stride == 3 { e[2] } else { NIL });
                 }
             }
         });
@@ -503,7 +668,7 @@ impl Store {
         let [a, b, c] = t;
         for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
             let mut l = self.list(v, x).to_vec();
-            l.extend_from_slice(&[y, z, data]);
+            l.extend_from_slice(&[y, z, data][..self.stride]);
             self.set_list(v, x, &l);
         }
         v.triangles += 1;
@@ -523,10 +688,11 @@ impl Store {
         self.replace_cached(v, removed, added, scratch, None);
     }
 
-    /// [`replace`](Store::replace) with the caller's cache of each vertex's list run in `v`:
-    /// `cache.0[cache.1(x)]` is vertex `x`'s run, or [`NIL`] when not known (then it is looked
-    /// up); the runs written are put there. Valid only while `v` is changed through this cache
-    /// alone (a build's working version), it saves the trie walk that finds each old list.
+    /// [`replace`](Store::replace) with the caller's table of each vertex's list run in `v`:
+    /// `cache.0[cache.1(x)]` is vertex `x`'s run, [`NIL`] when `x` is not a vertex of `v` (the
+    /// table is complete: it saves the trie walk that finds each old list, and the one that
+    /// finds nothing for a new vertex); the runs written are put there. Valid only while `v` is
+    /// changed through this table alone (a build's working version).
     #[allow(clippy::type_complexity)]
     pub fn replace_cached(
         &mut self,
@@ -536,9 +702,9 @@ impl Store {
         scratch: &mut ReplaceScratch,
         mut cache: Option<(&mut [u32], &dyn Fn(u32) -> usize)>,
     ) {
-        let ReplaceScratch { ops, list } = scratch;
+        let ReplaceScratch { ops, list, groups } = scratch;
         // every rotation's change, (vertex, second, third, data, added), grouped by vertex by a
-        // stable sort (a vertex's entries keep their order)
+        // stable sort (a vertex's entries keep their order): an insertion sort for the usual few
         ops.clear();
         for &[a, b, c] in removed {
             ops.extend([(a, b, c, 0, false), (b, c, a, 0, false), (c, a, b, 0, false)]);
@@ -546,7 +712,23 @@ impl Store {
         for &([a, b, c], d) in added {
             ops.extend([(a, b, c, d, true), (b, c, a, d, true), (c, a, b, d, true)]);
         }
-        ops.sort_by_key(|o| o.0);
+        if ops.len() <= 64 {
+            for i in 1..ops.len() {
+                let o = ops[i];
+                let mut j = i;
+                while j > 0 && ops[j - 1].0 > o.0 {
+                    ops[j] = ops[j - 1];
+                    j -= 1;
+                }
+                ops[j] = o;
+            }
+        } else {
+            ops.sort_by_key(|o| o.0);
+        }
+        // each vertex's old list first, all of them before any is read: their loads (from all
+        // over the arena) go out together
+        groups.clear();
+        let mut words = 0;
         let mut i = 0;
         while i < ops.len() {
             let x = ops[i].0;
@@ -554,22 +736,26 @@ impl Store {
             while j < ops.len() && ops[j].0 == x {
                 j += 1;
             }
-            let group = &ops[i..j];
-            list.clear();
             let old = match cache.as_mut() {
-                Some((c, at)) => match c[at(x)] {
-                    NIL => self.run(v, x),
-                    r => r,
-                },
+                Some((c, at)) => c[at(x)],
                 None => self.run(v, x),
             };
-            for e in self.lists.get(old).chunks_exact(3) {
+            words += self.lists.get(old).len();
+            groups.push((x, i as u32, j as u32, old));
+            i = j;
+        }
+        list.reserve(words + ops.len() * 3);
+        let stride = self.stride;
+        for &(x, i, j, old) in groups.iter() {
+            let group = &ops[i as usize..j as usize];
+            list.clear();
+            for e in self.lists.get(old).chunks_exact(stride) {
                 if !group.iter().any(|o| !o.4 && o.1 == e[0] && o.2 == e[1]) {
                     list.extend_from_slice(e);
                 }
             }
             for o in group.iter().filter(|o| o.4) {
-                list.extend_from_slice(&[o.1, o.2, o.3]);
+                list.extend_from_slice(&[o.1, o.2, o.3][..stride]);
             }
             let run = self.lists.put(list);
             let prev = self.set_run(v, x, run);
@@ -577,14 +763,16 @@ impl Store {
             if let Some((c, at)) = cache.as_mut() {
                 c[at(x)] = run;
             }
-            i = j;
         }
         v.triangles = v.triangles + added.len() as u32 - removed.len() as u32;
     }
 
     /// Sets the data of triangle `t` under all three rotations, in place in each list.
-    /// Whether the triangle was there.
+    /// Whether the triangle was there (false too in a store without data).
     pub fn update_data(&mut self, v: &mut Version, t: [u32; 3], data: u32) -> bool {
+        if self.stride != 3 {
+            return false;
+        }
         let [a, b, c] = t;
         let mut found = true;
         for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
@@ -675,5 +863,59 @@ mod test {
         assert_eq!(s.list(&v, 4).len(), 60_000);
         s.set_list(&mut v, 4, &[]);
         assert_eq!(v.vertices(), 1);
+    }
+
+    #[test]
+    fn the_compressed_trie_matches_a_map_in_every_kept_version() {
+        // random sets and removals over sparse and dense keys, a freeze now and then: every
+        // kept version reads back as the map it was, and a fork's changes stay its own
+        use std::collections::BTreeMap;
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move |n: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % n
+        };
+        for round in 0..6 {
+            let mut s = Store::new();
+            let mut v = Version::empty();
+            let mut model: BTreeMap<u32, u32> = BTreeMap::new();
+            let mut kept: Vec<(Version, BTreeMap<u32, u32>)> = Vec::new();
+            let span = [40u64, 5000, 1 << 20, 1 << 32][round % 4];
+            for i in 0..3000u32 {
+                let a = rnd(span) as u32;
+                if rnd(4) == 0 {
+                    let old = s.set_run(&mut v, a, NIL);
+                    assert_eq!(old, model.remove(&a).unwrap_or(NIL));
+                } else {
+                    let old = s.set_run(&mut v, a, i);
+                    assert_eq!(old, model.insert(a, i).unwrap_or(NIL));
+                }
+                assert_eq!(v.vertices(), model.len());
+                if rnd(7) == 0 {
+                    s.freeze();
+                    kept.push((v, model.clone()));
+                }
+            }
+            kept.push((v, model.clone()));
+            let fork = s.fork();
+            let mut fv = v;
+            let mut f = fork;
+            for k in 0..200u32 {
+                f.set_run(&mut fv, rnd(span) as u32, 1_000_000 + k);
+            }
+            for (ver, m) in &kept {
+                let mut seen = Vec::new();
+                s.for_each_run(ver, &mut |a, r| seen.push((a, r)));
+                let want: Vec<(u32, u32)> = m.iter().map(|(&a, &r)| (a, r)).collect();
+                assert_eq!(seen, want);
+                for _ in 0..50 {
+                    let a = rnd(span) as u32;
+                    assert_eq!(s.run(ver, a), m.get(&a).copied().unwrap_or(NIL));
+                    assert_eq!(f.run(ver, a), m.get(&a).copied().unwrap_or(NIL));
+                }
+            }
+        }
     }
 }

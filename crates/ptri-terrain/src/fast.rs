@@ -50,44 +50,71 @@ impl Sum {
     }
 }
 
-/// Children per node of the heap: 4 (shallower than binary; a node's children share a cache line).
-const ARITY: usize = 2;
+/// Children per node of the heap: 4 (shallower than binary; a node's four 16-byte entries fill
+/// one cache line).
+const ARITY: usize = 4;
 
-/// An indexed 4-ary max-heap of triangle slots, by error (larger first), ties by the smaller
-/// sample index (the order of the reference build's heap).
-#[derive(Default, Clone)]
+/// An entry of the heap: a slot's key (its error, then its candidate sample) kept inline, so
+/// that sifting compares neighbouring entries instead of loading each slot's figures.
+#[derive(Clone, Copy)]
+struct Entry {
+    err: f64,
+    cand: u32,
+    slot: u32,
+}
+
+impl Entry {
+    /// Whether `self` comes before `o`: larger error first, ties by the smaller sample index
+    /// (the order of the reference build's heap; live candidates are distinct, so the order is
+    /// strict and the top does not depend on the heap's shape).
+    #[inline]
+    fn above(&self, o: &Entry) -> bool {
+        match self.err.total_cmp(&o.err) {
+            std::cmp::Ordering::Greater => true,
+            std::cmp::Ordering::Less => false,
+            std::cmp::Ordering::Equal => self.cand < o.cand,
+        }
+    }
+}
+
+/// An indexed 4-ary max-heap of triangle slots, by error. Only slots whose error is above
+/// `floor` (the build's max-error limit) are in it: the others can never be the worst triangle
+/// while the build goes on, so they cost no heap work at all.
+#[derive(Clone)]
 struct Heap {
-    h: Vec<u32>,
+    h: Vec<Entry>,
     pos: Vec<u32>,
+    floor: f64,
+}
+
+impl Default for Heap {
+    fn default() -> Self {
+        Heap { h: Vec::new(), pos: Vec::new(), floor: f64::NEG_INFINITY }
+    }
 }
 
 impl Heap {
-    #[inline]
-    fn above(info: &[TriInfo], a: u32, b: u32) -> bool {
-        let (x, y) = (&info[a as usize], &info[b as usize]);
-        match x.err.total_cmp(&y.err) {
-            std::cmp::Ordering::Greater => true,
-            std::cmp::Ordering::Less => false,
-            std::cmp::Ordering::Equal => x.cand < y.cand,
-        }
+    /// An empty heap for a build that stops at max error `limit`.
+    fn below(limit: f64) -> Heap {
+        Heap { floor: if limit.is_nan() { f64::NEG_INFINITY } else { limit }, ..Heap::default() }
     }
-    fn up(&mut self, info: &[TriInfo], mut i: usize) {
-        let s = self.h[i];
+    fn up(&mut self, mut i: usize) {
+        let e = self.h[i];
         while i > 0 {
             let parent = (i - 1) / ARITY;
             let q = self.h[parent];
-            if !Self::above(info, s, q) {
+            if !e.above(&q) {
                 break;
             }
             self.h[i] = q;
-            self.pos[q as usize] = i as u32;
+            self.pos[q.slot as usize] = i as u32;
             i = parent;
         }
-        self.h[i] = s;
-        self.pos[s as usize] = i as u32;
+        self.h[i] = e;
+        self.pos[e.slot as usize] = i as u32;
     }
-    fn down(&mut self, info: &[TriInfo], mut i: usize) {
-        let s = self.h[i];
+    fn down(&mut self, mut i: usize) {
+        let e = self.h[i];
         let n = self.h.len();
         loop {
             let first = ARITY * i + 1;
@@ -96,19 +123,19 @@ impl Heap {
             }
             let mut c = first;
             for j in first + 1..(first + ARITY).min(n) {
-                if Self::above(info, self.h[j], self.h[c]) {
+                if self.h[j].above(&self.h[c]) {
                     c = j;
                 }
             }
-            if !Self::above(info, self.h[c], s) {
+            if !self.h[c].above(&e) {
                 break;
             }
             self.h[i] = self.h[c];
-            self.pos[self.h[i] as usize] = i as u32;
+            self.pos[self.h[i].slot as usize] = i as u32;
             i = c;
         }
-        self.h[i] = s;
-        self.pos[s as usize] = i as u32;
+        self.h[i] = e;
+        self.pos[e.slot as usize] = i as u32;
     }
     /// Puts slot `s` where its (new) figures belong: in, moved, or out when it has no candidate.
     fn update(&mut self, info: &[TriInfo], s: u32) {
@@ -116,33 +143,36 @@ impl Heap {
             self.pos.resize(s as usize + 1, NONE);
         }
         let at = self.pos[s as usize];
-        let has = info[s as usize].cand != NONE;
+        let x = &info[s as usize];
+        let has = x.cand != NONE && x.err > self.floor;
+        let e = Entry { err: x.err, cand: x.cand, slot: s };
         match (at == NONE, has) {
             (true, false) => {}
             (true, true) => {
-                self.h.push(s);
-                self.up(info, self.h.len() - 1);
+                self.h.push(e);
+                self.up(self.h.len() - 1);
             }
             (false, true) => {
-                self.up(info, at as usize);
+                self.h[at as usize] = e;
+                self.up(at as usize);
                 let at = self.pos[s as usize] as usize;
-                self.down(info, at);
+                self.down(at);
             }
             (false, false) => {
                 self.pos[s as usize] = NONE;
-                let last = self.h.pop().unwrap_or(s);
-                if last != s {
+                let last = self.h.pop().unwrap_or(e);
+                if last.slot != s {
                     self.h[at as usize] = last;
-                    self.pos[last as usize] = at;
-                    self.up(info, at as usize);
-                    let at = self.pos[last as usize] as usize;
-                    self.down(info, at);
+                    self.pos[last.slot as usize] = at;
+                    self.up(at as usize);
+                    let at = self.pos[last.slot as usize] as usize;
+                    self.down(at);
                 }
             }
         }
     }
     fn top(&self) -> Option<u32> {
-        self.h.first().copied()
+        self.h.first().map(|e| e.slot)
     }
 }
 
@@ -367,6 +397,8 @@ pub struct Terrain {
     store: Store,
     versions: Vec<Version>,
     figures: Vec<Figures>,
+    /// The sample each version inserted (`NONE` for version 0).
+    inserted: Vec<u32>,
     /// Points of version 0.
     base: usize,
     best: Vec<f64>,
@@ -445,6 +477,7 @@ impl Terrain {
         self.store.bytes()
             + self.versions.capacity() * std::mem::size_of::<Version>()
             + self.figures.capacity() * std::mem::size_of::<Figures>()
+            + self.inserted.capacity() * 4
             + self.best.capacity() * 8
     }
 
@@ -458,18 +491,21 @@ impl Terrain {
         &self.versions[k.min(self.versions.len() - 1)]
     }
 
-    /// The triangles of version `k`, each once with its smallest vertex first, and its data (its
-    /// worst sample, `u32::MAX` if none).
+    /// The triangles of version `k` (grid samples, counter-clockwise), each once with its
+    /// smallest vertex first.
     #[must_use]
-    pub fn triangles(&self, k: usize) -> Vec<([u32; 3], u32)> {
+    pub fn triangles(&self, k: usize) -> Vec<[u32; 3]> {
         let v = self.version(k);
-        let big = big_grid(&self.geo);
         let ids = Ids::of(&self.geo);
         let mut out = Vec::with_capacity(v.triangles());
-        self.store.for_each_triangle(v, &mut |t, d| {
-            out.push((smallest_first(t.map(|x| ids.sample(x))), decode(t, d, big).1));
-        });
+        self.store.for_each_triangle(v, &mut |t, _| out.push(smallest_first(t.map(|x| ids.sample(x)))));
         out
+    }
+
+    /// The sample version `k` inserted (`None` for version 0, the corners, and past the last).
+    #[must_use]
+    pub fn inserted(&self, k: usize) -> Option<u32> {
+        self.inserted.get(k).copied().filter(|&s| s != NONE)
     }
 
     /// In version `k`, the third vertex of the triangle on the oriented edge `(a, b)`: O(log n).
@@ -493,7 +529,7 @@ impl Terrain {
     #[must_use]
     pub fn mesh(&self, k: usize) -> Mesh {
         let k = k.min(self.versions.len() - 1);
-        self.geo.mesh(self.triangles(k).into_iter().map(|(t, _)| t).collect(), self.level(k))
+        self.geo.mesh(self.triangles(k), self.level(k))
     }
 
     /// A build that goes on from version `k` with new `limits`: it shares versions `0..=k` with
@@ -507,13 +543,26 @@ impl Terrain {
         let mut store = self.store.fork();
         store.freeze();
         let ver = self.versions[k];
-        let mut w = Work::default();
+        let mut w = Work { heap: Heap::below(limits.max_error), ..Work::default() };
         let mut st = self.stats;
-        // the working state from version k: its triangles, their neighbours, their scans
-        let big = big_grid(&self.geo);
+        // the working state from version k: its triangles, each turned as it was made (every
+        // triangle made by an insertion ends at the sample it inserted, the newest of its three;
+        // the corners' two start at the first corner, the smallest), so that the resumed build
+        // takes its flips in the original order; their neighbours, their scans
+        let mut step = vec![0u32; self.geo.grid.heights.len()];
+        for (j, &p) in self.inserted[..=k].iter().enumerate().skip(1) {
+            step[p as usize] = j as u32;
+        }
+        let newest = |t: [u32; 3]| -> [u32; 3] {
+            let r = t.map(|x| step[x as usize]);
+            match (0..3).max_by_key(|&j| r[j]) {
+                Some(m) if r[m] > 0 => [t[(m + 1) % 3], t[(m + 2) % 3], t[m]],
+                _ => t,
+            }
+        };
         let mut tris = Vec::with_capacity(ver.triangles());
         let ids = Ids::of(&self.geo);
-        store.for_each_triangle(&ver, &mut |t, d| tris.push(decode(t, d, big).0.map(|x| ids.sample(x))));
+        store.for_each_triangle(&ver, &mut |t, _| tris.push(newest(smallest_first(t.map(|x| ids.sample(x))))));
         let mut slot_of = std::collections::HashMap::with_capacity(tris.len() * 3);
         for (s, t) in tris.iter().enumerate() {
             for e in 0..3 {
@@ -529,6 +578,9 @@ impl Terrain {
             w.sse.add(info.sse);
             w.heap.update(&w.info, s);
         }
+        // the record's table of each vertex's list run in version k (complete: NIL where none)
+        let mut runs = vec![NIL; self.geo.grid.heights.len()];
+        store.for_each_run(&ver, &mut |x, r| runs[ids.sample(x) as usize] = r);
         let points = self.base + k;
         let more = k + 1 == self.versions.len() || limits_allow(&w, points, ver.triangles(), limits);
         let rec = Recorder {
@@ -536,7 +588,7 @@ impl Terrain {
             ver,
             versions: self.versions[..=k].to_vec(),
             ids,
-            runs: vec![NIL; self.geo.grid.heights.len()],
+            runs,
             scratch: ReplaceScratch::default(),
         };
         TerrainBuild {
@@ -547,6 +599,7 @@ impl Terrain {
             batch: Batch::default(),
             made: k + 1,
             figures: self.figures[..=k].to_vec(),
+            inserted: self.inserted[..=k].to_vec(),
             valid: valid_count(&self.geo),
             points,
             stats: st,
@@ -556,37 +609,6 @@ impl Terrain {
             buf: Buffers::default(),
         }
     }
-}
-
-/// A triangle's data in the record: its worst sample in the low 30 bits (all ones: none) and, in
-/// the top two, the rotation it was made in (where its smallest vertex was), so that a resumed
-/// build takes its flips in the original order. Grids of 2^30 samples or more keep the sample alone.
-const CAND_BITS: u32 = 30;
-const CAND_MASK: u32 = (1 << CAND_BITS) - 1;
-
-fn encode(t: [u32; 3], cand: u32) -> u32 {
-    let m = (0..3).min_by_key(|&k| t[k]).unwrap_or(0) as u32;
-    if cand == NONE {
-        CAND_MASK | m << CAND_BITS
-    } else if cand < CAND_MASK {
-        cand | m << CAND_BITS
-    } else {
-        cand
-    }
-}
-
-/// The worst sample and the triangle as it was made, from the record's `(smallest first, data)`.
-fn decode(c: [u32; 3], d: u32, big: bool) -> ([u32; 3], u32) {
-    if big {
-        return (c, d);
-    }
-    let m = (d >> CAND_BITS) as usize;
-    let cand = if d & CAND_MASK == CAND_MASK { NONE } else { d & CAND_MASK };
-    ([c[(3 - m) % 3], c[(4 - m) % 3], c[(5 - m) % 3]], cand)
-}
-
-fn big_grid(geo: &Geo) -> bool {
-    geo.grid.width as u64 * geo.grid.height as u64 >= u64::from(CAND_MASK)
 }
 
 /// Vertex ids in the record: the Morton code of a sample's (column, row), so that the vertices
@@ -647,8 +669,13 @@ fn valid_count(geo: &Geo) -> u64 {
     geo.grid.heights.iter().filter(|h| !h.is_nan()).count() as u64
 }
 
+/// The working version's max error: the heap's top, or once the heap is empty (the build's
+/// last version) the largest error below its floor, by a pass over the triangles.
 fn max_error(w: &Work) -> f64 {
-    w.heap.top().map_or(0.0, |s| w.info[s as usize].err)
+    match w.heap.top() {
+        Some(s) => w.info[s as usize].err,
+        None => w.info.iter().filter(|i| i.cand != NONE).map(|i| i.err).fold(0.0, f64::max),
+    }
 }
 
 fn limits_allow(w: &Work, points: usize, triangles: usize, limits: Limits) -> bool {
@@ -662,7 +689,7 @@ struct Recorder {
     ver: Version,
     versions: Vec<Version>,
     ids: Ids,
-    /// Each sample's list run in the working version (`NIL`: not a vertex, or not known).
+    /// Each sample's list run in the working version (`NIL`: not a vertex).
     runs: Vec<u32>,
     scratch: ReplaceScratch,
 }
@@ -790,6 +817,7 @@ pub struct TerrainBuild {
     /// Versions made (committed or in a batch).
     made: usize,
     figures: Vec<Figures>,
+    inserted: Vec<u32>,
     valid: u64,
     points: usize,
     stats: TinStats,
@@ -808,7 +836,7 @@ impl TerrainBuild {
         let limits = Limits { max_error: pow2_scale(limits.max_error, geo.k), ..limits };
         let ids = Ids::of(&geo);
         let rec = Recorder {
-            store: Store::new(),
+            store: Store::without_data(),
             ver: Version::empty(),
             versions: Vec::new(),
             ids,
@@ -819,11 +847,12 @@ impl TerrainBuild {
             ids,
             valid: valid_count(&geo),
             geo,
-            w: Work::default(),
+            w: Work { heap: Heap::below(limits.max_error), ..Work::default() },
             sink: Sink::new(rec),
             batch: Batch::default(),
             made: 0,
             figures: Vec::new(),
+            inserted: Vec::new(),
             points: 0,
             stats: TinStats::default(),
             limits,
@@ -858,10 +887,10 @@ impl TerrainBuild {
             self.w.info[s as usize] = info;
             self.w.sse.add(info.sse);
             self.w.heap.update(&self.w.info, s);
-            let t = self.ids.keys(self.w.tv[s as usize]);
-            added.push((t, encode(t, info.cand)));
+            added.push((self.ids.keys(self.w.tv[s as usize]), 0));
         }
         self.batch.added.extend_from_slice(&added);
+        self.inserted.push(NONE);
         self.snapshot();
         true
     }
@@ -905,6 +934,7 @@ impl TerrainBuild {
             };
             let p = self.w.info[top as usize].cand;
             self.insert(p, top);
+            self.inserted.push(p);
             self.points += 1;
             self.snapshot();
         }
@@ -941,11 +971,13 @@ impl TerrainBuild {
         let mut rec = std::mem::replace(&mut self.sink, Sink::Gone).join();
         rec.versions.shrink_to_fit();
         self.figures.shrink_to_fit();
+        self.inserted.shrink_to_fit();
         Terrain {
             geo: self.geo,
             store: rec.store,
             versions: rec.versions,
             figures: self.figures,
+            inserted: self.inserted,
             base,
             best,
             stats: self.stats,
@@ -1039,8 +1071,7 @@ impl TerrainBuild {
             w.info[s as usize] = info;
             w.sse.add(info.sse);
             w.heap.update(&w.info, s);
-            let t = self.ids.keys(tv);
-            buf.added.push((t, encode(t, info.cand)));
+            buf.added.push((self.ids.keys(tv), 0));
         }
         let ids = self.ids;
         self.batch.removed.extend(buf.removed.iter().map(|&t| ids.keys(t)));
@@ -1060,21 +1091,10 @@ impl TerrainBuild {
         let r = std::mem::replace(&mut self.sink, Sink::Gone).join();
         let mut rec = Vec::new();
         let ids = self.ids;
-        r.store.for_each_triangle(&r.ver, &mut |t, d| {
-            rec.push((smallest_first(t.map(|x| ids.sample(x))), decode(t, d, big_grid(&self.geo)).1));
-        });
+        r.store.for_each_triangle(&r.ver, &mut |t, _| rec.push(smallest_first(t.map(|x| ids.sample(x)))));
         let all_there = r.versions.len() == self.made;
         self.sink = Sink::new(r);
-        let mut work: Vec<([u32; 3], u32)> = self
-            .w
-            .tv
-            .iter()
-            .zip(&self.w.info)
-            .map(|(t, i)| {
-                let m = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
-                ([t[m], t[(m + 1) % 3], t[(m + 2) % 3]], i.cand)
-            })
-            .collect();
+        let mut work: Vec<[u32; 3]> = self.w.tv.iter().map(|&t| smallest_first(t)).collect();
         work.sort_unstable();
         rec.sort_unstable();
         all_there && work == rec

@@ -12,7 +12,7 @@ use ptri_complex::backend::Backend;
 /// # Errors
 /// A message naming the first violation.
 pub fn check_version(t: &crate::Terrain, k: usize) -> Result<(), String> {
-    let tris: Vec<[u32; 3]> = t.triangles(k).into_iter().map(|(t, _)| t).collect();
+    let tris: Vec<[u32; 3]> = t.triangles(k);
     // the record's lists hold each triangle under its three rotations: find it from each vertex
     for tr in &tris {
         for e in 0..3 {
