@@ -336,28 +336,36 @@ fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
         if lo > hi {
             continue;
         }
+        // a sample on two edge lines is a vertex (no error): a vertex on this row is an end of
+        // the span (the span is the row's cut through the triangle), so the ends are trimmed
+        for q in p {
+            if q.1 == v {
+                if q.0 == lo {
+                    lo += 1;
+                } else if q.0 == hi {
+                    hi -= 1;
+                }
+            }
+        }
+        if lo > hi {
+            continue;
+        }
         let row = (h - 1 - v) * w;
         // the edge functions as f64: integers below 2^53, so every step is exact and each value
         // is the reference's `e as f64`, bit for bit
         let mut e = [(c[0] - dv[0] * lo) as f64, (c[1] - dv[1] * lo) as f64, (c[2] - dv[2] * lo) as f64];
         let step = [dv[0] as f64, dv[1] as f64, dv[2] as f64];
-        // a sample on two edge lines is a vertex (no error): only where a vertex is on this row
-        let vx = [0, 1, 2].map(|k| if p[k].1 == v { p[k].0 } else { i64::MIN });
-        let row_has_vertex = vx.iter().any(|&x| x != i64::MIN);
         let cells = &heights[(row + lo) as usize..=(row + hi) as usize];
+        scanned += cells.len() as u64;
         for (j, &hgt) in cells.iter().enumerate() {
-            let u = lo + j as i64;
-            if !(row_has_vertex && (u == vx[0] || u == vx[1] || u == vx[2])) {
-                scanned += 1;
-                if !hgt.is_nan() {
-                    let interp = (e[0] * z[0] + e[1] * z[1] + e[2] * z[2]) * inv;
-                    let err = (hgt - interp).abs();
-                    info.sse += err * err;
-                    info.count += 1;
-                    if err > info.err {
-                        info.err = err;
-                        info.cand = (row + u) as u32;
-                    }
+            if !hgt.is_nan() {
+                let interp = (e[0] * z[0] + e[1] * z[1] + e[2] * z[2]) * inv;
+                let err = (hgt - interp).abs();
+                info.sse += err * err;
+                info.count += 1;
+                if err > info.err {
+                    info.err = err;
+                    info.cand = (row + lo) as u32 + j as u32;
                 }
             }
             e[0] -= step[0];

@@ -218,8 +218,12 @@ fn the_fast_core_makes_the_reference_builds_meshes() {
                 (b.points, b.triangles, b.max_error),
                 "{name} version {k}"
             );
+            // the reference's running sum of squares drifts by rounding, relative to the largest
+            // sum it has held (version 0's): compared as squares, where that drift lives (the
+            // square root magnifies it where the true RMSE is 0)
+            let scale = r.level(0).rmse.powi(2);
             assert!(
-                (a.rmse - b.rmse).abs() <= 1e-9 * (1.0 + b.rmse),
+                (a.rmse.powi(2) - b.rmse.powi(2)).abs() <= 1e-12 * (1.0 + scale),
                 "{name} version {k}: rmse {} vs {}",
                 a.rmse,
                 b.rmse
