@@ -206,9 +206,19 @@ export interface TerrainOptions {
   maxError?: number;
   maxPoints?: number;
   maxTriangles?: number;
+  /** Memory budget in bytes (default: what is left of WebAssembly's 4 GiB). */
+  maxBytes?: number;
 }
 
-/** Greedy insertion on a grid of heights (row-major, NaN for NODATA). */
+/** The RangeError of a terrain build stopped by its memory budget: the versions that fit. */
+export interface TerrainBudgetError extends RangeError {
+  terrain: TerrainHistory;
+}
+
+/**
+ * Greedy insertion on a grid of heights (row-major, NaN for NODATA). Past `maxBytes` (or what is
+ * left of WebAssembly's 4 GiB) it throws a {@link TerrainBudgetError} carrying the versions that fit.
+ */
 export function buildTerrain(heights: Float64Array | number[], width: number, height: number, options?: TerrainOptions): TerrainHistory;
 
 /** Decodes a DEM (ESRI ASCII grid or PNG heightmap / elevation tile). */
@@ -222,6 +232,7 @@ export function decodeDem(bytes: Uint8Array | ArrayBuffer, options?: { encoding?
 /** A terrain build in progress. */
 export class TerrainBuild {
   private constructor();
+  /** Up to `steps` more insertions; false once complete. Throws a RangeError at the memory budget (then `finish()` gives the versions made). */
   advance(steps: number): boolean;
   readonly level: TerrainLevel;
   finish(): TerrainHistory;

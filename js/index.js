@@ -370,8 +370,11 @@ function terrainArgs(heights, width, height, options) {
     if (!Number.isInteger(v) || v < 1) throw new RangeError(`${n} must be a positive integer, got ${v}`);
   }
   if (h.length !== width * height) throw new RangeError(`heights has ${h.length} values; a ${width} x ${height} grid needs ${width * height}`);
-  const { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity } = options;
-  return [h, width, height, maxError, maxPoints, maxTriangles];
+  const { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes = Infinity } = options;
+  if (typeof maxBytes !== 'number' || !(maxBytes > 0)) {
+    throw new RangeError(`maxBytes must be a positive number of bytes, got ${String(maxBytes)}`);
+  }
+  return [h, width, height, maxError, maxPoints, maxTriangles, maxBytes];
 }
 
 /**
@@ -460,10 +463,21 @@ export class TerrainHistory {
 
 /**
  * Greedy insertion (Garland-Heckbert) on a width x height grid of heights (row-major, NaN for
- * NODATA). Options: { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity }.
+ * NODATA). Options: { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes =
+ * Infinity }. A build that would hold more than `maxBytes` (or than what is left of WebAssembly's
+ * 4 GiB) stops with a RangeError saying how far it got; its `terrain` property is the
+ * TerrainHistory of the versions that fit. The module and every other history stay usable.
  */
 export function buildTerrain(heights, width, height, options = {}) {
-  return new TerrainHistory(wasm.wasmBuildTerrain(...terrainArgs(heights, width, height, options)));
+  const inner = wasm.wasmBuildTerrain(...terrainArgs(heights, width, height, options));
+  const msg = inner.budgetError;
+  const t = new TerrainHistory(inner);
+  if (msg) {
+    const e = new RangeError(`ptri: ${msg}`);
+    e.terrain = t;
+    throw e;
+  }
+  return t;
 }
 
 /** A terrain build in progress: advance it some insertions at a time, then finish it. */
@@ -477,10 +491,18 @@ export class TerrainBuild {
     if (!this.#inner) throw new Error('ptri: this TerrainBuild has been finished or freed');
     return this.#inner;
   }
-  /** Up to `steps` more insertions; false once the build is complete. */
+  /**
+   * Up to `steps` more insertions; false once the build is complete. At the memory budget
+   * (`maxBytes`, or what is left of WebAssembly's 4 GiB) it throws a RangeError and inserts no
+   * more: `finish()` still gives every version made.
+   */
   advance(steps) {
     if (!Number.isInteger(steps) || steps < 0) throw new RangeError(`steps must be a non-negative integer, got ${steps}`);
-    return this.#live().advance(steps);
+    try {
+      return this.#live().advance(Math.min(steps, 0xffffffff));
+    } catch (e) {
+      throw budgetError(e);
+    }
   }
   /** The current { points, triangles, maxError, rmse }. */
   get level() {

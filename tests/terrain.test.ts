@@ -73,4 +73,38 @@ describe('buildTerrain', () => {
     const line = buildTerrain(Float64Array.of(1, 2, 3, 4), 4, 1);
     expect(line.meshAt(10).triangles).toBe(0);
   });
+
+  it('stops at its memory budget with a RangeError that keeps the versions that fit', () => {
+    const g = decodeDem(readFileSync(bay), { encoding: 'terrain-rgb' });
+    const full = buildTerrain(g.heights, g.width, g.height, { maxError: 0.5 });
+    let caught: unknown;
+    try {
+      buildTerrain(g.heights, g.width, g.height, { maxError: 0.5, maxBytes: 4e6 });
+    } catch (e) {
+      caught = e;
+    }
+    expect(caught).toBeInstanceOf(RangeError);
+    const err = caught as RangeError & { terrain: typeof full };
+    expect(err.message).toMatch(/out of memory budget: the terrain build stopped after \d+ versions/);
+    const part = err.terrain;
+    expect(part.length).toBeGreaterThan(10);
+    expect(part.length).toBeLessThan(full.length);
+    // the versions that fit are the full build's, mesh for mesh
+    for (const k of [0, part.length >> 1, part.length - 1]) {
+      expect(part.version(k).indices).toEqual(full.version(k).indices);
+    }
+    // step by step: advance throws, finish still gives every version made, the module goes on
+    const b = startTerrain(g.heights, g.width, g.height, { maxError: 0.5, maxBytes: 4e6 });
+    let steps = 0;
+    expect(() => {
+      while (b.advance(100)) steps++;
+    }).toThrowError(RangeError);
+    expect(steps).toBeGreaterThan(0);
+    const made = b.finish();
+    expect(made.length).toBe(part.length);
+    expect(buildTerrain(g.heights, g.width, g.height, { maxError: 2 }).length).toBeGreaterThan(100);
+    expect(full.version(full.length - 1).maxError).toBeLessThanOrEqual(0.5);
+    expect(() => buildTerrain(g.heights, g.width, g.height, { maxBytes: 0 })).toThrowError(/maxBytes/);
+    expect(() => startTerrain(g.heights, g.width, g.height, { maxBytes: NaN })).toThrowError(/maxBytes/);
+  });
 });

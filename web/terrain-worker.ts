@@ -14,7 +14,16 @@ self.onmessage = async (ev: MessageEvent) => {
       const t0 = performance.now();
       const b = startTerrain(g.heights, g.width, g.height, { maxError: m.maxError, maxPoints: m.maxPoints });
       const first = b.level.maxError;
-      while (b.advance(5000)) {
+      let warning: string | undefined;
+      for (;;) {
+        try {
+          if (!b.advance(5000)) break;
+        } catch (e) {
+          // the memory budget: keep the versions that fit, scrubbable, and say why it stopped
+          if (!(e instanceof RangeError)) throw e;
+          warning = e.message;
+          break;
+        }
         const l = b.level;
         // progress on a log scale of the error, from the first version's to the target
         const f = Math.log(first / Math.max(l.maxError, 1e-12)) / Math.log(first / Math.max(m.maxError, 1e-12));
@@ -22,7 +31,7 @@ self.onmessage = async (ev: MessageEvent) => {
       }
       t = b.finish();
       const levels = t.levels;
-      (self as unknown as Worker).postMessage({ type: 'built', width: g.width, height: g.height, cellSize: g.cellSize, levels, ms: performance.now() - t0 });
+      (self as unknown as Worker).postMessage({ type: 'built', width: g.width, height: g.height, cellSize: g.cellSize, levels, ms: performance.now() - t0, warning });
     } else if (m.type === 'mesh' && t) {
       const mesh = t.version(Math.min(m.version, t.length - 1));
       (self as unknown as Worker).postMessage({ type: 'mesh', seq: m.seq, mesh }, [mesh.positions.buffer, mesh.indices.buffer]);

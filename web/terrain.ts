@@ -93,6 +93,7 @@ worker.onmessage = (ev: MessageEvent) => {
     lod.value = String(levels.length - 1);
     $('t-build').textContent = `${levels.length} versions, ${m.ms.toFixed(0)} ms`;
     $('t-status').textContent = 'ready';
+    if (m.warning) showError(`${m.warning} (the ${levels.length} versions that fit stay scrubbable)`);
     show(levels.length - 1);
   } else if (m.type === 'mesh') {
     if (m.seq !== seq) return;

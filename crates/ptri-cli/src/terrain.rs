@@ -4,7 +4,7 @@ use crate::UserError;
 use clap::Args;
 use ptri_complex::backend::Trie;
 use ptri_terrain::export::{ExportOptions, glb, obj, ply, stl};
-use ptri_terrain::{Grid, Limits, PngEncoding, Terrain, read_asc, read_png, spade_baseline};
+use ptri_terrain::{Grid, Limits, PngEncoding, TerrainBuild, read_asc, read_png, spade_baseline};
 use std::sync::Arc;
 
 #[derive(Args)]
@@ -53,6 +53,10 @@ pub struct TerrainArgs {
     /// Print one JSON object of figures on stderr.
     #[arg(long)]
     pub stats: bool,
+    /// Memory budget of the build in bytes (the persistent backend): past it the build stops
+    /// with an error saying how far it got.
+    #[arg(long)]
+    pub max_bytes: Option<u64>,
 }
 
 fn synthetic(n: usize) -> Result<Grid, UserError> {
@@ -125,9 +129,27 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
     // bytes the build retains (allocator count, grid excluded) and its versions
     let mut retained = (0i64, 0usize);
     let mut record = (0usize, 0usize);
+    if a.max_bytes.is_some() && a.backend != "persistent" {
+        return Err(UserError(format!(
+            "--max-bytes: only the persistent backend has it (not --backend {})",
+            a.backend
+        )));
+    }
     let (level, mesh, counters, ms) = match a.backend.as_str() {
         "persistent" => {
-            let (t, held) = crate::alloc::retained(a.stats, || Terrain::build(Arc::clone(&grid), limits));
+            let build = || {
+                let mut b = TerrainBuild::new(Arc::clone(&grid), limits);
+                b.set_max_bytes(a.max_bytes);
+                loop {
+                    match b.advance(usize::MAX) {
+                        Ok(true) => {}
+                        Ok(false) => return Ok(b.finish()),
+                        Err(e) => return Err(e),
+                    }
+                }
+            };
+            let (t, held) = crate::alloc::retained(a.stats, build);
+            let t = t.map_err(|e| UserError(e.to_string()))?;
             retained = (held, t.len());
             record = t.record_bytes();
             let k = t.len() - 1;

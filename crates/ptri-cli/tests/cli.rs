@@ -157,6 +157,16 @@ fn bad_input_exits_2_with_one_line_naming_where() {
             "out of memory budget: the build stopped after",
         ),
         (&["hull", "--max-bytes", "100", "--backend", "rbtree"], Some("0 0 0\n"), "only the lean engine"),
+        (
+            &["terrain", "--synthetic", "300", "--max-error", "0.01", "--max-bytes", "2000000"],
+            None,
+            "out of memory budget: the terrain build stopped after",
+        ),
+        (
+            &["terrain", "--synthetic", "30", "--max-bytes", "100", "--backend", "spade"],
+            None,
+            "only the persistent backend",
+        ),
         (&["hull"], Some("1e400 0 0\n0 1 0\n0 0 1\n1 1 1\n"), "line 1"),
     ];
     for (args, stdin, want) in cases {

@@ -398,6 +398,35 @@ fn level_of(base: usize, k: usize, ver: &Version, f: &Figures) -> Level {
     }
 }
 
+/// A terrain build stopped at its memory budget ([`TerrainBuild::set_max_bytes`]), between two
+/// insertions: the build is as it was after its last one, every version intact; finish it (the
+/// versions that fit), or raise the budget and go on.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OverBudget {
+    /// Versions made.
+    pub versions: usize,
+    /// Bytes the build holds.
+    pub held: u64,
+    /// Its budget.
+    pub limit: u64,
+    /// Bytes per version so far.
+    pub per_version: u64,
+}
+
+impl std::fmt::Display for OverBudget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "out of memory budget: the terrain build stopped after {} versions holding {} bytes (budget {}), \
+             about {} bytes per version; each further point needs about as much. Ask for fewer points \
+             (maxPoints) or a larger max error, or allow more memory",
+            self.versions, self.held, self.limit, self.per_version
+        )
+    }
+}
+
+impl std::error::Error for OverBudget {}
+
 /// Every resolution of a terrain, version `k` with the corners plus `k` inserted samples, each a
 /// complete immutable complex in the lean record.
 pub struct Terrain {
@@ -419,7 +448,8 @@ impl Terrain {
     #[must_use]
     pub fn build(grid: Arc<Grid>, limits: Limits) -> Terrain {
         let mut b = TerrainBuild::new(grid, limits);
-        while b.advance(usize::MAX) {}
+        // no budget: nothing stops the build but its limits
+        while let Ok(true) = b.advance(usize::MAX) {}
         b.finish()
     }
 
@@ -598,7 +628,12 @@ impl Terrain {
             ids,
             runs,
             scratch: ReplaceScratch::default(),
+            held: Arc::default(),
         };
+        rec.publish();
+        rec.held.start.store(rec.bytes(), std::sync::atomic::Ordering::Relaxed);
+        rec.held.start_versions.store(rec.versions.len() as u64, std::sync::atomic::Ordering::Relaxed);
+        let held = Arc::clone(&rec.held);
         TerrainBuild {
             ids,
             geo: Arc::clone(&self.geo),
@@ -615,6 +650,8 @@ impl Terrain {
             more,
             ms: since(started),
             buf: Buffers::default(),
+            max_bytes: None,
+            held,
         }
     }
 }
@@ -700,6 +737,31 @@ struct Recorder {
     /// Each sample's list run in the working version (`NIL`: not a vertex).
     runs: Vec<u32>,
     scratch: ReplaceScratch,
+    /// What the record holds and how many versions it has, for the build's memory budget (the
+    /// record may be on another thread).
+    held: Arc<Held>,
+}
+
+/// The record's bytes and versions, as the record side last saw them.
+#[derive(Default, Debug)]
+struct Held {
+    bytes: std::sync::atomic::AtomicU64,
+    versions: std::sync::atomic::AtomicU64,
+    /// Bytes and versions when the build started (a resumed build starts with its prefix's).
+    start: std::sync::atomic::AtomicU64,
+    start_versions: std::sync::atomic::AtomicU64,
+}
+
+impl Recorder {
+    fn bytes(&self) -> u64 {
+        (self.store.bytes() + self.versions.capacity() * std::mem::size_of::<Version>() + self.runs.capacity() * 4)
+            as u64
+    }
+    fn publish(&self) {
+        use std::sync::atomic::Ordering::Relaxed;
+        self.held.bytes.store(self.bytes(), Relaxed);
+        self.held.versions.store(self.versions.len() as u64, Relaxed);
+    }
 }
 
 impl Recorder {
@@ -729,6 +791,7 @@ impl Batch {
             r.commit(&self.removed[a..ra as usize], &self.added[b..rb as usize]);
             (a, b) = (ra as usize, rb as usize);
         }
+        r.publish();
     }
 }
 
@@ -833,6 +896,8 @@ pub struct TerrainBuild {
     more: bool,
     ms: f64,
     buf: Buffers,
+    max_bytes: Option<u64>,
+    held: Arc<Held>,
 }
 
 impl TerrainBuild {
@@ -850,7 +915,12 @@ impl TerrainBuild {
             ids,
             runs: vec![NIL; geo.grid.heights.len()],
             scratch: ReplaceScratch::default(),
+            held: Arc::default(),
         };
+        rec.publish();
+        rec.held.start.store(rec.bytes(), std::sync::atomic::Ordering::Relaxed);
+        rec.held.start_versions.store(rec.versions.len() as u64, std::sync::atomic::Ordering::Relaxed);
+        let held = Arc::clone(&rec.held);
         let mut b = TerrainBuild {
             ids,
             valid: valid_count(&geo),
@@ -867,6 +937,8 @@ impl TerrainBuild {
             more: true,
             ms: 0.0,
             buf: Buffers::default(),
+            max_bytes: None,
+            held,
         };
         b.more = b.start();
         b.ms = since(started);
@@ -926,12 +998,25 @@ impl TerrainBuild {
     }
 
     /// Up to `max` more insertions; false once a limit is reached (the build is complete).
-    pub fn advance(&mut self, max: usize) -> bool {
+    ///
+    /// # Errors
+    /// [`OverBudget`] once the build holds more than its budget ([`set_max_bytes`]; checked
+    /// before the first insertion of a call and every 64 after): the build stays as it was after
+    /// its last insertion.
+    ///
+    /// [`set_max_bytes`]: TerrainBuild::set_max_bytes
+    pub fn advance(&mut self, max: usize) -> Result<bool, OverBudget> {
         if !self.more {
-            return false;
+            return Ok(false);
         }
         let started = clock();
-        for _ in 0..max {
+        let r = self.advance_inner(max);
+        self.ms += since(started);
+        r
+    }
+
+    fn advance_inner(&mut self, max: usize) -> Result<bool, OverBudget> {
+        for i in 0..max {
             if !limits_allow(&self.w, self.points, self.w.tv.len(), self.limits) {
                 self.more = false;
                 break;
@@ -940,14 +1025,66 @@ impl TerrainBuild {
                 self.more = false;
                 break;
             };
+            if self.max_bytes.is_some()
+                && (i == 0 || self.made.is_multiple_of(64))
+                && let Some(e) = self.over_budget()
+            {
+                return Err(e);
+            }
             let p = self.w.info[top as usize].cand;
             self.insert(p, top);
             self.inserted.push(p);
             self.points += 1;
             self.snapshot();
         }
-        self.ms += since(started);
-        self.more
+        Ok(self.more)
+    }
+
+    /// Sets the memory budget: [`advance`](Self::advance) stops with [`OverBudget`] once the
+    /// build holds more than `max` bytes. `None`: no budget.
+    pub fn set_max_bytes(&mut self, max: Option<u64>) {
+        self.max_bytes = max;
+    }
+
+    /// Bytes the build holds: its record (every version so far), the working triangulation and
+    /// its heap, the figures, the versions not yet recorded (at the record's rate). The grid is
+    /// the caller's and not counted.
+    #[must_use]
+    pub fn held_bytes(&self) -> u64 {
+        use std::sync::atomic::Ordering::Relaxed;
+        let w = &self.w;
+        let work = w.tv.capacity() * 12
+            + w.adj.capacity() * 12
+            + w.info.capacity() * std::mem::size_of::<TriInfo>()
+            + w.born.capacity() * 4
+            + w.heap.h.capacity() * std::mem::size_of::<Entry>()
+            + w.heap.pos.capacity() * 4;
+        let own = self.figures.capacity() * std::mem::size_of::<Figures>()
+            + self.inserted.capacity() * 4
+            + self.batch.removed.capacity() * 12
+            + self.batch.added.capacity() * 16
+            + self.batch.ends.capacity() * 8;
+        let (rec, recorded) = (self.held.bytes.load(Relaxed), self.held.versions.load(Relaxed));
+        let pending = (self.made as u64).saturating_sub(recorded);
+        // the record's rate per version past what it held at the start; 2 KB before it has one
+        let start = self.held.start.load(Relaxed);
+        let rate = if recorded > self.held.start_versions.load(Relaxed) {
+            rec.saturating_sub(start) / (recorded - self.held.start_versions.load(Relaxed))
+        } else {
+            2048
+        };
+        (work + own) as u64 + rec + pending * rate
+    }
+
+    fn over_budget(&self) -> Option<OverBudget> {
+        let limit = self.max_bytes?;
+        let held = self.held_bytes();
+        (held > limit).then(|| OverBudget {
+            versions: self.made,
+            held,
+            limit,
+            per_version: held / (self.made as u64).max(1),
+        })
     }
 
     /// The current version's figures.

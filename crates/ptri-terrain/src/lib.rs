@@ -23,7 +23,7 @@ pub mod spade_baseline;
 mod tin;
 pub mod verify;
 
-pub use fast::{Terrain, TerrainBuild};
+pub use fast::{OverBudget, Terrain, TerrainBuild};
 pub use grid::{Grid, GridError, PngEncoding, read_asc, read_png};
 pub use tin::{Level, Limits, Mesh, TinStats, TriInfo};
 

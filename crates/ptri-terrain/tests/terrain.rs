@@ -245,7 +245,7 @@ fn the_fast_core_makes_the_reference_builds_meshes() {
 fn versions_stay_complete_and_the_working_state_matches_the_record() {
     let g = Arc::new(read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap());
     let mut b = TerrainBuild::new(Arc::clone(&g), Limits { max_error: 1.0, ..Limits::default() });
-    while b.advance(97) {
+    while b.advance(97).unwrap() {
         assert!(b.working_matches_record());
     }
     assert!(b.working_matches_record());
@@ -264,7 +264,7 @@ fn a_build_resumed_at_a_version_goes_on_from_it() {
     let k = coarse.len() - 1;
     let before: Vec<_> = (0..coarse.len()).step_by(50).map(|j| coarse.mesh(j)).collect();
     let mut b = coarse.resume(k, Limits { max_error: 5.0, ..Limits::default() });
-    while b.advance(1000) {}
+    while b.advance(1000).unwrap() {}
     let resumed = b.finish();
     assert_eq!(resumed.len(), fine.len());
     for j in [0, k / 2, k, k + 1, (k + fine.len()) / 2, fine.len() - 1] {
@@ -369,4 +369,46 @@ fn every_finite_height_scale_gives_the_same_terrain() {
         check_version(&t, last).unwrap();
         check_version(&t, last / 2).unwrap();
     }
+}
+
+/// A build with a memory budget stops between two insertions once it holds more, with an error
+/// that says how far it got; the versions made stay whole (the same as an unbudgeted build's),
+/// and with the budget raised the same build goes on to the end.
+#[test]
+fn a_build_over_its_memory_budget_stops_and_keeps_what_fit() {
+    let g = Arc::new(read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap());
+    let limits = Limits { max_error: 0.5, ..Limits::default() };
+    let full = Terrain::build(Arc::clone(&g), limits);
+    let mut b = TerrainBuild::new(Arc::clone(&g), limits);
+    let limit = 6_000_000;
+    b.set_max_bytes(Some(limit));
+    let e = loop {
+        match b.advance(50) {
+            Ok(true) => {}
+            Ok(false) => panic!("a {limit}-byte budget held the whole build ({} bytes)", b.held_bytes()),
+            Err(e) => break e,
+        }
+    };
+    assert!(e.held > limit && e.limit == limit && e.versions > 10 && e.versions < full.len(), "{e:?}");
+    assert!(e.to_string().starts_with("out of memory budget"), "{e}");
+    // still there, and still over: another call stops again at once, without inserting
+    let made = b.level().points;
+    assert!(b.advance(10).is_err());
+    assert_eq!(b.level().points, made);
+    // the versions so far, as a terrain: each one the unbudgeted build's
+    let mut more = TerrainBuild::new(Arc::clone(&g), limits);
+    more.set_max_bytes(Some(limit));
+    while let Ok(true) = more.advance(50) {}
+    let part = more.finish();
+    assert_eq!(part.len(), e.versions);
+    for k in [0, part.len() / 2, part.len() - 1] {
+        assert_eq!(part.mesh(k), full.mesh(k), "version {k}");
+    }
+    check_version(&part, part.len() - 1).unwrap();
+    // a raised budget lets the first build go on to the end
+    b.set_max_bytes(None);
+    while b.advance(1000).unwrap() {}
+    let t = b.finish();
+    assert_eq!(t.len(), full.len());
+    assert_eq!(t.mesh(t.len() - 1), full.mesh(full.len() - 1));
 }

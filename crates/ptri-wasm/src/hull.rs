@@ -56,7 +56,7 @@ pub struct WasmHistory {
 /// reuses it) and 768 MiB of headroom (the allocator's fragmentation and the vectors' growth, the
 /// input copies of a one-shot build), so that a build stops with an error before an allocation
 /// would fail and trap the module.
-fn wasm_room() -> Option<u64> {
+pub(crate) fn wasm_room() -> Option<u64> {
     #[cfg(target_arch = "wasm32")]
     {
         let live = crate::alloc::net().max(0) as u64;
@@ -68,7 +68,7 @@ fn wasm_room() -> Option<u64> {
 
 /// The budget of a build: the caller's `maxBytes` (a positive number; `Infinity` for none) and
 /// what is left of WASM's address space, whichever is smaller.
-fn budget_of(max_bytes: f64) -> Result<Option<u64>, JsError> {
+pub(crate) fn budget_of(max_bytes: f64) -> Result<Option<u64>, JsError> {
     if max_bytes.is_nan() || max_bytes <= 0.0 {
         return Err(JsError::new(&format!("maxBytes must be a positive number of bytes, got {max_bytes}")));
     }

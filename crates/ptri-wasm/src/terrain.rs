@@ -8,6 +8,8 @@ use wasm_bindgen::prelude::*;
 #[wasm_bindgen]
 pub struct WasmTerrain {
     t: Terrain,
+    /// Why the build stopped short (its memory budget), empty if it did not.
+    budget_error: Option<String>,
 }
 
 /// One resolution.
@@ -87,9 +89,22 @@ pub fn build_terrain(
     max_error: f64,
     max_points: f64,
     max_triangles: f64,
+    max_bytes: f64,
 ) -> Result<WasmTerrain, JsError> {
     let (grid, limits) = terrain_input(heights, width, height, max_error, max_points, max_triangles)?;
-    Ok(WasmTerrain { t: Terrain::build(Arc::new(grid), limits) })
+    // what is left once the grid is in
+    let budget = crate::hull::budget_of(max_bytes)?;
+    let mut b = TerrainBuild::new(Arc::new(grid), limits);
+    b.set_max_bytes(budget);
+    let budget_error = loop {
+        match b.advance(usize::MAX) {
+            Ok(true) => {}
+            Ok(false) => break None,
+            // the versions that fit, kept: the error goes to the caller with them
+            Err(e) => break Some(e.to_string()),
+        }
+    };
+    Ok(WasmTerrain { t: b.finish(), budget_error })
 }
 
 /// A terrain build in progress (advanced a chunk of insertions at a time, for progress reports).
@@ -110,16 +125,27 @@ pub fn start_terrain(
     max_error: f64,
     max_points: f64,
     max_triangles: f64,
+    max_bytes: f64,
 ) -> Result<WasmTerrainBuild, JsError> {
     let (grid, limits) = terrain_input(heights, width, height, max_error, max_points, max_triangles)?;
-    Ok(WasmTerrainBuild { b: Some(TerrainBuild::new(Arc::new(grid), limits)) })
+    // what is left once the grid is in
+    let budget = crate::hull::budget_of(max_bytes)?;
+    let mut b = TerrainBuild::new(Arc::new(grid), limits);
+    b.set_max_bytes(budget);
+    Ok(WasmTerrainBuild { b: Some(b) })
 }
 
 #[wasm_bindgen]
 impl WasmTerrainBuild {
     /// Up to `steps` more insertions; false once the build is complete.
-    pub fn advance(&mut self, steps: u32) -> bool {
-        self.b.as_mut().is_some_and(|b| b.advance(steps as usize))
+    ///
+    /// # Errors
+    /// At the memory budget (the build stays as it was after its last insertion: finish it).
+    pub fn advance(&mut self, steps: u32) -> Result<bool, JsError> {
+        match self.b.as_mut() {
+            None => Ok(false),
+            Some(b) => b.advance(steps as usize).map_err(|e| JsError::new(&e.to_string())),
+        }
     }
     /// The current points, triangles, max error and RMSE.
     pub fn level(&self) -> Vec<f64> {
@@ -134,12 +160,17 @@ impl WasmTerrainBuild {
     /// If already finished.
     pub fn finish(&mut self) -> Result<WasmTerrain, JsError> {
         let b = self.b.take().ok_or_else(|| JsError::new("this terrain build has already been finished"))?;
-        Ok(WasmTerrain { t: b.finish() })
+        Ok(WasmTerrain { t: b.finish(), budget_error: None })
     }
 }
 
 #[wasm_bindgen]
 impl WasmTerrain {
+    /// Why the build stopped short of its limits (its memory budget); empty if it did not.
+    #[wasm_bindgen(getter, js_name = budgetError)]
+    pub fn budget_error(&self) -> String {
+        self.budget_error.clone().unwrap_or_default()
+    }
     /// Number of versions.
     #[wasm_bindgen(getter)]
     pub fn length(&self) -> u32 {
