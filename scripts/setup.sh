@@ -36,12 +36,12 @@ fi
 
 # --- qconvex (Debian qhull-bin): the peer the hull tests and benchmarks compare against -------------
 if ! command -v qconvex >/dev/null 2>&1; then
-  apt_install qhull-bin || say "qconvex not found and not installable here: hull tests skip the qconvex comparison (install qhull-bin)"
+  apt_install qhull-bin || say "qconvex not found and not installable here: the hull tests that compare with it will fail (install qhull-bin, or set PTRI_ALLOW_SKIP=1 to skip them)"
 fi
 
 # --- Chromium for the browser tests (Debian's; a test tool's own browser download fails here) ------
 if [ ! -x /usr/bin/chromium ] && [ -z "${PTRI_CHROMIUM:-}" ]; then
-  apt_install chromium || say "chromium not found and not installable here: the browser tests are skipped outside CI (install Debian's chromium or set PTRI_CHROMIUM)"
+  apt_install chromium || say "chromium not found and not installable here: the browser tests will fail (install Debian's chromium or set PTRI_CHROMIUM, or PTRI_ALLOW_SKIP=1 to skip them)"
 fi
 
 # --- build the WASM core ---------------------------------------------------------------------------

@@ -13,6 +13,9 @@ const root = fileURLToPath(new URL('..', import.meta.url));
 const shots = `${root}test-results`;
 const CHROMIUM = process.env.PTRI_CHROMIUM ?? '/usr/bin/chromium';
 const have = existsSync(CHROMIUM);
+// without Chromium these tests fail (`npm test` installs it) unless the run says they may skip
+const allowSkip = process.env.PTRI_ALLOW_SKIP === '1';
+if (!have && allowSkip) console.warn(`skipped: no Chromium at ${CHROMIUM} (PTRI_ALLOW_SKIP=1)`);
 let server: ViteDevServer;
 let browser: Browser;
 let page: Page;
@@ -20,7 +23,7 @@ let url = '';
 const problems: string[] = [];
 let lib: History;
 
-describe.skipIf(!have && !process.env.CI)('the hull explorer in Chromium', () => {
+describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
   beforeAll(async () => {
     mkdirSync(shots, { recursive: true });
     await init();
@@ -161,7 +164,7 @@ describe.skipIf(!have && !process.env.CI)('the hull explorer in Chromium', () =>
   }, 60_000);
 });
 
-describe.skipIf(!have && !process.env.CI)('the terrain view in Chromium', () => {
+describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
   let server2: ViteDevServer;
   let b2: Browser;
   let p: Page;

@@ -3,6 +3,7 @@ import { execFileSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
+import Delatin from 'delatin';
 import { buildTerrain, decodeDem, init, startTerrain } from '../js/index.js';
 
 const asc = fileURLToPath(new URL('../crates/ptri-terrain/tests/data/jacksboro.asc', import.meta.url));
@@ -64,7 +65,13 @@ describe('buildTerrain', () => {
     const g = decodeDem(readFileSync(bay), { encoding: 'terrain-rgb' });
     expect([g.width, g.height]).toEqual([512, 512]);
     const t = buildTerrain(g.heights, g.width, g.height, { maxError: 1 });
-    expect(Math.abs(t.meshAtError(1).points - 2718) / 2718).toBeLessThan(0.03); // delatin's count
+    // delatin, live on the same heights: the same greedy rule, so the point counts agree closely
+    const d = new Delatin(Array.from(g.heights), g.width, g.height);
+    d.run(1);
+    const ours = t.meshAtError(1).points;
+    expect(d.coords.length / 2).toBeGreaterThan(1000);
+    expect(Math.abs(ours - d.coords.length / 2) / (d.coords.length / 2)).toBeLessThan(0.01);
+    expect(d.getMaxError()).toBeLessThanOrEqual(1);
     expect(() => decodeDem(readFileSync(bay).subarray(0, 5000))).toThrowError(/PNG/);
     expect(() => decodeDem(new TextEncoder().encode('ncols 2\nnrows 2\n1 2\n3\n'))).toThrowError(/line \d+:.*truncated/);
     expect(() => buildTerrain(new Float64Array(5), 2, 2)).toThrowError(RangeError);
@@ -101,7 +108,9 @@ describe('buildTerrain', () => {
     }).toThrowError(RangeError);
     expect(steps).toBeGreaterThan(0);
     const made = b.finish();
-    expect(made.length).toBe(part.length);
+    expect(made.length).toBeGreaterThan(10);
+    expect(made.length).toBeLessThan(full.length);
+    expect(made.version(made.length - 1).indices).toEqual(full.version(made.length - 1).indices);
     expect(buildTerrain(g.heights, g.width, g.height, { maxError: 2 }).length).toBeGreaterThan(100);
     expect(full.version(full.length - 1).maxError).toBeLessThanOrEqual(0.5);
     expect(() => buildTerrain(g.heights, g.width, g.height, { maxBytes: 0 })).toThrowError(/maxBytes/);

@@ -94,7 +94,12 @@ fn hull_matches_qconvex_facets() {
     assert_eq!(stats["faces"].as_u64().unwrap() as usize, n);
     let q = Command::new("qconvex").args(["Qt", "i"]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn();
     let Ok(mut q) = q else {
-        assert!(std::env::var("CI").is_err(), "qconvex missing in CI");
+        // a missing peer fails the suite unless the run says it may skip (`npm test` installs it)
+        assert!(
+            std::env::var("PTRI_ALLOW_SKIP").as_deref() == Ok("1"),
+            "qconvex is not installed (Debian: qhull-bin); PTRI_ALLOW_SKIP=1 skips this comparison"
+        );
+        eprintln!("skipped: qconvex is not installed (PTRI_ALLOW_SKIP=1)");
         return;
     };
     q.stdin.take().unwrap().write_all(pts.as_bytes()).unwrap();

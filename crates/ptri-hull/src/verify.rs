@@ -240,3 +240,123 @@ pub fn is_extreme<B: Backend>(c: &HullComplex<B>, pts: &[Point], v: Vertex) -> b
     }
     true
 }
+
+#[cfg(test)]
+mod test {
+    use super::*;
+    use crate::FaceData;
+    use ptri_complex::Simplex;
+    use ptri_complex::backend::Trie;
+
+    /// A hand-made version: faces, points, center, states.
+    struct Case {
+        c: HullComplex<Trie>,
+        pts: Vec<Point>,
+        cen: Point,
+        states: Vec<PointState>,
+    }
+
+    impl Checkable for Case {
+        type B = Trie;
+        fn hull_complex(&self) -> std::borrow::Cow<'_, HullComplex<Trie>> {
+            std::borrow::Cow::Borrowed(&self.c)
+        }
+        fn internal_points(&self) -> &[Point] {
+            &self.pts
+        }
+        fn center(&self) -> Point {
+            self.cen
+        }
+        fn internal_states(&self) -> Vec<PointState> {
+            self.states.clone()
+        }
+    }
+
+    fn complex(faces: &[[u32; 3]]) -> HullComplex<Trie> {
+        let mut c = HullComplex::<Trie>::empty();
+        for (i, f) in faces.iter().enumerate() {
+            let t = Simplex::triangle(Vertex::from_id(f[0]), Vertex::from_id(f[1]), Vertex::from_id(f[2])).unwrap();
+            c.add_mut(&t, FaceData { id: i as u32, points: None }).unwrap();
+        }
+        c
+    }
+
+    /// The octahedron's faces, counter-clockwise from outside: vertices +x, -x, +y, -y, +z, -z.
+    fn octahedron() -> (Vec<Point>, Vec<[u32; 3]>) {
+        let pts = vec![
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+        ];
+        let mut faces = Vec::new();
+        for x in [0u32, 1] {
+            for y in [2u32, 3] {
+                for z in [4u32, 5] {
+                    // outward when the product of the signs is positive
+                    let odd = (x + y + z) % 2 == 1;
+                    faces.push(if odd { [x, z, y] } else { [x, y, z] });
+                }
+            }
+        }
+        (pts, faces)
+    }
+
+    fn case(pts: Vec<Point>, faces: &[[u32; 3]], cen: Point) -> Case {
+        let n = pts.len();
+        let mut states = vec![PointState::OnHull; n];
+        for (i, s) in states.iter_mut().enumerate() {
+            if !faces.iter().any(|f| f.contains(&(i as u32))) {
+                *s = PointState::Discarded;
+            }
+        }
+        Case { c: complex(faces), pts, cen, states }
+    }
+
+    fn fails(c: &Case, want: &str) {
+        let e = check_snapshot(c).expect_err(want);
+        assert!(e.contains(want), "'{e}' should say '{want}'");
+    }
+
+    #[test]
+    fn the_hull_verifier_rejects_each_defect_it_exists_to_catch() {
+        let (pts, faces) = octahedron();
+        let good = case(pts.clone(), &faces, [0.0; 3]);
+        check_snapshot(&good).unwrap();
+        check_brute(&good).unwrap();
+        // every face turned inward
+        let inward: Vec<[u32; 3]> = faces.iter().map(|f| [f[0], f[2], f[1]]).collect();
+        fails(&case(pts.clone(), &inward, [0.0; 3]), "not oriented outward");
+        // an open surface
+        fails(&case(pts.clone(), &faces[1..], [0.0; 3]), "not closed");
+        // a reflex edge: +x pushed in past the square of its neighbours (a dent), the center
+        // still inside
+        let mut dented = pts.clone();
+        dented[0] = [-0.2, 0.0, 0.0];
+        fails(&case(dented, &faces, [-0.6, 0.0, 0.0]), "reflex");
+        // a point outside that the version says is inside
+        let mut outside = pts.clone();
+        outside.push([2.0, 2.0, 2.0]);
+        let c = case(outside, &faces, [0.0; 3]);
+        fails(&c, "outside the hull");
+        assert!(check_brute(&c).is_err());
+        // a pending point on a face it is below, and one whose ray leaves through another face
+        let f = faces[0]; // the +x +y +z face
+        for (q, want) in [([-0.5, -0.5, -0.5], "not strictly above"), ([3.0, -0.01, 0.01], "ray does not leave")] {
+            let mut p = pts.clone();
+            p.push(q);
+            let mut c = case(p, &faces, [0.0; 3]);
+            c.states[6] = PointState::Pending(f);
+            fails(&c, want);
+        }
+        // a vertex in the middle of a face: not an extreme point
+        let mut flat = pts.clone();
+        flat.push([0.25, 0.25, 0.5]); // on the face's plane x + y + z = 1, exactly
+        let [a, b, c] = f;
+        let mut split: Vec<[u32; 3]> = faces[1..].to_vec();
+        split.extend([[a, b, 6], [b, c, 6], [c, a, 6]]);
+        fails(&case(flat, &split, [0.0; 3]), "not an extreme point");
+    }
+}

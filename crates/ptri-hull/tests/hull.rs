@@ -59,8 +59,12 @@ fn compare_with_qconvex(h: &History) {
         assert_eq!(ours.len(), h.last().vertex_count(), "two hull vertices at one point");
         let theirs: BTreeSet<[u64; 3]> = q.iter().map(key).collect();
         assert_eq!(ours, theirs, "vertex set differs from qconvex Fx");
-    } else if std::env::var("CI").is_ok() {
-        panic!("qconvex is not installed (.ci/run installs qhull-bin)");
+    } else {
+        // a missing peer fails the suite unless the run says it may skip (`npm test` installs it)
+        assert!(
+            std::env::var("PTRI_ALLOW_SKIP").as_deref() == Ok("1"),
+            "qconvex is not installed (Debian: qhull-bin); PTRI_ALLOW_SKIP=1 skips this comparison"
+        );
     }
 }
 

@@ -107,5 +107,160 @@ fn check_parts(
     if (rmse - l.rmse).abs() > 1e-6 * (1.0 + rmse) {
         return Err(format!("the version reports RMSE {} but the samples give {rmse}", l.rmse));
     }
+    check_samples(geo, tris, vertices, l)
+}
+
+/// The errors again, independently of the builder's scan: every valid sample is located in a
+/// triangle by exact integer orientation (on its edges counts), interpolated on that triangle's
+/// plane solved by Cramer's rule (not the scan's edge-function form), and the largest error and
+/// the RMSE over the samples that are not vertices must be the version's (up to rounding).
+fn check_samples(geo: &Geo, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Result<(), String> {
+    let g = &geo.grid;
+    let n = g.heights.len();
+    let mut err = vec![f64::NAN; n];
+    for &t in tris {
+        let p = t.map(|i| geo.uv(i));
+        let z = t.map(|i| geo.z(i));
+        let (d1, d2) = ((p[1].0 - p[0].0, p[1].1 - p[0].1), (p[2].0 - p[0].0, p[2].1 - p[0].1));
+        let det = (d1.0 * d2.1 - d1.1 * d2.0) as f64;
+        let (dz1, dz2) = (z[1] - z[0], z[2] - z[0]);
+        let gx = (dz1 * d2.1 as f64 - dz2 * d1.1 as f64) / det;
+        let gy = (d1.0 as f64 * dz2 - d2.0 as f64 * dz1) / det;
+        let (u0, u1) = (p.iter().map(|q| q.0).min().unwrap_or(0), p.iter().map(|q| q.0).max().unwrap_or(0));
+        let (v0, v1) = (p.iter().map(|q| q.1).min().unwrap_or(0), p.iter().map(|q| q.1).max().unwrap_or(0));
+        for v in v0..=v1 {
+            for u in u0..=u1 {
+                let inside = (0..3).all(|k| {
+                    let (a, b) = (p[k], p[(k + 1) % 3]);
+                    (b.0 - a.0) * (v - a.1) - (b.1 - a.1) * (u - a.0) >= 0
+                });
+                let i = geo.index(u, v) as usize;
+                if inside && err[i].is_nan() {
+                    let h = geo.heights()[i];
+                    let at = z[0] + gx * (u - p[0].0) as f64 + gy * (v - p[0].1) as f64;
+                    err[i] = if h.is_nan() { f64::INFINITY } else { (h - at).abs() };
+                }
+            }
+        }
+    }
+    for &v in vertices {
+        err[v as usize] = f64::NEG_INFINITY;
+    }
+    let (mut max, mut sse, mut valid) = (0.0f64, 0.0f64, 0u64);
+    for (i, &e) in err.iter().enumerate() {
+        if g.heights[i].is_nan() {
+            continue;
+        }
+        valid += 1;
+        if e.is_nan() {
+            return Err(format!("sample {i} is in no triangle"));
+        }
+        if e.is_finite() {
+            max = max.max(e);
+            sse += e * e;
+        }
+    }
+    let (max, rmse) = (geo.unscale(max), geo.unscale((sse / valid.max(1) as f64).sqrt()));
+    let scale = 1.0 + g.range().1.abs().max(g.range().0.abs());
+    if (max - l.max_error).abs() > 1e-9 * scale {
+        return Err(format!(
+            "the version reports max error {} but its samples, located exactly, give {max}",
+            l.max_error
+        ));
+    }
+    if (rmse - l.rmse).abs() > 1e-6 * (1.0 + rmse) {
+        return Err(format!("the version reports RMSE {} but its samples, located exactly, give {rmse}", l.rmse));
+    }
     Ok(())
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+    use crate::{Grid, Limits};
+    use std::collections::HashMap;
+    use std::sync::Arc;
+
+    /// `check_parts` on a triangle list, its edges looked up in the list itself.
+    fn check(t: &crate::Terrain, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Result<(), String> {
+        let mut third = HashMap::new();
+        for tr in tris {
+            for e in 0..3 {
+                third.insert((tr[e], tr[(e + 1) % 3]), tr[(e + 2) % 3]);
+            }
+        }
+        check_parts(&t.geo, tris, &|a, b| third.get(&(a, b)).copied(), vertices, l)
+    }
+
+    fn version() -> (crate::Terrain, usize) {
+        let (w, h) = (17usize, 13usize);
+        let heights = (0..w * h).map(|i| ((i * 7919) % 97) as f64 * 0.5 + (i % w) as f64).collect();
+        let t = crate::Terrain::build(
+            Arc::new(Grid::new(w, h, heights).unwrap()),
+            Limits { max_points: 40, ..Limits::default() },
+        );
+        let k = t.len() - 1;
+        (t, k)
+    }
+
+    #[test]
+    fn the_terrain_verifier_rejects_each_defect_it_exists_to_catch() {
+        let (t, k) = version();
+        let (tris, vertices, l) = (t.triangles(k), t.vertices(k), t.level(k));
+        check(&t, &tris, &vertices, l).unwrap();
+        let fails = |tris: &[[u32; 3]], vertices: &[u32], l: Level, want: &str| {
+            let e = check(&t, tris, vertices, l).expect_err(want);
+            assert!(e.contains(want), "'{e}' should say '{want}'");
+        };
+        // a triangle turned clockwise
+        let mut cw = tris.clone();
+        cw[3].swap(1, 2);
+        fails(&cw, &vertices, l, "not counter-clockwise");
+        // a hole
+        fails(&tris[1..], &vertices, l, "cover");
+        // a non-Delaunay edge: an interior edge of a convex quadrilateral, strictly Delaunay,
+        // flipped to the other diagonal
+        let mut st = TinStats::default();
+        let mut flipped = None;
+        'find: for (i, a) in tris.iter().enumerate() {
+            for e in 0..3 {
+                let (x, y, z) = (a[e], a[(e + 1) % 3], a[(e + 2) % 3]);
+                let Some(j) = tris.iter().position(|b| (0..3).any(|f| b[f] == y && b[(f + 1) % 3] == x)) else {
+                    continue;
+                };
+                let b = tris[j];
+                let f = (0..3).find(|&f| b[f] == y && b[(f + 1) % 3] == x).unwrap_or(0);
+                let q = b[(f + 2) % 3];
+                let ccw = |p: u32, r: u32, s: u32| {
+                    let (a, b, c) = (t.geo.uv(p), t.geo.uv(r), t.geo.uv(s));
+                    (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0) > 0
+                };
+                if t.geo.incircle(x, y, z, q, &mut st) < 0.0 && ccw(z, x, q) && ccw(q, y, z) {
+                    let mut m = tris.clone();
+                    m[i] = [z, x, q];
+                    m[j] = [q, y, z];
+                    flipped = Some(m);
+                    break 'find;
+                }
+            }
+        }
+        let m = flipped.expect("a flippable edge");
+        fails(&m, &vertices, l, "not Delaunay");
+        // a sample counted twice or missing: a vertex left out of the vertex list
+        fails(&tris, &vertices[1..], l, "valid samples");
+        // misreported figures
+        fails(&tris, &vertices, Level { max_error: l.max_error * 1.01 + 0.01, ..l }, "max error");
+        fails(&tris, &vertices, Level { rmse: l.rmse * 1.01 + 0.01, ..l }, "RMSE");
+    }
+
+    #[test]
+    fn the_independent_sample_check_catches_what_the_scan_would_share() {
+        // a wrong max error that the scan-based sum cannot see, because it is given the same
+        // wrong figures: check_samples alone, on its own location and interpolation
+        let (t, k) = version();
+        let (tris, vertices, l) = (t.triangles(k), t.vertices(k), t.level(k));
+        check_samples(&t.geo, &tris, &vertices, l).unwrap();
+        assert!(check_samples(&t.geo, &tris, &vertices, Level { max_error: l.max_error + 0.5, ..l }).is_err());
+        assert!(check_samples(&t.geo, &tris[1..], &vertices, l).unwrap_err().contains("in no triangle"));
+    }
 }

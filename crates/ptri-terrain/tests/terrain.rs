@@ -400,7 +400,9 @@ fn a_build_over_its_memory_budget_stops_and_keeps_what_fit() {
     more.set_max_bytes(Some(limit));
     while let Ok(true) = more.advance(50) {}
     let part = more.finish();
-    assert_eq!(part.len(), e.versions);
+    // where it stops depends on how far the record thread has got (the budget counts what it
+    // has recorded, and estimates the rest): about where the first one did
+    assert!(part.len() > 10 && part.len() < full.len(), "{} versions", part.len());
     for k in [0, part.len() / 2, part.len() - 1] {
         assert_eq!(part.mesh(k), full.mesh(k), "version {k}");
     }
