@@ -137,6 +137,9 @@ export function union(a: History, stepA: number, b: History, stepB: number): His
 /** Bytes of WebAssembly linear memory in use (it grows, never shrinks). */
 export function wasmMemoryBytes(): number;
 
+/** Bytes the module's allocator holds for live objects (falls back when they are freed). */
+export function wasmLiveBytes(): number;
+
 export interface StepChange {
   readonly light: number;
   readonly removed: Uint32Array;

@@ -31,6 +31,12 @@ export function wasmMemoryBytes() {
   return exports ? exports.memory.buffer.byteLength : 0;
 }
 
+/** Bytes the module's allocator holds for live objects (falls back when they are freed). */
+export function wasmLiveBytes() {
+  needInit();
+  return wasm.wasmLiveBytes();
+}
+
 /** The five distributions of the paper's experiments. */
 export const DISTRIBUTIONS = Object.freeze(['on-sphere', 'eq-heavy', 'pol-heavy', 'in-ball', 'bord-heavy']);
 

@@ -5,7 +5,7 @@
 mod alloc;
 mod bench;
 mod experiments;
-mod input;
+use ptri_hull::input;
 mod terrain;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};

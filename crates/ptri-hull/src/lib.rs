@@ -30,6 +30,7 @@
 
 mod build;
 pub mod dist;
+pub mod input;
 mod engine;
 mod error;
 mod history;

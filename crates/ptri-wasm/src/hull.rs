@@ -2,7 +2,7 @@
 //! JavaScript facade (`js/index.js`) turns them into the package's API.
 
 use ptri_hull::{
-    BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Retention, Started, start_build,
+    BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Started, start_build,
 };
 use wasm_bindgen::prelude::*;
 
@@ -10,29 +10,13 @@ fn err(e: HullError) -> JsError {
     JsError::new(&e.to_string())
 }
 
-fn flat_points(xyz: &[f64], what: &str) -> Result<Vec<[f64; 3]>, JsError> {
-    if !xyz.len().is_multiple_of(3) {
-        return Err(JsError::new(&format!("{what}: length {} is not a multiple of 3 (xyz interleaved)", xyz.len())));
-    }
-    Ok(xyz.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
-}
-
-fn retention(history: &str) -> Result<Retention, JsError> {
-    history.parse().map_err(|e: String| JsError::new(&e))
-}
-
-fn seed_of(seed: f64) -> Result<u64, JsError> {
-    if seed.is_finite() && seed >= 0.0 && seed.fract() == 0.0 && seed <= 9_007_199_254_740_992.0 {
-        Ok(seed as u64)
-    } else {
-        Err(JsError::new(&format!("seed {seed} must be an integer from 0 to 2^53")))
-    }
+fn js(e: String) -> JsError {
+    JsError::new(&e)
 }
 
 /// The points and options of a build, checked.
 fn hull_input(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<(Vec<[f64; 3]>, BuildOptions), JsError> {
-    let light = light.parse().map_err(|e: String| JsError::new(&e))?;
-    Ok((flat_points(xyz, "points")?, BuildOptions { seed: seed_of(seed)?, retention: retention(history)?, light }))
+    crate::args::hull_input(xyz, seed, history, light).map_err(js)
 }
 
 enum Kind {
@@ -69,10 +53,7 @@ pub(crate) fn wasm_room() -> Option<u64> {
 /// The budget of a build: the caller's `maxBytes` (a positive number; `Infinity` for none) and
 /// what is left of WASM's address space, whichever is smaller.
 pub(crate) fn budget_of(max_bytes: f64) -> Result<Option<u64>, JsError> {
-    if max_bytes.is_nan() || max_bytes <= 0.0 {
-        return Err(JsError::new(&format!("maxBytes must be a positive number of bytes, got {max_bytes}")));
-    }
-    let user = max_bytes.is_finite().then_some(max_bytes as u64);
+    let user = crate::args::max_bytes(max_bytes).map_err(js)?;
     Ok(match (user, wasm_room()) {
         (Some(a), Some(b)) => Some(a.min(b)),
         (a, b) => a.or(b),
@@ -641,15 +622,5 @@ fn make_edit(
     reseed: f64,
     has_reseed: bool,
 ) -> Result<Edit, JsError> {
-    let add = flat_points(add_points, "addPoints")?;
-    let mv = flat_points(move_points, "movePoints positions")?;
-    if mv.len() != move_indices.len() {
-        return Err(JsError::new(&format!("movePoints: {} indices but {} positions", move_indices.len(), mv.len())));
-    }
-    Ok(Edit {
-        add_points: add,
-        remove_points: remove_points.to_vec(),
-        move_points: move_indices.iter().copied().zip(mv).collect(),
-        reseed: if has_reseed { Some(seed_of(reseed)?) } else { None },
-    })
+    crate::args::make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed).map_err(js)
 }

@@ -9,6 +9,7 @@
 #![deny(unsafe_code)]
 
 mod alloc;
+pub mod args;
 mod hull;
 mod terrain;
 pub use terrain::{WasmGrid, WasmMesh, WasmTerrain, WasmTerrainBuild, build_terrain, decode_dem, start_terrain};
@@ -50,6 +51,14 @@ const OCTAHEDRON: [[u32; 3]; 8] =
 
 fn tri(t: [u32; 3]) -> Result<Simplex, JsError> {
     Simplex::triangle(t[0].into(), t[1].into(), t[2].into()).map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// Bytes the module's allocator has handed out and not had back: what the live objects hold
+/// (WebAssembly memory itself only grows; this goes down when objects are freed).
+#[wasm_bindgen(js_name = wasmLiveBytes)]
+#[must_use]
+pub fn live_bytes() -> f64 {
+    alloc::net() as f64
 }
 
 /// Vertex positions of the octahedron, xyz interleaved.

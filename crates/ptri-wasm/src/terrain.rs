@@ -42,25 +42,8 @@ impl WasmMesh {
     }
 }
 
-fn count(x: f64, what: &str) -> Result<usize, JsError> {
-    if x.is_infinite() && x > 0.0 {
-        return Ok(usize::MAX);
-    }
-    if !(x.is_finite() && x >= 0.0 && x.fract() == 0.0) {
-        return Err(JsError::new(&format!("{what} {x} must be a non-negative integer")));
-    }
-    Ok(x as usize)
-}
-
 fn limits_of(max_error: f64, max_points: f64, max_triangles: f64) -> Result<Limits, JsError> {
-    if !(max_error.is_finite() && max_error >= 0.0) {
-        return Err(JsError::new(&format!("maxError {max_error} must be a non-negative number")));
-    }
-    Ok(Limits {
-        max_error,
-        max_points: count(max_points, "maxPoints")?,
-        max_triangles: count(max_triangles, "maxTriangles")?,
-    })
+    crate::args::limits_of(max_error, max_points, max_triangles).map_err(|e| JsError::new(&e))
 }
 
 /// The grid and limits of a build, checked.

@@ -1,13 +1,16 @@
-//! Reading points: qhull/rbox format (a dimension line, a count line, then the points) or plain
-//! `x y z` lines, detected from the first line. Errors name the line.
+//! Reading and writing point files: qhull/rbox format (a dimension line, a count line, then the
+//! points) or plain `x y z` lines, detected from the first line. Errors name the line. (The CLI's
+//! reader, here so that a fuzz target can reach it.)
 
-use ptri_hull::Point;
+use crate::Point;
 use std::fmt;
 
 /// A bad input file, with the 1-based line number where it went wrong.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct InputError {
+    /// The 1-based line.
     pub line: usize,
+    /// What is wrong there.
     pub what: String,
 }
 
