@@ -227,11 +227,56 @@ fn terrain_writes_meshes_and_reports_figures() {
         }
         match ext {
             "glb" => assert_eq!(&bytes[..4], b"glTF"),
-            "stl" => assert_eq!(bytes.len(), 84 + 50 * u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize),
-            "obj" => assert!(String::from_utf8_lossy(&bytes).lines().any(|l| l.starts_with("f "))),
+            "stl" => {
+                let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+                assert_eq!(bytes.len(), 84 + 50 * n);
+                // with skirts and a base: a closed solid, every edge used once each way
+                let f = |o: usize| f32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
+                let tris: Vec<[[f32; 3]; 3]> = (0..n)
+                    .map(|t| std::array::from_fn(|v| std::array::from_fn(|k| f(84 + 50 * t + 12 + 12 * v + 4 * k))))
+                    .collect();
+                closed_and_outward(&tris);
+            }
+            "obj" => {
+                let text = String::from_utf8_lossy(&bytes);
+                let v: Vec<[f32; 3]> = text
+                    .lines()
+                    .filter_map(|l| l.strip_prefix("v "))
+                    .map(|l| {
+                        let c: Vec<f32> = l.split_whitespace().map(|x| x.parse::<f64>().unwrap() as f32).collect();
+                        [c[0], c[1], c[2]]
+                    })
+                    .collect();
+                let tris: Vec<[[f32; 3]; 3]> = text
+                    .lines()
+                    .filter_map(|l| l.strip_prefix("f "))
+                    .map(|l| {
+                        let i: Vec<usize> = l.split_whitespace().map(|x| x.parse::<usize>().unwrap() - 1).collect();
+                        [v[i[0]], v[i[1]], v[i[2]]]
+                    })
+                    .collect();
+                closed_and_outward(&tris);
+            }
             _ => assert!(bytes.starts_with(b"ply\n")),
         }
     }
+    // the figures are the mesh's: without skirts or base, the OBJ has the points and triangles
+    // --stats reports, a triangulation of the rectangle (T = 2n - b - 2), and one version per point
+    let out = dir.join("plain.obj");
+    let o = ptri(&["terrain", "--input", asc, "--max-error", "20", "--out", out.to_str().unwrap(), "--stats"], None);
+    assert!(o.status.success(), "{}", err(&o));
+    let s: serde_json::Value = serde_json::from_str(err(&o).trim()).unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let nv = text.lines().filter(|l| l.starts_with("v ")).count();
+    let nf = text.lines().filter(|l| l.starts_with("f ")).count();
+    assert_eq!(s["points"].as_u64().unwrap() as usize, nv);
+    assert_eq!(s["triangles"].as_u64().unwrap() as usize, nf);
+    assert_eq!(s["versions"].as_u64().unwrap() as usize, nv - 3);
+    let (w, h) = (s["width"].as_u64().unwrap(), s["height"].as_u64().unwrap());
+    assert_eq!((w, h), (403, 344));
+    let (me, rmse) = (s["max_error"].as_f64().unwrap(), s["rmse"].as_f64().unwrap());
+    assert!(me <= 20.0 && me > 10.0 && rmse > 0.0 && rmse < me, "max error {me}, rmse {rmse}");
+    assert!(s["flops"].as_u64().unwrap() > 0 && s["samples_scanned"].as_u64().unwrap() >= w * h - nv as u64);
     let a = ptri(&["terrain", "--input", png, "--max-error", "1", "--stats"], None);
     let b = ptri(&["terrain", "--input", png, "--max-error", "1", "--stats", "--backend", "spade"], None);
     let pa: serde_json::Value = serde_json::from_str(err(&a).trim()).unwrap();
@@ -253,4 +298,26 @@ fn terrain_writes_meshes_and_reports_figures() {
     let o = ptri(&["terrain", "--input", bad.to_str().unwrap()], None);
     assert_eq!(o.status.code(), Some(2));
     assert!(err(&o).contains("line 4"), "{}", err(&o));
+}
+
+/// Triangles (by exact vertex coordinates) that close a solid: every directed edge once, its
+/// reverse once, and a positive signed volume (faces turned outward).
+fn closed_and_outward(tris: &[[[f32; 3]; 3]]) {
+    use std::collections::HashMap;
+    let key = |p: [f32; 3]| p.map(f32::to_bits);
+    let mut edges: HashMap<([u32; 3], [u32; 3]), usize> = HashMap::new();
+    let mut volume = 0.0f64;
+    for t in tris {
+        for e in 0..3 {
+            *edges.entry((key(t[e]), key(t[(e + 1) % 3]))).or_default() += 1;
+        }
+        let [a, b, c] = t.map(|p| p.map(f64::from));
+        volume += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+            + a[2] * (b[0] * c[1] - b[1] * c[0]);
+    }
+    for (&(a, b), &n) in &edges {
+        assert_eq!(n, 1, "an edge used twice in one direction");
+        assert_eq!(edges.get(&(b, a)), Some(&1), "an open edge: the solid is not closed");
+    }
+    assert!(volume > 0.0, "faces turned inward (signed volume {volume})");
 }

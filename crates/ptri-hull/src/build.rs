@@ -392,15 +392,35 @@ pub(crate) fn validate(points: &[Point]) -> Result<(), HullError> {
     if points.len() >= u32::MAX as usize {
         return Err(HullError::TooManyPoints(points.len()));
     }
+    // the smallest and largest nonzero magnitudes, and where
+    let (mut lo, mut hi) = ((f64::INFINITY, 0), (0.0f64, 0));
     for (index, p) in points.iter().enumerate() {
         for (axis, &x) in p.iter().enumerate() {
             if !x.is_finite() {
                 return Err(HullError::NonFinite { index, axis });
             }
+            let a = x.abs();
+            if a > 0.0 && a < lo.0 {
+                lo = (a, index);
+            }
+            if a > hi.0 {
+                hi = (a, index);
+            }
         }
+    }
+    // scaled so that the largest is about 1, coordinates down to 2^-MAX_SPAN keep every product
+    // of three coordinate differences (and its rounding error) above the subnormals, where the
+    // exact predicates stay exact; a set that spans more has no exact test in doubles
+    if hi.0 > 0.0 && ptri_complex::pow2::exponent(hi.0) - ptri_complex::pow2::exponent(lo.0) > MAX_SPAN {
+        return Err(HullError::RangeTooWide { small: lo.1, large: hi.1 });
     }
     Ok(())
 }
+
+/// The most a point set's nonzero coordinate magnitudes may span, as a power of two: the smallest
+/// difference of two coordinates is an ulp of the smallest (2^-(s + 52) after scaling), a product
+/// of three of them and its rounding error (2^-(3s + 209)) must stay at or above 2^-1074.
+pub const MAX_SPAN: i32 = 288;
 
 /// The shape of a point set that has no 3D hull.
 #[derive(Clone, Debug, PartialEq, Eq)]

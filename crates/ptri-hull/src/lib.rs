@@ -30,15 +30,15 @@
 
 mod build;
 pub mod dist;
-pub mod input;
 mod engine;
 mod error;
 mod history;
+pub mod input;
 pub mod kernel;
 pub mod reference;
 pub mod verify;
 
-pub use build::{Degenerate, FaceData, HullComplex, StepRecord, WorkCounts};
+pub use build::{Degenerate, FaceData, HullComplex, MAX_SPAN, StepRecord, WorkCounts};
 pub use dist::Distribution;
 pub use error::HullError;
 pub use history::{Construction, History, Hull, Snapshot, Started, build, start_build};

@@ -1330,6 +1330,27 @@ pub(crate) fn plan_edit(base: &Frame, states: Vec<PointState>, edit: &Edit) -> R
     input_points.extend_from_slice(&edit.add_points);
     points.extend(edit.add_points.iter().map(|p| crate::kernel::scale_point(p, base.scale)));
     validate(&input_points)?;
+    {
+        // a point named twice (removed and moved, or moved twice) has no one meaning
+        let mut named: Vec<u32> =
+            edit.remove_points.iter().chain(edit.move_points.iter().map(|(i, _)| i)).copied().collect();
+        named.sort_unstable();
+        if let Some(w) = named.windows(2).find(|w| w[0] == w[1]) {
+            return Err(HullError::NamedTwice(w[0] as usize));
+        }
+    }
+    // the edited set scaled as a build of it would be: a power of two is exact and the exact
+    // predicates do not see it, so the base's surface is the same in the new scale, and points
+    // far beyond the base's range cannot overflow (nor far below it underflow) its products
+    let scale = crate::kernel::scale_exponent(&input_points);
+    let center = if scale == base.scale {
+        base.center
+    } else {
+        for (j, q) in points.iter_mut().enumerate() {
+            *q = crate::kernel::scale_point(&input_points[perm.to_input[j] as usize], scale);
+        }
+        crate::kernel::scale_point(&base.center, scale - base.scale)
+    };
     let internal = |i: u32| if (i as usize) < old_n { perm.internal(i) } else { None };
     let state_of = |i: u32| internal(i).and_then(|k| states.get(k as usize).copied());
     let mut drop: Vec<u32> = Vec::new();
@@ -1350,15 +1371,15 @@ pub(crate) fn plan_edit(base: &Frame, states: Vec<PointState>, edit: &Edit) -> R
     removed.extend(edit.remove_points.iter().filter_map(|&i| internal(i)));
     removed.sort_unstable();
     removed.dedup();
-    let ext = crate::kernel::extent(points.iter().chain([&base.center]));
+    let ext = crate::kernel::extent(points.iter().chain([&center]));
     let frame = Frame {
         points: points.into(),
         input_points: input_points.into(),
         perm: Arc::new(perm),
         removed: removed.into(),
-        center: base.center,
+        center,
         ext,
-        scale: base.scale,
+        scale,
     };
     Ok(EditPlan { frame, states, drop, insert })
 }

@@ -46,6 +46,16 @@ proptest! {
                 let [i, j] = axes;
                 let n = vertices.len();
                 prop_assert!(n >= 3);
+                // really planar: every point on the plane of three of its vertices (no three of
+                // them collinear), exactly; and every vertex a corner (a strict left turn)
+                let (a, b, c) = (&pts[vertices[0] as usize], &pts[vertices[1] as usize], &pts[vertices[2] as usize]);
+                for q in &pts {
+                    prop_assert_eq!(kernel::orient(a, b, c, q), 0, "a point off the polygon's plane: the input is 3D");
+                }
+                for e in 0..n {
+                    let (p0, p1, p2) = (&pts[vertices[e] as usize], &pts[vertices[(e + 1) % n] as usize], &pts[vertices[(e + 2) % n] as usize]);
+                    prop_assert!(kernel::orient2(p0, p1, p2, i, j) > 0, "polygon vertex {} is not a corner", vertices[(e + 1) % n]);
+                }
                 for q in &pts {
                     for e in 0..n {
                         let (a, b) = (&pts[vertices[e] as usize], &pts[vertices[(e + 1) % n] as usize]);
@@ -54,7 +64,18 @@ proptest! {
                 }
             }
             Hull::Degenerate(Degenerate::Segment([a, b])) => {
-                prop_assert!(pts[a as usize] != pts[b as usize]);
+                let (a, b) = (pts[a as usize], pts[b as usize]);
+                prop_assert!(a != b);
+                // every point on the line through a and b (collinear in all three coordinate
+                // projections, exactly) and between them (coordinate by coordinate)
+                for q in &pts {
+                    for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+                        prop_assert_eq!(kernel::orient2(&a, &b, q, i, j), 0, "a point off the segment's line: {:?}", q);
+                    }
+                    for k in 0..3 {
+                        prop_assert!(q[k] >= a[k].min(b[k]) && q[k] <= a[k].max(b[k]), "a point beyond the segment's ends: {:?}", q);
+                    }
+                }
             }
             Hull::Degenerate(Degenerate::Point(i)) => prop_assert!(pts.iter().all(|p| *p == pts[i as usize])),
             Hull::Degenerate(Degenerate::Empty) => prop_assert!(pts.is_empty()),

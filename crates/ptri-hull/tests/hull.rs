@@ -279,9 +279,23 @@ fn bad_coordinates_are_errors_naming_the_point() {
     assert_eq!(build(pts.clone(), &BuildOptions::default()).err(), Some(HullError::NonFinite { index: 7, axis: 1 }));
     pts[7][1] = 0.0;
     assert_eq!(build(pts.clone(), &BuildOptions::default()).err(), Some(HullError::NonFinite { index: 8, axis: 0 }));
-    // every finite coordinate is accepted
+    // any finite coordinates whose nonzero magnitudes span at most 2^MAX_SPAN (every power-of-two
+    // scale of any set: see below); one at 1e200 among unit points spans 2^664, where no
+    // orientation test in doubles is exact: refused, naming the two ends, rather than built wrong
+    pts[8][0] = 1e80;
+    assert!(build(pts.clone(), &BuildOptions::default()).is_ok());
     pts[8][0] = 1e200;
-    assert!(build(pts, &BuildOptions::default()).is_ok());
+    match build(pts.clone(), &BuildOptions::default()).err() {
+        Some(HullError::RangeTooWide { large: 8, small }) => assert!(pts[small].iter().any(|x| x.abs() < 1.0)),
+        e => panic!("expected RangeTooWide, got {e:?}"),
+    }
+    // and so is an edit that would make a history's set that wide, its history untouched
+    pts[8][0] = 0.5;
+    let h = polytope(pts.clone(), 1);
+    let before = h.last().faces();
+    let edit = ptri_hull::Edit { add_points: vec![[1e200, 0.0, 0.0]], ..ptri_hull::Edit::default() };
+    assert!(matches!(h.fork(0, &edit).err(), Some(HullError::RangeTooWide { .. })));
+    assert_eq!(h.last().faces(), before);
 }
 
 /// Exact predicates are invariant under scaling by a power of two, and so is the hull: points

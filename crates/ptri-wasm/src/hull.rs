@@ -1,9 +1,7 @@
 //! The hull binding: histories and snapshots as JavaScript classes with typed-array accessors. The
 //! JavaScript facade (`js/index.js`) turns them into the package's API.
 
-use ptri_hull::{
-    BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Started, start_build,
-};
+use ptri_hull::{BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Started, start_build};
 use wasm_bindgen::prelude::*;
 
 fn err(e: HullError) -> JsError {
