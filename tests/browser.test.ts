@@ -6,6 +6,7 @@ import { existsSync, mkdirSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { chromium, type Browser, type Page } from 'playwright-core';
+import { PNG } from 'pngjs';
 import { createServer, type ViteDevServer } from 'vite';
 import { buildHull, init, points, type History } from '../js/index.js';
 
@@ -51,6 +52,33 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
   });
 
   const faceCount = async () => Number(await page.textContent('[data-testid="face-count"]'));
+  // the triangles as a set (each turned to start at its smallest vertex): what the scene holds
+  // against what the library's snapshot says
+  const canon = (ix: ArrayLike<number>) => {
+    const out: string[] = [];
+    for (let i = 0; i < ix.length; i += 3) {
+      const t = [ix[i], ix[i + 1], ix[i + 2]];
+      const m = t.indexOf(Math.min(...t));
+      out.push(`${t[m]},${t[(m + 1) % 3]},${t[(m + 2) % 3]}`);
+    }
+    return out.sort();
+  };
+  const drawnMatches = async (k: number) => {
+    const { faces, drawn } = await page.evaluate(() => {
+      const v = (window as unknown as { ptriView: { faces: () => number[]; drawn: () => number } }).ptriView;
+      return { faces: v.faces(), drawn: v.drawn() };
+    });
+    const want = lib.snapshot(k).indices;
+    expect(drawn).toBe(want.length);
+    expect(canon(faces)).toEqual(canon(want));
+  };
+  // the view is not blank: its pixels are not all one colour
+  const notBlank = async () => {
+    const png = PNG.sync.read(await page.locator('[data-testid="view"]').screenshot());
+    const colours = new Set<number>();
+    for (let i = 0; i < png.data.length && colours.size < 50; i += 4 * 97) colours.add(png.data.readUInt32BE(i));
+    expect(colours.size).toBeGreaterThan(20);
+  };
   const scrubTo = async (k: number) => {
     await page.$eval('[data-testid="timeline"]', (el, v) => {
       (el as HTMLInputElement).value = String(v);
@@ -76,10 +104,14 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     for (const k of [0, 1, 37, 1000, 12345, max, 250]) {
       await scrubTo(k);
       expect(await faceCount()).toBe(lib.snapshot(k).faceCount);
+      await drawnMatches(k);
     }
     await scrubTo(3000);
+    await drawnMatches(3000);
+    await notBlank();
     await page.screenshot({ path: `${shots}/app-step-3000.png` });
     expect(problems).toEqual([]);
+    expect(await page.textContent('[data-testid="error"]')).toBe('');
   }, 180_000);
 
   it('forks a future with added points and switches between futures', async () => {
@@ -103,6 +135,7 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     await page.click('[data-testid="futures"] li:nth-child(2)');
     await page.screenshot({ path: `${shots}/app-fork.png` });
     expect(problems).toEqual([]);
+    expect(await page.textContent('[data-testid="error"]')).toBe('');
   }, 240_000);
 
   it('edits pending points with the pointer, shows a split view, and shares futures by link', async () => {
@@ -148,6 +181,7 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     await p2.close();
     await page.uncheck('[data-testid="split"]');
     expect(problems).toEqual([]);
+    expect(await page.textContent('[data-testid="error"]')).toBe('');
   }, 300_000);
 
   it('shows a clear error for a bad file', async () => {

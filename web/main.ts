@@ -47,6 +47,10 @@ const errorBox = $('error');
 const timeline = $<HTMLInputElement>('timeline');
 const futuresList = $('futures');
 const scene = new HullScene(canvas);
+// what the view draws, for the browser tests (development server only)
+if (import.meta.env.DEV) {
+  (window as unknown as { ptriView: object }).ptriView = { faces: () => Array.from(scene.currentFaces()), drawn: () => scene.drawnIndexCount() };
+}
 const primary: View = { scene, at: null };
 let secondary: View | null = null;
 // edits of the pending points at the shown step, applied by "Fork here"

@@ -178,6 +178,12 @@ export class HullScene {
     return geometryFaces(this.geometry);
   }
 
+  /** Indices the hull mesh draws (its geometry's draw range), for tests of what is on screen. */
+  drawnIndexCount(): number {
+    const g = this.hull.geometry;
+    return Math.min(g.drawRange.count, g.getIndex()?.count ?? 0);
+  }
+
   /** Highlights what the step that made the shown version did (null: version 0). */
   highlight(step: StepView | null): void {
     const tri = (f: Uint32Array) => {
