@@ -138,7 +138,14 @@ describe('persistence', () => {
     expect(u.verify(u.length - 1)).toBe(true);
     const both = new Float64Array([...a.points, ...b.points]);
     const fresh = buildHull(both);
-    expect(u.snapshot(u.length - 1).vertexCount).toBe(fresh.snapshot(fresh.length - 1).vertexCount);
+    // the same vertices, by their coordinates (not just as many)
+    const verts = (h: History) => {
+      const ix = new Set(h.snapshot(h.length - 1).indices);
+      const p = h.points;
+      return [...ix].map((i) => `${p[3 * i]},${p[3 * i + 1]},${p[3 * i + 2]}`).sort();
+    };
+    expect(verts(u)).toEqual(verts(fresh));
+    expect(verts(u).length).toBe(u.snapshot(u.length - 1).vertexCount);
   });
 });
 
@@ -169,10 +176,19 @@ describe('errors are JavaScript errors with messages', () => {
       Float64Array.of(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0),
       Float64Array.of(1e-300, 0, 0, 0, 1e-300, 0, 0, 0, 1e-300, 0, 0, 0),
     ];
-    for (const p of odd) {
+    // a tetrahedron at 1e100, all at one point, a tetrahedron at 1e-300: what each is, exactly
+    const want = [
+      { dimension: 3, faces: 4 },
+      { dimension: 0, faces: 0 },
+      { dimension: 3, faces: 4 },
+    ];
+    odd.forEach((p, i) => {
       const h = buildHull(p);
-      expect(h.length).toBeGreaterThan(0);
-    }
+      const last = h.snapshot(h.length - 1);
+      expect({ dimension: last.dimension, faces: last.faceCount }).toEqual(want[i]);
+      if (last.dimension === 3) expect(h.verify(h.length - 1)).toBe(true);
+      h.free();
+    });
     // every finite double is taken: a single far point is a point, not an error
     expect(buildHull(Float64Array.of(1e200, 0, 0)).snapshot(0).dimension).toBe(0);
     expect(() => buildHull(Float64Array.of(0, Number.NaN, 0))).toThrowError(/point 0 .*y/);

@@ -65,11 +65,16 @@ describe('ptri-wasm in Node', () => {
     expect(octahedronAdd(6, 7, 8)).toBe(9);
     expect(() => octahedronAdd(0, 2, 4)).toThrowError(/oriented edge \(v0, v2\) is already used/);
     expect(() => octahedronAdd(1, 1, 2)).toThrowError(/vertex v1 appears twice/);
+    // an Error (not a trap), its message the complex's
+    let caught: unknown;
     try {
       octahedronAdd(0, 2, 4);
     } catch (e) {
-      expect(e).toBeInstanceOf(Error);
+      caught = e;
     }
+    expect(caught).toBeInstanceOf(Error);
+    expect(caught).not.toBeInstanceOf(WebAssembly.RuntimeError);
+    expect((caught as Error).message).toMatch(/already used/);
   });
 });
 

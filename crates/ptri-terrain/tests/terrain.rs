@@ -171,6 +171,13 @@ fn spade_triangulates_each_versions_points_into_the_same_mesh_up_to_cocircular_t
             .map(|c| [m.samples[c[0] as usize], m.samples[c[1] as usize], m.samples[c[2] as usize]])
             .collect();
         assert_eq!(ours.len(), theirs.len(), "version {k}: triangle counts");
+        // our mesh's third vertex across each oriented edge
+        let mut across = std::collections::HashMap::new();
+        for f in &ours {
+            for e in 0..3 {
+                across.insert((f[e], f[(e + 1) % 3]), f[(e + 2) % 3]);
+            }
+        }
         let mut ties = 0;
         for f in &ours {
             if theirs.contains(&key(*f)) {
@@ -181,13 +188,18 @@ fn spade_triangulates_each_versions_points_into_the_same_mesh_up_to_cocircular_t
                 let (u, v) = uv(s);
                 robust::Coord { x: u, y: v }
             });
-            let cocircular = m.samples.iter().filter(|s| !f.contains(s)).any(|&s| {
-                let (u, v) = uv(s);
-                robust::incircle(c[0], c[1], c[2], robust::Coord { x: u, y: v }) == 0.0
+            // a tie: across one of its edges (the diagonal spade took the other way) our
+            // neighbour's far vertex is on this triangle's circle, exactly
+            let cocircular = (0..3).any(|e| {
+                across.get(&(f[(e + 1) % 3], f[e])).is_some_and(|&q| {
+                    let (u, v) = uv(q);
+                    robust::incircle(c[0], c[1], c[2], robust::Coord { x: u, y: v }) == 0.0
+                })
             });
             assert!(
                 cocircular,
-                "version {k}: triangle {f:?} is not in spade's triangulation and is not a cocircular tie"
+                "version {k}: triangle {f:?} is not in spade's triangulation, and no neighbour across an edge \
+                 is cocircular with it"
             );
         }
         assert!(ties * 10 < ours.len(), "version {k}: {ties} of {} triangles differ", ours.len());
