@@ -101,10 +101,7 @@ fn read_grid(a: &TerrainArgs) -> Result<Grid, UserError> {
         read_asc(&text).map_err(err)?
     };
     if let Some(c) = a.cell_size {
-        if !(c.is_finite() && c > 0.0) {
-            return Err(UserError(format!("--cell-size {c} must be positive")));
-        }
-        g.cell_size = c;
+        g.set_cell_size(c).map_err(|e| UserError(format!("--cell-size: {e}")))?;
     }
     if !a.z_scale.is_finite() {
         return Err(UserError("--z-scale must be finite".into()));

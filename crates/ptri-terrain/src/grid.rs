@@ -49,6 +49,25 @@ impl fmt::Display for GridError {
 impl std::error::Error for GridError {}
 
 impl Grid {
+    /// Sets the sample spacing: any positive double for which the grid's extent
+    /// (`cell × (side − 1)`) is finite, so that every output position is a number.
+    ///
+    /// # Errors
+    /// A message naming the spacing otherwise.
+    pub fn set_cell_size(&mut self, cell: f64) -> Result<(), String> {
+        if !(cell.is_finite() && cell > 0.0) {
+            return Err(format!("cellsize {cell:e} must be positive"));
+        }
+        let side = (self.width.max(self.height) - 1) as f64;
+        if !(cell * side).is_finite() {
+            return Err(format!(
+                "cellsize {cell:e} times {side} samples overflows a double: the positions would be infinite"
+            ));
+        }
+        self.cell_size = cell;
+        Ok(())
+    }
+
     /// A grid from heights (row-major); checks the size and that heights are finite or NaN.
     ///
     /// # Errors
@@ -168,11 +187,8 @@ pub fn read_asc(text: &str) -> Result<Grid, GridError> {
             what: format!("the header says {w} x {h} values but the file has {} (truncated?)", heights.len()),
         });
     }
-    if !(cell.is_finite() && cell > 0.0) {
-        return Err(GridError::Ascii { line: 1, what: format!("cellsize {cell} must be positive") });
-    }
     let mut g = Grid::new(w, h, heights)?;
-    g.cell_size = cell;
+    g.set_cell_size(cell).map_err(|what| GridError::Ascii { line: 1, what })?;
     Ok(g)
 }
 

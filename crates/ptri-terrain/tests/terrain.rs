@@ -426,3 +426,30 @@ fn a_build_over_its_memory_budget_stops_and_keeps_what_fit() {
     assert_eq!(t.len(), full.len());
     assert_eq!(t.mesh(t.len() - 1), full.mesh(full.len() - 1));
 }
+
+/// Any positive cell size whose extent is a double: subnormal and 2^1000 spacings give the same
+/// mesh with finite positions; one whose extent overflows is an error naming it.
+#[test]
+fn every_cell_size_with_a_finite_extent_works() {
+    let text = String::from_utf8(data("jacksboro.asc")).unwrap();
+    let base = read_asc(&text).unwrap();
+    let t0 = Terrain::build(Arc::new(base.clone()), Limits { max_error: 30.0, ..Limits::default() });
+    let m0 = t0.mesh(t0.len() - 1);
+    for c in [5e-324, 2f64.powi(-1000), 2f64.powi(1000), 1e305] {
+        let mut g = base.clone();
+        g.set_cell_size(c).unwrap();
+        let t = Terrain::build(Arc::new(g), Limits { max_error: 30.0, ..Limits::default() });
+        let m = t.mesh(t.len() - 1);
+        assert_eq!(m.indices, m0.indices, "cell {c:e}");
+        assert!(m.positions.iter().all(|x| x.is_finite()), "cell {c:e}");
+        let far = m.positions.chunks_exact(3).map(|p| p[0]).fold(0.0, f64::max);
+        assert_eq!(far, 402.0 * c, "cell {c:e}: the east edge");
+    }
+    let mut g = base.clone();
+    let e = g.set_cell_size(1e307).unwrap_err();
+    assert!(e.contains("overflows"), "{e}");
+    assert_eq!(g.cell_size, base.cell_size, "a refused spacing leaves the grid as it was");
+    let header = text.lines().find(|l| l.starts_with("cellsize")).unwrap();
+    let e = read_asc(&text.replace(header, "cellsize 1e307")).unwrap_err().to_string();
+    assert!(e.contains("line 1") && e.contains("overflows"), "{e}");
+}
