@@ -31,6 +31,9 @@ const NONE: u32 = u32::MAX;
 struct Sum {
     hi: f64,
     lo: f64,
+    /// The largest magnitude the sum has held since it was last summed afresh: a pair of doubles
+    /// keeps about 2^-100 of it, so a sum that falls far below it is summed again from its terms.
+    peak: f64,
 }
 
 impl Sum {
@@ -44,6 +47,12 @@ impl Sum {
         let s2 = self.hi + self.lo;
         self.lo -= s2 - self.hi;
         self.hi = s2;
+        self.peak = self.peak.max(s2.abs()).max(x.abs());
+    }
+    /// Whether the value may have lost digits to the pair's precision (it is below 2^-90 of the
+    /// largest magnitude it held): then the caller sums the terms again.
+    fn faded(&self) -> bool {
+        self.peak > 0.0 && self.value().abs() < self.peak * f64::powi(2.0, -90)
     }
     fn value(self) -> f64 {
         self.hi + self.lo
@@ -976,6 +985,15 @@ impl TerrainBuild {
     }
 
     fn snapshot(&mut self) {
+        if self.w.sse.faded() {
+            // heights of very different magnitudes: the sum of the live triangles' squares again
+            let mut fresh = Sum::default();
+            for i in &self.w.info {
+                fresh.add(i.sse);
+            }
+            fresh.peak = fresh.value().abs();
+            self.w.sse = fresh;
+        }
         let rmse = if self.valid > 0 { (self.w.sse.value().max(0.0) / self.valid as f64).sqrt() } else { 0.0 };
         // the figures in the grid's units (the build's are scaled by 2^k where heights are extreme)
         let (max_error, rmse) = (self.geo.unscale(max_error(&self.w)), self.geo.unscale(rmse));

@@ -453,3 +453,32 @@ fn every_cell_size_with_a_finite_extent_works() {
     let e = read_asc(&text.replace(header, "cellsize 1e307")).unwrap_err().to_string();
     assert!(e.contains("line 1") && e.contains("overflows"), "{e}");
 }
+
+/// Heights of very different magnitudes in one grid (1e-288 to 1e195, from the args fuzz target):
+/// every version's RMSE is its samples' (the running sum, which keeps about 2^-100 of the largest
+/// value it held, is summed again from its terms when it falls that far), every version checked.
+#[test]
+fn heights_of_every_magnitude_at_once_keep_exact_figures() {
+    let heights = vec![
+        1.1064099575180725e74,
+        1.1063925361062641e74,
+        1.1063927031522055e74,
+        1.1063927031522055e74,
+        156843810392.6196,
+        -8.498464877048604e-45,
+        32700761226715.74,
+        6.425612121875732e-288,
+        1.5291888123711106e73,
+        1.1050123538843579e74,
+        8.908746793428645e194,
+        8.908746792757176e194,
+        8.908741224051513e194,
+        8.908747819951226e194,
+        8.908746793437033e194,
+    ];
+    let g = Arc::new(Grid::new(5, 3, heights).unwrap());
+    let t = Terrain::build(g, Limits { max_error: 1.1e74, max_points: 60, ..Limits::default() });
+    for k in 0..t.len() {
+        check_version(&t, k).unwrap_or_else(|e| panic!("version {k}: {e}"));
+    }
+}
