@@ -118,12 +118,16 @@ fn check_samples(geo: &Geo, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Re
     let g = &geo.grid;
     let n = g.heights.len();
     let mut err = vec![f64::NAN; n];
+    // the rounding of an interpolation on a triangle is some ulps of its largest vertex height,
+    // whatever the method: the two computations may differ by that much
+    let mut slack = 0.0f64;
     for &t in tris {
         let p = t.map(|i| geo.uv(i));
         let z = t.map(|i| geo.z(i));
         let (d1, d2) = ((p[1].0 - p[0].0, p[1].1 - p[0].1), (p[2].0 - p[0].0, p[2].1 - p[0].1));
         let det = (d1.0 * d2.1 - d1.1 * d2.0) as f64;
         let (dz1, dz2) = (z[1] - z[0], z[2] - z[0]);
+        slack = slack.max(z.iter().fold(0.0f64, |m, x| m.max(x.abs())) * f64::powi(2.0, -44));
         let gx = (dz1 * d2.1 as f64 - dz2 * d1.1 as f64) / det;
         let gy = (d1.0 as f64 * dz2 - d2.0 as f64 * dz1) / det;
         let (u0, u1) = (p.iter().map(|q| q.0).min().unwrap_or(0), p.iter().map(|q| q.0).max().unwrap_or(0));
@@ -161,14 +165,16 @@ fn check_samples(geo: &Geo, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Re
         }
     }
     let (max, rmse) = (geo.unscale(max), geo.unscale((sse / valid.max(1) as f64).sqrt()));
-    let scale = 1.0 + g.range().1.abs().max(g.range().0.abs());
-    if (max - l.max_error).abs() > 1e-9 * scale {
+    let slack = geo.unscale(slack);
+    if (max - l.max_error).abs() > 1e-9 * (1.0 + max) + slack {
         return Err(format!(
             "the version reports max error {} but its samples, located exactly, give {max}",
             l.max_error
         ));
     }
-    if (rmse - l.rmse).abs() > 1e-6 * (1.0 + rmse) {
+    // every error within `slack` of the other computation's: the RMSEs too (the triangle
+    // inequality of the root mean square)
+    if (rmse - l.rmse).abs() > 1e-6 * (1.0 + rmse) + slack {
         return Err(format!("the version reports RMSE {} but its samples, located exactly, give {rmse}", l.rmse));
     }
     Ok(())

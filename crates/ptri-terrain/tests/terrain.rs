@@ -481,4 +481,28 @@ fn heights_of_every_magnitude_at_once_keep_exact_figures() {
     for k in 0..t.len() {
         check_version(&t, k).unwrap_or_else(|e| panic!("version {k}: {e}"));
     }
+    // one height 2^64 above the rest: interpolations on its triangles round by more than the
+    // others' errors, and the verifier's independent interpolation allows for exactly that
+    let heights = vec![
+        8.908746793437033e194,
+        8.908746793437033e194,
+        8.908746793437033e194,
+        8.908746793437033e194,
+        8.654414204e-315,
+        0.0,
+        9.12488123524439e192,
+        8.908746793437033e194,
+        1.6433737211601355e214,
+        8.911598318823046e194,
+        -5.042913855846726e-195,
+        8.909009581070645e194,
+        -5.057127605304387e-195,
+        1.0861850746338967e-306,
+        9.12488123524439e192,
+    ];
+    let g = Arc::new(Grid::new(5, 3, heights).unwrap());
+    let t = Terrain::build(g, Limits { max_error: 9.12488123524439e192, max_points: 60, ..Limits::default() });
+    for k in 0..t.len() {
+        check_version(&t, k).unwrap_or_else(|e| panic!("version {k}: {e}"));
+    }
 }
