@@ -203,7 +203,7 @@ export class History {
   fork(step, edit = {}) {
     const inner = this.#live();
     checkStep(step, this.#length);
-    return new History(inner.fork(step, ...editArgs(edit)));
+    return withBudget(inner.fork(step, ...editArgs(edit)));
   }
   /** The hull of the union of version `step` of this history and version `otherStep` of `other`. */
   union(step, other, otherStep = other.length - 1) {
@@ -211,7 +211,7 @@ export class History {
     if (!(other instanceof History)) throw new TypeError('union: other must be a History');
     checkStep(step, this.#length);
     checkStep(otherStep, other.length, 'otherStep');
-    return new History(inner.union(step, other.#live(), otherStep));
+    return withBudget(inner.union(step, other.#live(), otherStep));
   }
   /** Like fork, but returns the future's Construction before its first step. */
   forkStart(step, edit = {}) {
@@ -343,6 +343,21 @@ export function startHull(pts, options = {}) {
 }
 
 const HISTORY = new Set(['full', 'none']);
+
+/**
+ * A built history, or the RangeError of one stopped by WebAssembly's memory: its `history` is the
+ * steps that fit.
+ */
+function withBudget(inner) {
+  const msg = inner.budgetError;
+  const h = new History(inner);
+  if (msg) {
+    const e = new RangeError(`ptri: ${msg}`);
+    e.history = h;
+    throw e;
+  }
+  return h;
+}
 
 /** A wasm error of a build's memory budget as a RangeError (the others unchanged). */
 function budgetError(e) {

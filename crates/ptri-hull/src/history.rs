@@ -1023,12 +1023,22 @@ impl History {
     /// # Errors
     /// As [`fork`](Self::fork).
     pub fn union_with(&self, step: usize, other: &Snapshot) -> Result<(History, Vec<u32>), HullError> {
+        let (c, origin) = self.union_start(step, other)?;
+        Ok((c.finish()?, origin))
+    }
+
+    /// Like [`union_with`](Self::union_with), but returns the construction before its first step
+    /// (to build it within a memory budget, say).
+    ///
+    /// # Errors
+    /// As [`union_with`](Self::union_with).
+    pub fn union_start(&self, step: usize, other: &Snapshot) -> Result<(Construction, Vec<u32>), HullError> {
         let mut origin: Vec<u32> = other.vertices();
         origin.extend(other.pending().into_iter().map(|(q, _)| q));
         origin.sort_unstable();
         origin.dedup();
         let add_points = origin.iter().map(|&i| other.points()[i as usize]).collect();
-        let h = self.fork(step, &Edit { add_points, ..Edit::default() })?;
-        Ok((h, origin))
+        let c = self.fork_start(step, &Edit { add_points, ..Edit::default() })?;
+        Ok((c, origin))
     }
 }

@@ -336,8 +336,8 @@ impl WasmHistory {
         let h = self.polytope()?;
         let edit = make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)?;
         let before = crate::alloc::net();
-        let kind = Kind::Polytope(h.fork(step as usize, &edit).map_err(err)?);
-        Ok(WasmHistory { kind, retained: crate::alloc::net() - before, budget_error: None })
+        let c = h.fork_start(step as usize, &edit).map_err(err)?;
+        finish_within(c, before)
     }
 
     /// The hull of the union of version `step` of this history and version `other_step` of `other`.
@@ -348,9 +348,21 @@ impl WasmHistory {
         let h = self.polytope()?;
         let o = other.polytope()?.snapshot(other_step as usize).map_err(err)?;
         let before = crate::alloc::net();
-        let (u, _) = h.union_with(step as usize, &o).map_err(err)?;
-        Ok(WasmHistory { kind: Kind::Polytope(u), retained: crate::alloc::net() - before, budget_error: None })
+        let (c, _) = h.union_start(step as usize, &o).map_err(err)?;
+        finish_within(c, before)
     }
+}
+
+/// A fork's or a union's construction built to the end within what is left of WASM's address
+/// space: at the budget, the steps that fit, with the error for the caller.
+fn finish_within(mut c: Construction, before: i64) -> Result<WasmHistory, JsError> {
+    c.set_max_bytes(wasm_room());
+    let (h, budget_error) = match c.advance(usize::MAX) {
+        Ok(_) => (c.finish().map_err(err)?, None),
+        Err(e @ HullError::OverBudget { .. }) => (c.finish_here(), Some(e.to_string())),
+        Err(e) => return Err(err(e)),
+    };
+    Ok(WasmHistory { kind: Kind::Polytope(h), retained: crate::alloc::net() - before, budget_error })
 }
 
 fn degenerate_dim(d: &Degenerate) -> i32 {
@@ -575,7 +587,8 @@ impl WasmHistory {
         let h = self.polytope()?;
         let edit = make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)?;
         let before = crate::alloc::net();
-        let c = h.fork_start(step as usize, &edit).map_err(err)?;
+        let mut c = h.fork_start(step as usize, &edit).map_err(err)?;
+        c.set_max_bytes(wasm_room());
         Ok(WasmConstruction { c: Some(c), degenerate: None, before, sent: step as usize })
     }
 
