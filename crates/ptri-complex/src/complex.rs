@@ -166,6 +166,10 @@ fn rep_apply<T: Clone>(x: Vertex, l: &mut Vec<Entry<T>>, group: &mut [RepOp<T>],
 }
 
 impl<T: Clone + Send + Sync, B: Backend> Complex<T, B> {
+    /// The paper's `SIMPCOMP.dim`: the dimension of the simplices the complex holds (a 2-complex,
+    /// the specialisation the hull and the terrain use).
+    pub const DIM: usize = 2;
+
     /// The empty complex.
     #[must_use]
     pub fn empty() -> Self {
@@ -303,6 +307,21 @@ impl<T: Clone + Send + Sync, B: Backend> Complex<T, B> {
         out
     }
 
+    /// The paper's `grep` (Figure 3): given the dimension `d` of the simplex `s` (`d = s.dim()`),
+    /// the top-dimensional simplices of the complex, its triangles, that have `s` as a face: for
+    /// a vertex the triangles around it (rotated so it is the apex, in list order), for an edge
+    /// `(u, v)` the one or two triangles on it in either orientation, for a triangle itself if
+    /// present. [`find`](Self::find) is its specialisation to dimension `DIM - 1`, oriented.
+    ///
+    /// # Errors
+    /// [`ComplexError::WrongDimension`] if `d` is not `s`'s dimension.
+    pub fn grep(&self, d: usize, s: &Simplex) -> Result<Vec<Simplex>, ComplexError> {
+        if d != s.dim() {
+            return Err(ComplexError::WrongDimension { expected: s.dim(), found: d });
+        }
+        self.star(Self::DIM, s)
+    }
+
     /// The `d`-simplices of the complex that contain the simplex `s` (its *star* in dimension `d`).
     /// For a vertex `v`: the triangles around it (`d = 2`, rotated so `v` is the apex, in list
     /// order) or the edges out of it (`d = 1`, as `(v, w)`, each neighbour once). For an edge
@@ -312,7 +331,7 @@ impl<T: Clone + Send + Sync, B: Backend> Complex<T, B> {
     ///
     /// # Errors
     /// [`ComplexError::WrongDimension`] if `d > 2` or `d < s.dim()`.
-    pub fn grep(&self, d: usize, s: &Simplex) -> Result<Vec<Simplex>, ComplexError> {
+    pub fn star(&self, d: usize, s: &Simplex) -> Result<Vec<Simplex>, ComplexError> {
         if d > 2 || d < s.dim() {
             return Err(ComplexError::WrongDimension { expected: d.min(2), found: s.dim() });
         }
@@ -623,6 +642,31 @@ impl<T: Clone + Send + Sync, B: Backend> Complex<T, B> {
         let mut c = self.clone();
         c.update_mut(t, data)?;
         Ok(c)
+    }
+
+    /// The paper's `update` (Figure 3): a new complex in which triangle `t` carries `f` of its
+    /// data.
+    ///
+    /// # Errors
+    /// As [`update`](Self::update).
+    pub fn update_with(&self, t: &Simplex, f: impl FnOnce(&T) -> T) -> Result<Self, ComplexError> {
+        self.check_present(t)?;
+        let d = f(self.data(t).ok_or(ComplexError::NotFound(*t))?);
+        self.update(t, d)
+    }
+
+    /// The paper's `update` of every simplex, as its prose applies it: the same triangles, each
+    /// carrying `f` of its data (of any type). O(n log n); `self` is unchanged.
+    ///
+    /// # Errors
+    /// None for a complex built by this API (each oriented edge bounds one triangle); the error of
+    /// re-adding a triangle otherwise.
+    pub fn map_data<U: Clone + Send + Sync>(&self, f: impl Fn(&T) -> U) -> Result<Complex<U, B>, ComplexError> {
+        let mut out = Complex::<U, B>::empty();
+        for (t, d) in self.triangles_with_data() {
+            out.add_mut(&t, f(d))?;
+        }
+        Ok(out)
     }
 
     /// [`update`](Self::update) in place.

@@ -159,7 +159,26 @@ fn run_ops<B: Backend>(ops: Vec<(usize, Op)>) {
                 (r1, r2) => panic!("rem {t:?}: complex {:?} vs model {:?}", r1.map(|_| ()), r2.map(|_| ())),
             },
             Op::Update(t, d) => match (c.update(&tri(t), d), m.update(t, d)) {
-                (Ok(c2), Ok(m2)) => versions.push((c2, m2)),
+                (Ok(c2), Ok(m2)) => {
+                    // the paper's update, a function of the data: the same complex
+                    let c3 = c.update_with(&tri(t), |_| d).unwrap();
+                    assert_eq!(c3.triangles_with_data(), c2.triangles_with_data());
+                    assert_eq!(
+                        c.update_with(&tri(t), |x| x.wrapping_add(1)).unwrap().data(&tri(t)),
+                        c.data(&tri(t)).map(|x| x.wrapping_add(1)).as_ref()
+                    );
+                    // and of every triangle: each one's data mapped, the triangles the same, the
+                    // complex mapped from unchanged
+                    let before = c.triangles_with_data().into_iter().map(|(s, &x)| (s, x)).collect::<Vec<_>>();
+                    let mapped = c.map_data(|x| i64::from(*x) * 2).unwrap();
+                    let want: Vec<(Simplex, i64)> = before.iter().map(|&(s, x)| (s, i64::from(x) * 2)).collect();
+                    assert_eq!(
+                        mapped.triangles_with_data().into_iter().map(|(s, &x)| (s, x)).collect::<Vec<_>>(),
+                        want
+                    );
+                    assert_eq!(c.triangles_with_data().into_iter().map(|(s, &x)| (s, x)).collect::<Vec<_>>(), before);
+                    versions.push((c2, m2));
+                }
                 (Err(e1), Err(e2)) => assert_eq!(e1, e2),
                 (r1, r2) => panic!("update {t:?}: complex {:?} vs model {:?}", r1.map(|_| ()), r2.map(|_| ())),
             },
@@ -173,14 +192,18 @@ fn run_ops<B: Backend>(ops: Vec<(usize, Op)>) {
                 assert_eq!(got, want);
             }
             Op::GrepVertex(a, d) => {
-                assert_eq!(as_sets(c.grep(d, &Simplex::vertex(v(a))).unwrap()), grep_vertex_model(&m, a, d));
+                let s = Simplex::vertex(v(a));
+                assert_eq!(as_sets(c.star(d, &s).unwrap()), grep_vertex_model(&m, a, d));
+                // the paper's grep: the dimension of the simplex given, the triangles around it
+                assert_eq!(as_sets(c.grep(0, &s).unwrap()), grep_vertex_model(&m, a, 2));
+                assert!(c.grep(1, &s).is_err(), "grep's dimension is the given simplex's");
             }
             Op::GrepEdge(a, b, d) => {
                 if a == b {
                     continue;
                 }
                 let e = Simplex::edge(v(a), v(b)).unwrap();
-                let got = as_sets(c.grep(d, &e).unwrap());
+                let got = as_sets(c.star(d, &e).unwrap());
                 let fwd = m.edges.get(&(a, b)).map(|x| x.0);
                 let back = m.edges.get(&(b, a)).map(|x| x.0);
                 let want: BTreeSet<Vec<u32>> = if d == 1 {
@@ -189,7 +212,14 @@ fn run_ops<B: Backend>(ops: Vec<(usize, Op)>) {
                     fwd.map(|z| vec![a, b, z]).into_iter().chain(back.map(|z| vec![b, a, z])).collect()
                 };
                 assert_eq!(got, want);
-                assert!(c.grep(0, &e).is_err(), "grep below the simplex's dimension is an error");
+                assert!(c.star(0, &e).is_err(), "a star below the simplex's dimension is an error");
+                // the paper's grep of an edge: the triangles on it, either way round
+                let tris: BTreeSet<Vec<u32>> =
+                    fwd.map(|z| vec![a, b, z]).into_iter().chain(back.map(|z| vec![b, a, z])).collect();
+                assert_eq!(as_sets(c.grep(1, &e).unwrap()), tris);
+                // and find, its specialisation to dimension DIM - 1, the oriented one
+                assert_eq!(c.find(&e).unwrap().map(|(t, _)| t), fwd.map(|z| tri([a, b, z])));
+                assert_eq!(Complex::<i32, B>::DIM, 2);
             }
             Op::Replace(rem, add) => {
                 let mut m2 = Ok(m.clone());

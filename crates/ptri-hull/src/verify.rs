@@ -133,7 +133,7 @@ pub fn check_surface<B: Backend>(c: &HullComplex<B>, pts: &[Point], cen: &Point)
     }
     let at = |i: u32| &pts[i as usize];
     for v in c.vertices() {
-        let star = c.grep(2, &ptri_complex::Simplex::vertex(v)).map_err(|e| e.to_string())?;
+        let star = c.grep(0, &ptri_complex::Simplex::vertex(v)).map_err(|e| e.to_string())?;
         // the link is one cycle: follow third -> second around v
         let first = star[0].vertices()[1];
         let mut w = first;
@@ -218,7 +218,7 @@ fn exit_face<B: Backend>(
 #[must_use]
 pub fn is_extreme<B: Backend>(c: &HullComplex<B>, pts: &[Point], v: Vertex) -> bool {
     let at = |i: Vertex| &pts[i.id() as usize];
-    let Ok(star) = c.grep(2, &ptri_complex::Simplex::vertex(v)) else {
+    let Ok(star) = c.grep(0, &ptri_complex::Simplex::vertex(v)) else {
         return false;
     };
     let nbrs: Vec<Vertex> = star.iter().map(|s| s.vertices()[1]).collect();
