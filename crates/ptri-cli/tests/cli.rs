@@ -321,3 +321,41 @@ fn closed_and_outward(tris: &[[[f32; 3]; 3]]) {
     }
     assert!(volume > 0.0, "faces turned inward (signed volume {volume})");
 }
+
+/// `ptri experiments` writes its figures and report; Figures 7-8 draw a 1,000-point version of a
+/// DEM, one polygon per triangle of that version.
+#[test]
+fn experiments_write_the_figures_and_draw_a_thousand_point_tin() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../ptri-terrain/tests/data");
+    let dir = std::env::temp_dir().join(format!("ptri-exp-{}", std::process::id()));
+    let md = dir.join("report.md");
+    let out = dir.join("figs");
+    let o = ptri(
+        &[
+            "experiments",
+            "--out",
+            out.to_str().unwrap(),
+            "--markdown",
+            md.to_str().unwrap(),
+            "--max-n",
+            "1024",
+            "--data",
+            data,
+        ],
+        None,
+    );
+    assert!(o.status.success(), "{}", err(&o));
+    let report = std::fs::read_to_string(&md).unwrap();
+    for f in ["fig4.svg", "fig5.svg", "fig6.svg", "fig7.svg", "fig9.svg"] {
+        assert!(out.join(f).exists(), "{f} missing");
+        assert!(report.contains(&format!("figs/{f}")), "the report does not show {f}");
+    }
+    let svg = std::fs::read_to_string(out.join("fig7.svg")).unwrap();
+    let title = svg.lines().find(|l| l.starts_with("<title>")).unwrap();
+    assert!(title.contains("jacksboro.asc: 1000 points"), "{title}");
+    let triangles: usize = title.split(" points, ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    assert_eq!(svg.matches("<polygon").count(), triangles);
+    // a triangulation of the rectangle with 1,000 points: T = 2n - b - 2, so between n and 2n
+    assert!(triangles > 1000 && triangles < 2000, "{triangles} triangles");
+    let _ = std::fs::remove_dir_all(&dir);
+}
