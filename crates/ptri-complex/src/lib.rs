@@ -24,6 +24,7 @@ mod complex;
 pub mod counters;
 mod error;
 pub mod lean;
+pub mod ncomplex;
 pub mod pow2;
 mod simplex;
 mod vertex;
