@@ -283,6 +283,25 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
              reproducible, times drift from run to run.\n",
             a.out, a.max_n, a.seed
         );
+        let cpu = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|t| {
+                t.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .and_then(|l| l.split(':').nth(1))
+                    .map(|x| x.trim().to_string())
+            })
+            .unwrap_or_else(|| "an unknown CPU".into());
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        let _ = writeln!(
+            m,
+            "Machine: {cores} cores of {cpu}, {} ({}), the release build with the lean engine's allocator set \
+             up in code (`ptri-cli/src/alloc.rs`). Figure 4 plots, as the paper's does, the OnSphere and InBall \
+             distributions; Figure 5 all five; the distributions follow the paper's definitions \
+             (`ptri_hull::dist`).\n",
+            std::env::consts::OS,
+            std::env::consts::ARCH
+        );
         let _ = writeln!(
             m,
             "Floating-point operations are counted as 32 per `orient3d` plane-side test and 14 per 2D tie-break test (see `ptri_hull::kernel`); key comparisons are red-black tree nodes plus association-list entries visited (the reference engine on `--backend rbtree`, the paper's dictionary), with the random light source (the paper's rule) for every figure.\n"
