@@ -345,15 +345,15 @@ export function startHull(pts, options = {}) {
 const HISTORY = new Set(['full', 'none']);
 
 /**
- * A built history, or the RangeError of one stopped by WebAssembly's memory: its `history` is the
- * steps that fit.
+ * A built history (or terrain), or the RangeError of a build stopped by its memory budget: its
+ * `history` (or `terrain`) is what fit.
  */
-function withBudget(inner) {
+function withBudget(inner, Wrap = History, key = 'history') {
   const msg = inner.budgetError;
-  const h = new History(inner);
+  const h = new Wrap(inner);
   if (msg) {
     const e = new RangeError(`ptri: ${msg}`);
-    e.history = h;
+    e[key] = h;
     throw e;
   }
   return h;
@@ -406,15 +406,7 @@ function terrainArgs(heights, width, height, options) {
  * the History of the steps that fit. The module and every other history stay usable.
  */
 export function buildHull(pts, options = {}) {
-  const inner = wasm.wasmBuildHull(...hullArgs(pts, options));
-  const msg = inner.budgetError;
-  const h = new History(inner);
-  if (msg) {
-    const e = new RangeError(`ptri: ${msg}`);
-    e.history = h;
-    throw e;
-  }
-  return h;
+  return withBudget(wasm.wasmBuildHull(...hullArgs(pts, options)));
 }
 
 /** The union of two snapshots' point sets, as a new history built from `a`'s version `stepA`. */
@@ -490,15 +482,7 @@ export class TerrainHistory {
  * TerrainHistory of the versions that fit. The module and every other history stay usable.
  */
 export function buildTerrain(heights, width, height, options = {}) {
-  const inner = wasm.wasmBuildTerrain(...terrainArgs(heights, width, height, options));
-  const msg = inner.budgetError;
-  const t = new TerrainHistory(inner);
-  if (msg) {
-    const e = new RangeError(`ptri: ${msg}`);
-    e.terrain = t;
-    throw e;
-  }
-  return t;
+  return withBudget(wasm.wasmBuildTerrain(...terrainArgs(heights, width, height, options)), TerrainHistory, 'terrain');
 }
 
 /** A terrain build in progress: advance it some insertions at a time, then finish it. */

@@ -137,12 +137,9 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
             let build = || {
                 let mut b = TerrainBuild::new(Arc::clone(&grid), limits);
                 b.set_max_bytes(a.max_bytes);
-                loop {
-                    match b.advance(usize::MAX) {
-                        Ok(true) => {}
-                        Ok(false) => return Ok(b.finish()),
-                        Err(e) => return Err(e),
-                    }
+                match b.run() {
+                    (t, None) => Ok(t),
+                    (_, Some(e)) => Err(e),
                 }
             };
             let (t, held) = crate::alloc::retained(a.stats, build);

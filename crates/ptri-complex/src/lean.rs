@@ -377,6 +377,15 @@ impl NodePool {
         ones(self.pool.get(x)) + 1
     }
 
+    /// Node `x`'s words, copied (room for one more child), and how many there are.
+    #[inline]
+    fn words(&self, x: u32) -> ([u32; SLOTS as usize + 1], usize) {
+        let mut w = [0u32; SLOTS as usize + 1];
+        let n = self.size(x) as usize;
+        w[..n].copy_from_slice(self.pool.slice(x, n as u32));
+        (w, n)
+    }
+
     /// A node holding `words` (`[bitmap, children...]`).
     fn make(&mut self, words: &[u32]) -> u32 {
         let n = words.len() as u32;
@@ -399,9 +408,7 @@ impl NodePool {
     /// Node `x` with the slot for digit `bit` (absent) added, holding `child`: a new node; the
     /// old one is released.
     fn with_child(&mut self, x: u32, bit: u32, child: u32) -> u32 {
-        let mut w = [0u32; SLOTS as usize + 1];
-        let n = self.size(x) as usize;
-        w[..n].copy_from_slice(self.pool.slice(x, n as u32));
+        let (mut w, n) = self.words(x);
         let rank = rank(w[0], bit) as usize + 1;
         w.copy_within(rank..n, rank + 1);
         w[rank] = child;
@@ -412,9 +419,7 @@ impl NodePool {
 
     /// Node `x` without the slot for digit `bit` (present): a new node; the old one released.
     fn without_child(&mut self, x: u32, bit: u32) -> u32 {
-        let mut w = [0u32; SLOTS as usize + 1];
-        let n = self.size(x) as usize;
-        w[..n].copy_from_slice(self.pool.slice(x, n as u32));
+        let (mut w, n) = self.words(x);
         let rank = rank(w[0], bit) as usize + 1;
         w.copy_within(rank + 1..n, rank);
         w[0] &= !bit;
@@ -427,9 +432,7 @@ impl NodePool {
         if x >= self.frozen {
             return x;
         }
-        let mut w = [0u32; SLOTS as usize + 1];
-        let n = self.size(x) as usize;
-        w[..n].copy_from_slice(self.pool.slice(x, n as u32));
+        let (w, n) = self.words(x);
         self.make(&w[..n])
     }
 

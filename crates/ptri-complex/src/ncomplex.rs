@@ -49,12 +49,10 @@ pub trait SimpComp: Clone + Sized {
     /// The paper's `grep`: the top simplices having the simplex with vertices `s` (of any
     /// dimension up to `DIM`) as a face.
     fn grep(&self, s: &[Vertex]) -> Vec<Vec<Vertex>> {
-        let Some(&a) = s.first() else { return Vec::new() };
-        self.simplices()
-            .into_iter()
-            .map(|(t, _)| t)
-            .filter(|t| t.contains(&a) && s.iter().all(|v| t.contains(v)))
-            .collect()
+        if s.is_empty() {
+            return Vec::new();
+        }
+        self.simplices().into_iter().map(|(t, _)| t).filter(|t| s.iter().all(|v| t.contains(v))).collect()
     }
     /// The paper's `update`: `s` carrying `f` of its data.
     ///

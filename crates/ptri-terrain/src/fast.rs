@@ -36,6 +36,9 @@ struct Sum {
     peak: f64,
 }
 
+/// 2^-90: below this fraction of its peak a pair-of-doubles sum may have lost digits.
+const FADED: f64 = 1.0 / (1u128 << 90) as f64;
+
 impl Sum {
     fn add(&mut self, x: f64) {
         let s = self.hi + x;
@@ -52,7 +55,7 @@ impl Sum {
     /// Whether the value may have lost digits to the pair's precision (it is below 2^-90 of the
     /// largest magnitude it held): then the caller sums the terms again.
     fn faded(&self) -> bool {
-        self.peak > 0.0 && self.value().abs() < self.peak * f64::powi(2.0, -90)
+        self.peak > 0.0 && self.value().abs() < self.peak * FADED
     }
     fn value(self) -> f64 {
         self.hi + self.lo
@@ -456,10 +459,8 @@ impl Terrain {
     /// Greedy insertion on `grid` until `limits`; every version kept.
     #[must_use]
     pub fn build(grid: Arc<Grid>, limits: Limits) -> Terrain {
-        let mut b = TerrainBuild::new(grid, limits);
         // no budget: nothing stops the build but its limits
-        while let Ok(true) = b.advance(usize::MAX) {}
-        b.finish()
+        TerrainBuild::new(grid, limits).run().0
     }
 
     /// The number of versions.
@@ -630,18 +631,7 @@ impl Terrain {
         store.for_each_run(&ver, &mut |x, r| runs[ids.sample(x) as usize] = r);
         let points = self.base + k;
         let more = k + 1 == self.versions.len() || limits_allow(&w, points, ver.triangles(), limits);
-        let rec = Recorder {
-            store,
-            ver,
-            versions: self.versions[..=k].to_vec(),
-            ids,
-            runs,
-            scratch: ReplaceScratch::default(),
-            held: Arc::default(),
-        };
-        rec.publish();
-        rec.held.start.store(rec.bytes(), std::sync::atomic::Ordering::Relaxed);
-        rec.held.start_versions.store(rec.versions.len() as u64, std::sync::atomic::Ordering::Relaxed);
+        let rec = Recorder::new(store, ver, self.versions[..=k].to_vec(), ids, runs);
         let held = Arc::clone(&rec.held);
         TerrainBuild {
             ids,
@@ -762,6 +752,18 @@ struct Held {
 }
 
 impl Recorder {
+    /// A recorder going on from `ver` (the last of `versions`), its table of runs `runs`, with
+    /// what it holds now published as the build's start.
+    fn new(store: Store, ver: Version, versions: Vec<Version>, ids: Ids, runs: Vec<u32>) -> Recorder {
+        use std::sync::atomic::Ordering::Relaxed;
+        let rec =
+            Recorder { store, ver, versions, ids, runs, scratch: ReplaceScratch::default(), held: Arc::default() };
+        rec.publish();
+        rec.held.start.store(rec.bytes(), Relaxed);
+        rec.held.start_versions.store(rec.versions.len() as u64, Relaxed);
+        rec
+    }
+
     fn bytes(&self) -> u64 {
         (self.store.bytes() + self.versions.capacity() * std::mem::size_of::<Version>() + self.runs.capacity() * 4)
             as u64
@@ -917,18 +919,8 @@ impl TerrainBuild {
         let geo = Arc::new(Geo::for_build(grid));
         let limits = Limits { max_error: pow2_scale(limits.max_error, geo.k), ..limits };
         let ids = Ids::of(&geo);
-        let rec = Recorder {
-            store: Store::without_data(),
-            ver: Version::empty(),
-            versions: Vec::new(),
-            ids,
-            runs: vec![NIL; geo.grid.heights.len()],
-            scratch: ReplaceScratch::default(),
-            held: Arc::default(),
-        };
-        rec.publish();
-        rec.held.start.store(rec.bytes(), std::sync::atomic::Ordering::Relaxed);
-        rec.held.start_versions.store(rec.versions.len() as u64, std::sync::atomic::Ordering::Relaxed);
+        let rec =
+            Recorder::new(Store::without_data(), Version::empty(), Vec::new(), ids, vec![NIL; geo.grid.heights.len()]);
         let held = Arc::clone(&rec.held);
         let mut b = TerrainBuild {
             ids,
@@ -1056,6 +1048,14 @@ impl TerrainBuild {
             self.snapshot();
         }
         Ok(self.more)
+    }
+
+    /// Every insertion to the end, or to the memory budget: the terrain of every version made, and
+    /// the budget's error if that is where it stopped.
+    #[must_use]
+    pub fn run(mut self) -> (Terrain, Option<OverBudget>) {
+        let stopped = self.advance(usize::MAX).err();
+        (self.finish(), stopped)
     }
 
     /// Sets the memory budget: [`advance`](Self::advance) stops with [`OverBudget`] once the

@@ -84,19 +84,12 @@ pub fn build_hull(xyz: &[f64], seed: f64, history: &str, light: &str, max_bytes:
     let budget = budget_of(max_bytes)?;
     let n = pts.len();
     let before = crate::alloc::net();
-    let (kind, budget_error) = match start_build(pts, &opts).map_err(err)? {
-        Started::Construction(mut c) => {
-            c.set_max_bytes(budget);
-            match c.advance(usize::MAX) {
-                Ok(_) => (Kind::Polytope(c.finish().map_err(err)?), None),
-                // the steps that fit, kept: the error goes to the caller with them
-                Err(e @ HullError::OverBudget { .. }) => (Kind::Polytope(c.finish_here()), Some(e.to_string())),
-                Err(e) => return Err(err(e)),
-            }
+    match start_build(pts, &opts).map_err(err)? {
+        Started::Construction(c) => finish_within(*c, before, budget),
+        Started::Degenerate(d) => {
+            Ok(WasmHistory { kind: Kind::Degenerate(d, n), retained: crate::alloc::net() - before, budget_error: None })
         }
-        Started::Degenerate(d) => (Kind::Degenerate(d, n), None),
-    };
-    Ok(WasmHistory { kind, retained: crate::alloc::net() - before, budget_error })
+    }
 }
 
 fn flat3(v: &[[u32; 3]]) -> Vec<u32> {
@@ -337,7 +330,7 @@ impl WasmHistory {
         let edit = make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)?;
         let before = crate::alloc::net();
         let c = h.fork_start(step as usize, &edit).map_err(err)?;
-        finish_within(c, before)
+        finish_within(c, before, wasm_room())
     }
 
     /// The hull of the union of version `step` of this history and version `other_step` of `other`.
@@ -349,14 +342,15 @@ impl WasmHistory {
         let o = other.polytope()?.snapshot(other_step as usize).map_err(err)?;
         let before = crate::alloc::net();
         let (c, _) = h.union_start(step as usize, &o).map_err(err)?;
-        finish_within(c, before)
+        finish_within(c, before, wasm_room())
     }
 }
 
-/// A fork's or a union's construction built to the end within what is left of WASM's address
-/// space: at the budget, the steps that fit, with the error for the caller.
-fn finish_within(mut c: Construction, before: i64) -> Result<WasmHistory, JsError> {
-    c.set_max_bytes(wasm_room());
+/// A construction (a build's, a fork's, a union's) built to the end within `budget` bytes: at
+/// the budget, the steps that fit, with the error for the caller. `before`: the allocator's count
+/// before the build, for the bytes it retained.
+fn finish_within(mut c: Construction, before: i64, budget: Option<u64>) -> Result<WasmHistory, JsError> {
+    c.set_max_bytes(budget);
     let (h, budget_error) = match c.advance(usize::MAX) {
         Ok(_) => (c.finish().map_err(err)?, None),
         Err(e @ HullError::OverBudget { .. }) => (c.finish_here(), Some(e.to_string())),

@@ -79,15 +79,9 @@ pub fn build_terrain(
     let budget = crate::hull::budget_of(max_bytes)?;
     let mut b = TerrainBuild::new(Arc::new(grid), limits);
     b.set_max_bytes(budget);
-    let budget_error = loop {
-        match b.advance(usize::MAX) {
-            Ok(true) => {}
-            Ok(false) => break None,
-            // the versions that fit, kept: the error goes to the caller with them
-            Err(e) => break Some(e.to_string()),
-        }
-    };
-    Ok(WasmTerrain { t: b.finish(), budget_error })
+    // at the budget, the versions that fit are kept: the error goes to the caller with them
+    let (t, stopped) = b.run();
+    Ok(WasmTerrain { t, budget_error: stopped.map(|e| e.to_string()) })
 }
 
 /// A terrain build in progress (advanced a chunk of insertions at a time, for progress reports).
