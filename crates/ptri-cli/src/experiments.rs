@@ -3,7 +3,8 @@
 //! - Figure 4: key comparisons and floating-point operations against n (OnSphere, InBall).
 //! - Figure 5: both counts for the five distributions at the largest n.
 //! - Figure 6: build time against n for ptri (persistent trie, with and without history), the
-//!   ephemeral baseline, and qconvex.
+//!   ephemeral baseline, and qconvex; and by the paper's own method, a reference build's trace of
+//!   complex operations replayed alone on each dictionary (`ptri_hull::trace`), against qconvex.
 
 use crate::bench::qconvex_ms;
 use crate::{UserError, build_named};
@@ -227,6 +228,21 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
     std::fs::write(out.join("fig6.svg"), chart("Figure 6: build time against n", "n (points)", "ms", &fig6, true))
         .map_err(io)?;
 
+    // Figure 6, the paper's method: a build's trace of complex operations replayed alone
+    let (csv6t, fig6t) = trace_replays(&ns, a.seed)?;
+    std::fs::write(out.join("fig6_trace.csv"), &csv6t).map_err(io)?;
+    std::fs::write(
+        out.join("fig6_trace.svg"),
+        chart(
+            "Figure 6 (the paper's method): complex operations replayed, against qconvex",
+            "n (points)",
+            "ms",
+            &fig6t,
+            true,
+        ),
+    )
+    .map_err(io)?;
+
     // Figure 9: terrain, key comparisons and flops against mesh size, on the real DEMs
     let mut csv9 = String::from("dem,points,triangles,max_error,rmse,key_comparisons,flops,fast_flops\n");
     let mut fig9: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
@@ -349,6 +365,23 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
         m += &table(&csv6);
         let _ = writeln!(
             m,
+            "\n## Figure 6, the paper's method: the complex's operations alone, against qconvex\n\n\
+             The paper timed its complex by a trace: it \"instrumented [its] code to dump out traces of all the \
+             operations on the simplicial complex\", replayed them in C on balanced trees and linked lists, and \
+             set that time beside Minnesota Quickhull's whole time on OnSphere. Here `ptri_hull::trace` records \
+             the same trace from a reference build on the red-black tree (per step: every edge lookup of the \
+             lit-face search, in order, then the one replacement of the lit faces by the tent; a replay on the \
+             red-black tree makes exactly the build's key comparisons, `cargo test -p ptri-hull --test trace`), \
+             and replays it alone on the paper's persistent red-black tree, on the trie (the default backend of \
+             `Complex`), on the ephemeral map, and on the fast engine's lean store; `full` keeps every version \
+             to the end (each change copies the path a kept version shares), the others drop each version once \
+             the next is made. qconvex (`Qt`, its own CPU time for the hull) runs on the same points in the \
+             same run. Best of 3 replays.\n\n![Figure 6, trace]({rel}/fig6_trace.svg)\n"
+        );
+        m += &table(&csv6t);
+        let _ = writeln!(m, "\n{}", trace_verdict(&csv6t));
+        let _ = writeln!(
+            m,
             "\n## Figure 9: terrain (greedy insertion), key comparisons and flops against mesh size\n\n\
              On the real DEMs of `shared/data`, built to max error 0.5 (at most 300,000 points); flops: 14 per \
              `orient2d`, 48 per `incircle`, 10 per sample interpolated by scan conversion. The counts are \
@@ -373,6 +406,116 @@ pub fn run(a: &ExperimentArgs) -> Result<(), UserError> {
         std::fs::write(md_path, m).map_err(io)?;
     }
     Ok(())
+}
+
+/// Figure 6 by the paper's method, on OnSphere: per n, the trace of a reference build on the
+/// red-black tree, replayed on each dictionary (best of 3), and qconvex on the same points.
+#[allow(clippy::type_complexity)]
+fn trace_replays(ns: &[usize], seed: u64) -> Result<(String, Vec<(String, Vec<(f64, f64)>)>), UserError> {
+    use ptri_complex::backend::{Ephemeral, RbTree, Trie};
+    use ptri_hull::trace::Trace;
+    let internal = |e: ptri_hull::HullError| UserError(format!("figure 6 (trace): {e}"));
+    let mut csv = String::from(
+        "n,finds,replaces,rbtree_ms,rbtree_full_ms,trie_ms,trie_full_ms,ephemeral_ms,lean_ms,lean_full_ms,qconvex_ms,rbtree_full_over_qconvex\n",
+    );
+    let names = [
+        "persistent red-black tree, full history",
+        "persistent red-black tree",
+        "trie (Complex's default), full history",
+        "ephemeral map",
+        "lean store (the fast engine's), full history",
+        "qconvex Qt (whole hull)",
+    ];
+    let mut series: Vec<Vec<(f64, f64)>> = vec![Vec::new(); names.len()];
+    for &n in ns {
+        eprintln!("figure 6 (trace): OnSphere n = {n}");
+        let pts = Distribution::OnSphere.points(n, seed);
+        let opts = BuildOptions { seed, retention: Retention::None, ..BuildOptions::default() };
+        let h = match ptri_hull::reference::build::<RbTree>(pts.clone(), &opts).map_err(internal)? {
+            ptri_hull::reference::Hull::Polytope(h) => h,
+            ptri_hull::reference::Hull::Degenerate(_) => return Err(UserError("figure 6 (trace): degenerate".into())),
+        };
+        let trace = Trace::of(&h).map_err(internal)?;
+        drop(h);
+        let (finds, replaces) = trace.ops();
+        let best = |f: &dyn Fn() -> Result<u64, UserError>| -> Result<f64, UserError> {
+            let mut best = f64::INFINITY;
+            for _ in 0..3 {
+                let t = std::time::Instant::now();
+                let faces = f()?;
+                best = best.min(t.elapsed().as_secs_f64() * 1e3);
+                if faces != 2 * n as u64 - 4 {
+                    return Err(UserError(format!("figure 6 (trace): a replay ended with {faces} faces")));
+                }
+            }
+            Ok(best)
+        };
+        let row = [
+            best(&|| Ok(trace.replay::<RbTree>(false).map_err(internal)?.1.faces))?,
+            best(&|| Ok(trace.replay::<RbTree>(true).map_err(internal)?.1.faces))?,
+            best(&|| Ok(trace.replay::<Trie>(false).map_err(internal)?.1.faces))?,
+            best(&|| Ok(trace.replay::<Trie>(true).map_err(internal)?.1.faces))?,
+            best(&|| Ok(trace.replay::<Ephemeral>(false).map_err(internal)?.1.faces))?,
+            best(&|| Ok(trace.replay_lean(false).2.faces))?,
+            best(&|| Ok(trace.replay_lean(true).2.faces))?,
+            qconvex_ms(&pts).unwrap_or(f64::NAN),
+        ];
+        let _ = writeln!(
+            csv,
+            "{n},{finds},{replaces},{:.2},{:.2},{:.2},{:.2},{:.2},{:.2},{:.2},{:.2},{:.2}",
+            row[0],
+            row[1],
+            row[2],
+            row[3],
+            row[4],
+            row[5],
+            row[6],
+            row[7],
+            row[1] / row[7]
+        );
+        for (k, v) in [row[1], row[0], row[3], row[4], row[6], row[7]].iter().enumerate() {
+            if v.is_finite() {
+                series[k].push((n as f64, *v));
+            }
+        }
+    }
+    Ok((csv, names.iter().map(|s| s.to_string()).zip(series).collect()))
+}
+
+/// What Figure 6's trace table says about the paper's conclusion (the complex's operations at
+/// most half of Quickhull's time, so "less than a 50% overhead").
+fn trace_verdict(csv: &str) -> String {
+    let rows: Vec<Vec<f64>> =
+        csv.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect()).collect();
+    let Some(last) = rows.last() else { return String::new() };
+    let ratio = |i: usize| last[i] / last[10];
+    let worst = rows.iter().map(|r| r[4] / r[10]).filter(|x| x.is_finite()).fold(0.0f64, f64::max);
+    if !last[10].is_finite() {
+        return "qconvex was not found on this machine, so the comparison is not made (install `qhull-bin`).".into();
+    }
+    format!(
+        "The paper's finding: the complex's operations cost at most half of Quickhull's whole time, so a persistent \
+         dictionary in Quickhull would add less than 50%. Ours at n = {}: the persistent red-black tree takes \
+         {:.2}× qconvex's time keeping every version ({:.2}× keeping only the newest), the trie {:.2}× ({:.2}×), \
+         the ephemeral map {:.2}×, the lean store {:.2}× ({:.2}×); the red-black tree with every version kept is at \
+         most {:.2}× qconvex over all n. {}",
+        last[0],
+        ratio(4),
+        ratio(3),
+        ratio(6),
+        ratio(5),
+        ratio(7),
+        ratio(9),
+        ratio(8),
+        worst,
+        if worst <= 0.5 {
+            "The paper's conclusion holds here: under 50%."
+        } else if ratio(9) <= 0.5 {
+            "On the paper's dictionary the conclusion does not hold here (over 50%); with the lean store, the one the default engine uses, it does."
+        } else {
+            "The conclusion does not hold here: over 50%."
+        }
+    )
 }
 
 /// A TIN drawn from above: its triangles, north up, shaded by mean height, edges in white.

@@ -346,10 +346,18 @@ fn experiments_write_the_figures_and_draw_a_thousand_point_tin() {
     );
     assert!(o.status.success(), "{}", err(&o));
     let report = std::fs::read_to_string(&md).unwrap();
-    for f in ["fig4.svg", "fig5.svg", "fig6.svg", "fig7.svg", "fig9.svg"] {
+    for f in ["fig4.svg", "fig5.svg", "fig6.svg", "fig6_trace.svg", "fig7.svg", "fig9.svg"] {
         assert!(out.join(f).exists(), "{f} missing");
         assert!(report.contains(&format!("figs/{f}")), "the report does not show {f}");
     }
+    // Figure 6 by the paper's method: every replay ends at the hull (the run checks the face
+    // count), and the table has a row with the trace's size
+    let trace = std::fs::read_to_string(out.join("fig6_trace.csv")).unwrap();
+    let row: Vec<&str> = trace.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(row[0], "1024");
+    assert!(row[1].parse::<u64>().unwrap() > 2 * 1020, "{trace}");
+    assert_eq!(row[2], "1020", "one replacement per step: {trace}");
+    assert!(report.contains("The paper's finding: the complex's operations"), "{report}");
     let svg = std::fs::read_to_string(out.join("fig7.svg")).unwrap();
     let title = svg.lines().find(|l| l.starts_with("<title>")).unwrap();
     assert!(title.contains("jacksboro.asc: 1000 points"), "{title}");

@@ -36,6 +36,7 @@ mod history;
 pub mod input;
 pub mod kernel;
 pub mod reference;
+pub mod trace;
 pub mod verify;
 
 pub use build::{Degenerate, FaceData, HullComplex, MAX_SPAN, StepRecord, WorkCounts};

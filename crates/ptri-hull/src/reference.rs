@@ -1025,7 +1025,7 @@ impl<B: Backend> History<B> {
         Ok(map_record(&r, &self.inner.frame.perm))
     }
 
-    fn internal_record(&self, step: usize) -> Result<Arc<StepRecord>, HullError> {
+    pub(crate) fn internal_record(&self, step: usize) -> Result<Arc<StepRecord>, HullError> {
         self.check(step)?;
         if step == 0 {
             return Err(HullError::StepOutOfRange { step, len: self.len() });
