@@ -4,6 +4,7 @@
 
 mod alloc;
 mod bench;
+mod delaunay;
 mod experiments;
 use ptri_hull::input;
 mod terrain;
@@ -42,12 +43,17 @@ enum Cmd {
     Experiments(experiments::ExperimentArgs),
     /// Approximate a DEM by a Delaunay TIN (greedy insertion), every resolution a version.
     Terrain(terrain::TerrainArgs),
+    /// The Delaunay triangulation of 2D points (the lower hull of their lifting), every insertion
+    /// a version.
+    Delaunay(delaunay::DelaunayArgs),
 }
 
 #[derive(Subcommand)]
 enum BenchCmd {
     /// Hull build times per backend, with and without history, against qconvex.
     Hull(bench::BenchHullArgs),
+    /// Delaunay build times, with and without history, against spade.
+    Delaunay(delaunay::BenchDelaunayArgs),
 }
 
 #[derive(Args, Clone)]
@@ -138,6 +144,8 @@ fn main() -> ExitCode {
         Cmd::Bench { what: BenchCmd::Hull(a) } => bench::bench_hull(&a),
         Cmd::Experiments(a) => experiments::run(&a),
         Cmd::Terrain(a) => terrain::run(&a),
+        Cmd::Delaunay(a) => delaunay::run(&a),
+        Cmd::Bench { what: BenchCmd::Delaunay(a) } => delaunay::bench(&a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

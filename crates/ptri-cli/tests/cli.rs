@@ -367,3 +367,84 @@ fn experiments_write_the_figures_and_draw_a_thousand_point_tin() {
     assert!(triangles > 1000 && triangles < 2000, "{triangles} triangles");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn delaunay_is_verified_exactly_on_the_four_families() {
+    for fam in ["uniform", "gaussian", "grid", "degenerate"] {
+        let o = ptri(&["delaunay", "--dist", fam, "-n", "5000", "--verify", "--stats"], None);
+        assert!(o.status.success(), "{fam}: {}", err(&o));
+        let (n, t) = triangles(&text(&o));
+        assert_eq!(n, t.len());
+        let stats: serde_json::Value = serde_json::from_str(err(&o).trim()).unwrap();
+        assert_eq!(stats["triangles"].as_u64().unwrap() as usize, n, "{fam}");
+        // Euler on a triangulated convex polygon: T = 2V - h - 2
+        let v = t.iter().flatten().collect::<BTreeSet<_>>().len();
+        let h = stats["hull_vertices"].as_u64().unwrap() as usize;
+        assert_eq!(n, 2 * v - h - 2, "{fam}");
+    }
+}
+
+#[test]
+fn delaunay_reads_files_writes_past_versions_and_names_bad_input() {
+    let square = "2\n5\n0 0\n1 0\n1 1\n0 1\n0.5 0.25\n";
+    let o = ptri(&["delaunay", "--input", "-", "--format", "json", "--verify"], Some(square));
+    assert!(o.status.success(), "{}", err(&o));
+    let j: serde_json::Value = serde_json::from_str(text(&o).trim()).unwrap();
+    assert_eq!(j["versions"], 3);
+    assert_eq!(j["triangles"].as_array().unwrap().len(), 4);
+    assert_eq!(j["hull"].as_array().unwrap().len(), 4);
+    let o = ptri(&["delaunay", "--input", "-", "--step", "0", "--verify"], Some(square));
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(triangles(&text(&o)).0, 1, "version 0 is the first triangle");
+    // a line: no triangle, dimension 1
+    let o = ptri(&["delaunay", "--input", "-", "--format", "json"], Some("0 0\n1 1\n3 3\n2 2\n"));
+    assert!(o.status.success(), "{}", err(&o));
+    let j: serde_json::Value = serde_json::from_str(text(&o).trim()).unwrap();
+    assert_eq!(j["dimension"], 1);
+    assert_eq!(j["vertices"], serde_json::json!([0, 1, 3, 2]));
+    for (input, want) in [
+        ("0 0\n1 x\n", "line 2: 'x' is not a number"),
+        ("0 0\n1 2 3\n", "line 2: 3 numbers, expected 2"),
+        ("0 0\nnan 1\n", "line 2: 'nan' is not finite"),
+        ("2\n3\n0 0\n1 1\n", "the header says 3 points, the file has 2"),
+        ("3\n1\n0 0\n", "dimension 3, expected 2"),
+    ] {
+        let o = ptri(&["delaunay", "--input", "-"], Some(input));
+        assert_eq!(o.status.code(), Some(2), "{input}");
+        assert!(err(&o).contains(want), "{input}: {}", err(&o));
+    }
+    let o = ptri(&["delaunay", "--input", "-", "--step", "9"], Some(square));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("step 9"), "{}", err(&o));
+}
+
+#[test]
+fn delaunay_in_general_position_is_spades_triangulation() {
+    use ptri_hull::delaunay::{Built, Family, build};
+    use spade::{DelaunayTriangulation, Point2, Triangulation};
+    for fam in [Family::Uniform, Family::Gaussian] {
+        let pts = fam.points(20_000, 11);
+        let Built::Planar(d) = build(pts.clone(), ptri_hull::Retention::None).unwrap() else { panic!() };
+        let ours: BTreeSet<[u32; 3]> = d.last().triangles().into_iter().collect();
+        let s: DelaunayTriangulation<Point2<f64>> =
+            DelaunayTriangulation::bulk_load(pts.iter().map(|p| Point2::new(p[0], p[1])).collect()).unwrap();
+        // spade's bulk load numbers its vertices its own way: back to input indices by position
+        let index: std::collections::HashMap<(u64, u64), u32> =
+            pts.iter().enumerate().map(|(i, p)| ((p[0].to_bits(), p[1].to_bits()), i as u32)).collect();
+        let theirs: BTreeSet<[u32; 3]> = s
+            .inner_faces()
+            .map(|f| {
+                let v = f.vertices().map(|v| {
+                    let p = v.position();
+                    index[&(p.x.to_bits(), p.y.to_bits())]
+                });
+                // smallest first, keeping the counter-clockwise order
+                let k = (0..3).min_by_key(|&k| v[k]).unwrap();
+                [v[k], v[(k + 1) % 3], v[(k + 2) % 3]]
+            })
+            .collect();
+        assert_eq!(ours.len(), theirs.len(), "{fam:?}");
+        let differ = ours.symmetric_difference(&theirs).count();
+        assert_eq!(differ, 0, "{fam:?}: random points have one Delaunay triangulation");
+    }
+}

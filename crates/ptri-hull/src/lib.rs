@@ -29,6 +29,7 @@
 #![forbid(unsafe_code)]
 
 mod build;
+pub mod delaunay;
 pub mod dist;
 mod engine;
 mod error;

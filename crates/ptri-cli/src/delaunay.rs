@@ -1,0 +1,307 @@
+//! `ptri delaunay` (a persistent Delaunay triangulation of 2D points) and `ptri bench delaunay`
+//! (its build time, with and without history, against spade in the same run).
+
+use crate::UserError;
+use clap::{Args, ValueEnum};
+use ptri_hull::delaunay::{self, Built, Family, Point2};
+use std::io::Write;
+
+#[derive(Copy, Clone, ValueEnum, PartialEq, Eq)]
+pub enum Format2 {
+    /// The triangle count, then one `a b c` line per triangle (counter-clockwise), as qhull's `i`.
+    Tri,
+    /// OFF of the points (z = 0) and triangles.
+    Off,
+    /// JSON: triangles, hull, duplicates (or the lower-dimensional result).
+    Json,
+    /// Nothing (for timing).
+    None,
+}
+
+#[derive(Args)]
+pub struct DelaunayArgs {
+    /// Input file of `x y` lines (qhull's `2` / count header allowed); `-` for standard input.
+    #[arg(long, conflicts_with = "dist")]
+    pub input: Option<String>,
+    /// Generate the points: uniform, gaussian, grid or degenerate.
+    #[arg(long, requires = "n")]
+    pub dist: Option<String>,
+    /// Number of points to generate.
+    #[arg(short, long)]
+    pub n: Option<usize>,
+    /// Seed for the points.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Versions kept: full, none, or every:K.
+    #[arg(long, default_value = "full")]
+    pub history: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format2::Tri)]
+    pub format: Format2,
+    /// Write version K instead of the last (0 = the first triangle).
+    #[arg(long)]
+    pub step: Option<usize>,
+    /// Check the written version exactly (counter-clockwise, one convex boundary, every point a
+    /// vertex, every edge locally Delaunay); exit status 2 if it is not.
+    #[arg(long)]
+    pub verify: bool,
+    /// Print one JSON object of counters on stderr.
+    #[arg(long)]
+    pub stats: bool,
+}
+
+/// Reads `x y` lines; a first line `2` and a count line (qhull/rbox) are allowed. Errors name the
+/// line.
+pub fn parse_points2(text: &str) -> Result<Vec<Point2>, String> {
+    let mut rows: Vec<(usize, Vec<&str>)> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.split('#').next().unwrap_or("").split_whitespace().collect::<Vec<_>>()))
+        .filter(|(_, w)| !w.is_empty())
+        .collect();
+    let mut expect = None;
+    if rows.len() >= 2 && rows[0].1.len() == 1 && rows[1].1.len() == 1 {
+        if rows[0].1[0] != "2" {
+            return Err(format!("line {}: dimension {}, expected 2", rows[0].0, rows[0].1[0]));
+        }
+        let n: usize =
+            rows[1].1[0].parse().map_err(|_| format!("line {}: '{}' is not a count", rows[1].0, rows[1].1[0]))?;
+        expect = Some(n);
+        rows.drain(..2);
+    }
+    let mut out = Vec::with_capacity(rows.len());
+    for (line, w) in rows {
+        if w.len() != 2 {
+            return Err(format!("line {line}: {} numbers, expected 2 (x y)", w.len()));
+        }
+        let mut p = [0.0; 2];
+        for k in 0..2 {
+            let x: f64 = w[k].parse().map_err(|_| format!("line {line}: '{}' is not a number", w[k]))?;
+            if !x.is_finite() {
+                return Err(format!("line {line}: '{}' is not finite", w[k]));
+            }
+            p[k] = x;
+        }
+        out.push(p);
+    }
+    if let Some(n) = expect
+        && n != out.len()
+    {
+        return Err(format!("the header says {n} points, the file has {}", out.len()));
+    }
+    Ok(out)
+}
+
+fn read(a: &DelaunayArgs) -> Result<Vec<Point2>, UserError> {
+    if let Some(d) = &a.dist {
+        let f: Family = d.parse().map_err(|e: String| UserError(format!("--dist {e}")))?;
+        return Ok(f.points(a.n.unwrap_or(0), a.seed));
+    }
+    let path = a.input.as_deref().unwrap_or("-");
+    let text = if path == "-" {
+        let mut t = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut t)
+            .map_err(|e| UserError(format!("reading standard input: {e}")))?;
+        t
+    } else {
+        std::fs::read_to_string(path).map_err(|e| UserError(format!("{path}: {e}")))?
+    };
+    parse_points2(&text).map_err(|e| UserError(format!("{}: {e}", if path == "-" { "<stdin>" } else { path })))
+}
+
+pub fn run(a: &DelaunayArgs) -> Result<(), UserError> {
+    let retention = crate::parse_history(&a.history)?;
+    let pts = read(a)?;
+    let n = pts.len();
+    let built = delaunay::build(pts.clone(), retention)?;
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
+    let d = match built {
+        Built::Degenerate(g) => {
+            if a.format == Format2::Json {
+                writeln!(out, "{}", serde_json::json!({ "dimension": g.dim, "vertices": g.vertices, "triangles": [] }))
+                    .map_err(w)?;
+            } else if a.format == Format2::Tri {
+                writeln!(out, "0").map_err(w)?;
+            }
+            out.flush().map_err(w)?;
+            if a.stats {
+                eprintln!(
+                    "{}",
+                    serde_json::json!({ "n": n, "dimension": g.dim, "vertices": g.vertices.len(), "triangles": 0 })
+                );
+            }
+            return Ok(());
+        }
+        Built::Planar(d) => d,
+    };
+    let snap = match a.step {
+        Some(k) => d.snapshot(k)?,
+        None => d.last(),
+    };
+    let tris = snap.triangles();
+    if a.verify {
+        let verts = snap.vertices();
+        let sub: Vec<Point2> = verts.iter().map(|&v| pts[v as usize]).collect();
+        let idx = |v: u32| verts.binary_search(&v).map_or(u32::MAX, |i| i as u32);
+        let local: Vec<[u32; 3]> = tris.iter().map(|t| t.map(idx)).collect();
+        // a past version holds the points inserted so far; the last one every point
+        let check = if a.step.is_none() { delaunay::verify(&pts, &tris) } else { delaunay::verify(&sub, &local) };
+        check.map_err(|e| UserError(format!("--verify: version {}: {e}", snap.step())))?;
+    }
+    match a.format {
+        Format2::None => {}
+        Format2::Tri => {
+            writeln!(out, "{}", tris.len()).map_err(w)?;
+            for t in &tris {
+                writeln!(out, "{} {} {}", t[0], t[1], t[2]).map_err(w)?;
+            }
+        }
+        Format2::Off => {
+            writeln!(out, "OFF\n{} {} 0", pts.len(), tris.len()).map_err(w)?;
+            for p in &pts {
+                writeln!(out, "{:?} {:?} 0", p[0], p[1]).map_err(w)?;
+            }
+            for t in &tris {
+                writeln!(out, "3 {} {} {}", t[0], t[1], t[2]).map_err(w)?;
+            }
+        }
+        Format2::Json => {
+            let j = serde_json::json!({
+                "dimension": 2,
+                "step": snap.step(),
+                "versions": d.len(),
+                "triangles": tris,
+                "hull": snap.hull(),
+                "duplicates": d.duplicates(),
+            });
+            writeln!(out, "{j}").map_err(w)?;
+        }
+    }
+    out.flush().map_err(w)?;
+    if a.stats {
+        let s = d.stats();
+        eprintln!(
+            "{}",
+            serde_json::json!({
+                "n": n,
+                "dimension": 2,
+                "history": a.history,
+                "versions": d.len(),
+                "triangles": tris.len(),
+                "hull_vertices": snap.hull().len(),
+                "duplicates": s.duplicates,
+                "orient_tests": s.orient_tests,
+                "incircle_tests": s.incircle_tests,
+                "walk_steps": s.walk_steps,
+                "faces_removed": s.faces_removed,
+                "faces_added": s.faces_added,
+                "store_bytes": d.store_bytes(),
+                "build_ms": s.build_ms,
+            })
+        );
+    }
+    Ok(())
+}
+
+#[derive(Args)]
+pub struct BenchDelaunayArgs {
+    /// Point counts.
+    #[arg(long, value_delimiter = ',', default_values_t = [100_000usize, 1_000_000])]
+    pub n: Vec<usize>,
+    /// Families (default: all four).
+    #[arg(long, value_delimiter = ',')]
+    pub families: Vec<String>,
+    /// Rounds (best of), interleaved.
+    #[arg(long, default_value_t = 2)]
+    pub rounds: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Skip the exact check of each result (it takes about as long as a build).
+    #[arg(long)]
+    pub no_verify: bool,
+}
+
+fn spade_ms(pts: &[Point2]) -> (f64, usize) {
+    use spade::{DelaunayTriangulation, Point2 as SP, Triangulation};
+    let t = std::time::Instant::now();
+    let v: Vec<SP<f64>> = pts.iter().map(|p| SP::new(p[0], p[1])).collect();
+    let tri: DelaunayTriangulation<SP<f64>> = DelaunayTriangulation::bulk_load(v).unwrap_or_default();
+    let ms = t.elapsed().as_secs_f64() * 1e3;
+    (ms, tri.num_inner_faces())
+}
+
+fn spade_incremental_ms(pts: &[Point2]) -> f64 {
+    use spade::{DelaunayTriangulation, Point2 as SP, Triangulation};
+    let t = std::time::Instant::now();
+    let mut tri: DelaunayTriangulation<SP<f64>> = DelaunayTriangulation::new();
+    for p in pts {
+        let _ = tri.insert(SP::new(p[0], p[1]));
+    }
+    std::hint::black_box(tri.num_inner_faces());
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+pub fn bench(a: &BenchDelaunayArgs) -> Result<(), UserError> {
+    let fams: Vec<Family> = if a.families.is_empty() {
+        Family::ALL.to_vec()
+    } else {
+        a.families
+            .iter()
+            .map(|f| f.parse().map_err(|e: String| UserError(format!("--families {e}"))))
+            .collect::<Result<_, _>>()?
+    };
+    println!(
+        "| family | n | triangles | ptri none ms | ptri full ms | spade bulk ms | spade insert ms | none / bulk | full / bulk | full B/version | exact check |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    for f in fams {
+        for &n in &a.n {
+            let pts = f.points(n, a.seed);
+            let (mut none, mut full, mut bulk, mut ins) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::INFINITY);
+            let mut tris = 0;
+            let mut spade_tris = 0;
+            let mut bytes = 0usize;
+            let mut versions = 1usize;
+            let mut check = String::from("skipped");
+            for round in 0..a.rounds.max(1) {
+                let t = std::time::Instant::now();
+                let d = delaunay::build(pts.clone(), ptri_hull::Retention::None)?;
+                none = none.min(t.elapsed().as_secs_f64() * 1e3);
+                drop(d);
+                let t = std::time::Instant::now();
+                let d = delaunay::build(pts.clone(), ptri_hull::Retention::FULL)?;
+                full = full.min(t.elapsed().as_secs_f64() * 1e3);
+                if let Built::Planar(d) = &d {
+                    let last = d.last();
+                    tris = last.triangle_count();
+                    bytes = d.store_bytes();
+                    versions = d.len();
+                    if round == 0 && !a.no_verify {
+                        check = match delaunay::verify(&pts, &last.triangles()) {
+                            Ok(()) => "Delaunay".into(),
+                            Err(e) => format!("FAILED: {e}"),
+                        };
+                    }
+                }
+                drop(d);
+                let (ms, t2) = spade_ms(&pts);
+                bulk = bulk.min(ms);
+                spade_tris = t2;
+                ins = ins.min(spade_incremental_ms(&pts));
+            }
+            if spade_tris != tris {
+                check += &format!(" ({tris} triangles, spade {spade_tris})");
+            }
+            println!(
+                "| {} | {n} | {tris} | {none:.0} | {full:.0} | {bulk:.0} | {ins:.0} | {:.2} | {:.2} | {} | {check} |",
+                f.name(),
+                none / bulk,
+                full / bulk,
+                bytes / versions.max(1)
+            );
+        }
+    }
+    Ok(())
+}
