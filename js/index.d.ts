@@ -244,3 +244,57 @@ export class TerrainBuild {
 
 /** Like buildTerrain, but returns the build before its first insertion. */
 export function startTerrain(heights: Float64Array | number[], width: number, height: number, options?: TerrainOptions): TerrainBuild;
+
+/** An immutable version of a Delaunay triangulation. */
+export class DelaunaySnapshot {
+  private constructor();
+  readonly stepNumber: number;
+  /** Triangles, counter-clockwise, three point indices each. */
+  readonly triangles: Uint32Array;
+  /** The convex hull, counter-clockwise (collinear hull points included). */
+  readonly hull: Uint32Array;
+  readonly vertexCount: number;
+  readonly triangleCount: number;
+  /** The point this version inserted (version 0: the first triangle's third point). */
+  readonly inserted: number;
+}
+
+export interface DelaunayStats {
+  orientTests: number;
+  incircleTests: number;
+  walkSteps: number;
+  facesRemoved: number;
+  facesAdded: number;
+  duplicates: number;
+  buildMs: number;
+}
+
+/** A Delaunay triangulation's versions: one per inserted point, with forks. */
+export class DelaunayHistory {
+  private constructor();
+  readonly length: number;
+  /** 2 when there is a triangle; 1 all on a line, 0 one distinct point, -1 no point. */
+  readonly dimension: number;
+  readonly degenerateVertices: Uint32Array;
+  /** The input points of this future, xy interleaved. */
+  readonly points: Float64Array;
+  readonly parent: { step: number } | null;
+  readonly memoryBytes: number;
+  readonly stats: Readonly<DelaunayStats>;
+  /** [point, inserted point] pairs, flat. */
+  readonly duplicates: Uint32Array;
+  snapshot(step: number): DelaunaySnapshot;
+  pending(step: number): Uint32Array;
+  /** Exact check of version `step`: true, or throws an Error saying what is wrong. */
+  verify(step: number): true;
+  fork(step: number, edit?: { addPoints?: Float64Array | number[]; removePoints?: Uint32Array | number[] }): DelaunayHistory;
+  free(): void;
+  [Symbol.dispose](): void;
+}
+
+/** The Delaunay triangulation of 2D points (xy interleaved), every insertion a version. */
+export function buildDelaunay(points: Float64Array | number[], options?: { history?: 'full' | 'none' | `every:${number}` }): DelaunayHistory;
+
+export const POINT_FAMILIES: readonly ['uniform', 'gaussian', 'grid', 'degenerate'];
+/** `n` 2D points of a family, xy interleaved; the same bits as `ptri delaunay --dist F -n N`. */
+export function delaunayPoints(family: 'uniform' | 'gaussian' | 'grid' | 'degenerate', n: number, seed?: number): Float64Array;

@@ -546,3 +546,148 @@ export function decodeDem(bytes, options = {}) {
   g.free();
   return r;
 }
+
+const DELAUNAY_STAT_NAMES = ['orientTests', 'incircleTests', 'walkSteps', 'facesRemoved', 'facesAdded', 'duplicates', 'buildMs'];
+
+/** An immutable version of a Delaunay triangulation. */
+export class DelaunaySnapshot {
+  constructor(inner) {
+    this.stepNumber = inner.step;
+    /** Triangles, counter-clockwise, three point indices each. */
+    this.triangles = inner.triangles();
+    /** The convex hull, counter-clockwise (collinear hull points included). */
+    this.hull = inner.hull();
+    this.vertexCount = inner.vertexCount;
+    this.triangleCount = this.triangles.length / 3;
+    /** The point this version inserted (version 0: the first triangle's third point). */
+    this.inserted = inner.inserted;
+    inner.free();
+    Object.freeze(this);
+  }
+}
+
+/** A Delaunay triangulation's versions: one per inserted point, with forks. */
+export class DelaunayHistory {
+  #inner;
+  #length;
+  constructor(inner) {
+    this.#inner = inner;
+    this.#length = inner.length;
+    registry?.register(this, inner, this);
+  }
+  #live() {
+    if (!this.#inner) throw new Error('ptri: this DelaunayHistory has been freed');
+    return this.#inner;
+  }
+  /** Number of versions (the first triangle, then one per inserted point). */
+  get length() {
+    this.#live();
+    return this.#length;
+  }
+  /** 2 when there is a triangle; 1 all on a line, 0 one distinct point, -1 no point. */
+  get dimension() {
+    return this.#live().dimension;
+  }
+  /** A degenerate set's distinct points in order along their line (empty when planar). */
+  get degenerateVertices() {
+    return this.#live().degenerateVertices();
+  }
+  /** The input points of this future, xy interleaved. */
+  get points() {
+    return this.#live().pointCoords();
+  }
+  /** { step } this future was forked from, or null. */
+  get parent() {
+    const p = this.#live().parentStep();
+    return p.length ? { step: p[0] } : null;
+  }
+  /** Bytes of WebAssembly memory this history's build holds (shared versions counted with the parent). */
+  get memoryBytes() {
+    return this.#live().memoryBytes;
+  }
+  /** Counters of the build. */
+  get stats() {
+    const a = this.#live().statsArray();
+    return Object.freeze(Object.fromEntries(DELAUNAY_STAT_NAMES.map((k, i) => [k, a[i]])));
+  }
+  /** Points skipped as equal to an inserted point: [point, inserted point] pairs, flat. */
+  get duplicates() {
+    return this.#live().duplicates();
+  }
+  #planar() {
+    const inner = this.#live();
+    if (inner.dimension !== 2) throw new Error('ptri: this point set has no triangle (all on a line, or fewer than three)');
+    return inner;
+  }
+  /** Version `step`. */
+  snapshot(step) {
+    const inner = this.#planar();
+    checkStep(step, this.#length);
+    return new DelaunaySnapshot(inner.snapshot(step));
+  }
+  /** The points not yet inserted in version `step`, in insertion order. */
+  pending(step) {
+    const inner = this.#planar();
+    checkStep(step, this.#length);
+    return inner.pending(step);
+  }
+  /**
+   * Checks version `step` exactly (counter-clockwise triangles, one convex boundary, every point
+   * inserted by then a vertex, every edge locally Delaunay). True, or throws an Error saying what is wrong.
+   */
+  verify(step) {
+    const inner = this.#planar();
+    checkStep(step, this.#length);
+    inner.verify(step);
+    return true;
+  }
+  /**
+   * A new future from version `step`: { addPoints (xy interleaved), removePoints (pending indices) }.
+   * The added points go in after the pending ones. This history is unchanged.
+   */
+  fork(step, edit = {}) {
+    const inner = this.#planar();
+    checkStep(step, this.#length);
+    const add = edit.addPoints === undefined ? new Float64Array(0) : floats(edit.addPoints, 'addPoints');
+    if (add.length % 2 !== 0) throw new RangeError(`addPoints has ${add.length} numbers; xy pairs need an even count`);
+    return new DelaunayHistory(inner.fork(step, add, indexArray(edit.removePoints, 'removePoints')));
+  }
+  /** Releases the WebAssembly memory now (also done by the garbage collector eventually). */
+  free() {
+    if (!this.#inner) return;
+    registry?.unregister(this);
+    this.#inner.free();
+    this.#inner = null;
+  }
+  [Symbol.dispose]() {
+    this.free();
+  }
+}
+
+/**
+ * The Delaunay triangulation of 2D points (Float64Array, xy interleaved), every insertion a
+ * version: the lower hull of the points lifted to a paraboloid, exact for every double.
+ * Options: { history = 'full' | 'none' | 'every:K' }.
+ */
+export function buildDelaunay(pts, options = {}) {
+  needInit();
+  const xy = floats(pts, 'points');
+  if (xy.length % 2 !== 0) throw new RangeError(`points has ${xy.length} numbers; xy pairs need an even count`);
+  const { history = 'full' } = options;
+  if (typeof history !== 'string' || !(HISTORY.has(history) || /^every:[1-9][0-9]*$/.test(history))) {
+    throw new TypeError(`history must be 'full', 'none' or 'every:K', got ${String(history)}`);
+  }
+  return new DelaunayHistory(wasm.wasmBuildDelaunay(xy, history));
+}
+
+export const POINT_FAMILIES = Object.freeze(['uniform', 'gaussian', 'grid', 'degenerate']);
+
+/** `n` 2D points of a family, xy interleaved; the same bits as `ptri delaunay --dist F -n N`. */
+export function delaunayPoints(family, n, seed = 1) {
+  needInit();
+  if (!POINT_FAMILIES.includes(family)) {
+    throw new Error(`unknown point family '${family}' (expected one of ${POINT_FAMILIES.join(', ')})`);
+  }
+  if (!Number.isInteger(n) || n < 0 || n > 0xffffffff) throw new RangeError(`n must be a non-negative integer, got ${n}`);
+  return wasm.delaunayPoints(family, n, seed);
+}

@@ -32,6 +32,12 @@ pub struct TerrainArgs {
     /// made on the paper's complex: the operations Figure 9 counts) or spade (ephemeral baseline).
     #[arg(long, default_value = "persistent")]
     pub backend: String,
+    /// The Delaunay step of each insertion: `flip` (split, then Lawson flips by incircle) or
+    /// `lift` (the paper's: a hull step on the samples lifted to a paraboloid, replacing the
+    /// triangles whose circumcircle holds the sample by the fan from it). `lift` runs on the
+    /// reference build (the paper's complex), also when --backend is left at its default.
+    #[arg(long, default_value = "flip")]
+    pub method: String,
     /// Output mesh (.obj, .stl, .ply or .glb).
     #[arg(long)]
     pub out: Option<String>,
@@ -132,7 +138,15 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
             a.backend
         )));
     }
-    let (level, mesh, counters, ms) = match a.backend.as_str() {
+    let method: ptri_terrain::Method = a.method.parse().map_err(|e: String| UserError(format!("--{e}")))?;
+    let backend = match (method, a.backend.as_str()) {
+        (ptri_terrain::Method::Lift, "persistent" | "reference") => "reference",
+        (ptri_terrain::Method::Lift, o) => {
+            return Err(UserError(format!("--method lift: the reference build has it (not --backend {o})")));
+        }
+        (_, o) => o,
+    };
+    let (level, mesh, counters, ms) = match backend {
         "persistent" => {
             let build = || {
                 let mut b = TerrainBuild::new(Arc::clone(&grid), limits);
@@ -152,7 +166,7 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
         }
         "reference" => {
             let (t, held) = crate::alloc::retained(a.stats, || {
-                ptri_terrain::reference::Terrain::<Trie>::build(Arc::clone(&grid), limits)
+                ptri_terrain::reference::Terrain::<Trie>::build_with(Arc::clone(&grid), limits, method)
             });
             retained = (held, t.len());
             let k = t.len() - 1;
@@ -195,7 +209,8 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
             "triangles": level.triangles,
             "max_error": level.max_error,
             "rmse": if level.rmse.is_nan() { serde_json::Value::Null } else { level.rmse.into() },
-            "backend": a.backend,
+            "backend": backend,
+            "method": a.method,
             "orient_tests": counters.orient_tests,
             "incircle_tests": counters.incircle_tests,
             "samples_scanned": counters.samples_scanned,

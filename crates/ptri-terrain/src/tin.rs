@@ -328,7 +328,13 @@ impl<B: Backend> Terrain<B> {
     /// Greedy insertion on `grid` until `limits`; every version kept.
     #[must_use]
     pub fn build(grid: Arc<Grid>, limits: Limits) -> Terrain<B> {
-        let mut b = TerrainBuild::<B>::new(grid, limits);
+        Self::build_with(grid, limits, Method::Flip)
+    }
+
+    /// [`build`](Terrain::build) with the Delaunay step done by `method`.
+    #[must_use]
+    pub fn build_with(grid: Arc<Grid>, limits: Limits, method: Method) -> Terrain<B> {
+        let mut b = TerrainBuild::<B>::with_method(grid, limits, method);
         while b.advance(usize::MAX) {}
         b.finish()
     }
@@ -404,7 +410,32 @@ impl<B: Backend> Terrain<B> {
     }
 }
 
+/// How each insertion restores the Delaunay property.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Method {
+    /// Split the triangle holding the sample, then flip edges by `incircle` (Lawson).
+    #[default]
+    Flip,
+    /// The paper's method: the triangulation is the lower hull of the samples lifted to the
+    /// paraboloid `z = u² + v²`, so an insertion is a hull step — the faces the lifted sample sees
+    /// (the triangles whose circumcircle holds it, strictly: lifted `orient3d` is `incircle`)
+    /// are replaced by the tent from it to their horizon.
+    Lift,
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "flip" => Ok(Method::Flip),
+            "lift" => Ok(Method::Lift),
+            _ => Err(format!("method '{s}': expected 'flip' or 'lift'")),
+        }
+    }
+}
+
 struct Builder<B: Backend> {
+    method: Method,
     geo: Arc<Geo>,
     complex: Complex<TriInfo, B>,
     heap: BinaryHeap<Cand>,
@@ -421,6 +452,7 @@ impl<B: Backend> Builder<B> {
     fn new(geo: Arc<Geo>) -> Self {
         let valid = geo.grid.heights.iter().filter(|h| !h.is_nan()).count() as u64;
         Builder {
+            method: Method::Flip,
             geo,
             complex: Complex::empty(),
             heap: BinaryHeap::new(),
@@ -504,7 +536,10 @@ impl<B: Backend> Builder<B> {
                 return false;
             }
             let Some(top) = self.heap.pop() else { return false };
-            self.insert(top.cand, top.tri);
+            match self.method {
+                Method::Flip => self.insert(top.cand, top.tri),
+                Method::Lift => self.insert_lifted(top.cand, top.tri),
+            }
             self.points += 1;
             self.snapshot();
         }
@@ -558,6 +593,54 @@ impl<B: Backend> Builder<B> {
     }
 }
 
+impl<B: Backend> Builder<B> {
+    /// Inserts sample `p`, which lies in (or on the boundary of) triangle `t`, as a hull step on
+    /// the lifted samples: the lit faces (circumcircle strictly holding `p`, found from `t`
+    /// across their edges) are replaced by the fan from `p` to the cavity's boundary. A boundary
+    /// edge of the grid that `p` lies on is split (no face is made on it).
+    fn insert_lifted(&mut self, p: u32, t: [u32; 3]) {
+        let g = Arc::clone(&self.geo);
+        let name = |t: [u32; 3]| {
+            let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+            [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
+        };
+        let mut lit = vec![name(t)];
+        let mut todo = vec![t];
+        let mut fan = Vec::new();
+        while let Some(f) = todo.pop() {
+            for k in 0..3 {
+                let (u, v) = (f[k], f[(k + 1) % 3]);
+                match self.complex.find_edge(Vertex::from_id(v), Vertex::from_id(u)) {
+                    Some((w, _)) => {
+                        let h = [v, u, w.id()];
+                        if lit.contains(&name(h)) {
+                            continue;
+                        }
+                        if g.incircle(v, u, w.id(), p, &mut self.stats) > 0.0 {
+                            lit.push(name(h));
+                            todo.push(h);
+                        } else {
+                            fan.push([u, v, p]);
+                        }
+                    }
+                    None => {
+                        // the grid's boundary: split where p lies on it
+                        if g.orient(u, v, p, &mut self.stats) != 0.0 {
+                            fan.push([u, v, p]);
+                        }
+                    }
+                }
+            }
+        }
+        for f in lit {
+            self.remove(f);
+        }
+        for f in fan {
+            self.add(f);
+        }
+    }
+}
+
 /// A terrain build in progress: [`advance`](TerrainBuild::advance) it some insertions at a time (to
 /// report progress), then [`finish`](TerrainBuild::finish) it.
 pub struct TerrainBuild<B: Backend = Trie> {
@@ -571,8 +654,15 @@ impl<B: Backend> TerrainBuild<B> {
     /// Sets up the build (the first version: the grid's two corner triangles).
     #[must_use]
     pub fn new(grid: Arc<Grid>, limits: Limits) -> Self {
+        Self::with_method(grid, limits, Method::Flip)
+    }
+
+    /// Sets up the build with the Delaunay step done by `method`.
+    #[must_use]
+    pub fn with_method(grid: Arc<Grid>, limits: Limits, method: Method) -> Self {
         let started = clock();
         let mut b = Builder::<B>::new(Arc::new(Geo::new(grid)));
+        b.method = method;
         let (more, cmp) = counters::measure(|| b.start());
         b.stats.dict_ops += cmp.dict_ops;
         b.stats.key_comparisons += cmp.key_comparisons;

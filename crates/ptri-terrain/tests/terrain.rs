@@ -506,3 +506,35 @@ fn heights_of_every_magnitude_at_once_keep_exact_figures() {
         check_version(&t, k).unwrap_or_else(|e| panic!("version {k}: {e}"));
     }
 }
+
+#[test]
+fn the_papers_method_lifted_hull_steps_gives_delaunay_versions_with_true_errors_on_every_dem() {
+    for (name, grid) in [
+        ("jacksboro.asc", read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap()),
+        ("bay.png", read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap()),
+        ("fuji.png", read_png(&data("fuji.png"), PngEncoding::TerrainRgb).unwrap()),
+    ] {
+        let g = Arc::new(grid);
+        let limits = Limits { max_points: 3000, ..Limits::default() };
+        let lift = reference::Terrain::<Trie>::build_with(Arc::clone(&g), limits, reference::Method::Lift);
+        let flip = reference::Terrain::<Trie>::build_with(Arc::clone(&g), limits, reference::Method::Flip);
+        for k in (0..lift.len()).step_by(211).chain([lift.len() - 1]) {
+            check_reference_version(&lift, k).unwrap_or_else(|e| panic!("{name}, lift, version {k}: {e}"));
+        }
+        assert_eq!(lift.len(), flip.len(), "{name}");
+        // the same meshes up to cocircular ties (a grid has many): the same errors where no tie
+        // changed a choice, and close everywhere
+        let (a, b) = (lift.level(lift.len() - 1), flip.level(flip.len() - 1));
+        assert_eq!(a.points, b.points, "{name}");
+        assert!(
+            (a.max_error - b.max_error).abs() <= 0.25 * b.max_error,
+            "{name}: {} against {}",
+            a.max_error,
+            b.max_error
+        );
+        assert!((a.rmse - b.rmse).abs() <= 0.05 * b.rmse, "{name}: rmse {} against {}", a.rmse, b.rmse);
+        // one change per insertion, no flips
+        assert_eq!(lift.stats().flips, 0);
+        assert!(flip.stats().flips > 0);
+    }
+}

@@ -101,3 +101,14 @@ pub fn max_bytes(x: f64) -> Result<Option<u64>, String> {
     }
     Ok(x.is_finite().then_some(x as u64))
 }
+
+/// Interleaved `xy` as 2D points.
+///
+/// # Errors
+/// An odd length.
+pub fn flat_points2(xy: &[f64], what: &str) -> Result<Vec<[f64; 2]>, String> {
+    if !xy.len().is_multiple_of(2) {
+        return Err(format!("{what}: length {} is not a multiple of 2 (xy interleaved)", xy.len()));
+    }
+    Ok(xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect())
+}

@@ -10,6 +10,7 @@
 
 mod alloc;
 pub mod args;
+mod delaunay;
 mod hull;
 mod terrain;
 pub use terrain::{WasmGrid, WasmMesh, WasmTerrain, WasmTerrainBuild, build_terrain, decode_dem, start_terrain};
@@ -17,6 +18,7 @@ pub use terrain::{WasmGrid, WasmMesh, WasmTerrain, WasmTerrainBuild, build_terra
 #[cfg(target_arch = "wasm32")]
 #[global_allocator]
 static GLOBAL: alloc::Global = alloc::Global;
+pub use delaunay::{WasmDelaunay, WasmDelaunaySnapshot, build_delaunay};
 pub use hull::{WasmHistory, WasmSnapshot, build_hull};
 
 use ptri_complex::{Complex, Simplex, Vertex};
@@ -37,6 +39,18 @@ pub fn points(dist: &str, n: u32, seed: f64) -> Result<Vec<f64>, JsError> {
         return Err(JsError::new(&format!("seed {seed} must be an integer from 0 to 2^53")));
     }
     Ok(d.points_flat(n as usize, seed as u64))
+}
+
+/// `n` 2D points of a family (`uniform`, `gaussian`, `grid`, `degenerate`), xy interleaved: the
+/// same bits as `ptri delaunay --dist F -n N --seed S` triangulates.
+///
+/// # Errors
+/// An unknown family, a bad seed.
+#[wasm_bindgen(js_name = delaunayPoints)]
+pub fn delaunay_points(family: &str, n: u32, seed: f64) -> Result<Vec<f64>, JsError> {
+    let f: ptri_hull::delaunay::Family = family.parse().map_err(|e: String| JsError::new(&e))?;
+    let seed = args::seed_of(seed).map_err(|e| JsError::new(&e))?;
+    Ok(f.points(n as usize, seed).into_iter().flatten().collect())
 }
 
 /// The version of the ptri crates this module was built from.

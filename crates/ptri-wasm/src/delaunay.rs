@@ -1,0 +1,225 @@
+//! The Delaunay binding: a history of triangulations of 2D points (the lifted hull seen from
+//! vertical infinity, `ptri_hull::delaunay`), its snapshots, forks and exact check.
+
+use ptri_hull::HullError;
+use ptri_hull::delaunay::{self, Built, Degenerate2, Delaunay, Edit2};
+use wasm_bindgen::prelude::*;
+
+fn err(e: HullError) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+enum Kind {
+    Planar(Delaunay),
+    Degenerate(Degenerate2, Vec<f64>),
+}
+
+/// A built Delaunay triangulation and its versions.
+#[wasm_bindgen]
+pub struct WasmDelaunay {
+    kind: Kind,
+    /// Bytes its build allocated and kept (shared with a parent: not counted again).
+    retained: i64,
+}
+
+/// One version.
+#[wasm_bindgen]
+pub struct WasmDelaunaySnapshot {
+    triangles: Vec<u32>,
+    hull: Vec<u32>,
+    vertex_count: u32,
+    step: u32,
+    inserted: i64,
+}
+
+/// Builds the Delaunay triangulation of `xy` (interleaved), keeping versions as `history` says
+/// (`full`, `none`, `every:K`).
+///
+/// # Errors
+/// An odd length, a non-finite coordinate (naming the point), a range too wide, a bad history.
+#[wasm_bindgen(js_name = wasmBuildDelaunay)]
+pub fn build_delaunay(xy: &[f64], history: &str) -> Result<WasmDelaunay, JsError> {
+    let pts = crate::args::flat_points2(xy, "points").map_err(|e| JsError::new(&e))?;
+    let retention: ptri_hull::Retention = history.parse().map_err(|e: String| JsError::new(&e))?;
+    let before = crate::alloc::net();
+    let kind = match delaunay::build(pts, retention).map_err(err)? {
+        Built::Planar(d) => Kind::Planar(d),
+        Built::Degenerate(g) => Kind::Degenerate(g, xy.to_vec()),
+    };
+    Ok(WasmDelaunay { kind, retained: crate::alloc::net() - before })
+}
+
+impl WasmDelaunay {
+    fn planar(&self) -> Result<&Delaunay, JsError> {
+        match &self.kind {
+            Kind::Planar(d) => Ok(d),
+            Kind::Degenerate(..) => {
+                Err(JsError::new("this point set has no triangle (all on a line, or fewer than three)"))
+            }
+        }
+    }
+}
+
+#[wasm_bindgen]
+impl WasmDelaunay {
+    /// Number of versions (0 = the first triangle, one more per inserted point; 1 if degenerate).
+    #[wasm_bindgen(getter)]
+    pub fn length(&self) -> u32 {
+        match &self.kind {
+            Kind::Planar(d) => d.len() as u32,
+            Kind::Degenerate(..) => 1,
+        }
+    }
+
+    /// 2, or 1 (all on a line), 0 (one distinct point), -1 (no point).
+    #[wasm_bindgen(getter)]
+    pub fn dimension(&self) -> i32 {
+        match &self.kind {
+            Kind::Planar(_) => 2,
+            Kind::Degenerate(g, _) if g.vertices.is_empty() => -1,
+            Kind::Degenerate(g, _) => i32::from(g.dim),
+        }
+    }
+
+    /// A degenerate set's distinct points in order along their line (empty when planar).
+    #[wasm_bindgen(js_name = degenerateVertices)]
+    pub fn degenerate_vertices(&self) -> Vec<u32> {
+        match &self.kind {
+            Kind::Planar(_) => Vec::new(),
+            Kind::Degenerate(g, _) => g.vertices.clone(),
+        }
+    }
+
+    /// The input points of this future, xy interleaved.
+    #[wasm_bindgen(js_name = pointCoords)]
+    pub fn point_coords(&self) -> Vec<f64> {
+        match &self.kind {
+            Kind::Planar(d) => d.points().iter().flatten().copied().collect(),
+            Kind::Degenerate(_, xy) => xy.clone(),
+        }
+    }
+
+    /// Bytes of WebAssembly memory this build holds.
+    #[wasm_bindgen(getter, js_name = memoryBytes)]
+    pub fn memory_bytes(&self) -> f64 {
+        self.retained.max(0) as f64
+    }
+
+    /// `[parent length, fork step]` of the future this was forked from, or empty.
+    #[wasm_bindgen(js_name = parentStep)]
+    pub fn parent_step(&self) -> Vec<u32> {
+        match &self.kind {
+            Kind::Planar(d) => d.parent().map(|(_, s)| vec![s as u32]).unwrap_or_default(),
+            Kind::Degenerate(..) => Vec::new(),
+        }
+    }
+
+    /// `[orient tests, incircle tests, walk steps, faces removed, faces added, duplicates, ms]`.
+    #[wasm_bindgen(js_name = statsArray)]
+    pub fn stats_array(&self) -> Vec<f64> {
+        match &self.kind {
+            Kind::Planar(d) => {
+                let s = d.stats();
+                vec![
+                    s.orient_tests as f64,
+                    s.incircle_tests as f64,
+                    s.walk_steps as f64,
+                    s.faces_removed as f64,
+                    s.faces_added as f64,
+                    s.duplicates as f64,
+                    s.build_ms,
+                ]
+            }
+            Kind::Degenerate(..) => vec![0.0; 7],
+        }
+    }
+
+    /// Points skipped as equal to an inserted one: `[point, inserted point]` pairs, flat.
+    pub fn duplicates(&self) -> Vec<u32> {
+        match &self.kind {
+            Kind::Planar(d) => d.duplicates().iter().flat_map(|&(a, b)| [a, b]).collect(),
+            Kind::Degenerate(..) => Vec::new(),
+        }
+    }
+
+    /// The points not yet inserted in version `step`, in insertion order.
+    ///
+    /// # Errors
+    /// A step out of range; a degenerate set.
+    pub fn pending(&self, step: u32) -> Result<Vec<u32>, JsError> {
+        self.planar()?.pending(step as usize).map_err(err)
+    }
+
+    /// Version `step`.
+    ///
+    /// # Errors
+    /// A step out of range; a degenerate set.
+    pub fn snapshot(&self, step: u32) -> Result<WasmDelaunaySnapshot, JsError> {
+        let d = self.planar()?;
+        let s = d.snapshot(step as usize).map_err(err)?;
+        Ok(WasmDelaunaySnapshot {
+            triangles: s.triangles().into_iter().flatten().collect(),
+            hull: s.hull(),
+            vertex_count: s.vertices().len() as u32,
+            step,
+            inserted: d.inserted(step as usize).map_or(-1, i64::from),
+        })
+    }
+
+    /// Checks version `step` exactly: counter-clockwise triangles, one convex boundary, every
+    /// point inserted by then a vertex, every edge locally Delaunay.
+    ///
+    /// # Errors
+    /// What is wrong (a bug), a step out of range.
+    pub fn verify(&self, step: u32) -> Result<(), JsError> {
+        let d = self.planar()?;
+        let s = d.snapshot(step as usize).map_err(err)?;
+        let verts = s.vertices();
+        let pts = d.points();
+        let sub: Vec<[f64; 2]> = verts.iter().map(|&v| pts[v as usize]).collect();
+        let idx = |v: u32| verts.binary_search(&v).map_or(u32::MAX, |i| i as u32);
+        let local: Vec<[u32; 3]> = s.triangles().iter().map(|t| t.map(idx)).collect();
+        delaunay::verify(&sub, &local).map_err(|e| JsError::new(&format!("version {step}: {e}")))
+    }
+
+    /// A future from version `step` with `add_points` (xy interleaved, new indices from the
+    /// point count) inserted after the pending points, less `remove_points` (pending ones).
+    ///
+    /// # Errors
+    /// A step out of range, a bad length, a non-finite point, a removed point not pending.
+    pub fn fork(&self, step: u32, add_points: &[f64], remove_points: &[u32]) -> Result<WasmDelaunay, JsError> {
+        let d = self.planar()?;
+        let add = crate::args::flat_points2(add_points, "addPoints").map_err(|e| JsError::new(&e))?;
+        let before = crate::alloc::net();
+        let f =
+            d.fork(step as usize, &Edit2 { add_points: add, remove_points: remove_points.to_vec() }).map_err(err)?;
+        Ok(WasmDelaunay { kind: Kind::Planar(f), retained: crate::alloc::net() - before })
+    }
+}
+
+#[wasm_bindgen]
+impl WasmDelaunaySnapshot {
+    /// Triangles, counter-clockwise, flat (three point indices each).
+    pub fn triangles(&self) -> Vec<u32> {
+        self.triangles.clone()
+    }
+    /// The convex hull, counter-clockwise (collinear hull points included).
+    pub fn hull(&self) -> Vec<u32> {
+        self.hull.clone()
+    }
+    /// Points that are vertices.
+    #[wasm_bindgen(getter, js_name = vertexCount)]
+    pub fn vertex_count(&self) -> u32 {
+        self.vertex_count
+    }
+    /// Which version.
+    #[wasm_bindgen(getter)]
+    pub fn step(&self) -> u32 {
+        self.step
+    }
+    /// The point this version inserted (for version 0, the first triangle's third point).
+    #[wasm_bindgen(getter)]
+    pub fn inserted(&self) -> f64 {
+        self.inserted as f64
+    }
+}
