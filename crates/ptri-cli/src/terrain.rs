@@ -38,6 +38,11 @@ pub struct TerrainArgs {
     /// reference build (the paper's complex), also when --backend is left at its default.
     #[arg(long, default_value = "flip")]
     pub method: String,
+    /// The point each step inserts: `sample` (the worst one) or `circumcenter` (the paper's
+    /// footnote 6: the sample nearest the circumcenter of the worst sample's triangle, snapped to
+    /// the grid; implies --method lift).
+    #[arg(long, default_value = "sample")]
+    pub insert: String,
     /// Output mesh (.obj, .stl, .ply or .glb).
     #[arg(long)]
     pub out: Option<String>,
@@ -138,11 +143,17 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
             a.backend
         )));
     }
-    let method: ptri_terrain::Method = a.method.parse().map_err(|e: String| UserError(format!("--{e}")))?;
+    let insert: ptri_terrain::Insert = a.insert.parse().map_err(|e: String| UserError(format!("--{e}")))?;
+    let mut method: ptri_terrain::Method = a.method.parse().map_err(|e: String| UserError(format!("--{e}")))?;
+    if insert == ptri_terrain::Insert::Circumcenter {
+        method = ptri_terrain::Method::Lift;
+    }
     let backend = match (method, a.backend.as_str()) {
         (ptri_terrain::Method::Lift, "persistent" | "reference") => "reference",
         (ptri_terrain::Method::Lift, o) => {
-            return Err(UserError(format!("--method lift: the reference build has it (not --backend {o})")));
+            return Err(UserError(format!(
+                "--method lift / --insert circumcenter: the reference build has it (not --backend {o})"
+            )));
         }
         (_, o) => o,
     };
@@ -166,7 +177,7 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
         }
         "reference" => {
             let (t, held) = crate::alloc::retained(a.stats, || {
-                ptri_terrain::reference::Terrain::<Trie>::build_with(Arc::clone(&grid), limits, method)
+                ptri_terrain::reference::Terrain::<Trie>::build_rules(Arc::clone(&grid), limits, method, insert)
             });
             retained = (held, t.len());
             let k = t.len() - 1;
@@ -210,7 +221,9 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
             "max_error": level.max_error,
             "rmse": if level.rmse.is_nan() { serde_json::Value::Null } else { level.rmse.into() },
             "backend": backend,
-            "method": a.method,
+            "method": match method { ptri_terrain::Method::Flip => "flip", ptri_terrain::Method::Lift => "lift" },
+            "insert": a.insert,
+            "circumcenters": counters.circumcenters,
             "orient_tests": counters.orient_tests,
             "incircle_tests": counters.incircle_tests,
             "samples_scanned": counters.samples_scanned,

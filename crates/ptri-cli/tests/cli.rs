@@ -448,3 +448,36 @@ fn delaunay_in_general_position_is_spades_triangulation() {
         assert_eq!(differ, 0, "{fam:?}: random points have one Delaunay triangulation");
     }
 }
+
+#[test]
+fn terrain_method_lift_and_circumcenter_insertion_on_a_bundled_dem() {
+    let asc = concat!(env!("CARGO_MANIFEST_DIR"), "/../ptri-terrain/tests/data/jacksboro.asc");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["terrain", "--input", asc, "--max-points", "2000", "--stats"];
+        args.extend_from_slice(extra);
+        let o = ptri(&args, None);
+        assert!(o.status.success(), "{extra:?}: {}", err(&o));
+        serde_json::from_str::<serde_json::Value>(err(&o).trim()).unwrap()
+    };
+    let flip = run(&["--backend", "reference"]);
+    let lift = run(&["--method", "lift"]);
+    let circ = run(&["--insert", "circumcenter"]);
+    assert_eq!(lift["backend"], "reference");
+    assert_eq!((lift["method"].as_str(), lift["flips"].as_u64()), (Some("lift"), Some(0)));
+    assert!(flip["flips"].as_u64().unwrap() > 0);
+    assert_eq!(lift["points"], 2000);
+    assert_eq!(circ["method"], "lift");
+    assert!(circ["circumcenters"].as_u64().unwrap() > 1000, "{circ}");
+    assert_ne!(circ["max_error"], lift["max_error"]);
+    for (args, want) in [
+        (vec!["--method", "bend"], "method 'bend': expected 'flip' or 'lift'"),
+        (vec!["--insert", "centroid"], "insert 'centroid': expected 'sample' or 'circumcenter'"),
+        (vec!["--method", "lift", "--backend", "spade"], "the reference build has it (not --backend spade)"),
+    ] {
+        let mut a = vec!["terrain", "--input", asc, "--max-points", "100"];
+        a.extend_from_slice(&args);
+        let o = ptri(&a, None);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(err(&o).contains(want), "{args:?}: {}", err(&o));
+    }
+}

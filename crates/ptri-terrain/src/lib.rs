@@ -25,11 +25,11 @@ pub mod verify;
 
 pub use fast::{OverBudget, Terrain, TerrainBuild};
 pub use grid::{Grid, GridError, PngEncoding, read_asc, read_png};
-pub use tin::{Level, Limits, Mesh, Method, TinStats, TriInfo};
+pub use tin::{Insert, Level, Limits, Mesh, Method, TinStats, TriInfo};
 
 /// The reference build: greedy insertion with every triangle change made on the paper's
 /// persistent complex (`Complex<TriInfo, B>`), the operations Figure 9 counts. Same meshes as
 /// [`Terrain`], slower.
 pub mod reference {
-    pub use crate::tin::{Method, Terrain, TerrainBuild};
+    pub use crate::tin::{Insert, Method, Terrain, TerrainBuild};
 }

@@ -102,6 +102,8 @@ pub struct TinStats {
     pub key_comparisons: u64,
     /// Edge flips.
     pub flips: u64,
+    /// Steps that inserted the sample at a circumcenter ([`Insert::Circumcenter`]), not the worst.
+    pub circumcenters: u64,
 }
 
 /// A triangle mesh at one resolution: positions `(x, y, z)` with y north, indices counter-clockwise
@@ -334,7 +336,14 @@ impl<B: Backend> Terrain<B> {
     /// [`build`](Terrain::build) with the Delaunay step done by `method`.
     #[must_use]
     pub fn build_with(grid: Arc<Grid>, limits: Limits, method: Method) -> Terrain<B> {
-        let mut b = TerrainBuild::<B>::with_method(grid, limits, method);
+        Self::build_rules(grid, limits, method, Insert::Sample)
+    }
+
+    /// [`build`](Terrain::build) with the Delaunay step done by `method` and the point of each
+    /// step chosen by `insert`.
+    #[must_use]
+    pub fn build_rules(grid: Arc<Grid>, limits: Limits, method: Method, insert: Insert) -> Terrain<B> {
+        let mut b = TerrainBuild::<B>::with_rules(grid, limits, method, insert);
         while b.advance(usize::MAX) {}
         b.finish()
     }
@@ -434,7 +443,34 @@ impl std::str::FromStr for Method {
     }
 }
 
+/// Which point each greedy step inserts.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Insert {
+    /// The worst-approximated sample (Garland–Heckbert).
+    #[default]
+    Sample,
+    /// The paper's footnote 6, on the grid: the sample nearest the circumcenter of the triangle
+    /// holding the worst sample (designed to avoid narrow triangles), when that sample is inside
+    /// the triangle's circumcircle, on the grid and not NODATA; else the worst sample. (Snapped to
+    /// the grid: the scan, the exact checks and the meshes read grid vertices.) Needs
+    /// [`Method::Lift`]: the sample need not lie in the worst triangle, only in its circumcircle,
+    /// which is what makes that triangle lit.
+    Circumcenter,
+}
+
+impl std::str::FromStr for Insert {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "sample" => Ok(Insert::Sample),
+            "circumcenter" => Ok(Insert::Circumcenter),
+            _ => Err(format!("insert '{s}': expected 'sample' or 'circumcenter'")),
+        }
+    }
+}
+
 struct Builder<B: Backend> {
+    insert: Insert,
     method: Method,
     geo: Arc<Geo>,
     complex: Complex<TriInfo, B>,
@@ -452,6 +488,7 @@ impl<B: Backend> Builder<B> {
     fn new(geo: Arc<Geo>) -> Self {
         let valid = geo.grid.heights.iter().filter(|h| !h.is_nan()).count() as u64;
         Builder {
+            insert: Insert::Sample,
             method: Method::Flip,
             geo,
             complex: Complex::empty(),
@@ -536,9 +573,13 @@ impl<B: Backend> Builder<B> {
                 return false;
             }
             let Some(top) = self.heap.pop() else { return false };
-            match self.method {
-                Method::Flip => self.insert(top.cand, top.tri),
-                Method::Lift => self.insert_lifted(top.cand, top.tri),
+            match (self.method, self.insert) {
+                (Method::Flip, _) => self.insert(top.cand, top.tri),
+                (Method::Lift, Insert::Sample) => self.insert_lifted(top.cand, top.tri),
+                (Method::Lift, Insert::Circumcenter) => {
+                    let p = self.circumcenter_sample(top.tri).unwrap_or(top.cand);
+                    self.insert_lifted(p, top.tri);
+                }
             }
             self.points += 1;
             self.snapshot();
@@ -594,6 +635,36 @@ impl<B: Backend> Builder<B> {
 }
 
 impl<B: Backend> Builder<B> {
+    /// The sample nearest the circumcenter of `t`, if it is strictly inside `t`'s circumcircle
+    /// (exactly), on the grid and not NODATA.
+    fn circumcenter_sample(&mut self, t: [u32; 3]) -> Option<u32> {
+        let g = Arc::clone(&self.geo);
+        let p = t.map(|i| {
+            let (u, v) = g.uv(i);
+            (u as f64, v as f64)
+        });
+        let (bx, by) = (p[1].0 - p[0].0, p[1].1 - p[0].1);
+        let (cx, cy) = (p[2].0 - p[0].0, p[2].1 - p[0].1);
+        let d = 2.0 * (bx * cy - by * cx);
+        if d == 0.0 {
+            return None;
+        }
+        let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
+        let ux = p[0].0 + (cy * b2 - by * c2) / d;
+        let uy = p[0].1 + (bx * c2 - cx * b2) / d;
+        let (w, h) = (g.grid.width as i64, g.grid.height as i64);
+        if !(ux.is_finite() && uy.is_finite()) {
+            return None;
+        }
+        let (u, v) = ((ux.round() as i64).clamp(0, w - 1), (uy.round() as i64).clamp(0, h - 1));
+        let s = g.index(u, v);
+        if g.grid.heights[s as usize].is_nan() || g.incircle(t[0], t[1], t[2], s, &mut self.stats) <= 0.0 {
+            return None;
+        }
+        self.stats.circumcenters += 1;
+        Some(s)
+    }
+
     /// Inserts sample `p`, which lies in (or on the boundary of) triangle `t`, as a hull step on
     /// the lifted samples: the lit faces (circumcircle strictly holding `p`, found from `t`
     /// across their edges) are replaced by the fan from `p` to the cavity's boundary. A boundary
@@ -660,9 +731,17 @@ impl<B: Backend> TerrainBuild<B> {
     /// Sets up the build with the Delaunay step done by `method`.
     #[must_use]
     pub fn with_method(grid: Arc<Grid>, limits: Limits, method: Method) -> Self {
+        Self::with_rules(grid, limits, method, Insert::Sample)
+    }
+
+    /// Sets up the build with the Delaunay step done by `method` and the point chosen by
+    /// `insert` ([`Insert::Circumcenter`] uses [`Method::Lift`] whatever `method` says).
+    #[must_use]
+    pub fn with_rules(grid: Arc<Grid>, limits: Limits, method: Method, insert: Insert) -> Self {
         let started = clock();
         let mut b = Builder::<B>::new(Arc::new(Geo::new(grid)));
-        b.method = method;
+        b.method = if insert == Insert::Circumcenter { Method::Lift } else { method };
+        b.insert = insert;
         let (more, cmp) = counters::measure(|| b.start());
         b.stats.dict_ops += cmp.dict_ops;
         b.stats.key_comparisons += cmp.key_comparisons;

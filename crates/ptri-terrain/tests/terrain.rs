@@ -538,3 +538,30 @@ fn the_papers_method_lifted_hull_steps_gives_delaunay_versions_with_true_errors_
         assert!(flip.stats().flips > 0);
     }
 }
+
+#[test]
+fn footnote_6_circumcenter_insertion_gives_delaunay_versions_with_true_errors_on_every_dem() {
+    for (name, grid) in [
+        ("jacksboro.asc", read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap()),
+        ("bay.png", read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap()),
+        ("fuji.png", read_png(&data("fuji.png"), PngEncoding::TerrainRgb).unwrap()),
+    ] {
+        let g = Arc::new(grid);
+        let limits = Limits { max_points: 3000, ..Limits::default() };
+        let t = reference::Terrain::<Trie>::build_rules(
+            Arc::clone(&g),
+            limits,
+            reference::Method::Flip, // circumcenters imply the lifted step
+            reference::Insert::Circumcenter,
+        );
+        for k in (0..t.len()).step_by(307).chain([t.len() - 1]) {
+            check_reference_version(&t, k).unwrap_or_else(|e| panic!("{name}, circumcenter, version {k}: {e}"));
+        }
+        assert_eq!(t.level(t.len() - 1).points, 3000, "{name}");
+        // most steps take the circumcenter's sample (the others fall back to the worst sample)
+        assert!(t.stats().circumcenters > 2000, "{name}: {}", t.stats().circumcenters);
+        let s = reference::Terrain::<Trie>::build_with(Arc::clone(&g), limits, reference::Method::Lift);
+        // a different mesh: the steps insert other samples
+        assert_ne!(t.mesh(t.len() - 1).samples, s.mesh(s.len() - 1).samples, "{name}");
+    }
+}
