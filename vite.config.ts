@@ -14,7 +14,7 @@ export default defineConfig({
     emptyOutDir: true,
     target: 'es2022',
     chunkSizeWarningLimit: 1200,
-    rolldownOptions: { input: { main: page('index.html'), terrain: page('terrain.html') } },
+    rolldownOptions: { input: { main: page('index.html'), terrain: page('terrain.html'), delaunay: page('delaunay.html') } },
   },
   worker: { format: 'es' },
 });

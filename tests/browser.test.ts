@@ -252,3 +252,64 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
     expect(errs).toEqual([]);
   }, 240_000);
 });
+
+describe.skipIf(!have && allowSkip)('the Delaunay view in Chromium', () => {
+  let server3: ViteDevServer;
+  let b3: Browser;
+  let p: Page;
+  const errs: string[] = [];
+  beforeAll(async () => {
+    server3 = await createServer({ configFile: `${root}vite.config.ts`, server: { port: 5195, strictPort: false }, logLevel: 'error' });
+    await server3.listen();
+    b3 = await chromium.launch({
+      executablePath: CHROMIUM,
+      args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+    });
+    p = await b3.newPage({ viewport: { width: 1300, height: 800 } });
+    p.on('console', (m) => {
+      if (m.type() === 'error') errs.push(m.text());
+    });
+    p.on('pageerror', (e) => errs.push(String(e)));
+    await p.goto(`${server3.resolvedUrls!.local[0]}delaunay.html`);
+  }, 120_000);
+  afterAll(async () => {
+    await b3?.close();
+    await server3?.close();
+  });
+
+  it('builds, scrubs to the library triangle counts, draws every edge, forks and verifies', async () => {
+    const { buildDelaunay, delaunayPoints } = await import('../js/index.js');
+    await init();
+    const lib = buildDelaunay(delaunayPoints('degenerate', 3000, 1));
+    await p.selectOption('[data-testid="d-family"]', 'degenerate');
+    await p.fill('[data-testid="d-n"]', '3000');
+    await p.click('[data-testid="d-build"]');
+    await p.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 60_000 });
+    expect(Number(await p.getAttribute('[data-testid="d-timeline"]', 'max'))).toBe(lib.length - 1);
+    for (const k of [lib.length - 1, 0, 700, 42]) {
+      await p.$eval('[data-testid="d-timeline"]', (el, v) => {
+        (el as HTMLInputElement).value = String(v);
+        el.dispatchEvent(new Event('input'));
+      }, k);
+      await p.waitForFunction((v) => document.body.dataset.shown === String(v), k);
+      const s = lib.snapshot(k);
+      expect(Number(await p.textContent('[data-testid="d-tris"]'))).toBe(s.triangleCount);
+      // every edge drawn once: E = (3T + h) / 2
+      const drawn = await p.evaluate(() => (window as unknown as { ptriView: { edges: () => number } }).ptriView.edges());
+      expect(drawn).toBe((3 * s.triangleCount + s.hull.length) / 2);
+    }
+    await p.click('[data-testid="d-verify"]');
+    expect(await p.textContent('[data-testid="d-verified"]')).toContain('version 42: Delaunay');
+    await p.click('[data-testid="d-fork"]');
+    await p.waitForSelector('[data-testid="future-1"]');
+    expect(await p.textContent('[data-testid="future-1"]')).toContain('fork of root at 42');
+    await p.click('[data-testid="d-verify"]');
+    expect(await p.textContent('[data-testid="d-verified"]')).toContain('Delaunay');
+    await p.click('[data-testid="future-0"]');
+    await p.waitForTimeout(200);
+    await p.screenshot({ path: `${shots}/delaunay.png` });
+    expect(await p.textContent('[data-testid="error"]')).toBe('');
+    lib.free();
+    expect(errs).toEqual([]);
+  }, 120_000);
+});

@@ -232,10 +232,12 @@ fn spade_ms(pts: &[Point2]) -> (f64, usize) {
     (ms, tri.num_inner_faces())
 }
 
+/// spade inserting one point at a time, located through its hierarchy (its fast incremental
+/// mode; the default last-vertex hint walks O(√n) per point on unordered input).
 fn spade_incremental_ms(pts: &[Point2]) -> f64 {
-    use spade::{DelaunayTriangulation, Point2 as SP, Triangulation};
+    use spade::{DelaunayTriangulation, HierarchyHintGenerator, Point2 as SP, Triangulation};
     let t = std::time::Instant::now();
-    let mut tri: DelaunayTriangulation<SP<f64>> = DelaunayTriangulation::new();
+    let mut tri: DelaunayTriangulation<SP<f64>, (), (), (), HierarchyHintGenerator<f64>> = DelaunayTriangulation::new();
     for p in pts {
         let _ = tri.insert(SP::new(p[0], p[1]));
     }
@@ -253,7 +255,7 @@ pub fn bench(a: &BenchDelaunayArgs) -> Result<(), UserError> {
             .collect::<Result<_, _>>()?
     };
     println!(
-        "| family | n | triangles | ptri none ms | ptri full ms | spade bulk ms | spade insert ms | none / bulk | full / bulk | full B/version | exact check |"
+        "| family | n | triangles | ptri none ms | ptri full ms | spade bulk ms | spade insert (hierarchy) ms | none / bulk | full / bulk | full B/version | exact check |"
     );
     println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
     for f in fams {
