@@ -126,13 +126,15 @@ function listFutures(): void {
   );
 }
 
+const buildMs = new Map<DelaunayHistory, number>();
+
 function select(i: number, step: number): void {
   current = i;
   const f = futures[i];
   xy = f.d.points;
   timeline.max = String(f.d.length - 1);
   timeline.value = String(step);
-  $('d-build-ms').textContent = `${f.d.stats.buildMs.toFixed(0)} ms`;
+  $('d-build-ms').textContent = `${(buildMs.get(f.d) ?? 0).toFixed(0)} ms`;
   $('d-mem').textContent = `${(f.d.memoryBytes / 1e6).toFixed(1)} MB`;
   listFutures();
   show(step);
@@ -147,12 +149,17 @@ async function build(): Promise<void> {
     const n = Number($<HTMLInputElement>('d-n').value);
     const seed = Number($<HTMLInputElement>('d-seed').value);
     const pts = delaunayPoints($<HTMLSelectElement>('d-family').value as 'uniform', n, seed);
+    const t0 = performance.now();
     const d = buildDelaunay(pts);
+    buildMs.set(d, performance.now() - t0);
     if (d.dimension !== 2) {
       d.free();
       throw new Error(`these points have no triangle (dimension ${d.dimension})`);
     }
-    for (const f of futures) f.d.free();
+    for (const f of futures) {
+      buildMs.delete(f.d);
+      f.d.free();
+    }
     futures.length = 0;
     futures.push({ d, name: 'root' });
     fit(pts);
@@ -180,7 +187,9 @@ function fork(): void {
       add[2 * i] = box.cx + (rand() - 0.5) * (1.9 / box.s);
       add[2 * i + 1] = box.cy + (rand() - 0.5) * (1.9 / box.s);
     }
+    const t0 = performance.now();
     const g = f.d.fork(step, { addPoints: add, removePoints: drop });
+    buildMs.set(g, performance.now() - t0);
     futures.push({ d: g, name: `fork of ${f.name} at ${step}` });
     select(futures.length - 1, g.length - 1);
   } catch (e) {
