@@ -39,8 +39,8 @@ pub struct TerrainArgs {
     #[arg(long, default_value = "flip")]
     pub method: String,
     /// The point each step inserts: `sample` (the worst one) or `circumcenter` (the paper's
-    /// footnote 6: the sample nearest the circumcenter of the worst sample's triangle, snapped to
-    /// the grid; implies --method lift).
+    /// footnote 6: the circumcenter of the worst sample's triangle, a vertex off the grid with its
+    /// height interpolated from the grid; implies --method lift).
     #[arg(long, default_value = "sample")]
     pub insert: String,
     /// Output mesh (.obj, .stl, .ply or .glb).

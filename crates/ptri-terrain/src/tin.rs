@@ -102,7 +102,7 @@ pub struct TinStats {
     pub key_comparisons: u64,
     /// Edge flips.
     pub flips: u64,
-    /// Steps that inserted the sample at a circumcenter ([`Insert::Circumcenter`]), not the worst.
+    /// Steps that inserted a circumcenter ([`Insert::Circumcenter`]), not the worst sample.
     pub circumcenters: u64,
 }
 
@@ -131,6 +131,9 @@ pub(crate) struct Geo {
     /// The heights scanned: `grid.heights` scaled by `2^k`, when `k != 0`.
     scaled: Option<Vec<f64>>,
     pub k: i32,
+    /// Vertices off the grid (footnote 6's circumcenters): `(u, v, z)` in grid units and scanned
+    /// heights, vertex id `samples + i`.
+    pub extra: Vec<[f64; 3]>,
 }
 
 pub(crate) use ptri_complex::pow2::scale as pow2_scale;
@@ -139,7 +142,7 @@ impl Geo {
     pub fn new(grid: Arc<Grid>) -> Geo {
         let (lo, _) = grid.range();
         let fill = if lo == f64::MAX { 0.0 } else { lo };
-        Geo { grid, fill, scaled: None, k: 0 }
+        Geo { grid, fill, scaled: None, k: 0, extra: Vec::new() }
     }
     /// [`Geo::new`], with the heights scaled where they are beyond 2^±200.
     pub fn for_build(grid: Arc<Grid>) -> Geo {
@@ -165,8 +168,26 @@ impl Geo {
     /// The height of sample `i` as a vertex (NODATA filled), as scanned (scaled by `2^k`).
     #[inline]
     pub fn z(&self, i: u32) -> f64 {
-        let h = self.heights()[i as usize];
+        let Some(&h) = self.heights().get(i as usize) else {
+            return self.extra[i as usize - self.heights().len()][2];
+        };
         if h.is_nan() { self.fill } else { h }
+    }
+    /// Whether vertex `i` is off the grid (an inserted circumcenter).
+    #[inline]
+    pub fn is_extra(&self, i: u32) -> bool {
+        i as usize >= self.grid.heights.len()
+    }
+    /// The position of vertex `i` in grid units (`uv` for a sample).
+    #[inline]
+    pub fn xy(&self, i: u32) -> (f64, f64) {
+        if self.is_extra(i) {
+            let e = self.extra[i as usize - self.grid.heights.len()];
+            (e[0], e[1])
+        } else {
+            let (u, v) = self.uv(i);
+            (u as f64, v as f64)
+        }
     }
     /// The height of sample `i` as a vertex of an output mesh, in the grid's units.
     #[inline]
@@ -187,8 +208,8 @@ impl Geo {
             for s in t {
                 let n = index.len() as u32;
                 let id = *index.entry(s).or_insert_with(|| {
-                    let (u, v) = self.uv(s);
-                    positions.extend_from_slice(&[u as f64 * cell, v as f64 * cell, self.z_out(s)]);
+                    let (u, v) = self.xy(s);
+                    positions.extend_from_slice(&[u * cell, v * cell, self.z_out(s)]);
                     samples.push(s);
                     n
                 });
@@ -208,8 +229,8 @@ impl Geo {
         ((self.grid.height as i64 - 1 - v) * self.grid.width as i64 + u) as u32
     }
     fn coord(&self, i: u32) -> robust::Coord<f64> {
-        let (u, v) = self.uv(i);
-        robust::Coord { x: u as f64, y: v as f64 }
+        let (u, v) = self.xy(i);
+        robust::Coord { x: u, y: v }
     }
     pub fn orient(&self, a: u32, b: u32, c: u32, st: &mut TinStats) -> f64 {
         st.orient_tests += 1;
@@ -227,6 +248,9 @@ impl Geo {
     /// sums. Each sample is owned by one triangle: samples on an interior edge go to the triangle
     /// for which the edge is a top or left edge; samples on the grid's boundary always count.
     pub fn scan(&self, t: [u32; 3], st: &mut TinStats) -> TriInfo {
+        if t.iter().any(|&i| self.is_extra(i)) {
+            return self.scan_off_grid(t, st);
+        }
         let p = t.map(|i| self.uv(i));
         let (w, h) = (self.grid.width as i64, self.grid.height as i64);
         let area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
@@ -279,6 +303,87 @@ impl Geo {
         st.samples_scanned += scanned;
         st.flops += FLOPS_SAMPLE * scanned;
         info
+    }
+
+    /// [`scan`](Geo::scan) of a triangle with a vertex off the grid: the same ownership rule
+    /// (exact `orient2d` signs in place of the integer edge functions), interpolated with the
+    /// edge functions' values.
+    fn scan_off_grid(&self, t: [u32; 3], st: &mut TinStats) -> TriInfo {
+        let p = t.map(|i| self.xy(i));
+        let c = |q: (f64, f64)| robust::Coord { x: q.0, y: q.1 };
+        let (w, h) = (self.grid.width as f64, self.grid.height as f64);
+        let mut info = TriInfo { cand: NONE, err: -1.0, sse: 0.0, count: 0 };
+        if robust::orient2d(c(p[0]), c(p[1]), c(p[2])) <= 0.0 {
+            return info;
+        }
+        let on_border = |a: (f64, f64), b: (f64, f64)| {
+            (a.0 == b.0 && (a.0 == 0.0 || a.0 == w - 1.0)) || (a.1 == b.1 && (a.1 == 0.0 || a.1 == h - 1.0))
+        };
+        let owns_zero: [bool; 3] = std::array::from_fn(|k| {
+            let (a, b) = (p[(k + 1) % 3], p[(k + 2) % 3]);
+            let (du, dv) = (b.0 - a.0, b.1 - a.1);
+            on_border(a, b) || (dv == 0.0 && du < 0.0) || dv < 0.0
+        });
+        let z = t.map(|i| self.z(i));
+        let lo = |k: usize, m: f64| {
+            p.iter().map(|q| if k == 0 { q.0 } else { q.1 }).fold(f64::INFINITY, f64::min).floor().clamp(0.0, m - 1.0)
+                as i64
+        };
+        let hi = |k: usize, m: f64| {
+            p.iter()
+                .map(|q| if k == 0 { q.0 } else { q.1 })
+                .fold(f64::NEG_INFINITY, f64::max)
+                .ceil()
+                .clamp(0.0, m - 1.0) as i64
+        };
+        let mut scanned = 0u64;
+        for v in lo(1, h)..=hi(1, h) {
+            for u in lo(0, w)..=hi(0, w) {
+                let q = (u as f64, v as f64);
+                let e: [f64; 3] = std::array::from_fn(|k| robust::orient2d(c(p[(k + 1) % 3]), c(p[(k + 2) % 3]), c(q)));
+                if (0..3).any(|k| e[k] < 0.0 || (e[k] == 0.0 && !owns_zero[k])) {
+                    continue;
+                }
+                if (0..3).filter(|&k| e[k] == 0.0).count() >= 2 {
+                    continue; // a vertex: no error
+                }
+                let i = self.index(u, v);
+                let hgt = self.heights()[i as usize];
+                scanned += 1;
+                if hgt.is_nan() {
+                    continue;
+                }
+                let interp = (e[0] * z[0] + e[1] * z[1] + e[2] * z[2]) / (e[0] + e[1] + e[2]);
+                let err = (hgt - interp).abs();
+                info.sse += err * err;
+                info.count += 1;
+                if err > info.err {
+                    info.err = err;
+                    info.cand = i;
+                }
+            }
+        }
+        st.samples_scanned += scanned;
+        st.flops += FLOPS_SAMPLE * scanned;
+        info
+    }
+
+    /// The height at `(x, y)` (grid units) interpolated bilinearly from the four samples around
+    /// it, as scanned; `None` where one of them is NODATA or the point is off the grid.
+    pub fn height_at(&self, x: f64, y: f64) -> Option<f64> {
+        let (w, h) = (self.grid.width as f64, self.grid.height as f64);
+        if !(x >= 0.0 && y >= 0.0 && x <= w - 1.0 && y <= h - 1.0) {
+            return None;
+        }
+        let (u0, v0) = (x.floor().min(w - 2.0).max(0.0), y.floor().min(h - 2.0).max(0.0));
+        let (fx, fy) = (x - u0, y - v0);
+        let at = |du: f64, dv: f64| {
+            let i = self.index((u0 + du) as i64, (v0 + dv) as i64) as usize;
+            self.heights()[i]
+        };
+        let (a, b, c, d) = (at(0.0, 0.0), at(1.0, 0.0), at(0.0, 1.0), at(1.0, 1.0));
+        let z = (a * (1.0 - fx) + b * fx) * (1.0 - fy) + (c * (1.0 - fx) + d * fx) * fy;
+        z.is_finite().then_some(z)
     }
 }
 
@@ -449,12 +554,11 @@ pub enum Insert {
     /// The worst-approximated sample (Garland–Heckbert).
     #[default]
     Sample,
-    /// The paper's footnote 6, on the grid: the sample nearest the circumcenter of the triangle
-    /// holding the worst sample (designed to avoid narrow triangles), when that sample is inside
-    /// the triangle's circumcircle, on the grid and not NODATA; else the worst sample. (Snapped to
-    /// the grid: the scan, the exact checks and the meshes read grid vertices.) Needs
-    /// [`Method::Lift`]: the sample need not lie in the worst triangle, only in its circumcircle,
-    /// which is what makes that triangle lit.
+    /// The paper's footnote 6: the circumcenter of the triangle holding the worst sample
+    /// (designed to avoid narrow triangles), a new vertex off the grid whose height is
+    /// interpolated (bilinearly) from the four samples around it; the worst sample instead where
+    /// the circumcenter is off the grid or by NODATA. Needs [`Method::Lift`]: the circumcenter
+    /// need not lie in the worst triangle, only in its circumcircle, which makes that triangle lit.
     Circumcenter,
 }
 
@@ -577,7 +681,7 @@ impl<B: Backend> Builder<B> {
                 (Method::Flip, _) => self.insert(top.cand, top.tri),
                 (Method::Lift, Insert::Sample) => self.insert_lifted(top.cand, top.tri),
                 (Method::Lift, Insert::Circumcenter) => {
-                    let p = self.circumcenter_sample(top.tri).unwrap_or(top.cand);
+                    let p = self.circumcenter_vertex(top.tri).unwrap_or(top.cand);
                     self.insert_lifted(p, top.tri);
                 }
             }
@@ -635,14 +739,12 @@ impl<B: Backend> Builder<B> {
 }
 
 impl<B: Backend> Builder<B> {
-    /// The sample nearest the circumcenter of `t`, if it is strictly inside `t`'s circumcircle
-    /// (exactly), on the grid and not NODATA.
-    fn circumcenter_sample(&mut self, t: [u32; 3]) -> Option<u32> {
-        let g = Arc::clone(&self.geo);
-        let p = t.map(|i| {
-            let (u, v) = g.uv(i);
-            (u as f64, v as f64)
-        });
+    /// The circumcenter of `t` as a new vertex off the grid (its height interpolated from the four
+    /// samples around it), or the sample there when it falls on one; `None` (insert the worst
+    /// sample) when it is off the grid, by NODATA, or not strictly inside `t`'s circumcircle once
+    /// rounded (a needle's far-away center).
+    fn circumcenter_vertex(&mut self, t: [u32; 3]) -> Option<u32> {
+        let p = t.map(|i| self.geo.xy(i));
         let (bx, by) = (p[1].0 - p[0].0, p[1].1 - p[0].1);
         let (cx, cy) = (p[2].0 - p[0].0, p[2].1 - p[0].1);
         let d = 2.0 * (bx * cy - by * cx);
@@ -650,19 +752,30 @@ impl<B: Backend> Builder<B> {
             return None;
         }
         let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
-        let ux = p[0].0 + (cy * b2 - by * c2) / d;
-        let uy = p[0].1 + (bx * c2 - cx * b2) / d;
-        let (w, h) = (g.grid.width as i64, g.grid.height as i64);
-        if !(ux.is_finite() && uy.is_finite()) {
-            return None;
-        }
-        let (u, v) = ((ux.round() as i64).clamp(0, w - 1), (uy.round() as i64).clamp(0, h - 1));
-        let s = g.index(u, v);
-        if g.grid.heights[s as usize].is_nan() || g.incircle(t[0], t[1], t[2], s, &mut self.stats) <= 0.0 {
+        let x = p[0].0 + (cy * b2 - by * c2) / d;
+        let y = p[0].1 + (bx * c2 - cx * b2) / d;
+        let z = self.geo.height_at(x, y)?;
+        let n = self.geo.grid.heights.len() as u32;
+        let id = if x.fract() == 0.0 && y.fract() == 0.0 {
+            self.geo.index(x as i64, y as i64) // on a sample: that sample
+        } else {
+            let geo = Arc::get_mut(&mut self.geo)?;
+            geo.extra.push([x, y, z]);
+            n + geo.extra.len() as u32 - 1
+        };
+        let g = Arc::clone(&self.geo);
+        // strictly inside the circle: not a vertex (a Delaunay triangulation has none there)
+        if g.incircle(t[0], t[1], t[2], id, &mut self.stats) <= 0.0 {
+            drop(g);
+            if id >= n
+                && let Some(geo) = Arc::get_mut(&mut self.geo)
+            {
+                geo.extra.pop();
+            }
             return None;
         }
         self.stats.circumcenters += 1;
-        Some(s)
+        Some(id)
     }
 
     /// Inserts sample `p`, which lies in (or on the boundary of) triangle `t`, as a hull step on

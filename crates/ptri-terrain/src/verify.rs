@@ -64,16 +64,28 @@ fn check_parts(
     }
     let mut st = TinStats::default();
     let mut area2 = 0i64;
+    // triangles with a vertex off the grid (inserted circumcenters): their areas in floating
+    // point, the cover then checked to a relative 1e-9
+    let mut area_off = 0.0f64;
     let mut max_err = 0.0f64;
     let mut sse = 0.0;
     let mut count = 0u32;
     for &t3 in tris {
-        let p = t3.map(|i| geo.uv(i));
-        let a = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
-        if a <= 0 {
-            return Err(format!("triangle {t3:?} is not counter-clockwise"));
+        if t3.iter().any(|&i| geo.is_extra(i)) {
+            let p = t3.map(|i| geo.xy(i));
+            let c = |q: (f64, f64)| robust::Coord { x: q.0, y: q.1 };
+            if robust::orient2d(c(p[0]), c(p[1]), c(p[2])) <= 0.0 {
+                return Err(format!("triangle {t3:?} is not counter-clockwise"));
+            }
+            area_off += (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
+        } else {
+            let p = t3.map(|i| geo.uv(i));
+            let a = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
+            if a <= 0 {
+                return Err(format!("triangle {t3:?} is not counter-clockwise"));
+            }
+            area2 += a;
         }
-        area2 += a;
         for e in 0..3 {
             let (x, y, z) = (t3[e], t3[(e + 1) % 3], t3[(e + 2) % 3]);
             if let Some(q) = find_edge(y, x)
@@ -90,11 +102,16 @@ fn check_parts(
         count += info.count;
     }
     let full = 2 * (g.width as i64 - 1) * (g.height as i64 - 1);
-    if area2 != full {
+    if area_off == 0.0 && area2 != full {
         return Err(format!("the triangles cover {area2}/2 of the grid's {full}/2"));
     }
+    let covered = area2 as f64 + area_off;
+    if area_off != 0.0 && (covered - full as f64).abs() > 1e-9 * full as f64 {
+        return Err(format!("the triangles cover {covered}/2 of the grid's {full}/2"));
+    }
     let valid = g.heights.iter().filter(|h| !h.is_nan()).count() as u32;
-    let vertices_valid = vertices.iter().filter(|&&v| !g.heights[v as usize].is_nan()).count() as u32;
+    let vertices_valid =
+        vertices.iter().filter(|&&v| !geo.is_extra(v) && !g.heights[v as usize].is_nan()).count() as u32;
     if count + vertices_valid != valid {
         return Err(format!("{count} samples owned by triangles + {vertices_valid} vertices != {valid} valid samples"));
     }
@@ -111,7 +128,7 @@ fn check_parts(
 }
 
 /// The errors again, independently of the builder's scan: every valid sample is located in a
-/// triangle by exact integer orientation (on its edges counts), interpolated on that triangle's
+/// triangle by exact orientation (on its edges counts), interpolated on that triangle's
 /// plane solved by Cramer's rule (not the scan's edge-function form), and the largest error and
 /// the RMSE over the samples that are not vertices must be the version's (up to rounding).
 fn check_samples(geo: &Geo, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Result<(), String> {
@@ -122,32 +139,38 @@ fn check_samples(geo: &Geo, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Re
     // whatever the method: the two computations may differ by that much
     let mut slack = 0.0f64;
     for &t in tris {
-        let p = t.map(|i| geo.uv(i));
+        // positions in grid units as doubles (integers, exactly, for samples); samples located
+        // by exact orientation signs
+        let p = t.map(|i| geo.xy(i));
         let z = t.map(|i| geo.z(i));
         let (d1, d2) = ((p[1].0 - p[0].0, p[1].1 - p[0].1), (p[2].0 - p[0].0, p[2].1 - p[0].1));
-        let det = (d1.0 * d2.1 - d1.1 * d2.0) as f64;
+        let det = d1.0 * d2.1 - d1.1 * d2.0;
         let (dz1, dz2) = (z[1] - z[0], z[2] - z[0]);
         slack = slack.max(z.iter().fold(0.0f64, |m, x| m.max(x.abs())) * f64::powi(2.0, -44));
-        let gx = (dz1 * d2.1 as f64 - dz2 * d1.1 as f64) / det;
-        let gy = (d1.0 as f64 * dz2 - d2.0 as f64 * dz1) / det;
-        let (u0, u1) = (p.iter().map(|q| q.0).min().unwrap_or(0), p.iter().map(|q| q.0).max().unwrap_or(0));
-        let (v0, v1) = (p.iter().map(|q| q.1).min().unwrap_or(0), p.iter().map(|q| q.1).max().unwrap_or(0));
-        for v in v0..=v1 {
-            for u in u0..=u1 {
-                let inside = (0..3).all(|k| {
-                    let (a, b) = (p[k], p[(k + 1) % 3]);
-                    (b.0 - a.0) * (v - a.1) - (b.1 - a.1) * (u - a.0) >= 0
-                });
+        let gx = (dz1 * d2.1 - dz2 * d1.1) / det;
+        let gy = (d1.0 * dz2 - d2.0 * dz1) / det;
+        let (w, h) = (g.width as f64, g.height as f64);
+        let span = |k: usize, m: f64| {
+            let c = |q: &(f64, f64)| if k == 0 { q.0 } else { q.1 };
+            let lo = p.iter().map(c).fold(f64::INFINITY, f64::min).floor().clamp(0.0, m - 1.0) as i64;
+            let hi = p.iter().map(c).fold(f64::NEG_INFINITY, f64::max).ceil().clamp(0.0, m - 1.0) as i64;
+            lo..=hi
+        };
+        let rc = |q: (f64, f64)| robust::Coord { x: q.0, y: q.1 };
+        for v in span(1, h) {
+            for u in span(0, w) {
+                let q = (u as f64, v as f64);
+                let inside = (0..3).all(|k| robust::orient2d(rc(p[k]), rc(p[(k + 1) % 3]), rc(q)) >= 0.0);
                 let i = geo.index(u, v) as usize;
                 if inside && err[i].is_nan() {
                     let h = geo.heights()[i];
-                    let at = z[0] + gx * (u - p[0].0) as f64 + gy * (v - p[0].1) as f64;
+                    let at = z[0] + gx * (q.0 - p[0].0) + gy * (q.1 - p[0].1);
                     err[i] = if h.is_nan() { f64::INFINITY } else { (h - at).abs() };
                 }
             }
         }
     }
-    for &v in vertices {
+    for &v in vertices.iter().filter(|&&v| !geo.is_extra(v)) {
         err[v as usize] = f64::NEG_INFINITY;
     }
     let (mut max, mut sse, mut valid) = (0.0f64, 0.0f64, 0u64);

@@ -558,8 +558,19 @@ fn footnote_6_circumcenter_insertion_gives_delaunay_versions_with_true_errors_on
             check_reference_version(&t, k).unwrap_or_else(|e| panic!("{name}, circumcenter, version {k}: {e}"));
         }
         assert_eq!(t.level(t.len() - 1).points, 3000, "{name}");
-        // most steps take the circumcenter's sample (the others fall back to the worst sample)
+        // most steps insert a circumcenter (the others, off the grid or by NODATA, the worst sample)
         assert!(t.stats().circumcenters > 2000, "{name}: {}", t.stats().circumcenters);
+        // off-grid vertices, at positions no sample has, with heights within the samples' range
+        let m = t.mesh(t.len() - 1);
+        let cell = g.cell_size;
+        let off: Vec<usize> = (0..m.samples.len()).filter(|&i| m.samples[i] as usize >= g.heights.len()).collect();
+        assert!(off.len() > 1000, "{name}: {} off-grid vertices", off.len());
+        let (lo, hi) = g.range();
+        for &i in &off {
+            let (x, y, z) = (m.positions[3 * i] / cell, m.positions[3 * i + 1] / cell, m.positions[3 * i + 2]);
+            assert!(x.fract() != 0.0 || y.fract() != 0.0, "{name}: vertex {i} at a sample");
+            assert!(z >= lo && z <= hi, "{name}: height {z} outside [{lo}, {hi}]");
+        }
         let s = reference::Terrain::<Trie>::build_with(Arc::clone(&g), limits, reference::Method::Lift);
         // a different mesh: the steps insert other samples
         assert_ne!(t.mesh(t.len() - 1).samples, s.mesh(s.len() - 1).samples, "{name}");
