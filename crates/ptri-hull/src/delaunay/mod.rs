@@ -1,0 +1,552 @@
+//! A persistent Delaunay triangulation of any 2D point set, from the lifting of the paper's
+//! Section 5: the Delaunay triangulation is the lower convex hull of the points lifted to the
+//! paraboloid `z = x² + y²`.
+//!
+//! ## The hull, seen from vertical infinity
+//! Each insertion is one hull step on the lifted points, with the center of the bulldozer put at
+//! the point at vertical infinity `(0, 0, +∞)`:
+//! - the lifted faces are the Delaunay triangles, and the faces through the point at infinity
+//!   (*ghost* triangles, one per convex-hull edge, vertex [`GHOST`]) close the surface, so every
+//!   version is a closed triangulated surface of the paper's complex;
+//! - a face is lit by a new point `p` (p is above its plane, on the outer side) exactly when `p`
+//!   is strictly inside the triangle's circumcircle: `orient3d` of four lifted points is, in closed
+//!   form, the `incircle` determinant of the points, so the test is exact for every double (the
+//!   hull engine on rounded lifts `x² + y²` would not be); a ghost face is lit when `p` is strictly
+//!   outside its hull edge, or on the edge's open segment;
+//! - the lit faces are replaced by the tent of new faces from `p` to the horizon, as in the hull,
+//!   in one change of the complex: one version.
+//!
+//! Where the bulldozer keeps each pending point on the face its ray from the center crosses, a
+//! ray from vertical infinity is a vertical line: the face whose triangle contains the point.
+//! Points are inserted in a spatial (Morton) order and each is found by a visibility walk from the
+//! last one inserted (as spade and delaunator do), which keeps the walks short; the version
+//! history is the same kind as the hull's: every version a complete, immutable complex in the
+//! lean store, forks sharing their prefix.
+//!
+//! ## Ties
+//! Lit means *strictly* inside a circumcircle, so cocircular points keep the triangles already
+//! there: the triangulation is Delaunay, and which of the Delaunay triangulations a cocircular set
+//! gets depends on the order. Points equal to an inserted one are skipped (reported as
+//! duplicates); collinear points on the hull become hull vertices. A set with no three points off a
+//! line has no triangle: [`Built::Degenerate`].
+
+use crate::HullError;
+use crate::reference::Retention;
+use ptri_complex::lean::{NIL, ReplaceScratch, Store, Version};
+use std::sync::Arc;
+
+/// A point in the plane.
+pub type Point2 = [f64; 2];
+
+/// The vertex id of the point at (vertical) infinity; point `i` is vertex `i + 1`.
+pub const GHOST: u32 = 0;
+
+/// The most a point set's nonzero coordinate magnitudes may span, as a power of two: the
+/// `incircle` determinant's products of four differences (and their rounding errors) stay above
+/// the subnormals, where the exact predicate stays exact.
+pub const MAX_SPAN_2D: i32 = 160;
+
+/// Operation counts of a build.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct DelaunayStats {
+    /// `orient2d` tests (walks, ghost faces).
+    pub orient_tests: u64,
+    /// `incircle` tests (lit solid faces).
+    pub incircle_tests: u64,
+    /// Triangles crossed by the walks.
+    pub walk_steps: u64,
+    /// Faces replaced (lit) over all insertions.
+    pub faces_removed: u64,
+    /// Faces made over all insertions.
+    pub faces_added: u64,
+    /// Points skipped as equal to an inserted one.
+    pub duplicates: u64,
+    /// Build time in milliseconds.
+    pub build_ms: f64,
+}
+
+/// The lower-dimensional result of a set with no three points off a line.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Degenerate2 {
+    /// 0 (every point equal, or none) or 1 (all on a line).
+    pub dim: u8,
+    /// The distinct points, in order along the line (input indices; the first of equal ones).
+    pub vertices: Vec<u32>,
+}
+
+/// What a build gives.
+pub enum Built {
+    /// At least three points off a line: a history of triangulations.
+    Planar(Delaunay),
+    /// None, one, or all on a line.
+    Degenerate(Degenerate2),
+}
+
+/// Points to add to a fork, or pending ones to drop before they are inserted.
+#[derive(Clone, Debug, Default)]
+pub struct Edit2 {
+    /// New points (they get the next input indices, in this order).
+    pub add_points: Vec<Point2>,
+    /// Pending points (not yet inserted in the version forked) that the fork leaves out.
+    pub remove_points: Vec<u32>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Step {
+    /// The input index of the point this step inserted.
+    point: u32,
+    /// Its position in the future's `order`.
+    pos: u32,
+    version: Option<Version>,
+}
+
+struct Inner {
+    parent: Option<(Delaunay, usize)>,
+    /// The version this future's own steps start from (`parent`'s step `start`, or version 0).
+    start: usize,
+    base: Version,
+    /// Input points of this future (a fork's: its parent's, then the added ones).
+    points: Arc<[Point2]>,
+    /// The same scaled by a power of two, exactly: what the predicates read.
+    internal: Arc<[Point2]>,
+    /// The three points of version 0 (root) — or the parent's.
+    first: [u32; 3],
+    /// The points this future inserts after `start`, in order (duplicates included).
+    order: Vec<u32>,
+    steps: Vec<Step>,
+    duplicates: Vec<(u32, u32)>,
+    /// Points dropped by this fork's edit (pending ones left out).
+    dropped: Vec<u32>,
+    store: Store,
+    retention: Retention,
+    stats: DelaunayStats,
+}
+
+/// A history of Delaunay triangulations: version 0 is the first triangle, each later version one
+/// more point. Cheap to clone (shared); every version stays readable while any clone lives.
+#[derive(Clone)]
+pub struct Delaunay {
+    inner: Arc<Inner>,
+}
+
+/// One version: the triangulation after `step` insertions.
+#[derive(Clone)]
+pub struct Snapshot2 {
+    owner: Delaunay,
+    store: Option<Arc<Store>>,
+    version: Version,
+    step: usize,
+}
+
+fn orient(a: &Point2, b: &Point2, c: &Point2, n: &mut u64) -> i32 {
+    *n += 1;
+    let o = robust::orient2d(
+        robust::Coord { x: a[0], y: a[1] },
+        robust::Coord { x: b[0], y: b[1] },
+        robust::Coord { x: c[0], y: c[1] },
+    );
+    if o > 0.0 {
+        1
+    } else if o < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+/// Whether `d` is strictly inside the circumcircle of the counter-clockwise triangle `(a, b, c)`:
+/// the sign of `orient3d` of the four points lifted to `z = x² + y²`, exactly.
+fn in_circle(a: &Point2, b: &Point2, c: &Point2, d: &Point2, n: &mut u64) -> bool {
+    *n += 1;
+    let c2 = |p: &Point2| robust::Coord { x: p[0], y: p[1] };
+    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0
+}
+
+/// Whether `p`, on the line of `a` and `b`, lies strictly between them (exact: coordinate
+/// comparisons along an axis where they differ).
+fn strictly_between(a: &Point2, b: &Point2, p: &Point2) -> bool {
+    let k = usize::from(a[0] == b[0]);
+    (a[k] < p[k] && p[k] < b[k]) || (b[k] < p[k] && p[k] < a[k])
+}
+
+/// The Morton (Z-order) key of a point in a bounding box, 16 bits per axis.
+fn morton(p: &Point2, lo: &Point2, span: &Point2) -> u32 {
+    let q = |k: usize| -> u32 {
+        if span[k] > 0.0 { (((p[k] - lo[k]) / span[k]) * 65535.0).clamp(0.0, 65535.0) as u32 } else { 0 }
+    };
+    let spread = |mut x: u32| {
+        x = (x | (x << 8)) & 0x00ff_00ff;
+        x = (x | (x << 4)) & 0x0f0f_0f0f;
+        x = (x | (x << 2)) & 0x3333_3333;
+        (x | (x << 1)) & 0x5555_5555
+    };
+    spread(q(0)) | (spread(q(1)) << 1)
+}
+
+fn morton_sorted(pts: &[Point2], idx: &mut [u32]) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for &i in idx.iter() {
+        for k in 0..2 {
+            lo[k] = lo[k].min(pts[i as usize][k]);
+            hi[k] = hi[k].max(pts[i as usize][k]);
+        }
+    }
+    let span = [hi[0] - lo[0], hi[1] - lo[1]];
+    // a biased randomized insertion order (Amenta, Choi, Rote 2003): rounds of doubling size, a
+    // random sample each, Morton order within a round; the random rounds keep the cavities and
+    // walks of ordered or cocircular inputs short, the spatial order the walks local
+    let mut rng = crate::dist::SplitMix64::new(0x005e_ed0f_b410);
+    let mut rank: Vec<u32> = (0..idx.len() as u32).collect();
+    for i in (1..rank.len()).rev() {
+        rank.swap(i, rng.below(i + 1));
+    }
+    let mut keyed: Vec<(u32, u32, u32)> =
+        idx.iter().zip(&rank).map(|(&i, &r)| ((r + 1).ilog2(), morton(&pts[i as usize], &lo, &span), i)).collect();
+    keyed.sort_unstable();
+    for (d, k) in idx.iter_mut().zip(keyed) {
+        *d = k.2;
+    }
+}
+
+/// Checks every coordinate and the span; returns the exact scaling exponent.
+fn validate(points: &[Point2]) -> Result<i32, HullError> {
+    if points.len() >= (u32::MAX - 1) as usize {
+        return Err(HullError::TooManyPoints(points.len()));
+    }
+    let (mut lo, mut hi) = ((f64::INFINITY, 0), (0.0f64, 0));
+    for (index, p) in points.iter().enumerate() {
+        for (axis, &x) in p.iter().enumerate() {
+            if !x.is_finite() {
+                return Err(HullError::NonFinite { index, axis });
+            }
+            let a = x.abs();
+            if a > 0.0 && a < lo.0 {
+                lo = (a, index);
+            }
+            if a > hi.0 {
+                hi = (a, index);
+            }
+        }
+    }
+    if hi.0 > 0.0 && ptri_complex::pow2::exponent(hi.0) - ptri_complex::pow2::exponent(lo.0) > MAX_SPAN_2D {
+        return Err(HullError::RangeTooWide { small: lo.1, large: hi.1 });
+    }
+    Ok(if hi.0 > 0.0 { ptri_complex::pow2::exponent_to_fit(hi.0, 0) } else { 0 })
+}
+
+fn scaled(points: &[Point2], k: i32) -> Arc<[Point2]> {
+    points.iter().map(|p| [ptri_complex::pow2::scale(p[0], k), ptri_complex::pow2::scale(p[1], k)]).collect()
+}
+
+/// The working state of one future's build: the store, the newest version, and buffers.
+struct Builder<'a> {
+    pts: &'a [Point2],
+    store: Store,
+    v: Version,
+    last: u32,
+    scratch: ReplaceScratch,
+    lit: Vec<[u32; 3]>,
+    /// The lit faces' names when there are many (cocircular or collinear runs).
+    big: std::collections::HashSet<[u32; 3]>,
+    todo: Vec<[u32; 3]>,
+    tent: Vec<([u32; 3], u32)>,
+    /// Each vertex's list run in the working version `v` ([`UNKNOWN`] until first read; `NIL`:
+    /// not a vertex): saves the trie walk of every lookup, and is what `replace_cached` keeps.
+    runs: Vec<u32>,
+    stats: DelaunayStats,
+}
+
+/// A vertex whose run in the working version has not been read yet.
+const UNKNOWN: u32 = u32::MAX - 1;
+
+/// What inserting one point did.
+enum Inserted {
+    Point,
+    /// Equal to this inserted point (input index).
+    Duplicate(u32),
+}
+
+fn rot(t: [u32; 3]) -> [u32; 3] {
+    // the rotation with the smallest vertex first (a face's name)
+    let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+    [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
+}
+
+impl Builder<'_> {
+    fn at(&self, v: u32) -> &Point2 {
+        &self.pts[(v - 1) as usize]
+    }
+
+    /// Vertex `x`'s list run in the working version.
+    #[inline]
+    fn run_of(&mut self, x: u32) -> u32 {
+        let r = self.runs[x as usize];
+        if r != UNKNOWN {
+            return r;
+        }
+        let r = self.store.run(&self.v, x);
+        self.runs[x as usize] = r;
+        r
+    }
+
+    /// The third vertex of the face on the oriented edge `(a, b)`.
+    #[inline]
+    fn third(&mut self, a: u32, b: u32) -> Result<u32, HullError> {
+        let r = self.run_of(a);
+        let s = self.store.stride();
+        self.store
+            .lists
+            .get(r)
+            .chunks_exact(s)
+            .find(|e| e[0] == b)
+            .map(|e| e[1])
+            .ok_or_else(|| HullError::Internal(format!("delaunay: edge ({a}, {b}) has no face")))
+    }
+
+    fn lit(&mut self, t: [u32; 3], p: &Point2) -> bool {
+        let mut k = 0;
+        while k < 3 && t[k] != GHOST {
+            k += 1;
+        }
+        if k == 3 {
+            let (a, b, c) = (self.at(t[0]), self.at(t[1]), self.at(t[2]));
+            let mut n = self.stats.incircle_tests;
+            let r = in_circle(a, b, c, p, &mut n);
+            self.stats.incircle_tests = n;
+            return r;
+        }
+        // ghost (u, v, GHOST): the outside of hull edge u -> v is on its left
+        let (u, v) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+        let (pu, pv) = (*self.at(u), *self.at(v));
+        match orient(&pu, &pv, p, &mut self.stats.orient_tests) {
+            1 => true,
+            0 => strictly_between(&pu, &pv, p),
+            _ => false,
+        }
+    }
+
+    /// The face where a walk from the last point's faces to `p` stops: a solid face whose closed
+    /// triangle holds `p`, or the ghost face of a hull edge `p` is strictly outside of.
+    fn locate(&mut self, p: &Point2) -> Result<[u32; 3], HullError> {
+        let r = self.run_of(self.last);
+        let list = self.store.lists.get(r);
+        let mut t = None;
+        for e in list.chunks_exact(self.store.stride()) {
+            if e[0] != GHOST && e[1] != GHOST {
+                t = Some([self.last, e[0], e[1]]);
+                break;
+            }
+        }
+        let mut t =
+            t.ok_or_else(|| HullError::Internal(format!("delaunay: vertex {} has no solid face", self.last)))?;
+        let limit = 4 * (self.v.triangles() as u64 + 8);
+        let mut steps = 0u64;
+        'walk: loop {
+            steps += 1;
+            if steps > limit {
+                return Err(HullError::Internal("delaunay: the walk does not end".into()));
+            }
+            // start at a different edge each step, so a walk cannot circle (a cheap remembering)
+            let s = (steps % 3) as usize;
+            for j in 0..3 {
+                let k = (s + j) % 3;
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let (pa, pb) = (*self.at(a), *self.at(b));
+                if orient(&pa, &pb, p, &mut self.stats.orient_tests) < 0 {
+                    let w = self.third(b, a)?;
+                    self.stats.walk_steps += 1;
+                    if w == GHOST {
+                        return Ok([b, a, GHOST]);
+                    }
+                    t = [b, a, w];
+                    continue 'walk;
+                }
+            }
+            return Ok(t);
+        }
+    }
+
+    /// Inserts point `i` (vertex `i + 1`): one hull step, one change of the complex.
+    fn insert(&mut self, i: u32) -> Result<Inserted, HullError> {
+        let pv = i + 1;
+        let p = *self.at(pv);
+        let start = self.locate(&p)?;
+        if let Some(&d) = start.iter().find(|&&x| x != GHOST && *self.at(x) == p) {
+            return Ok(Inserted::Duplicate(d - 1));
+        }
+        if !self.lit(start, &p) {
+            return Err(HullError::Internal(format!("delaunay: the face {start:?} holding point {i} is not lit")));
+        }
+        self.lit.clear();
+        self.todo.clear();
+        self.tent.clear();
+        self.lit.push(rot(start));
+        self.todo.push(start);
+        while let Some(t) = self.todo.pop() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let w = self.third(b, a)?;
+                let g = [b, a, w];
+                let name = rot(g);
+                let seen = if self.lit.len() <= 32 { self.lit.contains(&name) } else { self.big.contains(&name) };
+                if seen {
+                    continue;
+                }
+                if self.lit(g, &p) {
+                    self.lit.push(name);
+                    if self.lit.len() == 33 {
+                        self.big.clear();
+                        self.big.extend(self.lit.iter().copied());
+                    } else if self.lit.len() > 33 {
+                        self.big.insert(name);
+                    }
+                    self.todo.push(g);
+                } else {
+                    self.tent.push(([a, b, pv], 0));
+                }
+            }
+        }
+        self.stats.faces_removed += self.lit.len() as u64;
+        self.stats.faces_added += self.tent.len() as u64;
+        // every vertex the change touches is read (the table must be complete for them)
+        for t in &self.tent {
+            for &x in &t.0 {
+                if self.runs[x as usize] == UNKNOWN {
+                    self.runs[x as usize] = self.store.run(&self.v, x);
+                }
+            }
+        }
+        let n = self.v.triangles() + self.tent.len() - self.lit.len();
+        let runs = &mut self.runs;
+        self.store.replace_cached(&mut self.v, &self.lit, &self.tent, &mut self.scratch, Some((runs, &|x| x as usize)));
+        self.v.set_triangles(n);
+        self.last = pv;
+        Ok(Inserted::Point)
+    }
+}
+
+/// Builds the Delaunay triangulation of `points` with every version kept as `retention` says.
+///
+/// # Errors
+/// [`HullError::NonFinite`] naming the first NaN or infinite coordinate;
+/// [`HullError::RangeTooWide`] for nonzero magnitudes spanning more than 2^[`MAX_SPAN_2D`];
+/// [`HullError::TooManyPoints`].
+pub fn build(points: impl Into<Arc<[Point2]>>, retention: Retention) -> Result<Built, HullError> {
+    let clock = crate::reference::Clock::now();
+    let points: Arc<[Point2]> = points.into();
+    let scale = validate(&points)?;
+    let internal = scaled(&points, scale);
+    let mut order: Vec<u32> = (0..points.len() as u32).collect();
+    morton_sorted(&internal, &mut order);
+    // the first triangle: the first point, the next distinct one, the next off their line
+    let at = |i: u32| &internal[i as usize];
+    let Some(&a) = order.first() else {
+        return Ok(Built::Degenerate(Degenerate2 { dim: 0, vertices: Vec::new() }));
+    };
+    let Some(bpos) = order.iter().position(|&j| at(j) != at(a)) else {
+        return Ok(Built::Degenerate(Degenerate2 { dim: 0, vertices: vec![a] }));
+    };
+    let b = order[bpos];
+    let mut n = 0;
+    let Some(cpos) = order.iter().position(|&j| orient(at(a), at(b), at(j), &mut n) != 0) else {
+        return Ok(Built::Degenerate(Degenerate2 { dim: 1, vertices: along_line(&internal, &order) }));
+    };
+    let mut c = order[cpos];
+    let mut b = b;
+    if orient(at(a), at(b), at(c), &mut n) < 0 {
+        std::mem::swap(&mut b, &mut c);
+    }
+    let first = [a, b, c];
+    let rest: Vec<u32> = order.into_iter().filter(|j| !first.contains(j)).collect();
+    let mut store = Store::without_data();
+    let mut v = Version::empty();
+    let [va, vb, vc] = first.map(|x| x + 1);
+    for t in [[va, vb, vc], [vb, va, GHOST], [vc, vb, GHOST], [va, vc, GHOST]] {
+        store.add_triangle(&mut v, t, 0);
+    }
+    let inner = Inner {
+        parent: None,
+        start: 0,
+        base: v,
+        points,
+        internal,
+        first,
+        order: rest,
+        steps: Vec::new(),
+        duplicates: Vec::new(),
+        dropped: Vec::new(),
+        store,
+        retention,
+        stats: DelaunayStats { orient_tests: n, ..DelaunayStats::default() },
+    };
+    let mut d = run(inner, va)?;
+    d.stats.build_ms = clock.ms();
+    Ok(Built::Planar(Delaunay { inner: Arc::new(d) }))
+}
+
+/// The distinct points of a collinear set in order along their line.
+fn along_line(pts: &[Point2], order: &[u32]) -> Vec<u32> {
+    let mut v = order.to_vec();
+    v.sort_by(|&i, &j| {
+        let (p, q) = (pts[i as usize], pts[j as usize]);
+        p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1])).then(i.cmp(&j))
+    });
+    v.dedup_by(|j, i| pts[*i as usize] == pts[*j as usize]);
+    v
+}
+
+/// Inserts `inner.order` from `inner.base`, recording versions.
+fn run(mut inner: Inner, last: u32) -> Result<Inner, HullError> {
+    let pts = Arc::clone(&inner.internal);
+    let mut store = std::mem::take(&mut inner.store);
+    store.freeze();
+    let mut b = Builder {
+        pts: &pts,
+        store,
+        v: inner.base,
+        last,
+        scratch: ReplaceScratch::default(),
+        lit: Vec::new(),
+        big: std::collections::HashSet::new(),
+        todo: Vec::new(),
+        tent: Vec::new(),
+        runs: vec![UNKNOWN; pts.len() + 1],
+        stats: inner.stats,
+    };
+    let total = inner.order.len();
+    for (pos, &i) in inner.order.iter().enumerate() {
+        match b.insert(i)? {
+            Inserted::Duplicate(d) => {
+                b.stats.duplicates += 1;
+                inner.duplicates.push((i, d));
+            }
+            Inserted::Point => {
+                let step = inner.start + inner.steps.len() + 1;
+                let keep = inner.retention.keeps(step) || pos + 1 == total;
+                inner.steps.push(Step { point: i, pos: pos as u32, version: keep.then_some(b.v) });
+                if keep {
+                    b.store.freeze();
+                }
+            }
+        }
+    }
+    // the last version is always kept (also when the last points were duplicates)
+    if let Some(s) = inner.steps.last_mut()
+        && s.version.is_none()
+    {
+        s.version = Some(b.v);
+        b.store.freeze();
+    }
+    inner.stats = b.stats;
+    inner.store = b.store;
+    Ok(inner)
+}
+
+mod family;
+mod history;
+mod verify;
+pub use family::Family;
+pub use verify::verify;
+
+#[cfg(test)]
+mod tests;

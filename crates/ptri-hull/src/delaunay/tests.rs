@@ -1,0 +1,159 @@
+//! The Delaunay history: every version exact, duplicates, degenerate sets, errors, forks, retention.
+
+use super::*;
+
+fn planar(pts: &[Point2], r: Retention) -> Delaunay {
+    match build(pts.to_vec(), r).unwrap() {
+        Built::Planar(d) => d,
+        Built::Degenerate(d) => panic!("degenerate: {d:?}"),
+    }
+}
+
+/// Every circumcircle empty, by brute force (small sets).
+fn empty_circles(pts: &[Point2], tris: &[[u32; 3]]) {
+    let mut n = 0;
+    for t in tris {
+        let (a, b, c) = (&pts[t[0] as usize], &pts[t[1] as usize], &pts[t[2] as usize]);
+        for (i, p) in pts.iter().enumerate() {
+            assert!(!in_circle(a, b, c, p, &mut n), "point {i} is inside the circle of {t:?}");
+        }
+    }
+}
+
+#[test]
+fn every_family_every_version_is_delaunay() {
+    for f in Family::ALL {
+        let pts = f.points(300, 3);
+        let d = planar(&pts, Retention::FULL);
+        for k in 0..d.len() {
+            let s = d.snapshot(k).unwrap();
+            let tris = s.triangles();
+            let verts = s.vertices();
+            let sub: Vec<Point2> = verts.iter().map(|&v| pts[v as usize]).collect();
+            // renumbered to the version's own vertices
+            let idx = |v: u32| verts.binary_search(&v).unwrap() as u32;
+            let local: Vec<[u32; 3]> = tris.iter().map(|t| t.map(idx)).collect();
+            verify(&sub, &local).unwrap_or_else(|e| panic!("{f:?} version {k}: {e}"));
+            if k % 37 == 0 || k + 1 == d.len() {
+                empty_circles(&sub, &local);
+            }
+            assert_eq!(s.triangle_count(), tris.len());
+        }
+        let last = d.last();
+        verify(&pts, &last.triangles()).unwrap_or_else(|e| panic!("{f:?}: {e}"));
+        // hull: a cycle over the boundary vertices, counter-clockwise
+        let h = last.hull();
+        assert!(h.len() >= 3);
+        let mut n = 0;
+        for k in 0..h.len() {
+            let (a, b, c) = (h[k], h[(k + 1) % h.len()], h[(k + 2) % h.len()]);
+            assert!(orient(&pts[a as usize], &pts[b as usize], &pts[c as usize], &mut n) >= 0);
+        }
+    }
+}
+
+#[test]
+fn duplicates_are_skipped_and_named() {
+    let pts = vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 0.0], [0.5, 0.5], [-0.0, 0.0]];
+    let d = planar(&pts, Retention::FULL);
+    assert_eq!(d.len(), 2, "three points, then one more distinct");
+    // which of two equal points goes in first is the insertion order's choice
+    let mut dups: Vec<(u32, u32)> = d.duplicates().iter().map(|&(a, b)| (a.min(b), a.max(b))).collect();
+    dups.sort_unstable();
+    assert_eq!(dups, vec![(0, 5), (1, 3)]);
+    verify(&pts, &d.last().triangles()).unwrap();
+}
+
+#[test]
+fn collinear_and_equal_sets_are_degenerate() {
+    let line: Vec<Point2> = (0..10).map(|i| [f64::from(i), 2.0 * f64::from(i)]).rev().collect();
+    match build(line, Retention::FULL).unwrap() {
+        Built::Degenerate(d) => {
+            assert_eq!(d.dim, 1);
+            assert_eq!(d.vertices, (0..10).rev().collect::<Vec<u32>>());
+        }
+        Built::Planar(_) => panic!("a line has no triangle"),
+    }
+    match build(vec![[1.0, 1.0]; 5], Retention::FULL).unwrap() {
+        Built::Degenerate(d) => assert_eq!((d.dim, d.vertices.len()), (0, 1)),
+        Built::Planar(_) => panic!(),
+    }
+    assert!(matches!(build(Vec::new(), Retention::FULL).unwrap(), Built::Degenerate(Degenerate2 { dim: 0, .. })));
+}
+
+#[test]
+fn bad_input_is_an_error_naming_it() {
+    let e = build(vec![[0.0, 0.0], [1.0, f64::NAN]], Retention::FULL).err().unwrap();
+    assert_eq!(e, HullError::NonFinite { index: 1, axis: 1 });
+    let e = build(vec![[1e-300, 0.0], [1e100, 1.0], [0.0, 1.0]], Retention::FULL).err().unwrap();
+    assert!(matches!(e, HullError::RangeTooWide { small: 0, large: 1 }));
+}
+
+#[test]
+fn the_verifier_rejects_what_is_not_delaunay() {
+    // a square split along the wrong diagonal of a non-cocircular quad
+    let pts = vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.2]];
+    assert!(verify(&pts, &[[0, 1, 3], [1, 2, 3]]).is_ok() || verify(&pts, &[[0, 1, 2], [0, 2, 3]]).is_ok());
+    let both = [verify(&pts, &[[0, 1, 3], [1, 2, 3]]), verify(&pts, &[[0, 1, 2], [0, 2, 3]])];
+    assert_eq!(both.iter().filter(|r| r.is_err()).count(), 1, "{both:?}");
+    assert!(verify(&pts, &[[0, 3, 1], [1, 3, 2]]).unwrap_err().contains("counter-clockwise"));
+    assert!(verify(&pts, &[[0, 1, 2]]).unwrap_err().contains("not a vertex"));
+    // a non-convex boundary
+    let pts = vec![[0.0, 0.0], [4.0, 0.0], [2.0, 1.0], [2.0, 4.0]];
+    assert!(verify(&pts, &[[0, 1, 2], [0, 2, 3]]).is_err());
+}
+
+#[test]
+fn forks_share_the_past_and_add_or_drop_pending_points() {
+    let pts = Family::Uniform.points(400, 5);
+    let d = planar(&pts, Retention::FULL);
+    let k = 150;
+    let before: Vec<Vec<[u32; 3]>> = (0..d.len()).map(|s| d.snapshot(s).unwrap().triangles()).collect();
+    let pending = d.pending(k).unwrap();
+    let drop: Vec<u32> = pending.iter().copied().step_by(3).collect();
+    let edit = Edit2 { add_points: vec![[0.5, 0.5], [2.0, 2.0], [-1.0, 0.25]], remove_points: drop.clone() };
+    let f = d.fork(k, &edit).unwrap();
+    assert_eq!(f.points().len(), 403);
+    for (s, b) in before.iter().enumerate().take(k + 1) {
+        assert_eq!(&f.snapshot(s).unwrap().triangles(), b, "shared version {s}");
+    }
+    let last = f.last();
+    let verts = last.vertices();
+    for x in &drop {
+        assert!(verts.binary_search(x).is_err(), "dropped point {x} was inserted");
+    }
+    for x in [400, 401, 402] {
+        assert!(verts.binary_search(&x).is_ok(), "added point {x} is missing");
+    }
+    let sub: Vec<Point2> = verts.iter().map(|&v| f.points()[v as usize]).collect();
+    let idx = |v: u32| verts.binary_search(&v).unwrap() as u32;
+    let local: Vec<[u32; 3]> = last.triangles().iter().map(|t| t.map(idx)).collect();
+    verify(&sub, &local).unwrap();
+    // the parent is unchanged
+    for (s, b) in before.iter().enumerate() {
+        assert_eq!(&d.snapshot(s).unwrap().triangles(), b);
+    }
+    assert!(matches!(
+        d.fork(k, &Edit2 { remove_points: vec![d.inserted(3).unwrap()], ..Edit2::default() }),
+        Err(HullError::NotPending { .. })
+    ));
+    assert!(matches!(d.fork(d.len(), &Edit2::default()), Err(HullError::StepOutOfRange { .. })));
+    assert!(matches!(
+        d.fork(3, &Edit2 { add_points: vec![[f64::INFINITY, 0.0]], ..Edit2::default() }),
+        Err(HullError::NonFinite { index: 400, axis: 0 })
+    ));
+}
+
+#[test]
+fn a_history_that_keeps_few_versions_rebuilds_the_others_the_same() {
+    let pts = Family::Gaussian.points(500, 9);
+    let full = planar(&pts, Retention::FULL);
+    let sparse = planar(&pts, Retention::Every(50));
+    let none = planar(&pts, Retention::None);
+    assert_eq!(full.len(), sparse.len());
+    for s in [0, 1, 49, 50, 51, 333, full.len() - 1] {
+        let t = full.snapshot(s).unwrap().triangles();
+        assert_eq!(sparse.snapshot(s).unwrap().triangles(), t, "every:50, version {s}");
+        assert_eq!(none.snapshot(s).unwrap().triangles(), t, "none, version {s}");
+    }
+}
