@@ -157,3 +157,48 @@ fn a_history_that_keeps_few_versions_rebuilds_the_others_the_same() {
         assert_eq!(none.snapshot(s).unwrap().triangles(), t, "none, version {s}");
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config { cases: 300, ..Default::default() })]
+
+    /// Small sets on a tiny lattice (duplicates, collinear runs, cocircular quadruples
+    /// everywhere), at several scales: every result exact, every fork too, never a panic.
+    #[test]
+    fn lattice_sets_are_exact_and_fork_exactly(
+        raw in proptest::collection::vec((0i32..6, 0i32..6), 0..60),
+        scale in proptest::prop_oneof![proptest::strategy::Just(1.0f64), proptest::strategy::Just(1e-200), proptest::strategy::Just(3e150)],
+        k in 0usize..40,
+        add in proptest::collection::vec((0i32..8, 0i32..8), 0..10),
+    ) {
+        let pts: Vec<Point2> = raw.iter().map(|&(x, y)| [f64::from(x) * scale, f64::from(y) * scale]).collect();
+        match build(pts.clone(), Retention::Every(3)).unwrap() {
+            Built::Degenerate(g) => {
+                // no three distinct points off a line
+                let mut n = 0;
+                for w in g.vertices.windows(3) {
+                    let (a, b, c) = (&pts[w[0] as usize], &pts[w[1] as usize], &pts[w[2] as usize]);
+                    proptest::prop_assert_eq!(orient(a, b, c, &mut n), 0);
+                }
+            }
+            Built::Planar(d) => {
+                verify(&pts, &d.last().triangles()).map_err(proptest::test_runner::TestCaseError::fail)?;
+                let step = k % d.len();
+                let edit = Edit2 {
+                    add_points: add.iter().map(|&(x, y)| [f64::from(x) * scale, f64::from(y) * scale]).collect(),
+                    remove_points: d.pending(step).unwrap().into_iter().step_by(2).collect(),
+                };
+                let f = d.fork(step, &edit).unwrap();
+                let last = f.last();
+                let verts = last.vertices();
+                let all = f.points();
+                let sub: Vec<Point2> = verts.iter().map(|&v| all[v as usize]).collect();
+                let idx = |v: u32| verts.binary_search(&v).unwrap() as u32;
+                let local: Vec<[u32; 3]> = last.triangles().iter().map(|t| t.map(idx)).collect();
+                verify(&sub, &local).map_err(proptest::test_runner::TestCaseError::fail)?;
+                for x in &edit.remove_points {
+                    proptest::prop_assert!(verts.binary_search(x).is_err());
+                }
+            }
+        }
+    }
+}

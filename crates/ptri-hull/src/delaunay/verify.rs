@@ -1,17 +1,23 @@
 //! The exact check of a Delaunay triangulation.
 
-use super::{Point2, in_circle, orient, strictly_between};
+use super::{Point2, in_circle, orient, scaled, strictly_between, validate};
 
 /// Checks, exactly, that `triangles` is a Delaunay triangulation of `points`: every triangle
 /// counter-clockwise; every edge in one or two triangles, oppositely oriented; the boundary one
 /// convex cycle (collinear vertices allowed) winding once; every point a vertex or equal to one;
 /// and every interior edge locally Delaunay (the opposite vertex not strictly inside the
-/// circumcircle), which for a triangulation of the hull means every circumcircle is empty.
+/// circumcircle), which for a triangulation of the hull means every circumcircle is empty. The
+/// points are read scaled by the exact power of two a build uses.
 ///
 /// # Errors
 /// A line naming the first failure.
 pub fn verify(points: &[Point2], triangles: &[[u32; 3]]) -> Result<(), String> {
     use std::collections::HashMap;
+    // the tests read the points scaled by the build's exact power of two (tiny or huge
+    // coordinates would underflow or overflow the determinants' products otherwise)
+    let k = validate(points).map_err(|e| e.to_string())?;
+    let scaled = scaled(points, k);
+    let points: &[Point2] = &scaled;
     let mut n = 0u64;
     let at = |i: u32| -> Result<&Point2, String> {
         points.get(i as usize).ok_or_else(|| format!("vertex {i} is not a point (of {})", points.len()))
