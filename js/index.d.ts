@@ -298,3 +298,9 @@ export function buildDelaunay(points: Float64Array | number[], options?: { histo
 export const POINT_FAMILIES: readonly ['uniform', 'gaussian', 'grid', 'degenerate'];
 /** `n` 2D points of a family, xy interleaved; the same bits as `ptri delaunay --dist F -n N`. */
 export function delaunayPoints(family: 'uniform' | 'gaussian' | 'grid' | 'degenerate', n: number, seed?: number): Float64Array;
+
+/** Points from the text of a qhull/rbox or `x y z` file (the CLI's reader), xyz interleaved. Errors name the line. */
+export function parsePoints(text: string): Float64Array;
+export const HULL_FORMATS: readonly ['qhull-i', 'off', 'obj', 'ply'];
+/** A hull's faces over its points as a file (the CLI's writers). */
+export function exportHull(points: Float64Array | number[], faces: Uint32Array | number[], format: 'qhull-i' | 'off' | 'obj' | 'ply'): string;

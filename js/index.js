@@ -691,3 +691,19 @@ export function delaunayPoints(family, n, seed = 1) {
   if (!Number.isInteger(n) || n < 0 || n > 0xffffffff) throw new RangeError(`n must be a non-negative integer, got ${n}`);
   return wasm.delaunayPoints(family, n, seed);
 }
+
+/** Points from the text of a qhull/rbox or `x y z` file (the CLI's reader), xyz interleaved. Errors name the line. */
+export function parsePoints(text) {
+  needInit();
+  if (typeof text !== 'string') throw new TypeError('parsePoints: text must be a string');
+  return wasm.parsePoints(text);
+}
+
+export const HULL_FORMATS = Object.freeze(['qhull-i', 'off', 'obj', 'ply']);
+
+/** A hull's faces over its points as a `qhull-i`, `off`, `obj` or `ply` file (the CLI's writers). */
+export function exportHull(pts, faces, format) {
+  needInit();
+  if (!HULL_FORMATS.includes(format)) throw new TypeError(`format must be one of ${HULL_FORMATS.join(', ')}, got ${String(format)}`);
+  return wasm.exportHull(floats(pts, 'points'), indexArray(faces, 'faces'), format);
+}

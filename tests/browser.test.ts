@@ -187,7 +187,7 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
   it('shows a clear error for a bad file', async () => {
     await page.setInputFiles('[data-testid="file-input"]', { name: 'bad.txt', mimeType: 'text/plain', buffer: Buffer.from('1 2 3\n4 five 6\n') });
     await page.waitForFunction(() => document.querySelector('[data-testid="error"]')!.textContent!.length > 0);
-    expect(await page.textContent('[data-testid="error"]')).toBe("bad.txt: line 2: 'five' is not a finite number");
+    expect(await page.textContent('[data-testid="error"]')).toBe("bad.txt: line 2: 'five' is not a number");
     await page.screenshot({ path: `${shots}/app-bad-file.png` });
     // and a good file builds
     await page.setInputFiles('[data-testid="file-input"]', { name: 'cube.txt', mimeType: 'text/plain', buffer: Buffer.from('3\n9\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n0.5 0.5 0.5\n') });

@@ -5,7 +5,7 @@ import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BufferGeometry } from 'three';
-import { DISTRIBUTIONS, History, PointState, buildHull, init, points, startHull, wasmMemoryBytes } from '../js/index.js';
+import { DISTRIBUTIONS, History, PointState, buildHull, exportHull, init, parsePoints, points, startHull, wasmMemoryBytes } from '../js/index.js';
 import { applyDiff, geometryFaces, snapshotGeometry } from '../js/three.js';
 
 beforeAll(async () => {
@@ -318,5 +318,27 @@ describe('ptri/three', () => {
 
   it('is a History class users can check with instanceof', () => {
     expect(buildHull(points('in-ball', 50, 1))).toBeInstanceOf(History);
+  });
+});
+
+describe('hull files: the CLI reader and writers, in the package', () => {
+  it('parses point files as the CLI does and writes byte for byte what `ptri hull --format` writes', () => {
+    const text = execFileSync(cli(), ['points', '--dist', 'in-ball', '-n', '400', '--seed', '3'], { encoding: 'utf8' });
+    const pts = parsePoints(text);
+    expect(pts).toEqual(points('in-ball', 400, 3));
+    const qi = execFileSync(cli(), ['hull', '--input', '-', '--format', 'qhull-i'], { input: text, encoding: 'utf8' });
+    const faces = qi.trim().split('\n').slice(1).flatMap((l) => l.split(' ').map(Number));
+    for (const format of ['qhull-i', 'off', 'obj', 'ply'] as const) {
+      const native = execFileSync(cli(), ['hull', '--input', '-', '--format', format], { input: text, encoding: 'utf8' });
+      expect(exportHull(pts, faces, format)).toBe(native);
+    }
+  });
+
+  it('names what is wrong', () => {
+    expect(() => parsePoints('1 2 3\n4 five 6\n')).toThrow("line 2: 'five' is not a number");
+    expect(() => parsePoints('2\n1\n1 2\n')).toThrow('line 1: dimension 2');
+    expect(() => exportHull(new Float64Array(9), [0, 1, 5], 'obj')).toThrow('face 0 names point 5, but there are 3 points');
+    expect(() => exportHull(new Float64Array(9), [0, 1], 'obj')).toThrow('multiple of 3');
+    expect(() => exportHull(new Float64Array(9), [0, 1, 2], 'stl' as 'obj')).toThrow(TypeError);
   });
 });

@@ -2,8 +2,8 @@
 // step, switch between them. State that fits goes in the URL, so a link reproduces the view.
 import { Vector3 } from 'three';
 import { HullScene, type StepView } from './scene';
-import { ParseError, parsePoints, toObj, toPly } from './parse';
 import type { Reply, Request } from './protocol';
+import { exportHull, init, parsePoints } from '../js/index.js';
 
 interface Future {
   local: number;
@@ -468,8 +468,9 @@ window.addEventListener('keydown', (e) => {
 
 async function loadFile(file: File): Promise<void> {
   try {
+    await init();
     const pts = parsePoints(await file.text());
-    if (pts.length < 3) throw new ParseError('the file has no points');
+    if (pts.length < 3) throw new Error('the file has no points');
     build(pts);
   } catch (e) {
     showError(`${file.name}: ${e instanceof Error ? e.message : String(e)}`);
@@ -495,8 +496,16 @@ function download(name: string, text: string): void {
   a.click();
   URL.revokeObjectURL(a.href);
 }
-$('export-obj').onclick = () => current && download(`hull-${current.step}.obj`, toObj(futures.get(current.local)!.points, scene.currentFaces()));
-$('export-ply').onclick = () => current && download(`hull-${current.step}.ply`, toPly(futures.get(current.local)!.points, scene.currentFaces()));
+const exportAs = (format: 'obj' | 'ply') => {
+  if (!current) return;
+  try {
+    download(`hull-${current.step}.${format}`, exportHull(futures.get(current.local)!.points, scene.currentFaces(), format));
+  } catch (e) {
+    showError(e instanceof Error ? e.message : String(e));
+  }
+};
+$('export-obj').onclick = () => exportAs('obj');
+$('export-ply').onclick = () => exportAs('ply');
 
 // --- editing pending points with the pointer ---------------------------------------------------------
 // click: mark / unmark a pending point for deletion; shift-drag: mark every pending point in a box;

@@ -76,6 +76,10 @@ enum Format {
     QhullI,
     /// Geomview OFF of the hull's vertices and faces.
     Off,
+    /// Wavefront OBJ of the hull's vertices and faces.
+    Obj,
+    /// ASCII PLY of the hull's vertices and faces.
+    Ply,
     /// JSON: vertices and faces (or the lower-dimensional result).
     Json,
     /// Nothing (for timing).
@@ -300,7 +304,14 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
         (None, None) => read_input("-")?,
     };
     let n = pts.len();
-    let keep = if a.format == Format::Off { Some(pts.clone()) } else { None };
+    let file_format = match a.format {
+        Format::QhullI => Some(ptri_hull::export::HullFormat::QhullI),
+        Format::Off => Some(ptri_hull::export::HullFormat::Off),
+        Format::Obj => Some(ptri_hull::export::HullFormat::Obj),
+        Format::Ply => Some(ptri_hull::export::HullFormat::Ply),
+        Format::Json | Format::None => None,
+    };
+    let keep = file_format.map(|_| pts.clone());
     let light: ptri_hull::Light = a.light.parse().map_err(|e: String| UserError(format!("--{e}")))?;
     if light != ptri_hull::Light::Random && a.backend != "lean" {
         return Err(UserError(format!(
@@ -320,27 +331,11 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
     let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
     match a.format {
         Format::None => {}
-        Format::QhullI => {
-            writeln!(out, "{}", b.faces.len()).map_err(w)?;
-            for f in &b.faces {
-                writeln!(out, "{} {} {}", f[0], f[1], f[2]).map_err(w)?;
-            }
-        }
-        Format::Off => {
+        Format::QhullI | Format::Off | Format::Obj | Format::Ply => {
             let pts = keep.unwrap_or_default();
-            let mut verts: Vec<u32> = b.faces.iter().flatten().copied().collect();
-            verts.sort_unstable();
-            verts.dedup();
-            let mut index = std::collections::HashMap::new();
-            writeln!(out, "OFF\n{} {} 0", verts.len(), b.faces.len()).map_err(w)?;
-            for (k, &v) in verts.iter().enumerate() {
-                index.insert(v, k);
-                let p = pts[v as usize];
-                writeln!(out, "{:?} {:?} {:?}", p[0], p[1], p[2]).map_err(w)?;
-            }
-            for f in &b.faces {
-                writeln!(out, "3 {} {} {}", index[&f[0]], index[&f[1]], index[&f[2]]).map_err(w)?;
-            }
+            let f = file_format.unwrap_or(ptri_hull::export::HullFormat::QhullI);
+            let text = ptri_hull::export::write(f, &pts, &b.faces).map_err(|e| UserError(format!("internal: {e}")))?;
+            out.write_all(text.as_bytes()).map_err(w)?;
         }
         Format::Json => {
             let j = match &b.degenerate {

@@ -33,6 +33,7 @@ pub mod delaunay;
 pub mod dist;
 mod engine;
 mod error;
+pub mod export;
 mod history;
 pub mod input;
 pub mod kernel;

@@ -127,3 +127,29 @@ pub fn octahedron_add(a: u32, b: u32, c: u32) -> Result<u32, JsError> {
     let next = oct.add(&t, ()).map_err(|e| JsError::new(&e.to_string()))?;
     Ok(next.len() as u32)
 }
+
+/// Points from the text of a qhull/rbox or `x y z` file (the CLI's reader), xyz interleaved.
+///
+/// # Errors
+/// What is wrong and on which line (`line 2: 'five' is not a number`).
+#[wasm_bindgen(js_name = parsePoints)]
+pub fn parse_points(text: &str) -> Result<Vec<f64>, JsError> {
+    let pts = ptri_hull::input::parse_points(text).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(pts.into_iter().flatten().collect())
+}
+
+/// A hull's faces (three indices each) over its points (xyz interleaved) as a `qhull-i`, `off`,
+/// `obj` or `ply` file: the CLI's writers.
+///
+/// # Errors
+/// An unknown format, a length that is not a multiple of 3, a face naming a missing point.
+#[wasm_bindgen(js_name = exportHull)]
+pub fn export_hull(xyz: &[f64], faces: &[u32], format: &str) -> Result<String, JsError> {
+    let f: ptri_hull::export::HullFormat = format.parse().map_err(|e: String| JsError::new(&e))?;
+    let pts = args::flat_points(xyz, "points").map_err(|e| JsError::new(&e))?;
+    if !faces.len().is_multiple_of(3) {
+        return Err(JsError::new(&format!("faces: length {} is not a multiple of 3", faces.len())));
+    }
+    let tris: Vec<[u32; 3]> = faces.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    ptri_hull::export::write(f, &pts, &tris).map_err(|e| JsError::new(&e.to_string()))
+}
