@@ -1,0 +1,313 @@
+//! A build in progress (the fast engine): advancing it, its budget, finishing it into a History.
+
+#[allow(clippy::wildcard_imports)]
+use super::*;
+
+impl Construction {
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn new(
+        parent: Option<(History, usize)>,
+        edit_summary: String,
+        frame: Frame,
+        start: usize,
+        surface: Surface,
+        base: Version,
+        next_face: u32,
+        seed: u64,
+        retention: Retention,
+        stats: HullStats,
+        initial_discarded: u64,
+    ) -> Self {
+        let mut c = Construction {
+            parent,
+            edit_summary,
+            frame,
+            start,
+            base,
+            base_is_parents: false,
+            base_next_face: next_face,
+            seed,
+            retention,
+            light: Light::Random,
+            stats,
+            initial_discarded,
+            surface,
+            ver: base,
+            next_face,
+            rng: SplitMix64::new(seed),
+            nonempty: FaceIndex::default(),
+            scratch: Scratch::default(),
+            records: Vec::new(),
+            rec_buf: Vec::new(),
+            kept: Kept::new(retention, start),
+            per_step: Vec::new(),
+            cumulative: StepCounters::default(),
+            done: false,
+            max_bytes: None,
+        };
+        let mut faces = Vec::new();
+        c.surface.store.for_each_triangle(&c.ver, &mut |f, id| faces.push((f, id)));
+        for (f, id) in faces {
+            let run = c.surface.face_run(id);
+            if run != NIL {
+                c.nonempty.insert(id, f, run);
+            }
+        }
+        c
+    }
+
+    /// A random face that has points, and a random point of it.
+    pub(super) fn pick(&mut self) -> Option<(u32, [u32; 3], u32)> {
+        let &(id, f, run) = self.nonempty.random(&mut self.rng)?;
+        let pts = self.surface.points.get(run);
+        let q = match self.light {
+            Light::Random => pts[self.rng.below(pts.len())],
+            Light::Furthest => {
+                let at = |i: u32| &self.frame.points[i as usize];
+                let plane = kernel::Plane::new(at(f[0]), at(f[1]), at(f[2]), &self.frame.ext);
+                let mut best = (f64::NEG_INFINITY, pts[0]);
+                for &q in pts {
+                    let h = plane.height(at(q));
+                    if h > best.0 {
+                        best = (h, q);
+                    }
+                }
+                best.1
+            }
+        };
+        Some((q, f, id))
+    }
+
+    /// Bytes this build holds: its arenas (shared chunks counted in full), step records and
+    /// per-step counters.
+    #[must_use]
+    pub fn held_bytes(&self) -> u64 {
+        // in WASM a vector's capacity is memory taken; natively the records are reserved up front
+        // as address space only, and their length is what is used
+        let wasm = cfg!(target_arch = "wasm32");
+        let n = |len: usize, cap: usize| if wasm { cap } else { len };
+        (self.surface.bytes()
+            + n(self.records.len(), self.records.capacity()) * std::mem::size_of::<LeanRecord>()
+            + n(self.rec_buf.len(), self.rec_buf.capacity()) * 4
+            + n(self.per_step.len(), self.per_step.capacity()) * std::mem::size_of::<StepCounters>()) as u64
+    }
+
+    /// Sets the memory budget: [`advance`](Self::advance) stops with
+    /// [`HullError::OverBudget`] before a step once the build holds more than `max` bytes
+    /// (checked every 64 steps and before the first). `None`: no budget.
+    pub fn set_max_bytes(&mut self, max: Option<u64>) {
+        self.max_bytes = max;
+    }
+
+    pub(super) fn over_budget(&self) -> Option<HullError> {
+        let limit = self.max_bytes?;
+        let held = self.held_bytes();
+        if held <= limit {
+            return None;
+        }
+        let steps = self.records.len();
+        let per_step = held / (steps as u64).max(1);
+        Some(HullError::OverBudget { steps, held, limit, need: per_step * self.pending_count() as u64 })
+    }
+
+    /// Takes up to `max_steps` more steps; returns how many it took (fewer only at the end).
+    ///
+    /// # Errors
+    /// [`HullError::OverBudget`] at the memory budget (the construction stays as it was after its
+    /// last step: finish it, or raise the budget and go on); an internal inconsistency
+    /// ([`HullError::Internal`]): a bug.
+    pub fn advance(&mut self, max_steps: usize) -> Result<usize, HullError> {
+        let started = Clock::now();
+        let before = kernel::counts();
+        let r = self.advance_inner(max_steps);
+        let after = kernel::counts();
+        self.stats.plane_side_tests += after.0 - before.0;
+        self.stats.flops += after.1 - before.1;
+        self.stats.build_ms += started.ms();
+        r
+    }
+
+    pub(super) fn advance_inner(&mut self, max_steps: usize) -> Result<usize, HullError> {
+        let points = Arc::clone(&self.frame.points);
+        let center = self.frame.center;
+        if cfg!(not(target_arch = "wasm32")) && self.records.capacity() == 0 && max_steps > 1 {
+            // a build takes at most one step per point: room for all of them up front costs only
+            // address space natively (pages are touched as steps fill them), and saves copying
+            // the records, counters and record buffer as they grow (`finish` trims them)
+            let most = points.len().min(max_steps);
+            self.records.reserve(most);
+            self.per_step.reserve(most);
+            self.rec_buf.reserve(most * 20);
+        }
+        let mut taken = 0;
+        while taken < max_steps {
+            if self.max_bytes.is_some()
+                && self.records.len().is_multiple_of(64)
+                && let Some(e) = self.over_budget()
+            {
+                return Err(e);
+            }
+            let Some((p, f0, id0)) = self.pick() else {
+                self.done = true;
+                let last = self.start + self.records.len();
+                if !self.records.is_empty() && self.kept.get(last).is_none() {
+                    // the final version is always kept
+                    self.surface.freeze();
+                    self.kept.last = Some((last, self.ver));
+                }
+                break;
+            };
+            let t0 = kernel::counts().0;
+            let (rec, work) = engine::step(
+                &mut self.surface,
+                &mut self.ver,
+                &points,
+                &center,
+                &self.frame.ext,
+                p,
+                f0,
+                id0,
+                self.next_face,
+                &mut self.scratch,
+                &mut self.rec_buf,
+            )?;
+            self.next_face += rec.horizon;
+            for k in 0..self.scratch.removed_with_points.len() {
+                let id = self.scratch.removed_with_points[k];
+                self.nonempty.remove(id);
+            }
+            for k in 0..self.scratch.added_with_points.len() {
+                let (f, id, run) = self.scratch.added_with_points[k];
+                self.nonempty.insert(id, f, run);
+            }
+            let st = &mut self.stats;
+            st.steps += 1;
+            st.faces_visited += work.faces_visited;
+            st.points_discarded += work.points_discarded;
+            st.point_moves += work.point_moves;
+            st.faces_created += u64::from(rec.horizon);
+            // operations on the lean record (its trie is not a search tree: no key comparisons;
+            // the reference engine counts the paper's)
+            let ops = self.scratch.dict_ops;
+            st.dict_ops += ops;
+            self.records.push(rec);
+            let step = self.start + self.records.len();
+            let keep = self.retention.keeps(step);
+            if keep {
+                self.surface.freeze();
+                self.kept.versions.push(self.ver);
+            }
+            self.cumulative.plane_side_tests += kernel::counts().0 - t0;
+            self.cumulative.dict_ops += ops;
+            self.per_step.push(self.cumulative);
+            taken += 1;
+        }
+        Ok(taken)
+    }
+
+    /// Whether every point has been considered.
+    #[must_use]
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// The number of versions made so far (steps + 1, counting the shared past of a fork).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.start + self.records.len() + 1
+    }
+
+    /// Always false: there is at least the first version.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Points still pending (not yet on the hull or discarded).
+    #[must_use]
+    pub fn pending_count(&self) -> usize {
+        self.nonempty.entries.iter().map(|&(_, _, run)| self.surface.points.get(run).len()).sum()
+    }
+
+    /// What step `step` did, in input indices, for a step this construction has made.
+    #[must_use]
+    pub fn record(&self, step: usize) -> Option<StepRecord> {
+        let i = step.checked_sub(self.start + 1)?;
+        self.records.get(i).map(|r| map_record(&r.expand(&self.rec_buf), &self.frame.perm))
+    }
+
+    /// The counters so far.
+    #[must_use]
+    pub fn stats(&self) -> HullStats {
+        self.stats
+    }
+
+    /// The faces of the version this construction started from, in input indices.
+    #[must_use]
+    pub fn base_faces(&self) -> Vec<[u32; 3]> {
+        let mut out = Vec::new();
+        self.surface.store.for_each_triangle(&self.base, &mut |f, _| out.push(canon(self.frame.perm.face(f))));
+        out
+    }
+
+    /// Bytes held by this construction's arenas so far (shared chunks counted in full).
+    #[must_use]
+    pub fn surface_bytes(&self) -> usize {
+        self.surface.bytes()
+    }
+
+    /// Runs to the end and returns the history.
+    ///
+    /// # Errors
+    /// As [`advance`](Self::advance).
+    pub fn finish(mut self) -> Result<History, HullError> {
+        if !self.done {
+            self.advance(usize::MAX)?;
+        }
+        Ok(self.into_history())
+    }
+
+    /// The history of the steps taken so far, without taking more (after
+    /// [`HullError::OverBudget`], say): every version up to the last step, its last version kept;
+    /// its last snapshot has the points still pending ([`Snapshot::is_complete`] is false until
+    /// the build is done).
+    #[must_use]
+    pub fn finish_here(mut self) -> History {
+        let last = self.start + self.records.len();
+        if !self.records.is_empty() && self.kept.get(last).is_none() {
+            self.surface.freeze();
+            self.kept.last = Some((last, self.ver));
+        }
+        self.into_history()
+    }
+
+    pub(super) fn into_history(mut self) -> History {
+        self.surface.freeze();
+        self.records.shrink_to_fit();
+        self.rec_buf.shrink_to_fit();
+        self.kept.versions.shrink_to_fit();
+        self.per_step.shrink_to_fit();
+        History {
+            inner: Arc::new(Inner {
+                id: NEXT_FUTURE_ID.fetch_add(1, Ordering::Relaxed),
+                parent: self.parent,
+                edit_summary: self.edit_summary,
+                frame: self.frame,
+                start: self.start,
+                base: self.base,
+                base_is_parents: self.base_is_parents,
+                base_next_face: self.base_next_face,
+                surface: Arc::new(self.surface),
+                records: self.records,
+                rec_buf: self.rec_buf,
+                kept: self.kept,
+                retention: self.retention,
+                light: self.light,
+                seed: self.seed,
+                stats: self.stats,
+                per_step: self.per_step,
+                initial_discarded: self.initial_discarded,
+            }),
+        }
+    }
+}

@@ -1,0 +1,162 @@
+//! The record's writer: versions committed to the lean store, natively on a second thread, with the bytes they hold.
+
+#[allow(clippy::wildcard_imports)]
+use super::*;
+
+/// The record side of a build: the lean store, the working version and every version made.
+pub(super) struct Recorder {
+    pub(super) store: Store,
+    pub(super) ver: Version,
+    pub(super) versions: Vec<Version>,
+    pub(super) ids: Ids,
+    /// Each sample's list run in the working version (`NIL`: not a vertex).
+    pub(super) runs: Vec<u32>,
+    pub(super) scratch: ReplaceScratch,
+    /// What the record holds and how many versions it has, for the build's memory budget (the
+    /// record may be on another thread).
+    pub(super) held: Arc<Held>,
+}
+
+/// The record's bytes and versions, as the record side last saw them.
+#[derive(Default, Debug)]
+pub(super) struct Held {
+    pub(super) bytes: std::sync::atomic::AtomicU64,
+    pub(super) versions: std::sync::atomic::AtomicU64,
+    /// Bytes and versions when the build started (a resumed build starts with its prefix's).
+    pub(super) start: std::sync::atomic::AtomicU64,
+    pub(super) start_versions: std::sync::atomic::AtomicU64,
+}
+
+impl Recorder {
+    /// A recorder going on from `ver` (the last of `versions`), its table of runs `runs`, with
+    /// what it holds now published as the build's start.
+    pub(super) fn new(store: Store, ver: Version, versions: Vec<Version>, ids: Ids, runs: Vec<u32>) -> Recorder {
+        use std::sync::atomic::Ordering::Relaxed;
+        let rec =
+            Recorder { store, ver, versions, ids, runs, scratch: ReplaceScratch::default(), held: Arc::default() };
+        rec.publish();
+        rec.held.start.store(rec.bytes(), Relaxed);
+        rec.held.start_versions.store(rec.versions.len() as u64, Relaxed);
+        rec
+    }
+
+    pub(super) fn bytes(&self) -> u64 {
+        (self.store.bytes() + self.versions.capacity() * std::mem::size_of::<Version>() + self.runs.capacity() * 4)
+            as u64
+    }
+    pub(super) fn publish(&self) {
+        use std::sync::atomic::Ordering::Relaxed;
+        self.held.bytes.store(self.bytes(), Relaxed);
+        self.held.versions.store(self.versions.len() as u64, Relaxed);
+    }
+}
+
+impl Recorder {
+    /// One version: the triangles removed and added (keys), then frozen and kept.
+    pub(super) fn commit(&mut self, removed: &[[u32; 3]], added: &[([u32; 3], u32)]) {
+        let ids = self.ids;
+        let at = move |k: u32| ids.sample(k) as usize;
+        self.store.replace_cached(&mut self.ver, removed, added, &mut self.scratch, Some((&mut self.runs, &at)));
+        self.store.freeze();
+        self.versions.push(self.ver);
+    }
+}
+
+/// Versions waiting to be committed: each insertion's removed and added triangles, flat.
+#[derive(Default)]
+pub(super) struct Batch {
+    pub(super) removed: Vec<[u32; 3]>,
+    pub(super) added: Vec<([u32; 3], u32)>,
+    /// Per version, where its removed and added triangles end.
+    pub(super) ends: Vec<(u32, u32)>,
+}
+
+impl Batch {
+    pub(super) fn apply(&self, r: &mut Recorder) {
+        let (mut a, mut b) = (0usize, 0usize);
+        for &(ra, rb) in &self.ends {
+            r.commit(&self.removed[a..ra as usize], &self.added[b..rb as usize]);
+            (a, b) = (ra as usize, rb as usize);
+        }
+        r.publish();
+    }
+}
+
+/// Where versions go: committed in line (WASM, one core), or by a second thread that commits
+/// batches while this one goes on inserting (natively: versions are immutable once made, so the
+/// two sides share nothing but the batches).
+pub(super) enum Sink {
+    Inline(Box<Recorder>),
+    #[cfg(not(target_arch = "wasm32"))]
+    Thread {
+        tx: std::sync::mpsc::SyncSender<Batch>,
+        done: std::thread::JoinHandle<Option<Recorder>>,
+    },
+    /// Only while switching.
+    Gone,
+}
+
+impl Sink {
+    pub(super) fn new(r: Recorder) -> Sink {
+        #[cfg(not(target_arch = "wasm32"))]
+        if std::thread::available_parallelism().map_or(1, usize::from) > 1 {
+            let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(8);
+            let (give, take) = std::sync::mpsc::channel::<Recorder>();
+            let spawned = std::thread::Builder::new().name("ptri-terrain-record".into()).spawn(move || {
+                let mut r = take.recv().ok();
+                while let Ok(b) = rx.recv() {
+                    if let Some(r) = r.as_mut() {
+                        b.apply(r);
+                    }
+                }
+                r
+            });
+            // the recorder goes to the thread only once it runs: if none could start, it stays
+            if let Ok(done) = spawned {
+                if let Err(back) = give.send(r) {
+                    return Sink::Inline(Box::new(back.0));
+                }
+                return Sink::Thread { tx, done };
+            }
+        }
+        Sink::Inline(Box::new(r))
+    }
+
+    pub(super) fn send(&mut self, b: Batch) {
+        match self {
+            Sink::Inline(r) => b.apply(r),
+            #[cfg(not(target_arch = "wasm32"))]
+            Sink::Thread { tx, .. } => {
+                if let Err(e) = tx.send(b) {
+                    // the record thread is gone (it panicked): say so where it is joined
+                    drop(e);
+                }
+            }
+            Sink::Gone => {}
+        }
+    }
+
+    /// Every version committed: the recorder back (the thread, if any, joined).
+    pub(super) fn join(self) -> Recorder {
+        match self {
+            Sink::Inline(r) => *r,
+            #[cfg(not(target_arch = "wasm32"))]
+            Sink::Thread { tx, done } => {
+                drop(tx);
+                match done.join() {
+                    Ok(Some(r)) => r,
+                    Ok(None) => unreachable_recorder(),
+                    Err(e) => std::panic::resume_unwind(e),
+                }
+            }
+            Sink::Gone => unreachable_recorder(),
+        }
+    }
+}
+
+#[cold]
+pub(super) fn unreachable_recorder() -> ! {
+    // the recorder is sent before the thread's handle is kept, and kept by the thread until it
+    // returns it: a bug if reached
+    panic!("ptri-terrain: internal error: the record of a build was lost")
+}

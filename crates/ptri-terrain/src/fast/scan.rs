@@ -1,0 +1,146 @@
+//! Exact grid predicates and the row-span scan of a triangle's samples.
+
+#[allow(clippy::wildcard_imports)]
+use super::*;
+
+/// `orient2d` on grid coordinates, exactly in integers (a grid with two rows and columns or more
+/// has sides below 2^31: the products and their difference fit in `i64`): the sign of `robust::orient2d`, counted the same.
+#[inline]
+pub(super) fn orient_grid(geo: &Geo, a: u32, b: u32, c: u32, st: &mut TinStats) -> i64 {
+    st.orient_tests += 1;
+    st.flops += crate::tin::FLOPS_ORIENT2D;
+    let (pa, pb, pc) = (geo.uv(a), geo.uv(b), geo.uv(c));
+    ((pb.0 - pa.0) * (pc.1 - pa.1) - (pb.1 - pa.1) * (pc.0 - pa.0)).signum()
+}
+
+/// `incircle` on grid coordinates, exactly in `i128` (sides below 2^24, so every term is below
+/// 2^100; larger grids take `robust::incircle`): positive when `d` is strictly inside the circle through the counter-clockwise
+/// `a, b, c`, as `robust::incircle`, counted the same. No adaptive slow path for cocircular
+/// samples, which are common on grids.
+#[inline]
+pub(super) fn incircle_grid(geo: &Geo, a: u32, b: u32, c: u32, d: u32, st: &mut TinStats) -> i32 {
+    if geo.grid.width.max(geo.grid.height) >= 1 << 24 {
+        // beyond i128 for the worst case: the adaptive predicate
+        return geo.incircle(a, b, c, d, st).partial_cmp(&0.0).map_or(0, |o| o as i32);
+    }
+    st.incircle_tests += 1;
+    st.flops += crate::tin::FLOPS_INCIRCLE;
+    let pd = geo.uv(d);
+    if geo.grid.width.max(geo.grid.height) < 1 << 14 {
+        // differences below 2^14: every term below 2^58, the sum below 2^61, in i64 (i128 is
+        // emulated in WASM)
+        let rel = |x: u32| {
+            let p = geo.uv(x);
+            (p.0 - pd.0, p.1 - pd.1)
+        };
+        let (a, b, c) = (rel(a), rel(b), rel(c));
+        let lift = |p: (i64, i64)| p.0 * p.0 + p.1 * p.1;
+        let det =
+            lift(a) * (b.0 * c.1 - b.1 * c.0) - lift(b) * (a.0 * c.1 - a.1 * c.0) + lift(c) * (a.0 * b.1 - a.1 * b.0);
+        return det.signum() as i32;
+    }
+    let rel = |x: u32| {
+        let p = geo.uv(x);
+        (i128::from(p.0 - pd.0), i128::from(p.1 - pd.1))
+    };
+    let (a, b, c) = (rel(a), rel(b), rel(c));
+    let lift = |p: (i128, i128)| p.0 * p.0 + p.1 * p.1;
+    let det = lift(a) * (b.0 * c.1 - b.1 * c.0) - lift(b) * (a.0 * c.1 - a.1 * c.0) + lift(c) * (a.0 * b.1 - a.1 * b.0);
+    det.signum() as i32
+}
+
+pub(super) fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
+    // the same samples, order, ownership and arithmetic as `Geo::scan`, a row span at a time
+    let p = t.map(|i| geo.uv(i));
+    let (w, h) = (geo.grid.width as i64, geo.grid.height as i64);
+    let area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
+    let mut info = TriInfo { cand: NONE, err: -1.0, sse: 0.0, count: 0 };
+    if area <= 0 {
+        return info;
+    }
+    let on_border = |a: (i64, i64), b: (i64, i64)| {
+        (a.0 == b.0 && (a.0 == 0 || a.0 == w - 1)) || (a.1 == b.1 && (a.1 == 0 || a.1 == h - 1))
+    };
+    // edge k runs from p[k+1] to p[k+2]: e_k(u, v) = du (v - a.v) - dv (u - a.u) >= need_k
+    let mut need = [0i64; 3];
+    let mut du = [0i64; 3];
+    let mut dv = [0i64; 3];
+    for k in 0..3 {
+        let (a, b) = (p[(k + 1) % 3], p[(k + 2) % 3]);
+        du[k] = b.0 - a.0;
+        dv[k] = b.1 - a.1;
+        let owns_zero = on_border(a, b) || (dv[k] == 0 && du[k] < 0) || dv[k] < 0;
+        need[k] = i64::from(!owns_zero);
+    }
+    let z = t.map(|i| geo.z(i));
+    let umin = p[0].0.min(p[1].0).min(p[2].0);
+    let umax = p[0].0.max(p[1].0).max(p[2].0);
+    let vmin = p[0].1.min(p[1].1).min(p[2].1);
+    let vmax = p[0].1.max(p[1].1).max(p[2].1);
+    let inv = 1.0 / area as f64;
+    let heights = geo.heights();
+    let mut scanned = 0u64;
+    for v in vmin..=vmax {
+        // e_k(u) = c_k - dv_k u
+        let mut lo = umin;
+        let mut hi = umax;
+        let mut c = [0i64; 3];
+        for k in 0..3 {
+            let a = p[(k + 1) % 3];
+            c[k] = du[k] * (v - a.1) + dv[k] * a.0;
+            let r = c[k] - need[k]; // dv_k u <= r
+            if dv[k] == 0 {
+                if r < 0 {
+                    hi = lo - 1;
+                }
+            } else if dv[k] > 0 {
+                hi = hi.min(r.div_euclid(dv[k]));
+            } else {
+                // u >= r / dv_k, dv_k < 0
+                lo = lo.max(-(r.div_euclid(-dv[k])));
+            }
+        }
+        if lo > hi {
+            continue;
+        }
+        // a sample on two edge lines is a vertex (no error): a vertex on this row is an end of
+        // the span (the span is the row's cut through the triangle), so the ends are trimmed
+        for q in p {
+            if q.1 == v {
+                if q.0 == lo {
+                    lo += 1;
+                } else if q.0 == hi {
+                    hi -= 1;
+                }
+            }
+        }
+        if lo > hi {
+            continue;
+        }
+        let row = (h - 1 - v) * w;
+        // the edge functions as f64: integers below 2^53, so every step is exact and each value
+        // is the reference's `e as f64`, bit for bit
+        let mut e = [(c[0] - dv[0] * lo) as f64, (c[1] - dv[1] * lo) as f64, (c[2] - dv[2] * lo) as f64];
+        let step = [dv[0] as f64, dv[1] as f64, dv[2] as f64];
+        let cells = &heights[(row + lo) as usize..=(row + hi) as usize];
+        scanned += cells.len() as u64;
+        for (j, &hgt) in cells.iter().enumerate() {
+            if !hgt.is_nan() {
+                let interp = (e[0] * z[0] + e[1] * z[1] + e[2] * z[2]) * inv;
+                let err = (hgt - interp).abs();
+                info.sse += err * err;
+                info.count += 1;
+                if err > info.err {
+                    info.err = err;
+                    info.cand = (row + lo) as u32 + j as u32;
+                }
+            }
+            e[0] -= step[0];
+            e[1] -= step[1];
+            e[2] -= step[2];
+        }
+    }
+    st.samples_scanned += scanned;
+    st.flops += FLOPS_SAMPLE * scanned;
+    info
+}
