@@ -342,8 +342,6 @@ export function startHull(pts, options = {}) {
   return new Construction(wasm.wasmStartHull(...hullArgs(pts, options)));
 }
 
-const HISTORY = new Set(['full', 'none']);
-
 /**
  * A built history (or terrain), or the RangeError of a build stopped by its memory budget: its
  * `history` (or `terrain`) is what fit.
@@ -371,15 +369,9 @@ function hullArgs(pts, options) {
   needInit();
   const xyz = floats(pts, 'points');
   const { seed = 1, history = 'full', light = 'random', maxBytes = Infinity } = options;
-  if (typeof maxBytes !== 'number' || !(maxBytes > 0)) {
-    throw new RangeError(`maxBytes must be a positive number of bytes, got ${String(maxBytes)}`);
-  }
-  if (typeof history !== 'string' || !(HISTORY.has(history) || /^every:[1-9][0-9]*$/.test(history))) {
-    throw new TypeError(`history must be 'full', 'none' or 'every:K', got ${String(history)}`);
-  }
-  if (light !== 'random' && light !== 'furthest') {
-    throw new TypeError(`light must be 'random' or 'furthest', got ${String(light)}`);
-  }
+  // the words and numbers are checked once, in the core (its TypeError or RangeError comes back)
+  if (typeof history !== 'string') throw new TypeError(`history must be a string ('full', 'none' or 'every:K'), got ${typeof history}`);
+  if (typeof light !== 'string') throw new TypeError(`light must be a string ('random' or 'furthest'), got ${typeof light}`);
   return [xyz, seed, history, light, maxBytes];
 }
 
@@ -392,9 +384,6 @@ function terrainArgs(heights, width, height, options) {
   }
   if (h.length !== width * height) throw new RangeError(`heights has ${h.length} values; a ${width} x ${height} grid needs ${width * height}`);
   const { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes = Infinity } = options;
-  if (typeof maxBytes !== 'number' || !(maxBytes > 0)) {
-    throw new RangeError(`maxBytes must be a positive number of bytes, got ${String(maxBytes)}`);
-  }
   return [h, width, height, maxError, maxPoints, maxTriangles, maxBytes];
 }
 
@@ -674,9 +663,7 @@ export function buildDelaunay(pts, options = {}) {
   const xy = floats(pts, 'points');
   if (xy.length % 2 !== 0) throw new RangeError(`points has ${xy.length} numbers; xy pairs need an even count`);
   const { history = 'full' } = options;
-  if (typeof history !== 'string' || !(HISTORY.has(history) || /^every:[1-9][0-9]*$/.test(history))) {
-    throw new TypeError(`history must be 'full', 'none' or 'every:K', got ${String(history)}`);
-  }
+  if (typeof history !== 'string') throw new TypeError(`history must be a string ('full', 'none' or 'every:K'), got ${typeof history}`);
   return new DelaunayHistory(wasm.wasmBuildDelaunay(xy, history));
 }
 

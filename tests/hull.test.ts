@@ -342,3 +342,30 @@ describe('hull files: the CLI reader and writers, in the package', () => {
     expect(() => exportHull(new Float64Array(9), [0, 1, 2], 'stl' as 'obj')).toThrow(TypeError);
   });
 });
+
+describe('one check, in the core, with its JavaScript class', () => {
+  it('the CLI and the package accept and refuse the same history words', () => {
+    const pts = points('in-ball', 200, 1);
+    for (const h of ['full', 'none', 'every:1', 'every:16']) {
+      expect(buildHull(pts, { history: h as 'full' }).length).toBeGreaterThan(1);
+      execFileSync(cli(), ['hull', '--dist', 'in-ball', '-n', '200', '--history', h, '--format', 'none']);
+    }
+    for (const h of ['every:0', 'every:+5', 'every:05', 'every:', 'every: 5', 'Full']) {
+      expect(() => buildHull(pts, { history: h as 'full' })).toThrow(TypeError);
+      expect(() => buildHull(pts, { history: h as 'full' })).toThrow(`history '${h}'`);
+      expect(() => execFileSync(cli(), ['hull', '--dist', 'in-ball', '-n', '200', '--history', h, '--format', 'none'], { stdio: 'pipe' })).toThrow(`history '${h}'`);
+    }
+  });
+
+  it('bad values are RangeErrors, unknown words TypeErrors, each with the core message', () => {
+    const pts = points('in-ball', 100, 1);
+    expect(() => buildHull(pts, { maxBytes: 0 })).toThrow(RangeError);
+    expect(() => buildHull(pts, { seed: 1.5 })).toThrow(RangeError);
+    expect(() => buildHull(pts, { light: 'brightest' as 'random' })).toThrow(TypeError);
+    const bad = Float64Array.from(pts);
+    bad[7] = NaN;
+    expect(() => buildHull(bad)).toThrow(RangeError);
+    expect(() => buildHull(bad)).toThrow('point 2 has a non-finite y coordinate');
+    expect(() => points('in-ball', 10, -1)).toThrow(RangeError);
+  });
+});

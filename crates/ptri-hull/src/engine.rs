@@ -774,8 +774,11 @@ mod test {
         }
         let before = filter_check::checked();
         for pts in inputs {
-            let r = build(pts, &BuildOptions { seed: 3, retention: Retention::Every(5), ..BuildOptions::default() })
-                .unwrap();
+            let r = build(
+                pts,
+                &BuildOptions { seed: 3, retention: Retention::every(5).unwrap(), ..BuildOptions::default() },
+            )
+            .unwrap();
             let Hull::Polytope(h) = r else { continue };
             // and the replayed versions go through the filter too
             let _ = h.snapshot(h.len() / 2).unwrap();

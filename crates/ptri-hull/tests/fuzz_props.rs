@@ -33,7 +33,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
     #[test]
     fn any_points_give_an_exact_hull(pts in points(), seed in 0u64..4) {
-        match build(pts.clone(), &BuildOptions { seed, retention: Retention::Every(3), ..BuildOptions::default() }).unwrap() {
+        match build(pts.clone(), &BuildOptions { seed, retention: Retention::every(3).unwrap(), ..BuildOptions::default() }).unwrap() {
             Hull::Polytope(h) => {
                 for k in 0..h.len() {
                     let s = h.snapshot(k).unwrap();

@@ -38,7 +38,7 @@ fn geometric_faces(s: &Snapshot) -> BTreeSet<[[u64; 3]; 3]> {
 fn sparse_retention_replays_exactly() {
     let pts = Distribution::BordHeavy.points(3000, 1);
     let full = polytope(pts.clone(), 3, Retention::FULL);
-    let every7 = polytope(pts.clone(), 3, Retention::Every(7));
+    let every7 = polytope(pts.clone(), 3, Retention::every(7).unwrap());
     assert_eq!(full.len(), every7.len());
     for k in (0..full.len()).step_by(5) {
         assert_eq!(content(&full.snapshot(k).unwrap()), content(&every7.snapshot(k).unwrap()), "step {k}");
@@ -212,8 +212,8 @@ fn futures_build_in_parallel_without_touching_the_shared_past() {
 fn the_furthest_light_source_gives_the_same_exact_hull() {
     for d in Distribution::ALL {
         let pts = d.points(3000, 8);
-        let random = polytope(pts.clone(), 2, Retention::Every(4));
-        let opts = BuildOptions { seed: 2, retention: Retention::Every(4), light: ptri_hull::Light::Furthest };
+        let random = polytope(pts.clone(), 2, Retention::every(4).unwrap());
+        let opts = BuildOptions { seed: 2, retention: Retention::every(4).unwrap(), light: ptri_hull::Light::Furthest };
         let Hull::Polytope(far) = build(pts, &opts).unwrap() else { panic!() };
         assert_eq!(far.light(), ptri_hull::Light::Furthest);
         assert_eq!(far.last().faces(), random.last().faces(), "{d}");

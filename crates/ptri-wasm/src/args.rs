@@ -1,6 +1,7 @@
-//! The JS-facing arguments, checked: plain Rust (errors are `String`s the bindings turn into
-//! `JsError`s), so that native tests and a fuzz target reach every check the module makes.
+//! The JS-facing arguments, checked: plain Rust (errors are [`Failure`]s, each with the JavaScript
+//! class it becomes), so that native tests and a fuzz target reach every check the module makes.
 
+use crate::errors::Failure;
 use ptri_hull::{BuildOptions, Edit, Light, Retention};
 use ptri_terrain::Limits;
 
@@ -8,9 +9,9 @@ use ptri_terrain::Limits;
 ///
 /// # Errors
 /// A length that is not a multiple of 3.
-pub fn flat_points(xyz: &[f64], what: &str) -> Result<Vec<[f64; 3]>, String> {
+pub fn flat_points(xyz: &[f64], what: &str) -> Result<Vec<[f64; 3]>, Failure> {
     if !xyz.len().is_multiple_of(3) {
-        return Err(format!("{what}: length {} is not a multiple of 3 (xyz interleaved)", xyz.len()));
+        return Err(Failure::range(format!("{what}: length {} is not a multiple of 3 (xyz interleaved)", xyz.len())));
     }
     Ok(xyz.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
 }
@@ -19,11 +20,11 @@ pub fn flat_points(xyz: &[f64], what: &str) -> Result<Vec<[f64; 3]>, String> {
 ///
 /// # Errors
 /// Anything else.
-pub fn seed_of(seed: f64) -> Result<u64, String> {
+pub fn seed_of(seed: f64) -> Result<u64, Failure> {
     if seed.is_finite() && seed >= 0.0 && seed.fract() == 0.0 && seed <= 9_007_199_254_740_992.0 {
         Ok(seed as u64)
     } else {
-        Err(format!("seed {seed} must be an integer from 0 to 2^53"))
+        Err(Failure::range(format!("seed {seed} must be an integer from 0 to 2^53")))
     }
 }
 
@@ -31,9 +32,14 @@ pub fn seed_of(seed: f64) -> Result<u64, String> {
 ///
 /// # Errors
 /// A bad length, seed, history (`full`, `none`, `every:K`) or light (`random`, `furthest`).
-pub fn hull_input(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<(Vec<[f64; 3]>, BuildOptions), String> {
-    let light: Light = light.parse()?;
-    let retention: Retention = history.parse()?;
+pub fn hull_input(
+    xyz: &[f64],
+    seed: f64,
+    history: &str,
+    light: &str,
+) -> Result<(Vec<[f64; 3]>, BuildOptions), Failure> {
+    let light: Light = light.parse().map_err(Failure::ty)?;
+    let retention = retention_of(history)?;
     Ok((flat_points(xyz, "points")?, BuildOptions { seed: seed_of(seed)?, retention, light }))
 }
 
@@ -48,11 +54,11 @@ pub fn make_edit(
     move_points: &[f64],
     reseed: f64,
     has_reseed: bool,
-) -> Result<Edit, String> {
+) -> Result<Edit, Failure> {
     let add = flat_points(add_points, "addPoints")?;
     let mv = flat_points(move_points, "movePoints positions")?;
     if mv.len() != move_indices.len() {
-        return Err(format!("movePoints: {} indices but {} positions", move_indices.len(), mv.len()));
+        return Err(Failure::range(format!("movePoints: {} indices but {} positions", move_indices.len(), mv.len())));
     }
     Ok(Edit {
         add_points: add,
@@ -66,12 +72,12 @@ pub fn make_edit(
 ///
 /// # Errors
 /// Anything else.
-pub fn count(x: f64, what: &str) -> Result<usize, String> {
+pub fn count(x: f64, what: &str) -> Result<usize, Failure> {
     if x.is_infinite() && x > 0.0 {
         return Ok(usize::MAX);
     }
     if !(x.is_finite() && x >= 0.0 && x.fract() == 0.0) {
-        return Err(format!("{what} {x} must be a non-negative integer"));
+        return Err(Failure::range(format!("{what} {x} must be a non-negative integer")));
     }
     Ok(x as usize)
 }
@@ -80,9 +86,9 @@ pub fn count(x: f64, what: &str) -> Result<usize, String> {
 ///
 /// # Errors
 /// A negative or non-finite max error, bad counts.
-pub fn limits_of(max_error: f64, max_points: f64, max_triangles: f64) -> Result<Limits, String> {
+pub fn limits_of(max_error: f64, max_points: f64, max_triangles: f64) -> Result<Limits, Failure> {
     if !(max_error.is_finite() && max_error >= 0.0) {
-        return Err(format!("maxError {max_error} must be a non-negative number"));
+        return Err(Failure::range(format!("maxError {max_error} must be a non-negative number")));
     }
     Ok(Limits {
         max_error,
@@ -95,9 +101,9 @@ pub fn limits_of(max_error: f64, max_points: f64, max_triangles: f64) -> Result<
 ///
 /// # Errors
 /// Zero, negative or NaN.
-pub fn max_bytes(x: f64) -> Result<Option<u64>, String> {
+pub fn max_bytes(x: f64) -> Result<Option<u64>, Failure> {
     if x.is_nan() || x <= 0.0 {
-        return Err(format!("maxBytes must be a positive number of bytes, got {x}"));
+        return Err(Failure::range(format!("maxBytes must be a positive number of bytes, got {x}")));
     }
     Ok(x.is_finite().then_some(x as u64))
 }
@@ -106,9 +112,17 @@ pub fn max_bytes(x: f64) -> Result<Option<u64>, String> {
 ///
 /// # Errors
 /// An odd length.
-pub fn flat_points2(xy: &[f64], what: &str) -> Result<Vec<[f64; 2]>, String> {
+pub fn flat_points2(xy: &[f64], what: &str) -> Result<Vec<[f64; 2]>, Failure> {
     if !xy.len().is_multiple_of(2) {
-        return Err(format!("{what}: length {} is not a multiple of 2 (xy interleaved)", xy.len()));
+        return Err(Failure::range(format!("{what}: length {} is not a multiple of 2 (xy interleaved)", xy.len())));
     }
     Ok(xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect())
+}
+
+/// A history policy (`full`, `none`, `every:K`): the core's one grammar.
+///
+/// # Errors
+/// Anything else, as a `TypeError`.
+pub fn retention_of(history: &str) -> Result<Retention, Failure> {
+    history.parse().map_err(Failure::ty)
 }

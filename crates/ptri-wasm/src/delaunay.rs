@@ -1,12 +1,13 @@
 //! The Delaunay binding: a history of triangulations of 2D points (the lifted hull seen from
 //! vertical infinity, `ptri_hull::delaunay`), its snapshots, forks and exact check.
 
+use crate::errors::Failure;
 use ptri_hull::HullError;
 use ptri_hull::delaunay::{self, Built, Degenerate2, Delaunay, Edit2};
 use wasm_bindgen::prelude::*;
 
-fn err(e: HullError) -> JsError {
-    JsError::new(&e.to_string())
+fn err(e: HullError) -> Failure {
+    Failure::from(e)
 }
 
 enum Kind {
@@ -38,9 +39,9 @@ pub struct WasmDelaunaySnapshot {
 /// # Errors
 /// An odd length, a non-finite coordinate (naming the point), a range too wide, a bad history.
 #[wasm_bindgen(js_name = wasmBuildDelaunay)]
-pub fn build_delaunay(xy: &[f64], history: &str) -> Result<WasmDelaunay, JsError> {
-    let pts = crate::args::flat_points2(xy, "points").map_err(|e| JsError::new(&e))?;
-    let retention: ptri_hull::Retention = history.parse().map_err(|e: String| JsError::new(&e))?;
+pub fn build_delaunay(xy: &[f64], history: &str) -> Result<WasmDelaunay, Failure> {
+    let pts = crate::args::flat_points2(xy, "points")?;
+    let retention: ptri_hull::Retention = crate::args::retention_of(history)?;
     let before = crate::alloc::net();
     let kind = match delaunay::build(pts, retention).map_err(err)? {
         Built::Planar(d) => Kind::Planar(d),
@@ -50,11 +51,11 @@ pub fn build_delaunay(xy: &[f64], history: &str) -> Result<WasmDelaunay, JsError
 }
 
 impl WasmDelaunay {
-    fn planar(&self) -> Result<&Delaunay, JsError> {
+    fn planar(&self) -> Result<&Delaunay, Failure> {
         match &self.kind {
             Kind::Planar(d) => Ok(d),
             Kind::Degenerate(..) => {
-                Err(JsError::new("this point set has no triangle (all on a line, or fewer than three)"))
+                Err(Failure::error("this point set has no triangle (all on a line, or fewer than three)"))
             }
         }
     }
@@ -146,7 +147,7 @@ impl WasmDelaunay {
     ///
     /// # Errors
     /// A step out of range; a degenerate set.
-    pub fn pending(&self, step: u32) -> Result<Vec<u32>, JsError> {
+    pub fn pending(&self, step: u32) -> Result<Vec<u32>, Failure> {
         self.planar()?.pending(step as usize).map_err(err)
     }
 
@@ -154,7 +155,7 @@ impl WasmDelaunay {
     ///
     /// # Errors
     /// A step out of range; a degenerate set.
-    pub fn snapshot(&self, step: u32) -> Result<WasmDelaunaySnapshot, JsError> {
+    pub fn snapshot(&self, step: u32) -> Result<WasmDelaunaySnapshot, Failure> {
         let d = self.planar()?;
         let s = d.snapshot(step as usize).map_err(err)?;
         Ok(WasmDelaunaySnapshot {
@@ -171,7 +172,7 @@ impl WasmDelaunay {
     ///
     /// # Errors
     /// What is wrong (a bug), a step out of range.
-    pub fn verify(&self, step: u32) -> Result<(), JsError> {
+    pub fn verify(&self, step: u32) -> Result<(), Failure> {
         let d = self.planar()?;
         let s = d.snapshot(step as usize).map_err(err)?;
         let verts = s.vertices();
@@ -179,7 +180,7 @@ impl WasmDelaunay {
         let sub: Vec<[f64; 2]> = verts.iter().map(|&v| pts[v as usize]).collect();
         let idx = |v: u32| verts.binary_search(&v).map_or(u32::MAX, |i| i as u32);
         let local: Vec<[u32; 3]> = s.triangles().iter().map(|t| t.map(idx)).collect();
-        delaunay::verify(&sub, &local).map_err(|e| JsError::new(&format!("version {step}: {e}")))
+        delaunay::verify(&sub, &local).map_err(|e| Failure::error(format!("version {step}: {e}")))
     }
 
     /// A future from version `step` with `add_points` (xy interleaved, new indices from the
@@ -187,9 +188,9 @@ impl WasmDelaunay {
     ///
     /// # Errors
     /// A step out of range, a bad length, a non-finite point, a removed point not pending.
-    pub fn fork(&self, step: u32, add_points: &[f64], remove_points: &[u32]) -> Result<WasmDelaunay, JsError> {
+    pub fn fork(&self, step: u32, add_points: &[f64], remove_points: &[u32]) -> Result<WasmDelaunay, Failure> {
         let d = self.planar()?;
-        let add = crate::args::flat_points2(add_points, "addPoints").map_err(|e| JsError::new(&e))?;
+        let add = crate::args::flat_points2(add_points, "addPoints")?;
         let before = crate::alloc::net();
         let f =
             d.fork(step as usize, &Edit2 { add_points: add, remove_points: remove_points.to_vec() }).map_err(err)?;

@@ -1,20 +1,17 @@
 //! The hull binding: histories and snapshots as JavaScript classes with typed-array accessors. The
 //! JavaScript facade (`js/index.js`) turns them into the package's API.
 
+use crate::errors::Failure;
 use ptri_hull::{BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Started, start_build};
 use wasm_bindgen::prelude::*;
 
-fn err(e: HullError) -> JsError {
-    JsError::new(&e.to_string())
-}
-
-fn js(e: String) -> JsError {
-    JsError::new(&e)
+fn err(e: HullError) -> Failure {
+    Failure::from(e)
 }
 
 /// The points and options of a build, checked.
-fn hull_input(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<(Vec<[f64; 3]>, BuildOptions), JsError> {
-    crate::args::hull_input(xyz, seed, history, light).map_err(js)
+fn hull_input(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<(Vec<[f64; 3]>, BuildOptions), Failure> {
+    crate::args::hull_input(xyz, seed, history, light)
 }
 
 enum Kind {
@@ -50,8 +47,8 @@ pub(crate) fn wasm_room() -> Option<u64> {
 
 /// The budget of a build: the caller's `maxBytes` (a positive number; `Infinity` for none) and
 /// what is left of WASM's address space, whichever is smaller.
-pub(crate) fn budget_of(max_bytes: f64) -> Result<Option<u64>, JsError> {
-    let user = crate::args::max_bytes(max_bytes).map_err(js)?;
+pub(crate) fn budget_of(max_bytes: f64) -> Result<Option<u64>, Failure> {
+    let user = crate::args::max_bytes(max_bytes)?;
     Ok(match (user, wasm_room()) {
         (Some(a), Some(b)) => Some(a.min(b)),
         (a, b) => a.or(b),
@@ -79,7 +76,7 @@ pub struct WasmSnapshot {
 /// # Errors
 /// A wrong array length, a non-finite coordinate (naming the point), a bad seed or history policy.
 #[wasm_bindgen(js_name = wasmBuildHull)]
-pub fn build_hull(xyz: &[f64], seed: f64, history: &str, light: &str, max_bytes: f64) -> Result<WasmHistory, JsError> {
+pub fn build_hull(xyz: &[f64], seed: f64, history: &str, light: &str, max_bytes: f64) -> Result<WasmHistory, Failure> {
     let (pts, opts) = hull_input(xyz, seed, history, light)?;
     let budget = budget_of(max_bytes)?;
     let n = pts.len();
@@ -216,7 +213,7 @@ impl WasmHistory {
     ///
     /// # Errors
     /// A step out of range (a `RangeError` in the facade).
-    pub fn snapshot(&self, step: u32) -> Result<WasmSnapshot, JsError> {
+    pub fn snapshot(&self, step: u32) -> Result<WasmSnapshot, Failure> {
         let h = match &self.kind {
             Kind::Polytope(h) => h,
             Kind::Degenerate(d, n) => {
@@ -279,12 +276,12 @@ impl WasmHistory {
     ///
     /// # Errors
     /// The first violation found, or a step out of range.
-    pub fn verify(&self, step: u32) -> Result<(), JsError> {
+    pub fn verify(&self, step: u32) -> Result<(), Failure> {
         let Kind::Polytope(h) = &self.kind else { return Ok(()) };
         let s = h.snapshot(step as usize).map_err(err)?;
-        ptri_hull::verify::check_snapshot(&s).map_err(|e| JsError::new(&format!("step {step}: {e}")))?;
+        ptri_hull::verify::check_snapshot(&s).map_err(|e| Failure::error(format!("step {step}: {e}")))?;
         if s.points().len() <= 3000 {
-            ptri_hull::verify::check_brute(&s).map_err(|e| JsError::new(&format!("step {step}: {e}")))?;
+            ptri_hull::verify::check_brute(&s).map_err(|e| Failure::error(format!("step {step}: {e}")))?;
         }
         Ok(())
     }
@@ -295,7 +292,7 @@ impl WasmHistory {
     /// # Errors
     /// A step out of range.
     #[wasm_bindgen(js_name = diffFlat)]
-    pub fn diff_flat(&self, a: u32, b: u32) -> Result<Vec<u32>, JsError> {
+    pub fn diff_flat(&self, a: u32, b: u32) -> Result<Vec<u32>, Failure> {
         let h = self.polytope()?;
         let d = h.diff(a as usize, b as usize).map_err(err)?;
         let mut out = vec![d.added.len() as u32];
@@ -304,7 +301,7 @@ impl WasmHistory {
         Ok(out)
     }
 
-    fn polytope(&self) -> Result<&History, JsError> {
+    fn polytope(&self) -> Result<&History, Failure> {
         match &self.kind {
             Kind::Polytope(h) => Ok(h),
             Kind::Degenerate(..) => Err(err(HullError::NotPolytope)),
@@ -325,7 +322,7 @@ impl WasmHistory {
         move_points: &[f64],
         reseed: f64,
         has_reseed: bool,
-    ) -> Result<WasmHistory, JsError> {
+    ) -> Result<WasmHistory, Failure> {
         let h = self.polytope()?;
         let edit = make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)?;
         let before = crate::alloc::net();
@@ -337,7 +334,7 @@ impl WasmHistory {
     ///
     /// # Errors
     /// A step out of range; a lower-dimensional operand.
-    pub fn union(&self, step: u32, other: &WasmHistory, other_step: u32) -> Result<WasmHistory, JsError> {
+    pub fn union(&self, step: u32, other: &WasmHistory, other_step: u32) -> Result<WasmHistory, Failure> {
         let h = self.polytope()?;
         let o = other.polytope()?.snapshot(other_step as usize).map_err(err)?;
         let before = crate::alloc::net();
@@ -349,7 +346,7 @@ impl WasmHistory {
 /// A construction (a build's, a fork's, a union's) built to the end within `budget` bytes: at
 /// the budget, the steps that fit, with the error for the caller. `before`: the allocator's count
 /// before the build, for the bytes it retained.
-fn finish_within(mut c: Construction, before: i64, budget: Option<u64>) -> Result<WasmHistory, JsError> {
+fn finish_within(mut c: Construction, before: i64, budget: Option<u64>) -> Result<WasmHistory, Failure> {
     c.set_max_bytes(budget);
     let (h, budget_error) = match c.advance(usize::MAX) {
         Ok(_) => (c.finish().map_err(err)?, None),
@@ -443,7 +440,7 @@ pub fn start_hull(
     history: &str,
     light: &str,
     max_bytes: f64,
-) -> Result<WasmConstruction, JsError> {
+) -> Result<WasmConstruction, Failure> {
     let (pts, opts) = hull_input(xyz, seed, history, light)?;
     let budget = budget_of(max_bytes)?;
     let n = pts.len();
@@ -463,11 +460,11 @@ impl WasmConstruction {
     ///
     /// # Errors
     /// An internal error (a bug), or a construction already finished.
-    pub fn advance(&mut self, steps: u32) -> Result<u32, JsError> {
+    pub fn advance(&mut self, steps: u32) -> Result<u32, Failure> {
         match &mut self.c {
             Some(c) => Ok(c.advance(steps as usize).map_err(err)? as u32),
             None if self.degenerate.is_some() => Ok(0),
-            None => Err(JsError::new("this construction has already been finished")),
+            None => Err(Failure::error("this construction has already been finished")),
         }
     }
 
@@ -531,7 +528,7 @@ impl WasmConstruction {
     ///
     /// # Errors
     /// An internal error, or a construction already finished.
-    pub fn finish(&mut self) -> Result<WasmHistory, JsError> {
+    pub fn finish(&mut self) -> Result<WasmHistory, Failure> {
         self.finish_with(Construction::finish)
     }
 
@@ -539,11 +536,11 @@ impl WasmConstruction {
     fn finish_with(
         &mut self,
         end: impl FnOnce(Construction) -> Result<History, HullError>,
-    ) -> Result<WasmHistory, JsError> {
+    ) -> Result<WasmHistory, Failure> {
         let kind = match self.degenerate.take() {
             Some((d, n)) => Kind::Degenerate(d, n),
             None => {
-                let c = self.c.take().ok_or_else(|| JsError::new("this construction has already been finished"))?;
+                let c = self.c.take().ok_or_else(|| Failure::error("this construction has already been finished"))?;
                 Kind::Polytope(end(c).map_err(err)?)
             }
         };
@@ -555,7 +552,7 @@ impl WasmConstruction {
     /// # Errors
     /// A construction already finished.
     #[wasm_bindgen(js_name = finishHere)]
-    pub fn finish_here(&mut self) -> Result<WasmHistory, JsError> {
+    pub fn finish_here(&mut self) -> Result<WasmHistory, Failure> {
         self.finish_with(|c| Ok(c.finish_here()))
     }
 }
@@ -577,7 +574,7 @@ impl WasmHistory {
         move_points: &[f64],
         reseed: f64,
         has_reseed: bool,
-    ) -> Result<WasmConstruction, JsError> {
+    ) -> Result<WasmConstruction, Failure> {
         let h = self.polytope()?;
         let edit = make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)?;
         let before = crate::alloc::net();
@@ -604,7 +601,7 @@ impl WasmHistory {
     ///
     /// # Errors
     /// A step out of range.
-    pub fn records(&self, from: u32, to: u32) -> Result<Vec<u32>, JsError> {
+    pub fn records(&self, from: u32, to: u32) -> Result<Vec<u32>, Failure> {
         let h = self.polytope()?;
         let mut out = Vec::new();
         for step in from.max(1)..=to {
@@ -626,6 +623,6 @@ fn make_edit(
     move_points: &[f64],
     reseed: f64,
     has_reseed: bool,
-) -> Result<Edit, JsError> {
-    crate::args::make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed).map_err(js)
+) -> Result<Edit, Failure> {
+    crate::args::make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)
 }

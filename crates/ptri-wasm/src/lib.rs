@@ -11,6 +11,7 @@
 mod alloc;
 pub mod args;
 mod delaunay;
+pub mod errors;
 mod hull;
 mod terrain;
 pub use terrain::{WasmGrid, WasmMesh, WasmTerrain, WasmTerrainBuild, build_terrain, decode_dem, start_terrain};
@@ -21,6 +22,7 @@ static GLOBAL: alloc::Global = alloc::Global;
 pub use delaunay::{WasmDelaunay, WasmDelaunaySnapshot, build_delaunay};
 pub use hull::{WasmHistory, WasmSnapshot, build_hull};
 
+use crate::errors::Failure;
 use ptri_complex::{Complex, Simplex, Vertex};
 use ptri_hull::Distribution;
 use wasm_bindgen::prelude::*;
@@ -32,11 +34,10 @@ use wasm_bindgen::prelude::*;
 /// An unknown distribution name, as a JavaScript `Error` naming the valid ones; a seed that is not
 /// an integer in `0..=2^53`.
 #[wasm_bindgen]
-pub fn points(dist: &str, n: u32, seed: f64) -> Result<Vec<f64>, JsError> {
-    let d: Distribution =
-        dist.parse().map_err(|e: ptri_hull::dist::UnknownDistribution| JsError::new(&e.to_string()))?;
+pub fn points(dist: &str, n: u32, seed: f64) -> Result<Vec<f64>, Failure> {
+    let d: Distribution = dist.parse().map_err(|e: ptri_hull::dist::UnknownDistribution| Failure::ty(e.to_string()))?;
     if !(seed.is_finite() && seed >= 0.0 && seed.fract() == 0.0 && seed <= 9_007_199_254_740_992.0) {
-        return Err(JsError::new(&format!("seed {seed} must be an integer from 0 to 2^53")));
+        return Err(Failure::range(format!("seed {seed} must be an integer from 0 to 2^53")));
     }
     Ok(d.points_flat(n as usize, seed as u64))
 }
@@ -47,9 +48,9 @@ pub fn points(dist: &str, n: u32, seed: f64) -> Result<Vec<f64>, JsError> {
 /// # Errors
 /// An unknown family, a bad seed.
 #[wasm_bindgen(js_name = delaunayPoints)]
-pub fn delaunay_points(family: &str, n: u32, seed: f64) -> Result<Vec<f64>, JsError> {
-    let f: ptri_hull::delaunay::Family = family.parse().map_err(|e: String| JsError::new(&e))?;
-    let seed = args::seed_of(seed).map_err(|e| JsError::new(&e))?;
+pub fn delaunay_points(family: &str, n: u32, seed: f64) -> Result<Vec<f64>, Failure> {
+    let f: ptri_hull::delaunay::Family = family.parse().map_err(Failure::ty)?;
+    let seed = args::seed_of(seed)?;
     Ok(f.points(n as usize, seed).into_iter().flatten().collect())
 }
 
@@ -63,8 +64,8 @@ pub fn version() -> String {
 const OCTAHEDRON: [[u32; 3]; 8] =
     [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
 
-fn tri(t: [u32; 3]) -> Result<Simplex, JsError> {
-    Simplex::triangle(t[0].into(), t[1].into(), t[2].into()).map_err(|e| JsError::new(&e.to_string()))
+fn tri(t: [u32; 3]) -> Result<Simplex, Failure> {
+    Simplex::triangle(t[0].into(), t[1].into(), t[2].into()).map_err(|e| Failure::error(e.to_string()))
 }
 
 /// Bytes the module's allocator has handed out and not had back: what the live objects hold
@@ -88,10 +89,10 @@ pub fn octahedron_positions() -> Vec<f64> {
 /// # Errors
 /// Never for this fixed input; a complex error would arrive as a JavaScript `Error`.
 #[wasm_bindgen(js_name = octahedronVersionCounts)]
-pub fn octahedron_version_counts() -> Result<Vec<u32>, JsError> {
+pub fn octahedron_version_counts() -> Result<Vec<u32>, Failure> {
     let mut versions: Vec<Complex<u32>> = vec![Complex::empty()];
     for (i, t) in OCTAHEDRON.iter().enumerate() {
-        let next = versions[i].add(&tri(*t)?, i as u32).map_err(|e| JsError::new(&e.to_string()))?;
+        let next = versions[i].add(&tri(*t)?, i as u32).map_err(|e| Failure::error(e.to_string()))?;
         versions.push(next);
     }
     Ok(versions.iter().map(|c| c.len() as u32).collect())
@@ -103,12 +104,12 @@ pub fn octahedron_version_counts() -> Result<Vec<u32>, JsError> {
 /// # Errors
 /// Never for this fixed input.
 #[wasm_bindgen(js_name = octahedronIndices)]
-pub fn octahedron_indices() -> Result<Vec<u32>, JsError> {
+pub fn octahedron_indices() -> Result<Vec<u32>, Failure> {
     let mut c: Complex<()> = Complex::empty();
     for t in OCTAHEDRON {
-        c.add_mut(&tri(t)?, ()).map_err(|e| JsError::new(&e.to_string()))?;
+        c.add_mut(&tri(t)?, ()).map_err(|e| Failure::error(e.to_string()))?;
     }
-    let tris = c.simplices(2).map_err(|e| JsError::new(&e.to_string()))?;
+    let tris = c.simplices(2).map_err(|e| Failure::error(e.to_string()))?;
     Ok(tris.iter().flat_map(|t| t.vertices().iter().map(|v| Vertex::id(*v))).collect())
 }
 
@@ -118,13 +119,13 @@ pub fn octahedron_indices() -> Result<Vec<u32>, JsError> {
 /// # Errors
 /// The complex's error, as a JavaScript `Error` with its message.
 #[wasm_bindgen(js_name = octahedronAdd)]
-pub fn octahedron_add(a: u32, b: u32, c: u32) -> Result<u32, JsError> {
+pub fn octahedron_add(a: u32, b: u32, c: u32) -> Result<u32, Failure> {
     let mut oct: Complex<()> = Complex::empty();
     for t in OCTAHEDRON {
-        oct.add_mut(&tri(t)?, ()).map_err(|e| JsError::new(&e.to_string()))?;
+        oct.add_mut(&tri(t)?, ()).map_err(|e| Failure::error(e.to_string()))?;
     }
     let t = tri([a, b, c])?;
-    let next = oct.add(&t, ()).map_err(|e| JsError::new(&e.to_string()))?;
+    let next = oct.add(&t, ()).map_err(|e| Failure::error(e.to_string()))?;
     Ok(next.len() as u32)
 }
 
@@ -133,8 +134,8 @@ pub fn octahedron_add(a: u32, b: u32, c: u32) -> Result<u32, JsError> {
 /// # Errors
 /// What is wrong and on which line (`line 2: 'five' is not a number`).
 #[wasm_bindgen(js_name = parsePoints)]
-pub fn parse_points(text: &str) -> Result<Vec<f64>, JsError> {
-    let pts = ptri_hull::input::parse_points(text).map_err(|e| JsError::new(&e.to_string()))?;
+pub fn parse_points(text: &str) -> Result<Vec<f64>, Failure> {
+    let pts = ptri_hull::input::parse_points(text).map_err(|e| Failure::error(e.to_string()))?;
     Ok(pts.into_iter().flatten().collect())
 }
 
@@ -144,12 +145,12 @@ pub fn parse_points(text: &str) -> Result<Vec<f64>, JsError> {
 /// # Errors
 /// An unknown format, a length that is not a multiple of 3, a face naming a missing point.
 #[wasm_bindgen(js_name = exportHull)]
-pub fn export_hull(xyz: &[f64], faces: &[u32], format: &str) -> Result<String, JsError> {
-    let f: ptri_hull::export::HullFormat = format.parse().map_err(|e: String| JsError::new(&e))?;
-    let pts = args::flat_points(xyz, "points").map_err(|e| JsError::new(&e))?;
+pub fn export_hull(xyz: &[f64], faces: &[u32], format: &str) -> Result<String, Failure> {
+    let f: ptri_hull::export::HullFormat = format.parse().map_err(Failure::ty)?;
+    let pts = args::flat_points(xyz, "points")?;
     if !faces.len().is_multiple_of(3) {
-        return Err(JsError::new(&format!("faces: length {} is not a multiple of 3", faces.len())));
+        return Err(Failure::range(format!("faces: length {} is not a multiple of 3", faces.len())));
     }
     let tris: Vec<[u32; 3]> = faces.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-    ptri_hull::export::write(f, &pts, &tris).map_err(|e| JsError::new(&e.to_string()))
+    ptri_hull::export::write(f, &pts, &tris).map_err(|e| Failure::range(e.to_string()))
 }

@@ -1,5 +1,6 @@
 //! The terrain binding: every resolution of a greedy-insertion TIN, and DEM decoding from bytes.
 
+use crate::errors::Failure;
 use ptri_terrain::{Grid, Limits, PngEncoding, Terrain, TerrainBuild, read_asc, read_png};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
@@ -42,8 +43,8 @@ impl WasmMesh {
     }
 }
 
-fn limits_of(max_error: f64, max_points: f64, max_triangles: f64) -> Result<Limits, JsError> {
-    crate::args::limits_of(max_error, max_points, max_triangles).map_err(|e| JsError::new(&e))
+fn limits_of(max_error: f64, max_points: f64, max_triangles: f64) -> Result<Limits, Failure> {
+    crate::args::limits_of(max_error, max_points, max_triangles)
 }
 
 /// The grid and limits of a build, checked.
@@ -54,9 +55,9 @@ fn terrain_input(
     max_error: f64,
     max_points: f64,
     max_triangles: f64,
-) -> Result<(Grid, Limits), JsError> {
+) -> Result<(Grid, Limits), Failure> {
     let grid =
-        Grid::new(width as usize, height as usize, heights.to_vec()).map_err(|e| JsError::new(&e.to_string()))?;
+        Grid::new(width as usize, height as usize, heights.to_vec()).map_err(|e| Failure::range(e.to_string()))?;
     Ok((grid, limits_of(max_error, max_points, max_triangles)?))
 }
 
@@ -73,7 +74,7 @@ pub fn build_terrain(
     max_points: f64,
     max_triangles: f64,
     max_bytes: f64,
-) -> Result<WasmTerrain, JsError> {
+) -> Result<WasmTerrain, Failure> {
     let (grid, limits) = terrain_input(heights, width, height, max_error, max_points, max_triangles)?;
     // what is left once the grid is in
     let budget = crate::hull::budget_of(max_bytes)?;
@@ -103,7 +104,7 @@ pub fn start_terrain(
     max_points: f64,
     max_triangles: f64,
     max_bytes: f64,
-) -> Result<WasmTerrainBuild, JsError> {
+) -> Result<WasmTerrainBuild, Failure> {
     let (grid, limits) = terrain_input(heights, width, height, max_error, max_points, max_triangles)?;
     // what is left once the grid is in
     let budget = crate::hull::budget_of(max_bytes)?;
@@ -118,10 +119,10 @@ impl WasmTerrainBuild {
     ///
     /// # Errors
     /// At the memory budget (the build stays as it was after its last insertion: finish it).
-    pub fn advance(&mut self, steps: u32) -> Result<bool, JsError> {
+    pub fn advance(&mut self, steps: u32) -> Result<bool, Failure> {
         match self.b.as_mut() {
             None => Ok(false),
-            Some(b) => b.advance(steps as usize).map_err(|e| JsError::new(&e.to_string())),
+            Some(b) => b.advance(steps as usize).map_err(|e| Failure::range(e.to_string())),
         }
     }
     /// The current points, triangles, max error and RMSE.
@@ -135,8 +136,8 @@ impl WasmTerrainBuild {
     ///
     /// # Errors
     /// If already finished.
-    pub fn finish(&mut self) -> Result<WasmTerrain, JsError> {
-        let b = self.b.take().ok_or_else(|| JsError::new("this terrain build has already been finished"))?;
+    pub fn finish(&mut self) -> Result<WasmTerrain, Failure> {
+        let b = self.b.take().ok_or_else(|| Failure::error("this terrain build has already been finished"))?;
         Ok(WasmTerrain { t: b.finish(), budget_error: None })
     }
 }
@@ -172,7 +173,7 @@ impl WasmTerrain {
     ///
     /// # Errors
     /// An unknown format.
-    pub fn export(&self, k: u32, format: &str, exaggerate: f64, skirt: bool, base: bool) -> Result<Vec<u8>, JsError> {
+    pub fn export(&self, k: u32, format: &str, exaggerate: f64, skirt: bool, base: bool) -> Result<Vec<u8>, Failure> {
         use ptri_terrain::export::{ExportOptions, glb, obj, ply, stl};
         let m = self.t.mesh(k as usize);
         let o = ExportOptions { z_scale: exaggerate, skirt, base, ..ExportOptions::default() };
@@ -181,7 +182,7 @@ impl WasmTerrain {
             "stl" => stl(&m, &o),
             "ply" => ply(&m, &o),
             "glb" => glb(&m, &o),
-            f => return Err(JsError::new(&format!("format '{f}': expected obj, stl, ply or glb"))),
+            f => return Err(Failure::ty(format!("format '{f}': expected obj, stl, ply or glb"))),
         })
     }
 
@@ -228,8 +229,8 @@ impl WasmGrid {
 /// # Errors
 /// A malformed or truncated file, naming what and where.
 #[wasm_bindgen(js_name = decodeDem)]
-pub fn decode_dem(bytes: &[u8], encoding: &str) -> Result<WasmGrid, JsError> {
-    let e = |x: ptri_terrain::GridError| JsError::new(&x.to_string());
+pub fn decode_dem(bytes: &[u8], encoding: &str) -> Result<WasmGrid, Failure> {
+    let e = |x: ptri_terrain::GridError| Failure::error(x.to_string());
     let g = if bytes.starts_with(b"\x89PNG") {
         match encoding {
             "gray" => read_png(bytes, PngEncoding::Gray).map_err(e)?,
@@ -238,11 +239,11 @@ pub fn decode_dem(bytes: &[u8], encoding: &str) -> Result<WasmGrid, JsError> {
             "" => {
                 read_png(bytes, PngEncoding::Gray).or_else(|_| read_png(bytes, PngEncoding::TerrainRgb)).map_err(e)?
             }
-            o => return Err(JsError::new(&format!("encoding '{o}': expected gray, terrain-rgb or terrarium"))),
+            o => return Err(Failure::ty(format!("encoding '{o}': expected gray, terrain-rgb or terrarium"))),
         }
     } else {
         let text =
-            std::str::from_utf8(bytes).map_err(|_| JsError::new("neither a PNG nor a text (ESRI ASCII) grid"))?;
+            std::str::from_utf8(bytes).map_err(|_| Failure::error("neither a PNG nor a text (ESRI ASCII) grid"))?;
         read_asc(text).map_err(e)?
     };
     Ok(WasmGrid { width: g.width as u32, height: g.height as u32, cell_size: g.cell_size, heights: g.heights })

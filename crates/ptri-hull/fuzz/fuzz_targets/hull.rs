@@ -24,7 +24,7 @@ fuzz_target!(|data: &[u8]| {
             break;
         }
     }
-    if let Ok(Hull::Polytope(h)) = build(pts, &BuildOptions { seed: 1, retention: Retention::Every(2), ..BuildOptions::default() }) {
+    if let Ok(Hull::Polytope(h)) = build(pts, &BuildOptions { seed: 1, retention: Retention::every(2).unwrap(), ..BuildOptions::default() }) {
         for k in 0..h.len() {
             let s = h.snapshot(k).expect("every step is reachable");
             check_snapshot(&s).unwrap_or_else(|e| panic!("step {k}: {e}"));

@@ -148,7 +148,7 @@ fn forks_share_the_past_and_add_or_drop_pending_points() {
 fn a_history_that_keeps_few_versions_rebuilds_the_others_the_same() {
     let pts = Family::Gaussian.points(500, 9);
     let full = planar(&pts, Retention::FULL);
-    let sparse = planar(&pts, Retention::Every(50));
+    let sparse = planar(&pts, Retention::every(50).unwrap());
     let none = planar(&pts, Retention::None);
     assert_eq!(full.len(), sparse.len());
     for s in [0, 1, 49, 50, 51, 333, full.len() - 1] {
@@ -171,7 +171,7 @@ proptest::proptest! {
         add in proptest::collection::vec((0i32..8, 0i32..8), 0..10),
     ) {
         let pts: Vec<Point2> = raw.iter().map(|&(x, y)| [f64::from(x) * scale, f64::from(y) * scale]).collect();
-        match build(pts.clone(), Retention::Every(3)).unwrap() {
+        match build(pts.clone(), Retention::every(3).unwrap()).unwrap() {
             Built::Degenerate(g) => {
                 // no three distinct points off a line
                 let mut n = 0;

@@ -39,7 +39,7 @@ impl Kept {
     fn new(retention: Retention, start: usize) -> Kept {
         let every = match retention {
             Retention::None => 0,
-            Retention::Every(k) => k.max(1),
+            Retention::Every(k) => k.get(),
         };
         let first = start.checked_div(every).map_or(usize::MAX, |q| (q + 1) * every);
         Kept { every, first, versions: Vec::new(), last: None }

@@ -56,34 +56,45 @@ pub enum Retention {
     /// Keep only the final version (and the first): the fastest build.
     None,
     /// Keep every `k`-th version (`Every(1)`: every version, O(1) access to each).
-    Every(usize),
+    Every(std::num::NonZeroUsize),
 }
 
 impl std::str::FromStr for Retention {
     type Err = String;
-    /// `full`, `none` or `every:K` (K ≥ 1).
+    /// `full`, `none` or `every:K`, `K` a positive integer written in plain decimal (no sign, no
+    /// leading zero): the one grammar the CLI, the WASM binding and the package accept.
     fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("history '{s}': expected 'full', 'none' or 'every:K' with K a positive integer");
         match s {
             "full" => Ok(Retention::FULL),
             "none" => Ok(Retention::None),
-            _ => s
-                .strip_prefix("every:")
-                .and_then(|k| k.parse::<usize>().ok())
-                .filter(|&k| k > 0)
-                .map(Retention::Every)
-                .ok_or_else(|| format!("history '{s}': expected 'full', 'none' or 'every:K' with K >= 1")),
+            _ => {
+                let k = s.strip_prefix("every:").ok_or_else(bad)?;
+                if k.is_empty() || k.starts_with('0') || !k.bytes().all(|b| b.is_ascii_digit()) {
+                    return Err(bad());
+                }
+                k.parse::<std::num::NonZeroUsize>().map(Retention::Every).map_err(|_| bad())
+            }
         }
     }
 }
 
 impl Retention {
     /// Every version.
-    pub const FULL: Retention = Retention::Every(1);
+    pub const FULL: Retention = Retention::Every(std::num::NonZeroUsize::MIN);
+
+    /// Every `k`-th version.
+    ///
+    /// # Errors
+    /// `k` = 0.
+    pub fn every(k: usize) -> Result<Retention, String> {
+        std::num::NonZeroUsize::new(k).map(Retention::Every).ok_or_else(|| "every:0: K must be at least 1".to_string())
+    }
 
     pub(crate) fn keeps(self, step: usize) -> bool {
         match self {
             Retention::None => false,
-            Retention::Every(k) => step.is_multiple_of(k.max(1)),
+            Retention::Every(k) => step.is_multiple_of(k.get()),
         }
     }
 }

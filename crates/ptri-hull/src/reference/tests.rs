@@ -31,3 +31,28 @@ fn morton_order_is_the_sorted_order() {
         assert_eq!(fast, keyed.into_iter().map(|(_, i)| i).collect::<Vec<_>>(), "n = {n}");
     }
 }
+
+/// One grammar for the history option, the one every edge passes through.
+#[test]
+fn the_history_grammar() {
+    use crate::Retention;
+    assert_eq!("full".parse::<Retention>(), Ok(Retention::FULL));
+    assert_eq!("none".parse::<Retention>(), Ok(Retention::None));
+    assert_eq!("every:16".parse::<Retention>(), Retention::every(16));
+    for bad in [
+        "every:0",
+        "every:+5",
+        "every:05",
+        "every:",
+        "every:x",
+        "every:-1",
+        "every: 5",
+        "every:99999999999999999999999",
+        "Full",
+        "",
+    ] {
+        let e = bad.parse::<Retention>().unwrap_err();
+        assert!(e.contains(&format!("history '{bad}'")), "{bad}: {e}");
+    }
+    assert!(Retention::every(0).is_err());
+}

@@ -1,0 +1,84 @@
+//! Errors as JavaScript classes, chosen once, here: `TypeError` for an option word or argument of
+//! the wrong kind (an unknown history, light, format, distribution), `RangeError` for a value
+//! outside what is allowed (a NaN, a step out of range, a length, a seed, a budget), `Error` for
+//! the rest (a bad file's text, a bug). The JavaScript facade throws what it gets.
+
+use ptri_hull::HullError;
+use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_name = TypeError)]
+    type JsTypeError;
+    #[wasm_bindgen(constructor, js_class = "TypeError")]
+    fn new(message: &str) -> JsTypeError;
+}
+
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_name = RangeError)]
+    type JsRangeError;
+    #[wasm_bindgen(constructor, js_class = "RangeError")]
+    fn new(message: &str) -> JsRangeError;
+}
+
+/// Which JavaScript class an error becomes.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Class {
+    /// `TypeError`.
+    Type,
+    /// `RangeError`.
+    Range,
+    /// `Error`.
+    Error,
+}
+
+/// An error on its way to JavaScript: its class and message (plain Rust until it crosses).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Failure {
+    /// The class it becomes.
+    pub class: Class,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl Failure {
+    /// A `TypeError`.
+    pub fn ty(message: impl Into<String>) -> Failure {
+        Failure { class: Class::Type, message: message.into() }
+    }
+    /// A `RangeError`.
+    pub fn range(message: impl Into<String>) -> Failure {
+        Failure { class: Class::Range, message: message.into() }
+    }
+    /// An `Error`.
+    pub fn error(message: impl Into<String>) -> Failure {
+        Failure { class: Class::Error, message: message.into() }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl From<HullError> for Failure {
+    fn from(e: HullError) -> Failure {
+        let class = match e {
+            HullError::Internal(_) | HullError::NotPolytope => Class::Error,
+            _ => Class::Range,
+        };
+        Failure { class, message: e.to_string() }
+    }
+}
+
+impl From<Failure> for JsValue {
+    fn from(f: Failure) -> JsValue {
+        match f.class {
+            Class::Type => JsTypeError::new(&f.message).into(),
+            Class::Range => JsRangeError::new(&f.message).into(),
+            Class::Error => JsError::new(&f.message).into(),
+        }
+    }
+}
