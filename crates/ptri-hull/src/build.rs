@@ -199,7 +199,10 @@ pub(crate) struct StepOutcome {
     pub work: WorkCounts,
 }
 
-/// Runs one step on `complex` (changed in place): light source `p`, kept on face `f0`.
+/// Runs one step on `complex` (changed in place): light source `p`, kept on face `f0`. Four
+/// phases: the lit faces ([`lit_faces`]), the DAG of arcs between them ([`orient_arcs`]), the
+/// points pushed outward in the DAG's order ([`push_points`]), and the lit faces replaced by the
+/// tent in one complex operation ([`raise_tent`]).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn apply_step<B: Backend>(
     complex: &mut HullComplex<B>,
@@ -211,8 +214,6 @@ pub(crate) fn apply_step<B: Backend>(
     data0: Option<FaceData>,
     scratch: &mut Scratch,
 ) -> Result<StepOutcome, HullError> {
-    let pp = &pts[p as usize];
-    let at = |i: u32| &pts[i as usize];
     let data0 = match data0 {
         Some(d) => d,
         None => complex
@@ -222,7 +223,28 @@ pub(crate) fn apply_step<B: Backend>(
     };
     scratch.epoch += 1;
     let Scratch { mark, epoch, lit, order, indeg } = scratch;
-    let epoch = *epoch;
+    let n = lit_faces(complex, pts, p, f0, data0, mark, *epoch, lit)?;
+    let lit = &mut lit[..n];
+    orient_arcs(lit, indeg, pts, c, p);
+    let work = push_points(lit, order, indeg, pts, c, p)?;
+    raise_tent(complex, lit, p, f0, first_face_id, work)
+}
+
+/// Phase 1: the lit faces, by a search from `f0` (`p` is on or above each of them), into `lit`;
+/// returns how many. Each lit face's neighbour across edge `k` is noted in `nbr[k]`.
+#[allow(clippy::too_many_arguments)]
+fn lit_faces<B: Backend>(
+    complex: &HullComplex<B>,
+    pts: &[Point],
+    p: u32,
+    f0: [u32; 3],
+    data0: FaceData,
+    mark: &mut Vec<u64>,
+    epoch: u64,
+    lit: &mut Vec<Lit>,
+) -> Result<usize, HullError> {
+    let pp = &pts[p as usize];
+    let at = |i: u32| &pts[i as usize];
     let mut n = 0usize;
     let push_lit = |lit: &mut Vec<Lit>, n: &mut usize, v: [u32; 3], d: FaceData| {
         if *n == lit.len() {
@@ -231,8 +253,6 @@ pub(crate) fn apply_step<B: Backend>(
         lit[*n].reset(v, d);
         *n += 1;
     };
-
-    // 1. The lit faces, by a search from f0 (p is on or above each of them).
     mark_set(mark, epoch, data0.id, 0);
     push_lit(lit, &mut n, f0, data0);
     let mut i = 0;
@@ -266,9 +286,15 @@ pub(crate) fn apply_step<B: Backend>(
         }
         i += 1;
     }
-    let lit = &mut lit[..n];
+    Ok(n)
+}
 
-    // 2. The DAG: one test orient(c, u, v, p) per lit edge orients it away from p's side.
+/// Phase 2: the DAG: one test `orient(c, u, v, p)` per lit edge orients it away from `p`'s side;
+/// `indeg` gets each face's incoming arcs.
+fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Point, p: u32) {
+    let pp = &pts[p as usize];
+    let at = |i: u32| &pts[i as usize];
+    let n = lit.len();
     indeg.clear();
     indeg.resize(n, 0);
     for i in 0..n {
@@ -291,8 +317,22 @@ pub(crate) fn apply_step<B: Backend>(
             }
         }
     }
+}
 
-    // 3. Visit the lit faces in topological order, pushing their points outward.
+/// Phase 3: the lit faces visited in topological order, each pushing its points (its own and
+/// those pushed into it) across the edge their ray leaves by: to the next lit face, onto the tent
+/// face over a horizon edge, or inside (discarded).
+fn push_points(
+    lit: &mut [Lit],
+    order: &mut Vec<usize>,
+    indeg: &mut [u8],
+    pts: &[Point],
+    c: &Point,
+    p: u32,
+) -> Result<WorkCounts, HullError> {
+    let pp = &pts[p as usize];
+    let at = |i: u32| &pts[i as usize];
+    let n = lit.len();
     order.clear();
     order.extend((0..n).filter(|&i| indeg[i] == 0));
     if order.len() != 1 {
@@ -342,8 +382,19 @@ pub(crate) fn apply_step<B: Backend>(
         return Err(HullError::Internal(format!("the lit DAG of step {p} has a cycle")));
     }
     work.points_discarded = u64::from(discarded);
+    Ok(work)
+}
 
-    // 4. Replace the lit faces by the tent, in horizon order: one complex operation.
+/// Phase 4: the lit faces replaced by the tent, in horizon order: one complex operation.
+fn raise_tent<B: Backend>(
+    complex: &mut HullComplex<B>,
+    lit: &mut [Lit],
+    p: u32,
+    f0: [u32; 3],
+    first_face_id: u32,
+    work: WorkCounts,
+) -> Result<StepOutcome, HullError> {
+    let discarded = work.points_discarded as u32;
     let removed: Vec<[u32; 3]> = lit.iter().map(|f| f.v).collect();
     let removed_ids: Vec<u32> =
         lit.iter().filter_map(|f| f.data.as_ref().filter(|d| d.points.is_some()).map(|d| d.id)).collect();

@@ -1,6 +1,9 @@
 //! The exact check of a Delaunay triangulation.
 
 use super::{Point2, in_circle, orient, scaled, strictly_between, validate};
+use std::collections::{HashMap, HashSet};
+
+type Edges = HashMap<(u32, u32), u32>;
 
 /// Checks, exactly, that `triangles` is a Delaunay triangulation of `points`: every triangle
 /// counter-clockwise; every edge in one or two triangles, oppositely oriented; the boundary one
@@ -12,19 +15,30 @@ use super::{Point2, in_circle, orient, scaled, strictly_between, validate};
 /// # Errors
 /// A line naming the first failure.
 pub fn verify(points: &[Point2], triangles: &[[u32; 3]]) -> Result<(), String> {
-    use std::collections::HashMap;
     // the tests read the points scaled by the build's exact power of two (tiny or huge
     // coordinates would underflow or overflow the determinants' products otherwise)
     let k = validate(points).map_err(|e| e.to_string())?;
     let scaled = scaled(points, k);
     let points: &[Point2] = &scaled;
+    let edges = oriented_edges(points, triangles)?;
+    let next = locally_delaunay(points, &edges)?;
+    if !triangles.is_empty() {
+        convex_boundary(points, &next)?;
+        covers(points, triangles, edges.len(), next.len())?;
+    }
+    Ok(())
+}
+
+fn at(points: &[Point2], i: u32) -> Result<&Point2, String> {
+    points.get(i as usize).ok_or_else(|| format!("vertex {i} is not a point (of {})", points.len()))
+}
+
+/// Every triangle counter-clockwise, every oriented edge in one triangle: edge -> opposite vertex.
+fn oriented_edges(points: &[Point2], triangles: &[[u32; 3]]) -> Result<Edges, String> {
     let mut n = 0u64;
-    let at = |i: u32| -> Result<&Point2, String> {
-        points.get(i as usize).ok_or_else(|| format!("vertex {i} is not a point (of {})", points.len()))
-    };
-    let mut edges: HashMap<(u32, u32), u32> = HashMap::with_capacity(triangles.len() * 3);
+    let mut edges = Edges::with_capacity(triangles.len() * 3);
     for t in triangles {
-        if orient(at(t[0])?, at(t[1])?, at(t[2])?, &mut n) <= 0 {
+        if orient(at(points, t[0])?, at(points, t[1])?, at(points, t[2])?, &mut n) <= 0 {
             return Err(format!("triangle {t:?} is not counter-clockwise"));
         }
         for k in 0..3 {
@@ -33,12 +47,17 @@ pub fn verify(points: &[Point2], triangles: &[[u32; 3]]) -> Result<(), String> {
             }
         }
     }
-    // boundary: edges without a twin, as a map start -> end
-    let mut next: HashMap<u32, u32> = HashMap::new();
-    for (&(a, b), &c) in &edges {
+    Ok(edges)
+}
+
+/// Every interior edge locally Delaunay; returns the boundary edges (no twin) as start -> end.
+fn locally_delaunay(points: &[Point2], edges: &Edges) -> Result<HashMap<u32, u32>, String> {
+    let mut n = 0u64;
+    let mut next = HashMap::new();
+    for (&(a, b), &c) in edges {
         match edges.get(&(b, a)) {
             Some(&d) => {
-                if a < b && in_circle(at(a)?, at(b)?, at(c)?, at(d)?, &mut n) {
+                if a < b && in_circle(at(points, a)?, at(points, b)?, at(points, c)?, at(points, d)?, &mut n) {
                     return Err(format!(
                         "edge ({a}, {b}) is not locally Delaunay: {d} is inside the circle of ({a}, {b}, {c})"
                     ));
@@ -51,63 +70,65 @@ pub fn verify(points: &[Point2], triangles: &[[u32; 3]]) -> Result<(), String> {
             }
         }
     }
-    if !triangles.is_empty() {
-        let Some(&s) = next.keys().min() else { return Err("no boundary".into()) };
-        let (mut x, mut count, mut turn) = (s, 0usize, 0i64);
-        let mut prev: Option<u32> = None;
-        loop {
-            let y = *next.get(&x).ok_or_else(|| format!("the boundary stops at {x}"))?;
-            if let Some(w) = prev {
-                match orient(at(w)?, at(x)?, at(y)?, &mut n) {
-                    -1 => return Err(format!("the boundary turns right at {x}: not convex")),
-                    0 if !strictly_between(at(w)?, at(y)?, at(x)?) => {
-                        return Err(format!("the boundary turns back at {x}"));
-                    }
-                    1 => turn += 1,
-                    _ => {}
-                }
-            }
-            count += 1;
-            prev = Some(x);
-            x = y;
-            if x == s || count > next.len() {
-                break;
-            }
-        }
-        // the turn at the start
+    Ok(next)
+}
+
+/// The boundary is one cycle, turning left (or going straight on) at every vertex, winding once.
+fn convex_boundary(points: &[Point2], next: &HashMap<u32, u32>) -> Result<(), String> {
+    let mut n = 0u64;
+    let Some(&s) = next.keys().min() else { return Err("no boundary".into()) };
+    let (mut x, mut count, mut turn) = (s, 0usize, 0i64);
+    let mut prev: Option<u32> = None;
+    loop {
+        let y = *next.get(&x).ok_or_else(|| format!("the boundary stops at {x}"))?;
         if let Some(w) = prev {
-            let y = next[&s];
-            if orient(at(w)?, at(s)?, at(y)?, &mut n) < 0 {
-                return Err(format!("the boundary turns right at {s}: not convex"));
+            match orient(at(points, w)?, at(points, x)?, at(points, y)?, &mut n) {
+                -1 => return Err(format!("the boundary turns right at {x}: not convex")),
+                0 if !strictly_between(at(points, w)?, at(points, y)?, at(points, x)?) => {
+                    return Err(format!("the boundary turns back at {x}"));
+                }
+                1 => turn += 1,
+                _ => {}
             }
         }
-        if count != next.len() {
-            return Err(format!("the boundary is {} edges, not one cycle of {count}", next.len()));
+        count += 1;
+        prev = Some(x);
+        x = y;
+        if x == s || count > next.len() {
+            break;
         }
-        if turn < 2 {
-            return Err("the boundary does not wind around".into());
-        }
-        // Euler: a disk has V - E + F = 1
-        let mut verts: Vec<u32> = triangles.iter().flatten().copied().collect();
-        verts.sort_unstable();
-        verts.dedup();
-        let e_count = (edges.len() + next.len()) / 2;
-        if verts.len() as i64 - e_count as i64 + triangles.len() as i64 != 1 {
-            return Err(format!(
-                "not a disk: {} vertices, {e_count} edges, {} triangles",
-                verts.len(),
-                triangles.len()
-            ));
-        }
-        // every point is a vertex or equal to one
-        let mut have: std::collections::HashSet<(u64, u64)> = std::collections::HashSet::with_capacity(verts.len());
-        let key = |p: &Point2| ((p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits());
-        for &v in &verts {
-            have.insert(key(at(v)?));
-        }
-        if let Some(i) = points.iter().position(|p| !have.contains(&key(p))) {
-            return Err(format!("point {i} is not a vertex"));
-        }
+    }
+    // the turn at the start
+    if let Some(w) = prev
+        && orient(at(points, w)?, at(points, s)?, at(points, next[&s])?, &mut n) < 0
+    {
+        return Err(format!("the boundary turns right at {s}: not convex"));
+    }
+    if count != next.len() {
+        return Err(format!("the boundary is {} edges, not one cycle of {count}", next.len()));
+    }
+    if turn < 2 {
+        return Err("the boundary does not wind around".into());
+    }
+    Ok(())
+}
+
+/// A disk by Euler (V - E + F = 1), and every point a vertex or equal to one.
+fn covers(points: &[Point2], triangles: &[[u32; 3]], oriented: usize, boundary: usize) -> Result<(), String> {
+    let mut verts: Vec<u32> = triangles.iter().flatten().copied().collect();
+    verts.sort_unstable();
+    verts.dedup();
+    let e_count = (oriented + boundary) / 2;
+    if verts.len() as i64 - e_count as i64 + triangles.len() as i64 != 1 {
+        return Err(format!("not a disk: {} vertices, {e_count} edges, {} triangles", verts.len(), triangles.len()));
+    }
+    let key = |p: &Point2| ((p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits());
+    let mut have: HashSet<(u64, u64)> = HashSet::with_capacity(verts.len());
+    for &v in &verts {
+        have.insert(key(at(points, v)?));
+    }
+    if let Some(i) = points.iter().position(|p| !have.contains(&key(p))) {
+        return Err(format!("point {i} is not a vertex"));
     }
     Ok(())
 }
