@@ -20,6 +20,7 @@
 #![forbid(unsafe_code)]
 
 pub mod backend;
+pub mod clock;
 mod complex;
 pub mod counters;
 mod error;

@@ -73,6 +73,21 @@ impl Simplex {
         Simplex::simplex(&[a, b, c])
     }
 
+    /// The oriented triangle of three vertex ids (the door for callers that number vertices
+    /// with plain `u32`s: the hull's points, the terrain's samples).
+    ///
+    /// # Errors
+    /// [`ComplexError::RepeatedVertex`] if two ids are equal.
+    pub fn from_ids(ids: [u32; 3]) -> Result<Simplex, ComplexError> {
+        Simplex::triangle(Vertex::from_id(ids[0]), Vertex::from_id(ids[1]), Vertex::from_id(ids[2]))
+    }
+
+    /// A triangle's three vertex ids, in its order (`None` for another dimension).
+    #[must_use]
+    pub fn ids(&self) -> Option<[u32; 3]> {
+        (self.len == 3).then(|| [self.v[0].id(), self.v[1].id(), self.v[2].id()])
+    }
+
     /// Unchecked constructor for callers that already know the vertices are distinct.
     pub(crate) fn raw(vertices: &[Vertex]) -> Simplex {
         debug_assert!(Simplex::simplex(vertices).is_ok());
@@ -327,5 +342,14 @@ mod test {
         assert_eq!(c.canonical().vertices(), [v(1), v(3), v(2)]);
         let e = Simplex::edge(v(1), v(2)).unwrap();
         assert_eq!(e.compare(&b), Ordering::Less);
+    }
+
+    #[test]
+    fn the_u32_door() {
+        let t = Simplex::from_ids([4, 9, 2]).unwrap();
+        assert_eq!(t.ids(), Some([4, 9, 2]));
+        assert_eq!(t, Simplex::triangle(v(4), v(9), v(2)).unwrap());
+        assert!(Simplex::from_ids([4, 9, 4]).is_err());
+        assert_eq!(Simplex::edge(v(1), v(2)).unwrap().ids(), None);
     }
 }

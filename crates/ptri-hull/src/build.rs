@@ -71,8 +71,7 @@ pub struct WorkCounts {
 }
 
 pub(crate) fn tri(v: [u32; 3]) -> Simplex {
-    Simplex::triangle(Vertex::from_id(v[0]), Vertex::from_id(v[1]), Vertex::from_id(v[2]))
-        .expect("hull faces have distinct vertices")
+    Simplex::from_ids(v).expect("hull faces have distinct vertices")
 }
 
 /// Marks per face id (reset per step by an epoch counter) and buffers reused from step to step.

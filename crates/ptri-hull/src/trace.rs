@@ -58,8 +58,7 @@ pub struct ReplayCounts {
 }
 
 fn tri(v: [u32; 3]) -> Result<Simplex, HullError> {
-    Simplex::triangle(Vertex::from_id(v[0]), Vertex::from_id(v[1]), Vertex::from_id(v[2]))
-        .map_err(|e| HullError::Internal(e.to_string()))
+    Simplex::from_ids(v).map_err(|e| HullError::Internal(e.to_string()))
 }
 
 /// The first tetrahedron's faces as the build added them, in order and rotation (the order the

@@ -29,25 +29,7 @@ mod edit;
 mod history;
 pub(crate) use edit::{edited_lists, locate_in, plan_edit};
 
-/// A wall clock where the platform has one (`std::time::Instant` panics on wasm32-unknown-unknown,
-/// where build times are measured by the JavaScript caller instead).
-#[derive(Clone, Copy)]
-pub(crate) struct Clock(#[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))] std::time::Instant);
-
-impl Clock {
-    pub(crate) fn now() -> Clock {
-        #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
-        return Clock(std::time::Instant::now());
-        #[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
-        return Clock();
-    }
-    pub(crate) fn ms(self) -> f64 {
-        #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
-        return self.0.elapsed().as_secs_f64() * 1e3;
-        #[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
-        return 0.0;
-    }
-}
+pub(crate) use ptri_complex::clock::Clock;
 
 /// Which versions a history keeps. Versions in between are rebuilt on demand by replaying the
 /// recorded steps (deterministic), so every step stays reachable.

@@ -11,23 +11,13 @@ use std::sync::Arc;
 
 const NONE: u32 = u32::MAX;
 
-/// A wall clock where there is one (`std::time::Instant` panics on wasm32-unknown-unknown; there
-/// the JavaScript caller times the build).
-#[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
-pub(crate) fn clock() -> Option<std::time::Instant> {
-    Some(std::time::Instant::now())
+/// The build clock (0 on wasm32-unknown-unknown, where the JavaScript caller times the build).
+pub(crate) fn clock() -> ptri_complex::clock::Clock {
+    ptri_complex::clock::Clock::now()
 }
-#[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
-pub(crate) fn clock() -> Option<()> {
-    None
-}
-#[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
-pub(crate) fn since(t: Option<std::time::Instant>) -> f64 {
-    t.map_or(0.0, |t| t.elapsed().as_secs_f64() * 1e3)
-}
-#[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
-pub(crate) fn since(_: Option<()>) -> f64 {
-    0.0
+/// Milliseconds since `t`.
+pub(crate) fn since(t: ptri_complex::clock::Clock) -> f64 {
+    t.ms()
 }
 
 /// Floating-point operations charged per exact `orient2d`, per `incircle`, and per sample
@@ -165,12 +155,11 @@ impl Ord for Cand {
 }
 
 fn tri(t: [u32; 3]) -> Simplex {
-    Simplex::triangle(Vertex::from_id(t[0]), Vertex::from_id(t[1]), Vertex::from_id(t[2])).expect("distinct vertices")
+    Simplex::from_ids(t).expect("distinct vertices")
 }
 
 fn verts(s: &Simplex) -> [u32; 3] {
-    let v = s.vertices();
-    [v[0].id(), v[1].id(), v[2].id()]
+    s.ids().unwrap_or([0; 3])
 }
 
 /// Every resolution of a terrain: version `k` has the corners plus `k` inserted samples.
