@@ -372,6 +372,7 @@ function hullArgs(pts, options) {
   // the words and numbers are checked once, in the core (its TypeError or RangeError comes back)
   if (typeof history !== 'string') throw new TypeError(`history must be a string ('full', 'none' or 'every:K'), got ${typeof history}`);
   if (typeof light !== 'string') throw new TypeError(`light must be a string ('random' or 'furthest'), got ${typeof light}`);
+  if (typeof maxBytes !== 'number') throw new TypeError(`maxBytes must be a number of bytes, got ${typeof maxBytes}`);
   return [xyz, seed, history, light, maxBytes];
 }
 
@@ -384,6 +385,7 @@ function terrainArgs(heights, width, height, options) {
   }
   if (h.length !== width * height) throw new RangeError(`heights has ${h.length} values; a ${width} x ${height} grid needs ${width * height}`);
   const { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes = Infinity } = options;
+  if (typeof maxBytes !== 'number') throw new TypeError(`maxBytes must be a number of bytes, got ${typeof maxBytes}`);
   return [h, width, height, maxError, maxPoints, maxTriangles, maxBytes];
 }
 
