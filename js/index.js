@@ -94,6 +94,44 @@ export function points(dist, n, seed = 1) {
 
 const registry = typeof FinalizationRegistry === 'function' ? new FinalizationRegistry((inner) => inner.free()) : null;
 
+// Every handle's WebAssembly object, and what to say once it is gone: kept here, not on the
+// handle, so that no caller can reach it.
+const handles = new WeakMap();
+
+/** What the package's handle classes share: their WebAssembly object, `free`, and disposal. */
+class Handle {
+  constructor(inner, gone) {
+    handles.set(this, { inner, gone });
+    registry?.register(this, inner, this);
+  }
+  /** Releases the WebAssembly memory now (also done by the garbage collector eventually). */
+  free() {
+    const h = handles.get(this);
+    if (!h?.inner) return;
+    registry?.unregister(this);
+    h.inner.free();
+    h.inner = null;
+  }
+  [Symbol.dispose]() {
+    this.free();
+  }
+}
+
+/** A handle's WebAssembly object, or an Error saying it is gone. */
+function live(handle) {
+  const h = handles.get(handle);
+  if (!h?.inner) throw new Error(`ptri: ${h?.gone ?? 'this object has been freed'}`);
+  return h.inner;
+}
+
+/** Takes a handle's WebAssembly object away from it (a finished build): the handle is gone. */
+function take(handle) {
+  const inner = live(handle);
+  registry?.unregister(handle);
+  handles.get(handle).inner = null;
+  return inner;
+}
+
 const STAT_NAMES = ['steps', 'planeSideTests', 'flops', 'dictOps', 'keyComparisons', 'facesVisited', 'pointsDiscarded', 'pointMoves', 'facesCreated', 'buildMs'];
 
 /** An immutable version of a hull. */
@@ -120,60 +158,54 @@ export class Snapshot {
 }
 
 /** A hull's versions: time travel, futures, unions. */
-export class History {
-  #inner;
+export class History extends Handle {
   #length;
   constructor(inner) {
-    this.#inner = inner;
+    super(inner, 'this History has been freed');
     this.#length = inner.length;
-    registry?.register(this, inner, this);
-  }
-  #live() {
-    if (!this.#inner) throw new Error('ptri: this History has been freed');
-    return this.#inner;
   }
   /** Number of versions (steps + 1). */
   get length() {
-    this.#live();
+    live(this);
     return this.#length;
   }
   /** 3 for a polytope; 2 polygon, 1 segment, 0 point, -1 empty input. */
   get dimension() {
-    return this.#live().dimension;
+    return live(this).dimension;
   }
   /** Stable id of this future. */
   get id() {
-    return this.#live().id;
+    return live(this).id;
   }
   /** { id, step } of the future this was forked from, or null. */
   get parent() {
-    const p = this.#live().parentInfo();
+    const p = live(this).parentInfo();
     return p.length ? { id: p[0], step: p[1] } : null;
   }
   /** A one-line description of the fork's edit ("root" for a first build). */
   get editSummary() {
-    return this.#live().editSummary();
+    return live(this).editSummary();
   }
   /** The input points of this future, xyz interleaved. */
   get points() {
-    return this.#live().pointCoords();
+    return live(this).pointCoords();
   }
   /** The lower-dimensional hull's vertex indices (empty for a polytope). */
   get degenerateVertices() {
-    return this.#live().degenerateVertices();
+    return live(this).degenerateVertices();
   }
   /** Bytes of WebAssembly memory this history's build holds (shared versions counted once, with the parent). */
   get memoryBytes() {
-    return this.#live().memoryBytes;
+    return live(this).memoryBytes;
   }
   /** Counters of the build. */
   get stats() {
-    const a = this.#live().statsArray();
+    const a = live(this).statsArray();
     return Object.freeze(Object.fromEntries(STAT_NAMES.map((k, i) => [k, a[i]])));
   }
   /** Version `step`. */
   snapshot(step) {
-    const inner = this.#live();
+    const inner = live(this);
     checkStep(step, this.#length);
     return new Snapshot(inner.snapshot(step));
   }
@@ -182,14 +214,14 @@ export class History {
    * inside or pending above its face, vertices extreme). True, or throws an Error saying what is wrong.
    */
   verify(step) {
-    const inner = this.#live();
+    const inner = live(this);
     checkStep(step, this.#length);
     inner.verify(step);
     return true;
   }
   /** Faces added and removed going from version `a` to version `b`. */
   diff(a, b) {
-    const inner = this.#live();
+    const inner = live(this);
     checkStep(a, this.#length, 'a');
     checkStep(b, this.#length, 'b');
     const flat = inner.diffFlat(a, b);
@@ -201,47 +233,37 @@ export class History {
    * { addPoints, removePoints, movePoints: { indices, positions }, reseed }. This history is unchanged.
    */
   fork(step, edit = {}) {
-    const inner = this.#live();
+    const inner = live(this);
     checkStep(step, this.#length);
     return withBudget(inner.fork(step, ...editArgs(edit)));
   }
   /** The hull of the union of version `step` of this history and version `otherStep` of `other`. */
   union(step, other, otherStep = other.length - 1) {
-    const inner = this.#live();
+    const inner = live(this);
     if (!(other instanceof History)) throw new TypeError('union: other must be a History');
     checkStep(step, this.#length);
     checkStep(otherStep, other.length, 'otherStep');
-    return withBudget(inner.union(step, other.#live(), otherStep));
+    return withBudget(inner.union(step, live(other), otherStep));
   }
   /** Like fork, but returns the future's Construction before its first step. */
   forkStart(step, edit = {}) {
-    const inner = this.#live();
+    const inner = live(this);
     checkStep(step, this.#length);
     return new Construction(inner.forkStart(step, ...editArgs(edit)), step + 1);
   }
   /** Steps `from..=to` as records (see `Construction.takeRecords`). */
   records(from, to) {
-    const inner = this.#live();
+    const inner = live(this);
     checkStep(from, this.#length, 'from');
     checkStep(to, this.#length, 'to');
     return decodeRecords(inner.records(from, to), Math.max(from, 1));
   }
   /** Cumulative { planeSideTests, keyComparisons, dictOps } after each of this future's own steps. */
   get stepCounters() {
-    const a = this.#live().stepCounters();
+    const a = live(this).stepCounters();
     const n = a.length / 3;
     const pick = (o) => Float64Array.from({ length: n }, (_, i) => a[3 * i + o]);
     return { planeSideTests: pick(0), keyComparisons: pick(1), dictOps: pick(2) };
-  }
-  /** Releases the WebAssembly memory now (also done by the garbage collector eventually). */
-  free() {
-    if (!this.#inner) return;
-    registry?.unregister(this);
-    this.#inner.free();
-    this.#inner = null;
-  }
-  [Symbol.dispose]() {
-    this.free();
   }
 }
 
@@ -262,17 +284,11 @@ function decodeRecords(flat, first) {
 }
 
 /** A build in progress: advance it a few steps at a time, take the new steps' records, finish it. */
-export class Construction {
-  #inner;
+export class Construction extends Handle {
   #next;
   constructor(inner, next = 1) {
-    this.#inner = inner;
+    super(inner, 'this Construction has been finished or freed');
     this.#next = next;
-    registry?.register(this, inner, this);
-  }
-  #live() {
-    if (!this.#inner) throw new Error('ptri: this Construction has been finished or freed');
-    return this.#inner;
   }
   /**
    * Takes up to `steps` more steps; returns how many it took. At the memory budget (`maxBytes`, or
@@ -281,7 +297,7 @@ export class Construction {
    */
   advance(steps) {
     if (!Number.isInteger(steps) || steps < 0) throw new RangeError(`steps must be a non-negative integer, got ${steps}`);
-    const inner = this.#live();
+    const inner = live(this);
     try {
       return inner.advance(steps);
     } catch (e) {
@@ -293,23 +309,23 @@ export class Construction {
     return this.#end((inner) => inner.finishHere());
   }
   get done() {
-    return this.#live().done;
+    return live(this).done;
   }
   /** Versions made so far. */
   get length() {
-    return this.#live().length;
+    return live(this).length;
   }
   get pendingCount() {
-    return this.#live().pendingCount;
+    return live(this).pendingCount;
   }
   /** Faces of the version it started from (the first tetrahedron, or the fork step's version). */
   get baseFaces() {
-    return this.#live().baseFaces();
+    return live(this).baseFaces();
   }
   /** The steps made since the last call: { first, steps: [{ light, removed, added }] }. */
   takeRecords() {
     const first = this.#next;
-    const r = decodeRecords(this.#live().takeRecords(), first);
+    const r = decodeRecords(live(this).takeRecords(), first);
     this.#next = first + r.steps.length;
     return r;
   }
@@ -319,21 +335,10 @@ export class Construction {
   }
   /** The History `end` makes of the wasm construction, which is then freed. */
   #end(end) {
-    const inner = this.#live();
-    registry?.unregister(this);
-    this.#inner = null;
+    const inner = take(this);
     const h = new History(end(inner));
     inner.free();
     return h;
-  }
-  free() {
-    if (!this.#inner) return;
-    registry?.unregister(this);
-    this.#inner.free();
-    this.#inner = null;
-  }
-  [Symbol.dispose]() {
-    this.free();
   }
 }
 
@@ -406,29 +411,23 @@ export function union(a, stepA, b, stepB) {
 }
 
 /** A terrain's resolutions: every version of a greedy-insertion TIN. */
-export class TerrainHistory {
-  #inner;
+export class TerrainHistory extends Handle {
   constructor(inner) {
-    this.#inner = inner;
-    registry?.register(this, inner, this);
-  }
-  #live() {
-    if (!this.#inner) throw new Error('ptri: this TerrainHistory has been freed');
-    return this.#inner;
+    super(inner, 'this TerrainHistory has been freed');
   }
   /** Number of versions (the corners, then one more point each). */
   get length() {
-    return this.#live().length;
+    return live(this).length;
   }
   /** Points, triangles, maxError and rmse of every version. */
   get levels() {
-    const a = this.#live().levels();
+    const a = live(this).levels();
     const out = [];
     for (let i = 0; i < a.length; i += 4) out.push({ points: a[i], triangles: a[i + 1], maxError: a[i + 2], rmse: a[i + 3] });
     return out;
   }
   #mesh(k) {
-    const m = this.#live().mesh(k);
+    const m = live(this).mesh(k);
     const r = Object.freeze({ version: m.version, positions: m.positions(), indices: m.indices(), maxError: m.maxError, rmse: m.rmse, points: m.points, triangles: m.triangles });
     m.free();
     return r;
@@ -436,32 +435,23 @@ export class TerrainHistory {
   /** The mesh with `points` points (the finest if there are fewer). */
   meshAt(points) {
     if (!Number.isInteger(points) || points < 0) throw new RangeError(`points must be a non-negative integer, got ${points}`);
-    return this.#mesh(this.#live().atPoints(Math.min(points, 0xffffffff)));
+    return this.#mesh(live(this).atPoints(Math.min(points, 0xffffffff)));
   }
   /** The coarsest mesh whose max error is at most `e` (the finest if none is). */
   meshAtError(e) {
     if (typeof e !== 'number' || !(e >= 0)) throw new RangeError(`the error must be a non-negative number, got ${e}`);
-    return this.#mesh(this.#live().atError(e));
+    return this.#mesh(live(this).atError(e));
   }
   /** Version `k` as an OBJ, STL, PLY or GLB file ({ exaggerate = 1, skirt = false, base = false }). */
   export(k, format, options = {}) {
     checkStep(k, this.length, 'version');
     const { exaggerate = 1, skirt = false, base = false } = options;
-    return this.#live().export(k, format, exaggerate, !!skirt, !!base);
+    return live(this).export(k, format, exaggerate, !!skirt, !!base);
   }
   /** The mesh of version `k`. */
   version(k) {
     checkStep(k, this.length, 'version');
     return this.#mesh(k);
-  }
-  free() {
-    if (!this.#inner) return;
-    registry?.unregister(this);
-    this.#inner.free();
-    this.#inner = null;
-  }
-  [Symbol.dispose]() {
-    this.free();
   }
 }
 
@@ -477,15 +467,9 @@ export function buildTerrain(heights, width, height, options = {}) {
 }
 
 /** A terrain build in progress: advance it some insertions at a time, then finish it. */
-export class TerrainBuild {
-  #inner;
+export class TerrainBuild extends Handle {
   constructor(inner) {
-    this.#inner = inner;
-    registry?.register(this, inner, this);
-  }
-  #live() {
-    if (!this.#inner) throw new Error('ptri: this TerrainBuild has been finished or freed');
-    return this.#inner;
+    super(inner, 'this TerrainBuild has been finished or freed');
   }
   /**
    * Up to `steps` more insertions; false once the build is complete. At the memory budget
@@ -495,30 +479,22 @@ export class TerrainBuild {
   advance(steps) {
     if (!Number.isInteger(steps) || steps < 0) throw new RangeError(`steps must be a non-negative integer, got ${steps}`);
     try {
-      return this.#live().advance(Math.min(steps, 0xffffffff));
+      return live(this).advance(Math.min(steps, 0xffffffff));
     } catch (e) {
       throw budgetError(e);
     }
   }
   /** The current { points, triangles, maxError, rmse }. */
   get level() {
-    const a = this.#live().level();
+    const a = live(this).level();
     return { points: a[0], triangles: a[1], maxError: a[2], rmse: a[3] };
   }
   /** The TerrainHistory of every version made. */
   finish() {
-    const inner = this.#live();
-    registry?.unregister(this);
-    this.#inner = null;
+    const inner = take(this);
     const t = new TerrainHistory(inner.finish());
     inner.free();
     return t;
-  }
-  free() {
-    if (!this.#inner) return;
-    registry?.unregister(this);
-    this.#inner.free();
-    this.#inner = null;
   }
 }
 
@@ -558,55 +534,49 @@ export class DelaunaySnapshot {
 }
 
 /** A Delaunay triangulation's versions: one per inserted point, with forks. */
-export class DelaunayHistory {
-  #inner;
+export class DelaunayHistory extends Handle {
   #length;
   constructor(inner) {
-    this.#inner = inner;
+    super(inner, 'this DelaunayHistory has been freed');
     this.#length = inner.length;
-    registry?.register(this, inner, this);
-  }
-  #live() {
-    if (!this.#inner) throw new Error('ptri: this DelaunayHistory has been freed');
-    return this.#inner;
   }
   /** Number of versions (the first triangle, then one per inserted point). */
   get length() {
-    this.#live();
+    live(this);
     return this.#length;
   }
   /** 2 when there is a triangle; 1 all on a line, 0 one distinct point, -1 no point. */
   get dimension() {
-    return this.#live().dimension;
+    return live(this).dimension;
   }
   /** A degenerate set's distinct points in order along their line (empty when planar). */
   get degenerateVertices() {
-    return this.#live().degenerateVertices();
+    return live(this).degenerateVertices();
   }
   /** The input points of this future, xy interleaved. */
   get points() {
-    return this.#live().pointCoords();
+    return live(this).pointCoords();
   }
   /** { step } this future was forked from, or null. */
   get parent() {
-    const p = this.#live().parentStep();
+    const p = live(this).parentStep();
     return p.length ? { step: p[0] } : null;
   }
   /** Bytes of WebAssembly memory this history's build holds (shared versions counted with the parent). */
   get memoryBytes() {
-    return this.#live().memoryBytes;
+    return live(this).memoryBytes;
   }
   /** Counters of the build. */
   get stats() {
-    const a = this.#live().statsArray();
+    const a = live(this).statsArray();
     return Object.freeze(Object.fromEntries(DELAUNAY_STAT_NAMES.map((k, i) => [k, a[i]])));
   }
   /** Points skipped as equal to an inserted point: [point, inserted point] pairs, flat. */
   get duplicates() {
-    return this.#live().duplicates();
+    return live(this).duplicates();
   }
   #planar() {
-    const inner = this.#live();
+    const inner = live(this);
     if (inner.dimension !== 2) throw new Error('ptri: this point set has no triangle (all on a line, or fewer than three)');
     return inner;
   }
@@ -642,16 +612,6 @@ export class DelaunayHistory {
     const add = edit.addPoints === undefined ? new Float64Array(0) : floats(edit.addPoints, 'addPoints');
     if (add.length % 2 !== 0) throw new RangeError(`addPoints has ${add.length} numbers; xy pairs need an even count`);
     return new DelaunayHistory(inner.fork(step, add, indexArray(edit.removePoints, 'removePoints')));
-  }
-  /** Releases the WebAssembly memory now (also done by the garbage collector eventually). */
-  free() {
-    if (!this.#inner) return;
-    registry?.unregister(this);
-    this.#inner.free();
-    this.#inner = null;
-  }
-  [Symbol.dispose]() {
-    this.free();
   }
 }
 
