@@ -19,6 +19,7 @@
 pub mod export;
 mod fast;
 pub mod grid;
+pub mod kernel;
 pub mod spade_baseline;
 mod tin;
 pub mod verify;

@@ -3,50 +3,21 @@
 #[allow(clippy::wildcard_imports)]
 use super::*;
 
-/// `orient2d` on grid coordinates, exactly in integers (a grid with two rows and columns or more
-/// has sides below 2^31: the products and their difference fit in `i64`): the sign of `robust::orient2d`, counted the same.
+/// `orient2d` of three samples, exactly in integers ([`crate::kernel::orient_uv`]).
 #[inline]
 pub(super) fn orient_grid(geo: &Geo, a: u32, b: u32, c: u32, st: &mut TinStats) -> i64 {
-    st.orient_tests += 1;
-    st.flops += crate::tin::FLOPS_ORIENT2D;
-    let (pa, pb, pc) = (geo.uv(a), geo.uv(b), geo.uv(c));
-    ((pb.0 - pa.0) * (pc.1 - pa.1) - (pb.1 - pa.1) * (pc.0 - pa.0)).signum()
+    crate::kernel::orient_uv(geo.uv(a), geo.uv(b), geo.uv(c), st)
 }
 
-/// `incircle` on grid coordinates, exactly in `i128` (sides below 2^24, so every term is below
-/// 2^100; larger grids take `robust::incircle`): positive when `d` is strictly inside the circle through the counter-clockwise
-/// `a, b, c`, as `robust::incircle`, counted the same. No adaptive slow path for cocircular
-/// samples, which are common on grids.
+/// `incircle` of four samples, exactly: in integers below sides of 2^24
+/// ([`crate::kernel::incircle_uv`]), by the adaptive predicate beyond.
 #[inline]
 pub(super) fn incircle_grid(geo: &Geo, a: u32, b: u32, c: u32, d: u32, st: &mut TinStats) -> i32 {
-    if geo.grid.width.max(geo.grid.height) >= 1 << 24 {
-        // beyond i128 for the worst case: the adaptive predicate
+    let side = geo.grid.width.max(geo.grid.height);
+    if side >= 1 << 24 {
         return geo.incircle(a, b, c, d, st).partial_cmp(&0.0).map_or(0, |o| o as i32);
     }
-    st.incircle_tests += 1;
-    st.flops += crate::tin::FLOPS_INCIRCLE;
-    let pd = geo.uv(d);
-    if geo.grid.width.max(geo.grid.height) < 1 << 14 {
-        // differences below 2^14: every term below 2^58, the sum below 2^61, in i64 (i128 is
-        // emulated in WASM)
-        let rel = |x: u32| {
-            let p = geo.uv(x);
-            (p.0 - pd.0, p.1 - pd.1)
-        };
-        let (a, b, c) = (rel(a), rel(b), rel(c));
-        let lift = |p: (i64, i64)| p.0 * p.0 + p.1 * p.1;
-        let det =
-            lift(a) * (b.0 * c.1 - b.1 * c.0) - lift(b) * (a.0 * c.1 - a.1 * c.0) + lift(c) * (a.0 * b.1 - a.1 * b.0);
-        return det.signum() as i32;
-    }
-    let rel = |x: u32| {
-        let p = geo.uv(x);
-        (i128::from(p.0 - pd.0), i128::from(p.1 - pd.1))
-    };
-    let (a, b, c) = (rel(a), rel(b), rel(c));
-    let lift = |p: (i128, i128)| p.0 * p.0 + p.1 * p.1;
-    let det = lift(a) * (b.0 * c.1 - b.1 * c.0) - lift(b) * (a.0 * c.1 - a.1 * c.0) + lift(c) * (a.0 * b.1 - a.1 * b.0);
-    det.signum() as i32
+    crate::kernel::incircle_uv(geo.uv(a), geo.uv(b), geo.uv(c), geo.uv(d), side, st)
 }
 
 pub(super) fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {

@@ -93,20 +93,12 @@ impl Geo {
     pub fn index(&self, u: i64, v: i64) -> u32 {
         ((self.grid.height as i64 - 1 - v) * self.grid.width as i64 + u) as u32
     }
-    pub(crate) fn coord(&self, i: u32) -> robust::Coord<f64> {
-        let (u, v) = self.xy(i);
-        robust::Coord { x: u, y: v }
-    }
     pub fn orient(&self, a: u32, b: u32, c: u32, st: &mut TinStats) -> f64 {
-        st.orient_tests += 1;
-        st.flops += FLOPS_ORIENT2D;
-        robust::orient2d(self.coord(a), self.coord(b), self.coord(c))
+        crate::kernel::orient(self.xy(a), self.xy(b), self.xy(c), st)
     }
     /// Positive when `d` is strictly inside the circle through the counter-clockwise `a, b, c`.
     pub fn incircle(&self, a: u32, b: u32, c: u32, d: u32, st: &mut TinStats) -> f64 {
-        st.incircle_tests += 1;
-        st.flops += FLOPS_INCIRCLE;
-        robust::incircle(self.coord(a), self.coord(b), self.coord(c), self.coord(d))
+        crate::kernel::incircle(self.xy(a), self.xy(b), self.xy(c), self.xy(d), st)
     }
 
     /// Scan conversion of triangle `(a, b, c)` (counter-clockwise): its worst sample and its error

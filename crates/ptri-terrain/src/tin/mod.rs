@@ -20,13 +20,7 @@ pub(crate) fn since(t: ptri_complex::clock::Clock) -> f64 {
     t.ms()
 }
 
-/// Floating-point operations charged per exact `orient2d`, per `incircle`, and per sample
-/// interpolated during scan conversion (documented in docs/experiments.md).
-pub const FLOPS_ORIENT2D: u64 = 14;
-/// See [`FLOPS_ORIENT2D`].
-pub const FLOPS_INCIRCLE: u64 = 48;
-/// See [`FLOPS_ORIENT2D`].
-pub const FLOPS_SAMPLE: u64 = 10;
+pub(crate) use crate::kernel::FLOPS_SAMPLE;
 
 mod geo;
 
@@ -86,7 +80,7 @@ pub struct TinStats {
     pub incircle_tests: u64,
     /// Samples visited by scan conversion.
     pub samples_scanned: u64,
-    /// Floating-point operations (see [`FLOPS_ORIENT2D`]).
+    /// Floating-point operations (see [`crate::kernel::FLOPS_ORIENT2D`]).
     pub flops: u64,
     /// Dictionary operations on the complex.
     pub dict_ops: u64,
