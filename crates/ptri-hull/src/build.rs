@@ -439,7 +439,21 @@ fn order_cycle(lit: &[Lit], edges: &mut [(usize, usize)]) {
 
 /// Checks every coordinate; the first bad one is reported by index.
 pub(crate) fn validate(points: &[Point]) -> Result<(), HullError> {
-    if points.len() >= u32::MAX as usize {
+    // scaled so that the largest is about 1, coordinates down to 2^-MAX_SPAN keep every product
+    // of three coordinate differences (and its rounding error) above the subnormals, where the
+    // exact predicates stay exact; a set that spans more has no exact test in doubles
+    check_coordinates(points, u32::MAX as usize, MAX_SPAN).map(|_| ())
+}
+
+/// Fewer than `limit` points, every coordinate finite, the nonzero magnitudes within
+/// `2^max_span` of each other; returns the largest magnitude (0 for none). Errors name the first
+/// bad point (the hull's and the Delaunay triangulation's one check).
+pub(crate) fn check_coordinates<const D: usize>(
+    points: &[[f64; D]],
+    limit: usize,
+    max_span: i32,
+) -> Result<f64, HullError> {
+    if points.len() >= limit {
         return Err(HullError::TooManyPoints(points.len()));
     }
     // the smallest and largest nonzero magnitudes, and where
@@ -458,13 +472,10 @@ pub(crate) fn validate(points: &[Point]) -> Result<(), HullError> {
             }
         }
     }
-    // scaled so that the largest is about 1, coordinates down to 2^-MAX_SPAN keep every product
-    // of three coordinate differences (and its rounding error) above the subnormals, where the
-    // exact predicates stay exact; a set that spans more has no exact test in doubles
-    if hi.0 > 0.0 && ptri_complex::pow2::exponent(hi.0) - ptri_complex::pow2::exponent(lo.0) > MAX_SPAN {
+    if hi.0 > 0.0 && ptri_complex::pow2::exponent(hi.0) - ptri_complex::pow2::exponent(lo.0) > max_span {
         return Err(HullError::RangeTooWide { small: lo.1, large: hi.1 });
     }
-    Ok(())
+    Ok(hi.0)
 }
 
 /// The most a point set's nonzero coordinate magnitudes may span, as a power of two: the smallest

@@ -208,30 +208,11 @@ fn morton_sorted(pts: &[Point2], idx: &mut [u32]) {
     }
 }
 
-/// Checks every coordinate and the span; returns the exact scaling exponent.
+/// Checks every coordinate and the span (the hull's check, with the Delaunay span); returns the
+/// exact scaling exponent.
 fn validate(points: &[Point2]) -> Result<i32, HullError> {
-    if points.len() >= (u32::MAX - 1) as usize {
-        return Err(HullError::TooManyPoints(points.len()));
-    }
-    let (mut lo, mut hi) = ((f64::INFINITY, 0), (0.0f64, 0));
-    for (index, p) in points.iter().enumerate() {
-        for (axis, &x) in p.iter().enumerate() {
-            if !x.is_finite() {
-                return Err(HullError::NonFinite { index, axis });
-            }
-            let a = x.abs();
-            if a > 0.0 && a < lo.0 {
-                lo = (a, index);
-            }
-            if a > hi.0 {
-                hi = (a, index);
-            }
-        }
-    }
-    if hi.0 > 0.0 && ptri_complex::pow2::exponent(hi.0) - ptri_complex::pow2::exponent(lo.0) > MAX_SPAN_2D {
-        return Err(HullError::RangeTooWide { small: lo.1, large: hi.1 });
-    }
-    Ok(if hi.0 > 0.0 { ptri_complex::pow2::exponent_to_fit(hi.0, 0) } else { 0 })
+    let hi = crate::build::check_coordinates(points, (u32::MAX - 1) as usize, MAX_SPAN_2D)?;
+    Ok(if hi > 0.0 { ptri_complex::pow2::exponent_to_fit(hi, 0) } else { 0 })
 }
 
 fn scaled(points: &[Point2], k: i32) -> Arc<[Point2]> {

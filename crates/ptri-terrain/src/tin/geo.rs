@@ -109,21 +109,12 @@ impl Geo {
             return self.scan_off_grid(t, st);
         }
         let p = t.map(|i| self.uv(i));
-        let (w, h) = (self.grid.width as i64, self.grid.height as i64);
         let area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
         let mut info = TriInfo { cand: NONE, err: -1.0, sse: 0.0, count: 0 };
         if area <= 0 {
             return info;
         }
-        let on_border = |a: (i64, i64), b: (i64, i64)| {
-            (a.0 == b.0 && (a.0 == 0 || a.0 == w - 1)) || (a.1 == b.1 && (a.1 == 0 || a.1 == h - 1))
-        };
-        // edge k runs from p[k+1] to p[k+2] and is opposite p[k]
-        let owns_zero: [bool; 3] = std::array::from_fn(|k| {
-            let (a, b) = (p[(k + 1) % 3], p[(k + 2) % 3]);
-            let (du, dv) = (b.0 - a.0, b.1 - a.1);
-            on_border(a, b) || (dv == 0 && du < 0) || dv < 0
-        });
+        let owns_zero = self.owns_zero(p.map(|q| (q.0 as f64, q.1 as f64)));
         let z = t.map(|i| self.z(i));
         let (umin, umax) = (p.iter().map(|q| q.0).min().unwrap_or(0), p.iter().map(|q| q.0).max().unwrap_or(0));
         let (vmin, vmax) = (p.iter().map(|q| q.1).min().unwrap_or(0), p.iter().map(|q| q.1).max().unwrap_or(0));
@@ -141,20 +132,10 @@ impl Geo {
                 if (0..3).filter(|&k| e[k] == 0).count() >= 2 {
                     continue; // a vertex: no error
                 }
-                let i = self.index(u, v);
-                let hgt = self.heights()[i as usize];
                 scanned += 1;
-                if hgt.is_nan() {
-                    continue;
-                }
-                let interp = (e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2]) * inv;
-                let err = (hgt - interp).abs();
-                info.sse += err * err;
-                info.count += 1;
-                if err > info.err {
-                    info.err = err;
-                    info.cand = i;
-                }
+                self.take(&mut info, self.index(u, v), || {
+                    (e[0] as f64 * z[0] + e[1] as f64 * z[1] + e[2] as f64 * z[2]) * inv
+                });
             }
         }
         st.samples_scanned += scanned;
@@ -173,14 +154,7 @@ impl Geo {
         if robust::orient2d(c(p[0]), c(p[1]), c(p[2])) <= 0.0 {
             return info;
         }
-        let on_border = |a: (f64, f64), b: (f64, f64)| {
-            (a.0 == b.0 && (a.0 == 0.0 || a.0 == w - 1.0)) || (a.1 == b.1 && (a.1 == 0.0 || a.1 == h - 1.0))
-        };
-        let owns_zero: [bool; 3] = std::array::from_fn(|k| {
-            let (a, b) = (p[(k + 1) % 3], p[(k + 2) % 3]);
-            let (du, dv) = (b.0 - a.0, b.1 - a.1);
-            on_border(a, b) || (dv == 0.0 && du < 0.0) || dv < 0.0
-        });
+        let owns_zero = self.owns_zero(p);
         let z = t.map(|i| self.z(i));
         let lo = |k: usize, m: f64| {
             p.iter().map(|q| if k == 0 { q.0 } else { q.1 }).fold(f64::INFINITY, f64::min).floor().clamp(0.0, m - 1.0)
@@ -204,25 +178,47 @@ impl Geo {
                 if (0..3).filter(|&k| e[k] == 0.0).count() >= 2 {
                     continue; // a vertex: no error
                 }
-                let i = self.index(u, v);
-                let hgt = self.heights()[i as usize];
                 scanned += 1;
-                if hgt.is_nan() {
-                    continue;
-                }
-                let interp = (e[0] * z[0] + e[1] * z[1] + e[2] * z[2]) / (e[0] + e[1] + e[2]);
-                let err = (hgt - interp).abs();
-                info.sse += err * err;
-                info.count += 1;
-                if err > info.err {
-                    info.err = err;
-                    info.cand = i;
-                }
+                self.take(&mut info, self.index(u, v), || {
+                    (e[0] * z[0] + e[1] * z[1] + e[2] * z[2]) / (e[0] + e[1] + e[2])
+                });
             }
         }
         st.samples_scanned += scanned;
         st.flops += FLOPS_SAMPLE * scanned;
         info
+    }
+
+    /// Which edges of the counter-clockwise triangle `p` own the samples on them (edge `k` runs
+    /// from `p[k+1]` to `p[k+2]`): a top or left edge, or one on the grid's border (its samples
+    /// always count). Grid coordinates are exact as doubles, so both scans share it.
+    fn owns_zero(&self, p: [(f64, f64); 3]) -> [bool; 3] {
+        let (w, h) = (self.grid.width as f64, self.grid.height as f64);
+        let on_border = |a: (f64, f64), b: (f64, f64)| {
+            (a.0 == b.0 && (a.0 == 0.0 || a.0 == w - 1.0)) || (a.1 == b.1 && (a.1 == 0.0 || a.1 == h - 1.0))
+        };
+        std::array::from_fn(|k| {
+            let (a, b) = (p[(k + 1) % 3], p[(k + 2) % 3]);
+            let (du, dv) = (b.0 - a.0, b.1 - a.1);
+            on_border(a, b) || (dv == 0.0 && du < 0.0) || dv < 0.0
+        })
+    }
+
+    /// Counts sample `i` in a triangle's figures, its height there `interp()` (a NODATA sample
+    /// is scanned but has no error).
+    #[inline]
+    fn take(&self, info: &mut TriInfo, i: u32, interp: impl FnOnce() -> f64) {
+        let hgt = self.heights()[i as usize];
+        if hgt.is_nan() {
+            return;
+        }
+        let err = (hgt - interp()).abs();
+        info.sse += err * err;
+        info.count += 1;
+        if err > info.err {
+            info.err = err;
+            info.cand = i;
+        }
     }
 
     /// The height at `(x, y)` (grid units) interpolated bilinearly from the four samples around
