@@ -329,7 +329,7 @@ impl LeanRecord {
 
 /// Runs one step on version `ver` of `s` (changed in place): light source `p` on face `f0`
 /// (face id `id0`), new faces numbered from `first_face_id`. Appends the record's variable part
-/// to `rec_buf`.
+/// to `rec_buf`. The phases are those of `crate::build`'s step, in its order.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn step(
     s: &mut Surface,
@@ -344,46 +344,118 @@ pub(crate) fn step(
     scratch: &mut Scratch,
     rec_buf: &mut Vec<u32>,
 ) -> Result<(LeanRecord, WorkCounts), HullError> {
+    scratch.dict_ops = 0;
+    scratch.removed_with_points.clear();
+    scratch.added_with_points.clear();
+    let n = lit_faces(s, ver, pts, p, f0, id0, scratch)?;
+    orient_arcs(&mut scratch.lit[..n], &mut scratch.indeg, pts, c, p);
+    let (work, discarded) = push_points(s, pts, c, ext, p, n, scratch)?;
+    let h = horizon_cycle(n, scratch);
+
+    // the record: horizon starts, then the removed faces
+    let off = rec_buf.len() as u32;
+    let lit = &scratch.lit[..n];
+    rec_buf.extend(scratch.horizon.iter().map(|&(i, k)| lit[i].v[k]));
+    for f in lit {
+        rec_buf.extend_from_slice(&f.v);
+    }
+
+    update_surface(s, ver, p, first_face_id, n, scratch)?;
+    ver.set_triangles(ver.triangles() + h - n);
+    let record =
+        LeanRecord { light: p, first_face: f0, first_face_id, discarded, off, horizon: h as u32, removed: n as u32 };
+    Ok((record, work))
+}
+
+/// Appends lit face `v` (face id `id`) to `lit[..n]`, reusing the slot's buffers.
+#[inline]
+fn push_lit(lit: &mut Vec<Lit>, n: &mut usize, v: [u32; 3], id: u32) {
+    if *n == lit.len() {
+        lit.push(Lit::default());
+    }
+    let l = &mut lit[*n];
+    l.v = v;
+    l.id = id;
+    l.nbr = [NONE; 3];
+    l.dir = [0; 3];
+    l.incoming.clear();
+    for t in &mut l.tent {
+        t.clear();
+    }
+    *n += 1;
+}
+
+/// The faces across lit face `v`'s edges `k` with `probe[k]`: per edge the far vertex and face
+/// id, and the filtered side of `pp` to that face (`None`: the exact test must decide). The three
+/// probes are independent: their loads go out together (lists, then the far vertices and their
+/// filtered tests), before the sequential bookkeeping of the search.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+#[inline(always)]
+fn probe_edges(
+    s: &Surface,
+    ver: &Version,
+    pts: &[Point],
+    pp: &Point,
+    v: [u32; 3],
+    probe: [bool; 3],
+    runs: &mut SmallMap,
+    dict_ops: &mut u64,
+) -> Result<([(u32, u32); 3], [Option<i32>; 3]), HullError> {
+    let at = |i: u32| &pts[i as usize];
+    let mut run = [NIL; 3];
+    for k in 0..3 {
+        if probe[k] {
+            let b = v[(k + 1) % 3];
+            run[k] = match runs.get(b) {
+                Some(r) => r,
+                None => {
+                    let r = s.store.run(ver, b);
+                    runs.insert(b, r);
+                    r
+                }
+            };
+        }
+    }
+    let mut found = [(NIL, NIL); 3];
+    let mut side = [None; 3];
+    for k in 0..3 {
+        if probe[k] {
+            let (a, b) = (v[k], v[(k + 1) % 3]);
+            *dict_ops += 1;
+            found[k] = s
+                .store
+                .lists
+                .get(run[k])
+                .chunks_exact(3)
+                .find(|e| e[0] == a)
+                .map(|e| (e[1], e[2]))
+                .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
+            side[k] = Plane::side_once(at(b), at(a), at(found[k].0), pp);
+        }
+    }
+    Ok((found, side))
+}
+
+/// Phase 1: the lit faces, by a search from `f0` (`p` is on or above each of them). Fills
+/// `scratch.lit[..n]` with each face and its lit neighbours, `scratch.runs` with the lists it
+/// read; returns `n`.
+#[inline(always)]
+fn lit_faces(
+    s: &Surface,
+    ver: &Version,
+    pts: &[Point],
+    p: u32,
+    f0: [u32; 3],
+    id0: u32,
+    scratch: &mut Scratch,
+) -> Result<usize, HullError> {
     let pp = &pts[p as usize];
     let at = |i: u32| &pts[i as usize];
-    let Scratch {
-        lit,
-        faces,
-        verts,
-        runs,
-        order,
-        indeg,
-        horizon,
-        touched,
-        ops,
-        list,
-        removed_with_points,
-        added_with_points,
-        dict_ops,
-    } = scratch;
-    *dict_ops = 0;
-    removed_with_points.clear();
-    added_with_points.clear();
+    let Scratch { lit, faces, runs, dict_ops, .. } = scratch;
     faces.clear(16);
     runs.clear(16);
     let mut n = 0usize;
-    let push_lit = |lit: &mut Vec<Lit>, n: &mut usize, v: [u32; 3], id: u32| {
-        if *n == lit.len() {
-            lit.push(Lit::default());
-        }
-        let l = &mut lit[*n];
-        l.v = v;
-        l.id = id;
-        l.nbr = [NONE; 3];
-        l.dir = [0; 3];
-        l.incoming.clear();
-        for t in &mut l.tent {
-            t.clear();
-        }
-        *n += 1;
-    };
 
-    // 1. The lit faces, by a search from f0 (p is on or above each of them).
     faces.insert(id0, 0);
     push_lit(lit, &mut n, f0, id0);
     let mut i = 0;
@@ -391,39 +463,7 @@ pub(crate) fn step(
     while i < n {
         let v = lit[i].v;
         let probe = [0, 1, 2].map(|k| lit[i].nbr[k] == NONE);
-        // the three probes are independent: their loads go out together (lists, then the far
-        // vertices and their filtered tests), before the sequential bookkeeping below
-        let mut run = [NIL; 3];
-        for k in 0..3 {
-            if probe[k] {
-                let b = v[(k + 1) % 3];
-                run[k] = match runs.get(b) {
-                    Some(r) => r,
-                    None => {
-                        let r = s.store.run(ver, b);
-                        runs.insert(b, r);
-                        r
-                    }
-                };
-            }
-        }
-        let mut found = [(NIL, NIL); 3];
-        let mut side = [None; 3];
-        for k in 0..3 {
-            if probe[k] {
-                let (a, b) = (v[k], v[(k + 1) % 3]);
-                *dict_ops += 1;
-                found[k] = s
-                    .store
-                    .lists
-                    .get(run[k])
-                    .chunks_exact(3)
-                    .find(|e| e[0] == a)
-                    .map(|e| (e[1], e[2]))
-                    .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
-                side[k] = Plane::side_once(at(b), at(a), at(found[k].0), pp);
-            }
-        }
+        let (found, side) = probe_edges(s, ver, pts, pp, v, probe, runs, dict_ops)?;
         for k in 0..3 {
             if !probe[k] {
                 continue;
@@ -456,9 +496,15 @@ pub(crate) fn step(
         i += 1;
     }
     kernel::charge_tests(lit_filtered);
-    let lit = &mut lit[..n];
+    Ok(n)
+}
 
-    // 2. The DAG: one test orient(c, u, v, p) per lit edge.
+/// Phase 2: the DAG, one test `orient(c, u, v, p)` per lit edge (shared by its two faces); the
+/// in-degree of each lit face.
+#[inline(always)]
+fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Point, p: u32) {
+    let pp = &pts[p as usize];
+    let n = lit.len();
     indeg.clear();
     indeg.resize(n, 0);
     for i in 0..n {
@@ -474,15 +520,34 @@ pub(crate) fn step(
                 lit[i].dir[k] = -lit[j].dir[kj];
             } else {
                 let (a, b) = (lit[i].v[k], lit[i].v[(k + 1) % 3]);
-                lit[i].dir[k] = if orient_perturbed_filtered(c, at(a), at(b), pp) > 0 { 1 } else { -1 };
+                let (a, b) = (&pts[a as usize], &pts[b as usize]);
+                lit[i].dir[k] = if orient_perturbed_filtered(c, a, b, pp) > 0 { 1 } else { -1 };
             }
             if lit[i].dir[k] < 0 {
                 indeg[i] += 1;
             }
         }
     }
+}
 
-    // 3. Topological order, pushing points outward.
+/// Phase 3: the lit faces in topological order, each pushing its own and its incoming points to
+/// the next lit face or to a tent face (or discarding them). Returns the work and the discards.
+/// Kept out of line: measured against the step written as one function, OnSphere 1.5% faster and
+/// InBall 2% slower at 2M points (2026-12-16), where inlining it was 3% slower on InBall.
+#[inline(never)]
+fn push_points(
+    s: &Surface,
+    pts: &[Point],
+    c: &Point,
+    ext: &Point,
+    p: u32,
+    n: usize,
+    scratch: &mut Scratch,
+) -> Result<(WorkCounts, u32), HullError> {
+    let pp = &pts[p as usize];
+    let at = |i: u32| &pts[i as usize];
+    let Scratch { lit, order, indeg, .. } = scratch;
+    let lit = &mut lit[..n];
     order.clear();
     order.extend((0..n).filter(|&i| indeg[i] == 0));
     if order.len() != 1 {
@@ -540,8 +605,15 @@ pub(crate) fn step(
         return Err(HullError::Internal(format!("the lit DAG of step {p} has a cycle")));
     }
     work.points_discarded = u64::from(discarded);
+    Ok((work, discarded))
+}
 
-    // 4. The horizon as a cycle, in the reference's order.
+/// Phase 4: the horizon as a cycle of (lit face, edge), in the reference's order. Returns its
+/// length.
+#[inline(always)]
+fn horizon_cycle(n: usize, scratch: &mut Scratch) -> usize {
+    let Scratch { lit, horizon, verts, .. } = scratch;
+    let lit = &lit[..n];
     horizon.clear();
     for (i, f) in lit.iter().enumerate() {
         for k in 0..3 {
@@ -551,17 +623,25 @@ pub(crate) fn step(
         }
     }
     order_cycle(lit, horizon, verts);
-    let h = horizon.len();
+    horizon.len()
+}
 
-    // the record: horizon starts, then the removed faces
-    let off = rec_buf.len() as u32;
-    rec_buf.extend(horizon.iter().map(|&(i, k)| lit[i].v[k]));
-    for f in lit.iter() {
-        rec_buf.extend_from_slice(&f.v);
-    }
-
-    // 5. The surface update. Ops per vertex, in the reference's order: removals (lit order,
-    // rotations), then additions (tent order, rotations).
+/// Phase 5: the surface update. Ops per vertex, in the reference's order: removals (lit order,
+/// rotations), then additions (tent order, rotations); each touched vertex's new list is built
+/// once from its old one and written as one run. The tent faces get their point lists.
+#[inline(always)]
+fn update_surface(
+    s: &mut Surface,
+    ver: &mut Version,
+    p: u32,
+    first_face_id: u32,
+    n: usize,
+    scratch: &mut Scratch,
+) -> Result<(), HullError> {
+    let Scratch {
+        lit, verts, runs, horizon, touched, ops, list, removed_with_points, added_with_points, dict_ops, ..
+    } = scratch;
+    let lit = &lit[..n];
     verts.clear(3 * n + 1);
     touched.clear();
     ops.clear();
@@ -580,7 +660,7 @@ pub(crate) fn step(
             }
         }
     };
-    for f in lit.iter() {
+    for f in lit {
         let [a, b, cc] = f.v;
         for (x, y, z) in [(a, b, cc), (b, cc, a), (cc, a, b)] {
             add_op(verts, touched, x, (y, z, NIL));
@@ -604,7 +684,21 @@ pub(crate) fn step(
         }
     }
     *dict_ops += 2 * touched.len() as u64;
-    // every new list first (the old lists' loads go out together), then the writes
+    rewrite_lists(s, ver, runs, touched, ops, list)
+}
+
+/// Every touched vertex's new list, built from its old one by its ops (removals by
+/// `swap_remove`, additions appended), first all of them (the old lists' loads go out together),
+/// then the writes.
+#[inline(always)]
+fn rewrite_lists(
+    s: &mut Surface,
+    ver: &mut Version,
+    runs: &SmallMap,
+    touched: &mut [(u32, u32, u32)],
+    ops: &[(u32, u32, u32, u32)],
+    list: &mut Vec<u32>,
+) -> Result<(), HullError> {
     list.clear();
     for t in touched.iter_mut() {
         let (x, first, _) = *t;
@@ -634,10 +728,7 @@ pub(crate) fn step(
     for &(x, start, len) in touched.iter() {
         s.store.set_list(ver, x, &list[start as usize..(start + len) as usize]);
     }
-    ver.set_triangles(ver.triangles() + h - n);
-    let record =
-        LeanRecord { light: p, first_face: f0, first_face_id, discarded, off, horizon: h as u32, removed: n as u32 };
-    Ok((record, work))
+    Ok(())
 }
 
 /// Sorts the horizon edges into a cycle, as the reference does (each edge starting where the
