@@ -122,6 +122,53 @@ struct RepState<'r, T> {
     undo: &'r mut Vec<(Vertex, Undo<T>)>,
 }
 
+/// The rotations of a replacement as ops, sorted per vertex: removals first, then additions,
+/// each in the order given (sorting small integer keys, then the ops by them, is cheaper than
+/// sorting the ops).
+fn rep_ops<T: Clone>(remove: &[Simplex], add: Vec<(Simplex, T)>) -> Result<Vec<RepOp<T>>, ComplexError> {
+    let mut ops: Vec<RepOp<T>> = Vec::with_capacity(3 * (remove.len() + add.len()));
+    for (which, t) in remove.iter().enumerate() {
+        need_dim(t, 2)?;
+        let [a, b, c] = tri(t);
+        for (k, (x, y, z)) in [(a, b, c), (b, c, a), (c, a, b)].into_iter().enumerate() {
+            let seq = ops.len() as u32;
+            ops.push(RepOp {
+                v: x,
+                add: false,
+                seq,
+                second: y,
+                third: z,
+                which: which as u32,
+                apex: k == 0,
+                data: None,
+            });
+        }
+    }
+    for (t, data) in add {
+        need_dim(&t, 2)?;
+        let [a, b, c] = tri(&t);
+        for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
+            let seq = ops.len() as u32;
+            ops.push(RepOp {
+                v: x,
+                add: true,
+                seq,
+                second: y,
+                third: z,
+                which: 0,
+                apex: false,
+                data: Some(data.clone()),
+            });
+        }
+    }
+    let mut keys: Vec<u64> =
+        ops.iter().map(|o| (u64::from(o.v.id()) << 32) | (u64::from(o.add) << 31) | u64::from(o.seq)).collect();
+    keys.sort_unstable();
+    let mut slots: Vec<Option<RepOp<T>>> = ops.into_iter().map(Some).collect();
+    let ops: Vec<RepOp<T>> = keys.iter().filter_map(|k| slots[(k & 0x7fff_ffff) as usize].take()).collect();
+    Ok(ops)
+}
+
 /// Checks one vertex's changes against its list without changing it.
 fn rep_valid<T>(x: Vertex, l: &[Entry<T>], group: &[RepOp<T>], st: &mut RepState<'_, T>) -> bool {
     for (k, op) in group.iter().enumerate() {
@@ -464,53 +511,26 @@ impl<T: Clone + Send + Sync, B: Backend> Complex<T, B> {
     /// # Errors
     /// As [`replace`](Self::replace); `self` is unchanged on error.
     pub fn replace_mut(&mut self, remove: &[Simplex], add: Vec<(Simplex, T)>) -> Result<Vec<T>, ComplexError> {
-        let n_rem = remove.len();
-        let n_add = add.len();
-        let mut ops: Vec<RepOp<T>> = Vec::with_capacity(3 * (n_rem + n_add));
-        for (which, t) in remove.iter().enumerate() {
-            need_dim(t, 2)?;
-            let [a, b, c] = tri(t);
-            for (k, (x, y, z)) in [(a, b, c), (b, c, a), (c, a, b)].into_iter().enumerate() {
-                let seq = ops.len() as u32;
-                ops.push(RepOp {
-                    v: x,
-                    add: false,
-                    seq,
-                    second: y,
-                    third: z,
-                    which: which as u32,
-                    apex: k == 0,
-                    data: None,
-                });
-            }
-        }
-        for (t, data) in add {
-            need_dim(&t, 2)?;
-            let [a, b, c] = tri(&t);
-            for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
-                let seq = ops.len() as u32;
-                ops.push(RepOp {
-                    v: x,
-                    add: true,
-                    seq,
-                    second: y,
-                    third: z,
-                    which: 0,
-                    apex: false,
-                    data: Some(data.clone()),
-                });
-            }
-        }
-        // per vertex: removals first, then additions, each in the order given (sorting small
-        // integer keys, then the ops by them, is cheaper than sorting the ops)
-        let mut keys: Vec<u64> =
-            ops.iter().map(|o| (u64::from(o.v.id()) << 32) | (u64::from(o.add) << 31) | u64::from(o.seq)).collect();
-        keys.sort_unstable();
-        let mut slots: Vec<Option<RepOp<T>>> = ops.into_iter().map(Some).collect();
-        let mut ops: Vec<RepOp<T>> = keys.iter().filter_map(|k| slots[(k & 0x7fff_ffff) as usize].take()).collect();
+        let (n_rem, n_add) = (remove.len(), add.len());
+        let mut ops = rep_ops(remove, add)?;
         let mut removed: Vec<Option<T>> = (0..n_rem).map(|_| None).collect();
         let mut undo: Vec<(Vertex, Undo<T>)> = Vec::with_capacity(ops.len());
-        let mut error = None;
+        if let Err(e) = self.apply_groups(&mut ops, &mut removed, &mut undo) {
+            self.undo(undo);
+            return Err(e);
+        }
+        self.triangles = self.triangles + n_add - n_rem;
+        removed.into_iter().map(|d| d.ok_or_else(|| ComplexError::NotFound(remove[0]))).collect()
+    }
+
+    /// Applies `ops` (sorted by vertex) one vertex at a time, one dictionary operation each,
+    /// recording what each change undoes; stops at the first failure.
+    fn apply_groups(
+        &mut self,
+        ops: &mut [RepOp<T>],
+        removed: &mut [Option<T>],
+        undo: &mut Vec<(Vertex, Undo<T>)>,
+    ) -> Result<(), ComplexError> {
         let mut i = 0;
         while i < ops.len() {
             let x = ops[i].v;
@@ -518,7 +538,7 @@ impl<T: Clone + Send + Sync, B: Backend> Complex<T, B> {
             while j < ops.len() && ops[j].v == x {
                 j += 1;
             }
-            let mut st = RepState { fail: None, empty: false, visited: 0, removed: &mut removed, undo: &mut undo };
+            let mut st = RepState { fail: None, empty: false, visited: 0, removed, undo };
             self.map.upsert(
                 x,
                 (&mut ops[i..j], &mut st),
@@ -546,17 +566,11 @@ impl<T: Clone + Send + Sync, B: Backend> Complex<T, B> {
                 self.map.remove_mut(x);
             }
             if let Some(e) = fail {
-                error = Some(e);
-                break;
+                return Err(e);
             }
             i = j;
         }
-        if let Some(e) = error {
-            self.undo(undo);
-            return Err(e);
-        }
-        self.triangles = self.triangles + n_add - n_rem;
-        removed.into_iter().map(|d| d.ok_or_else(|| ComplexError::NotFound(remove[0]))).collect()
+        Ok(())
     }
 
     /// Reverts a partial [`replace_mut`](Self::replace_mut), newest change first.

@@ -44,14 +44,86 @@ fn sorted(mut t: [u32; 3]) -> [u32; 3] {
     t
 }
 
+/// The state of a spade build: the triangulation, each vertex's sample, each face's worst
+/// sample, and the candidates (stale ones dropped as they surface).
+struct Greedy {
+    geo: Geo,
+    dt: DelaunayTriangulation<Point2<f64>>,
+    sample_of: HashMap<FixedVertexHandle, u32>,
+    faces: HashMap<[u32; 3], (u32, f64)>,
+    heap: BinaryHeap<Cand>,
+    stats: TinStats,
+}
+
+impl Greedy {
+    fn point(&self, i: u32) -> Point2<f64> {
+        let (u, v) = self.geo.uv(i);
+        Point2::new(u as f64, v as f64)
+    }
+
+    fn samples(
+        &self,
+        f: spade::handles::FaceHandle<'_, spade::handles::InnerTag, Point2<f64>, (), (), ()>,
+    ) -> [u32; 3] {
+        f.vertices().map(|v| self.sample_of[&v.fix()])
+    }
+
+    fn insert(&mut self, i: u32) -> Option<FixedVertexHandle> {
+        let hnd = self.dt.insert(self.point(i)).ok();
+        if let Some(hnd) = hnd {
+            self.sample_of.insert(hnd, i);
+        }
+        hnd
+    }
+
+    /// Scans every face (`around` = `None`) or the faces around vertex `around`.
+    fn rescan(&mut self, around: Option<FixedVertexHandle>) {
+        let list: Vec<[u32; 3]> = match around {
+            None => self.dt.inner_faces().map(|f| self.samples(f)).collect(),
+            Some(v) => {
+                self.dt.vertex(v).out_edges().filter_map(|e| e.face().as_inner()).map(|f| self.samples(f)).collect()
+            }
+        };
+        for t in list {
+            let info = self.geo.scan(t, &mut self.stats);
+            let key = sorted(t);
+            self.faces.insert(key, (info.cand, info.err));
+            if info.cand != u32::MAX {
+                self.heap.push(Cand(info.err, info.cand, key));
+            }
+        }
+    }
+
+    /// The top candidate whose face still exists.
+    fn pop_alive(&mut self) -> Option<Cand> {
+        loop {
+            let c = self.heap.pop()?;
+            let alive = match self.dt.locate(self.point(c.1)) {
+                PositionInTriangulation::OnFace(f) => sorted(self.samples(self.dt.face(f))) == c.2,
+                PositionInTriangulation::OnEdge(e) => {
+                    let e = self.dt.directed_edge(e);
+                    [e.face(), e.rev().face()]
+                        .iter()
+                        .filter_map(|f| f.as_inner())
+                        .any(|f| sorted(self.samples(f)) == c.2)
+                }
+                _ => false,
+            };
+            if alive {
+                return Some(c);
+            }
+        }
+    }
+}
+
 /// Greedy insertion with spade until `limits`.
 #[must_use]
 pub fn build(grid: Arc<Grid>, limits: Limits) -> SpadeResult {
     let started = crate::tin::clock();
     let geo = Geo::new(grid);
     let (w, h) = (geo.grid.width as i64, geo.grid.height as i64);
-    let mut stats = TinStats::default();
     if w < 2 || h < 2 {
+        let stats = TinStats::default();
         return SpadeResult {
             points: (w * h) as usize,
             triangles: 0,
@@ -61,88 +133,32 @@ pub fn build(grid: Arc<Grid>, limits: Limits) -> SpadeResult {
             build_ms: 0.0,
         };
     }
-    let mut dt: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
-    let mut sample_of: HashMap<FixedVertexHandle, u32> = HashMap::new();
-    let mut faces: HashMap<[u32; 3], (u32, f64)> = HashMap::new();
-    let mut heap = BinaryHeap::new();
-    let point = |i: u32| {
-        let (u, v) = geo.uv(i);
-        Point2::new(u as f64, v as f64)
-    };
-    let insert =
-        |i: u32, dt: &mut DelaunayTriangulation<Point2<f64>>, sample_of: &mut HashMap<FixedVertexHandle, u32>| {
-            let hnd = dt.insert(point(i)).ok();
-            if let Some(hnd) = hnd {
-                sample_of.insert(hnd, i);
-            }
-            hnd
-        };
     let corners = [geo.index(0, 0), geo.index(w - 1, 0), geo.index(w - 1, h - 1), geo.index(0, h - 1)];
-    let mut last = None;
-    for c in corners {
-        last = insert(c, &mut dt, &mut sample_of);
-    }
-    let _ = last;
-    let rescan = |dt: &DelaunayTriangulation<Point2<f64>>,
-                  sample_of: &HashMap<FixedVertexHandle, u32>,
-                  around: Option<FixedVertexHandle>,
-                  faces: &mut HashMap<[u32; 3], (u32, f64)>,
-                  heap: &mut BinaryHeap<Cand>,
-                  stats: &mut TinStats| {
-        let list: Vec<[u32; 3]> = match around {
-            None => dt.inner_faces().map(|f| f.vertices().map(|v| sample_of[&v.fix()])).collect(),
-            Some(v) => dt
-                .vertex(v)
-                .out_edges()
-                .filter_map(|e| e.face().as_inner())
-                .map(|f| f.vertices().map(|v| sample_of[&v.fix()]))
-                .collect(),
-        };
-        for t in list {
-            let info = geo.scan(t, stats);
-            let key = sorted(t);
-            faces.insert(key, (info.cand, info.err));
-            if info.cand != u32::MAX {
-                heap.push(Cand(info.err, info.cand, key));
-            }
-        }
+    let mut g = Greedy {
+        geo,
+        dt: DelaunayTriangulation::new(),
+        sample_of: HashMap::new(),
+        faces: HashMap::new(),
+        heap: BinaryHeap::new(),
+        stats: TinStats::default(),
     };
-    rescan(&dt, &sample_of, None, &mut faces, &mut heap, &mut stats);
-    let mut points = 4;
-    let mut max_error;
-    loop {
-        // the top candidate, if its face still exists
-        let top = loop {
-            let Some(c) = heap.pop() else { break None };
-            let alive = match dt.locate(point(c.1)) {
-                PositionInTriangulation::OnFace(f) => sorted(dt.face(f).vertices().map(|v| sample_of[&v.fix()])) == c.2,
-                PositionInTriangulation::OnEdge(e) => {
-                    let e = dt.directed_edge(e);
-                    [e.face(), e.rev().face()]
-                        .iter()
-                        .filter_map(|f| f.as_inner())
-                        .any(|f| sorted(f.vertices().map(|v| sample_of[&v.fix()])) == c.2)
-                }
-                _ => false,
-            };
-            if alive {
-                break Some(c);
-            }
-        };
-        let Some(c) = top else {
-            max_error = 0.0;
-            break;
-        };
-        max_error = c.0;
-        if c.0 <= limits.max_error || points >= limits.max_points || dt.num_inner_faces() + 2 > limits.max_triangles {
-            break;
-        }
-        faces.remove(&c.2);
-        let v = insert(c.1, &mut dt, &mut sample_of);
-        points += 1;
-        rescan(&dt, &sample_of, v, &mut faces, &mut heap, &mut stats);
+    for c in corners {
+        g.insert(c);
     }
-    let mut out: Vec<[u32; 3]> = dt.inner_faces().map(|f| sorted(f.vertices().map(|v| sample_of[&v.fix()]))).collect();
+    g.rescan(None);
+    let mut points = 4;
+    let max_error = loop {
+        let Some(c) = g.pop_alive() else { break 0.0 };
+        if c.0 <= limits.max_error || points >= limits.max_points || g.dt.num_inner_faces() + 2 > limits.max_triangles {
+            break c.0;
+        }
+        g.faces.remove(&c.2);
+        let v = g.insert(c.1);
+        points += 1;
+        g.rescan(v);
+    };
+    let mut out: Vec<[u32; 3]> = g.dt.inner_faces().map(|f| sorted(g.samples(f))).collect();
     out.sort_unstable();
+    let stats = g.stats;
     SpadeResult { points, triangles: out.len(), max_error, faces: out, stats, build_ms: crate::tin::since(started) }
 }

@@ -245,9 +245,7 @@ impl TerrainBuild {
     pub(super) fn insert(&mut self, p: u32, t0: u32) {
         let now = self.made as u32;
         let g = Arc::clone(&self.geo);
-        let w = &mut self.w;
-        let buf = &mut self.buf;
-        let st = &mut self.stats;
+        let (w, buf, st) = (&mut self.w, &mut self.buf, &mut self.stats);
         buf.check.clear();
         buf.made.clear();
         buf.removed.clear();
@@ -255,65 +253,11 @@ impl TerrainBuild {
         buf.added.clear();
         let t = w.tv[t0 as usize];
         let o: [i64; 3] = std::array::from_fn(|k| orient_grid(&g, t[k], t[(k + 1) % 3], p, st));
-        if let Some(k) = (0..3).find(|&k| o[k] == 0) {
-            // on edge (x, y): triangles (y, z, p), (z, x, p), and across it (x, q, p), (q, y, p)
-            let (x, y, z) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
-            let n = w.adj[t0 as usize];
-            let (n_xy, n_yz, n_zx) = (n[k], n[(k + 1) % 3], n[(k + 2) % 3]);
-            let a = t0;
-            let b = w.new_slot();
-            let (c, d) = if n_xy == NONE { (NONE, NONE) } else { (n_xy, w.new_slot()) };
-            w.set(a, [y, z, p], [n_yz, b, d], now, buf, false);
-            w.set(b, [z, x, p], [n_zx, c, a], now, buf, true);
-            w.relink(b, n_zx, z, x);
-            buf.check.extend([a, b]);
-            if c != NONE {
-                let j = w.edge_of(c, y, x);
-                let q = w.tv[c as usize][(j + 2) % 3];
-                let m = w.adj[c as usize];
-                let (n_xq, n_qy) = (m[(j + 1) % 3], m[(j + 2) % 3]);
-                w.set(c, [x, q, p], [n_xq, d, b], now, buf, false);
-                w.set(d, [q, y, p], [n_qy, a, c], now, buf, true);
-                w.relink(d, n_qy, q, y);
-                buf.check.extend([c, d]);
-            }
-        } else {
-            let [a, b, c] = t;
-            let n = w.adj[t0 as usize];
-            let s1 = w.new_slot();
-            let s2 = w.new_slot();
-            w.set(t0, [a, b, p], [n[0], s1, s2], now, buf, false);
-            w.set(s1, [b, c, p], [n[1], s2, t0], now, buf, true);
-            w.set(s2, [c, a, p], [n[2], t0, s1], now, buf, true);
-            w.relink(s1, n[1], b, c);
-            w.relink(s2, n[2], c, a);
-            buf.check.extend([t0, s1, s2]);
+        match (0..3).find(|&k| o[k] == 0) {
+            Some(k) => w.split_edge(p, t0, k, now, buf),
+            None => w.split_triangle(p, t0, now, buf),
         }
-        while let Some(sa) = buf.check.pop() {
-            // triangle (u, v, p) in slot sa, unless a flip took it
-            let [u, v, pp] = w.tv[sa as usize];
-            if pp != p {
-                continue;
-            }
-            let sb = w.adj[sa as usize][0];
-            if sb == NONE {
-                continue;
-            }
-            let j = w.edge_of(sb, v, u);
-            let q = w.tv[sb as usize][(j + 2) % 3];
-            if incircle_grid(&g, u, v, p, q, st) > 0 {
-                st.flips += 1;
-                let na = w.adj[sa as usize];
-                let (n_vp, n_pu) = (na[1], na[2]);
-                let nb = w.adj[sb as usize];
-                let (n_uq, n_qv) = (nb[(j + 1) % 3], nb[(j + 2) % 3]);
-                w.set(sa, [u, q, p], [n_uq, sb, n_pu], now, buf, false);
-                w.set(sb, [q, v, p], [n_qv, n_vp, sa], now, buf, false);
-                w.relink(sa, n_uq, u, q);
-                w.relink(sb, n_vp, v, p);
-                buf.check.extend([sa, sb]);
-            }
-        }
+        w.flip_to_delaunay(&g, p, now, buf, st);
         // the insertion's triangles, settled: scanned once each, into the heap and the record
         for &old in &buf.removed_sse {
             w.sse.add(-old);
@@ -332,6 +276,80 @@ impl TerrainBuild {
         self.batch.removed.extend(buf.removed.iter().map(|&t| ids.keys(t)));
         self.batch.added.extend_from_slice(&buf.added);
         st.dict_ops += (buf.removed.len() + buf.added.len()) as u64 * 3;
+    }
+}
+
+impl Work {
+    /// `p` on edge `k` = (x, y) of slot `t0`: triangles (y, z, p), (z, x, p), and across it
+    /// (x, q, p), (q, y, p); the new edges queued for the flip check.
+    fn split_edge(&mut self, p: u32, t0: u32, k: usize, now: u32, buf: &mut Buffers) {
+        let w = self;
+        let t = w.tv[t0 as usize];
+        let (x, y, z) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+        let n = w.adj[t0 as usize];
+        let (n_xy, n_yz, n_zx) = (n[k], n[(k + 1) % 3], n[(k + 2) % 3]);
+        let a = t0;
+        let b = w.new_slot();
+        let (c, d) = if n_xy == NONE { (NONE, NONE) } else { (n_xy, w.new_slot()) };
+        w.set(a, [y, z, p], [n_yz, b, d], now, buf, false);
+        w.set(b, [z, x, p], [n_zx, c, a], now, buf, true);
+        w.relink(b, n_zx, z, x);
+        buf.check.extend([a, b]);
+        if c != NONE {
+            let j = w.edge_of(c, y, x);
+            let q = w.tv[c as usize][(j + 2) % 3];
+            let m = w.adj[c as usize];
+            let (n_xq, n_qy) = (m[(j + 1) % 3], m[(j + 2) % 3]);
+            w.set(c, [x, q, p], [n_xq, d, b], now, buf, false);
+            w.set(d, [q, y, p], [n_qy, a, c], now, buf, true);
+            w.relink(d, n_qy, q, y);
+            buf.check.extend([c, d]);
+        }
+    }
+
+    /// `p` strictly inside slot `t0` = (a, b, c): the fan (a, b, p), (b, c, p), (c, a, p).
+    fn split_triangle(&mut self, p: u32, t0: u32, now: u32, buf: &mut Buffers) {
+        let w = self;
+        let [a, b, c] = w.tv[t0 as usize];
+        let n = w.adj[t0 as usize];
+        let s1 = w.new_slot();
+        let s2 = w.new_slot();
+        w.set(t0, [a, b, p], [n[0], s1, s2], now, buf, false);
+        w.set(s1, [b, c, p], [n[1], s2, t0], now, buf, true);
+        w.set(s2, [c, a, p], [n[2], t0, s1], now, buf, true);
+        w.relink(s1, n[1], b, c);
+        w.relink(s2, n[2], c, a);
+        buf.check.extend([t0, s1, s2]);
+    }
+
+    /// Flips the queued edges opposite `p` while they fail the exact `incircle` test.
+    fn flip_to_delaunay(&mut self, g: &Geo, p: u32, now: u32, buf: &mut Buffers, st: &mut TinStats) {
+        let w = self;
+        while let Some(sa) = buf.check.pop() {
+            // triangle (u, v, p) in slot sa, unless a flip took it
+            let [u, v, pp] = w.tv[sa as usize];
+            if pp != p {
+                continue;
+            }
+            let sb = w.adj[sa as usize][0];
+            if sb == NONE {
+                continue;
+            }
+            let j = w.edge_of(sb, v, u);
+            let q = w.tv[sb as usize][(j + 2) % 3];
+            if incircle_grid(g, u, v, p, q, st) > 0 {
+                st.flips += 1;
+                let na = w.adj[sa as usize];
+                let (n_vp, n_pu) = (na[1], na[2]);
+                let nb = w.adj[sb as usize];
+                let (n_uq, n_qv) = (nb[(j + 1) % 3], nb[(j + 2) % 3]);
+                w.set(sa, [u, q, p], [n_uq, sb, n_pu], now, buf, false);
+                w.set(sb, [q, v, p], [n_qv, n_vp, sa], now, buf, false);
+                w.relink(sa, n_uq, u, q);
+                w.relink(sb, n_vp, v, p);
+                buf.check.extend([sa, sb]);
+            }
+        }
     }
 }
 

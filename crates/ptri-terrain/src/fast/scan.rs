@@ -20,46 +20,46 @@ pub(super) fn incircle_grid(geo: &Geo, a: u32, b: u32, c: u32, d: u32, st: &mut 
     crate::kernel::incircle_uv(geo.uv(a), geo.uv(b), geo.uv(c), geo.uv(d), side, st)
 }
 
-pub(super) fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
-    // the same samples, order, ownership and arithmetic as `Geo::scan`, a row span at a time
-    let p = t.map(|i| geo.uv(i));
-    let (w, h) = (geo.grid.width as i64, geo.grid.height as i64);
-    let area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
-    let mut info = TriInfo { cand: NONE, err: -1.0, sse: 0.0, count: 0 };
-    if area <= 0 {
-        return info;
+/// A triangle's three edge functions on the grid: edge `k` runs from `p[k+1]` to `p[k+2]`, and
+/// `e_k(u, v) = du (v - a.v) - dv (u - a.u) >= need_k` holds inside (`need_k` 0 where the edge
+/// owns its samples, by [`Geo::owns_zero`]'s rule, else 1).
+struct Edges {
+    p: [(i64, i64); 3],
+    du: [i64; 3],
+    dv: [i64; 3],
+    need: [i64; 3],
+}
+
+impl Edges {
+    #[inline(always)]
+    fn new(p: [(i64, i64); 3], w: i64, h: i64) -> Edges {
+        let on_border = |a: (i64, i64), b: (i64, i64)| {
+            (a.0 == b.0 && (a.0 == 0 || a.0 == w - 1)) || (a.1 == b.1 && (a.1 == 0 || a.1 == h - 1))
+        };
+        let mut e = Edges { p, du: [0; 3], dv: [0; 3], need: [0; 3] };
+        for k in 0..3 {
+            let (a, b) = (p[(k + 1) % 3], p[(k + 2) % 3]);
+            e.du[k] = b.0 - a.0;
+            e.dv[k] = b.1 - a.1;
+            let owns_zero = on_border(a, b) || (e.dv[k] == 0 && e.du[k] < 0) || e.dv[k] < 0;
+            e.need[k] = i64::from(!owns_zero);
+        }
+        e
     }
-    let on_border = |a: (i64, i64), b: (i64, i64)| {
-        (a.0 == b.0 && (a.0 == 0 || a.0 == w - 1)) || (a.1 == b.1 && (a.1 == 0 || a.1 == h - 1))
-    };
-    // edge k runs from p[k+1] to p[k+2]: e_k(u, v) = du (v - a.v) - dv (u - a.u) >= need_k
-    let mut need = [0i64; 3];
-    let mut du = [0i64; 3];
-    let mut dv = [0i64; 3];
-    for k in 0..3 {
-        let (a, b) = (p[(k + 1) % 3], p[(k + 2) % 3]);
-        du[k] = b.0 - a.0;
-        dv[k] = b.1 - a.1;
-        let owns_zero = on_border(a, b) || (dv[k] == 0 && du[k] < 0) || dv[k] < 0;
-        need[k] = i64::from(!owns_zero);
-    }
-    let z = t.map(|i| geo.z(i));
-    let umin = p[0].0.min(p[1].0).min(p[2].0);
-    let umax = p[0].0.max(p[1].0).max(p[2].0);
-    let vmin = p[0].1.min(p[1].1).min(p[2].1);
-    let vmax = p[0].1.max(p[1].1).max(p[2].1);
-    let inv = 1.0 / area as f64;
-    let heights = geo.heights();
-    let mut scanned = 0u64;
-    for v in vmin..=vmax {
-        // e_k(u) = c_k - dv_k u
+
+    /// Row `v`'s span `lo..=hi` of samples inside the triangle, its vertices trimmed off (a
+    /// sample on two edge lines is a vertex, with no error, and an end of the span), and the
+    /// edge functions' constants `c_k` (`e_k(u) = c_k - dv_k u`); `None` if it is empty.
+    #[inline(always)]
+    fn row_span(&self, v: i64, umin: i64, umax: i64) -> Option<(i64, i64, [i64; 3])> {
+        let (p, du, dv) = (&self.p, &self.du, &self.dv);
         let mut lo = umin;
         let mut hi = umax;
         let mut c = [0i64; 3];
         for k in 0..3 {
             let a = p[(k + 1) % 3];
             c[k] = du[k] * (v - a.1) + dv[k] * a.0;
-            let r = c[k] - need[k]; // dv_k u <= r
+            let r = c[k] - self.need[k]; // dv_k u <= r
             if dv[k] == 0 {
                 if r < 0 {
                     hi = lo - 1;
@@ -72,10 +72,8 @@ pub(super) fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
             }
         }
         if lo > hi {
-            continue;
+            return None;
         }
-        // a sample on two edge lines is a vertex (no error): a vertex on this row is an end of
-        // the span (the span is the row's cut through the triangle), so the ends are trimmed
         for q in p {
             if q.1 == v {
                 if q.0 == lo {
@@ -85,9 +83,31 @@ pub(super) fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
                 }
             }
         }
-        if lo > hi {
-            continue;
-        }
+        (lo <= hi).then_some((lo, hi, c))
+    }
+}
+
+pub(super) fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
+    // the same samples, order, ownership and arithmetic as `Geo::scan`, a row span at a time
+    let p = t.map(|i| geo.uv(i));
+    let (w, h) = (geo.grid.width as i64, geo.grid.height as i64);
+    let area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
+    let mut info = TriInfo { cand: NONE, err: -1.0, sse: 0.0, count: 0 };
+    if area <= 0 {
+        return info;
+    }
+    let edges = Edges::new(p, w, h);
+    let z = t.map(|i| geo.z(i));
+    let umin = p[0].0.min(p[1].0).min(p[2].0);
+    let umax = p[0].0.max(p[1].0).max(p[2].0);
+    let vmin = p[0].1.min(p[1].1).min(p[2].1);
+    let vmax = p[0].1.max(p[1].1).max(p[2].1);
+    let inv = 1.0 / area as f64;
+    let heights = geo.heights();
+    let dv = edges.dv;
+    let mut scanned = 0u64;
+    for v in vmin..=vmax {
+        let Some((lo, hi, c)) = edges.row_span(v, umin, umax) else { continue };
         let row = (h - 1 - v) * w;
         // the edge functions as f64: integers below 2^53, so every step is exact and each value
         // is the reference's `e as f64`, bit for bit
