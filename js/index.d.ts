@@ -161,6 +161,12 @@ export class Construction {
   readonly pendingCount: number;
   /** Faces of the version it started from (three indices each). */
   readonly baseFaces: Uint32Array;
+  /** The future it forks from and the step, or null for a first build (as its History will say). */
+  readonly parent: { id: number; step: number } | null;
+  /** What the fork changed ("root" for a first build). */
+  readonly editSummary: string;
+  /** The input points of the future it builds (a fork's: its parent's, edited), xyz interleaved. */
+  readonly points: Float64Array;
   takeRecords(): Records;
   finish(): History;
   /** The history of the steps taken so far, without taking more (after a budget RangeError). */

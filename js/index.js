@@ -158,7 +158,27 @@ export class Snapshot {
 }
 
 /** A hull's versions: time travel, futures, unions. */
-export class History extends Handle {
+/**
+ * What a hull future and its construction both know from the core: where it was forked from,
+ * what the fork changed, and its input points.
+ */
+class Future extends Handle {
+  /** { id, step } of the future this was forked from, or null. */
+  get parent() {
+    const p = live(this).parentInfo();
+    return p.length ? { id: p[0], step: p[1] } : null;
+  }
+  /** A one-line description of the fork's edit ("root" for a first build). */
+  get editSummary() {
+    return live(this).editSummary();
+  }
+  /** The input points of this future, xyz interleaved. */
+  get points() {
+    return live(this).pointCoords();
+  }
+}
+
+export class History extends Future {
   #length;
   constructor(inner) {
     super(inner, 'this History has been freed');
@@ -176,19 +196,6 @@ export class History extends Handle {
   /** Stable id of this future. */
   get id() {
     return live(this).id;
-  }
-  /** { id, step } of the future this was forked from, or null. */
-  get parent() {
-    const p = live(this).parentInfo();
-    return p.length ? { id: p[0], step: p[1] } : null;
-  }
-  /** A one-line description of the fork's edit ("root" for a first build). */
-  get editSummary() {
-    return live(this).editSummary();
-  }
-  /** The input points of this future, xyz interleaved. */
-  get points() {
-    return live(this).pointCoords();
   }
   /** The lower-dimensional hull's vertex indices (empty for a polytope). */
   get degenerateVertices() {
@@ -284,7 +291,7 @@ function decodeRecords(flat, first) {
 }
 
 /** A build in progress: advance it a few steps at a time, take the new steps' records, finish it. */
-export class Construction extends Handle {
+export class Construction extends Future {
   #next;
   constructor(inner, next = 1) {
     super(inner, 'this Construction has been finished or freed');

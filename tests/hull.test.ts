@@ -130,6 +130,34 @@ describe('persistence', () => {
     expect([...a].sort()).toEqual(canon(h.snapshot(40).indices));
   });
 
+  it("tells a fork's points, edit and parent before it is built, as its history will", () => {
+    const pts = points('in-ball', 1500, 4);
+    const h = buildHull(pts);
+    const root = startHull(pts);
+    expect(root.parent).toBeNull();
+    expect(root.editSummary).toBe('root');
+    expect(root.points).toEqual(pts);
+    root.free();
+    const pending = [...h.snapshot(100).states.entries()].filter(([, s]) => s === PointState.PENDING).map(([i]) => i);
+    const add = points('on-sphere', 7, 9);
+    const edit = { addPoints: add, removePoints: pending.slice(0, 3), movePoints: { indices: [pending[5]], positions: [0.01, 0.02, 0.03] }, reseed: 11 };
+    const c = h.forkStart(100, edit);
+    expect(c.parent).toEqual({ id: h.id, step: 100 });
+    expect(c.editSummary).toBe('+7 points, -3 points, 1 moved, reseed 11');
+    const want = new Float64Array(pts.length + add.length);
+    want.set(pts);
+    want.set(add, pts.length);
+    want.set([0.01, 0.02, 0.03], 3 * pending[5]);
+    expect(c.points).toEqual(want);
+    const f = c.finish();
+    expect(f.parent).toEqual({ id: h.id, step: 100 });
+    expect(f.editSummary).toBe('+7 points, -3 points, 1 moved, reseed 11');
+    expect(f.points).toEqual(want);
+    f.verify(f.length - 1);
+    f.free();
+    h.free();
+  });
+
   it('builds the hull of a union', () => {
     const a = buildHull(points('in-ball', 1000, 1));
     const shifted = points('on-sphere', 800, 2).map((x, i) => (i % 3 === 0 ? x + 1.5 : x));

@@ -3,7 +3,7 @@
 import { Vector3 } from 'three';
 import { HullScene, type StepView } from './scene';
 import type { Reply, Request } from './protocol';
-import { exportHull, init, parsePoints } from '../js/index.js';
+import { exportHull, init, parsePoints, type Edit } from '../js/index.js';
 
 interface Future {
   local: number;
@@ -383,16 +383,13 @@ $('fork').onclick = () => {
 /** Forks `local` (the shown future by default) with a spec. */
 function forkWith(spec: ForkSpec, local = current?.local): void {
   if (local === undefined) return;
-  const req: Request = { type: 'fork', local, step: spec.step };
-  if (spec.n > 0) req.addPoints = randomPoints(spec.dist, spec.n, spec.gen, spec.scale);
-  if (spec.reseed !== undefined) req.reseed = spec.reseed;
-  if (spec.rm) req.removePoints = spec.rm;
-  if (spec.mv) {
-    req.moveIndices = spec.mv.map((m) => m[0]);
-    req.movePositions = Float64Array.from(spec.mv.flatMap((m) => m.slice(1)));
-  }
+  const edit: Edit = {};
+  if (spec.n > 0) edit.addPoints = randomPoints(spec.dist, spec.n, spec.gen, spec.scale);
+  if (spec.reseed !== undefined) edit.reseed = spec.reseed;
+  if (spec.rm) edit.removePoints = spec.rm;
+  if (spec.mv) edit.movePoints = { indices: spec.mv.map((m) => m[0]), positions: Float64Array.from(spec.mv.flatMap((m) => m.slice(1))) };
   nextSpec = spec;
-  send(req);
+  send({ type: 'fork', local, step: spec.step, edit });
 }
 void specOf;
 

@@ -1,4 +1,8 @@
-// Messages between the page and the construction worker.
+// Messages between the page and the construction worker. A fork's edit is the package's own
+// `Edit` (typed arrays and numbers, so it is sent as is); what a future knows (its points, its
+// edit's summary, its parent and fork step) is read from the library's Construction and History.
+import type { Edit } from '../js/index.js';
+
 export interface WireStep {
   light: number;
   removed: Uint32Array;
@@ -7,7 +11,7 @@ export interface WireStep {
 
 export type Request =
   | { type: 'build'; dist: string; n: number; seed: number; points?: Float64Array }
-  | { type: 'fork'; local: number; step: number; addPoints?: Float64Array; removePoints?: number[]; moveIndices?: number[]; movePositions?: Float64Array; reseed?: number }
+  | { type: 'fork'; local: number; step: number; edit: Edit }
   | { type: 'states'; local: number; step: number }
   | { type: 'counters'; local: number };
 

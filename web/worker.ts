@@ -1,6 +1,6 @@
 // The construction runs here, off the main thread: builds and forks are advanced a chunk of steps
 // at a time and their records streamed to the page, which shows and scrubs the steps made so far.
-import { History, init, points, startHull, type Construction, type DistributionName, type Edit } from '../js/index.js';
+import { History, init, points, startHull, type Construction, type DistributionName } from '../js/index.js';
 import type { Reply, Request, WireStep } from './protocol';
 
 const histories = new Map<number, History>();
@@ -19,7 +19,13 @@ function wire(steps: { light: number; removed: Uint32Array; added: Uint32Array }
   return { steps: out, transfer };
 }
 
-async function run(local: number, c: Construction, total: number, parent: number | null, forkStep: number, summary: string): Promise<void> {
+/** Streams `c`'s steps to the page, then keeps its history. `parent` is the page's name for the
+ * future it forks from; the fork step and summary are the library's. */
+async function run(local: number, c: Construction, parent: number | null): Promise<void> {
+  const points = c.points;
+  const total = points.length / 3;
+  const base = c.baseFaces;
+  post({ type: 'started', local, points, parent, forkStep: c.parent?.step ?? 0, summary: c.editSummary, base }, [points.buffer, base.buffer]);
   const chunk = 2000;
   let lastPost = 0;
   let warning: string | undefined;
@@ -50,7 +56,7 @@ async function run(local: number, c: Construction, total: number, parent: number
   histories.set(local, h);
   const s0 = h.snapshot(0);
   const faces = h.snapshot(h.length - 1).faceCount;
-  post({ type: 'done', local, id: h.id, parent, forkStep, summary, length: h.length, faces, stats: { ...h.stats }, memoryBytes: h.memoryBytes, version0: s0.indices, warning });
+  post({ type: 'done', local, id: h.id, parent, forkStep: h.parent?.step ?? 0, summary: h.editSummary, length: h.length, faces, stats: { ...h.stats }, memoryBytes: h.memoryBytes, version0: s0.indices, warning });
 }
 
 async function handle(m: Request): Promise<void> {
@@ -58,30 +64,14 @@ async function handle(m: Request): Promise<void> {
   switch (m.type) {
     case 'build': {
       const pts = m.points ?? points(m.dist as DistributionName, m.n, m.seed);
-      const local = nextLocal++;
       const c = startHull(pts, { seed: m.seed, history: 'full' });
-      post({ type: 'started', local, points: pts.slice(), parent: null, forkStep: 0, summary: 'root', base: c.baseFaces });
-      await run(local, c, pts.length / 3, null, 0, 'root');
+      await run(nextLocal++, c, null);
       break;
     }
     case 'fork': {
       const h = histories.get(m.local);
       if (!h) throw new Error(`no future ${m.local}`);
-      const edit: Edit = {};
-      if (m.addPoints) edit.addPoints = m.addPoints;
-      if (m.removePoints) edit.removePoints = m.removePoints;
-      if (m.moveIndices && m.movePositions) edit.movePoints = { indices: m.moveIndices, positions: m.movePositions };
-      if (m.reseed !== undefined) edit.reseed = m.reseed;
-      const c = h.forkStart(m.step, edit);
-      const local = nextLocal++;
-      const summary = describe(edit);
-      const base = h.points;
-      const all = new Float64Array(base.length + (m.addPoints?.length ?? 0));
-      all.set(base);
-      if (m.addPoints) all.set(m.addPoints, base.length);
-      m.moveIndices?.forEach((i, k) => all.set(m.movePositions!.subarray(3 * k, 3 * k + 3), 3 * i));
-      post({ type: 'started', local, points: all, parent: m.local, forkStep: m.step, summary, base: c.baseFaces });
-      await run(local, c, all.length / 3, m.local, m.step, summary);
+      await run(nextLocal++, h.forkStart(m.step, m.edit), m.local);
       break;
     }
     case 'states': {
@@ -102,15 +92,6 @@ async function handle(m: Request): Promise<void> {
       break;
     }
   }
-}
-
-function describe(e: Edit): string {
-  const parts: string[] = [];
-  if (e.addPoints) parts.push(`+${e.addPoints.length / 3} points`);
-  if (e.removePoints) parts.push(`-${e.removePoints.length} points`);
-  if (e.movePoints) parts.push(`${e.movePoints.indices.length} moved`);
-  if (e.reseed !== undefined) parts.push(`reseed ${e.reseed}`);
-  return parts.length ? parts.join(', ') : 'no change';
 }
 
 self.onmessage = (ev: MessageEvent<Request>) => {

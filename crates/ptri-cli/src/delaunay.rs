@@ -94,7 +94,7 @@ pub fn parse_points2(text: &str) -> Result<Vec<Point2>, String> {
 
 fn read(a: &DelaunayArgs) -> Result<Vec<Point2>, UserError> {
     if let Some(d) = &a.dist {
-        let f: Family = d.parse().map_err(|e: String| UserError(format!("--dist {e}")))?;
+        let f: Family = d.parse().map_err(|e: ptri_complex::OptionError| UserError(e.named("--dist")))?;
         return Ok(f.points(a.n.unwrap_or(0), a.seed));
     }
     let path = a.input.as_deref().unwrap_or("-");
@@ -251,7 +251,7 @@ pub fn bench(a: &BenchDelaunayArgs) -> Result<(), UserError> {
     } else {
         a.families
             .iter()
-            .map(|f| f.parse().map_err(|e: String| UserError(format!("--families {e}"))))
+            .map(|f| f.parse().map_err(|e: ptri_complex::OptionError| UserError(e.named("--families"))))
             .collect::<Result<_, _>>()?
     };
     println!(

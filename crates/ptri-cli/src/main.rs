@@ -132,6 +132,13 @@ impl From<HullError> for UserError {
     }
 }
 
+/// The core names each option as its flag, so the message is the flag's.
+impl From<ptri_complex::OptionError> for UserError {
+    fn from(e: ptri_complex::OptionError) -> Self {
+        UserError(format!("--{e}"))
+    }
+}
+
 fn main() -> ExitCode {
     alloc::configure();
     let cli = match Cli::try_parse() {
@@ -171,7 +178,7 @@ fn cmd_points(g: &Gen) -> Result<(), UserError> {
 }
 
 pub(crate) fn parse_history(s: &str) -> Result<Retention, UserError> {
-    s.parse().map_err(|e: String| UserError(format!("--{e}")))
+    Ok(s.parse()?)
 }
 
 fn read_input(path: &str) -> Result<Vec<Point>, UserError> {
@@ -312,7 +319,7 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
         Format::Json | Format::None => None,
     };
     let keep = file_format.map(|_| pts.clone());
-    let light: ptri_hull::Light = a.light.parse().map_err(|e: String| UserError(format!("--{e}")))?;
+    let light: ptri_hull::Light = a.light.parse()?;
     if light != ptri_hull::Light::Random && a.backend != "lean" {
         return Err(UserError(format!(
             "--light {}: only the lean engine has it (not --backend {})",

@@ -3,8 +3,8 @@
 use crate::UserError;
 use clap::Args;
 use ptri_complex::backend::Trie;
-use ptri_terrain::export::{ExportOptions, glb, obj, ply, stl};
-use ptri_terrain::{Grid, Limits, PngEncoding, TerrainBuild, read_asc, read_png, spade_baseline};
+use ptri_terrain::export::ExportOptions;
+use ptri_terrain::{Grid, Limits, MeshFormat, PngEncoding, TerrainBuild, read_dem, spade_baseline};
 use std::sync::Arc;
 
 #[derive(Args)]
@@ -90,27 +90,9 @@ fn read_grid(a: &TerrainArgs) -> Result<Grid, UserError> {
     if let Some(n) = a.synthetic {
         return Ok(synthetic(n)?.scaled(a.z_scale));
     }
+    let encoding: Option<PngEncoding> = a.encoding.as_deref().map(str::parse).transpose()?;
     let bytes = std::fs::read(&a.input).map_err(|e| UserError(format!("{}: {e}", a.input)))?;
-    let err = |e: ptri_terrain::GridError| UserError(format!("{}: {e}", a.input));
-    let mut g = if bytes.starts_with(b"\x89PNG") {
-        let enc = match a.encoding.as_deref() {
-            None => None,
-            Some("gray") => Some(PngEncoding::Gray),
-            Some("terrain-rgb") => Some(PngEncoding::TerrainRgb),
-            Some("terrarium") => Some(PngEncoding::Terrarium),
-            Some(o) => return Err(UserError(format!("--encoding '{o}': expected gray, terrain-rgb or terrarium"))),
-        };
-        match enc {
-            Some(e) => read_png(&bytes, e).map_err(err)?,
-            None => read_png(&bytes, PngEncoding::Gray)
-                .or_else(|_| read_png(&bytes, PngEncoding::TerrainRgb))
-                .map_err(err)?,
-        }
-    } else {
-        let text =
-            String::from_utf8(bytes).map_err(|_| UserError(format!("{}: neither a PNG nor a text grid", a.input)))?;
-        read_asc(&text).map_err(err)?
-    };
+    let mut g = read_dem(&bytes, encoding).map_err(|e| UserError(format!("{}: {e}", a.input)))?;
     if let Some(c) = a.cell_size {
         g.set_cell_size(c).map_err(|e| UserError(format!("--cell-size: {e}")))?;
     }
@@ -120,31 +102,35 @@ fn read_grid(a: &TerrainArgs) -> Result<Grid, UserError> {
     Ok(g.scaled(a.z_scale))
 }
 
+/// What a build made, for the output and the figures.
+struct Built {
+    level: ptri_terrain::Level,
+    mesh: Option<ptri_terrain::Mesh>,
+    counters: ptri_terrain::TinStats,
+    ms: f64,
+    /// Bytes the build retains (allocator count, grid excluded) and its versions.
+    retained: (i64, usize),
+    /// The persistent record's node and list bytes.
+    record: (usize, usize),
+}
+
 pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
+    let format = a.out.as_deref().map(MeshFormat::of_path).transpose().map_err(|e| UserError(e.named("--out")))?;
     let grid = Arc::new(read_grid(a)?);
-    for (name, v) in [("--max-error", a.max_error)] {
-        if let Some(v) = v
-            && !(v.is_finite() && v >= 0.0)
-        {
-            return Err(UserError(format!("{name} {v} must be a non-negative number")));
-        }
-    }
-    let limits = Limits {
-        max_error: a.max_error.unwrap_or(0.0),
-        max_points: a.max_points.unwrap_or(usize::MAX),
-        max_triangles: a.max_triangles.unwrap_or(usize::MAX),
-    };
-    // bytes the build retains (allocator count, grid excluded) and its versions
-    let mut retained = (0i64, 0usize);
-    let mut record = (0usize, 0usize);
+    let limits = Limits::new(
+        a.max_error.unwrap_or(0.0),
+        a.max_points.unwrap_or(usize::MAX),
+        a.max_triangles.unwrap_or(usize::MAX),
+    )
+    .map_err(|e| UserError(e.named("--max-error")))?;
     if a.max_bytes.is_some() && a.backend != "persistent" {
         return Err(UserError(format!(
             "--max-bytes: only the persistent backend has it (not --backend {})",
             a.backend
         )));
     }
-    let insert: ptri_terrain::Insert = a.insert.parse().map_err(|e: String| UserError(format!("--{e}")))?;
-    let mut method: ptri_terrain::Method = a.method.parse().map_err(|e: String| UserError(format!("--{e}")))?;
+    let insert: ptri_terrain::Insert = a.insert.parse()?;
+    let mut method: ptri_terrain::Method = a.method.parse()?;
     if insert == ptri_terrain::Insert::Circumcenter {
         method = ptri_terrain::Method::Lift;
     }
@@ -157,10 +143,30 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
         }
         (_, o) => o,
     };
-    let (level, mesh, counters, ms) = match backend {
+    let built = build(a, &grid, limits, backend, method, insert)?;
+    if let (Some(out), Some(format), Some(mesh)) = (&a.out, format, &built.mesh) {
+        let o = ExportOptions { z_scale: a.exaggerate, skirt: a.skirt, base: a.base, ..ExportOptions::default() };
+        std::fs::write(out, format.write(mesh, &o)).map_err(|e| UserError(format!("{out}: {e}")))?;
+    }
+    if a.stats {
+        print_stats(a, &grid, &built, backend, method);
+    }
+    Ok(())
+}
+
+/// The build on `backend`, its last version's level and (when written) mesh.
+fn build(
+    a: &TerrainArgs,
+    grid: &Arc<Grid>,
+    limits: Limits,
+    backend: &str,
+    method: ptri_terrain::Method,
+    insert: ptri_terrain::Insert,
+) -> Result<Built, UserError> {
+    match backend {
         "persistent" => {
             let build = || {
-                let mut b = TerrainBuild::new(Arc::clone(&grid), limits);
+                let mut b = TerrainBuild::new(Arc::clone(grid), limits);
                 b.set_max_bytes(a.max_bytes);
                 match b.run() {
                     (t, None) => Ok(t),
@@ -169,27 +175,36 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
             };
             let (t, held) = crate::alloc::retained(a.stats, build);
             let t = t.map_err(|e| UserError(e.to_string()))?;
-            retained = (held, t.len());
-            record = t.record_bytes();
             let k = t.len() - 1;
-            let mesh = a.out.as_ref().map(|_| t.mesh(k));
-            (t.level(k), mesh, t.stats(), t.build_ms())
+            Ok(Built {
+                level: t.level(k),
+                mesh: a.out.as_ref().map(|_| t.mesh(k)),
+                counters: t.stats(),
+                ms: t.build_ms(),
+                retained: (held, t.len()),
+                record: t.record_bytes(),
+            })
         }
         "reference" => {
             let (t, held) = crate::alloc::retained(a.stats, || {
-                ptri_terrain::reference::Terrain::<Trie>::build_rules(Arc::clone(&grid), limits, method, insert)
+                ptri_terrain::reference::Terrain::<Trie>::build_rules(Arc::clone(grid), limits, method, insert)
             });
-            retained = (held, t.len());
             let k = t.len() - 1;
-            let mesh = a.out.as_ref().map(|_| t.mesh(k));
-            (t.level(k), mesh, t.stats(), t.build_ms())
+            Ok(Built {
+                level: t.level(k),
+                mesh: a.out.as_ref().map(|_| t.mesh(k)),
+                counters: t.stats(),
+                ms: t.build_ms(),
+                retained: (held, t.len()),
+                record: (0, 0),
+            })
         }
         "spade" => {
             if a.out.is_some() {
                 return Err(UserError("--out: the spade baseline writes no mesh; use --backend persistent".into()));
             }
-            let s = spade_baseline::build(Arc::clone(&grid), limits);
-            let l = ptri_terrain::Level {
+            let s = spade_baseline::build(Arc::clone(grid), limits);
+            let level = ptri_terrain::Level {
                 points: s.points,
                 triangles: s.triangles,
                 max_error: s.max_error,
@@ -197,48 +212,39 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
                 flops: s.stats.flops,
                 key_comparisons: 0,
             };
-            (l, None, s.stats, s.build_ms)
+            Ok(Built { level, mesh: None, counters: s.stats, ms: s.build_ms, retained: (0, 0), record: (0, 0) })
         }
-        o => return Err(UserError(format!("--backend '{o}': expected persistent, reference or spade"))),
-    };
-    if let (Some(out), Some(mesh)) = (&a.out, &mesh) {
-        let o = ExportOptions { z_scale: a.exaggerate, skirt: a.skirt, base: a.base, ..ExportOptions::default() };
-        let bytes = match out.rsplit('.').next().map(str::to_ascii_lowercase).as_deref() {
-            Some("obj") => obj(mesh, &o),
-            Some("stl") => stl(mesh, &o),
-            Some("ply") => ply(mesh, &o),
-            Some("glb") => glb(mesh, &o),
-            _ => return Err(UserError(format!("--out {out}: expected a .obj, .stl, .ply or .glb file name"))),
-        };
-        std::fs::write(out, bytes).map_err(|e| UserError(format!("{out}: {e}")))?;
+        o => Err(UserError(format!("--backend '{o}': expected persistent, reference or spade"))),
     }
-    if a.stats {
-        let j = serde_json::json!({
-            "width": grid.width,
-            "height": grid.height,
-            "points": level.points,
-            "triangles": level.triangles,
-            "max_error": level.max_error,
-            "rmse": if level.rmse.is_nan() { serde_json::Value::Null } else { level.rmse.into() },
-            "backend": backend,
-            "method": match method { ptri_terrain::Method::Flip => "flip", ptri_terrain::Method::Lift => "lift" },
-            "insert": a.insert,
-            "circumcenters": counters.circumcenters,
-            "orient_tests": counters.orient_tests,
-            "incircle_tests": counters.incircle_tests,
-            "samples_scanned": counters.samples_scanned,
-            "flops": counters.flops,
-            "dict_ops": counters.dict_ops,
-            "key_comparisons": counters.key_comparisons,
-            "flips": counters.flips,
-            "build_ms": ms,
-            "versions": retained.1,
-            "retained_bytes": retained.0,
-            "record_node_bytes": record.0,
-            "record_list_bytes": record.1,
-            "bytes_per_version": if retained.1 > 0 { retained.0 as f64 / retained.1 as f64 } else { 0.0 },
-        });
-        eprintln!("{j}");
-    }
-    Ok(())
+}
+
+/// `--stats`: one JSON object of figures on stderr.
+fn print_stats(a: &TerrainArgs, grid: &Grid, b: &Built, backend: &str, method: ptri_terrain::Method) {
+    let (level, counters, retained, record) = (&b.level, &b.counters, b.retained, b.record);
+    let j = serde_json::json!({
+        "width": grid.width,
+        "height": grid.height,
+        "points": level.points,
+        "triangles": level.triangles,
+        "max_error": level.max_error,
+        "rmse": if level.rmse.is_nan() { serde_json::Value::Null } else { level.rmse.into() },
+        "backend": backend,
+        "method": match method { ptri_terrain::Method::Flip => "flip", ptri_terrain::Method::Lift => "lift" },
+        "insert": a.insert,
+        "circumcenters": counters.circumcenters,
+        "orient_tests": counters.orient_tests,
+        "incircle_tests": counters.incircle_tests,
+        "samples_scanned": counters.samples_scanned,
+        "flops": counters.flops,
+        "dict_ops": counters.dict_ops,
+        "key_comparisons": counters.key_comparisons,
+        "flips": counters.flips,
+        "build_ms": b.ms,
+        "versions": retained.1,
+        "retained_bytes": retained.0,
+        "record_node_bytes": record.0,
+        "record_list_bytes": record.1,
+        "bytes_per_version": if retained.1 > 0 { retained.0 as f64 / retained.1 as f64 } else { 0.0 },
+    });
+    eprintln!("{j}");
 }

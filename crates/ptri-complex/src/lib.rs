@@ -31,6 +31,6 @@ mod simplex;
 mod vertex;
 
 pub use complex::Complex;
-pub use error::ComplexError;
+pub use error::{ComplexError, OptionError};
 pub use simplex::{MAX_DIM, Simplex};
 pub use vertex::{Vertex, Vertices};

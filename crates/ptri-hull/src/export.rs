@@ -28,13 +28,13 @@ impl HullFormat {
 }
 
 impl std::str::FromStr for HullFormat {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = ptri_complex::OptionError;
+    fn from_str(s: &str) -> Result<Self, ptri_complex::OptionError> {
         HullFormat::ALL
             .iter()
             .find(|(n, _)| *n == s)
             .map(|&(_, f)| f)
-            .ok_or_else(|| format!("format '{s}': expected one of qhull-i, off, obj, ply"))
+            .ok_or_else(|| ptri_complex::OptionError::word("format", s, "one of qhull-i, off, obj, ply"))
     }
 }
 
@@ -135,6 +135,9 @@ mod tests {
         let e = write(HullFormat::Obj, &PTS[..3], &FACES).unwrap_err();
         assert_eq!(e, BadFace { face: 0, index: 3, points: 3 });
         assert_eq!(e.to_string(), "face 0 names point 3, but there are 3 points");
-        assert_eq!("stl".parse::<HullFormat>().unwrap_err(), "format 'stl': expected one of qhull-i, off, obj, ply");
+        assert_eq!(
+            "stl".parse::<HullFormat>().unwrap_err().to_string(),
+            "format 'stl': expected one of qhull-i, off, obj, ply"
+        );
     }
 }

@@ -2,6 +2,63 @@
 //! down from the boundary), a solid base (for printing) and z exaggeration.
 
 use crate::tin::Mesh;
+use ptri_complex::OptionError;
+
+/// A mesh file format. Adding one is this enum, its row in [`MeshFormat::ALL`] and its writer in
+/// [`MeshFormat::write`]: the CLI (`--out` by extension), the WASM binding and the package
+/// (`export(k, name)`) take it from here.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// Wavefront OBJ.
+    Obj,
+    /// Binary STL.
+    Stl,
+    /// ASCII PLY.
+    Ply,
+    /// glTF 2.0 binary.
+    Glb,
+}
+
+impl MeshFormat {
+    /// Every format, by name (the name is also the file extension).
+    pub const ALL: [(&'static str, MeshFormat); 4] =
+        [("obj", MeshFormat::Obj), ("stl", MeshFormat::Stl), ("ply", MeshFormat::Ply), ("glb", MeshFormat::Glb)];
+
+    /// The format of a file name, by its extension (any case).
+    ///
+    /// # Errors
+    /// An extension that is none of the formats'.
+    pub fn of_path(path: &str) -> Result<MeshFormat, OptionError> {
+        let ext = path.rsplit('.').next().map(str::to_ascii_lowercase).unwrap_or_default();
+        MeshFormat::ALL
+            .iter()
+            .find(|(n, _)| *n == ext)
+            .map(|&(_, f)| f)
+            .ok_or_else(|| OptionError::word("output file", path, "a .obj, .stl, .ply or .glb file name"))
+    }
+
+    /// The file's bytes.
+    #[must_use]
+    pub fn write(self, m: &Mesh, o: &ExportOptions) -> Vec<u8> {
+        match self {
+            MeshFormat::Obj => obj(m, o),
+            MeshFormat::Stl => stl(m, o),
+            MeshFormat::Ply => ply(m, o),
+            MeshFormat::Glb => glb(m, o),
+        }
+    }
+}
+
+impl std::str::FromStr for MeshFormat {
+    type Err = OptionError;
+    fn from_str(s: &str) -> Result<Self, OptionError> {
+        MeshFormat::ALL
+            .iter()
+            .find(|(n, _)| *n == s)
+            .map(|&(_, f)| f)
+            .ok_or_else(|| OptionError::word("format", s, "obj, stl, ply or glb"))
+    }
+}
 
 /// Output options.
 #[derive(Clone, Copy, Debug)]

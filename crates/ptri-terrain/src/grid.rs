@@ -203,6 +203,37 @@ pub enum PngEncoding {
     Terrarium,
 }
 
+impl std::str::FromStr for PngEncoding {
+    type Err = ptri_complex::OptionError;
+    fn from_str(s: &str) -> Result<Self, ptri_complex::OptionError> {
+        match s {
+            "gray" => Ok(PngEncoding::Gray),
+            "terrain-rgb" => Ok(PngEncoding::TerrainRgb),
+            "terrarium" => Ok(PngEncoding::Terrarium),
+            _ => Err(ptri_complex::OptionError::word("encoding", s, "gray, terrain-rgb or terrarium")),
+        }
+    }
+}
+
+/// Decodes a DEM file: a PNG (by its signature) in `encoding`, or else an ESRI ASCII grid. With
+/// no encoding a PNG is read as grayscale, or as Terrain-RGB when it is in colour.
+///
+/// # Errors
+/// As [`read_png`] and [`read_asc`]; [`GridError::Shape`] for bytes that are neither a PNG nor
+/// text.
+pub fn read_dem(bytes: &[u8], encoding: Option<PngEncoding>) -> Result<Grid, GridError> {
+    if bytes.starts_with(b"\x89PNG") {
+        match encoding {
+            Some(e) => read_png(bytes, e),
+            None => read_png(bytes, PngEncoding::Gray).or_else(|_| read_png(bytes, PngEncoding::TerrainRgb)),
+        }
+    } else {
+        let text = std::str::from_utf8(bytes)
+            .map_err(|_| GridError::Shape("neither a PNG nor a text (ESRI ASCII) grid".into()))?;
+        read_asc(text)
+    }
+}
+
 /// Decodes a PNG heightmap or elevation tile.
 ///
 /// # Errors

@@ -24,8 +24,9 @@ pub mod spade_baseline;
 mod tin;
 pub mod verify;
 
+pub use export::MeshFormat;
 pub use fast::{OverBudget, Terrain, TerrainBuild};
-pub use grid::{Grid, GridError, PngEncoding, read_asc, read_png};
+pub use grid::{Grid, GridError, PngEncoding, read_asc, read_dem, read_png};
 pub use tin::{Insert, Level, Limits, Mesh, Method, TinStats, TriInfo};
 
 /// The reference build: greedy insertion with every triangle change made on the paper's

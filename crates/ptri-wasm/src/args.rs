@@ -38,7 +38,7 @@ pub fn hull_input(
     history: &str,
     light: &str,
 ) -> Result<(Vec<[f64; 3]>, BuildOptions), Failure> {
-    let light: Light = light.parse().map_err(Failure::ty)?;
+    let light: Light = light.parse()?;
     let retention = retention_of(history)?;
     Ok((flat_points(xyz, "points")?, BuildOptions { seed: seed_of(seed)?, retention, light }))
 }
@@ -87,14 +87,8 @@ pub fn count(x: f64, what: &str) -> Result<usize, Failure> {
 /// # Errors
 /// A negative or non-finite max error, bad counts.
 pub fn limits_of(max_error: f64, max_points: f64, max_triangles: f64) -> Result<Limits, Failure> {
-    if !(max_error.is_finite() && max_error >= 0.0) {
-        return Err(Failure::range(format!("maxError {max_error} must be a non-negative number")));
-    }
-    Ok(Limits {
-        max_error,
-        max_points: count(max_points, "maxPoints")?,
-        max_triangles: count(max_triangles, "maxTriangles")?,
-    })
+    let (max_points, max_triangles) = (count(max_points, "maxPoints")?, count(max_triangles, "maxTriangles")?);
+    Limits::new(max_error, max_points, max_triangles).map_err(|e| Failure::range(e.named("maxError")))
 }
 
 /// A memory budget: a positive number of bytes, `Infinity` for none.
@@ -124,5 +118,5 @@ pub fn flat_points2(xy: &[f64], what: &str) -> Result<Vec<[f64; 2]>, Failure> {
 /// # Errors
 /// Anything else, as a `TypeError`.
 pub fn retention_of(history: &str) -> Result<Retention, Failure> {
-    history.parse().map_err(Failure::ty)
+    Ok(history.parse()?)
 }

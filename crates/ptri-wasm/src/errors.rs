@@ -3,6 +3,7 @@
 //! outside what is allowed (a NaN, a step out of range, a length, a seed, a budget), `Error` for
 //! the rest (a bad file's text, a bug). The JavaScript facade throws what it gets.
 
+use ptri_complex::OptionError;
 use ptri_hull::HullError;
 use wasm_bindgen::prelude::*;
 
@@ -70,6 +71,15 @@ impl From<HullError> for Failure {
             _ => Class::Range,
         };
         Failure { class, message: e.to_string() }
+    }
+}
+
+/// A word an option does not take is a `TypeError`, a value out of its range a `RangeError`; the
+/// message names the option as the core does (an argument named otherwise in JavaScript is
+/// translated where it is read, by [`OptionError::named`]).
+impl From<OptionError> for Failure {
+    fn from(e: OptionError) -> Failure {
+        Failure { class: if e.word { Class::Type } else { Class::Range }, message: e.to_string() }
     }
 }
 

@@ -513,6 +513,25 @@ impl WasmConstruction {
         out
     }
 
+    /// The parent future's id and the fork step, as `[id, step]`, or empty for a root (as the
+    /// history it finishes into will say).
+    #[wasm_bindgen(js_name = parentInfo)]
+    pub fn parent_info(&self) -> Vec<u32> {
+        self.c.as_ref().and_then(|c| c.parent().map(|(p, s)| vec![p.id(), s as u32])).unwrap_or_default()
+    }
+
+    /// What the fork changed ("root" for a first build).
+    #[wasm_bindgen(js_name = editSummary)]
+    pub fn edit_summary(&self) -> String {
+        self.c.as_ref().map_or_else(|| "root".to_string(), |c| c.edit_summary().to_string())
+    }
+
+    /// The input points of the future it builds (a fork's: its parent's, edited), xyz interleaved.
+    #[wasm_bindgen(js_name = pointCoords)]
+    pub fn point_coords(&self) -> Vec<f64> {
+        self.c.as_ref().map(|c| c.points().iter().flatten().copied().collect()).unwrap_or_default()
+    }
+
     /// The first step `takeRecords` will hand out next.
     #[wasm_bindgen(js_name = nextRecordStep)]
     pub fn next_record_step(&self) -> u32 {

@@ -49,7 +49,7 @@ pub fn points(dist: &str, n: u32, seed: f64) -> Result<Vec<f64>, Failure> {
 /// An unknown family, a bad seed.
 #[wasm_bindgen(js_name = delaunayPoints)]
 pub fn delaunay_points(family: &str, n: u32, seed: f64) -> Result<Vec<f64>, Failure> {
-    let f: ptri_hull::delaunay::Family = family.parse().map_err(Failure::ty)?;
+    let f: ptri_hull::delaunay::Family = family.parse()?;
     let seed = args::seed_of(seed)?;
     Ok(f.points(n as usize, seed).into_iter().flatten().collect())
 }
@@ -146,7 +146,7 @@ pub fn parse_points(text: &str) -> Result<Vec<f64>, Failure> {
 /// An unknown format, a length that is not a multiple of 3, a face naming a missing point.
 #[wasm_bindgen(js_name = exportHull)]
 pub fn export_hull(xyz: &[f64], faces: &[u32], format: &str) -> Result<String, Failure> {
-    let f: ptri_hull::export::HullFormat = format.parse().map_err(Failure::ty)?;
+    let f: ptri_hull::export::HullFormat = format.parse()?;
     let pts = args::flat_points(xyz, "points")?;
     if !faces.len().is_multiple_of(3) {
         return Err(Failure::range(format!("faces: length {} is not a multiple of 3", faces.len())));

@@ -1,7 +1,7 @@
 //! The terrain binding: every resolution of a greedy-insertion TIN, and DEM decoding from bytes.
 
 use crate::errors::Failure;
-use ptri_terrain::{Grid, Limits, PngEncoding, Terrain, TerrainBuild, read_asc, read_png};
+use ptri_terrain::{Grid, Limits, PngEncoding, Terrain, TerrainBuild, read_dem};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
@@ -174,16 +174,10 @@ impl WasmTerrain {
     /// # Errors
     /// An unknown format.
     pub fn export(&self, k: u32, format: &str, exaggerate: f64, skirt: bool, base: bool) -> Result<Vec<u8>, Failure> {
-        use ptri_terrain::export::{ExportOptions, glb, obj, ply, stl};
+        let format: ptri_terrain::MeshFormat = format.parse()?;
         let m = self.t.mesh(k as usize);
-        let o = ExportOptions { z_scale: exaggerate, skirt, base, ..ExportOptions::default() };
-        Ok(match format {
-            "obj" => obj(&m, &o),
-            "stl" => stl(&m, &o),
-            "ply" => ply(&m, &o),
-            "glb" => glb(&m, &o),
-            f => return Err(Failure::ty(format!("format '{f}': expected obj, stl, ply or glb"))),
-        })
+        let o = ptri_terrain::export::ExportOptions { z_scale: exaggerate, skirt, base, ..Default::default() };
+        Ok(format.write(&m, &o))
     }
 
     /// The mesh of version `k` (clamped to the last).
@@ -230,21 +224,7 @@ impl WasmGrid {
 /// A malformed or truncated file, naming what and where.
 #[wasm_bindgen(js_name = decodeDem)]
 pub fn decode_dem(bytes: &[u8], encoding: &str) -> Result<WasmGrid, Failure> {
-    let e = |x: ptri_terrain::GridError| Failure::error(x.to_string());
-    let g = if bytes.starts_with(b"\x89PNG") {
-        match encoding {
-            "gray" => read_png(bytes, PngEncoding::Gray).map_err(e)?,
-            "terrain-rgb" => read_png(bytes, PngEncoding::TerrainRgb).map_err(e)?,
-            "terrarium" => read_png(bytes, PngEncoding::Terrarium).map_err(e)?,
-            "" => {
-                read_png(bytes, PngEncoding::Gray).or_else(|_| read_png(bytes, PngEncoding::TerrainRgb)).map_err(e)?
-            }
-            o => return Err(Failure::ty(format!("encoding '{o}': expected gray, terrain-rgb or terrarium"))),
-        }
-    } else {
-        let text =
-            std::str::from_utf8(bytes).map_err(|_| Failure::error("neither a PNG nor a text (ESRI ASCII) grid"))?;
-        read_asc(text).map_err(e)?
-    };
+    let encoding: Option<PngEncoding> = if encoding.is_empty() { None } else { Some(encoding.parse()?) };
+    let g = read_dem(bytes, encoding).map_err(|x| Failure::error(x.to_string()))?;
     Ok(WasmGrid { width: g.width as u32, height: g.height as u32, cell_size: g.cell_size, heights: g.heights })
 }

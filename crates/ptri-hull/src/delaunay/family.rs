@@ -97,11 +97,11 @@ impl Family {
 }
 
 impl std::str::FromStr for Family {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = ptri_complex::OptionError;
+    fn from_str(s: &str) -> Result<Self, ptri_complex::OptionError> {
         Family::ALL
             .into_iter()
             .find(|f| f.name() == s)
-            .ok_or_else(|| format!("'{s}': expected one of uniform, gaussian, grid, degenerate"))
+            .ok_or_else(|| ptri_complex::OptionError::word("family", s, "one of uniform, gaussian, grid, degenerate"))
     }
 }

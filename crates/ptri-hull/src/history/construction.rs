@@ -250,6 +250,27 @@ impl Construction {
         out
     }
 
+    /// The input points of the future it builds (a fork's: its parent's, edited), by input
+    /// index: what [`History::points`] will be.
+    #[must_use]
+    #[allow(clippy::misnamed_getters)]
+    pub fn points(&self) -> &Arc<[Point]> {
+        &self.frame.input_points
+    }
+
+    /// What the fork changed ("root" for a first build): what [`History::edit_summary`] will be.
+    #[must_use]
+    pub fn edit_summary(&self) -> &str {
+        &self.edit_summary
+    }
+
+    /// The history it was forked from and the step, or `None` for a first build: what
+    /// [`History::parent`] will be.
+    #[must_use]
+    pub fn parent(&self) -> Option<(&History, usize)> {
+        self.parent.as_ref().map(|(h, s)| (h, *s))
+    }
+
     /// Bytes held by this construction's arenas so far (shared chunks counted in full).
     #[must_use]
     pub fn surface_bytes(&self) -> usize {

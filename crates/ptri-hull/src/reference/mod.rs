@@ -17,7 +17,7 @@ use crate::dist::SplitMix64;
 use crate::kernel::{self, orient};
 use crate::{HullError, Point};
 use ptri_complex::backend::{Backend, Trie};
-use ptri_complex::{Vertex, counters};
+use ptri_complex::{OptionError, Vertex, counters};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -42,11 +42,11 @@ pub enum Retention {
 }
 
 impl std::str::FromStr for Retention {
-    type Err = String;
+    type Err = OptionError;
     /// `full`, `none` or `every:K`, `K` a positive integer written in plain decimal (no sign, no
     /// leading zero): the one grammar the CLI, the WASM binding and the package accept.
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || format!("history '{s}': expected 'full', 'none' or 'every:K' with K a positive integer");
+    fn from_str(s: &str) -> Result<Self, OptionError> {
+        let bad = || OptionError::word("history", s, "'full', 'none' or 'every:K' with K a positive integer");
         match s {
             "full" => Ok(Retention::FULL),
             "none" => Ok(Retention::None),
@@ -69,8 +69,10 @@ impl Retention {
     ///
     /// # Errors
     /// `k` = 0.
-    pub fn every(k: usize) -> Result<Retention, String> {
-        std::num::NonZeroUsize::new(k).map(Retention::Every).ok_or_else(|| "every:0: K must be at least 1".to_string())
+    pub fn every(k: usize) -> Result<Retention, OptionError> {
+        std::num::NonZeroUsize::new(k)
+            .map(Retention::Every)
+            .ok_or_else(|| OptionError::range("every:K", k, "at least 1"))
     }
 
     pub(crate) fn keeps(self, step: usize) -> bool {
@@ -112,12 +114,12 @@ pub enum Light {
 }
 
 impl std::str::FromStr for Light {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = OptionError;
+    fn from_str(s: &str) -> Result<Self, OptionError> {
         match s {
             "random" => Ok(Light::Random),
             "furthest" => Ok(Light::Furthest),
-            _ => Err(format!("light '{s}': expected 'random' or 'furthest'")),
+            _ => Err(OptionError::word("light", s, "'random' or 'furthest'")),
         }
     }
 }

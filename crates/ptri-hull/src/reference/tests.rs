@@ -52,7 +52,8 @@ fn the_history_grammar() {
         "",
     ] {
         let e = bad.parse::<Retention>().unwrap_err();
-        assert!(e.contains(&format!("history '{bad}'")), "{bad}: {e}");
+        assert!(e.to_string().contains(&format!("history '{bad}'")), "{bad}: {e}");
+        assert!(e.word, "{bad}: a word the option does not take");
     }
     assert!(Retention::every(0).is_err());
 }

@@ -4,7 +4,7 @@
 
 use crate::grid::Grid;
 use ptri_complex::backend::{Backend, Trie};
-use ptri_complex::{Complex, Simplex, Vertex, counters};
+use ptri_complex::{Complex, OptionError, Simplex, Vertex, counters};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::sync::Arc;
@@ -51,6 +51,19 @@ pub struct Limits {
 impl Default for Limits {
     fn default() -> Self {
         Limits { max_error: 0.0, max_points: usize::MAX, max_triangles: usize::MAX }
+    }
+}
+
+impl Limits {
+    /// Limits, checked: `usize::MAX` for no limit on points or triangles.
+    ///
+    /// # Errors
+    /// A max error that is negative or not finite.
+    pub fn new(max_error: f64, max_points: usize, max_triangles: usize) -> Result<Limits, OptionError> {
+        if !(max_error.is_finite() && max_error >= 0.0) {
+            return Err(OptionError::range("max error", max_error, "a non-negative number"));
+        }
+        Ok(Limits { max_error, max_points, max_triangles })
     }
 }
 
@@ -274,12 +287,12 @@ pub enum Method {
 }
 
 impl std::str::FromStr for Method {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = OptionError;
+    fn from_str(s: &str) -> Result<Self, OptionError> {
         match s {
             "flip" => Ok(Method::Flip),
             "lift" => Ok(Method::Lift),
-            _ => Err(format!("method '{s}': expected 'flip' or 'lift'")),
+            _ => Err(OptionError::word("method", s, "'flip' or 'lift'")),
         }
     }
 }
@@ -299,12 +312,12 @@ pub enum Insert {
 }
 
 impl std::str::FromStr for Insert {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = OptionError;
+    fn from_str(s: &str) -> Result<Self, OptionError> {
         match s {
             "sample" => Ok(Insert::Sample),
             "circumcenter" => Ok(Insert::Circumcenter),
-            _ => Err(format!("insert '{s}': expected 'sample' or 'circumcenter'")),
+            _ => Err(OptionError::word("insert", s, "'sample' or 'circumcenter'")),
         }
     }
 }
