@@ -11,6 +11,7 @@ mod terrain;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use ptri_complex::backend::{BTree, Backend, Ephemeral, RbTree, Trie};
+use ptri_hull::export::HullFormat;
 use ptri_hull::{BuildOptions, Degenerate, Distribution, Hull, HullError, Point, Retention, build, reference};
 use std::io::{Read, Write};
 use std::process::ExitCode;
@@ -69,21 +70,41 @@ struct Gen {
     seed: u64,
 }
 
-#[derive(Copy, Clone, ValueEnum, PartialEq, Eq)]
+/// `--format`: a file format of the hull crate's (every one of `HullFormat::ALL`, so a new one
+/// needs nothing here), or JSON, or nothing.
+#[derive(Copy, Clone, PartialEq, Eq)]
 enum Format {
-    /// The layout of `qconvex Qt i` (counter-clockwise from outside).
-    #[value(name = "qhull-i")]
-    QhullI,
-    /// Geomview OFF of the hull's vertices and faces.
-    Off,
-    /// Wavefront OBJ of the hull's vertices and faces.
-    Obj,
-    /// ASCII PLY of the hull's vertices and faces.
-    Ply,
-    /// JSON: vertices and faces (or the lower-dimensional result).
+    File(HullFormat),
     Json,
-    /// Nothing (for timing).
     None,
+}
+
+const FORMATS: [Format; HullFormat::ALL.len() + 2] = {
+    let mut v = [Format::None; HullFormat::ALL.len() + 2];
+    let mut i = 0;
+    while i < HullFormat::ALL.len() {
+        v[i] = Format::File(HullFormat::ALL[i].1);
+        i += 1;
+    }
+    v[i] = Format::Json;
+    v
+};
+
+impl ValueEnum for Format {
+    fn value_variants<'a>() -> &'a [Self] {
+        &FORMATS
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        use clap::builder::PossibleValue;
+        Some(match self {
+            Format::File(f) => PossibleValue::new(f.name()).help(f.description()),
+            Format::Json => {
+                PossibleValue::new("json").help("JSON: vertices and faces (or the lower-dimensional result)")
+            }
+            Format::None => PossibleValue::new("none").help("Nothing (for timing)"),
+        })
+    }
 }
 
 #[derive(Args)]
@@ -101,7 +122,7 @@ struct HullArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::QhullI)]
+    #[arg(long, value_enum, default_value = "qhull-i")]
     format: Format,
     /// Print one JSON object of counters on stderr.
     #[arg(long)]
@@ -311,14 +332,7 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
         (None, None) => read_input("-")?,
     };
     let n = pts.len();
-    let file_format = match a.format {
-        Format::QhullI => Some(ptri_hull::export::HullFormat::QhullI),
-        Format::Off => Some(ptri_hull::export::HullFormat::Off),
-        Format::Obj => Some(ptri_hull::export::HullFormat::Obj),
-        Format::Ply => Some(ptri_hull::export::HullFormat::Ply),
-        Format::Json | Format::None => None,
-    };
-    let keep = file_format.map(|_| pts.clone());
+    let keep = matches!(a.format, Format::File(_)).then(|| pts.clone());
     let light: ptri_hull::Light = a.light.parse()?;
     if light != ptri_hull::Light::Random && a.backend != "lean" {
         return Err(UserError(format!(
@@ -338,9 +352,8 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
     let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
     match a.format {
         Format::None => {}
-        Format::QhullI | Format::Off | Format::Obj | Format::Ply => {
+        Format::File(f) => {
             let pts = keep.unwrap_or_default();
-            let f = file_format.unwrap_or(ptri_hull::export::HullFormat::QhullI);
             let text = ptri_hull::export::write(f, &pts, &b.faces).map_err(|e| UserError(format!("internal: {e}")))?;
             out.write_all(text.as_bytes()).map_err(w)?;
         }

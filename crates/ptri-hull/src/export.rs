@@ -22,9 +22,28 @@ pub enum HullFormat {
 }
 
 impl HullFormat {
-    /// Every format, by name.
+    /// Every format, by name. A new format is a variant, its row here, its line in
+    /// [`description`](Self::description) and its branch in [`write`]: the CLI's `--format`, the
+    /// WASM binding's `exportHull` and so the package take their formats from this list.
     pub const ALL: [(&'static str, HullFormat); 4] =
         [("qhull-i", HullFormat::QhullI), ("off", HullFormat::Off), ("obj", HullFormat::Obj), ("ply", HullFormat::Ply)];
+
+    /// The format's name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        HullFormat::ALL.iter().find(|(_, f)| *f == self).map_or("", |(n, _)| n)
+    }
+
+    /// One line saying what the format holds (the CLI's help).
+    #[must_use]
+    pub fn description(self) -> &'static str {
+        match self {
+            HullFormat::QhullI => "The layout of `qconvex Qt i` (counter-clockwise from outside)",
+            HullFormat::Off => "Geomview OFF of the hull's vertices and faces",
+            HullFormat::Obj => "Wavefront OBJ of the hull's vertices and faces",
+            HullFormat::Ply => "ASCII PLY of the hull's vertices and faces",
+        }
+    }
 }
 
 impl std::str::FromStr for HullFormat {
