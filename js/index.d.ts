@@ -307,6 +307,7 @@ export function delaunayPoints(family: 'uniform' | 'gaussian' | 'grid' | 'degene
 
 /** Points from the text of a qhull/rbox or `x y z` file (the CLI's reader), xyz interleaved. Errors name the line. */
 export function parsePoints(text: string): Float64Array;
-export const HULL_FORMATS: readonly ['qhull-i', 'off', 'obj', 'ply'];
+export type HullFormatName = 'qhull-i' | 'off' | 'obj' | 'ply' | 'stl';
+export const HULL_FORMATS: readonly HullFormatName[];
 /** A hull's faces over its points as a file (the CLI's writers). */
-export function exportHull(points: Float64Array | number[], faces: Uint32Array | number[], format: 'qhull-i' | 'off' | 'obj' | 'ply'): string;
+export function exportHull(points: Float64Array | number[], faces: Uint32Array | number[], format: HullFormatName): string;

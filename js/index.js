@@ -85,9 +85,7 @@ function checkStep(step, length, what = 'step') {
 /** `n` points of a distribution, xyz interleaved; the same bits as `ptri points`. */
 export function points(dist, n, seed = 1) {
   needInit();
-  if (!DISTRIBUTIONS.includes(dist)) {
-    throw new Error(`unknown distribution '${dist}' (expected one of ${DISTRIBUTIONS.join(', ')})`);
-  }
+  if (typeof dist !== 'string') throw new TypeError(`dist must be a string, got ${typeof dist}`);
   if (!Number.isInteger(n) || n < 0 || n > 0xffffffff) throw new RangeError(`n must be a non-negative integer, got ${n}`);
   return wasm.points(dist, n, seed);
 }
@@ -641,9 +639,7 @@ export const POINT_FAMILIES = Object.freeze(['uniform', 'gaussian', 'grid', 'deg
 /** `n` 2D points of a family, xy interleaved; the same bits as `ptri delaunay --dist F -n N`. */
 export function delaunayPoints(family, n, seed = 1) {
   needInit();
-  if (!POINT_FAMILIES.includes(family)) {
-    throw new Error(`unknown point family '${family}' (expected one of ${POINT_FAMILIES.join(', ')})`);
-  }
+  if (typeof family !== 'string') throw new TypeError(`family must be a string, got ${typeof family}`);
   if (!Number.isInteger(n) || n < 0 || n > 0xffffffff) throw new RangeError(`n must be a non-negative integer, got ${n}`);
   return wasm.delaunayPoints(family, n, seed);
 }
@@ -655,11 +651,12 @@ export function parsePoints(text) {
   return wasm.parsePoints(text);
 }
 
-export const HULL_FORMATS = Object.freeze(['qhull-i', 'off', 'obj', 'ply']);
+/** The hull file formats (`ptri_hull::export::HullFormat::ALL`; the module says which it takes). */
+export const HULL_FORMATS = Object.freeze(['qhull-i', 'off', 'obj', 'ply', 'stl']);
 
-/** A hull's faces over its points as a `qhull-i`, `off`, `obj` or `ply` file (the CLI's writers). */
+/** A hull's faces over its points as a `qhull-i`, `off`, `obj`, `ply` or `stl` file (the CLI's writers). */
 export function exportHull(pts, faces, format) {
   needInit();
-  if (!HULL_FORMATS.includes(format)) throw new TypeError(`format must be one of ${HULL_FORMATS.join(', ')}, got ${String(format)}`);
+  if (typeof format !== 'string') throw new TypeError(`format must be a string, got ${typeof format}`);
   return wasm.exportHull(floats(pts, 'points'), indexArray(faces, 'faces'), format);
 }

@@ -5,7 +5,7 @@ import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BufferGeometry } from 'three';
-import { DISTRIBUTIONS, History, PointState, buildHull, exportHull, init, parsePoints, points, startHull, wasmMemoryBytes } from '../js/index.js';
+import { DISTRIBUTIONS, HULL_FORMATS, History, PointState, buildHull, exportHull, init, parsePoints, points, startHull, wasmMemoryBytes } from '../js/index.js';
 import { applyDiff, geometryFaces, snapshotGeometry } from '../js/three.js';
 
 beforeAll(async () => {
@@ -356,10 +356,16 @@ describe('hull files: the CLI reader and writers, in the package', () => {
     expect(pts).toEqual(points('in-ball', 400, 3));
     const qi = execFileSync(cli(), ['hull', '--input', '-', '--format', 'qhull-i'], { input: text, encoding: 'utf8' });
     const faces = qi.trim().split('\n').slice(1).flatMap((l) => l.split(' ').map(Number));
-    for (const format of ['qhull-i', 'off', 'obj', 'ply'] as const) {
+    for (const format of HULL_FORMATS) {
       const native = execFileSync(cli(), ['hull', '--input', '-', '--format', format], { input: text, encoding: 'utf8' });
       expect(exportHull(pts, faces, format)).toBe(native);
     }
+  });
+
+  it("lists the hull crate's formats, as the CLI does", () => {
+    const help = execFileSync(cli(), ['hull', '--help'], { encoding: 'utf8' });
+    const values = [...help.matchAll(/^\s+- ([a-z-]+):/gm)].map((m) => m[1]).filter((v) => v !== 'json' && v !== 'none');
+    expect(values).toEqual([...HULL_FORMATS]);
   });
 
   it('names what is wrong', () => {
@@ -367,7 +373,8 @@ describe('hull files: the CLI reader and writers, in the package', () => {
     expect(() => parsePoints('2\n1\n1 2\n')).toThrow('line 1: dimension 2');
     expect(() => exportHull(new Float64Array(9), [0, 1, 5], 'obj')).toThrow('face 0 names point 5, but there are 3 points');
     expect(() => exportHull(new Float64Array(9), [0, 1], 'obj')).toThrow('multiple of 3');
-    expect(() => exportHull(new Float64Array(9), [0, 1, 2], 'stl' as 'obj')).toThrow(TypeError);
+    expect(() => exportHull(new Float64Array(9), [0, 1, 2], 'stla' as 'obj')).toThrow(TypeError);
+    expect(() => exportHull(new Float64Array(9), [0, 1, 2], 'stla' as 'obj')).toThrow("format 'stla': expected one of qhull-i, off, obj, ply, stl");
   });
 });
 

@@ -3,7 +3,7 @@
 import { Vector3 } from 'three';
 import { HullScene, type StepView } from './scene';
 import type { Reply, Request } from './protocol';
-import { exportHull, init, parsePoints, type Edit } from '../js/index.js';
+import { exportHull, init, parsePoints, type Edit, type HullFormatName } from '../js/index.js';
 
 interface Future {
   local: number;
@@ -493,7 +493,7 @@ function download(name: string, text: string): void {
   a.click();
   URL.revokeObjectURL(a.href);
 }
-const exportAs = (format: 'obj' | 'ply') => {
+const exportAs = (format: HullFormatName) => {
   if (!current) return;
   try {
     download(`hull-${current.step}.${format}`, exportHull(futures.get(current.local)!.points, scene.currentFaces(), format));
@@ -503,6 +503,7 @@ const exportAs = (format: 'obj' | 'ply') => {
 };
 $('export-obj').onclick = () => exportAs('obj');
 $('export-ply').onclick = () => exportAs('ply');
+$('export-stl').onclick = () => exportAs('stl');
 
 // --- editing pending points with the pointer ---------------------------------------------------------
 // click: mark / unmark a pending point for deletion; shift-drag: mark every pending point in a box;

@@ -19,14 +19,21 @@ pub enum HullFormat {
     Obj,
     /// ASCII PLY.
     Ply,
+    /// ASCII STL: each face with its unit normal, outward.
+    Stl,
 }
 
 impl HullFormat {
     /// Every format, by name. A new format is a variant, its row here, its line in
     /// [`description`](Self::description) and its branch in [`write`]: the CLI's `--format`, the
     /// WASM binding's `exportHull` and so the package take their formats from this list.
-    pub const ALL: [(&'static str, HullFormat); 4] =
-        [("qhull-i", HullFormat::QhullI), ("off", HullFormat::Off), ("obj", HullFormat::Obj), ("ply", HullFormat::Ply)];
+    pub const ALL: [(&'static str, HullFormat); 5] = [
+        ("qhull-i", HullFormat::QhullI),
+        ("off", HullFormat::Off),
+        ("obj", HullFormat::Obj),
+        ("ply", HullFormat::Ply),
+        ("stl", HullFormat::Stl),
+    ];
 
     /// The format's name.
     #[must_use]
@@ -42,6 +49,7 @@ impl HullFormat {
             HullFormat::Off => "Geomview OFF of the hull's vertices and faces",
             HullFormat::Obj => "Wavefront OBJ of the hull's vertices and faces",
             HullFormat::Ply => "ASCII PLY of the hull's vertices and faces",
+            HullFormat::Stl => "ASCII STL of the hull's faces, with outward unit normals",
         }
     }
 }
@@ -49,11 +57,10 @@ impl HullFormat {
 impl std::str::FromStr for HullFormat {
     type Err = ptri_complex::OptionError;
     fn from_str(s: &str) -> Result<Self, ptri_complex::OptionError> {
-        HullFormat::ALL
-            .iter()
-            .find(|(n, _)| *n == s)
-            .map(|&(_, f)| f)
-            .ok_or_else(|| ptri_complex::OptionError::word("format", s, "one of qhull-i, off, obj, ply"))
+        HullFormat::ALL.iter().find(|(n, _)| *n == s).map(|&(_, f)| f).ok_or_else(|| {
+            let names: Vec<&str> = HullFormat::ALL.iter().map(|(n, _)| *n).collect();
+            ptri_complex::OptionError::word("format", s, format!("one of {}", names.join(", ")))
+        })
     }
 }
 
@@ -92,6 +99,9 @@ pub fn write(format: HullFormat, points: &[Point], faces: &[[u32; 3]]) -> Result
         }
         return Ok(s);
     }
+    if format == HullFormat::Stl {
+        return Ok(stl(points, faces));
+    }
     let mut verts: Vec<u32> = faces.iter().flatten().copied().collect();
     verts.sort_unstable();
     verts.dedup();
@@ -127,6 +137,27 @@ pub fn write(format: HullFormat, points: &[Point], faces: &[[u32; 3]]) -> Result
     Ok(s)
 }
 
+/// ASCII STL: a facet per face, its vertices counter-clockwise from outside, with its unit normal
+/// (the zero vector for a face of no area).
+fn stl(points: &[Point], faces: &[[u32; 3]]) -> String {
+    let mut s = String::with_capacity(faces.len() * 200 + 32);
+    s.push_str("solid ptri\n");
+    for f in faces {
+        let [a, b, c] = f.map(|v| points[v as usize]);
+        let (u, w) = ([b[0] - a[0], b[1] - a[1], b[2] - a[2]], [c[0] - a[0], c[1] - a[1], c[2] - a[2]]);
+        let n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        let n = if len > 0.0 { n.map(|x| x / len) } else { [0.0; 3] };
+        let _ = writeln!(s, "facet normal {:?} {:?} {:?}\n outer loop", n[0], n[1], n[2]);
+        for p in [a, b, c] {
+            let _ = writeln!(s, "  vertex {:?} {:?} {:?}", p[0], p[1], p[2]);
+        }
+        s.push_str(" endloop\nendfacet\n");
+    }
+    s.push_str("endsolid ptri\n");
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -147,6 +178,15 @@ mod tests {
         let ply = write(HullFormat::Ply, &PTS, &FACES).unwrap();
         assert!(ply.contains("element vertex 4\n") && ply.contains("element face 4\n"), "{ply}");
         assert!(ply.ends_with("3 0 2 1\n3 0 1 3\n3 1 2 3\n3 2 0 3\n"), "{ply}");
+        let stl = write(HullFormat::Stl, &PTS, &FACES).unwrap();
+        assert_eq!(stl.matches("facet normal").count(), 4);
+        assert!(
+            stl.starts_with(
+                "solid ptri\nfacet normal 0.0 0.0 -1.0\n outer loop\n  vertex 0.0 0.0 0.0\n  vertex 0.0 1.0 0.0\n"
+            ),
+            "{stl}"
+        );
+        assert!(stl.ends_with("endfacet\nendsolid ptri\n"), "{stl}");
     }
 
     #[test]
@@ -155,8 +195,8 @@ mod tests {
         assert_eq!(e, BadFace { face: 0, index: 3, points: 3 });
         assert_eq!(e.to_string(), "face 0 names point 3, but there are 3 points");
         assert_eq!(
-            "stl".parse::<HullFormat>().unwrap_err().to_string(),
-            "format 'stl': expected one of qhull-i, off, obj, ply"
+            "stla".parse::<HullFormat>().unwrap_err().to_string(),
+            "format 'stla': expected one of qhull-i, off, obj, ply, stl"
         );
     }
 }
