@@ -224,12 +224,7 @@ pub(crate) struct Built {
 }
 
 fn degenerate_built(d: Degenerate, retained: i64) -> Built {
-    let hull_vertices = match &d {
-        Degenerate::Empty => 0,
-        Degenerate::Point(_) => 1,
-        Degenerate::Segment(_) => 2,
-        Degenerate::Polygon { vertices, .. } => vertices.len(),
-    };
+    let hull_vertices = d.vertices().len();
     Built {
         hull_vertices,
         faces: Vec::new(),
@@ -374,7 +369,7 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
             "n": n,
             "hull_vertices": b.hull_vertices,
             "faces": b.faces.len(),
-            "dimension": b.degenerate.as_ref().map_or(3, degenerate_dim),
+            "dimension": b.degenerate.as_ref().map_or(3, Degenerate::dimension),
             "backend": a.backend,
             "history": a.history,
             "versions": b.versions,
@@ -395,28 +390,10 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
     Ok(())
 }
 
-fn degenerate_dim(d: &Degenerate) -> i32 {
-    match d {
-        Degenerate::Empty => -1,
-        Degenerate::Point(_) => 0,
-        Degenerate::Segment(_) => 1,
-        Degenerate::Polygon { .. } => 2,
-    }
-}
-
 fn degenerate_json(d: &Degenerate) -> serde_json::Value {
-    match d {
-        Degenerate::Empty => {
-            serde_json::json!({ "dimension": -1, "kind": "empty", "vertices": [] })
-        }
-        Degenerate::Point(i) => {
-            serde_json::json!({ "dimension": 0, "kind": "point", "vertices": [i] })
-        }
-        Degenerate::Segment(s) => {
-            serde_json::json!({ "dimension": 1, "kind": "segment", "vertices": s })
-        }
-        Degenerate::Polygon { vertices, axes } => {
-            serde_json::json!({ "dimension": 2, "kind": "polygon", "vertices": vertices, "axes": axes })
-        }
+    let mut j = serde_json::json!({ "dimension": d.dimension(), "kind": d.kind(), "vertices": d.vertices() });
+    if let Degenerate::Polygon { axes, .. } = d {
+        j["axes"] = serde_json::json!(axes);
     }
+    j
 }

@@ -502,6 +502,36 @@ pub enum Degenerate {
     },
 }
 
+impl Degenerate {
+    /// The result's dimension: -1 empty, 0 a point, 1 a segment, 2 a polygon.
+    #[must_use]
+    pub fn dimension(&self) -> i32 {
+        match self {
+            Degenerate::Empty => -1,
+            Degenerate::Point(_) => 0,
+            Degenerate::Segment(_) => 1,
+            Degenerate::Polygon { .. } => 2,
+        }
+    }
+
+    /// Its vertices (input indices; a polygon's counter-clockwise in its projection).
+    #[must_use]
+    pub fn vertices(&self) -> &[u32] {
+        match self {
+            Degenerate::Empty => &[],
+            Degenerate::Point(i) => std::slice::from_ref(i),
+            Degenerate::Segment(s) => s,
+            Degenerate::Polygon { vertices, .. } => vertices,
+        }
+    }
+
+    /// Its kind in a word: `empty`, `point`, `segment` or `polygon`.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        ["empty", "point", "segment", "polygon"][(self.dimension() + 1) as usize]
+    }
+}
+
 fn lex_less(a: &Point, b: &Point) -> bool {
     a.partial_cmp(b) == Some(std::cmp::Ordering::Less)
 }

@@ -269,6 +269,19 @@ fn lower_dimensional_inputs_are_typed_results() {
     }
     // three points: a triangle
     assert!(matches!(d(vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]), Degenerate::Polygon { .. }));
+    // the type says its dimension, vertices and kind (the CLI and WASM only translate them)
+    let seg = Degenerate::Segment([4, 7]);
+    assert_eq!((seg.dimension(), seg.vertices(), seg.kind()), (1, &[4u32, 7][..], "segment"));
+    assert_eq!(
+        (Degenerate::Empty.dimension(), Degenerate::Empty.vertices().len(), Degenerate::Empty.kind()),
+        (-1, 0, "empty")
+    );
+    assert_eq!(
+        (Degenerate::Point(3).dimension(), Degenerate::Point(3).vertices(), Degenerate::Point(3).kind()),
+        (0, &[3u32][..], "point")
+    );
+    let poly = Degenerate::Polygon { vertices: vec![0, 2, 1], axes: [0, 1] };
+    assert_eq!((poly.dimension(), poly.vertices(), poly.kind()), (2, &[0u32, 2, 1][..], "polygon"));
 }
 
 #[test]

@@ -122,7 +122,7 @@ impl WasmHistory {
     pub fn dimension(&self) -> i32 {
         match &self.kind {
             Kind::Polytope(_) => 3,
-            Kind::Degenerate(d, _) => degenerate_dim(d),
+            Kind::Degenerate(d, _) => d.dimension(),
         }
     }
 
@@ -131,12 +131,7 @@ impl WasmHistory {
     pub fn degenerate_vertices(&self) -> Vec<u32> {
         match &self.kind {
             Kind::Polytope(_) => Vec::new(),
-            Kind::Degenerate(d, _) => match d {
-                Degenerate::Empty => Vec::new(),
-                Degenerate::Point(i) => vec![*i],
-                Degenerate::Segment(s) => s.to_vec(),
-                Degenerate::Polygon { vertices, .. } => vertices.clone(),
-            },
+            Kind::Degenerate(d, _) => d.vertices().to_vec(),
         }
     }
 
@@ -237,7 +232,7 @@ impl WasmHistory {
                         s
                     },
                     pending_face: Vec::new(),
-                    dimension: degenerate_dim(d),
+                    dimension: d.dimension(),
                 });
             }
         };
@@ -354,15 +349,6 @@ fn finish_within(mut c: Construction, before: i64, budget: Option<u64>) -> Resul
         Err(e) => return Err(err(e)),
     };
     Ok(WasmHistory { kind: Kind::Polytope(h), retained: crate::alloc::net() - before, budget_error })
-}
-
-fn degenerate_dim(d: &Degenerate) -> i32 {
-    match d {
-        Degenerate::Empty => -1,
-        Degenerate::Point(_) => 0,
-        Degenerate::Segment(_) => 1,
-        Degenerate::Polygon { .. } => 2,
-    }
 }
 
 #[wasm_bindgen]
