@@ -3,7 +3,7 @@
 
 use crate::UserError;
 use clap::{Args, ValueEnum};
-use ptri_hull::delaunay::{self, Built, Family, Point2};
+use ptri_hull::delaunay::{self, Built, Family, Point2, io::TriFormat};
 use std::io::Write;
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq)]
@@ -52,46 +52,6 @@ pub struct DelaunayArgs {
 
 /// Reads `x y` lines; a first line `2` and a count line (qhull/rbox) are allowed. Errors name the
 /// line.
-pub fn parse_points2(text: &str) -> Result<Vec<Point2>, String> {
-    let mut rows: Vec<(usize, Vec<&str>)> = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.split('#').next().unwrap_or("").split_whitespace().collect::<Vec<_>>()))
-        .filter(|(_, w)| !w.is_empty())
-        .collect();
-    let mut expect = None;
-    if rows.len() >= 2 && rows[0].1.len() == 1 && rows[1].1.len() == 1 {
-        if rows[0].1[0] != "2" {
-            return Err(format!("line {}: dimension {}, expected 2", rows[0].0, rows[0].1[0]));
-        }
-        let n: usize =
-            rows[1].1[0].parse().map_err(|_| format!("line {}: '{}' is not a count", rows[1].0, rows[1].1[0]))?;
-        expect = Some(n);
-        rows.drain(..2);
-    }
-    let mut out = Vec::with_capacity(rows.len());
-    for (line, w) in rows {
-        if w.len() != 2 {
-            return Err(format!("line {line}: {} numbers, expected 2 (x y)", w.len()));
-        }
-        let mut p = [0.0; 2];
-        for k in 0..2 {
-            let x: f64 = w[k].parse().map_err(|_| format!("line {line}: '{}' is not a number", w[k]))?;
-            if !x.is_finite() {
-                return Err(format!("line {line}: '{}' is not finite", w[k]));
-            }
-            p[k] = x;
-        }
-        out.push(p);
-    }
-    if let Some(n) = expect
-        && n != out.len()
-    {
-        return Err(format!("the header says {n} points, the file has {}", out.len()));
-    }
-    Ok(out)
-}
-
 fn read(a: &DelaunayArgs) -> Result<Vec<Point2>, UserError> {
     if let Some(d) = &a.dist {
         let f: Family = d.parse().map_err(|e: ptri_complex::OptionError| UserError(e.named("--dist")))?;
@@ -106,7 +66,23 @@ fn read(a: &DelaunayArgs) -> Result<Vec<Point2>, UserError> {
     } else {
         std::fs::read_to_string(path).map_err(|e| UserError(format!("{path}: {e}")))?
     };
-    parse_points2(&text).map_err(|e| UserError(format!("{}: {e}", if path == "-" { "<stdin>" } else { path })))
+    delaunay::io::parse_points2(&text)
+        .map_err(|e| UserError(format!("{}: {e}", if path == "-" { "<stdin>" } else { path })))
+}
+
+/// `--verify`: the version checked exactly (a past version holds the points inserted so far, the
+/// last one every point).
+fn verify(pts: &[Point2], snap: &delaunay::Snapshot2, tris: &[[u32; 3]], last: bool) -> Result<(), UserError> {
+    let check = if last {
+        delaunay::verify(pts, tris)
+    } else {
+        let verts = snap.vertices();
+        let sub: Vec<Point2> = verts.iter().map(|&v| pts[v as usize]).collect();
+        let idx = |v: u32| verts.binary_search(&v).map_or(u32::MAX, |i| i as u32);
+        let local: Vec<[u32; 3]> = tris.iter().map(|t| t.map(idx)).collect();
+        delaunay::verify(&sub, &local)
+    };
+    check.map_err(|e| UserError(format!("--verify: version {}: {e}", snap.step())))
 }
 
 pub fn run(a: &DelaunayArgs) -> Result<(), UserError> {
@@ -141,31 +117,12 @@ pub fn run(a: &DelaunayArgs) -> Result<(), UserError> {
     };
     let tris = snap.triangles();
     if a.verify {
-        let verts = snap.vertices();
-        let sub: Vec<Point2> = verts.iter().map(|&v| pts[v as usize]).collect();
-        let idx = |v: u32| verts.binary_search(&v).map_or(u32::MAX, |i| i as u32);
-        let local: Vec<[u32; 3]> = tris.iter().map(|t| t.map(idx)).collect();
-        // a past version holds the points inserted so far; the last one every point
-        let check = if a.step.is_none() { delaunay::verify(&pts, &tris) } else { delaunay::verify(&sub, &local) };
-        check.map_err(|e| UserError(format!("--verify: version {}: {e}", snap.step())))?;
+        verify(&pts, &snap, &tris, a.step.is_none())?;
     }
     match a.format {
         Format2::None => {}
-        Format2::Tri => {
-            writeln!(out, "{}", tris.len()).map_err(w)?;
-            for t in &tris {
-                writeln!(out, "{} {} {}", t[0], t[1], t[2]).map_err(w)?;
-            }
-        }
-        Format2::Off => {
-            writeln!(out, "OFF\n{} {} 0", pts.len(), tris.len()).map_err(w)?;
-            for p in &pts {
-                writeln!(out, "{:?} {:?} 0", p[0], p[1]).map_err(w)?;
-            }
-            for t in &tris {
-                writeln!(out, "3 {} {} {}", t[0], t[1], t[2]).map_err(w)?;
-            }
-        }
+        Format2::Tri => out.write_all(delaunay::io::write(TriFormat::Tri, &pts, &tris).as_bytes()).map_err(w)?,
+        Format2::Off => out.write_all(delaunay::io::write(TriFormat::Off, &pts, &tris).as_bytes()).map_err(w)?,
         Format2::Json => {
             let j = serde_json::json!({
                 "dimension": 2,

@@ -40,7 +40,7 @@ enum Cmd {
         #[command(subcommand)]
         what: BenchCmd,
     },
-    /// Reproduce the paper's Figures 4-6 as CSV and SVG, and write docs/experiments.md.
+    /// Reproduce the paper's Figures 4-9 (and footnote 6) as CSV and SVG, and write docs/experiments.md.
     Experiments(experiments::ExperimentArgs),
     /// Approximate a DEM by a Delaunay TIN (greedy insertion), every resolution a version.
     Terrain(terrain::TerrainArgs),

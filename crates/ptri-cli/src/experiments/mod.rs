@@ -1,10 +1,13 @@
-//! `ptri experiments`: the paper's Figures 4-6 as CSV and SVG, and a Markdown report.
+//! `ptri experiments`: the paper's Figures 4-9 as CSV and SVG, and a Markdown report, one named
+//! function per figure.
 //!
 //! - Figure 4: key comparisons and floating-point operations against n (OnSphere, InBall).
 //! - Figure 5: both counts for the five distributions at the largest n.
 //! - Figure 6: build time against n for ptri (persistent trie, with and without history), the
 //!   ephemeral baseline, and qconvex; and by the paper's own method, a reference build's trace of
 //!   complex operations replayed alone on each dictionary (`ptri_hull::trace`), against qconvex.
+//! - Figures 7-9 and footnote 6: terrain on the real DEMs: two 1,000-point TINs drawn, the work
+//!   against mesh size, and the circumcenter heuristic against the sample.
 
 use crate::bench::qconvex_ms;
 use crate::{UserError, build_named};

@@ -525,6 +525,7 @@ fn run(mut inner: Inner, last: u32) -> Result<Inner, HullError> {
 
 mod family;
 mod history;
+pub mod io;
 mod verify;
 pub use family::Family;
 pub use verify::verify;
