@@ -155,7 +155,6 @@ export class Snapshot {
   }
 }
 
-/** A hull's versions: time travel, futures, unions. */
 /**
  * What a hull future and its construction both know from the core: where it was forked from,
  * what the fork changed, and its input points.
@@ -176,6 +175,7 @@ class Future extends Handle {
   }
 }
 
+/** A hull's versions: time travel, futures, unions. */
 export class History extends Future {
   #length;
   constructor(inner) {
