@@ -55,6 +55,30 @@ fn min(a: f64, b: f64) -> f64 {
     if a.is_nan() { b } else { a.min(b) }
 }
 
+/// One round on backend `b`: build ms keeping no version, keeping every one, and the full
+/// history's bytes per step.
+fn time_backend(b: &str, pts: &[ptri_hull::Point], seed: u64) -> Result<(f64, f64, f64), UserError> {
+    let none = build_named(
+        b,
+        pts.to_vec(),
+        &BuildOptions { seed, retention: Retention::None, ..BuildOptions::default() },
+        false,
+    )?
+    .stats
+    .build_ms;
+    // an ephemeral map copies the whole table per kept version: O(n^2), not run
+    if b == "ephemeral" {
+        return Ok((none, f64::NAN, f64::NAN));
+    }
+    let r = build_named(
+        b,
+        pts.to_vec(),
+        &BuildOptions { seed, retention: Retention::FULL, ..BuildOptions::default() },
+        true,
+    )?;
+    Ok((none, r.stats.build_ms, r.retained_bytes as f64 / r.stats.steps.max(1) as f64))
+}
+
 pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
     let dists: Vec<Distribution> = if a.dists.is_empty() {
         Distribution::ALL.to_vec()
@@ -96,26 +120,7 @@ pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
                 far = min(far, build_named("lean", pts.clone(), &o, false)?.stats.build_ms);
             }
             for (k, b) in a.backends.iter().enumerate() {
-                let none = build_named(
-                    b,
-                    pts.clone(),
-                    &BuildOptions { seed: a.seed, retention: Retention::None, ..BuildOptions::default() },
-                    false,
-                )?
-                .stats
-                .build_ms;
-                // an ephemeral map copies the whole table per kept version: O(n^2), not run
-                let (full, bytes) = if b == "ephemeral" {
-                    (f64::NAN, f64::NAN)
-                } else {
-                    let r = build_named(
-                        b,
-                        pts.clone(),
-                        &BuildOptions { seed: a.seed, retention: Retention::FULL, ..BuildOptions::default() },
-                        true,
-                    )?;
-                    (r.stats.build_ms, r.retained_bytes as f64 / r.stats.steps.max(1) as f64)
-                };
+                let (none, full, bytes) = time_backend(b, &pts, a.seed)?;
                 best[k] = (min(best[k].0, none), min(best[k].1, full), bytes);
             }
             q = min(q, qconvex_ms(&pts).unwrap_or(f64::NAN));
