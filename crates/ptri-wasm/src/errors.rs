@@ -83,6 +83,34 @@ impl From<OptionError> for Failure {
     }
 }
 
+/// The complex's errors (a repeated vertex, an edge in use, a simplex not there) are `Error`s.
+impl From<ptri_complex::ComplexError> for Failure {
+    fn from(e: ptri_complex::ComplexError) -> Failure {
+        Failure::error(e.to_string())
+    }
+}
+
+/// A distribution name the library does not have is a `TypeError`.
+impl From<ptri_hull::dist::UnknownDistribution> for Failure {
+    fn from(e: ptri_hull::dist::UnknownDistribution) -> Failure {
+        Failure::ty(e.to_string())
+    }
+}
+
+/// A malformed point file is an `Error` naming the line.
+impl From<ptri_hull::input::InputError> for Failure {
+    fn from(e: ptri_hull::input::InputError) -> Failure {
+        Failure::error(e.to_string())
+    }
+}
+
+/// A face naming a point past the end is a `RangeError`.
+impl From<ptri_hull::export::BadFace> for Failure {
+    fn from(e: ptri_hull::export::BadFace) -> Failure {
+        Failure::range(e.to_string())
+    }
+}
+
 impl From<Failure> for JsValue {
     fn from(f: Failure) -> JsValue {
         match f.class {

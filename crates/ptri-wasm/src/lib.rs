@@ -35,7 +35,7 @@ use wasm_bindgen::prelude::*;
 /// an integer in `0..=2^53`.
 #[wasm_bindgen]
 pub fn points(dist: &str, n: u32, seed: f64) -> Result<Vec<f64>, Failure> {
-    let d: Distribution = dist.parse().map_err(|e: ptri_hull::dist::UnknownDistribution| Failure::ty(e.to_string()))?;
+    let d: Distribution = dist.parse()?;
     if !(seed.is_finite() && seed >= 0.0 && seed.fract() == 0.0 && seed <= 9_007_199_254_740_992.0) {
         return Err(Failure::range(format!("seed {seed} must be an integer from 0 to 2^53")));
     }
@@ -65,7 +65,7 @@ const OCTAHEDRON: [[u32; 3]; 8] =
     [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
 
 fn tri(t: [u32; 3]) -> Result<Simplex, Failure> {
-    Simplex::triangle(t[0].into(), t[1].into(), t[2].into()).map_err(|e| Failure::error(e.to_string()))
+    Ok(Simplex::triangle(t[0].into(), t[1].into(), t[2].into())?)
 }
 
 /// Bytes the module's allocator has handed out and not had back: what the live objects hold
@@ -92,7 +92,7 @@ pub fn octahedron_positions() -> Vec<f64> {
 pub fn octahedron_version_counts() -> Result<Vec<u32>, Failure> {
     let mut versions: Vec<Complex<u32>> = vec![Complex::empty()];
     for (i, t) in OCTAHEDRON.iter().enumerate() {
-        let next = versions[i].add(&tri(*t)?, i as u32).map_err(|e| Failure::error(e.to_string()))?;
+        let next = versions[i].add(&tri(*t)?, i as u32)?;
         versions.push(next);
     }
     Ok(versions.iter().map(|c| c.len() as u32).collect())
@@ -107,9 +107,9 @@ pub fn octahedron_version_counts() -> Result<Vec<u32>, Failure> {
 pub fn octahedron_indices() -> Result<Vec<u32>, Failure> {
     let mut c: Complex<()> = Complex::empty();
     for t in OCTAHEDRON {
-        c.add_mut(&tri(t)?, ()).map_err(|e| Failure::error(e.to_string()))?;
+        c.add_mut(&tri(t)?, ())?;
     }
-    let tris = c.simplices(2).map_err(|e| Failure::error(e.to_string()))?;
+    let tris = c.simplices(2)?;
     Ok(tris.iter().flat_map(|t| t.vertices().iter().map(|v| Vertex::id(*v))).collect())
 }
 
@@ -122,10 +122,10 @@ pub fn octahedron_indices() -> Result<Vec<u32>, Failure> {
 pub fn octahedron_add(a: u32, b: u32, c: u32) -> Result<u32, Failure> {
     let mut oct: Complex<()> = Complex::empty();
     for t in OCTAHEDRON {
-        oct.add_mut(&tri(t)?, ()).map_err(|e| Failure::error(e.to_string()))?;
+        oct.add_mut(&tri(t)?, ())?;
     }
     let t = tri([a, b, c])?;
-    let next = oct.add(&t, ()).map_err(|e| Failure::error(e.to_string()))?;
+    let next = oct.add(&t, ())?;
     Ok(next.len() as u32)
 }
 
@@ -135,7 +135,7 @@ pub fn octahedron_add(a: u32, b: u32, c: u32) -> Result<u32, Failure> {
 /// What is wrong and on which line (`line 2: 'five' is not a number`).
 #[wasm_bindgen(js_name = parsePoints)]
 pub fn parse_points(text: &str) -> Result<Vec<f64>, Failure> {
-    let pts = ptri_hull::input::parse_points(text).map_err(|e| Failure::error(e.to_string()))?;
+    let pts = ptri_hull::input::parse_points(text)?;
     Ok(pts.into_iter().flatten().collect())
 }
 
@@ -152,5 +152,5 @@ pub fn export_hull(xyz: &[f64], faces: &[u32], format: &str) -> Result<String, F
         return Err(Failure::range(format!("faces: length {} is not a multiple of 3", faces.len())));
     }
     let tris: Vec<[u32; 3]> = faces.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-    ptri_hull::export::write(f, &pts, &tris).map_err(|e| Failure::range(e.to_string()))
+    Ok(ptri_hull::export::write(f, &pts, &tris)?)
 }
