@@ -4,8 +4,8 @@
 use crate::tin::Mesh;
 use ptri_complex::OptionError;
 
-/// A mesh file format. Adding one is this enum, its row in [`MeshFormat::ALL`] and its writer in
-/// [`MeshFormat::write`]: the CLI (`--out` by extension), the WASM binding and the package
+/// A mesh file format. Adding one is a variant, its row in [`MeshFormat::ALL`] and its writer's
+/// arm in [`MeshFormat::write`]: the CLI (`--out` by extension), the WASM binding and the package
 /// (`export(k, name)`) take it from here.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum MeshFormat {
@@ -30,11 +30,10 @@ impl MeshFormat {
     /// An extension that is none of the formats'.
     pub fn of_path(path: &str) -> Result<MeshFormat, OptionError> {
         let ext = path.rsplit('.').next().map(str::to_ascii_lowercase).unwrap_or_default();
-        MeshFormat::ALL
-            .iter()
-            .find(|(n, _)| *n == ext)
-            .map(|&(_, f)| f)
-            .ok_or_else(|| OptionError::word("output file", path, "a .obj, .stl, .ply or .glb file name"))
+        MeshFormat::ALL.iter().find(|(n, _)| *n == ext).map(|&(_, f)| f).ok_or_else(|| {
+            let names: Vec<String> = MeshFormat::ALL.iter().map(|(n, _)| format!(".{n}")).collect();
+            OptionError::word("output file", path, format!("a {} file name", or_list(&names)))
+        })
     }
 
     /// The file's bytes.
@@ -52,11 +51,19 @@ impl MeshFormat {
 impl std::str::FromStr for MeshFormat {
     type Err = OptionError;
     fn from_str(s: &str) -> Result<Self, OptionError> {
-        MeshFormat::ALL
-            .iter()
-            .find(|(n, _)| *n == s)
-            .map(|&(_, f)| f)
-            .ok_or_else(|| OptionError::word("format", s, "obj, stl, ply or glb"))
+        MeshFormat::ALL.iter().find(|(n, _)| *n == s).map(|&(_, f)| f).ok_or_else(|| {
+            let names: Vec<String> = MeshFormat::ALL.iter().map(|(n, _)| (*n).to_string()).collect();
+            OptionError::word("format", s, or_list(&names))
+        })
+    }
+}
+
+/// `a, b, c or d`.
+fn or_list(names: &[String]) -> String {
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        Some((last, _)) => last.clone(),
+        None => String::new(),
     }
 }
 
