@@ -20,7 +20,6 @@ use ptri_complex::lean::{NIL, Version};
 use ptri_complex::{Simplex, Vertex};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
-use std::collections::HashMap;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
@@ -223,11 +222,7 @@ impl Snapshot {
     /// Every pending point with the face it waits on (input indices), sorted.
     #[must_use]
     pub fn pending(&self) -> Vec<(u32, [u32; 3])> {
-        let perm = &self.frame.perm;
-        let mut out: Vec<(u32, [u32; 3])> =
-            self.internal_pending().into_iter().map(|(q, f)| (perm.input(q), perm.face(f))).collect();
-        out.sort_unstable();
-        out
+        self.frame.input_pending(self.internal_pending())
     }
     /// Every pending point with its face, internal numbering, in map order.
     #[must_use]
@@ -239,31 +234,12 @@ impl Snapshot {
     /// The state of every input point, indexed by input index.
     #[must_use]
     pub fn point_states(&self) -> Vec<PointState> {
-        let perm = &self.frame.perm;
-        let internal = self.internal_states();
-        let mut out = vec![PointState::Discarded; internal.len()];
-        for (i, st) in internal.into_iter().enumerate() {
-            out[perm.input(i as u32) as usize] = match st {
-                PointState::Pending(f) => PointState::Pending(perm.face(f)),
-                s => s,
-            };
-        }
-        out
+        self.frame.input_states(self.internal_states())
     }
     /// The state of every point in the internal numbering.
     #[must_use]
     pub fn internal_states(&self) -> Vec<PointState> {
-        let mut s = vec![PointState::Discarded; self.frame.points.len()];
-        for &r in self.frame.removed.iter() {
-            s[r as usize] = PointState::Removed;
-        }
-        for v in self.surface.store.vertex_ids(&self.version) {
-            s[v as usize] = PointState::OnHull;
-        }
-        for (q, f) in self.internal_pending() {
-            s[q as usize] = PointState::Pending(f);
-        }
-        s
+        self.frame.internal_states(self.surface.store.vertex_ids(&self.version), self.internal_pending())
     }
     /// Whether this is the final hull (no pending points).
     #[must_use]
@@ -580,25 +556,7 @@ impl History {
     pub fn diff(&self, a: usize, b: usize) -> Result<Diff, HullError> {
         self.check(a)?;
         self.check(b)?;
-        let (lo, hi) = (a.min(b), a.max(b));
-        let mut count: HashMap<[u32; 3], i32> = HashMap::new();
-        for s in lo + 1..=hi {
-            let r = self.record(s)?;
-            for f in &r.removed {
-                *count.entry(canon(*f)).or_default() -= 1;
-            }
-            for f in &r.added {
-                *count.entry(canon(*f)).or_default() += 1;
-            }
-        }
-        let mut added: Vec<[u32; 3]> = count.iter().filter(|&(_, &c)| c > 0).map(|(f, _)| *f).collect();
-        let mut removed: Vec<[u32; 3]> = count.iter().filter(|&(_, &c)| c < 0).map(|(f, _)| *f).collect();
-        added.sort_unstable();
-        removed.sort_unstable();
-        if a > b {
-            std::mem::swap(&mut added, &mut removed);
-        }
-        Ok(Diff { added, removed })
+        Diff::between(a, b, |s| self.record(s))
     }
 
     /// A new future: versions `0..=step` shared with this history, then `edit` applied to the

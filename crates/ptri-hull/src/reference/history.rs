@@ -166,25 +166,7 @@ impl<B: Backend> History<B> {
     pub fn diff(&self, a: usize, b: usize) -> Result<Diff, HullError> {
         self.check(a)?;
         self.check(b)?;
-        let (lo, hi) = (a.min(b), a.max(b));
-        let mut count: HashMap<[u32; 3], i32> = HashMap::new();
-        for s in lo + 1..=hi {
-            let r = self.record(s)?;
-            for f in &r.removed {
-                *count.entry(canon(*f)).or_default() -= 1;
-            }
-            for f in &r.added {
-                *count.entry(canon(*f)).or_default() += 1;
-            }
-        }
-        let mut added: Vec<[u32; 3]> = count.iter().filter(|&(_, &c)| c > 0).map(|(f, _)| *f).collect();
-        let mut removed: Vec<[u32; 3]> = count.iter().filter(|&(_, &c)| c < 0).map(|(f, _)| *f).collect();
-        added.sort_unstable();
-        removed.sort_unstable();
-        if a > b {
-            std::mem::swap(&mut added, &mut removed);
-        }
-        Ok(Diff { added, removed })
+        Diff::between(a, b, |s| self.record(s))
     }
 
     /// A new future: versions `0..=step` shared with this history, then `edit` applied to the

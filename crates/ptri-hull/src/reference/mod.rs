@@ -280,6 +280,49 @@ pub(crate) struct Frame {
     pub(crate) scale: i32,
 }
 
+impl Frame {
+    /// Internal pending points with their faces, in input indices, sorted.
+    pub(crate) fn input_pending(&self, internal: Vec<(u32, [u32; 3])>) -> Vec<(u32, [u32; 3])> {
+        let perm = &self.perm;
+        let mut out: Vec<(u32, [u32; 3])> = internal.into_iter().map(|(q, f)| (perm.input(q), perm.face(f))).collect();
+        out.sort_unstable();
+        out
+    }
+
+    /// Every point's state in the internal numbering: removed by an edit, on the hull (`hull`),
+    /// pending on a face (`pending`), or else discarded.
+    pub(crate) fn internal_states(
+        &self,
+        hull: impl IntoIterator<Item = u32>,
+        pending: Vec<(u32, [u32; 3])>,
+    ) -> Vec<PointState> {
+        let mut s = vec![PointState::Discarded; self.points.len()];
+        for &r in self.removed.iter() {
+            s[r as usize] = PointState::Removed;
+        }
+        for v in hull {
+            s[v as usize] = PointState::OnHull;
+        }
+        for (q, f) in pending {
+            s[q as usize] = PointState::Pending(f);
+        }
+        s
+    }
+
+    /// Internal states in input indices (pending faces renumbered too).
+    pub(crate) fn input_states(&self, internal: Vec<PointState>) -> Vec<PointState> {
+        let perm = &self.perm;
+        let mut out = vec![PointState::Discarded; internal.len()];
+        for (i, st) in internal.into_iter().enumerate() {
+            out[perm.input(i as u32) as usize] = match st {
+                PointState::Pending(f) => PointState::Pending(perm.face(f)),
+                s => s,
+            };
+        }
+        out
+    }
+}
+
 struct Inner<B: Backend> {
     id: u32,
     parent: Option<(History<B>, usize)>,
@@ -449,11 +492,7 @@ impl<B: Backend> Snapshot<B> {
     /// Every pending point with the face it waits on (input indices), sorted.
     #[must_use]
     pub fn pending(&self) -> Vec<(u32, [u32; 3])> {
-        let perm = &self.frame.perm;
-        let mut out: Vec<(u32, [u32; 3])> =
-            self.internal_pending().into_iter().map(|(q, f)| (perm.input(q), perm.face(f))).collect();
-        out.sort_unstable();
-        out
+        self.frame.input_pending(self.internal_pending())
     }
     pub(crate) fn internal_pending(&self) -> Vec<(u32, [u32; 3])> {
         let mut out = Vec::new();
@@ -467,31 +506,12 @@ impl<B: Backend> Snapshot<B> {
     /// The state of every input point, indexed by input index.
     #[must_use]
     pub fn point_states(&self) -> Vec<PointState> {
-        let perm = &self.frame.perm;
-        let internal = self.internal_states();
-        let mut out = vec![PointState::Discarded; internal.len()];
-        for (i, st) in internal.into_iter().enumerate() {
-            out[perm.input(i as u32) as usize] = match st {
-                PointState::Pending(f) => PointState::Pending(perm.face(f)),
-                s => s,
-            };
-        }
-        out
+        self.frame.input_states(self.internal_states())
     }
     /// The state of every point in the internal numbering.
     #[must_use]
     pub fn internal_states(&self) -> Vec<PointState> {
-        let mut s = vec![PointState::Discarded; self.frame.points.len()];
-        for &r in self.frame.removed.iter() {
-            s[r as usize] = PointState::Removed;
-        }
-        for v in self.complex.vertices() {
-            s[v.id() as usize] = PointState::OnHull;
-        }
-        for (q, f) in self.internal_pending() {
-            s[q as usize] = PointState::Pending(f);
-        }
-        s
+        self.frame.internal_states(self.complex.vertices().into_iter().map(|v| v.id()), self.internal_pending())
     }
     /// Whether this is the final hull (no pending points).
     #[must_use]
@@ -734,6 +754,36 @@ pub struct Diff {
     pub added: Vec<[u32; 3]>,
     /// Faces in the source version and not in the target.
     pub removed: Vec<[u32; 3]>,
+}
+
+impl Diff {
+    /// The change from version `a` to version `b` (either way round), from the records of the
+    /// steps between them.
+    pub(crate) fn between(
+        a: usize,
+        b: usize,
+        record: impl Fn(usize) -> Result<StepRecord, HullError>,
+    ) -> Result<Diff, HullError> {
+        let (lo, hi) = (a.min(b), a.max(b));
+        let mut count: HashMap<[u32; 3], i32> = HashMap::new();
+        for s in lo + 1..=hi {
+            let r = record(s)?;
+            for f in &r.removed {
+                *count.entry(canon(*f)).or_default() -= 1;
+            }
+            for f in &r.added {
+                *count.entry(canon(*f)).or_default() += 1;
+            }
+        }
+        let mut added: Vec<[u32; 3]> = count.iter().filter(|&(_, &c)| c > 0).map(|(f, _)| *f).collect();
+        let mut removed: Vec<[u32; 3]> = count.iter().filter(|&(_, &c)| c < 0).map(|(f, _)| *f).collect();
+        added.sort_unstable();
+        removed.sort_unstable();
+        if a > b {
+            std::mem::swap(&mut added, &mut removed);
+        }
+        Ok(Diff { added, removed })
+    }
 }
 
 /// The rotation of a face with its smallest index first.
