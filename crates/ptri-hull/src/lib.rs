@@ -44,6 +44,6 @@ pub mod verify;
 pub use build::{Degenerate, FaceData, HullComplex, MAX_SPAN, StepRecord, WorkCounts};
 pub use dist::Distribution;
 pub use error::HullError;
-pub use history::{Construction, History, Hull, Snapshot, Started, build, start_build};
+pub use history::{Construction, Cursor, History, Hull, Patch, Snapshot, Started, StepSummary, build, start_build};
 pub use kernel::Point;
 pub use reference::{BuildOptions, Diff, Edit, HullStats, Light, PointState, Retention, StepCounters, canon};

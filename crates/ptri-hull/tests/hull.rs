@@ -212,6 +212,15 @@ fn same_as_reference<B: Backend>(pts: &[Point], seed: u64, stride: usize) {
         assert_eq!(ff.snapshot(k).unwrap().faces(), sf.snapshot(k).unwrap().faces(), "fork step {k}");
         assert_eq!(ff.snapshot(k).unwrap().pending(), sf.snapshot(k).unwrap().pending(), "fork step {k}");
     }
+    // a late fork (its faces with points found from the later steps' records, not by a scan)
+    let late = fast.len() - 3;
+    let edit = Edit { add_points: vec![[0.9, 1.1, -0.4], [-1.2, 0.3, 0.8], [0.1, -1.5, 0.2]], ..Edit::default() };
+    let (ff, sf) = (fast.fork(late, &edit).unwrap(), slow.fork(late, &edit).unwrap());
+    assert_eq!(ff.len(), sf.len());
+    for k in late..ff.len() {
+        assert_eq!(ff.snapshot(k).unwrap().faces(), sf.snapshot(k).unwrap().faces(), "late fork step {k}");
+        assert_eq!(ff.snapshot(k).unwrap().pending(), sf.snapshot(k).unwrap().pending(), "late fork step {k}");
+    }
 }
 
 #[test]

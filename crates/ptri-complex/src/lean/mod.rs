@@ -22,6 +22,8 @@
 
 use std::sync::Arc;
 
+mod diff;
+
 /// The empty slot / no value.
 pub const NIL: u32 = u32::MAX;
 

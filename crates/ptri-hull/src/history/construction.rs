@@ -6,6 +6,7 @@ use super::*;
 impl Construction {
     #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
+        lineage: Arc<Lineage>,
         parent: Option<(History, usize)>,
         edit_summary: String,
         frame: Frame,
@@ -17,8 +18,10 @@ impl Construction {
         retention: Retention,
         stats: HullStats,
         initial_discarded: u64,
+        nonempty: Option<Vec<([u32; 3], u32, u32)>>,
     ) -> Self {
         let mut c = Construction {
+            lineage,
             parent,
             edit_summary,
             frame,
@@ -45,12 +48,22 @@ impl Construction {
             done: false,
             max_bytes: None,
         };
-        let mut faces = Vec::new();
-        c.surface.store.for_each_triangle(&c.ver, &mut |f, id| faces.push((f, id)));
-        for (f, id) in faces {
-            let run = c.surface.face_run(id);
-            if run != NIL {
-                c.nonempty.insert(id, f, run);
+        // the faces that have points, in map order (the order the random choices index)
+        match nonempty {
+            Some(faces) => {
+                for (f, id, run) in faces {
+                    c.nonempty.insert(id, f, run);
+                }
+            }
+            None => {
+                let mut faces = Vec::new();
+                c.surface.store.for_each_triangle(&c.ver, &mut |f, id| faces.push((f, id)));
+                for (f, id) in faces {
+                    let run = c.surface.face_run(id);
+                    if run != NIL {
+                        c.nonempty.insert(id, f, run);
+                    }
+                }
             }
         }
         c
@@ -311,12 +324,14 @@ impl Construction {
         History {
             inner: Arc::new(Inner {
                 id: NEXT_FUTURE_ID.fetch_add(1, Ordering::Relaxed),
+                lineage: self.lineage,
                 parent: self.parent,
                 edit_summary: self.edit_summary,
                 frame: self.frame,
                 start: self.start,
                 base: self.base,
                 base_is_parents: self.base_is_parents,
+                complete: self.done,
                 base_next_face: self.base_next_face,
                 surface: Arc::new(self.surface),
                 records: self.records,

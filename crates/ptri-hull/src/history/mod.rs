@@ -12,7 +12,8 @@ use crate::engine::{self, LeanRecord, Scratch, Surface};
 use crate::kernel;
 use crate::reference::{
     BuildOptions, Clock, Diff, Edit, EditPlan, FaceIndex, Frame, HullStats, Light, NEXT_FUTURE_ID, PointState,
-    Retention, StepCounters, canon, edited_lists, internal_order, locate_in, map_record, plan_edit, scaled_input,
+    Retention, StepCounters, canon, edited_lists, internal_order, locate_all, map_record, named_points, plan_edit,
+    scaled_input,
 };
 use crate::{HullComplex, HullError, Point};
 use ptri_complex::backend::Trie;
@@ -23,7 +24,15 @@ use rayon::prelude::*;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
+mod changes;
 mod construction;
+mod cursor;
+#[cfg(test)]
+mod tests;
+
+pub use changes::StepSummary;
+pub(crate) use changes::{Changes, Lineage};
+pub use cursor::{Cursor, Patch};
 
 /// The versions a history keeps: every `every`-th step's (dense, from `first`), and the last one.
 #[derive(Default)]
@@ -69,6 +78,8 @@ impl Kept {
 
 struct Inner {
     id: u32,
+    /// Which arenas its versions live in (what [`Snapshot::changes_to`] needs).
+    lineage: Arc<Lineage>,
     parent: Option<(History, usize)>,
     edit_summary: String,
     frame: Frame,
@@ -76,6 +87,8 @@ struct Inner {
     base: Version,
     /// The fork changed no face at its start: version `start` is the parent's, shared.
     base_is_parents: bool,
+    /// Built to the end: its last version has no pending point.
+    complete: bool,
     base_next_face: u32,
     surface: Arc<Surface>,
     records: Vec<LeanRecord>,
@@ -113,6 +126,7 @@ impl Clone for History {
 #[derive(Clone)]
 pub struct Snapshot {
     surface: Arc<Surface>,
+    lineage: Arc<Lineage>,
     version: Version,
     step: usize,
     frame: Frame,
@@ -250,6 +264,45 @@ impl Snapshot {
     }
 }
 
+/// Version `step` (after `start`, not kept) replayed from the nearest kept version before it on a
+/// fork of `surface`: the fork and the version.
+fn replay(
+    surface: &Surface,
+    records: &[LeanRecord],
+    kept: &Kept,
+    start: usize,
+    base: Version,
+    frame: &Frame,
+    step: usize,
+) -> Result<(Surface, Version), HullError> {
+    let (from, mut ver) = kept.before(step).unwrap_or((start, base));
+    let mut surface = surface.fork();
+    let mut scratch = Scratch::default();
+    let mut buf = Vec::new();
+    for r in &records[from - start..step - start] {
+        let (_, id0) = surface
+            .store
+            .find_edge(&ver, r.first_face[0], r.first_face[1])
+            .ok_or_else(|| HullError::Internal(format!("face {:?} of a replayed step", r.first_face)))?;
+        buf.clear();
+        engine::step(
+            &mut surface,
+            &mut ver,
+            &frame.points,
+            &frame.center,
+            &frame.ext,
+            r.light,
+            r.first_face,
+            id0,
+            r.first_face_id,
+            &mut scratch,
+            &mut buf,
+        )?;
+    }
+    surface.freeze();
+    Ok((surface, ver))
+}
+
 /// A built hull: a 3D polytope with its history, or the lower-dimensional result.
 pub enum Hull {
     /// At least four affinely independent points: a closed triangulated surface.
@@ -317,6 +370,7 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
     let ext = kernel::extent(points.iter().chain([&center]));
     let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext, scale: k };
     let mut c = Construction::new(
+        Lineage::root(),
         None,
         String::from("root"),
         frame,
@@ -328,6 +382,7 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
         opts.retention,
         init,
         discarded,
+        None,
     );
     c.light = opts.light;
     Ok(Started::Construction(Box::new(c)))
@@ -336,6 +391,7 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
 /// A build in progress: [`advance`](Construction::advance) it some steps at a time, then
 /// [`finish`](Construction::finish) it into a [`History`].
 pub struct Construction {
+    lineage: Arc<Lineage>,
     parent: Option<(History, usize)>,
     edit_summary: String,
     frame: Frame,
@@ -494,47 +550,24 @@ impl History {
             return p.snapshot(step);
         }
         let record = if step == 0 { None } else { Some(Arc::new(self.internal_record(step)?)) };
-        let make = |surface: Arc<Surface>, version: Version| Snapshot {
+        let make = |surface: Arc<Surface>, lineage: Arc<Lineage>, version: Version| Snapshot {
             surface,
+            lineage,
             version,
             step,
             frame: inner.frame.clone(),
             record: record.clone(),
         };
         if step == inner.start {
-            return Ok(make(Arc::clone(&inner.surface), inner.base));
+            return Ok(make(Arc::clone(&inner.surface), Arc::clone(&inner.lineage), inner.base));
         }
-        let i = step - inner.start - 1;
         if let Some(v) = inner.kept.get(step) {
-            return Ok(make(Arc::clone(&inner.surface), v));
+            return Ok(make(Arc::clone(&inner.surface), Arc::clone(&inner.lineage), v));
         }
-        // replay from the nearest kept version before it, on a fork of the arenas
-        let (from, mut ver) = inner.kept.before(step).unwrap_or((inner.start, inner.base));
-        let mut surface = inner.surface.fork();
-        let mut scratch = Scratch::default();
-        let mut buf = Vec::new();
-        for r in &inner.records[from - inner.start..=i] {
-            let (_, id0) = surface
-                .store
-                .find_edge(&ver, r.first_face[0], r.first_face[1])
-                .ok_or_else(|| HullError::Internal(format!("face {:?} of a replayed step", r.first_face)))?;
-            buf.clear();
-            engine::step(
-                &mut surface,
-                &mut ver,
-                &inner.frame.points,
-                &inner.frame.center,
-                &inner.frame.ext,
-                r.light,
-                r.first_face,
-                id0,
-                r.first_face_id,
-                &mut scratch,
-                &mut buf,
-            )?;
-        }
-        surface.freeze();
-        Ok(make(Arc::new(surface), ver))
+        // replayed on a fork of the arenas: nodes of its own, so a lineage of its own
+        let (surface, ver) =
+            replay(&inner.surface, &inner.records, &inner.kept, inner.start, inner.base, &inner.frame, step)?;
+        Ok(make(Arc::new(surface), Lineage::child(&inner.lineage), ver))
     }
 
     /// The final hull.
@@ -542,6 +575,7 @@ impl History {
     pub fn last(&self) -> Snapshot {
         self.snapshot(self.len() - 1).unwrap_or_else(|_| Snapshot {
             surface: Arc::clone(&self.inner.surface),
+            lineage: Arc::clone(&self.inner.lineage),
             version: self.inner.base,
             step: self.inner.start,
             frame: self.inner.frame.clone(),
@@ -556,7 +590,11 @@ impl History {
     pub fn diff(&self, a: usize, b: usize) -> Result<Diff, HullError> {
         self.check(a)?;
         self.check(b)?;
-        Diff::between(a, b, |s| self.record(s))
+        let (sa, sb) = (self.snapshot(a)?, self.snapshot(b)?);
+        match sa.changes_to(&sb) {
+            Some(c) => Ok(c.diff(&self.inner.frame.perm)),
+            None => Diff::between(a, b, |s| self.record(s)),
+        }
     }
 
     /// A new future: versions `0..=step` shared with this history, then `edit` applied to the
@@ -575,41 +613,78 @@ impl History {
     /// # Errors
     /// As [`fork`](Self::fork).
     pub fn fork_start(&self, step: usize, edit: &Edit) -> Result<Construction, HullError> {
+        // O(k log n) for an edit of k points (plus copying the point arrays): nothing here visits
+        // every face or every point of the version
         let snap = self.snapshot(step)?;
-        let EditPlan { frame, states, drop, insert } = plan_edit(&snap.frame, snap.internal_states(), edit)?;
+        let (store, sv) = (&snap.surface.store, snap.version);
+        let (start, _) = store.first_triangle(&sv).ok_or_else(|| HullError::Internal("empty hull".into()))?;
+        let third = |v: &Version, a: u32, b: u32| store.find_edge(v, a, b).map(|(w, _)| w);
+        let every_face = |v: &Version| {
+            let mut all = Vec::with_capacity(v.triangles());
+            store.for_each_triangle(v, &mut |t, _| all.push(t));
+            all
+        };
+        // the faces of the pending points the edit names: a pending point waits on the face its
+        // ray from the center leaves through
+        let named = named_points(&snap.frame, edit, |i| store.run(&sv, i) != NIL);
+        let faces = locate_all(
+            &named,
+            &snap.frame.points,
+            &snap.frame.center,
+            start,
+            sv.triangles(),
+            |a, b| third(&sv, a, b),
+            || every_face(&sv),
+        )?;
+        let state_of = |i: u32| -> PointState {
+            if snap.frame.removed.binary_search(&i).is_ok() {
+                return PointState::Removed;
+            }
+            if store.run(&sv, i) != NIL {
+                return PointState::OnHull;
+            }
+            let Ok(j) = named.binary_search(&i) else { return PointState::Discarded };
+            let f = faces[j];
+            let holds =
+                |f: [u32; 3]| store.find_edge(&sv, f[0], f[1]).is_some_and(|(_, id)| snap.face_points(id).contains(&i));
+            if holds(f) {
+                return PointState::Pending(f);
+            }
+            // a ray through an edge or a vertex: the point may wait on another face it meets
+            let mut found = PointState::Discarded;
+            store.for_each_triangle(&sv, &mut |t, id| {
+                if snap.face_points(id).contains(&i) {
+                    found = PointState::Pending(t);
+                }
+            });
+            found
+        };
+        let EditPlan { frame, drop, insert } = plan_edit(&snap.frame, state_of, edit)?;
         let points = Arc::clone(&frame.points);
         let center = frame.center;
         let before = kernel::counts();
         let mut surface = snap.surface.fork();
-        let mut ver = snap.version;
+        let mut ver = sv;
         let mut next_face = self.next_face_after(step)?;
-        let mut tris = Vec::with_capacity(ver.triangles());
-        surface.store.for_each_triangle(&ver, &mut |t, _| tris.push(t));
-        let (changed, discarded) = edited_lists(
-            &points,
-            &states,
-            &drop,
-            &insert,
-            |f| {
-                surface
-                    .store
-                    .find_edge(&ver, f[0], f[1])
-                    .map(|(_, id)| surface.face_points(id).to_vec())
-                    .unwrap_or_default()
-            },
-            |q| locate_in(&tris, |a, b| surface.store.find_edge(&ver, a, b).map(|(w, _)| w), &points, &center, q),
-        )?;
+        let located =
+            locate_all(&insert, &points, &center, start, sv.triangles(), |a, b| third(&sv, a, b), || every_face(&sv))?;
+        let (changed, discarded) = edited_lists(&points, &drop, &insert, &located, |f| {
+            store.find_edge(&sv, f[0], f[1]).map(|(_, id)| snap.face_points(id).to_vec()).unwrap_or_default()
+        });
         let mut dict_ops = 0;
+        let mut edited = Vec::with_capacity(changed.len());
         for (f, l) in changed {
             // a face whose list changes gets a new id, so no two versions disagree on an id
             surface.set_face(next_face, &l);
             if !surface.store.update_data(&mut ver, f, next_face) {
                 return Err(HullError::Internal(format!("face {f:?} of an edit is not in the hull")));
             }
+            edited.push(f);
             next_face += 1;
             dict_ops += 4;
         }
         surface.freeze();
+        let nonempty = self.faces_with_points(step, &snap, &surface, &ver, &edited);
         let after = kernel::counts();
         let stats = HullStats {
             plane_side_tests: after.0 - before.0,
@@ -620,6 +695,7 @@ impl History {
         };
         let seed = edit.reseed.unwrap_or_else(|| self.inner.seed ^ (step as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
         let mut c = Construction::new(
+            Lineage::child(&snap.lineage),
             Some((self.clone(), step)),
             edit.summary(),
             frame,
@@ -631,6 +707,7 @@ impl History {
             self.inner.retention,
             stats,
             0,
+            nonempty,
         );
         c.light = self.inner.light;
         c.base_is_parents = ver == snap.version
@@ -638,6 +715,49 @@ impl History {
             && edit.remove_points.is_empty()
             && edit.move_points.is_empty();
         Ok(c)
+    }
+
+    /// The faces of `ver` (version `step` edited, in `surface`) that have points, in map order, as
+    /// `(face, id, run)`; `edited`: the faces the edit changed. In a complete history every face
+    /// that has points at `step` goes at a later step (its points are outside the final hull), so
+    /// the later steps' lit faces hold them all: read from the records when they are fewer than
+    /// the faces, else `None` (a scan of every face).
+    fn faces_with_points(
+        &self,
+        step: usize,
+        snap: &Snapshot,
+        surface: &Surface,
+        ver: &Version,
+        edited: &[[u32; 3]],
+    ) -> Option<Vec<([u32; 3], u32, u32)>> {
+        let later = self.len() - 1 - step;
+        if !self.inner.complete || later.saturating_mul(16) > ver.triangles() {
+            return None;
+        }
+        let mut faces: Vec<[u32; 3]> = edited.to_vec();
+        for s in step + 1..self.len() {
+            let (r, buf) = self.lean_record(s).ok()?;
+            for f in r.expand(buf).removed {
+                // a face made after `step` is not a face of `step`'s version
+                if snap.find_edge(f[0], f[1]).is_some_and(|(w, id)| w == f[2] && !snap.face_points(id).is_empty()) {
+                    faces.push(canon(f));
+                }
+            }
+        }
+        faces.sort_unstable();
+        faces.dedup();
+        let store = &surface.store;
+        // keyed by map position: (smallest vertex, place in its list)
+        let mut out = Vec::with_capacity(faces.len());
+        for f in faces {
+            let (_, id) = store.find_edge(ver, f[0], f[1])?;
+            let run = surface.face_run(id);
+            if run != NIL {
+                out.push((store.map_position(ver, f)?, (f, id, run)));
+            }
+        }
+        out.sort_unstable();
+        Some(out.into_iter().map(|(_, e)| e).collect())
     }
 
     /// Several futures of version `step` built at once on the rayon thread pool.

@@ -187,7 +187,8 @@ impl<B: Backend> History<B> {
     /// As [`fork`](Self::fork).
     pub fn fork_start(&self, step: usize, edit: &Edit) -> Result<Construction<B>, HullError> {
         let snap = self.snapshot(step)?;
-        let EditPlan { frame, states, drop, insert } = plan_edit(&snap.frame, snap.internal_states(), edit)?;
+        let states = snap.internal_states();
+        let EditPlan { frame, drop, insert } = plan_edit(&snap.frame, |i| states[i as usize], edit)?;
         let points = Arc::clone(&frame.points);
         let center = frame.center;
         let before = kernel::counts();
@@ -196,14 +197,9 @@ impl<B: Backend> History<B> {
             let mut next_face = self.next_face_after(step)?;
             let tris = triangles(&complex)?;
             let third = |a: u32, b: u32| complex.find_edge(Vertex::from_id(a), Vertex::from_id(b)).map(|(w, _)| w.id());
-            let (changed, discarded) = edited_lists(
-                &points,
-                &states,
-                &drop,
-                &insert,
-                |f| face_points(&complex, f),
-                |q| locate_in(&tris, third, &points, &center, q),
-            )?;
+            let start = *tris.first().ok_or_else(|| HullError::Internal("empty hull".into()))?;
+            let located = locate_all(&insert, &points, &center, start, tris.len(), third, || tris.clone())?;
+            let (changed, discarded) = edited_lists(&points, &drop, &insert, &located, |f| face_points(&complex, f));
             for (f, l) in changed {
                 // a face whose list changes gets a new id, so no two versions disagree on an id
                 let data = FaceData { id: next_face, points: (!l.is_empty()).then(|| Arc::from(l)) };

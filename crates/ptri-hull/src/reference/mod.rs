@@ -27,7 +27,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 mod construction;
 mod edit;
 mod history;
-pub(crate) use edit::{edited_lists, locate_in, plan_edit};
+pub(crate) use edit::{edited_lists, locate_all, named_points, plan_edit};
 
 pub(crate) use ptri_complex::clock::Clock;
 
@@ -813,12 +813,11 @@ fn triangles<B: Backend>(complex: &HullComplex<B>) -> Result<Vec<[u32; 3]>, Hull
 }
 
 /// An edit of the pending points, checked and laid out: the future's points in both numberings,
-/// the states of the old points at the fork step, the pending points to drop from their faces and
-/// the points to insert (moved and added ones), internal indices.
+/// the pending points to drop from their faces (with the face each waits on) and the points to
+/// insert (moved and added ones), internal indices.
 pub(crate) struct EditPlan {
     pub(crate) frame: Frame,
-    pub(crate) states: Vec<PointState>,
-    pub(crate) drop: Vec<u32>,
+    pub(crate) drop: Vec<(u32, [u32; 3])>,
     pub(crate) insert: Vec<u32>,
 }
 

@@ -1,0 +1,201 @@
+//! A renderer's copy of one shown version: its faces in slots (an index buffer), every point's
+//! state, moved from version to version by what changed ([`Snapshot::changes_to`]) — never by
+//! walking the steps between — so a jump across a 500K-step history costs what differs.
+
+#[allow(clippy::wildcard_imports)]
+use super::*;
+
+/// What to write to go from the version shown before to the one asked for.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Patch {
+    /// The step shown now.
+    pub step: usize,
+    /// The number of faces (the slots in use are `0..face_count`).
+    pub face_count: usize,
+    /// `faces` is the whole layout (slot `i` holds `faces[i]`) rather than the changed slots.
+    pub full: bool,
+    /// `full`: every face, by slot; else the new face of each slot in `slots`.
+    pub faces: Vec<[u32; 3]>,
+    /// The slots whose face changed (empty when `full`), ascending.
+    pub slots: Vec<u32>,
+    /// `points` is every point's state, by input index, rather than the changed ones.
+    pub points_full: bool,
+    /// `(input index, state)` of each point whose state changed (pending faces smallest index
+    /// first), or of every point.
+    pub points: Vec<(u32, PointState)>,
+    /// The input points are not those shown before (another future's): positions to load.
+    pub new_points: bool,
+}
+
+/// A shown version and its face layout. Cheap moves between versions one store can read
+/// ([`Snapshot::changes_to`]): the faces and points that changed; a move to an unrelated version
+/// lays everything out again.
+///
+/// | operation | cost |
+/// |---|---|
+/// | [`show(s)`](Cursor::show), `s` related to the shown version | O(changed faces × log n + changed points) |
+/// | [`show(s)`](Cursor::show), otherwise | O(faces + points) |
+#[derive(Default)]
+pub struct Cursor {
+    shown: Option<Snapshot>,
+    /// Slot → face (input indices) and its face id.
+    slots: Vec<([u32; 3], u32)>,
+    /// Face id → slot (`NIL`: not shown).
+    slot_of: Vec<u32>,
+}
+
+impl Cursor {
+    /// A cursor that shows nothing yet.
+    #[must_use]
+    pub fn new() -> Cursor {
+        Cursor::default()
+    }
+
+    /// The version shown.
+    #[must_use]
+    pub fn shown(&self) -> Option<&Snapshot> {
+        self.shown.as_ref()
+    }
+
+    /// Forgets the shown version (and the arenas it keeps alive).
+    pub fn reset(&mut self) {
+        for &(_, id) in &self.slots {
+            self.slot_of[id as usize] = NIL;
+        }
+        self.slots.clear();
+        self.shown = None;
+    }
+
+    /// Shows `s`: the patch from the version shown before.
+    pub fn show(&mut self, s: &Snapshot) -> Patch {
+        let new_points = self.shown.as_ref().is_none_or(|p| !Arc::ptr_eq(p.points(), s.points()));
+        let changes = self.shown.as_ref().and_then(|p| p.changes_to(s));
+        let patch = match changes {
+            Some(c) => self.apply(s, &c, new_points),
+            None => None,
+        };
+        let patch = patch.unwrap_or_else(|| self.lay_out(s));
+        self.shown = Some(s.clone());
+        Patch { new_points, ..patch }
+    }
+
+    fn set_slot(&mut self, slot: usize, face: [u32; 3], id: u32) {
+        if id as usize >= self.slot_of.len() {
+            self.slot_of.resize((id as usize + 1).max(2 * self.slot_of.len()), NIL);
+        }
+        self.slot_of[id as usize] = slot as u32;
+        if slot == self.slots.len() {
+            self.slots.push((face, id));
+        } else {
+            self.slots[slot] = (face, id);
+        }
+    }
+
+    /// Every face of `s` in slots, every point's state.
+    fn lay_out(&mut self, s: &Snapshot) -> Patch {
+        self.reset();
+        let perm = &s.frame.perm;
+        s.for_each_face(&mut |f, id| {
+            let slot = self.slots.len();
+            self.set_slot(slot, perm.face(f), id);
+        });
+        let points = s.point_states().into_iter().enumerate().map(|(i, st)| (i as u32, canon_state(st))).collect();
+        Patch {
+            step: s.step(),
+            face_count: self.slots.len(),
+            full: true,
+            faces: self.slots.iter().map(|&(f, _)| f).collect(),
+            slots: Vec::new(),
+            points_full: true,
+            points,
+            new_points: true,
+        }
+    }
+
+    /// The changes `c` from the shown version to `s` applied to the slots (`None` if the slots do
+    /// not hold what they should: then lay out anew).
+    fn apply(&mut self, s: &Snapshot, c: &Changes, new_points: bool) -> Option<Patch> {
+        let perm = &s.frame.perm;
+        let mut touched: Vec<u32> = Vec::with_capacity(c.removed.len() + c.added.len());
+        for &(_, id) in &c.removed {
+            let slot = *self.slot_of.get(id as usize)?;
+            if slot == NIL {
+                return None;
+            }
+            let (moved, moved_id) = self.slots.pop()?;
+            self.slot_of[id as usize] = NIL;
+            if (slot as usize) < self.slots.len() {
+                self.set_slot(slot as usize, moved, moved_id);
+                touched.push(slot);
+            }
+        }
+        for &(f, id) in &c.added {
+            touched.push(self.slots.len() as u32);
+            self.set_slot(self.slots.len(), perm.face(f), id);
+        }
+        let count = self.slots.len();
+        touched.retain(|&t| (t as usize) < count);
+        touched.sort_unstable();
+        touched.dedup();
+        // past half the faces, the whole layout is the smaller message
+        let full = touched.len() > count / 2;
+        let (faces, slots) = if full {
+            (self.slots.iter().map(|&(f, _)| f).collect(), Vec::new())
+        } else {
+            (touched.iter().map(|&t| self.slots[t as usize].0).collect(), touched)
+        };
+        let (points_full, points) = if new_points {
+            let all = s.point_states().into_iter().enumerate().map(|(i, st)| (i as u32, canon_state(st))).collect();
+            (true, all)
+        } else {
+            (false, changed_points(s, c))
+        };
+        Some(Patch { step: s.step(), face_count: count, full, faces, slots, points_full, points, new_points })
+    }
+}
+
+/// A pending point's face with its smallest index first (one tint per face, however stored).
+fn canon_state(s: PointState) -> PointState {
+    match s {
+        PointState::Pending(f) => PointState::Pending(canon(f)),
+        s => s,
+    }
+}
+
+/// The new states (input indices) of the points whose state differs between the shown version and
+/// `s`: the points of the faces that changed and the vertices of one version only. A point on a
+/// face both versions have waits on it in both (a face's list is written once, and a face that
+/// goes never comes back), so no other point changed.
+fn changed_points(s: &Snapshot, c: &Changes) -> Vec<(u32, PointState)> {
+    let surface = &c.through;
+    let perm = &s.frame.perm;
+    let mut out: Vec<(u32, PointState)> = Vec::new();
+    for &(f, id) in &c.added {
+        let face = canon(perm.face(f));
+        out.extend(surface.face_points(id).iter().map(|&q| (q, PointState::Pending(face))));
+    }
+    let mut others: Vec<u32> = c.removed.iter().flat_map(|&(_, id)| surface.face_points(id).iter().copied()).collect();
+    others.extend(c.vertices.iter().map(|&(v, _)| v));
+    others.sort_unstable();
+    others.dedup();
+    let mut pending: Vec<u32> = out.iter().map(|&(q, _)| q).collect();
+    pending.sort_unstable();
+    for q in others {
+        if pending.binary_search(&q).is_ok() {
+            continue;
+        }
+        let st = if surface.store.run(&s.version, q) != NIL {
+            PointState::OnHull
+        } else if s.frame.removed.binary_search(&q).is_ok() {
+            PointState::Removed
+        } else {
+            PointState::Discarded
+        };
+        out.push((q, st));
+    }
+    for e in &mut out {
+        e.0 = perm.input(e.0);
+    }
+    out.sort_unstable_by_key(|e| e.0);
+    out
+}
