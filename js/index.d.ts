@@ -97,6 +97,8 @@ export class History {
   forkStart(step: number, edit?: Edit): Construction;
   /** Steps `from..=to` as records. */
   records(from: number, to: number): Records;
+  /** What step `step` did (version 0: light null, no faces, summary null). */
+  stepInfo(step: number): StepInfo;
   /** Cumulative counters after each of this future's own steps. */
   readonly stepCounters: { planeSideTests: Float64Array; keyComparisons: Float64Array; dictOps: Float64Array };
   free(): void;
@@ -168,9 +170,74 @@ export class Construction {
   /** The input points of the future it builds (a fork's: its parent's, edited), xyz interleaved. */
   readonly points: Float64Array;
   takeRecords(): Records;
+  /** What step `step` of the build so far did (`step < length`). */
+  stepInfo(step: number): StepInfo;
   finish(): History;
   /** The history of the steps taken so far, without taking more (after a budget RangeError). */
   finishHere(): History;
+  free(): void;
+  [Symbol.dispose](): void;
+}
+
+/** What one step did, in numbers. */
+export interface StepSummary {
+  /** Lit faces (removed). */
+  readonly lit: number;
+  /** Horizon edges. */
+  readonly horizon: number;
+  /** Tent faces (added). */
+  readonly tent: number;
+  /** Points of the lit faces moved to a tent face. */
+  readonly reassigned: number;
+  /** Points of the lit faces found inside the new hull. */
+  readonly discarded: number;
+  /** Vertices inside the lit region, no longer on the hull. */
+  readonly buried: number;
+}
+
+/** What the step that made a version did. */
+export interface StepInfo {
+  /** The light source (null for version 0). */
+  readonly light: number | null;
+  /** The lit faces it removed, three indices each. */
+  readonly removed: Uint32Array;
+  /** The tent faces it added. */
+  readonly added: Uint32Array;
+  /** The horizon, two indices per edge. */
+  readonly horizon: Uint32Array;
+  readonly summary: StepSummary | null;
+}
+
+/** What to write to a viewer's buffers to show the next version (`HullView.show`). */
+export interface HullPatch {
+  readonly step: number;
+  /** Faces in use: slots `0..faceCount`. */
+  readonly faceCount: number;
+  /** `faces` is every slot's face; else the new faces of `slots`. */
+  readonly full: boolean;
+  /** Three indices per face. */
+  readonly faces: Uint32Array;
+  readonly slots: Uint32Array;
+  /** `states` and `keys` cover every point; else the points in `indices`. */
+  readonly pointsFull: boolean;
+  readonly indices: Uint32Array;
+  /** 0 pending, 1 on the hull, 2 discarded, 3 removed. */
+  readonly states: Uint8Array;
+  /** A key of the face a pending point waits on (0 when not pending). */
+  readonly keys: Uint32Array;
+  /** Another point set than the version shown before. */
+  readonly newPoints: boolean;
+}
+
+/**
+ * A viewer's copy of one shown hull version, moved from version to version by what changed
+ * (read off the persistent record: O(change × log n), never a walk over the steps between).
+ */
+export class HullView {
+  constructor();
+  show(source: History | Construction, step: number): HullPatch;
+  /** Forgets the shown version: the next `show` lays every face out. */
+  reset(): void;
   free(): void;
   [Symbol.dispose](): void;
 }

@@ -256,6 +256,12 @@ export class History extends Future {
     checkStep(step, this.#length);
     return new Construction(inner.forkStart(step, ...editArgs(edit)), step + 1);
   }
+  /** What step `step` did: see `StepInfo` (version 0: light null, no faces). */
+  stepInfo(step) {
+    const inner = live(this);
+    checkStep(step, this.#length);
+    return stepInfo(inner.stepInfo(step));
+  }
   /** Steps `from..=to` as records (see `Construction.takeRecords`). */
   records(from, to) {
     const inner = live(this);
@@ -334,6 +340,12 @@ export class Construction extends Future {
     this.#next = first + r.steps.length;
     return r;
   }
+  /** What step `step` of the build so far did (`step < length`). */
+  stepInfo(step) {
+    const inner = live(this);
+    checkStep(step, inner.length);
+    return stepInfo(inner.stepInfo(step));
+  }
   /** Runs to the end and returns the History. */
   finish() {
     return this.#end((inner) => inner.finish());
@@ -344,6 +356,65 @@ export class Construction extends Future {
     const h = new History(end(inner));
     inner.free();
     return h;
+  }
+}
+
+const SUMMARY_NAMES = ['lit', 'horizon', 'tent', 'reassigned', 'discarded', 'buried'];
+
+/** A wasm step info as { light, removed, added, horizon, summary }. */
+function stepInfo(w) {
+  const light = w.light;
+  const a = w.summary();
+  const r = Object.freeze({
+    light: light < 0 ? null : light,
+    removed: w.removed(),
+    added: w.added(),
+    horizon: w.horizon(),
+    summary: a.length ? Object.freeze(Object.fromEntries(SUMMARY_NAMES.map((k, i) => [k, a[i]]))) : null,
+  });
+  w.free();
+  return r;
+}
+
+/**
+ * A viewer's copy of one shown hull version: `show(source, step)` (a History or a Construction)
+ * returns the patch that turns the buffers of the version shown before into this one's, from what
+ * changed between the two (read off the persistent record, not by walking the steps between):
+ * `{ step, faceCount, full, faces, slots, pointsFull, indices, states, keys, newPoints }`. `full`:
+ * `faces` is every slot's face (three indices each), else the new faces of `slots`; `pointsFull`:
+ * `states` (0 pending, 1 on the hull, 2 discarded, 3 removed) and `keys` (of the face a pending
+ * point waits on) cover every point, else the points in `indices`; `newPoints`: another point set.
+ */
+export class HullView extends Handle {
+  constructor() {
+    needInit();
+    super(new wasm.WasmView(), 'this HullView has been freed');
+  }
+  show(source, step) {
+    const inner = live(this);
+    if (!(source instanceof History || source instanceof Construction)) throw new TypeError('show: source must be a History or a Construction');
+    if (!Number.isInteger(step) || step < 0) throw new TypeError(`step must be a non-negative integer, got ${step}`);
+    const length = source.length;
+    checkStep(step, length);
+    const p = source instanceof History ? inner.showHistory(live(source), step) : inner.showConstruction(live(source), step);
+    const out = Object.freeze({
+      step: p.step,
+      faceCount: p.faceCount,
+      full: p.full,
+      faces: p.faces(),
+      slots: p.slots(),
+      pointsFull: p.pointsFull,
+      indices: p.indices(),
+      states: p.states(),
+      keys: p.keys(),
+      newPoints: p.newPoints,
+    });
+    p.free();
+    return out;
+  }
+  /** Forgets the shown version: the next `show` lays every face out. */
+  reset() {
+    live(this).reset();
   }
 }
 

@@ -5,7 +5,7 @@ import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BufferGeometry } from 'three';
-import { DISTRIBUTIONS, HULL_FORMATS, History, PointState, buildHull, exportHull, init, parsePoints, points, startHull, wasmMemoryBytes } from '../js/index.js';
+import { DISTRIBUTIONS, HULL_FORMATS, History, HullView, PointState, buildHull, exportHull, init, parsePoints, points, startHull, wasmMemoryBytes } from '../js/index.js';
 import { applyDiff, geometryFaces, snapshotGeometry } from '../js/three.js';
 
 beforeAll(async () => {
@@ -402,5 +402,102 @@ describe('one check, in the core, with its JavaScript class', () => {
     expect(() => buildHull(bad)).toThrow(RangeError);
     expect(() => buildHull(bad)).toThrow('point 2 has a non-finite y coordinate');
     expect(() => points('in-ball', 10, -1)).toThrow(RangeError);
+  });
+});
+
+describe('HullView', () => {
+  // a renderer's buffers, patched; then held to the snapshot of the version shown
+  class Model {
+    faces = new Uint32Array(0);
+    count = 0;
+    states = new Uint8Array(0);
+    keys = new Uint32Array(0);
+    apply(p: ReturnType<HullView['show']>): void {
+      if (p.full) {
+        this.faces = Uint32Array.from(p.faces);
+      } else {
+        const f = new Uint32Array(3 * p.faceCount);
+        f.set(this.faces.subarray(0, Math.min(this.faces.length, f.length)));
+        p.slots.forEach((s, i) => f.set(p.faces.subarray(3 * i, 3 * i + 3), 3 * s));
+        this.faces = f;
+      }
+      this.count = p.faceCount;
+      if (p.pointsFull) {
+        this.states = Uint8Array.from(p.states);
+        this.keys = Uint32Array.from(p.keys);
+      } else {
+        p.indices.forEach((i, j) => {
+          this.states[i] = p.states[j];
+          this.keys[i] = p.keys[j];
+        });
+      }
+    }
+    check(h: History, step: number): void {
+      const s = h.snapshot(step);
+      expect(this.faces.length).toBe(3 * this.count);
+      expect(canon(this.faces)).toEqual(canon(s.indices));
+      expect(Array.from(this.states)).toEqual(Array.from(s.states));
+      // pending points tinted by their face: the same face, the same key
+      let p = 0;
+      const byFace = new Map<string, number>();
+      for (let i = 0; i < s.states.length; i++) {
+        if (s.states[i] !== PointState.PENDING) {
+          expect(this.keys[i]).toBe(0);
+          continue;
+        }
+        const face = canon(s.pendingFaces.subarray(3 * p, 3 * p + 3))[0];
+        p++;
+        expect(this.keys[i]).not.toBe(0);
+        const k = byFace.get(face);
+        if (k === undefined) byFace.set(face, this.keys[i]);
+        else expect(this.keys[i]).toBe(k);
+      }
+    }
+  }
+
+  it('patches a viewer from any version to any other, across futures and builds in progress', () => {
+    const h = buildHull(points('in-ball', 3000, 4), { seed: 3 });
+    const pending = Array.from(h.snapshot(60).states.entries())
+      .filter(([, s]) => s === PointState.PENDING)
+      .map(([i]) => i);
+    const f = h.fork(60, { addPoints: Float64Array.of(0.1, 1.6, 0, -1.4, 0.2, 0.3), removePoints: pending.slice(0, 3) });
+    const view = new HullView();
+    const m = new Model();
+    let seed = 7;
+    const rnd = (n: number) => ((seed = (seed * 1103515245 + 12345) >>> 0) % n);
+    let patches = 0;
+    let at = 0;
+    for (let i = 0; i < 120; i++) {
+      // small moves mostly, a far jump or another future now and then
+      const src = i % 10 < 7 ? h : f;
+      const step = i % 5 === 0 ? rnd(src.length) : Math.min(src.length - 1, Math.max(0, at + rnd(7) - 2));
+      at = step;
+      const p = view.show(src, step);
+      expect(p.step).toBe(step);
+      if (!p.full) patches++;
+      m.apply(p);
+      m.check(src, step);
+    }
+    expect(patches).toBeGreaterThan(20);
+    // a build in progress, shown as it goes, then its finished history
+    const c = startHull(points('on-sphere', 2000, 9), { seed: 1 });
+    while (!c.done) {
+      c.advance(150);
+      m.apply(view.show(c, c.length - 1));
+    }
+    const done = c.finish();
+    const p = view.show(done, done.length - 1);
+    expect(p.newPoints).toBe(false);
+    m.apply(p);
+    m.check(done, done.length - 1);
+    // what a step did, for a caption
+    const info = done.stepInfo(10);
+    expect(info.light).toBe(done.snapshot(10).step.light);
+    expect(info.summary!.tent).toBe(info.added.length / 3);
+    expect(info.summary!.lit).toBe(info.removed.length / 3);
+    expect(done.stepInfo(0).summary).toBeNull();
+    expect(() => view.show(done, done.length)).toThrow(RangeError);
+    view.free();
+    for (const x of [h, f, done]) x.free();
   });
 });

@@ -23,6 +23,7 @@ function instances(): Record<string, object> {
     TerrainBuild: ptri.startTerrain(heights, 8, 8),
     DelaunaySnapshot: d.snapshot(5),
     DelaunayHistory: d,
+    HullView: new ptri.HullView(),
   };
 }
 

@@ -296,7 +296,7 @@ impl WasmHistory {
         Ok(out)
     }
 
-    fn polytope(&self) -> Result<&History, Failure> {
+    pub(crate) fn polytope(&self) -> Result<&History, Failure> {
         match &self.kind {
             Kind::Polytope(h) => Ok(h),
             Kind::Degenerate(..) => Err(err(HullError::NotPolytope)),
@@ -438,6 +438,17 @@ pub fn start_hull(
         }
         Started::Degenerate(d) => WasmConstruction { c: None, degenerate: Some((d, n)), before, sent: 0 },
     })
+}
+
+impl WasmConstruction {
+    /// The construction, unless it was finished (or its input is lower-dimensional).
+    pub(crate) fn construction(&self) -> Result<&Construction, Failure> {
+        match &self.c {
+            Some(c) => Ok(c),
+            None if self.degenerate.is_some() => Err(err(HullError::NotPolytope)),
+            None => Err(Failure::error("this construction has already been finished")),
+        }
+    }
 }
 
 #[wasm_bindgen]

@@ -3,8 +3,8 @@
 //! JavaScript bindings of ptri. This crate only binds: every algorithm lives in the core crates.
 //! Errors cross the boundary as JavaScript `Error`s with the core's message; no panic does.
 //!
-//! For now it exposes a small persistent-complex demo that proves the pipeline end to end
-//! (Rust → wasm32 → wasm-bindgen → Node and the browser); the hull API follows.
+//! The hull (histories, constructions, snapshots, and views patched from version to version),
+//! the terrain, the Delaunay triangulation, and a small persistent-complex demo.
 
 #![deny(unsafe_code)]
 
@@ -14,7 +14,9 @@ mod delaunay;
 pub mod errors;
 mod hull;
 mod terrain;
+mod view;
 pub use terrain::{WasmGrid, WasmMesh, WasmTerrain, WasmTerrainBuild, build_terrain, decode_dem, start_terrain};
+pub use view::{WasmPatch, WasmStepInfo, WasmView};
 
 #[cfg(target_arch = "wasm32")]
 #[global_allocator]
