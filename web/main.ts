@@ -1,9 +1,12 @@
-// The hull explorer: build in a worker, watch and scrub the steps already made, fork futures at any
-// step, switch between them. State that fits goes in the URL, so a link reproduces the view.
+// The hull explorer: build in a worker and watch it, jump to any step at once, see each step in
+// two halves (its lit faces, then its tent), fork futures anywhere, compare two side by side.
+// The worker holds every history; the page asks for one version per view at a time and applies
+// the patch from the version it shows. What fits goes in the URL, so a link rebuilds the view.
 import { Vector3 } from 'three';
-import { HullScene, type StepView } from './scene';
-import type { Reply, Request } from './protocol';
-import { exportHull, init, parsePoints, type Edit, type HullFormatName } from '../js/index.js';
+import { HullScene } from './scene';
+import type { Edit, HullFormatName } from '../js/index.js';
+import type { Patch, Phase, Reply, Request, StepView } from './protocol';
+import { $, download, drawChart, fromBase64, say, toBase64, writeParams } from './ui';
 
 interface Future {
   local: number;
@@ -11,15 +14,19 @@ interface Future {
   parent: number | null;
   forkStep: number;
   summary: string;
-  points: Float64Array;
-  base: Uint32Array;
-  steps: StepView[]; // step forkStep + 1 + i
+  positions: Float32Array;
+  /** A first build's input (for a link that carries a small file). */
+  input: Float64Array | null;
+  length: number;
   done: boolean;
   pending: number;
   total: number;
-  counters: { tests: Float64Array; keys: Float64Array } | null;
-  stats: Record<string, number> | null;
   faces: number | null;
+  memoryBytes: number;
+  buildMs: number;
+  warning?: string;
+  tests: Float64Array | null;
+  dict: Float64Array | null;
   /** How it was forked, for the URL (null for the root or an edit too large to share). */
   spec: ForkSpec | null;
 }
@@ -36,250 +43,376 @@ interface ForkSpec {
   mv?: [number, number, number, number][];
 }
 
-interface View {
-  scene: HullScene;
-  at: { local: number; step: number } | null;
+interface Wish {
+  local: number;
+  step: number;
+  phase: Phase;
 }
 
-const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
+interface ViewState {
+  scene: HullScene;
+  label: HTMLElement;
+  shown: Wish | null;
+  wanted: Wish | null;
+  inFlight: boolean;
+  seq: number;
+  /** The shown version's point states (0 pending, 1 on the hull, 2 inside, 3 removed). */
+  states: Uint8Array;
+  info: StepView | null;
+  pending: number;
+}
+
 const canvas = $<HTMLCanvasElement>('view');
 const errorBox = $('error');
 const timeline = $<HTMLInputElement>('timeline');
 const futuresList = $('futures');
-const scene = new HullScene(canvas);
-// what the view draws, for the browser tests (development server only)
-if (import.meta.env.DEV) {
-  (window as unknown as { ptriView: object }).ptriView = { faces: () => Array.from(scene.currentFaces()), drawn: () => scene.drawnIndexCount() };
-}
-const primary: View = { scene, at: null };
-let secondary: View | null = null;
+const hint = $('hint');
+const worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' });
+const futures = new Map<number, Future>();
+const newView = (scene: HullScene, label: HTMLElement): ViewState => ({
+  scene,
+  label,
+  shown: null,
+  wanted: null,
+  inFlight: false,
+  seq: 0,
+  states: new Uint8Array(0),
+  info: null,
+  pending: 0,
+});
+const views: (ViewState | null)[] = [newView(new HullScene(canvas), $('label0')), null];
+const main = views[0]!;
+/** What the main view is asked to show (the controls follow it at once; the view when it arrives). */
+let cur: Wish | null = null;
+/** The future on the right of the split view. */
+let splitLocal: number | null = null;
+/** Follow the build: show its newest step as it comes (until the user moves). */
+let follow = false;
+/** Where to land when the root build is done: 'last', an early step in two halves, or a link's step. */
+let landing: { kind: 'last' } | { kind: 'early' } | { kind: 'step'; step: number; phase: Phase } = { kind: 'last' };
+let playing = false;
+let lastHalf = 0;
+let specQueue: ForkSpec[] = [];
+let nextSpec: ForkSpec | null = null;
+/** The input of the shown root: a distribution, or a file (its name). */
+let source: { file: string | null } = { file: null };
+let forkClick: { at: number; local: number | null } | null = null;
 // edits of the pending points at the shown step, applied by "Fork here"
 const marked = new Set<number>();
 const moved = new Map<number, Vector3>();
-let shownStates: { local: number; step: number; states: Uint8Array } | null = null;
-let specQueue: ForkSpec[] = [];
-const specOf = new Map<number, ForkSpec>(); // by request order: next started fork gets it
-let nextSpec: ForkSpec | null = null;
-const worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' });
-const futures = new Map<number, Future>();
-let current: { local: number; step: number } | null = null;
-let playing = false;
-let statesWanted: { local: number; step: number } | null = null;
-let statesInFlight = false;
-let pendingJump: number | null = null;
+/** Click-to-drawn times (ms) of far jumps and forks, for the probes. */
+const timings = { jumps: [] as number[], forks: [] as number[] };
+let jumpAt: { wish: Wish; t: number } | null = null;
+
+// what the view draws, for the browser tests and the probes
+(window as unknown as { ptriView: object }).ptriView = {
+  faces: () => Array.from(main.scene.currentFaces()),
+  drawn: () => main.scene.drawnIndexCount(),
+  colours: (v = 0) => Array.from(views[v]?.scene.pointColours() ?? []),
+  states: (v = 0) => Array.from(views[v]?.states ?? []),
+  shown: (v = 0) => views[v]?.shown ?? null,
+  timings,
+};
+(window as unknown as { ptriScene: HullScene }).ptriScene = main.scene;
 
 function send(r: Request, transfer: Transferable[] = []): void {
   worker.postMessage(r, transfer);
 }
 
-function showError(m: string): void {
-  errorBox.textContent = m;
+const showError = (m: string) => say(errorBox, m);
+const same = (a: Wish | null, b: Wish | null) => !!a && !!b && a.local === b.local && a.step === b.step && a.phase === b.phase;
+const lengthOf = (f: Future) => f.length;
+
+// --- versions ---------------------------------------------------------------------------------------
+
+/** Asks view `v` for a version; only the newest wish waits while one is out. */
+function want(v: number, w: Wish): void {
+  const vs = views[v];
+  if (!vs) return;
+  vs.wanted = w;
+  pump(v);
 }
 
-// --- versions -------------------------------------------------------------------------------------
-
-function lengthOf(f: Future): number {
-  return f.forkStep + f.steps.length + 1;
+function pump(v: number): void {
+  const vs = views[v];
+  if (!vs || vs.inFlight || !vs.wanted || same(vs.wanted, vs.shown)) return;
+  vs.inFlight = true;
+  vs.seq++;
+  send({ type: 'show', view: v, local: vs.wanted.local, step: vs.wanted.step, phase: vs.wanted.phase, seq: vs.seq });
 }
 
-function record(f: Future, k: number): StepView {
-  if (k > f.forkStep || f.parent === null) return f.steps[k - f.forkStep - 1];
-  return record(futures.get(f.parent)!, k);
-}
-
-function chain(f: Future): Future[] {
-  const out = [f];
-  while (out[out.length - 1].parent !== null) out.push(futures.get(out[out.length - 1].parent!)!);
-  return out;
-}
-
-/** The last step whose version two futures share. */
-function shared(a: Future, b: Future): number {
-  if (a === b) return Infinity;
-  const ca = chain(a);
-  const cb = chain(b);
-  const lca = ca.find((x) => cb.includes(x))!;
-  const side = (c: Future[]) => {
-    const i = c.indexOf(lca);
-    return i === 0 ? Infinity : c[i - 1].forkStep;
-  };
-  return Math.min(side(ca), side(cb));
-}
-
-/** Moves a view to version `step` of future `local` by diffs from what it shows. */
-function move(view: View, local: number, step: number): number {
-  const f = futures.get(local)!;
-  step = Math.max(0, Math.min(step, lengthOf(f) - 1));
-  const was = view.at && futures.get(view.at.local);
-  if (!view.at || !was || was.points !== f.points) {
-    // another point set: new buffers, from the first version
-    const root = chain(f)[chain(f).length - 1];
-    view.scene.reset(f.points, root.base);
-    view.at = { local: root.local, step: 0 };
+/** Moves the main view (and the split view, to the same step) to version `step` of `local`. */
+function go(local: number, step: number, phase: Phase = 'tent', opts: { user?: boolean } = {}): void {
+  const f = futures.get(local);
+  if (!f) return;
+  if (opts.user) {
+    follow = false;
+    hint.hidden = true;
   }
-  const from = futures.get(view.at.local)!;
-  const m = Math.min(view.at.step, step, shared(from, f));
-  for (let k = view.at.step; k > m; k--) view.scene.apply(record(from, k), -1);
-  for (let k = m + 1; k <= step; k++) view.scene.apply(record(f, k), 1);
-  view.at = { local, step };
-  view.scene.highlight(step > 0 ? record(f, step) : null);
-  return step;
-}
-
-/** Moves the main view (and the split view, to the same step) and updates the panels. */
-function goto(local: number, step: number): void {
-  const f = futures.get(local)!;
-  const changed = !current || current.local !== local || current.step !== step;
-  step = move(primary, local, step);
-  current = { local, step };
-  if (changed && (marked.size || moved.size)) clearEdits();
-  if (secondary?.at) move(secondary, secondary.at.local, step);
+  step = Math.max(0, Math.min(step, lengthOf(f) - 1));
+  if (step === 0) phase = 'tent';
+  const moving = !cur || cur.local !== local || cur.step !== step;
+  if (moving && (marked.size || moved.size)) clearEdits();
+  const far = cur && cur.local === local && Math.abs(cur.step - step) > 1000;
+  cur = { local, step, phase };
+  if (far) jumpAt = { wish: cur, t: performance.now() };
+  want(0, cur);
+  if (views[1] && splitLocal !== null) {
+    const g = futures.get(splitLocal) ?? f;
+    want(1, { local: g.local, step: Math.min(step, g.length - 1), phase });
+  }
   timeline.max = String(lengthOf(f) - 1);
   timeline.value = String(step);
   $('step').textContent = String(step);
   $('last-step').textContent = String(lengthOf(f) - 1);
-  $('face-count').textContent = String(scene.faces);
-  $('vertex-count').textContent = String(scene.faces / 2 + 2);
-  $('light').textContent = step > 0 ? `point ${record(f, step).light}` : '–';
-  const c = f.counters;
-  const own = step - f.forkStep - 1;
-  $('tests').textContent = c && own >= 0 && own < c.tests.length ? String(c.tests[own]) : '–';
-  $('keys').textContent = c && own >= 0 && own < c.keys.length ? String(c.keys[own]) : '–';
   ($('fork') as HTMLButtonElement).disabled = !f.done;
   renderFutures();
-  drawChart();
-  requestStates();
-  writeUrl();
-  $('split-label').textContent = secondary?.at ? `right: #${futures.get(secondary.at.local)!.id ?? '…'} at step ${secondary.at.step}` : '';
+  writeUrlSoon();
 }
 
-function clearEdits(): void {
-  marked.clear();
-  moved.clear();
-  scene.showEdits([], moved);
-  $('edits').textContent = 'none';
-}
-
-function showEdits(): void {
-  scene.showEdits([...marked], moved);
-  $('edits').textContent = marked.size || moved.size ? `${marked.size} to delete, ${moved.size} moved` : 'none';
-}
-
-function requestStates(): void {
-  if (!current) return;
-  const f = futures.get(current.local)!;
-  if (!f.done) return;
-  statesWanted = { ...current };
-  if (!statesInFlight) {
-    statesInFlight = true;
-    send({ type: 'states', local: statesWanted.local, step: statesWanted.step });
-    statesWanted = null;
+function onShown(m: Extract<Reply, { type: 'shown' }>): void {
+  const vs = views[m.view];
+  if (!vs) return;
+  vs.inFlight = false;
+  const f = futures.get(m.local);
+  if (f) {
+    applyPatch(vs, f, m.patch);
+    vs.info = m.info;
+    vs.pending = m.pending;
+    vs.shown = { local: m.local, step: m.step, phase: m.phase };
+    vs.scene.setStep(m.info, m.phase);
+    if (m.view === 0) {
+      document.body.dataset.shown = `${m.local}:${m.step}:${m.phase}`;
+      if (jumpAt && same(jumpAt.wish, vs.shown)) {
+        timings.jumps.push(performance.now() - jumpAt.t);
+        jumpAt = null;
+      }
+      if (forkClick && forkClick.local === m.local && m.step > f.forkStep) {
+        timings.forks.push(performance.now() - forkClick.at);
+        forkClick = null;
+      }
+      if (landing.kind === 'early' && f.done && m.info && m.step <= 40) {
+        vs.scene.lookAtPoint(m.info.light);
+        landing = { kind: 'last' };
+      }
+      updatePanels();
+    }
+    label(m.view);
   }
+  pump(m.view);
 }
 
-// --- worker replies -------------------------------------------------------------------------------
+function applyPatch(vs: ViewState, f: Future, p: Patch): void {
+  if (p.newPoints) vs.scene.setPoints(f.positions);
+  vs.scene.applyPatch(p);
+  if (p.pointsFull) vs.states = p.states;
+  else for (let j = 0; j < p.indices.length; j++) vs.states[p.indices[j]] = p.states[j];
+}
+
+function label(v: number): void {
+  const vs = views[v];
+  if (!vs?.shown) return;
+  const f = futures.get(vs.shown.local);
+  if (!f) return;
+  const name = f.parent === null ? 'root' : `fork @${f.forkStep}`;
+  const half = vs.shown.step === 0 ? '' : vs.shown.phase === 'lit' ? ', before (lit)' : ', after (tent)';
+  vs.label.textContent = `${v === 0 ? 'main' : 'right'}: #${f.id ?? '…'} ${name} · step ${vs.shown.step}${half}`;
+}
+
+/** The chain's counters at `step`: this future's own, or an ancestor's for a shared step. */
+function counterAt(f: Future, step: number, which: 'tests' | 'dict'): number | null {
+  if (step <= f.forkStep && f.parent !== null) {
+    const p = futures.get(f.parent);
+    return p ? counterAt(p, step, which) : null;
+  }
+  const a = f[which];
+  const i = step - f.forkStep - 1;
+  return a && i >= 0 && i < a.length ? a[i] : step === 0 ? 0 : null;
+}
+
+const fmtInt = (x: number) => x.toLocaleString('en-US');
+
+function updatePanels(): void {
+  const s = main.shown;
+  if (!s) return;
+  const f = futures.get(s.local);
+  if (!f) return;
+  const faces = main.scene.faces;
+  $('face-count').textContent = String(faces);
+  $('vertex-count').textContent = String(faces / 2 + 2);
+  $('pending').textContent = fmtInt(main.pending);
+  $('light').textContent = main.info ? `point ${main.info.light}` : '–';
+  const t = counterAt(f, s.step, 'tests');
+  const d = counterAt(f, s.step, 'dict');
+  $('tests').textContent = t === null ? '–' : fmtInt(t);
+  $('dict').textContent = d === null ? '–' : fmtInt(d);
+  $('build-info').textContent = f.done
+    ? `#${f.id}: ${fmtInt(f.length)} versions, ${(f.memoryBytes / 2 ** 20).toFixed(1)} MiB, built in ${(f.buildMs / 1000).toFixed(2)} s`
+    : `building… ${fmtInt(f.total - f.pending)} of ${fmtInt(f.total)} points considered`;
+  $('caption').textContent = caption(s, main.info);
+  drawCounters();
+}
+
+function caption(s: Wish, info: StepView | null): string {
+  if (s.step === 0 || !info) {
+    return 'Version 0: the first tetrahedron. Every other point waits on the face its ray from the centre passes through. → shows step 1, in two halves.';
+  }
+  const m = info.summary;
+  const moving = m.reassigned + m.discarded + 1;
+  if (s.phase === 'lit') {
+    return `Step ${s.step}, before: the light source, point ${info.light} (yellow), sees ${m.lit} face${m.lit === 1 ? '' : 's'} (red), rimmed by a horizon of ${m.horizon} edges (cyan). ${moving} point${moving === 1 ? ' waits' : 's wait'} on the lit faces, the light source among them.`;
+  }
+  const buried = m.buried ? `, ${m.buried} vertex${m.buried === 1 ? '' : 'es'} buried` : '';
+  return `Step ${s.step}, after: the ${m.lit} lit face${m.lit === 1 ? ' is' : 's are'} replaced by a tent of ${m.tent} faces (green) from the horizon to point ${info.light}. ${m.reassigned} point${m.reassigned === 1 ? '' : 's'} moved onto the tent, ${m.discarded} found inside${buried}.`;
+}
+
+function drawCounters(): void {
+  const c = $<HTMLCanvasElement>('chart');
+  const f = main.shown ? futures.get(main.shown.local) : undefined;
+  const xs = (a: Float64Array) => {
+    const out = new Float64Array(a.length);
+    for (let i = 0; i < a.length; i++) out[i] = f!.forkStep + 1 + i;
+    return out;
+  };
+  const series = f?.tests && f.dict ? [
+    { values: f.tests, xs: xs(f.tests), colour: '#ff9f43', label: 'plane-side tests' },
+    { values: f.dict, xs: xs(f.dict), colour: '#54a0ff', label: 'dictionary operations' },
+  ] : [];
+  drawChart(c, series, { xLabel: 'step', yLabel: 'so far', marker: main.shown?.step });
+}
+
+// --- worker replies -----------------------------------------------------------------------------------
 
 worker.onmessage = (ev: MessageEvent<Reply>) => {
   const m = ev.data;
   switch (m.type) {
+    case 'ready':
+      $('wasm-status').textContent = 'ready';
+      document.body.dataset.wasm = 'ready';
+      break;
     case 'started': {
+      if (m.parent === null) {
+        futures.clear();
+        clearEdits();
+        forkClick = null;
+        showError('');
+      }
       const f: Future = {
         local: m.local,
         id: null,
         parent: m.parent,
         forkStep: m.forkStep,
         summary: m.summary,
-        points: m.points,
-        base: m.base,
-        steps: [],
+        positions: m.positions,
+        input: m.input,
+        length: m.forkStep + 1,
         done: false,
         pending: 0,
-        total: m.points.length / 3,
-        counters: null,
-        stats: null,
+        total: m.positions.length / 3,
         faces: null,
+        memoryBytes: 0,
+        buildMs: 0,
+        tests: null,
+        dict: null,
         spec: m.parent === null ? null : nextSpec,
       };
       nextSpec = null;
       futures.set(m.local, f);
-      if (m.parent === null) {
-        current = null;
-        goto(m.local, 0);
-      } else {
-        goto(m.local, m.forkStep);
-      }
+      if (forkClick && forkClick.local === null && m.parent !== null) forkClick.local = m.local;
+      $<HTMLProgressElement>('progress').hidden = false;
+      if (m.parent === null) follow = true;
+      go(m.local, m.forkStep);
       break;
     }
-    case 'steps': {
-      const f = futures.get(m.local)!;
-      f.steps.push(...m.steps);
+    case 'progress': {
+      const f = futures.get(m.local);
+      if (!f) break;
+      f.length = m.length;
       f.pending = m.pending;
+      f.total = m.total;
       const prog = $<HTMLProgressElement>('progress');
       prog.max = m.total;
       prog.value = m.total - m.pending;
-      $('pending').textContent = String(m.pending);
-      if (current?.local === m.local) {
-        timeline.max = String(lengthOf(f) - 1);
-        $('last-step').textContent = String(lengthOf(f) - 1);
-        if (pendingJump !== null && specQueue.length === 0 && nextSpec === null && pendingJump < lengthOf(f)) {
-          goto(m.local, pendingJump);
-          pendingJump = null;
-        }
+      if (cur?.local === m.local) {
+        timeline.max = String(f.length - 1);
+        $('last-step').textContent = String(f.length - 1);
+        if (follow) go(m.local, f.length - 1);
+        else if (forkClick?.local === m.local && cur.step === f.forkStep && f.length > f.forkStep + 1) go(m.local, f.forkStep + 1, 'lit');
       }
+      renderFutures();
       break;
     }
     case 'done': {
-      const f = futures.get(m.local)!;
-      f.done = true;
-      f.id = m.id;
-      f.stats = m.stats;
-      f.faces = m.faces;
-      $('build-info').textContent = `${m.length} versions, ${(m.memoryBytes / 2 ** 20).toFixed(1)} MiB`;
+      const f = futures.get(m.local);
+      if (!f) break;
+      Object.assign(f, { done: true, id: m.id, length: m.length, faces: m.faces, memoryBytes: m.memoryBytes, buildMs: m.buildMs, warning: m.warning, tests: m.planeSideTests, dict: m.dictOps });
+      $<HTMLProgressElement>('progress').hidden = true;
       if (m.warning) showError(`${m.warning} (the ${m.length} versions that fit stay scrubbable)`);
-      send({ type: 'counters', local: m.local });
-      if (current?.local === m.local) {
-        if (pendingJump !== null && specQueue.length === 0) {
-          goto(m.local, pendingJump);
-          pendingJump = null;
-        } else {
-          goto(m.local, current.step);
-        }
-      }
       document.body.dataset.state = 'ready';
-      const spec = specQueue.shift();
-      if (spec) forkWith(spec);
+      const more = specQueue.length > 0;
+      if (cur?.local === m.local && !more) land(f);
+      else if (cur?.local === m.local) go(m.local, f.length - 1);
+      follow = false;
+      renderFutures();
+      if (more) forkWith(specQueue.shift()!);
       break;
     }
-    case 'states': {
-      statesInFlight = false;
-      if (current && m.local === current.local && m.step === current.step) {
-        scene.colorPoints(m.states, m.pendingFaces);
-        shownStates = { local: m.local, step: m.step, states: m.states };
-        let pending = 0;
-        for (const s of m.states) if (s === 0) pending++;
-        $('pending').textContent = String(pending);
-      }
-      if (statesWanted) requestStates();
-      break;
-    }
-    case 'counters': {
-      const f = futures.get(m.local)!;
-      f.counters = { tests: m.planeSideTests, keys: m.keyComparisons };
-      if (current?.local === m.local) goto(m.local, current.step);
-      break;
-    }
-    case 'error':
+    case 'degenerate':
       showError(m.message);
       document.body.dataset.state = 'error';
+      $<HTMLProgressElement>('progress').hidden = true;
+      break;
+    case 'shown':
+      onShown(m);
+      break;
+    case 'file':
+      download(m.name, m.text);
+      document.body.dataset.exported = m.name;
+      break;
+    case 'error':
+      if (m.during === 'show') {
+        const vs = views[m.view ?? 0];
+        if (vs) {
+          vs.inFlight = false;
+          pump(m.view ?? 0);
+        }
+        break;
+      }
+      showError(m.message);
+      document.body.dataset.state = 'error';
+      $<HTMLProgressElement>('progress').hidden = true;
+      specQueue = [];
       break;
   }
 };
 
-// --- the futures tree and the chart -----------------------------------------------------------------
+/** Where a finished build lands: an early step in two halves (a first visit), a link's step, the
+ * last version (a build), or a fork's first step. */
+function land(f: Future): void {
+  const l = landing;
+  landing = l.kind === 'early' ? l : { kind: 'last' };
+  if (l.kind === 'early' && f.parent === null) {
+    go(f.local, Math.min(12, f.length - 1), 'lit');
+    hint.hidden = false;
+    hint.textContent = matchMedia('(pointer: coarse)').matches
+      ? 'Tap ▶ to watch the bulldozer build this hull, ▶| to see each step in two halves.'
+      : 'Press ▶ (space) to watch the bulldozer build this hull, → to see each step in two halves.';
+  } else if (l.kind === 'step') {
+    go(f.local, l.step, l.phase);
+  } else if (f.parent === null) {
+    go(f.local, f.length - 1);
+  } else if (cur && cur.step === f.forkStep && f.length > f.forkStep + 1) {
+    go(f.local, f.forkStep + 1, 'lit');
+  } else if (cur) {
+    go(f.local, cur.step, cur.phase);
+  }
+}
+
+// --- the futures tree -----------------------------------------------------------------------------------
 
 function renderFutures(): void {
   futuresList.replaceChildren();
-  const depth = (f: Future) => chain(f).length - 1;
+  const depth = (f: Future): number => (f.parent === null ? 0 : 1 + depth(futures.get(f.parent) ?? f));
   const order: Future[] = [];
   const visit = (parent: number | null) => {
     for (const f of futures.values()) {
@@ -293,108 +426,94 @@ function renderFutures(): void {
   for (const f of order) {
     const li = document.createElement('li');
     li.dataset.local = String(f.local);
-    li.style.paddingLeft = `${0.3 + depth(f)}rem`;
-    const label = f.parent === null ? 'root' : `fork @${f.forkStep}: ${f.summary}`;
+    li.style.paddingLeft = `${0.3 + Math.min(depth(f), 8)}rem`;
+    const name = f.parent === null ? (source.file ? `root (${source.file})` : 'root') : `fork @${f.forkStep}: ${f.summary}`;
     const end = f.done ? `${f.faces} faces` : 'building';
-    li.textContent = `#${f.id ?? '…'} ${label} — ${lengthOf(f) - 1} steps, ${end}`;
-    if (current?.local === f.local) li.classList.add('current');
+    const text = document.createElement('span');
+    text.textContent = `#${f.id ?? '…'} ${name} — ${f.length - 1} steps, ${end}`;
+    li.append(text);
+    if (cur?.local === f.local) li.classList.add('current');
+    if (splitLocal === f.local && views[1]) li.classList.add('right');
     li.onclick = (e) => {
-      if (secondary && e.altKey) {
-        move(secondary, f.local, current ? current.step : 0);
-        if (current) goto(current.local, current.step);
-      } else {
-        goto(f.local, current ? current.step : 0);
-      }
+      if (e.altKey && views[1]) return showRight(f.local);
+      go(f.local, cur ? cur.step : 0, cur?.phase ?? 'tent', { user: true });
     };
+    const right = document.createElement('button');
+    right.textContent = '⇆';
+    right.title = 'show on the right of the split view';
+    right.className = 'to-right';
+    right.dataset.testid = `right-${f.local}`;
+    right.onclick = (e) => {
+      e.stopPropagation();
+      showRight(f.local);
+    };
+    li.append(right);
     futuresList.append(li);
   }
 }
 
-function drawChart(): void {
-  const c = $<HTMLCanvasElement>('chart');
-  const g = c.getContext('2d')!;
-  g.fillStyle = '#1b1e25';
-  g.fillRect(0, 0, c.width, c.height);
-  if (!current) return;
-  const f = futures.get(current.local)!;
-  if (!f.counters || f.counters.tests.length === 0) return;
-  const { tests, keys } = f.counters;
-  const max = Math.max(tests[tests.length - 1], keys[keys.length - 1], 1);
-  const line = (a: Float64Array, color: string) => {
-    g.strokeStyle = color;
-    g.beginPath();
-    const stride = Math.max(1, Math.floor(a.length / c.width));
-    for (let i = 0; i < a.length; i += stride) {
-      const x = (i / (a.length - 1 || 1)) * (c.width - 10) + 5;
-      const y = c.height - 5 - (a[i] / max) * (c.height - 10);
-      if (i === 0) g.moveTo(x, y);
-      else g.lineTo(x, y);
-    }
-    g.stroke();
-  };
-  line(tests, '#ff9f43');
-  line(keys, '#54a0ff');
-  const own = current.step - f.forkStep - 1;
-  const x = (Math.max(own, 0) / (tests.length - 1 || 1)) * (c.width - 10) + 5;
-  g.strokeStyle = '#fff';
-  g.beginPath();
-  g.moveTo(x, 0);
-  g.lineTo(x, c.height);
-  g.stroke();
+// --- controls -------------------------------------------------------------------------------------------
+
+function readInt(id: string, what: string, lo: number, hi: number): number | null {
+  const raw = $<HTMLInputElement>(id).value.trim();
+  const v = Number(raw);
+  if (raw === '' || !Number.isInteger(v) || v < lo || v > hi) {
+    showError(`${what} must be a whole number from ${fmtInt(lo)} to ${fmtInt(hi)} (got "${raw}")`);
+    return null;
+  }
+  return v;
 }
 
-// --- controls ---------------------------------------------------------------------------------------
-
-function build(points?: Float64Array): void {
+function build(): void {
+  // checked before anything changes: a refused input leaves the page as it was
+  const n = readInt('n', 'n', 4, 2_000_000);
+  if (n === null) return;
+  const seed = readInt('seed', 'the seed', 0, 2 ** 53);
+  if (seed === null) return;
   showError('');
+  source = { file: null };
   document.body.dataset.state = 'building';
-  futures.clear();
-  current = null;
-  const dist = $<HTMLSelectElement>('dist').value;
-  const n = Number($<HTMLInputElement>('n').value);
-  const seed = Number($<HTMLInputElement>('seed').value);
-  if (!points && (!Number.isInteger(n) || n < 4 || n > 2_000_000)) {
-    showError(`n must be an integer from 4 to 2,000,000 (got ${$<HTMLInputElement>('n').value})`);
-    return;
-  }
-  if (!Number.isInteger(seed) || seed < 0) {
-    showError(`the seed must be a non-negative integer (got ${$<HTMLInputElement>('seed').value})`);
-    return;
-  }
-  send({ type: 'build', dist, n, seed, points });
+  send({ type: 'build', dist: $<HTMLSelectElement>('dist').value, n, seed });
 }
 
-$('build').onclick = () => build();
+$('build').onclick = () => {
+  landing = { kind: 'last' };
+  specQueue = [];
+  build();
+};
 
 $('fork').onclick = () => {
-  if (!current) return;
-  const n = Number($<HTMLInputElement>('fork-n').value);
+  if (!cur) return;
+  const f = futures.get(cur.local);
+  if (!f?.done) return showError('this future is still being built: fork it when it is done');
+  const n = readInt('fork-n', 'the number of points to add', 0, 1_000_000);
+  if (n === null) return;
   const scale = Number($<HTMLInputElement>('fork-scale').value);
-  if (!Number.isInteger(n) || n < 0) return showError('the number of points to add must be a non-negative integer');
   if (!Number.isFinite(scale) || scale <= 0) return showError('the scale must be a positive number');
-  const spec: ForkSpec = { step: current.step, n, dist: $<HTMLSelectElement>('fork-dist').value, scale, gen: futures.size * 7919 + current.step };
-  if ($<HTMLInputElement>('fork-reseed').checked) spec.reseed = futures.size * 104729 + current.step;
+  showError('');
+  const spec: ForkSpec = { step: cur.step, n, dist: $<HTMLSelectElement>('fork-dist').value, scale, gen: futures.size * 7919 + cur.step };
+  if ($<HTMLInputElement>('fork-reseed').checked) spec.reseed = futures.size * 104729 + cur.step;
   if (marked.size) spec.rm = [...marked].sort((a, b) => a - b);
   if (moved.size) spec.mv = [...moved].map(([i, p]) => [i, p.x, p.y, p.z]);
-  forkWith(spec, current.local);
+  forkClick = { at: performance.now(), local: null };
+  forkWith(spec, cur.local);
   clearEdits();
 };
 
 /** Forks `local` (the shown future by default) with a spec. */
-function forkWith(spec: ForkSpec, local = current?.local): void {
+function forkWith(spec: ForkSpec, local = cur?.local): void {
   if (local === undefined) return;
   const edit: Edit = {};
-  if (spec.n > 0) edit.addPoints = randomPoints(spec.dist, spec.n, spec.gen, spec.scale);
+  if (spec.n > 0) edit.addPoints = randomPoints(spec.dist, spec.n, spec.gen, spec.scale, futures.get(local));
   if (spec.reseed !== undefined) edit.reseed = spec.reseed;
   if (spec.rm) edit.removePoints = spec.rm;
   if (spec.mv) edit.movePoints = { indices: spec.mv.map((m) => m[0]), positions: Float64Array.from(spec.mv.flatMap((m) => m.slice(1))) };
   nextSpec = spec;
   send({ type: 'fork', local, step: spec.step, edit });
 }
-void specOf;
 
-/** Points for a fork's edit (a simple seeded generator; the library's distributions are in the worker). */
-function randomPoints(dist: string, n: number, seed: number, scale: number): Float64Array {
+/** Points for a fork's edit (a simple seeded generator), the shape of a distribution around the points' middle. */
+function randomPoints(dist: string, n: number, seed: number, scale: number, f?: Future): Float64Array {
   let s = (seed * 2654435761) >>> 0 || 1;
   const rnd = () => {
     s ^= s << 13;
@@ -402,6 +521,19 @@ function randomPoints(dist: string, n: number, seed: number, scale: number): Flo
     s ^= s << 5;
     return (s >>> 0) / 4294967296;
   };
+  // centre and radius of the points, so added points sit with them whatever their units
+  let [cx, cy, cz, r] = [0, 0, 0, 1];
+  if (f && source.file) {
+    const p = f.positions;
+    let [lo, hi] = [[Infinity, Infinity, Infinity], [-Infinity, -Infinity, -Infinity]];
+    for (let i = 0; i < p.length; i++) {
+      lo[i % 3] = Math.min(lo[i % 3], p[i]);
+      hi[i % 3] = Math.max(hi[i % 3], p[i]);
+    }
+    [cx, cy, cz] = [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2);
+    r = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2 || 1;
+    [lo, hi] = [[], []];
+  }
   const out = new Float64Array(3 * n);
   for (let i = 0; i < n; i++) {
     let x: number, y: number, z: number, r2: number;
@@ -411,120 +543,161 @@ function randomPoints(dist: string, n: number, seed: number, scale: number): Flo
       z = 2 * rnd() - 1;
       r2 = x * x + y * y + z * z;
     } while (r2 > 1 || r2 < 1e-9);
-    // the paper's shapes (crates/ptri-hull/src/dist.rs), at the explorer's scale
+    let p: [number, number, number];
     if (dist === 'bord-heavy') {
-      out.set([x * scale, y * scale, r2 * scale], 3 * i);
-      continue;
+      p = [x * scale, y * scale, r2 * scale];
+    } else if (dist === 'in-ball') {
+      p = [x * scale, y * scale, z * scale];
+    } else {
+      const k = scale / Math.sqrt(r2);
+      p = [x * k, y * k, z * k];
     }
-    if (dist === 'eq-heavy' || dist === 'pol-heavy') {
-      const r = Math.sqrt(r2);
-      [x, y, z] = [x / r, y / r, z / r];
-      if (dist === 'eq-heavy') [x, y] = [100 * x, 100 * y];
-      else z = 100 * z;
-    }
-    const r = Math.sqrt(x * x + y * y + z * z);
-    const k = dist === 'in-ball' ? scale : scale / r;
-    out.set([x * k, y * k, z * k], 3 * i);
+    out.set([cx + r * p[0], cy + r * p[1], cz + r * p[2]], 3 * i);
   }
   return out;
 }
 
-timeline.oninput = () => current && goto(current.local, Number(timeline.value));
-$('back').onclick = () => current && goto(current.local, current.step - 1);
-$('fwd').onclick = () => current && goto(current.local, current.step + 1);
+timeline.oninput = () => cur && go(cur.local, Number(timeline.value), 'tent', { user: true });
+$('back').onclick = () => halfStep(-1);
+$('fwd').onclick = () => halfStep(1);
 $('play').onclick = () => togglePlay();
+
+/** Half a step: from after step k to before step k+1 and on (back: the other way). */
+function halfStep(dir: 1 | -1): void {
+  if (!cur) return;
+  const f = futures.get(cur.local);
+  if (!f) return;
+  const last = f.length - 1;
+  const { step, phase } = cur;
+  if (dir > 0) {
+    if (phase === 'lit') go(cur.local, step, 'tent', { user: true });
+    else if (step < last) go(cur.local, step + 1, 'lit', { user: true });
+  } else if (phase === 'tent' && step > 0) {
+    go(cur.local, step, 'lit', { user: true });
+  } else if (step > 0) {
+    go(cur.local, step - 1, 'tent', { user: true });
+  }
+}
 
 function togglePlay(): void {
   playing = !playing;
   $('play').textContent = playing ? '❚❚' : '▶';
-  if (playing) requestAnimationFrame(tick);
+  $('play').setAttribute('aria-label', playing ? 'pause' : 'play');
+  hint.hidden = true;
+  follow = false;
+  if (playing && cur) {
+    const f = futures.get(cur.local);
+    if (f?.done && cur.step >= f.length - 1) go(cur.local, 0);
+    requestAnimationFrame(tick);
+  }
 }
 
-function tick(): void {
-  if (!playing || !current) return;
-  const f = futures.get(current.local)!;
-  const next = Math.min(current.step + Number($<HTMLSelectElement>('speed').value), lengthOf(f) - 1);
-  goto(current.local, next);
-  if (next >= lengthOf(f) - 1 && f.done) togglePlay();
+function tick(t: number): void {
+  if (!playing || !cur) return;
+  const f = futures.get(cur.local);
+  if (!f) return;
+  const speed = Number($<HTMLSelectElement>('speed').value);
+  const last = f.length - 1;
+  // a frame whose version has not arrived yet skips: the next asks further on
+  if (!main.inFlight) {
+    if (speed === 0) {
+      if (t - lastHalf > 450) {
+        lastHalf = t;
+        if (cur.phase === 'lit') go(cur.local, cur.step, 'tent');
+        else if (cur.step < last) go(cur.local, cur.step + 1, 'lit');
+      }
+    } else if (cur.step < last) {
+      go(cur.local, Math.min(cur.step + speed, last));
+    }
+  }
+  if (f.done && cur.step >= last && (speed !== 0 || cur.phase === 'tent')) togglePlay();
   else requestAnimationFrame(tick);
 }
 
 window.addEventListener('keydown', (e) => {
-  if ((e.target as HTMLElement).tagName === 'INPUT' && (e.target as HTMLInputElement).type !== 'range') return;
+  const t = e.target as HTMLElement;
+  if ((t.tagName === 'INPUT' && (t as HTMLInputElement).type !== 'range') || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA') return;
   if (e.key === ' ') {
     e.preventDefault();
     togglePlay();
-  } else if (e.key === 'ArrowLeft' && current) {
+  } else if (e.key === 'ArrowLeft' || e.key === 'ArrowRight') {
     e.preventDefault();
-    goto(current.local, current.step - 1);
-  } else if (e.key === 'ArrowRight' && current) {
+    if (e.shiftKey && cur) go(cur.local, cur.step + (e.key === 'ArrowLeft' ? -10 : 10), 'tent', { user: true });
+    else halfStep(e.key === 'ArrowLeft' ? -1 : 1);
+  } else if ((e.key === 'Home' || e.key === 'End') && cur) {
     e.preventDefault();
-    goto(current.local, current.step + 1);
+    go(cur.local, e.key === 'Home' ? 0 : Infinity, 'tent', { user: true });
   }
 });
 
 async function loadFile(file: File): Promise<void> {
+  let text: string;
   try {
-    await init();
-    const pts = parsePoints(await file.text());
-    if (pts.length < 3) throw new Error('the file has no points');
-    build(pts);
+    text = await file.text();
   } catch (e) {
-    showError(`${file.name}: ${e instanceof Error ? e.message : String(e)}`);
-    document.body.dataset.state = 'error';
+    return showError(`${file.name}: could not be read (${e instanceof Error ? e.message : String(e)})`);
   }
+  showError('');
+  landing = { kind: 'last' };
+  specQueue = [];
+  source = { file: file.name };
+  document.body.dataset.state = 'building';
+  send({ type: 'build', dist: 'file', n: 0, seed: Number($<HTMLInputElement>('seed').value) || 1, text, name: file.name });
 }
 
 $<HTMLInputElement>('file-input').onchange = (e) => {
   const f = (e.target as HTMLInputElement).files?.[0];
   if (f) void loadFile(f);
+  (e.target as HTMLInputElement).value = '';
 };
-canvas.addEventListener('dragover', (e) => e.preventDefault());
-canvas.addEventListener('drop', (e) => {
+const views0 = $('views');
+views0.addEventListener('dragover', (e) => e.preventDefault());
+views0.addEventListener('drop', (e) => {
   e.preventDefault();
   const f = e.dataTransfer?.files[0];
   if (f) void loadFile(f);
 });
 
-function download(name: string, text: string): void {
-  const a = document.createElement('a');
-  a.href = URL.createObjectURL(new Blob([text], { type: 'text/plain' }));
-  a.download = name;
-  a.click();
-  URL.revokeObjectURL(a.href);
-}
 const exportAs = (format: HullFormatName) => {
-  if (!current) return;
-  try {
-    download(`hull-${current.step}.${format}`, exportHull(futures.get(current.local)!.points, scene.currentFaces(), format));
-  } catch (e) {
-    showError(e instanceof Error ? e.message : String(e));
-  }
+  if (!cur) return;
+  send({ type: 'export', local: cur.local, step: cur.step, format });
 };
 $('export-obj').onclick = () => exportAs('obj');
 $('export-ply').onclick = () => exportAs('ply');
 $('export-stl').onclick = () => exportAs('stl');
 
 // --- editing pending points with the pointer ---------------------------------------------------------
-// click: mark / unmark a pending point for deletion; shift-drag: mark every pending point in a box;
-// alt-drag a pending point: move it. "Fork here" applies the edits.
+// click: mark / unmark a pending point for deletion; shift-drag: mark every pending point in a box
+// (on the side facing you); alt-drag a pending point: move it. "Fork here" applies the edits.
 
-const isPending = (i: number) =>
-  !!current && !!shownStates && shownStates.local === current.local && shownStates.step === current.step && shownStates.states[i] === 0;
+function clearEdits(): void {
+  marked.clear();
+  moved.clear();
+  main.scene.showEdits([], moved);
+  $('edits').textContent = 'none';
+}
+
+function showEdits(): void {
+  main.scene.showEdits([...marked], moved);
+  $('edits').textContent = marked.size || moved.size ? `${marked.size} to delete, ${moved.size} moved` : 'none';
+}
+
+const isPending = (i: number) => same(main.shown, cur) && main.states[i] === 0;
 const box = $('select-box');
 let drag: { x: number; y: number; mode: 'click' | 'box' | 'move'; index: number | null; moved: boolean } | null = null;
 
 canvas.addEventListener('pointerdown', (e) => {
+  hint.hidden = true;
   const r = canvas.getBoundingClientRect();
   const [x, y] = [e.clientX - r.left, e.clientY - r.top];
   if (e.shiftKey) {
     drag = { x, y, mode: 'box', index: null, moved: false };
-    scene.controls.enabled = false;
+    main.scene.controls.enabled = false;
   } else if (e.altKey) {
-    const i = scene.pick(x, y);
-    if (i !== null && isPending(i)) {
+    const i = main.scene.pick(x, y, isPending);
+    if (i !== null) {
       drag = { x, y, mode: 'move', index: i, moved: false };
-      scene.controls.enabled = false;
+      main.scene.controls.enabled = false;
     }
   } else {
     drag = { x, y, mode: 'click', index: null, moved: false };
@@ -538,7 +711,7 @@ canvas.addEventListener('pointermove', (e) => {
   if (drag.mode === 'box') {
     Object.assign(box.style, { display: 'block', left: `${Math.min(x, drag.x)}px`, top: `${Math.min(y, drag.y)}px`, width: `${Math.abs(x - drag.x)}px`, height: `${Math.abs(y - drag.y)}px` });
   } else if (drag.mode === 'move' && drag.index !== null) {
-    moved.set(drag.index, scene.dragTo(x, y, moved.get(drag.index) ?? scene.point(drag.index)));
+    moved.set(drag.index, main.scene.dragTo(x, y, moved.get(drag.index) ?? main.scene.point(drag.index)));
     showEdits();
   }
 });
@@ -547,86 +720,129 @@ canvas.addEventListener('pointerup', (e) => {
   const r = canvas.getBoundingClientRect();
   const [x, y] = [e.clientX - r.left, e.clientY - r.top];
   if (drag.mode === 'box') {
-    for (const i of scene.inRect(drag.x, drag.y, x, y, isPending)) marked.add(i);
+    for (const i of main.scene.inRect(drag.x, drag.y, x, y, isPending)) marked.add(i);
     box.style.display = 'none';
   } else if (drag.mode === 'click' && !drag.moved) {
-    const i = scene.pick(x, y);
-    if (i !== null && isPending(i)) {
+    const i = main.scene.pick(x, y, isPending);
+    if (i !== null) {
       if (marked.has(i)) marked.delete(i);
       else marked.add(i);
     }
   }
   showEdits();
   drag = null;
-  scene.controls.enabled = true;
+  main.scene.controls.enabled = true;
 });
 $('clear-edits').onclick = () => clearEdits();
 
 // --- the split view: a second future side by side, its camera following the first ---------------------
 
-$<HTMLInputElement>('split').onchange = (e) => {
-  const on = (e.target as HTMLInputElement).checked;
+function setSplit(on: boolean): void {
+  $<HTMLInputElement>('split').checked = on;
   document.body.classList.toggle('split', on);
-  if (on) {
-    const c2 = $<HTMLCanvasElement>('view2');
-    secondary = { scene: new HullScene(c2), at: null };
-    secondary.scene.controls.enabled = false;
-    scene.follower = secondary.scene;
-    if (current) {
-      const other = [...futures.values()].find((f) => f.local !== current!.local) ?? futures.get(current.local)!;
-      move(secondary, other.local, current.step);
-      goto(current.local, current.step);
+  if (on && !views[1]) {
+    const right = new HullScene($<HTMLCanvasElement>('view2'));
+    right.controls.enabled = false;
+    views[1] = newView(right, $('label1'));
+    main.scene.follower = right;
+    if (cur) {
+      const other = [...futures.values()].find((f) => f.local !== cur!.local) ?? futures.get(cur.local)!;
+      splitLocal ??= other.local;
+      if (!futures.has(splitLocal)) splitLocal = other.local;
+      go(cur.local, cur.step, cur.phase);
     }
-  } else if (secondary) {
-    scene.follower = null;
-    secondary.scene.renderer.setAnimationLoop(null);
-    secondary.scene.renderer.dispose();
-    secondary = null;
-    $('split-label').textContent = '';
+  } else if (!on && views[1]) {
+    main.scene.follower = null;
+    views[1].scene.dispose();
+    views[1] = null;
+    send({ type: 'forget', view: 1 });
+    $('label1').textContent = '';
   }
-  scene.onWindowResize();
-};
+  renderFutures();
+}
+
+function showRight(local: number): void {
+  splitLocal = local;
+  if (!views[1]) setSplit(true);
+  else if (cur) go(cur.local, cur.step, cur.phase);
+  renderFutures();
+}
+
+$<HTMLInputElement>('split').onchange = (e) => setSplit((e.target as HTMLInputElement).checked);
 
 // --- the URL ----------------------------------------------------------------------------------------
 
+let urlTimer = 0;
+function writeUrlSoon(): void {
+  clearTimeout(urlTimer);
+  urlTimer = window.setTimeout(writeUrl, 150);
+}
+
+/** Points of a file small enough to travel in a link (in its #fragment, exactly). */
+const LINK_POINTS = 1000;
+
 function writeUrl(): void {
-  if (!current) return;
-  const p = new URLSearchParams({
-    dist: $<HTMLSelectElement>('dist').value,
-    n: $<HTMLInputElement>('n').value,
-    seed: $<HTMLInputElement>('seed').value,
-    step: String(current.step),
-  });
-  const specs = chain(futures.get(current.local)!)
-    .reverse()
-    .slice(1)
-    .map((f) => f.spec);
-  if (specs.length && specs.every((x) => x !== null)) {
-    const text = JSON.stringify(specs);
-    if (text.length < 8000) p.set("forks", text);
+  if (!cur) return;
+  const f = futures.get(cur.local);
+  if (!f) return;
+  const chain: Future[] = [];
+  for (let g: Future | undefined = f; g && g.parent !== null; g = futures.get(g.parent)) chain.unshift(g);
+  const root = [...futures.values()].find((g) => g.parent === null);
+  const specs = chain.map((g) => g.spec);
+  const forks = specs.length && specs.every((x) => x !== null) ? JSON.stringify(specs) : undefined;
+  const common = { step: cur.step, half: cur.phase === 'lit' ? 'lit' : undefined, forks: forks && forks.length < 8000 ? forks : undefined };
+  if (source.file) {
+    const small = root?.input && root.input.length / 3 <= LINK_POINTS;
+    const hash = small ? `pts=${toBase64(new Uint8Array(root!.input!.buffer, root!.input!.byteOffset, root!.input!.byteLength))}` : '';
+    writeParams({ file: source.file, seed: $<HTMLInputElement>('seed').value, ...common }, hash);
+  } else {
+    writeParams({ dist: $<HTMLSelectElement>('dist').value, n: $<HTMLInputElement>('n').value, seed: $<HTMLInputElement>('seed').value, ...common });
   }
-  history.replaceState(null, '', `?${p}`);
 }
 
 function readUrl(): void {
   const p = new URLSearchParams(location.search);
-  if (!p.has('n')) return;
-  const dist = p.get('dist');
-  if (dist) $<HTMLSelectElement>('dist').value = dist;
-  $<HTMLInputElement>('n').value = p.get('n')!;
-  if (p.has('seed')) $<HTMLInputElement>('seed').value = p.get('seed')!;
-  if (p.has('step')) pendingJump = Number(p.get('step'));
+  const step = Number(p.get('step') ?? NaN);
+  const phase: Phase = p.get('half') === 'lit' ? 'lit' : 'tent';
   if (p.has('forks')) {
     try {
       specQueue = JSON.parse(p.get('forks')!) as ForkSpec[];
     } catch {
-      showError('the link\'s forks are not readable; showing the root future');
+      showError("the link's forks are not readable; showing the root future");
     }
   }
+  if (Number.isInteger(step)) landing = { kind: 'step', step, phase };
+  if (p.has('seed')) $<HTMLInputElement>('seed').value = p.get('seed')!;
+  if (p.has('file')) {
+    const name = p.get('file')!;
+    const m = /(?:^|&)pts=([A-Za-z0-9_-]+)/.exec(location.hash.slice(1));
+    if (!m) {
+      landing = { kind: 'last' };
+      specQueue = [];
+      say(errorBox, `This link was made from the file ${name}, which a link carries only up to ${LINK_POINTS} points: open the file (above) to see it.`, 'notice');
+      document.body.dataset.state = 'idle';
+      return;
+    }
+    const bytes = fromBase64(m[1]);
+    const pts = new Float64Array(bytes.buffer, 0, Math.floor(bytes.length / 8));
+    source = { file: name };
+    document.body.dataset.state = 'building';
+    send({ type: 'build', dist: 'file', n: pts.length / 3, seed: Number(p.get('seed')) || 1, points: pts, name });
+    return;
+  }
+  if (p.has('n')) {
+    const dist = p.get('dist');
+    if (dist) $<HTMLSelectElement>('dist').value = dist;
+    $<HTMLInputElement>('n').value = p.get('n')!;
+    build();
+    return;
+  }
+  // a first visit: a small build, landing on an early step shown in two halves
+  landing = { kind: 'early' };
   build();
 }
 
-$('wasm-status').textContent = 'ready';
+// on a phone the explanation starts folded (the caption under the view explains each step)
+if (matchMedia('(max-width: 760px)').matches) $<HTMLDetailsElement>('about').open = false;
 document.body.dataset.state = 'idle';
-(window as unknown as { ptriScene: HullScene }).ptriScene = scene;
 readUrl();

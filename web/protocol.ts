@@ -1,38 +1,82 @@
-// Messages between the page and the construction worker. A fork's edit is the package's own
-// `Edit` (typed arrays and numbers, so it is sent as is); what a future knows (its points, its
-// edit's summary, its parent and fork step) is read from the library's Construction and History.
-import type { Edit } from '../js/index.js';
+// Messages between the hull page and its worker. The worker holds every history and build; the
+// page holds only what it draws. A view asks for one version at a time and gets the patch from the
+// version it shows (the library's HullView), so a jump costs what differs between the two, never a
+// walk over the steps between; while a request is out the page only remembers the newest wish.
+import type { Edit, HullFormatName } from '../js/index.js';
 
-export interface WireStep {
+/** What a step did, for its overlays and caption (null for version 0). */
+export interface StepView {
   light: number;
   removed: Uint32Array;
   added: Uint32Array;
+  horizon: Uint32Array;
+  summary: { lit: number; horizon: number; tent: number; reassigned: number; discarded: number; buried: number };
+}
+
+/** Which half of a step is shown: before it (its lit faces) or after it (its tent). */
+export type Phase = 'lit' | 'tent';
+
+export interface Patch {
+  faceCount: number;
+  full: boolean;
+  faces: Uint32Array;
+  slots: Uint32Array;
+  pointsFull: boolean;
+  indices: Uint32Array;
+  /** State per point listed (or per point when `pointsFull`): 0 pending, 1 on the hull, 2 discarded, 3 removed. */
+  states: Uint8Array;
+  /** RGB per point listed (or per point when `pointsFull`). */
+  colors: Uint8Array;
+  /** The shown future's points are another set than before: load its positions. */
+  newPoints: boolean;
 }
 
 export type Request =
-  | { type: 'build'; dist: string; n: number; seed: number; points?: Float64Array }
+  | { type: 'build'; dist: string; n: number; seed: number; points?: Float64Array; text?: string; name?: string }
   | { type: 'fork'; local: number; step: number; edit: Edit }
-  | { type: 'states'; local: number; step: number }
-  | { type: 'counters'; local: number };
+  | { type: 'show'; view: number; local: number; step: number; phase: Phase; seq: number }
+  | { type: 'export'; local: number; step: number; format: HullFormatName }
+  | { type: 'forget'; view: number };
 
 export type Reply =
-  | { type: 'started'; local: number; points: Float64Array; parent: number | null; forkStep: number; summary: string; base: Uint32Array }
-  | { type: 'steps'; local: number; first: number; steps: WireStep[]; pending: number; total: number }
+  | { type: 'ready' }
+  | {
+      type: 'started';
+      local: number;
+      parent: number | null;
+      forkStep: number;
+      summary: string;
+      positions: Float32Array;
+      /** A first build's input as given (a file's points, for a link that carries a small set). */
+      input: Float64Array | null;
+    }
+  | { type: 'progress'; local: number; length: number; pending: number; total: number }
   | {
       type: 'done';
       local: number;
       id: number;
-      parent: number | null;
-      forkStep: number;
-      summary: string;
       length: number;
       faces: number;
       stats: Record<string, number>;
       memoryBytes: number;
-      version0: Uint32Array;
+      buildMs: number;
+      planeSideTests: Float64Array;
+      dictOps: Float64Array;
       /** Why the build stopped before the end (its memory budget): the steps that fit are kept. */
       warning?: string;
     }
-  | { type: 'states'; local: number; step: number; states: Uint8Array; pendingFaces: Uint32Array; faceCount: number }
-  | { type: 'counters'; local: number; planeSideTests: Float64Array; keyComparisons: Float64Array }
-  | { type: 'error'; message: string };
+  | { type: 'degenerate'; message: string; name?: string }
+  | {
+      type: 'shown';
+      view: number;
+      seq: number;
+      local: number;
+      step: number;
+      phase: Phase;
+      patch: Patch;
+      info: StepView | null;
+      /** Pending points at the version shown. */
+      pending: number;
+    }
+  | { type: 'file'; name: string; text: string }
+  | { type: 'error'; message: string; during: 'build' | 'fork' | 'show' | 'export'; view?: number; seq?: number };

@@ -1,23 +1,30 @@
-// The three.js scene: the hull (flat-shaded, edges), the input points coloured by state, and the
-// current step's light source, lit faces, horizon and tent. init / animate / render / resize.
+// The three.js scene of one hull view: the hull (flat-shaded; edges while the point set is small),
+// the input points coloured by state, and the shown step's light source, lit faces, horizon and
+// tent. Buffers are made once per point set and patched in place (HullView's patches); a frame is
+// drawn only when something changed. init / animate / render / resize.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { applyDiff, geometryFaces, snapshotGeometry } from '../js/three.js';
+import type { Patch, Phase, StepView } from './protocol';
 
-export interface StepView {
-  light: number;
-  removed: Uint32Array;
-  added: Uint32Array;
-}
+export const COLOURS = { hull: 0x4f8fd6, lit: 0xff4d4d, tent: 0x44dd66, horizon: 0x33d6ff, light: 0xffd23f, marked: 0xff3b3b, moved: 0xffa02b };
+/** Point sets up to this size draw the hull's edges too (three.js rebuilds them per change). */
+const EDGES_UP_TO = 30_000;
 
-const tmp = new THREE.Color();
+const v3 = new THREE.Vector3();
+const ndc = new THREE.Vector2();
 
 export class HullScene {
   readonly renderer: THREE.WebGLRenderer;
   readonly scene = new THREE.Scene();
-  readonly camera = new THREE.PerspectiveCamera(45, 1, 0.01, 100);
+  readonly camera = new THREE.PerspectiveCamera(40, 1, 0.001, 1000);
   readonly controls: OrbitControls;
+  /** Another scene whose camera follows this one (the split view). */
+  follower: HullScene | null = null;
+  /** Intervals between drawn frames (ms), for the frame probe. */
+  frameTimes: number[] = [];
   private geometry = new THREE.BufferGeometry();
+  /** The same positions and colours, no index: every point. */
+  private cloudGeometry = new THREE.BufferGeometry();
   private readonly hull: THREE.Mesh;
   private readonly edges: THREE.Mesh;
   private readonly cloud: THREE.Points;
@@ -27,13 +34,16 @@ export class HullScene {
   private readonly light: THREE.Mesh;
   private readonly marked: THREE.Points;
   private readonly moved: THREE.Points;
-  /** Another scene whose camera follows this one (the split view). */
-  follower: HullScene | null = null;
-  private positions: Float64Array = new Float64Array(0);
-  private faceCount = 0;
-  private readonly canvas: HTMLCanvasElement;
-  frameTimes: number[] = [];
+  private positions: Float32Array = new Float32Array(0);
+  private index = new THREE.BufferAttribute(new Uint32Array(3), 1);
+  private colours = new THREE.BufferAttribute(new Uint8Array(3), 3, true);
+  private count = 0;
+  private centre = new THREE.Vector3();
+  private radius = 1;
+  private dirty = true;
   private last = 0;
+  private readonly canvas: HTMLCanvasElement;
+  private readonly observer: ResizeObserver;
 
   constructor(canvas: HTMLCanvasElement) {
     this.canvas = canvas;
@@ -43,73 +53,232 @@ export class HullScene {
     this.camera.position.set(2.4, 1.7, 3.0);
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.enableDamping = true;
+    this.controls.addEventListener('change', () => this.invalidate());
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x303040, 1.3));
     const sun = new THREE.DirectionalLight(0xffffff, 1.6);
     sun.position.set(3, 4, 2);
-    this.scene.add(sun);
-    const mat = new THREE.MeshStandardMaterial({ color: 0x4f8fd6, flatShading: true, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
+    this.camera.add(sun); // lit from the viewer's side, whichever way the view turns
+    this.scene.add(this.camera);
+    const mat = new THREE.MeshStandardMaterial({ color: COLOURS.hull, flatShading: true, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
     this.hull = new THREE.Mesh(this.geometry, mat);
-    this.edges = new THREE.Mesh(this.geometry, new THREE.MeshBasicMaterial({ color: 0xdde6f0, wireframe: true, transparent: true, opacity: 0.35 }));
-    this.cloud = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: 0.012, vertexColors: true }));
+    this.edges = new THREE.Mesh(this.geometry, new THREE.MeshBasicMaterial({ color: 0xdde6f0, wireframe: true, transparent: true, opacity: 0.3 }));
+    this.cloud = new THREE.Points(this.cloudGeometry, new THREE.PointsMaterial({ size: 0.012, vertexColors: true }));
     const overlay = (color: number, opacity: number) =>
-      new THREE.Mesh(new THREE.BufferGeometry(), new THREE.MeshBasicMaterial({ color, transparent: true, opacity, side: THREE.DoubleSide, depthTest: false }));
-    this.lit = overlay(0xff5544, 0.35);
-    this.tent = overlay(0x44dd66, 0.45);
-    this.horizon = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0xffd23f, depthTest: false }));
-    this.light = new THREE.Mesh(new THREE.SphereGeometry(0.025, 12, 8), new THREE.MeshBasicMaterial({ color: 0xffd23f }));
+      new THREE.Mesh(
+        new THREE.BufferGeometry(),
+        new THREE.MeshBasicMaterial({ color, transparent: true, opacity, side: THREE.DoubleSide, polygonOffset: true, polygonOffsetFactor: -2, polygonOffsetUnits: -4 }),
+      );
+    this.lit = overlay(COLOURS.lit, 0.85);
+    this.tent = overlay(COLOURS.tent, 0.7);
+    this.horizon = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: COLOURS.horizon, depthTest: false, transparent: true }));
+    this.horizon.renderOrder = 2;
+    this.light = new THREE.Mesh(new THREE.SphereGeometry(0.025, 16, 10), new THREE.MeshBasicMaterial({ color: COLOURS.light, depthTest: false, transparent: true }));
+    this.light.renderOrder = 3;
     this.light.visible = false;
-    this.marked = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: 0.03, color: 0xff3b3b, depthTest: false }));
-    this.moved = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: 0.03, color: 0xffa02b, depthTest: false }));
-    this.scene.add(this.marked, this.moved);
-    this.scene.add(this.hull, this.edges, this.cloud, this.lit, this.tent, this.horizon, this.light);
-    window.addEventListener('resize', () => this.onWindowResize());
+    this.marked = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: 0.03, color: COLOURS.marked }));
+    this.moved = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: 0.03, color: COLOURS.moved }));
+    this.scene.add(this.hull, this.edges, this.cloud, this.lit, this.tent, this.horizon, this.light, this.marked, this.moved);
+    this.observer = new ResizeObserver(() => this.onWindowResize());
+    this.observer.observe(canvas);
     this.onWindowResize();
     this.renderer.setAnimationLoop((t) => this.animate(t));
   }
 
+  /** Something changed: draw a frame. */
+  invalidate(): void {
+    this.dirty = true;
+  }
+
   onWindowResize(): void {
     const { clientWidth: w, clientHeight: h } = this.canvas;
+    if (w === 0 || h === 0) return;
     this.renderer.setSize(w, h, false);
-    this.camera.aspect = w / Math.max(h, 1);
+    this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    this.invalidate();
   }
 
   private animate(t: number): void {
+    const moving = this.controls.update();
+    if (!moving && !this.dirty) return;
+    this.dirty = false;
     if (this.last) {
       this.frameTimes.push(t - this.last);
       if (this.frameTimes.length > 2000) this.frameTimes.shift();
     }
     this.last = t;
-    this.controls.update();
     this.renderer.render(this.scene, this.camera);
     if (this.follower) {
       this.follower.camera.position.copy(this.camera.position);
       this.follower.camera.quaternion.copy(this.camera.quaternion);
       this.follower.controls.target.copy(this.controls.target);
+      this.follower.invalidate();
     }
   }
 
-  /** The input point under the pointer (canvas pixel coordinates), if any. */
-  pick(x: number, y: number): number | null {
-    const ray = new THREE.Raycaster();
-    const r = this.cloud.geometry.boundingSphere?.radius ?? 1;
-    ray.params.Points = { threshold: r * 0.015 };
-    ray.setFromCamera(new THREE.Vector2((x / this.canvas.clientWidth) * 2 - 1, -(y / this.canvas.clientHeight) * 2 + 1), this.camera);
-    const hit = ray.intersectObject(this.cloud)[0];
-    return hit?.index ?? null;
+  dispose(): void {
+    this.observer.disconnect();
+    this.renderer.setAnimationLoop(null);
+    this.controls.dispose();
+    this.renderer.dispose();
   }
 
-  /** Input points whose screen position is inside the rectangle (canvas pixels). */
+  /** A new point set: buffers for it (room for the most faces a hull of it can have), framed. */
+  setPoints(positions: Float32Array): void {
+    const n = positions.length / 3;
+    this.positions = positions;
+    this.geometry.dispose();
+    this.cloudGeometry.dispose();
+    this.geometry = new THREE.BufferGeometry();
+    this.cloudGeometry = new THREE.BufferGeometry();
+    const position = new THREE.BufferAttribute(positions, 3);
+    this.colours = new THREE.BufferAttribute(new Uint8Array(3 * n).fill(140), 3, true);
+    this.geometry.setAttribute('position', position);
+    this.cloudGeometry.setAttribute('position', position);
+    this.cloudGeometry.setAttribute('color', this.colours);
+    this.index = new THREE.BufferAttribute(new Uint32Array(3 * Math.max(2 * n - 4, 4)), 1);
+    this.geometry.setIndex(this.index);
+    this.geometry.setDrawRange(0, 0);
+    this.count = 0;
+    // the bounding sphere once, from the points (not per patch)
+    const box = new THREE.Box3().setFromBufferAttribute(this.geometry.getAttribute('position') as THREE.BufferAttribute);
+    box.getCenter(this.centre);
+    let r = 0;
+    for (let i = 0; i < positions.length; i += 3) r = Math.max(r, v3.set(positions[i], positions[i + 1], positions[i + 2]).distanceToSquared(this.centre));
+    this.radius = Math.sqrt(r) || 1;
+    this.geometry.boundingSphere = new THREE.Sphere(this.centre.clone(), this.radius);
+    this.cloudGeometry.boundingSphere = this.geometry.boundingSphere;
+    this.hull.geometry = this.geometry;
+    this.edges.geometry = this.geometry;
+    this.edges.visible = n <= EDGES_UP_TO;
+    this.cloud.geometry = this.cloudGeometry;
+    (this.cloud.material as THREE.PointsMaterial).size = this.radius * (n > 100_000 ? 0.006 : 0.012);
+    for (const p of [this.marked, this.moved]) (p.material as THREE.PointsMaterial).size = this.radius * 0.03;
+    this.light.scale.setScalar(this.radius);
+    this.frame();
+    this.invalidate();
+  }
+
+  /** Frames the points: the whole bounding sphere in view whatever the canvas's shape. */
+  frame(direction = new THREE.Vector3(1.4, 1.0, 1.75)): void {
+    const vfov = THREE.MathUtils.degToRad(this.camera.fov);
+    const hfov = 2 * Math.atan(Math.tan(vfov / 2) * this.camera.aspect);
+    const d = (1.15 * this.radius) / Math.sin(Math.min(vfov, hfov) / 2);
+    this.controls.target.copy(this.centre);
+    this.camera.position.copy(this.centre).add(direction.clone().normalize().multiplyScalar(d));
+    this.camera.near = d / 100;
+    this.camera.far = d * 10;
+    this.camera.updateProjectionMatrix();
+    this.controls.update();
+    this.invalidate();
+  }
+
+  /** Turns the view to look at point `i` from outside (the light source of a step). */
+  lookAtPoint(i: number): void {
+    const p = this.point(i).sub(this.centre);
+    if (p.lengthSq() > 0) this.frame(p.add(new THREE.Vector3(0.25, 0.35, 0).multiplyScalar(p.length())));
+  }
+
+  /** Writes a HullView patch into the buffers. */
+  applyPatch(p: Patch): void {
+    const idx = this.index.array as Uint32Array;
+    this.index.clearUpdateRanges();
+    if (p.full) {
+      idx.set(p.faces, 0);
+      this.index.addUpdateRange(0, p.faces.length);
+    } else if (p.slots.length) {
+      // runs of consecutive slots, one upload range each (past 32, one range over them all)
+      const runs: [number, number][] = [];
+      for (let j = 0; j < p.slots.length; j++) {
+        const s = p.slots[j];
+        idx[3 * s] = p.faces[3 * j];
+        idx[3 * s + 1] = p.faces[3 * j + 1];
+        idx[3 * s + 2] = p.faces[3 * j + 2];
+        const r = runs[runs.length - 1];
+        if (r && r[1] === s) r[1] = s + 1;
+        else runs.push([s, s + 1]);
+      }
+      if (runs.length > 32) this.index.addUpdateRange(3 * runs[0][0], 3 * (runs[runs.length - 1][1] - runs[0][0]));
+      else for (const [a, b] of runs) this.index.addUpdateRange(3 * a, 3 * (b - a));
+    }
+    this.index.needsUpdate = true;
+    this.count = p.faceCount;
+    this.geometry.setDrawRange(0, 3 * p.faceCount);
+    // the points: every colour, or the changed ones
+    const c = this.colours.array as Uint8Array;
+    this.colours.clearUpdateRanges();
+    if (p.pointsFull) {
+      c.set(p.colors);
+    } else {
+      let lo = Infinity;
+      let hi = -1;
+      for (let j = 0; j < p.indices.length; j++) {
+        const i = p.indices[j];
+        c[3 * i] = p.colors[3 * j];
+        c[3 * i + 1] = p.colors[3 * j + 1];
+        c[3 * i + 2] = p.colors[3 * j + 2];
+        if (i < lo) lo = i;
+        if (i > hi) hi = i;
+      }
+      if (hi >= 0) this.colours.addUpdateRange(3 * lo, 3 * (hi - lo + 1));
+    }
+    this.colours.needsUpdate = true;
+    this.invalidate();
+  }
+
+  /** The overlays of a step: before it (`lit`: its lit faces) or after it (`tent`). */
+  setStep(step: StepView | null, phase: Phase): void {
+    const tri = (f: Uint32Array) => {
+      const g = new THREE.BufferGeometry();
+      const p = new Float32Array(3 * f.length);
+      for (let i = 0; i < f.length; i++) for (let k = 0; k < 3; k++) p[3 * i + k] = this.positions[3 * f[i] + k];
+      g.setAttribute('position', new THREE.BufferAttribute(p, 3));
+      return g;
+    };
+    for (const o of [this.lit, this.tent, this.horizon]) o.geometry.dispose();
+    const none = new Uint32Array(0);
+    this.lit.geometry = tri(step && phase === 'lit' ? step.removed : none);
+    this.tent.geometry = tri(step && phase === 'tent' ? step.added : none);
+    this.horizon.geometry = tri(step ? step.horizon : none);
+    this.light.visible = !!step;
+    if (step) this.light.position.copy(this.point(step.light));
+    this.invalidate();
+  }
+
+  /** Pixels of the canvas in normalised device coordinates. */
+  private toNdc(x: number, y: number): THREE.Vector2 {
+    return ndc.set((x / this.canvas.clientWidth) * 2 - 1, -(y / this.canvas.clientHeight) * 2 + 1);
+  }
+
+  /** The input point under the pointer (canvas pixel coordinates), if any. */
+  pick(x: number, y: number, which: (i: number) => boolean): number | null {
+    const ray = new THREE.Raycaster();
+    ray.params.Points = { threshold: this.radius * 0.015 };
+    ray.setFromCamera(this.toNdc(x, y), this.camera);
+    for (const hit of ray.intersectObject(this.cloud)) if (hit.index !== undefined && which(hit.index) && this.facing(hit.index)) return hit.index;
+    return null;
+  }
+
+  /** Whether point `i` is on the side of the points that faces the camera (not behind the hull). */
+  private facing(i: number): boolean {
+    const p = this.point(i);
+    return p.clone().sub(this.centre).dot(this.camera.position.clone().sub(p)) > 0;
+  }
+
+  /** The chosen points whose screen position is inside the rectangle and that face the camera. */
   inRect(x0: number, y0: number, x1: number, y1: number, which: (i: number) => boolean): number[] {
-    const v = new THREE.Vector3();
     const out: number[] = [];
     const [ax, bx, ay, by] = [Math.min(x0, x1), Math.max(x0, x1), Math.min(y0, y1), Math.max(y0, y1)];
+    const cam = this.camera.position;
     for (let i = 0; i < this.positions.length / 3; i++) {
       if (!which(i)) continue;
-      v.set(this.positions[3 * i], this.positions[3 * i + 1], this.positions[3 * i + 2]).project(this.camera);
-      const sx = ((v.x + 1) / 2) * this.canvas.clientWidth;
-      const sy = ((1 - v.y) / 2) * this.canvas.clientHeight;
-      if (sx >= ax && sx <= bx && sy >= ay && sy <= by && v.z < 1) out.push(i);
+      const [x, y, z] = [this.positions[3 * i], this.positions[3 * i + 1], this.positions[3 * i + 2]];
+      // front side only: (p - centre) · (camera - p) > 0
+      if ((x - this.centre.x) * (cam.x - x) + (y - this.centre.y) * (cam.y - y) + (z - this.centre.z) * (cam.z - z) <= 0) continue;
+      v3.set(x, y, z).project(this.camera);
+      const sx = ((v3.x + 1) / 2) * this.canvas.clientWidth;
+      const sy = ((1 - v3.y) / 2) * this.canvas.clientHeight;
+      if (sx >= ax && sx <= bx && sy >= ay && sy <= by && v3.z < 1) out.push(i);
     }
     return out;
   }
@@ -117,7 +286,7 @@ export class HullScene {
   /** The point where the pointer's ray meets the plane through `p` facing the camera. */
   dragTo(x: number, y: number, p: THREE.Vector3): THREE.Vector3 {
     const ray = new THREE.Raycaster();
-    ray.setFromCamera(new THREE.Vector2((x / this.canvas.clientWidth) * 2 - 1, -(y / this.canvas.clientHeight) * 2 + 1), this.camera);
+    ray.setFromCamera(this.toNdc(x, y), this.camera);
     const n = this.camera.getWorldDirection(new THREE.Vector3());
     const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(n, p);
     return ray.ray.intersectPlane(plane, new THREE.Vector3()) ?? p.clone();
@@ -134,110 +303,25 @@ export class HullScene {
     this.marked.geometry = g(marked.map((i) => this.point(i)));
     this.moved.geometry.dispose();
     this.moved.geometry = g([...moved.values()]);
-    const r = this.cloud.geometry.boundingSphere?.radius ?? 1;
-    (this.marked.material as THREE.PointsMaterial).size = r * 0.03;
-    (this.moved.material as THREE.PointsMaterial).size = r * 0.03;
-  }
-
-  /** Shows a new point set and version `faces` of its hull (buffers made once per point set). */
-  reset(positions: Float64Array, faces: Uint32Array): void {
-    this.positions = positions;
-    this.geometry.dispose();
-    this.geometry = snapshotGeometry({ indices: faces, faceCount: faces.length / 3 } as never, positions);
-    this.hull.geometry = this.geometry;
-    this.edges.geometry = this.geometry;
-    this.faceCount = faces.length / 3;
-    const cloud = new THREE.BufferGeometry();
-    cloud.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(positions), 3));
-    const colors = new Float32Array(positions.length).fill(0.55);
-    cloud.setAttribute('color', new THREE.BufferAttribute(colors, 3));
-    this.cloud.geometry.dispose();
-    this.cloud.geometry = cloud;
-    // frame the points
-    cloud.computeBoundingSphere();
-    const s = cloud.boundingSphere!;
-    this.controls.target.copy(s.center);
-    this.camera.position.copy(s.center).add(new THREE.Vector3(1.4, 1.0, 1.75).multiplyScalar(s.radius * 1.6));
-    (this.cloud.material as THREE.PointsMaterial).size = s.radius * 0.012;
-    (this.light.geometry as THREE.SphereGeometry).dispose();
-    this.light.geometry = new THREE.SphereGeometry(s.radius * 0.025, 12, 8);
-  }
-
-  /** Applies one step forward (`dir` 1) or undoes it (`dir` -1). */
-  apply(step: StepView, dir: 1 | -1): void {
-    const d = dir > 0 ? { added: step.added, removed: step.removed } : { added: step.removed, removed: step.added };
-    applyDiff(this.geometry, d);
-    this.faceCount += (d.added.length - d.removed.length) / 3;
+    this.invalidate();
   }
 
   get faces(): number {
-    return this.faceCount;
+    return this.count;
   }
 
+  /** The faces drawn, three indices each. */
   currentFaces(): Uint32Array {
-    return geometryFaces(this.geometry);
+    return (this.index.array as Uint32Array).slice(0, 3 * this.count);
   }
 
-  /** Indices the hull mesh draws (its geometry's draw range), for tests of what is on screen. */
+  /** Indices the hull mesh draws (its draw range), for tests of what is on screen. */
   drawnIndexCount(): number {
-    const g = this.hull.geometry;
-    return Math.min(g.drawRange.count, g.getIndex()?.count ?? 0);
+    return Math.min(this.geometry.drawRange.count, this.index.count);
   }
 
-  /** Highlights what the step that made the shown version did (null: version 0). */
-  highlight(step: StepView | null): void {
-    const tri = (f: Uint32Array) => {
-      const g = new THREE.BufferGeometry();
-      const p = new Float32Array(3 * f.length);
-      for (let i = 0; i < f.length; i++) for (let k = 0; k < 3; k++) p[3 * i + k] = this.positions[3 * f[i] + k];
-      g.setAttribute('position', new THREE.BufferAttribute(p, 3));
-      return g;
-    };
-    this.lit.geometry.dispose();
-    this.tent.geometry.dispose();
-    this.horizon.geometry.dispose();
-    if (!step) {
-      this.lit.geometry = new THREE.BufferGeometry();
-      this.tent.geometry = new THREE.BufferGeometry();
-      this.horizon.geometry = new THREE.BufferGeometry();
-      this.light.visible = false;
-      return;
-    }
-    this.lit.geometry = tri(step.removed);
-    this.tent.geometry = tri(step.added);
-    const edges: number[] = [];
-    for (let i = 0; i < step.added.length; i += 3) edges.push(step.added[i], step.added[i + 1]);
-    this.horizon.geometry = tri(Uint32Array.from(edges));
-    this.light.position.set(this.positions[3 * step.light], this.positions[3 * step.light + 1], this.positions[3 * step.light + 2]);
-    this.light.visible = true;
-  }
-
-  /** Colours the points: pending tinted by their face, on the hull white, discarded dark. */
-  colorPoints(states: Uint8Array, pendingFaces: Uint32Array): void {
-    const attr = this.cloud.geometry.getAttribute('color') as THREE.BufferAttribute;
-    const c = attr.array as Float32Array;
-    let p = 0;
-    for (let i = 0; i < states.length && 3 * i < c.length; i++) {
-      switch (states[i]) {
-        case 0: {
-          const h = (pendingFaces[3 * p] * 73856093) ^ (pendingFaces[3 * p + 1] * 19349663) ^ (pendingFaces[3 * p + 2] * 83492791);
-          tmp.setHSL(((h >>> 0) % 360) / 360, 0.75, 0.6);
-          p++;
-          break;
-        }
-        case 1:
-          tmp.setRGB(1, 1, 1);
-          break;
-        case 2:
-          tmp.setRGB(0.25, 0.26, 0.3);
-          break;
-        default:
-          tmp.setRGB(0.1, 0.1, 0.1);
-      }
-      c[3 * i] = tmp.r;
-      c[3 * i + 1] = tmp.g;
-      c[3 * i + 2] = tmp.b;
-    }
-    attr.needsUpdate = true;
+  /** The point colours drawn (RGB bytes), for tests. */
+  pointColours(): Uint8Array {
+    return (this.colours.array as Uint8Array).slice();
   }
 }

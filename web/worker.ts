@@ -1,99 +1,299 @@
-// The construction runs here, off the main thread: builds and forks are advanced a chunk of steps
-// at a time and their records streamed to the page, which shows and scrubs the steps made so far.
-import { History, init, points, startHull, type Construction, type DistributionName } from '../js/index.js';
-import type { Reply, Request, WireStep } from './protocol';
+// The hull page's worker: it builds and forks (a time slice at a time, so that requests get in),
+// keeps every history, and answers each view's "show step k" with the patch from the version that
+// view shows (the library's HullView: what differs, read off the persistent record). Colours of the
+// points are made here, so the page only copies bytes.
+import { History, HullView, exportHull, init, parsePoints, points, startHull, type Construction, type DistributionName } from '../js/index.js';
+import type { Patch, Phase, Reply, Request, StepView } from './protocol';
 
-const histories = new Map<number, History>();
+interface Entry {
+  local: number;
+  history: History | null;
+  build: Construction | null;
+  /** A newer build replaced this one while it ran: stop and free it. */
+  dropped: boolean;
+}
+
+const futures = new Map<number, Entry>();
+const views: (HullView | null)[] = [null, null];
+/** Each view's point states (what it shows), to count the pending points as patches come. */
+const shownStates: (Uint8Array | null)[] = [null, null];
+const shownPending = [0, 0];
 let nextLocal = 1;
+let generation = 0;
 
 function post(r: Reply, transfer: Transferable[] = []): void {
   (self as unknown as Worker).postMessage(r, transfer);
 }
 
-function wire(steps: { light: number; removed: Uint32Array; added: Uint32Array }[]): { steps: WireStep[]; transfer: Transferable[] } {
-  const transfer: Transferable[] = [];
-  const out = steps.map((s) => {
-    transfer.push(s.removed.buffer, s.added.buffer);
-    return { light: s.light, removed: s.removed, added: s.added };
+const message = (e: unknown) => (e instanceof Error ? e.message.replace(/^ptri: /, '') : String(e));
+
+// a yield that lets queued messages in without the clamp of nested timers
+const channel = new MessageChannel();
+const waiting: (() => void)[] = [];
+channel.port1.onmessage = () => waiting.shift()?.();
+const yieldToMessages = () =>
+  new Promise<void>((r) => {
+    waiting.push(r);
+    channel.port2.postMessage(0);
   });
-  return { steps: out, transfer };
+
+// pending points tinted by the face they wait on: 64 hues
+const palette = new Uint8Array(64 * 3);
+for (let i = 0; i < 64; i++) {
+  const h = i / 64;
+  const s = 0.72;
+  const l = 0.6;
+  const f = (n: number) => {
+    const k = (n + h * 12) % 12;
+    return Math.round(255 * (l - s * Math.min(l, 1 - l) * Math.max(-1, Math.min(k - 3, 9 - k, 1))));
+  };
+  palette.set([f(0), f(8), f(4)], 3 * i);
+}
+const STATE_RGB = [
+  [0, 0, 0],
+  [255, 255, 255], // on the hull
+  [70, 74, 86], // discarded: inside
+  [34, 34, 38], // removed by a fork's edit
+];
+
+function colours(states: Uint8Array, keys: Uint32Array): Uint8Array {
+  const out = new Uint8Array(3 * states.length);
+  for (let i = 0; i < states.length; i++) {
+    const s = states[i];
+    if (s === 0) {
+      const k = 3 * ((keys[i] >>> 3) % 64);
+      out[3 * i] = palette[k];
+      out[3 * i + 1] = palette[k + 1];
+      out[3 * i + 2] = palette[k + 2];
+    } else {
+      const c = STATE_RGB[s] ?? STATE_RGB[3];
+      out[3 * i] = c[0];
+      out[3 * i + 1] = c[1];
+      out[3 * i + 2] = c[2];
+    }
+  }
+  return out;
 }
 
-/** Streams `c`'s steps to the page, then keeps its history. `parent` is the page's name for the
- * future it forks from; the fork step and summary are the library's. */
-async function run(local: number, c: Construction, parent: number | null): Promise<void> {
-  const points = c.points;
-  const total = points.length / 3;
-  const base = c.baseFaces;
-  post({ type: 'started', local, points, parent, forkStep: c.parent?.step ?? 0, summary: c.editSummary, base }, [points.buffer, base.buffer]);
-  const chunk = 2000;
+/** What a step of `src` did, as the page draws and captions it. */
+function stepView(src: History | Construction, step: number): StepView | null {
+  if (step <= 0) return null;
+  const i = src.stepInfo(step);
+  if (i.light === null || !i.summary) return null;
+  return { light: i.light, removed: i.removed, added: i.added, horizon: i.horizon, summary: { ...i.summary } };
+}
+
+/** Plain words for a lower-dimensional input. */
+function degenerate(h: History, n: number): string {
+  const corners = h.degenerateVertices.length;
+  switch (h.dimension) {
+    case 2:
+      return `these ${n} points are coplanar: their hull is a flat polygon with ${corners} corners, not a solid (a 3D hull needs 4 points off one plane)`;
+    case 1:
+      return `these ${n} points are collinear: their hull is a segment, not a solid (a 3D hull needs 4 points off one plane)`;
+    case 0:
+      return n === 1 ? 'a single point has no hull to build (a 3D hull needs 4 points off one plane)' : `these ${n} points are all the same point: there is no hull to build`;
+    default:
+      return 'there are no points to build a hull of';
+  }
+}
+
+/** Runs a construction to the end a time slice at a time, posting progress; keeps its history. */
+async function run(e: Entry, c: Construction, parent: number | null): Promise<void> {
+  const pts = c.points;
+  const total = pts.length / 3;
+  post(
+    { type: 'started', local: e.local, parent, forkStep: c.parent?.step ?? 0, summary: c.editSummary, positions: Float32Array.from(pts), input: parent === null ? pts : null },
+    parent === null ? [pts.buffer] : [],
+  );
+  const t0 = performance.now();
+  let chunk = 64;
   let lastPost = 0;
   let warning: string | undefined;
-  for (;;) {
-    let taken: number;
+  while (!c.done && !e.dropped) {
+    const slice = performance.now();
     try {
-      taken = c.advance(chunk);
-    } catch (e) {
+      while (!c.done && performance.now() - slice < 12) {
+        const a = performance.now();
+        const taken = c.advance(chunk);
+        const ms = performance.now() - a;
+        // about 2 ms a call: the slice ends on time however long a step takes
+        chunk = Math.max(1, Math.min(65536, Math.round(ms > 0 ? (chunk * 2) / ms : chunk * 2)));
+        if (taken === 0) break;
+      }
+    } catch (err) {
       // the memory budget: keep the steps that fit, scrubbable, and say why it stopped
-      if (!(e instanceof RangeError)) throw e;
-      warning = e.message;
-      const r = c.takeRecords();
-      const { steps, transfer } = wire(r.steps);
-      post({ type: 'steps', local, first: r.first, steps, pending: c.pendingCount, total }, transfer);
+      if (!(err instanceof RangeError)) throw err;
+      warning = message(err);
       break;
     }
     const now = performance.now();
-    if (c.done || now - lastPost > 50) {
-      const r = c.takeRecords();
-      const { steps, transfer } = wire(r.steps);
-      post({ type: 'steps', local, first: r.first, steps, pending: c.pendingCount, total }, transfer);
+    if (now - lastPost > 80 || c.done) {
+      post({ type: 'progress', local: e.local, length: c.length, pending: c.pendingCount, total });
       lastPost = now;
-      await new Promise((res) => setTimeout(res, 0)); // let requests in
     }
-    if (c.done || taken === 0) break;
+    await yieldToMessages();
   }
+  if (e.dropped) {
+    c.free();
+    return;
+  }
+  const buildMs = performance.now() - t0;
   const h = warning === undefined ? c.finish() : c.finishHere();
-  histories.set(local, h);
-  const s0 = h.snapshot(0);
-  const faces = h.snapshot(h.length - 1).faceCount;
-  post({ type: 'done', local, id: h.id, parent, forkStep: h.parent?.step ?? 0, summary: h.editSummary, length: h.length, faces, stats: { ...h.stats }, memoryBytes: h.memoryBytes, version0: s0.indices, warning });
+  e.history = h;
+  e.build = null;
+  const counters = h.stepCounters;
+  post(
+    {
+      type: 'done',
+      local: e.local,
+      id: h.id,
+      length: h.length,
+      faces: h.snapshot(h.length - 1).faceCount,
+      stats: { ...h.stats },
+      memoryBytes: h.memoryBytes,
+      buildMs,
+      planeSideTests: counters.planeSideTests,
+      dictOps: counters.dictOps,
+      warning,
+    },
+    [counters.planeSideTests.buffer, counters.dictOps.buffer],
+  );
+}
+
+function dropAll(): void {
+  for (const e of futures.values()) {
+    e.dropped = true;
+    e.history?.free();
+  }
+  futures.clear();
+  for (let v = 0; v < views.length; v++) {
+    views[v]?.reset();
+    shownStates[v] = null;
+  }
+}
+
+async function build(m: Extract<Request, { type: 'build' }>): Promise<void> {
+  // everything is checked before the old futures go: a refused input leaves them as they were
+  const named = <T>(f: () => T): T => {
+    try {
+      return f();
+    } catch (e) {
+      throw new Error(m.name ? `${m.name}: ${message(e)}` : message(e));
+    }
+  };
+  const pts = named(() => (m.text !== undefined ? parsePoints(m.text) : (m.points ?? points(m.dist as DistributionName, m.n, m.seed))));
+  if (m.text !== undefined && pts.length === 0) throw new Error(`${m.name ?? 'the file'}: no points in it (qhull/rbox files, or one "x y z" per line)`);
+  const c = named(() => startHull(pts, { seed: m.seed, history: 'full' }));
+  if (c.done) {
+    // a lower-dimensional input (a polytope's construction is never done before its first step)
+    const h = c.finish();
+    const text = degenerate(h, pts.length / 3);
+    h.free();
+    post({ type: 'degenerate', message: text, name: m.name });
+    return;
+  }
+  dropAll();
+  generation++;
+  const e: Entry = { local: nextLocal++, history: null, build: c, dropped: false };
+  futures.set(e.local, e);
+  await run(e, c, null);
+}
+
+async function fork(m: Extract<Request, { type: 'fork' }>): Promise<void> {
+  const parent = futures.get(m.local);
+  if (!parent?.history) throw new Error('this future is still being built: fork it when it is done');
+  const gen = generation;
+  const c = parent.history.forkStart(m.step, m.edit);
+  if (gen !== generation) {
+    c.free();
+    return;
+  }
+  const e: Entry = { local: nextLocal++, history: null, build: c, dropped: false };
+  futures.set(e.local, e);
+  await run(e, c, m.local);
+}
+
+function show(m: Extract<Request, { type: 'show' }>): void {
+  const e = futures.get(m.local);
+  const src = e?.history ?? e?.build;
+  if (!src) throw new Error('that future is gone (a new build replaced it)');
+  const view = (views[m.view] ??= new HullView());
+  const last = src.length - 1;
+  const step = Math.min(m.step, last);
+  const phase: Phase = step === 0 ? 'tent' : m.phase;
+  const p = view.show(src, phase === 'lit' ? step - 1 : step);
+  // the view's point states, for the count of pending points
+  let states = shownStates[m.view];
+  if (p.pointsFull || !states || states.length !== p.states.length) {
+    if (p.pointsFull) {
+      states = Uint8Array.from(p.states);
+      let n = 0;
+      for (const s of states) if (s === 0) n++;
+      shownPending[m.view] = n;
+      shownStates[m.view] = states;
+    }
+  } else {
+    for (let j = 0; j < p.indices.length; j++) {
+      const i = p.indices[j];
+      if (states[i] === 0) shownPending[m.view]--;
+      if (p.states[j] === 0) shownPending[m.view]++;
+      states[i] = p.states[j];
+    }
+  }
+  const patch: Patch = {
+    faceCount: p.faceCount,
+    full: p.full,
+    faces: p.faces,
+    slots: p.slots,
+    pointsFull: p.pointsFull,
+    indices: p.indices,
+    states: p.states,
+    colors: colours(p.states, p.keys),
+    newPoints: p.newPoints,
+  };
+  const info = stepView(src, step);
+  const transfer: Transferable[] = [patch.faces.buffer, patch.slots.buffer, patch.indices.buffer, patch.states.buffer, patch.colors.buffer];
+  if (info) transfer.push(info.removed.buffer, info.added.buffer, info.horizon.buffer);
+  post({ type: 'shown', view: m.view, seq: m.seq, local: m.local, step, phase, patch, info, pending: shownPending[m.view] }, transfer);
+}
+
+function exportVersion(m: Extract<Request, { type: 'export' }>): void {
+  const e = futures.get(m.local);
+  if (!e?.history) throw new Error('this future is still being built: export it when it is done');
+  const h = e.history;
+  const s = h.snapshot(Math.min(m.step, h.length - 1));
+  const text = exportHull(h.points, s.indices, m.format);
+  post({ type: 'file', name: `hull-${h.id}-step-${s.stepNumber}.${m.format}`, text });
 }
 
 async function handle(m: Request): Promise<void> {
   await init();
   switch (m.type) {
-    case 'build': {
-      const pts = m.points ?? points(m.dist as DistributionName, m.n, m.seed);
-      const c = startHull(pts, { seed: m.seed, history: 'full' });
-      await run(nextLocal++, c, null);
-      break;
-    }
-    case 'fork': {
-      const h = histories.get(m.local);
-      if (!h) throw new Error(`no future ${m.local}`);
-      await run(nextLocal++, h.forkStart(m.step, m.edit), m.local);
-      break;
-    }
-    case 'states': {
-      const h = histories.get(m.local);
-      if (!h) return;
-      const s = h.snapshot(Math.min(m.step, h.length - 1));
-      post({ type: 'states', local: m.local, step: s.stepNumber, states: s.states, pendingFaces: s.pendingFaces, faceCount: s.faceCount }, [
-        s.states.buffer,
-        s.pendingFaces.buffer,
-      ]);
-      break;
-    }
-    case 'counters': {
-      const h = histories.get(m.local);
-      if (!h) return;
-      const c = h.stepCounters;
-      post({ type: 'counters', local: m.local, planeSideTests: c.planeSideTests, keyComparisons: c.keyComparisons });
-      break;
-    }
+    case 'build':
+      return build(m);
+    case 'fork':
+      return fork(m);
+    case 'show':
+      return show(m);
+    case 'export':
+      return exportVersion(m);
+    case 'forget':
+      views[m.view]?.reset();
+      shownStates[m.view] = null;
+      return;
   }
 }
 
+init().then(
+  () => post({ type: 'ready' }),
+  (e: unknown) => post({ type: 'error', message: `the WebAssembly module did not load: ${message(e)}`, during: 'build' }),
+);
+
 self.onmessage = (ev: MessageEvent<Request>) => {
-  handle(ev.data).catch((e: unknown) => post({ type: 'error', message: e instanceof Error ? e.message : String(e) }));
+  const m = ev.data;
+  handle(m).catch((e: unknown) => {
+    const during = m.type === 'forget' ? 'show' : m.type;
+    post({ type: 'error', message: message(e), during, ...(m.type === 'show' ? { view: m.view, seq: m.seq } : {}) });
+  });
 };

@@ -12,7 +12,8 @@ pub struct Patch {
     pub step: usize,
     /// The number of faces (the slots in use are `0..face_count`).
     pub face_count: usize,
-    /// `faces` is the whole layout (slot `i` holds `faces[i]`) rather than the changed slots.
+    /// `faces` is the whole layout (slot `i` holds `faces[i]`) rather than the changed slots
+    /// (always with `new_points`).
     pub full: bool,
     /// `full`: every face, by slot; else the new face of each slot in `slots`.
     pub faces: Vec<[u32; 3]>,
@@ -137,8 +138,9 @@ impl Cursor {
         touched.retain(|&t| (t as usize) < count);
         touched.sort_unstable();
         touched.dedup();
-        // past half the faces, the whole layout is the smaller message
-        let full = touched.len() > count / 2;
+        // past half the faces the whole layout is the smaller message; another point set means
+        // new buffers, which want every face
+        let full = new_points || touched.len() > count / 2;
         let (faces, slots) = if full {
             (self.slots.iter().map(|&(f, _)| f).collect(), Vec::new())
         } else {
