@@ -366,7 +366,10 @@ export class DelaunayHistory {
 }
 
 /** The Delaunay triangulation of 2D points (xy interleaved), every insertion a version. */
-export function buildDelaunay(points: Float64Array | number[], options?: { history?: 'full' | 'none' | `every:${number}` }): DelaunayHistory;
+export function buildDelaunay(
+  points: Float64Array | number[],
+  options?: { history?: 'full' | 'none' | `every:${number}`; onProgress?: (inserted: number, total: number) => void },
+): DelaunayHistory;
 
 export const POINT_FAMILIES: readonly ['uniform', 'gaussian', 'grid', 'degenerate'];
 /** `n` 2D points of a family, xy interleaved; the same bits as `ptri delaunay --dist F -n N`. */
@@ -374,6 +377,9 @@ export function delaunayPoints(family: 'uniform' | 'gaussian' | 'grid' | 'degene
 
 /** Points from the text of a qhull/rbox or `x y z` file (the CLI's reader), xyz interleaved. Errors name the line. */
 export function parsePoints(text: string): Float64Array;
+
+/** 2D points from the text of an `x y` file (`ptri delaunay`'s reader), xy interleaved; errors name the line. */
+export function parsePoints2(text: string): Float64Array;
 export type HullFormatName = 'qhull-i' | 'off' | 'obj' | 'ply' | 'stl';
 export const HULL_FORMATS: readonly HullFormatName[];
 /** A hull's faces over its points as a file (the CLI's writers). */

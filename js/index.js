@@ -694,15 +694,17 @@ export class DelaunayHistory extends Handle {
 /**
  * The Delaunay triangulation of 2D points (Float64Array, xy interleaved), every insertion a
  * version: the lower hull of the points lifted to a paraboloid, exact for every double.
- * Options: { history = 'full' | 'none' | 'every:K' }.
+ * Options: { history = 'full' | 'none' | 'every:K', onProgress(inserted, total) } (called every
+ * few thousand insertions while it builds: for a worker that reports how far it got).
  */
 export function buildDelaunay(pts, options = {}) {
   needInit();
   const xy = floats(pts, 'points');
   if (xy.length % 2 !== 0) throw new RangeError(`points has ${xy.length} numbers; xy pairs need an even count`);
-  const { history = 'full' } = options;
+  const { history = 'full', onProgress } = options;
   if (typeof history !== 'string') throw new TypeError(`history must be a string ('full', 'none' or 'every:K'), got ${typeof history}`);
-  return new DelaunayHistory(wasm.wasmBuildDelaunay(xy, history));
+  if (onProgress !== undefined && typeof onProgress !== 'function') throw new TypeError(`onProgress must be a function (inserted, total), got ${typeof onProgress}`);
+  return new DelaunayHistory(wasm.wasmBuildDelaunay(xy, history, onProgress));
 }
 
 export const POINT_FAMILIES = Object.freeze(['uniform', 'gaussian', 'grid', 'degenerate']);
@@ -720,6 +722,13 @@ export function parsePoints(text) {
   needInit();
   if (typeof text !== 'string') throw new TypeError('parsePoints: text must be a string');
   return wasm.parsePoints(text);
+}
+
+/** 2D points from the text of an `x y` file (`ptri delaunay`'s reader), xy interleaved. Errors name the line. */
+export function parsePoints2(text) {
+  needInit();
+  if (typeof text !== 'string') throw new TypeError('parsePoints2: text must be a string');
+  return wasm.parsePoints2(text);
 }
 
 /** The hull file formats (`ptri_hull::export::HullFormat::ALL`; the module says which it takes). */

@@ -1,53 +1,88 @@
-// The Delaunay view: build a persistent Delaunay triangulation, scrub through its versions (one
-// per inserted point), fork futures from any version, and check any version exactly.
+// The Delaunay view: build a persistent Delaunay triangulation in a worker, scrub through its
+// versions (one per inserted point), fork futures, check any version exactly, pan and zoom. One
+// version request is out at a time; moves meanwhile only update the wish.
 import * as THREE from 'three';
-import { type DelaunayHistory, buildDelaunay, delaunayPoints, init } from '../js/index.js';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { $, say, writeParams } from './ui';
 
-const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
+interface Future {
+  name: string;
+  length: number;
+  ms: number;
+  memoryBytes: number;
+  points: Float64Array;
+}
+
 const canvas = $<HTMLCanvasElement>('d-view');
 const timeline = $<HTMLInputElement>('d-timeline');
+const errorBox = $('d-error');
+const worker = new Worker(new URL('./delaunay-worker.ts', import.meta.url), { type: 'module' });
 const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
 renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0x15171c);
-const camera = new THREE.OrthographicCamera(-1, 1, 1, -1, -1, 1);
-const edges = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0x9aa3b2 }));
-const hull = new THREE.LineLoop(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0x54a0ff }));
-const tent = new THREE.Mesh(new THREE.BufferGeometry(), new THREE.MeshBasicMaterial({ color: 0xff9f43, transparent: true, opacity: 0.45 }));
-const pending = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ color: 0x566070, size: 2 }));
-scene.add(pending, tent, edges, hull);
+const camera = new THREE.OrthographicCamera(-1, 1, 1, -1, -10, 10);
+const controls = new OrbitControls(camera, canvas);
+controls.enableRotate = false;
+controls.screenSpacePanning = true;
+controls.mouseButtons = { LEFT: THREE.MOUSE.PAN, MIDDLE: THREE.MOUSE.DOLLY, RIGHT: THREE.MOUSE.PAN };
+controls.touches = { ONE: THREE.TOUCH.PAN, TWO: THREE.TOUCH.DOLLY_PAN };
+controls.zoomToCursor = true;
+controls.maxZoom = 1e6;
+let position = new THREE.BufferAttribute(new Float32Array(3), 3);
+const geoms = { edges: new THREE.BufferGeometry(), hull: new THREE.BufferGeometry(), tent: new THREE.BufferGeometry(), pending: new THREE.BufferGeometry(), inserted: new THREE.BufferGeometry() };
+const edges = new THREE.LineSegments(geoms.edges, new THREE.LineBasicMaterial({ color: 0x9aa3b2 }));
+const hull = new THREE.LineLoop(geoms.hull, new THREE.LineBasicMaterial({ color: 0x54a0ff }));
+const tent = new THREE.Mesh(geoms.tent, new THREE.MeshBasicMaterial({ color: 0xff9f43, transparent: true, opacity: 0.45 }));
+const pending = new THREE.Points(geoms.pending, new THREE.PointsMaterial({ color: 0x566070, size: 2 }));
+const inserted = new THREE.Points(geoms.inserted, new THREE.PointsMaterial({ color: 0xff9f43, size: 7 }));
+scene.add(pending, tent, edges, hull, inserted);
+for (const o of [edges, hull, tent, pending, inserted]) o.frustumCulled = false;
+let dirty = true;
+controls.addEventListener('change', () => (dirty = true));
 
-interface Future {
-  d: DelaunayHistory;
-  name: string;
-}
 const futures: Future[] = [];
 let current = -1;
-let xy: Float64Array = new Float64Array(0);
-let box = { cx: 0, cy: 0, s: 1 };
-let drawnEdges = 0;
+let shown: { future: number; step: number } | null = null;
+let wanted: { future: number; step: number } | null = null;
+let inFlight = false;
+let seq = 0;
 let playing = 0;
+let drawnEdges = 0;
+let landAt: number | null = null;
+let fileName: string | null = null;
 
-if (import.meta.env.DEV) {
-  (window as unknown as { ptriView: object }).ptriView = { edges: () => drawnEdges };
-}
+(window as unknown as { ptriView: object }).ptriView = { edges: () => drawnEdges, zoom: () => camera.zoom, target: () => controls.target.toArray() };
 
 function resize(): void {
-  renderer.setSize(canvas.clientWidth, canvas.clientHeight, false);
-  const a = canvas.clientWidth / Math.max(canvas.clientHeight, 1);
-  Object.assign(camera, { left: -a, right: a, top: 1, bottom: -1 });
+  const { clientWidth: w, clientHeight: h } = canvas;
+  if (!w || !h) return;
+  renderer.setSize(w, h, false);
+  // the points' square fits the shorter side
+  const a = w / h;
+  const [x, y] = a >= 1 ? [a, 1] : [1, 1 / a];
+  Object.assign(camera, { left: -x, right: x, top: y, bottom: -y });
   camera.updateProjectionMatrix();
+  dirty = true;
 }
-window.addEventListener('resize', resize);
-resize();
-renderer.setAnimationLoop(() => renderer.render(scene, camera));
+new ResizeObserver(resize).observe(canvas);
+renderer.setAnimationLoop(() => {
+  if (controls.update() || dirty) {
+    dirty = false;
+    renderer.render(scene, camera);
+  }
+});
 
-function showError(m: string): void {
-  $('d-error').textContent = m;
-  if (m) document.body.dataset.state = 'error';
-}
+const showError = (m: string) => {
+  say(errorBox, m);
+  if (m) {
+    document.body.dataset.state = 'error';
+    $('d-status').textContent = 'error';
+  }
+};
 
-function fit(p: Float64Array): void {
+/** New points: one position buffer (fitted to the view) shared by every drawing of every version. */
+function setPoints(p: Float64Array): void {
   let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
   for (let i = 0; i < p.length; i += 2) {
     x0 = Math.min(x0, p[i]);
@@ -55,176 +90,252 @@ function fit(p: Float64Array): void {
     y0 = Math.min(y0, p[i + 1]);
     y1 = Math.max(y1, p[i + 1]);
   }
-  box = { cx: (x0 + x1) / 2, cy: (y0 + y1) / 2, s: 1.9 / Math.max(x1 - x0, y1 - y0, 1e-300) };
+  const [cx, cy] = [(x0 + x1) / 2, (y0 + y1) / 2];
+  const s = 1.9 / Math.max(x1 - x0, y1 - y0, 1e-300);
+  const pos = new Float32Array((p.length / 2) * 3);
+  for (let i = 0; i < p.length / 2; i++) {
+    pos[3 * i] = (p[2 * i] - cx) * s;
+    pos[3 * i + 1] = (p[2 * i + 1] - cy) * s;
+  }
+  position = new THREE.BufferAttribute(pos, 3);
+  for (const g of Object.values(geoms)) g.setAttribute('position', position);
 }
 
-const at = (i: number, out: Float32Array, o: number) => {
-  out[o] = (xy[2 * i] - box.cx) * box.s;
-  out[o + 1] = (xy[2 * i + 1] - box.cy) * box.s;
-  out[o + 2] = 0;
-};
+function fit(): void {
+  camera.zoom = 1;
+  controls.target.set(0, 0, 0);
+  camera.position.set(0, 0, 5);
+  camera.updateProjectionMatrix();
+  controls.update();
+  dirty = true;
+}
 
-function show(step: number): void {
-  const f = futures[current];
+function want(future: number, step: number): void {
+  const f = futures[future];
   if (!f) return;
-  const s = f.d.snapshot(step);
-  const t = s.triangles;
-  // each edge once: from triangles, (a, b) with a < b or b across the hull
-  const seg: number[] = [];
-  for (let i = 0; i < t.length; i += 3) {
-    for (let k = 0; k < 3; k++) {
-      const a = t[i + k];
-      const b = t[i + ((k + 1) % 3)];
-      if (a < b) seg.push(a, b);
-    }
-  }
-  for (let i = 0; i < s.hull.length; i++) {
-    const a = s.hull[i];
-    const b = s.hull[(i + 1) % s.hull.length];
-    if (a > b) seg.push(a, b); // hull edges with a > b have no twin listed above
-  }
-  const pos = new Float32Array(seg.length * 3);
-  seg.forEach((v, i) => at(v, pos, 3 * i));
-  edges.geometry.setAttribute('position', new THREE.BufferAttribute(pos, 3));
-  drawnEdges = seg.length / 2;
-  const hp = new Float32Array(s.hull.length * 3);
-  s.hull.forEach((v, i) => at(v, hp, 3 * i));
-  hull.geometry.setAttribute('position', new THREE.BufferAttribute(hp, 3));
-  // the tent: the triangles at the inserted point
-  const tp: number[] = [];
-  for (let i = 0; i < t.length; i += 3) {
-    if (t[i] === s.inserted || t[i + 1] === s.inserted || t[i + 2] === s.inserted) tp.push(t[i], t[i + 1], t[i + 2]);
-  }
-  const tpos = new Float32Array(tp.length * 3);
-  tp.forEach((v, i) => at(v, tpos, 3 * i));
-  tent.geometry.setAttribute('position', new THREE.BufferAttribute(tpos, 3));
-  const pend = f.d.pending(step);
-  const pp = new Float32Array(pend.length * 3);
-  pend.forEach((v, i) => at(v, pp, 3 * i));
-  pending.geometry.setAttribute('position', new THREE.BufferAttribute(pp, 3));
+  step = Math.max(0, Math.min(step, f.length - 1));
+  wanted = { future, step };
+  timeline.max = String(f.length - 1);
+  timeline.value = String(step);
   $('d-step').textContent = String(step);
-  $('d-tris').textContent = String(s.triangleCount);
-  $('d-verts').textContent = String(s.vertexCount);
-  $('d-hull').textContent = String(s.hull.length);
-  $('d-inserted').textContent = `point ${s.inserted}`;
+  pump();
+  writeUrlSoon();
+}
+
+function pump(): void {
+  if (inFlight || !wanted || (shown && shown.future === wanted.future && shown.step === wanted.step)) return;
+  inFlight = true;
+  worker.postMessage({ type: 'show', future: wanted.future, step: wanted.step, seq: ++seq });
+}
+
+interface Version {
+  future: number;
+  step: number;
+  edges: Uint32Array;
+  hull: Uint32Array;
+  tent: Uint32Array;
+  pending: Uint32Array;
+  inserted: number;
+  triangles: number;
+  vertices: number;
+}
+
+function draw(v: Version): void {
+  if (!shown || shown.future !== v.future) setPoints(futures[v.future].points);
+  geoms.edges.setIndex(new THREE.BufferAttribute(v.edges, 1));
+  geoms.hull.setIndex(new THREE.BufferAttribute(v.hull, 1));
+  geoms.tent.setIndex(new THREE.BufferAttribute(v.tent, 1));
+  geoms.pending.setIndex(new THREE.BufferAttribute(v.pending, 1));
+  geoms.inserted.setIndex(new THREE.BufferAttribute(Uint32Array.of(v.inserted), 1));
+  drawnEdges = v.edges.length / 2;
+  shown = { future: v.future, step: v.step };
+  $('d-tris').textContent = String(v.triangles);
+  $('d-verts').textContent = String(v.vertices);
+  $('d-hull').textContent = String(v.hull.length);
+  $('d-pending').textContent = String(v.pending.length);
+  $('d-inserted').textContent = `point ${v.inserted}`;
+  const tentCount = v.tent.length / 3;
+  $('d-caption').textContent =
+    v.step === 0
+      ? `Version 0: the first triangle, of points ${v.inserted} and two others; ${v.pending.length.toLocaleString('en-US')} points wait to be inserted.`
+      : `Version ${v.step}: point ${v.inserted} inserted (orange): the triangles whose circumcircle held it went, and its tent of ${tentCount} triangles joins it to their rim. ${v.triangles.toLocaleString('en-US')} triangles, ${v.pending.length.toLocaleString('en-US')} points to go.`;
   $('d-verified').textContent = '';
-  document.body.dataset.shown = String(step);
+  document.body.dataset.shown = String(v.step);
+  document.body.dataset.state = 'ready';
+  dirty = true;
 }
 
 function listFutures(): void {
-  const ul = $('d-futures');
-  ul.replaceChildren(
+  $('d-futures').replaceChildren(
     ...futures.map((f, i) => {
       const li = document.createElement('li');
       const b = document.createElement('button');
-      b.textContent = `${i === current ? '● ' : ''}${f.name} (${f.d.length} versions)`;
+      b.textContent = `${i === current ? '● ' : ''}#${i} ${f.name} (${f.length.toLocaleString('en-US')} versions)`;
       b.dataset.testid = `future-${i}`;
-      b.onclick = () => select(i, Math.min(Number(timeline.value), f.d.length - 1));
+      b.onclick = () => select(i, Math.min(Number(timeline.value), f.length - 1));
       li.append(b);
       return li;
     }),
   );
 }
 
-const buildMs = new Map<DelaunayHistory, number>();
-
 function select(i: number, step: number): void {
   current = i;
   const f = futures[i];
-  xy = f.d.points;
-  timeline.max = String(f.d.length - 1);
-  timeline.value = String(step);
-  $('d-build-ms').textContent = `${(buildMs.get(f.d) ?? 0).toFixed(0)} ms`;
-  $('d-mem').textContent = `${(f.d.memoryBytes / 1e6).toFixed(1)} MB`;
+  $('d-build-ms').textContent = `${f.ms.toFixed(0)} ms`;
+  $('d-mem').textContent = `${(f.memoryBytes / 1e6).toFixed(1)} MB`;
   listFutures();
-  show(step);
+  want(i, step);
 }
 
-async function build(): Promise<void> {
+function build(text?: string, name?: string): void {
+  const raw = $<HTMLInputElement>('d-n').value.trim();
+  const n = Number(raw);
+  const seedRaw = $<HTMLInputElement>('d-seed').value.trim();
+  const seed = Number(seedRaw);
+  if (text === undefined && (raw === '' || !Number.isInteger(n) || n < 3 || n > 5_000_000)) {
+    return showError(`n must be a whole number from 3 to 5,000,000 (a triangle needs 3 points; got "${raw}")`);
+  }
+  if (text === undefined && (seedRaw === '' || !Number.isInteger(seed) || seed < 0)) return showError(`the seed must be a whole number of at least 0 (got "${seedRaw}")`);
   showError('');
+  fileName = name ?? null;
   document.body.dataset.state = 'building';
   $('d-status').textContent = 'building…';
-  await init();
-  try {
-    const n = Number($<HTMLInputElement>('d-n').value);
-    const seed = Number($<HTMLInputElement>('d-seed').value);
-    const pts = delaunayPoints($<HTMLSelectElement>('d-family').value as 'uniform', n, seed);
-    const t0 = performance.now();
-    const d = buildDelaunay(pts);
-    buildMs.set(d, performance.now() - t0);
-    if (d.dimension !== 2) {
-      d.free();
-      throw new Error(`these points have no triangle (dimension ${d.dimension})`);
-    }
-    for (const f of futures) {
-      buildMs.delete(f.d);
-      f.d.free();
-    }
-    futures.length = 0;
-    futures.push({ d, name: 'root' });
-    fit(pts);
-    select(0, d.length - 1);
-    $('d-status').textContent = 'ready';
-    document.body.dataset.state = 'ready';
-  } catch (e) {
-    $('d-status').textContent = 'error';
-    showError(e instanceof Error ? e.message : String(e));
-  }
+  $<HTMLProgressElement>('d-progress').hidden = false;
+  $<HTMLProgressElement>('d-progress').value = 0;
+  worker.postMessage({ type: 'build', family: $<HTMLSelectElement>('d-family').value, n, seed, text, name });
 }
+
+worker.onmessage = (ev: MessageEvent) => {
+  const m = ev.data;
+  switch (m.type) {
+    case 'ready':
+      $('d-status').textContent = 'ready';
+      break;
+    case 'progress': {
+      const bar = $<HTMLProgressElement>('d-progress');
+      bar.max = m.total;
+      bar.value = m.done;
+      $('d-status').textContent = `building… ${m.done.toLocaleString('en-US')} of ${m.total.toLocaleString('en-US')} inserted`;
+      break;
+    }
+    case 'built': {
+      $<HTMLProgressElement>('d-progress').hidden = true;
+      $('d-status').textContent = 'ready';
+      const f: Future = { name: m.name, length: m.length, ms: m.ms, memoryBytes: m.memoryBytes, points: m.points };
+      if (m.future === 0) {
+        futures.length = 0;
+        shown = null;
+        fit();
+      }
+      futures[m.future] = f;
+      if (m.duplicates) say(errorBox, `${m.duplicates} repeated point${m.duplicates === 1 ? '' : 's'} skipped (equal to one already inserted)`, 'notice');
+      const step = m.future === 0 ? (landAt ?? m.length - 1) : m.length - 1;
+      landAt = null;
+      select(m.future, step);
+      break;
+    }
+    case 'version':
+      inFlight = false;
+      draw(m as Version);
+      pump();
+      break;
+    case 'verified':
+      $('d-verified').textContent = `version ${m.step}: Delaunay (exact incircle on every edge, one convex boundary, every inserted point a vertex), checked in ${m.ms.toFixed(0)} ms`;
+      break;
+    case 'error':
+      if (m.during === 'show') {
+        inFlight = false;
+        pump();
+      }
+      $<HTMLProgressElement>('d-progress').hidden = true;
+      showError(m.message);
+      break;
+  }
+};
 
 function fork(): void {
   const f = futures[current];
-  if (!f) return;
-  const step = Number(timeline.value);
-  try {
-    const pend = f.d.pending(step);
-    const drop = Array.from(pend.filter((_, i) => i % 2 === 0));
-    // 200 new points inside the bounding box, deterministic
-    const add = new Float64Array(400);
-    let r = 12345 + futures.length;
-    const rand = () => ((r = (r * 1103515245 + 12345) % 2147483648) / 2147483648);
-    for (let i = 0; i < 200; i++) {
-      add[2 * i] = box.cx + (rand() - 0.5) * (1.9 / box.s);
-      add[2 * i + 1] = box.cy + (rand() - 0.5) * (1.9 / box.s);
-    }
-    const t0 = performance.now();
-    const g = f.d.fork(step, { addPoints: add, removePoints: drop });
-    buildMs.set(g, performance.now() - t0);
-    futures.push({ d: g, name: `fork of ${f.name} at ${step}` });
-    select(futures.length - 1, g.length - 1);
-  } catch (e) {
-    showError(e instanceof Error ? e.message : String(e));
+  if (!f || !wanted) return;
+  // 200 new points inside the points' box, deterministic
+  let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < f.points.length; i += 2) {
+    x0 = Math.min(x0, f.points[i]);
+    x1 = Math.max(x1, f.points[i]);
+    y0 = Math.min(y0, f.points[i + 1]);
+    y1 = Math.max(y1, f.points[i + 1]);
   }
+  const add = new Float64Array(400);
+  let r = 12345 + futures.length;
+  const rand = () => (r = (r * 1103515245 + 12345) % 2147483648) / 2147483648;
+  for (let i = 0; i < 200; i++) {
+    add[2 * i] = x0 + rand() * (x1 - x0);
+    add[2 * i + 1] = y0 + rand() * (y1 - y0);
+  }
+  worker.postMessage({ type: 'fork', future: current, step: wanted.step, add }, [add.buffer]);
 }
 
-timeline.oninput = () => show(Number(timeline.value));
-$('d-build').onclick = () => void build();
+timeline.oninput = () => want(current, Number(timeline.value));
+$('d-build').onclick = () => build();
 $('d-fork').onclick = fork;
+$('d-fit').onclick = fit;
 $('d-verify').onclick = () => {
-  const f = futures[current];
-  if (!f) return;
+  if (!wanted) return;
+  $('d-verified').textContent = `checking version ${wanted.step}…`;
+  worker.postMessage({ type: 'verify', future: wanted.future, step: wanted.step });
+};
+$<HTMLInputElement>('d-file').onchange = async (e) => {
+  const input = e.target as HTMLInputElement;
+  const file = input.files?.[0];
+  input.value = '';
+  if (!file) return;
   try {
-    f.d.verify(Number(timeline.value));
-    $('d-verified').textContent = `version ${timeline.value}: Delaunay (exact incircle on every edge, convex hull boundary)`;
-  } catch (e) {
-    showError(e instanceof Error ? e.message : String(e));
+    build(await file.text(), file.name);
+  } catch (err) {
+    showError(`${file.name}: could not be read (${err instanceof Error ? err.message : String(err)})`);
   }
 };
-$('d-play').onclick = () => {
-  if (playing) {
-    cancelAnimationFrame(playing);
-    playing = 0;
-    return;
-  }
+
+function setPlaying(on: boolean): void {
+  if (playing) cancelAnimationFrame(playing);
+  playing = 0;
+  $('d-play').textContent = on ? '❚❚' : '▶';
+  $('d-play').setAttribute('aria-label', on ? 'pause' : 'play');
+  if (!on) return;
   const f = futures[current];
-  if (!f) return;
-  let k = Number(timeline.value) >= f.d.length - 1 ? 0 : Number(timeline.value);
+  if (!f || !wanted) return setPlaying(false);
+  let k = wanted.step >= f.length - 1 ? 0 : wanted.step;
   const tick = () => {
-    k = Math.min(k + Math.max(1, Math.floor(f.d.length / 300)), f.d.length - 1);
-    timeline.value = String(k);
-    show(k);
-    playing = k < f.d.length - 1 ? requestAnimationFrame(tick) : 0;
+    if (!inFlight) {
+      k = Math.min(k + Math.max(1, Math.floor(f.length / 300)), f.length - 1);
+      want(current, k);
+    }
+    if (k < f.length - 1) playing = requestAnimationFrame(tick);
+    else setPlaying(false);
   };
   playing = requestAnimationFrame(tick);
-};
+}
+$('d-play').onclick = () => setPlaying(!playing);
+
+let urlTimer = 0;
+function writeUrlSoon(): void {
+  clearTimeout(urlTimer);
+  urlTimer = window.setTimeout(() => {
+    if (fileName) return writeParams({ file: fileName, step: wanted?.step });
+    writeParams({ family: $<HTMLSelectElement>('d-family').value, n: $<HTMLInputElement>('d-n').value, seed: $<HTMLInputElement>('d-seed').value, step: current === 0 ? wanted?.step : undefined });
+  }, 150);
+}
+
+function readUrl(): void {
+  const p = new URLSearchParams(location.search);
+  if (p.has('family')) $<HTMLSelectElement>('d-family').value = p.get('family')!;
+  if (p.has('n')) $<HTMLInputElement>('d-n').value = p.get('n')!;
+  if (p.has('seed')) $<HTMLInputElement>('d-seed').value = p.get('seed')!;
+  if (p.has('step')) landAt = Number(p.get('step'));
+  build();
+  if (p.has('file')) say(errorBox, `This link was made from the file ${p.get('file')}, which a link cannot carry: open it (above) to see it. Meanwhile, the family's points.`, 'notice');
+}
+
+if (matchMedia('(max-width: 760px)').matches) $<HTMLDetailsElement>('about').open = false;
 document.body.dataset.state = 'idle';
+readUrl();

@@ -1,45 +1,121 @@
-// Builds the terrain in the worker; the page asks for meshes by version as the slider moves.
+// The terrain page's worker: decodes the DEM, builds every resolution (greedy insertion on the
+// persistent complex), and makes each asked-for version into buffers ready to draw (positions in
+// view units, normals, colours by height), so the page only hands them to three.js.
 import { decodeDem, init, startTerrain, type TerrainHistory } from '../js/index.js';
 
 let t: TerrainHistory | null = null;
+let grid = { width: 1, height: 1, zlo: 0, zhi: 1 };
 
-self.onmessage = async (ev: MessageEvent) => {
-  const m = ev.data;
-  try {
-    await init();
-    if (m.type === 'build') {
-      t?.free();
-      const g = decodeDem(m.bytes);
-      (self as unknown as Worker).postMessage({ type: 'progress', phase: 'decoded', width: g.width, height: g.height });
-      const t0 = performance.now();
-      const b = startTerrain(g.heights, g.width, g.height, { maxError: m.maxError, maxPoints: m.maxPoints });
-      const first = b.level.maxError;
-      let warning: string | undefined;
-      for (;;) {
-        try {
-          if (!b.advance(5000)) break;
-        } catch (e) {
-          // the memory budget: keep the versions that fit, scrubbable, and say why it stopped
-          if (!(e instanceof RangeError)) throw e;
-          warning = e.message;
-          break;
-        }
-        const l = b.level;
-        // progress on a log scale of the error, from the first version's to the target
-        const f = Math.log(first / Math.max(l.maxError, 1e-12)) / Math.log(first / Math.max(m.maxError, 1e-12));
-        (self as unknown as Worker).postMessage({ type: 'progress', phase: 'inserting', points: l.points, maxError: l.maxError, fraction: Math.min(Math.max(f, 0), 1) });
-      }
-      t = b.finish();
-      const levels = t.levels;
-      (self as unknown as Worker).postMessage({ type: 'built', width: g.width, height: g.height, cellSize: g.cellSize, levels, ms: performance.now() - t0, warning });
-    } else if (m.type === 'mesh' && t) {
-      const mesh = t.version(Math.min(m.version, t.length - 1));
-      (self as unknown as Worker).postMessage({ type: 'mesh', seq: m.seq, mesh }, [mesh.positions.buffer, mesh.indices.buffer]);
-    } else if (m.type === 'export' && t) {
-      const bytes = t.export(m.version, m.format, { exaggerate: m.exaggerate, skirt: m.skirt, base: m.base });
-      (self as unknown as Worker).postMessage({ type: 'file', format: m.format, bytes }, [bytes.buffer]);
-    }
-  } catch (e) {
-    (self as unknown as Worker).postMessage({ type: 'error', message: e instanceof Error ? e.message : String(e) });
+const post = (m: unknown, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(m, transfer);
+const words = (e: unknown) => (e instanceof Error ? e.message : String(e)).replace(/^ptri: /, '');
+
+/** Version `k` as drawable buffers: x, y across the grid in [-0.5, 0.5], z the relief. */
+function mesh(k: number, exaggerate: number) {
+  const m = t!.version(Math.min(k, t!.length - 1));
+  const { width: w, height: h, zlo, zhi } = grid;
+  const span = Math.max(w, h);
+  // relief relative to the extent (cell sizes may be degrees while heights are metres)
+  const relief = (0.08 * exaggerate) / Math.max(zhi - zlo, 1e-9);
+  const n = m.positions.length / 3;
+  const pos = new Float32Array(3 * n);
+  const col = new Float32Array(3 * n);
+  for (let i = 0; i < n; i++) {
+    const [x, y, z] = [m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]];
+    pos[3 * i] = x / span - w / span / 2;
+    pos[3 * i + 1] = y / span - h / span / 2;
+    pos[3 * i + 2] = (z - zlo) * relief;
+    // green lowlands to pale peaks
+    const s = Math.min(Math.max((z - zlo) / Math.max(zhi - zlo, 1e-9), 0), 1);
+    col[3 * i] = 0.22 + 0.6 * s;
+    col[3 * i + 1] = 0.36 + 0.45 * s;
+    col[3 * i + 2] = 0.2 + 0.55 * s * s;
   }
+  // area-weighted vertex normals (for the hillshade look)
+  const nor = new Float32Array(3 * n);
+  const ix = m.indices;
+  for (let f = 0; f < ix.length; f += 3) {
+    const [a, b, c] = [3 * ix[f], 3 * ix[f + 1], 3 * ix[f + 2]];
+    const [ux, uy, uz] = [pos[b] - pos[a], pos[b + 1] - pos[a + 1], pos[b + 2] - pos[a + 2]];
+    const [vx, vy, vz] = [pos[c] - pos[a], pos[c + 1] - pos[a + 1], pos[c + 2] - pos[a + 2]];
+    const [nx, ny, nz] = [uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx];
+    for (const v of [a, b, c]) {
+      nor[v] += nx;
+      nor[v + 1] += ny;
+      nor[v + 2] += nz;
+    }
+  }
+  for (let i = 0; i < nor.length; i += 3) {
+    const l = Math.hypot(nor[i], nor[i + 1], nor[i + 2]) || 1;
+    nor[i] /= l;
+    nor[i + 1] /= l;
+    nor[i + 2] /= l;
+  }
+  return { version: m.version, points: m.points, triangles: m.triangles, maxError: m.maxError, rmse: m.rmse, positions: pos, normals: nor, colors: col, indices: ix };
+}
+
+async function handle(m: { type: string; [k: string]: unknown }): Promise<void> {
+  await init();
+  if (m.type === 'build') {
+    let g;
+    try {
+      g = decodeDem(m.bytes as Uint8Array);
+    } catch (e) {
+      throw new Error(m.name ? `${m.name}: ${words(e)}` : words(e));
+    }
+    // checked: now the old terrain goes
+    let zlo = Infinity;
+    let zhi = -Infinity;
+    for (const z of g.heights) {
+      if (Number.isNaN(z)) continue;
+      zlo = Math.min(zlo, z);
+      zhi = Math.max(zhi, z);
+    }
+    if (!Number.isFinite(zlo)) throw new Error(`${m.name ?? 'the DEM'}: every sample is NODATA: there is no terrain to build`);
+    const t0 = performance.now();
+    const b = startTerrain(g.heights, g.width, g.height, { maxError: m.maxError as number, maxPoints: m.maxPoints as number });
+    t?.free();
+    t = null;
+    grid = { width: g.width, height: g.height, zlo, zhi };
+    post({ type: 'decoded', width: g.width, height: g.height });
+    const first = b.level.maxError;
+    let warning: string | undefined;
+    for (;;) {
+      try {
+        if (!b.advance(2000)) break;
+      } catch (e) {
+        // the memory budget: keep the versions that fit, scrubbable, and say why it stopped
+        if (!(e instanceof RangeError)) throw e;
+        warning = words(e);
+        break;
+      }
+      const l = b.level;
+      // progress on a log scale of the error, from the first version's to the target
+      const f = Math.log(first / Math.max(l.maxError, 1e-12)) / Math.log(first / Math.max(m.maxError as number, 1e-12));
+      post({ type: 'progress', points: l.points, maxError: l.maxError, fraction: Math.min(Math.max(f, 0), 1) });
+      await new Promise((r) => setTimeout(r, 0));
+    }
+    t = b.finish();
+    const levels = t.levels;
+    const flat = new Float64Array(4 * levels.length);
+    levels.forEach((l, i) => flat.set([l.points, l.triangles, l.maxError, l.rmse], 4 * i));
+    post({ type: 'built', width: g.width, height: g.height, levels: flat, ms: performance.now() - t0, warning }, [flat.buffer]);
+  } else if (m.type === 'mesh') {
+    if (!t) throw new Error('no terrain built yet');
+    const r = mesh(m.version as number, m.exaggerate as number);
+    post({ type: 'mesh', seq: m.seq, ...r }, [r.positions.buffer, r.normals.buffer, r.colors.buffer, r.indices.buffer]);
+  } else if (m.type === 'export') {
+    if (!t) throw new Error('no terrain built yet');
+    const bytes = t.export(m.version as number, m.format as 'obj', { exaggerate: m.exaggerate as number, skirt: !!m.skirt, base: !!m.base });
+    post({ type: 'file', format: m.format, version: m.version, bytes }, [bytes.buffer]);
+  }
+}
+
+init().then(
+  () => post({ type: 'ready' }),
+  (e: unknown) => post({ type: 'error', during: 'build', message: `the WebAssembly module did not load: ${words(e)}` }),
+);
+
+self.onmessage = (ev: MessageEvent) => {
+  const m = ev.data;
+  handle(m).catch((e: unknown) => post({ type: 'error', during: m.type, seq: m.seq, message: words(e) }));
 };

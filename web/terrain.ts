@@ -1,6 +1,9 @@
-// The terrain view: build a TIN of a DEM in a worker, then move across every resolution.
+// The terrain view: build every resolution of a DEM in a worker, then move across them. One mesh
+// request is out at a time; slider moves meanwhile only update the wish, so the newest level shows
+// next (30 quick moves cost two meshes, not thirty).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { $, download, drawChart, say, writeParams } from './ui';
 
 interface Lv {
   points: number;
@@ -9,196 +12,269 @@ interface Lv {
   rmse: number;
 }
 
-const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const canvas = $<HTMLCanvasElement>('t-view');
 const lod = $<HTMLInputElement>('lod');
+const errorBox = $('t-error');
 const worker = new Worker(new URL('./terrain-worker.ts', import.meta.url), { type: 'module' });
 let levels: Lv[] = [];
+let shown = -1;
+let wanted = -1;
+let inFlight = false;
 let seq = 0;
-let grid = { width: 1, height: 1, cellSize: 1 };
+let fileName: string | null = null;
+/** The level to land on when a build is done (a link's, or a coarse one on a first visit). */
+let landAt: { points: number } | null = null;
 
 const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
 renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0x15171c);
 const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 100);
-camera.position.set(0, 1.1, 1.3);
+camera.position.set(0, 1.05, 1.25);
 const controls = new OrbitControls(camera, canvas);
 controls.enableDamping = true;
 scene.add(new THREE.HemisphereLight(0xffffff, 0x404050, 1.0));
-const sun = new THREE.DirectionalLight(0xffffff, 2.0);
+const sun = new THREE.DirectionalLight(0xffffff, 2.2);
 sun.position.set(-1, 2, 1);
 scene.add(sun);
 const geometry = new THREE.BufferGeometry();
-const materials = {
-  shaded: new THREE.MeshStandardMaterial({ color: 0x9db37a, flatShading: true }),
+const materials: Record<string, THREE.Material> = {
+  shaded: new THREE.MeshStandardMaterial({ vertexColors: true, flatShading: true }),
   wireframe: new THREE.MeshBasicMaterial({ color: 0xdde6f0, wireframe: true }),
   hillshade: new THREE.MeshLambertMaterial({ vertexColors: true }),
 };
-const mesh = new THREE.Mesh<THREE.BufferGeometry, THREE.Material>(geometry, materials.shaded);
+const mesh = new THREE.Mesh<THREE.BufferGeometry, THREE.Material>(geometry, materials.hillshade);
 mesh.rotation.x = -Math.PI / 2;
 scene.add(mesh);
+let dirty = true;
+controls.addEventListener('change', () => (dirty = true));
 
 function onWindowResize(): void {
-  renderer.setSize(canvas.clientWidth, canvas.clientHeight, false);
-  camera.aspect = canvas.clientWidth / Math.max(canvas.clientHeight, 1);
+  const { clientWidth: w, clientHeight: h } = canvas;
+  if (!w || !h) return;
+  renderer.setSize(w, h, false);
+  camera.aspect = w / h;
   camera.updateProjectionMatrix();
+  dirty = true;
 }
-window.addEventListener('resize', onWindowResize);
-onWindowResize();
+new ResizeObserver(onWindowResize).observe(canvas);
 renderer.setAnimationLoop(() => {
-  controls.update();
-  renderer.render(scene, camera);
+  if (controls.update() || dirty) {
+    dirty = false;
+    renderer.render(scene, camera);
+  }
 });
 
-function showError(m: string): void {
-  $('t-error').textContent = m;
+const showError = (m: string) => say(errorBox, m);
+
+function readNumber(id: string, what: string, lo: number, integer = false): number | null {
+  const raw = $<HTMLInputElement>(id).value.trim();
+  const v = Number(raw);
+  if (raw === '' || !Number.isFinite(v) || v < lo || (integer && !Number.isInteger(v))) {
+    showError(`${what} must be ${integer ? 'a whole number' : 'a number'} of at least ${lo} (got "${raw}")`);
+    return null;
+  }
+  return v;
 }
 
-async function build(bytes?: ArrayBuffer): Promise<void> {
+async function build(bytes?: ArrayBuffer, name?: string): Promise<void> {
+  const maxError = readNumber('t-max-error', 'the max error', 0);
+  if (maxError === null) return;
+  const maxPoints = readNumber('t-max-points', 'max points', 4, true);
+  if (maxPoints === null) return;
   showError('');
   document.body.dataset.state = 'building';
   $('t-status').textContent = 'building…';
-  const b = bytes ?? (await (await fetch(`/${$<HTMLSelectElement>('dem').value}`)).arrayBuffer());
-  const maxError = Number($<HTMLInputElement>('t-max-error').value);
-  const maxPoints = Number($<HTMLInputElement>('t-max-points').value);
-  worker.postMessage({ type: 'build', bytes: new Uint8Array(b), maxError, maxPoints });
+  $<HTMLProgressElement>('t-progress').hidden = false;
+  let b = bytes;
+  if (!b) {
+    const res = await fetch(`${import.meta.env.BASE_URL}${$<HTMLSelectElement>('dem').value}`);
+    if (!res.ok) return fail(`could not load the sample DEM (${res.status})`);
+    b = await res.arrayBuffer();
+    fileName = null;
+  } else {
+    fileName = name ?? 'the file';
+  }
+  worker.postMessage({ type: 'build', bytes: new Uint8Array(b), name, maxError, maxPoints });
 }
 
-function show(version: number): void {
-  const l = levels[version];
+function fail(m: string): void {
+  showError(m);
+  $('t-status').textContent = 'error';
+  document.body.dataset.state = 'error';
+  $<HTMLProgressElement>('t-progress').hidden = true;
+}
+
+/** Asks for level `k`; while one is out, only the newest wish waits. */
+function show(k: number): void {
+  const l = levels[k];
   if (!l) return;
-  $('t-points').textContent = String(l.points);
+  wanted = k;
+  lod.value = String(k);
+  $('t-points').textContent = l.points.toLocaleString('en-US');
   $('tri-count').textContent = String(l.triangles);
   $('t-err').textContent = l.maxError.toFixed(2);
   $('t-rmse').textContent = l.rmse.toFixed(3);
-  worker.postMessage({ type: 'mesh', version, seq: ++seq });
-  drawChart(version);
+  $('t-caption').textContent =
+    k === 0
+      ? `Version 0: the grid's corners, ${l.triangles} triangles, max error ${l.maxError.toFixed(2)}. Each version inserts the worst-fitted sample; drag the slider to refine.`
+      : `Version ${k}: ${l.points.toLocaleString('en-US')} of the samples, ${l.triangles.toLocaleString('en-US')} triangles (Delaunay); the worst sample is ${l.maxError.toFixed(2)} off (RMSE ${l.rmse.toFixed(3)}). The next version inserts that sample.`;
+  drawErrors(k);
+  pump();
+  writeUrlSoon();
+}
+
+function pump(): void {
+  if (inFlight || wanted < 0 || wanted === shown) return;
+  inFlight = true;
+  worker.postMessage({ type: 'mesh', version: wanted, seq: ++seq, exaggerate: Number($<HTMLInputElement>('exaggerate').value) || 1 });
 }
 
 worker.onmessage = (ev: MessageEvent) => {
   const m = ev.data;
-  if (m.type === 'progress') {
-    const bar = $<HTMLProgressElement>('t-progress');
-    if (m.fraction !== undefined) {
-      bar.max = 1;
-      bar.value = m.fraction;
-      $('t-status').textContent = `building… ${m.points} points, max error ${m.maxError.toFixed(2)}`;
-    }
-  } else if (m.type === 'built') {
-    $<HTMLProgressElement>('t-progress').value = 1;
-    levels = m.levels;
-    grid = { width: m.width, height: m.height, cellSize: 1 }; // meshes come in sample units
-    lod.max = String(levels.length - 1);
-    lod.value = String(levels.length - 1);
-    $('t-build').textContent = `${levels.length} versions, ${m.ms.toFixed(0)} ms`;
+  if (m.type === 'ready') {
     $('t-status').textContent = 'ready';
-    if (m.warning) showError(`${m.warning} (the ${levels.length} versions that fit stay scrubbable)`);
-    show(levels.length - 1);
+  } else if (m.type === 'progress') {
+    const bar = $<HTMLProgressElement>('t-progress');
+    bar.max = 1;
+    bar.value = m.fraction;
+    $('t-status').textContent = `building… ${m.points.toLocaleString('en-US')} points, max error ${m.maxError.toFixed(2)}`;
+  } else if (m.type === 'built') {
+    $<HTMLProgressElement>('t-progress').hidden = true;
+    const f = m.levels as Float64Array;
+    levels = [];
+    for (let i = 0; i < f.length; i += 4) levels.push({ points: f[i], triangles: f[i + 1], maxError: f[i + 2], rmse: f[i + 3] });
+    shown = -1;
+    lod.max = String(levels.length - 1);
+    $('t-build').textContent = `${levels.length.toLocaleString('en-US')} versions, ${(m.ms / 1000).toFixed(2)} s`;
+    $('t-status').textContent = 'ready';
+    if (m.warning) say(errorBox, `${m.warning} (the ${levels.length} versions that fit stay scrubbable)`);
+    let k = levels.length - 1;
+    if (landAt) {
+      const want = landAt.points;
+      k = Math.max(0, levels.findIndex((l) => l.points >= want));
+      if (levels[k].points < want) k = levels.length - 1;
+      landAt = null;
+    }
+    show(k);
   } else if (m.type === 'mesh') {
-    if (m.seq !== seq) return;
-    setMesh(m.mesh.positions, m.mesh.indices);
+    inFlight = false;
+    setMesh(m);
+    shown = m.version;
     document.body.dataset.state = 'ready';
-    document.body.dataset.shown = String(m.mesh.version);
+    document.body.dataset.shown = String(m.version);
+    pump();
   } else if (m.type === 'file') {
-    const a = document.createElement('a');
-    a.href = URL.createObjectURL(new Blob([m.bytes]));
-    a.download = `terrain-${lod.value}.${m.format}`;
-    a.click();
+    download(`terrain-${m.version}.${m.format}`, m.bytes);
+    document.body.dataset.exported = `terrain-${m.version}.${m.format}`;
   } else if (m.type === 'error') {
-    showError(m.message);
-    $('t-status').textContent = 'error';
-    document.body.dataset.state = 'error';
+    if (m.during === 'mesh') {
+      inFlight = false;
+      pump();
+    }
+    fail(m.message);
   }
 };
 
-function setMesh(positions: Float64Array, indices: Uint32Array): void {
-  const ex = Number($<HTMLInputElement>('exaggerate').value) || 1;
-  const span = Math.max(grid.width, grid.height) * grid.cellSize;
-  const p = new Float32Array(positions.length);
-  let zlo = Infinity;
-  let zhi = -Infinity;
-  for (let i = 2; i < positions.length; i += 3) {
-    zlo = Math.min(zlo, positions[i]);
-    zhi = Math.max(zhi, positions[i]);
-  }
-  // relief drawn relative to the extent (cell sizes may be degrees while heights are metres)
-  const relief = (0.08 * ex) / Math.max(zhi - zlo, 1e-9);
-  const colors = new Float32Array(positions.length);
-  const c = new THREE.Color();
-  for (let i = 0; i < positions.length; i += 3) {
-    p[i] = positions[i] / span - (grid.width * grid.cellSize) / span / 2;
-    p[i + 1] = positions[i + 1] / span - (grid.height * grid.cellSize) / span / 2;
-    p[i + 2] = (positions[i + 2] - zlo) * relief;
-    const t = (positions[i + 2] - zlo) / Math.max(zhi - zlo, 1e-9);
-    c.setHSL(0.33 - 0.3 * t, 0.45, 0.3 + 0.45 * t);
-    colors.set([c.r, c.g, c.b], i);
-  }
-  geometry.setAttribute('position', new THREE.BufferAttribute(p, 3));
-  geometry.setAttribute('color', new THREE.BufferAttribute(colors, 3));
-  geometry.setIndex(new THREE.BufferAttribute(indices, 1));
-  geometry.computeVertexNormals();
-  geometry.computeBoundingSphere();
+function setMesh(m: { positions: Float32Array; normals: Float32Array; colors: Float32Array; indices: Uint32Array }): void {
+  geometry.setAttribute('position', new THREE.BufferAttribute(m.positions, 3));
+  geometry.setAttribute('normal', new THREE.BufferAttribute(m.normals, 3));
+  geometry.setAttribute('color', new THREE.BufferAttribute(m.colors, 3));
+  geometry.setIndex(new THREE.BufferAttribute(m.indices, 1));
+  // the mesh spans [-0.5, 0.5] across: one sphere for every level, computed once here
+  geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(0, 0, 0), 1);
+  dirty = true;
 }
 
-function drawChart(version: number): void {
-  const cv = $<HTMLCanvasElement>('t-chart');
-  const g = cv.getContext('2d')!;
-  g.fillStyle = '#1b1e25';
-  g.fillRect(0, 0, cv.width, cv.height);
+function drawErrors(k: number): void {
   if (levels.length < 2) return;
-  const maxP = levels[levels.length - 1].points;
-  let vmin = Infinity;
-  let vmax = 0;
-  for (const l of levels) {
-    for (const v of [l.maxError, l.rmse]) {
-      if (v > 0) {
-        vmin = Math.min(vmin, v);
-        vmax = Math.max(vmax, v);
-      }
-    }
-  }
-  const lo = Math.log10(vmin);
-  const hi = Math.log10(vmax);
-  const x = (p: number) => 5 + (p / maxP) * (cv.width - 10);
-  const y = (v: number) => cv.height - 5 - ((Math.log10(Math.max(v, 10 ** lo)) - lo) / Math.max(hi - lo, 1e-9)) * (cv.height - 10);
-  for (const [key, color] of [['maxError', '#ff9f43'], ['rmse', '#54a0ff']] as const) {
-    g.strokeStyle = color;
-    g.beginPath();
-    const stride = Math.max(1, Math.floor(levels.length / cv.width));
-    for (let i = 0; i < levels.length; i += stride) {
-      const l = levels[i];
-      if (i === 0) g.moveTo(x(l.points), y(l[key]));
-      else g.lineTo(x(l.points), y(l[key]));
-    }
-    g.stroke();
-  }
-  g.strokeStyle = '#fff';
-  g.beginPath();
-  g.moveTo(x(levels[version].points), 0);
-  g.lineTo(x(levels[version].points), cv.height);
-  g.stroke();
+  const xs = levels.map((l) => l.points);
+  drawChart(
+    $<HTMLCanvasElement>('t-chart'),
+    [
+      { values: levels.map((l) => l.maxError), xs, colour: '#ff9f43', label: 'max error' },
+      { values: levels.map((l) => l.rmse), xs, colour: '#54a0ff', label: 'RMSE' },
+    ],
+    { xLabel: 'points', yLabel: 'error', log: true, marker: levels[k].points },
+  );
 }
 
 lod.oninput = () => show(Number(lod.value));
 $('terrain-build').onclick = () => void build();
 $<HTMLInputElement>('dem-file').onchange = async (e) => {
-  const f = (e.target as HTMLInputElement).files?.[0];
-  if (f) await build(await f.arrayBuffer());
+  const input = e.target as HTMLInputElement;
+  const f = input.files?.[0];
+  input.value = '';
+  if (!f) return;
+  try {
+    await build(await f.arrayBuffer(), f.name);
+  } catch (err) {
+    fail(`${f.name}: could not be read (${err instanceof Error ? err.message : String(err)})`);
+  }
 };
 $<HTMLSelectElement>('look').onchange = (e) => {
-  mesh.material = materials[(e.target as HTMLSelectElement).value as keyof typeof materials];
+  mesh.material = materials[(e.target as HTMLSelectElement).value] ?? materials.hillshade;
+  dirty = true;
+  writeUrlSoon();
 };
-$<HTMLInputElement>('exaggerate').onchange = () => show(Number(lod.value));
+$<HTMLInputElement>('exaggerate').onchange = () => {
+  if (shown < 0) return;
+  const k = shown;
+  shown = -1; // the same level again, with the new relief
+  show(k);
+};
 for (const b of document.querySelectorAll<HTMLButtonElement>('.t-export')) {
-  b.onclick = () =>
+  b.onclick = () => {
+    if (wanted < 0) return;
     worker.postMessage({
       type: 'export',
-      version: Number(lod.value),
+      version: wanted,
       format: b.dataset.format,
       exaggerate: Number($<HTMLInputElement>('exaggerate').value) || 1,
       skirt: $<HTMLInputElement>('t-skirt').checked,
       base: $<HTMLInputElement>('t-base').checked,
     });
+  };
 }
+
+// --- the URL: which DEM, the limits, the level, the look --------------------------------------------
+
+let urlTimer = 0;
+function writeUrlSoon(): void {
+  clearTimeout(urlTimer);
+  urlTimer = window.setTimeout(() => {
+    const l = levels[wanted];
+    writeParams({
+      dem: fileName ? undefined : $<HTMLSelectElement>('dem').value,
+      file: fileName ?? undefined,
+      err: $<HTMLInputElement>('t-max-error').value,
+      max: $<HTMLInputElement>('t-max-points').value,
+      points: l?.points,
+      look: $<HTMLSelectElement>('look').value,
+      z: $<HTMLInputElement>('exaggerate').value,
+    });
+  }, 150);
+}
+
+function readUrl(): void {
+  const p = new URLSearchParams(location.search);
+  const set = (id: string, key: string) => {
+    if (p.has(key)) $<HTMLInputElement>(id).value = p.get(key)!;
+  };
+  set('t-max-error', 'err');
+  set('t-max-points', 'max');
+  set('exaggerate', 'z');
+  if (p.has('look') && materials[p.get('look')!]) {
+    $<HTMLSelectElement>('look').value = p.get('look')!;
+    mesh.material = materials[p.get('look')!];
+  }
+  if (p.has('dem')) $<HTMLSelectElement>('dem').value = p.get('dem')!;
+  landAt = p.has('points') ? { points: Number(p.get('points')) } : p.toString() === '' ? { points: 2000 } : null;
+  void build().then(() => {
+    if (p.has('file')) say(errorBox, `This link was made from the file ${p.get('file')}, which a link cannot carry: open it (above) to see it. Meanwhile, the sample DEM.`, 'notice');
+  });
+}
+
+if (matchMedia('(max-width: 760px)').matches) $<HTMLDetailsElement>('about').open = false;
 document.body.dataset.state = 'idle';
+readUrl();

@@ -234,6 +234,33 @@ pub fn read_dem(bytes: &[u8], encoding: Option<PngEncoding>) -> Result<Grid, Gri
     }
 }
 
+/// A PNG decoder's error in words (its own text prints chunk structures).
+fn png_error(e: png::DecodingError) -> GridError {
+    use png::DecodingError as E;
+    GridError::Png(match e {
+        E::IoError(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => {
+            "the file ends before the image does (cut short?)".to_string()
+        }
+        E::IoError(e) => format!("could not be read ({e})"),
+        E::Format(_) => "not a readable PNG image: the file is damaged, or is not a PNG".to_string(),
+        E::Parameter(e) => e.to_string(),
+        E::LimitsExceeded => "the image is too large to decode".to_string(),
+    })
+}
+
+/// A PNG pixel format in words: "8-bit RGB".
+fn pixel_format(c: png::ColorType, d: png::BitDepth) -> String {
+    use png::ColorType as C;
+    let kind = match c {
+        C::Grayscale => "gray",
+        C::GrayscaleAlpha => "gray with alpha",
+        C::Rgb => "RGB",
+        C::Rgba => "RGBA",
+        C::Indexed => "indexed (palette)",
+    };
+    format!("{}-bit {kind}", d as u8)
+}
+
 /// Decodes a PNG heightmap or elevation tile.
 ///
 /// # Errors
@@ -241,10 +268,10 @@ pub fn read_dem(bytes: &[u8], encoding: Option<PngEncoding>) -> Result<Grid, Gri
 /// type does not fit the encoding.
 pub fn read_png(bytes: &[u8], enc: PngEncoding) -> Result<Grid, GridError> {
     let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
-    let mut reader = decoder.read_info().map_err(|e| GridError::Png(e.to_string()))?;
-    let size = reader.output_buffer_size().ok_or_else(|| GridError::Png("image too large".into()))?;
+    let mut reader = decoder.read_info().map_err(png_error)?;
+    let size = reader.output_buffer_size().ok_or_else(|| GridError::Png("the image is too large to decode".into()))?;
     let mut buf = vec![0u8; size];
-    let info = reader.next_frame(&mut buf).map_err(|e| GridError::Png(e.to_string()))?;
+    let info = reader.next_frame(&mut buf).map_err(png_error)?;
     let (w, h) = (info.width as usize, info.height as usize);
     let line = info.line_size;
     let channels = info.color_type.samples();
@@ -265,8 +292,8 @@ pub fn read_png(bytes: &[u8], enc: PngEncoding) -> Result<Grid, GridError> {
                 || !matches!(info.bit_depth, png::BitDepth::Eight | png::BitDepth::Sixteen)
             {
                 return Err(GridError::PngFormat(format!(
-                    "a grayscale heightmap must be 8- or 16-bit gray, this is {:?} {:?}",
-                    info.color_type, info.bit_depth
+                    "a grayscale heightmap must be 8- or 16-bit gray, this is {}",
+                    pixel_format(info.color_type, info.bit_depth)
                 )));
             }
             for y in 0..h {
@@ -279,8 +306,8 @@ pub fn read_png(bytes: &[u8], enc: PngEncoding) -> Result<Grid, GridError> {
         PngEncoding::TerrainRgb | PngEncoding::Terrarium => {
             if !matches!(info.color_type, C::Rgb | C::Rgba) || depth16 {
                 return Err(GridError::PngFormat(format!(
-                    "an elevation tile must be 8-bit RGB or RGBA, this is {:?} {:?}",
-                    info.color_type, info.bit_depth
+                    "an elevation tile must be 8-bit RGB or RGBA, this is {}",
+                    pixel_format(info.color_type, info.bit_depth)
                 )));
             }
             for y in 0..h {

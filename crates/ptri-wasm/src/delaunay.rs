@@ -15,6 +15,14 @@ enum Kind {
     Degenerate(Degenerate2, Vec<f64>),
 }
 
+#[wasm_bindgen]
+extern "C" {
+    /// A JavaScript function called as `f(inserted, total)` while a build runs.
+    pub type Progress;
+    #[wasm_bindgen(method, js_name = call)]
+    fn report(this: &Progress, this_arg: &JsValue, done: f64, total: f64);
+}
+
 /// A built Delaunay triangulation and its versions.
 #[wasm_bindgen]
 pub struct WasmDelaunay {
@@ -39,11 +47,16 @@ pub struct WasmDelaunaySnapshot {
 /// # Errors
 /// An odd length, a non-finite coordinate (naming the point), a range too wide, a bad history.
 #[wasm_bindgen(js_name = wasmBuildDelaunay)]
-pub fn build_delaunay(xy: &[f64], history: &str) -> Result<WasmDelaunay, Failure> {
+pub fn build_delaunay(xy: &[f64], history: &str, progress: Option<Progress>) -> Result<WasmDelaunay, Failure> {
     let pts = crate::args::flat_points2(xy, "points")?;
     let retention: ptri_hull::Retention = crate::args::retention_of(history)?;
     let before = crate::alloc::net();
-    let kind = match delaunay::build(pts, retention).map_err(err)? {
+    let mut report = |done: usize, total: usize| {
+        if let Some(f) = &progress {
+            f.report(&JsValue::NULL, done as f64, total as f64);
+        }
+    };
+    let kind = match delaunay::build_with_progress(pts, retention, &mut report).map_err(err)? {
         Built::Planar(d) => Kind::Planar(d),
         Built::Degenerate(g) => Kind::Degenerate(g, xy.to_vec()),
     };

@@ -141,6 +141,17 @@ pub fn parse_points(text: &str) -> Result<Vec<f64>, Failure> {
     Ok(pts.into_iter().flatten().collect())
 }
 
+/// 2D points from the text of an `x y` file (a qhull `2` / count header allowed: the CLI's
+/// `ptri delaunay` reader), xy interleaved.
+///
+/// # Errors
+/// What is wrong and on which line.
+#[wasm_bindgen(js_name = parsePoints2)]
+pub fn parse_points2(text: &str) -> Result<Vec<f64>, Failure> {
+    let pts = ptri_hull::delaunay::io::parse_points2(text).map_err(Failure::range)?;
+    Ok(pts.into_iter().flatten().collect())
+}
+
 /// A hull's faces (three indices each) over its points (xyz interleaved) as a `qhull-i`, `off`,
 /// `obj` or `ply` file: the CLI's writers.
 ///

@@ -221,7 +221,7 @@ impl Delaunay {
             stats: DelaunayStats::default(),
         };
         let clock = crate::reference::Clock::now();
-        let mut d = run(child, last)?;
+        let mut d = run(child, last, &mut |_, _| {})?;
         d.stats.build_ms = clock.ms();
         Ok(Delaunay { inner: Arc::new(d) })
     }

@@ -413,6 +413,19 @@ impl Builder<'_> {
 /// [`HullError::RangeTooWide`] for nonzero magnitudes spanning more than 2^[`MAX_SPAN_2D`];
 /// [`HullError::TooManyPoints`].
 pub fn build(points: impl Into<Arc<[Point2]>>, retention: Retention) -> Result<Built, HullError> {
+    build_with_progress(points, retention, &mut |_, _| {})
+}
+
+/// [`build`], calling `progress(inserted, total)` every few thousand insertions (and at the end),
+/// for a viewer that shows how far a long build has got.
+///
+/// # Errors
+/// As [`build`].
+pub fn build_with_progress(
+    points: impl Into<Arc<[Point2]>>,
+    retention: Retention,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Built, HullError> {
     let clock = crate::reference::Clock::now();
     let points: Arc<[Point2]> = points.into();
     let scale = validate(&points)?;
@@ -460,7 +473,7 @@ pub fn build(points: impl Into<Arc<[Point2]>>, retention: Retention) -> Result<B
         retention,
         stats: DelaunayStats { orient_tests: n, ..DelaunayStats::default() },
     };
-    let mut d = run(inner, va)?;
+    let mut d = run(inner, va, progress)?;
     d.stats.build_ms = clock.ms();
     Ok(Built::Planar(Delaunay { inner: Arc::new(d) }))
 }
@@ -477,7 +490,7 @@ fn along_line(pts: &[Point2], order: &[u32]) -> Vec<u32> {
 }
 
 /// Inserts `inner.order` from `inner.base`, recording versions.
-fn run(mut inner: Inner, last: u32) -> Result<Inner, HullError> {
+fn run(mut inner: Inner, last: u32, progress: &mut dyn FnMut(usize, usize)) -> Result<Inner, HullError> {
     let pts = Arc::clone(&inner.internal);
     let mut store = std::mem::take(&mut inner.store);
     store.freeze();
@@ -496,6 +509,9 @@ fn run(mut inner: Inner, last: u32) -> Result<Inner, HullError> {
     };
     let total = inner.order.len();
     for (pos, &i) in inner.order.iter().enumerate() {
+        if pos % 8192 == 0 && pos > 0 {
+            progress(pos, total);
+        }
         match b.insert(i)? {
             Inserted::Duplicate(d) => {
                 b.stats.duplicates += 1;
@@ -518,6 +534,7 @@ fn run(mut inner: Inner, last: u32) -> Result<Inner, HullError> {
         s.version = Some(b.v);
         b.store.freeze();
     }
+    progress(total, total);
     inner.stats = b.stats;
     inner.store = b.store;
     Ok(inner)

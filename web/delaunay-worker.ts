@@ -1,0 +1,138 @@
+// The Delaunay page's worker: builds (reporting progress), forks and checks triangulations, and
+// makes each asked-for version into index buffers over the points (edges, hull, the new point's
+// tent, the pending points), so the page only hands them to three.js.
+import { buildDelaunay, delaunayPoints, init, parsePoints2, type DelaunayHistory } from '../js/index.js';
+
+const futures: DelaunayHistory[] = [];
+const post = (m: unknown, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(m, transfer);
+const words = (e: unknown) => (e instanceof Error ? e.message : String(e)).replace(/^ptri: /, '');
+
+function degenerate(d: DelaunayHistory, n: number): string {
+  switch (d.dimension) {
+    case 1:
+      return `these ${n} points are collinear: they have no triangle (a Delaunay triangulation needs 3 points off one line)`;
+    case 0:
+      return n === 1 ? 'one point has no triangle (a Delaunay triangulation needs 3 points off one line)' : `these ${n} points are all the same point: there is no triangle`;
+    default:
+      return 'there are no points to triangulate';
+  }
+}
+
+/** Version `step` of future `f` as index buffers over its points. */
+function version(f: number, step: number) {
+  const d = futures[f];
+  const s = d.snapshot(Math.min(step, d.length - 1));
+  const t = s.triangles;
+  // each edge once: (a, b) with a < b from the triangles, and the hull edges with a > b
+  const seg = new Uint32Array(3 * t.length + 2 * s.hull.length);
+  let m = 0;
+  for (let i = 0; i < t.length; i += 3) {
+    for (let k = 0; k < 3; k++) {
+      const a = t[i + k];
+      const b = t[i + ((k + 1) % 3)];
+      if (a < b) {
+        seg[m++] = a;
+        seg[m++] = b;
+      }
+    }
+  }
+  for (let i = 0; i < s.hull.length; i++) {
+    const a = s.hull[i];
+    const b = s.hull[(i + 1) % s.hull.length];
+    if (a > b) {
+      seg[m++] = a;
+      seg[m++] = b;
+    }
+  }
+  const edges = seg.slice(0, m);
+  const tent: number[] = [];
+  for (let i = 0; i < t.length; i += 3) {
+    if (t[i] === s.inserted || t[i + 1] === s.inserted || t[i + 2] === s.inserted) tent.push(t[i], t[i + 1], t[i + 2]);
+  }
+  const pending = d.pending(s.stepNumber);
+  return {
+    step: s.stepNumber,
+    edges,
+    hull: s.hull,
+    tent: Uint32Array.from(tent),
+    pending,
+    inserted: s.inserted,
+    triangles: s.triangleCount,
+    vertices: s.vertexCount,
+  };
+}
+
+async function handle(m: { type: string; [k: string]: unknown }): Promise<void> {
+  await init();
+  switch (m.type) {
+    case 'build': {
+      let pts: Float64Array;
+      try {
+        pts = m.text !== undefined ? parsePoints2(m.text as string) : delaunayPoints(m.family as 'uniform', m.n as number, m.seed as number);
+      } catch (e) {
+        throw new Error(m.name ? `${m.name}: ${words(e)}` : words(e));
+      }
+      const n = pts.length / 2;
+      const t0 = performance.now();
+      let last = 0;
+      const d = buildDelaunay(pts, {
+        onProgress: (done, total) => {
+          const now = performance.now();
+          if (now - last > 60) {
+            post({ type: 'progress', done, total });
+            last = now;
+          }
+        },
+      });
+      const ms = performance.now() - t0;
+      if (d.dimension !== 2) {
+        const text = degenerate(d, n);
+        d.free();
+        throw new Error(m.name ? `${m.name}: ${text}` : text);
+      }
+      // built: now the old futures go
+      for (const f of futures) f.free();
+      futures.length = 0;
+      futures.push(d);
+      const points = d.points;
+      post({ type: 'built', future: 0, name: 'root', length: d.length, ms, memoryBytes: d.memoryBytes, points, duplicates: d.duplicates.length / 2 }, [points.buffer]);
+      return;
+    }
+    case 'show': {
+      const v = version(m.future as number, m.step as number);
+      post({ type: 'version', seq: m.seq, future: m.future, ...v }, [v.edges.buffer, v.hull.buffer, v.tent.buffer, v.pending.buffer]);
+      return;
+    }
+    case 'fork': {
+      const f = futures[m.future as number];
+      const step = m.step as number;
+      const t0 = performance.now();
+      const pend = f.pending(step);
+      const drop = Array.from(pend.filter((_, i) => i % 2 === 0));
+      const g = f.fork(step, { addPoints: m.add as Float64Array, removePoints: drop });
+      futures.push(g);
+      const points = g.points;
+      post(
+        { type: 'built', future: futures.length - 1, name: `fork of #${m.future} at ${step}`, length: g.length, ms: performance.now() - t0, memoryBytes: g.memoryBytes, points, duplicates: g.duplicates.length / 2, forkStep: step },
+        [points.buffer],
+      );
+      return;
+    }
+    case 'verify': {
+      const t0 = performance.now();
+      futures[m.future as number].verify(m.step as number);
+      post({ type: 'verified', future: m.future, step: m.step, ms: performance.now() - t0 });
+      return;
+    }
+  }
+}
+
+init().then(
+  () => post({ type: 'ready' }),
+  (e: unknown) => post({ type: 'error', during: 'build', message: `the WebAssembly module did not load: ${words(e)}` }),
+);
+
+self.onmessage = (ev: MessageEvent) => {
+  const m = ev.data;
+  handle(m).catch((e: unknown) => post({ type: 'error', during: m.type, seq: m.seq, message: words(e) }));
+};
