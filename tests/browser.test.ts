@@ -1,14 +1,15 @@
-// The web app in real headless Chromium (Debian's, driven by playwright-core): it loads without
-// console errors, builds a 20K OnSphere hull in its worker, scrubbing shows the face counts the
-// library reports, a fork appears in the futures tree and switching works, a bad file shows an
-// error. Screenshots go to test-results/.
-import { existsSync, mkdirSync } from 'node:fs';
+// The three pages in real headless Chromium (Debian's, driven by playwright-core), each test on a
+// page of its own (so any one runs alone): what a person does — build, scrub, step in halves, fork,
+// split, export, files, bad input, a phone — checked against the library run in Node, and a random
+// sequence of the hull page's controls that must leave no error and a page that agrees with itself.
+// Screenshots go to test-results/.
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { chromium, type Browser, type Page } from 'playwright-core';
+import { chromium, type Browser, type BrowserContextOptions, type Page } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { createServer, type ViteDevServer } from 'vite';
-import { buildHull, init, points, type History } from '../js/index.js';
+import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, exportHull, init, points, type History } from '../js/index.js';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 const shots = `${root}test-results`;
@@ -19,131 +20,284 @@ const allowSkip = process.env.PTRI_ALLOW_SKIP === '1';
 if (!have && allowSkip) console.warn(`skipped: no Chromium at ${CHROMIUM} (PTRI_ALLOW_SKIP=1)`);
 let server: ViteDevServer;
 let browser: Browser;
-let page: Page;
 let url = '';
-const problems: string[] = [];
-let lib: History;
+const PHONE: BrowserContextOptions = { viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true, deviceScaleFactor: 2 };
+
+beforeAll(async () => {
+  if (!have && allowSkip) return;
+  mkdirSync(shots, { recursive: true });
+  await init();
+  server = await createServer({ configFile: `${root}vite.config.ts`, server: { port: 5199, strictPort: false }, logLevel: 'error' });
+  await server.listen();
+  url = server.resolvedUrls!.local[0];
+  browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+}, 120_000);
+
+afterAll(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+/** A fresh page (a context of its own) at `path`, collecting console errors and page errors. */
+async function open(path = '', options: BrowserContextOptions = { viewport: { width: 1400, height: 850 } }): Promise<{ page: Page; problems: string[] }> {
+  const ctx = await browser.newContext({ acceptDownloads: true, ...options });
+  const page = await ctx.newPage();
+  const problems: string[] = [];
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(m.text());
+  });
+  page.on('pageerror', (e) => problems.push(String(e)));
+  await page.goto(url + path);
+  return { page, problems };
+}
+
+type View = {
+  faces: () => number[];
+  drawn: () => number;
+  colours: (v?: number) => number[];
+  states: (v?: number) => number[];
+  shown: (v?: number) => { local: number; step: number; phase: string } | null;
+  settled: () => boolean;
+  check: () => string[];
+  timings: { jumps: number[]; forks: number[] };
+};
+/** Runs `f` on the page's test hooks (`window.ptriView`). */
+const view = <T>(page: Page, f: (v: View) => T) => page.evaluate(`(${f.toString()})(window.ptriView)`) as Promise<T>;
+const settled = (page: Page, timeout = 120_000) => page.waitForFunction(() => (window as unknown as { ptriView: View }).ptriView.settled(), undefined, { timeout });
+
+/** The triangles as a set (each turned to start at its smallest vertex). */
+const canon = (ix: ArrayLike<number>) => {
+  const out: string[] = [];
+  for (let i = 0; i < ix.length; i += 3) {
+    const t = [ix[i], ix[i + 1], ix[i + 2]];
+    const m = t.indexOf(Math.min(...t));
+    out.push(`${t[m]},${t[(m + 1) % 3]},${t[(m + 2) % 3]}`);
+  }
+  return out.sort();
+};
+
+/** Moves the timeline as a person drags it, and waits for the view to show that step. */
+async function scrubTo(page: Page, k: number): Promise<void> {
+  await page.$eval('[data-testid="timeline"]', (el, v) => {
+    (el as HTMLInputElement).value = String(v);
+    el.dispatchEvent(new Event('input'));
+  }, k);
+  await page.waitForFunction((v) => (window as unknown as { ptriView: View }).ptriView.shown()?.step === v, k, { timeout: 60_000 });
+  await settled(page);
+}
+
+/** The drawn faces (and point states, for the same point set) are the library's for version `k`. */
+async function showsVersion(page: Page, lib: History, k: number, samePoints = true): Promise<void> {
+  const { faces, drawn, states } = await view(page, (v) => ({ faces: v.faces(), drawn: v.drawn(), states: v.states() }));
+  const s = lib.snapshot(k);
+  expect(drawn).toBe(s.indices.length);
+  expect(canon(faces)).toEqual(canon(s.indices));
+  if (samePoints) expect(states).toEqual(Array.from(s.states));
+  expect(Number(await page.textContent('[data-testid="face-count"]'))).toBe(s.faceCount);
+}
+
+/** Pixels of the main view whose colour is close to `rgb`. */
+async function pixels(page: Page, rgb: [number, number, number], testid = 'view'): Promise<number> {
+  const png = PNG.sync.read(await page.locator(`[data-testid="${testid}"]`).screenshot());
+  let n = 0;
+  for (let i = 0; i < png.data.length; i += 4) {
+    if (Math.abs(png.data[i] - rgb[0]) + Math.abs(png.data[i + 1] - rgb[1]) + Math.abs(png.data[i + 2] - rgb[2]) < 90) n++;
+  }
+  return n;
+}
 
 describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
-  beforeAll(async () => {
-    mkdirSync(shots, { recursive: true });
-    await init();
-    lib = buildHull(points('on-sphere', 20000, 1), { seed: 1 });
-    server = await createServer({ configFile: `${root}vite.config.ts`, server: { port: 5199, strictPort: false }, logLevel: 'error' });
-    await server.listen();
-    url = server.resolvedUrls!.local[0];
-    browser = await chromium.launch({
-      executablePath: CHROMIUM,
-      args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-    });
-    page = await browser.newPage({ viewport: { width: 1400, height: 850 } });
-    page.on('console', (m) => {
-      if (m.type() === 'error') problems.push(m.text());
-    });
-    page.on('pageerror', (e) => problems.push(String(e)));
-    await page.goto(url);
-    await page.waitForSelector('[data-testid="build"]');
+  it('opens on a small build, landing on an early step in two halves with its lit faces on screen', async () => {
+    const { page, problems } = await open();
+    await page.waitForFunction(() => document.body.dataset.wasm === 'ready', undefined, { timeout: 60_000 });
+    expect(await page.textContent('[data-testid="wasm-status"]')).toBe('ready');
+    await settled(page);
+    const shown = (await view(page, (v) => v.shown()))!;
+    expect(shown.phase).toBe('lit');
+    expect(shown.step).toBeGreaterThan(0);
+    expect(await page.textContent('[data-testid="caption"]')).toMatch(/^Step \d+, before: the light source/);
+    expect(await page.isVisible('[data-testid="hint"]')).toBe(true);
+    await page.waitForTimeout(400);
+    await page.screenshot({ path: `${shots}/hull-opened.png` });
+    // the lit faces are drawn (red), and after the step the tent (green) replaces them
+    const [redLit, greenLit] = [await pixels(page, [255, 77, 77]), await pixels(page, [68, 221, 102])];
+    await page.keyboard.press('ArrowRight');
+    await page.waitForFunction(() => (window as unknown as { ptriView: View }).ptriView.shown()?.phase === 'tent');
+    await page.waitForTimeout(300);
+    expect(await page.textContent('[data-testid="caption"]')).toMatch(/^Step \d+, after: the \d+ lit faces? (is|are) replaced by a tent/);
+    const [redTent, greenTent] = [await pixels(page, [255, 77, 77]), await pixels(page, [68, 221, 102])];
+    expect(redLit - redTent, `red ${redLit} -> ${redTent}`).toBeGreaterThan(2000);
+    expect(greenTent - greenLit, `green ${greenLit} -> ${greenTent}`).toBeGreaterThan(1000);
+    expect(problems).toEqual([]);
+    await page.context().close();
   }, 120_000);
 
-  afterAll(async () => {
-    await browser?.close();
-    await server?.close();
-    lib?.free();
-  });
-
-  const faceCount = async () => Number(await page.textContent('[data-testid="face-count"]'));
-  // the triangles as a set (each turned to start at its smallest vertex): what the scene holds
-  // against what the library's snapshot says
-  const canon = (ix: ArrayLike<number>) => {
-    const out: string[] = [];
-    for (let i = 0; i < ix.length; i += 3) {
-      const t = [ix[i], ix[i + 1], ix[i + 2]];
-      const m = t.indexOf(Math.min(...t));
-      out.push(`${t[m]},${t[(m + 1) % 3]},${t[(m + 2) % 3]}`);
-    }
-    return out.sort();
-  };
-  const drawnMatches = async (k: number) => {
-    const { faces, drawn } = await page.evaluate(() => {
-      const v = (window as unknown as { ptriView: { faces: () => number[]; drawn: () => number } }).ptriView;
-      return { faces: v.faces(), drawn: v.drawn() };
-    });
-    const want = lib.snapshot(k).indices;
-    expect(drawn).toBe(want.length);
-    expect(canon(faces)).toEqual(canon(want));
-  };
-  // the view is not blank: its pixels are not all one colour
-  const notBlank = async () => {
-    const png = PNG.sync.read(await page.locator('[data-testid="view"]').screenshot());
-    const colours = new Set<number>();
-    for (let i = 0; i < png.data.length && colours.size < 50; i += 4 * 97) colours.add(png.data.readUInt32BE(i));
-    expect(colours.size).toBeGreaterThan(20);
-  };
-  const scrubTo = async (k: number) => {
-    await page.$eval('[data-testid="timeline"]', (el, v) => {
-      (el as HTMLInputElement).value = String(v);
-      el.dispatchEvent(new Event('input'));
-    }, k);
-    await page.waitForFunction((v) => document.querySelector('[data-testid="step"]')!.textContent === String(v), k);
-  };
-
-  it('loads without console errors', async () => {
-    expect(await page.textContent('[data-testid="wasm-status"]')).toBe('ready');
-    await page.screenshot({ path: `${shots}/app-loaded.png` });
-    expect(problems).toEqual([]);
-  });
-
-  it('builds a 20K OnSphere hull and scrubs to the library face counts', async () => {
-    await page.fill('[data-testid="n"]', '20000');
-    await page.selectOption('[data-testid="dist"]', 'on-sphere');
-    await page.fill('[data-testid="seed"]', '1');
-    await page.click('[data-testid="build"]');
-    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+  it('builds 20K and shows the library version at every step asked, far and near', async () => {
+    const lib = buildHull(points('on-sphere', 20000, 1), { seed: 1 });
+    const { page, problems } = await open('?dist=on-sphere&n=20000&seed=1');
+    await settled(page);
     const max = Number(await page.getAttribute('[data-testid="timeline"]', 'max'));
     expect(max).toBe(lib.length - 1);
-    for (const k of [0, 1, 37, 1000, 12345, max, 250]) {
-      await scrubTo(k);
-      expect(await faceCount()).toBe(lib.snapshot(k).faceCount);
-      await drawnMatches(k);
+    expect(Number(await page.textContent('[data-testid="step"]'))).toBe(max); // a build lands on its hull
+    for (const k of [0, 1, 37, 1000, 12345, max, 250, 251, 249, 3000]) {
+      await scrubTo(page, k);
+      await showsVersion(page, lib, k);
     }
-    await scrubTo(3000);
-    await drawnMatches(3000);
-    await notBlank();
-    await page.screenshot({ path: `${shots}/app-step-3000.png` });
+    // each point coloured by its state: on the hull white, pending tinted, inside grey
+    const c = await view(page, (v) => v.colours());
+    const s = lib.snapshot(3000).states;
+    for (let i = 0; i < s.length; i += 97) {
+      const rgb = [c[3 * i], c[3 * i + 1], c[3 * i + 2]];
+      if (s[i] === 1) expect(rgb).toEqual([255, 255, 255]);
+      else if (s[i] === 0) expect(rgb).not.toEqual([255, 255, 255]);
+    }
+    expect(await view(page, (v) => v.check())).toEqual([]);
+    await page.screenshot({ path: `${shots}/hull-step-3000.png` });
     expect(problems).toEqual([]);
-    expect(await page.textContent('[data-testid="error"]')).toBe('');
-  }, 180_000);
+    lib.free();
+    await page.context().close();
+  }, 240_000);
 
-  it('forks a future with added points and switches between futures', async () => {
-    await scrubTo(2000);
+  it('exports the shown version straight after a build, byte for byte the library file', async () => {
+    const lib = buildHull(points('in-ball', 3000, 4), { seed: 4 });
+    const { page, problems } = await open('?dist=in-ball&n=3000&seed=4');
+    await settled(page);
+    for (const format of ['obj', 'ply', 'stl'] as const) {
+      const [dl] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid="export-${format}"]`)]);
+      const chunks: Buffer[] = [];
+      for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
+      const text = Buffer.concat(chunks).toString('utf8');
+      expect(text).toBe(exportHull(lib.points, lib.snapshot(lib.length - 1).indices, format));
+      expect(dl.suggestedFilename()).toMatch(new RegExp(`step-${lib.length - 1}\\.${format}$`));
+    }
+    expect(await page.textContent('[data-testid="error"]')).toBe('');
+    expect(problems).toEqual([]);
+    lib.free();
+    await page.context().close();
+  }, 120_000);
+
+  it('refuses a bad n with a styled message and keeps every control working', async () => {
+    const { page, problems } = await open('?dist=on-sphere&n=2000&seed=1');
+    await settled(page);
+    for (const bad of ['3', '', '2.5', '9999999']) {
+      await page.fill('[data-testid="n"]', bad);
+      await page.click('[data-testid="build"]');
+      expect(await page.textContent('[data-testid="error"]')).toContain('n must be a whole number from 4 to 2,000,000');
+      expect(await page.getAttribute('[data-testid="error"]', 'class')).toContain('error');
+    }
+    // the old history is intact and answers: scrub, step, fork, switch
+    await scrubTo(page, 500);
+    await page.keyboard.press('ArrowRight');
+    await page.waitForFunction(() => (window as unknown as { ptriView: View }).ptriView.shown()?.phase === 'lit');
+    await page.fill('[data-testid="fork-n"]', '50');
+    await page.click('[data-testid="fork"]');
+    await page.waitForFunction(() => document.querySelectorAll('[data-testid="futures"] li').length === 2, undefined, { timeout: 60_000 });
+    await settled(page);
+    await page.click('[data-testid="futures"] li:nth-child(1)');
+    await settled(page);
+    await page.click('[data-testid="futures"] li:nth-child(2)');
+    await settled(page);
+    expect(await view(page, (v) => v.check())).toEqual([]);
+    expect(problems).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+
+  it('reads files: a bad line, two points, coplanar points, a good file, and a link that carries it', async () => {
+    const { page, problems } = await open('?dist=on-sphere&n=500&seed=1');
+    await settled(page);
+    const load = async (name: string, text: string) => {
+      await page.setInputFiles('[data-testid="file-input"]', { name, mimeType: 'text/plain', buffer: Buffer.from(text) });
+      await page.waitForFunction(() => document.body.dataset.state !== 'building');
+      await page.waitForFunction(() => document.body.dataset.state === 'error' || (window as unknown as { ptriView: View }).ptriView.settled());
+    };
+    await load('bad.txt', '1 2 3\n4 five 6\n');
+    expect(await page.textContent('[data-testid="error"]')).toBe("bad.txt: line 2: 'five' is not a number");
+    await load('two.txt', '0 0 0\n1 1 1\n');
+    expect(await page.textContent('[data-testid="error"]')).toMatch(/^two\.txt: these 2 points are collinear: their hull is a segment/);
+    await load('flat.txt', '0 0 0\n1 0 0\n0 1 0\n1 1 0\n0.5 0.5 0\n');
+    expect(await page.textContent('[data-testid="error"]')).toBe(
+      'flat.txt: these 5 points are coplanar: their hull is a flat polygon with 4 corners, not a solid (a 3D hull needs 4 points off one plane)',
+    );
+    expect(await page.getAttribute('[data-testid="error"]', 'class')).toContain('error');
+    await page.screenshot({ path: `${shots}/hull-coplanar-file.png` });
+    // the sphere is still there, and still answers
+    await scrubTo(page, 100);
+    await load('cube.txt', '3\n9\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n0.5 0.5 0.5\n');
+    expect(await page.textContent('[data-testid="error"]')).toBe('');
+    expect(Number(await page.textContent('[data-testid="face-count"]'))).toBe(12);
+    await page.waitForFunction(() => location.search.includes('file=cube.txt') && location.hash.includes('pts='));
+    const link = page.url();
+    expect(link).not.toContain('dist=');
+    const other = await open(link.slice(url.length));
+    await settled(other.page);
+    expect(Number(await other.page.textContent('[data-testid="face-count"]'))).toBe(12);
+    expect(await other.page.textContent('[data-testid="futures"]')).toContain('root (cube.txt)');
+    await other.page.context().close();
+    // a link to a file too large to carry says so instead of building something else
+    const big = await open('?file=scan.xyz&seed=1&step=5');
+    await big.page.waitForFunction(() => document.querySelector('[data-testid="error"]')!.textContent!.length > 0);
+    expect(await big.page.textContent('[data-testid="error"]')).toContain('made from the file scan.xyz');
+    expect(await big.page.getAttribute('[data-testid="error"]', 'class')).toContain('notice');
+    await big.page.context().close();
+    expect(problems).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+
+  it('forks a future that shares the past, shows it at once, and splits the view on and off without moving the layout', async () => {
+    const lib = buildHull(points('on-sphere', 20000, 1), { seed: 1 });
+    const { page, problems } = await open('?dist=on-sphere&n=20000&seed=1');
+    await settled(page);
+    const layout = async () =>
+      page.evaluate(() => {
+        const r = (s: string) => document.querySelector(s)!.getBoundingClientRect();
+        return { views: r('#views').height, timeline: r('[data-testid="timeline"]').bottom, window: innerHeight };
+      });
+    const before = await layout();
+    await scrubTo(page, 2000);
     await page.fill('[data-testid="fork-n"]', '300');
     await page.click('[data-testid="fork"]');
     await page.waitForFunction(() => document.querySelectorAll('[data-testid="futures"] li').length === 2, undefined, { timeout: 60_000 });
-    await page.waitForFunction(() => !document.querySelector('[data-testid="futures"]')!.textContent!.includes('building'), undefined, { timeout: 120_000 });
-    expect(await page.textContent('[data-testid="futures"] li:nth-child(1)')).toContain(`${lib.snapshot(lib.length - 1).faceCount} faces`);
+    await settled(page);
     const items = await page.$$eval('[data-testid="futures"] li', (li) => li.map((x) => x.textContent ?? ''));
     expect(items[1]).toContain('fork @2000: +300 points');
-    // the fork shares the past: at step 2000 both show the same faces
+    expect(items[0]).toContain(`${lib.snapshot(lib.length - 1).faceCount} faces`);
+    // it lands on its first own step, in two halves
+    const s = (await view(page, (v) => v.shown()))!;
+    expect([s.step, s.phase]).toEqual([2001, 'lit']);
+    // the fork shares the past: at step 2000 both show the library's faces
+    await scrubTo(page, 2000);
+    await showsVersion(page, lib, 2000, false);
     await page.click('[data-testid="futures"] li:nth-child(1)');
-    expect(await faceCount()).toBe(lib.snapshot(2000).faceCount);
-    await page.click('[data-testid="futures"] li:nth-child(2)');
-    await scrubTo(2100);
-    const forked = await faceCount();
-    await page.click('[data-testid="futures"] li:nth-child(1)');
-    expect(await faceCount()).toBe(lib.snapshot(2100).faceCount);
-    expect(forked).toBeGreaterThan(0);
-    await page.click('[data-testid="futures"] li:nth-child(2)');
-    await page.screenshot({ path: `${shots}/app-fork.png` });
+    await settled(page);
+    await showsVersion(page, lib, 2000);
+    // the split view: the fork on the right, coloured, labelled, the same step
+    await page.check('[data-testid="split"]');
+    await settled(page);
+    await scrubTo(page, 2100);
+    expect(await page.isVisible('[data-testid="view2"]')).toBe(true);
+    expect(await page.textContent('[data-testid="label1"]')).toMatch(/^right: #\d+ fork @2000 · step 2100/);
+    expect(await page.textContent('[data-testid="label0"]')).toMatch(/^main: #\d+ root · step 2100/);
+    const right = await view(page, (v) => v.colours(1));
+    expect(new Set(right.filter((_, i) => i % 3 === 0)).size).toBeGreaterThan(5);
+    await page.screenshot({ path: `${shots}/hull-split.png` });
+    await page.uncheck('[data-testid="split"]');
+    await settled(page);
+    const after = await layout();
+    expect(Math.abs(after.views - before.views)).toBeLessThan(3);
+    expect(after.timeline).toBeLessThanOrEqual(after.window);
+    expect(await view(page, (v) => v.check())).toEqual([]);
     expect(problems).toEqual([]);
-    expect(await page.textContent('[data-testid="error"]')).toBe('');
+    lib.free();
+    await page.context().close();
   }, 240_000);
 
-  it('edits pending points with the pointer, shows a split view, and shares futures by link', async () => {
-    await page.click('[data-testid="futures"] li:nth-child(1)');
-    await scrubTo(400);
-    // wait for the point states of this step, then shift-drag a box over the middle of the view
-    await page.waitForFunction(() => document.querySelector('[data-testid="pending"]')!.textContent !== '–');
-    await page.waitForTimeout(300);
+  it('edits pending points with the pointer (on the side in view) and shares futures by link', async () => {
+    const { page, problems } = await open('?dist=on-sphere&n=20000&seed=1');
+    await settled(page);
+    await scrubTo(page, 400);
     const box = (await page.locator('[data-testid="view"]').boundingBox())!;
     const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
     await page.keyboard.down('Shift');
@@ -157,159 +311,331 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     expect(m, edits).not.toBeNull();
     const k = Number(m![1]);
     expect(k).toBeGreaterThan(0);
+    // only the near side: of the pending points whose projection falls in the box, about half
+    // are on the far side of the sphere, and none of those is marked
+    const inBox = await page.evaluate(
+      ([x0, y0, x1, y1]) => {
+        const s = (window as unknown as { ptriScene: { camera: import('three').PerspectiveCamera; positions: Float32Array } }).ptriScene;
+        const states = (window as unknown as { ptriView: View }).ptriView.states();
+        const c = document.querySelector('[data-testid="view"]')!;
+        const r = c.getBoundingClientRect();
+        const e = s.camera.matrixWorldInverse.elements;
+        const pm = s.camera.projectionMatrix.elements;
+        let n = 0;
+        for (let i = 0; i < states.length; i++) {
+          if (states[i] !== 0) continue;
+          const [x, y, z] = [s.positions[3 * i], s.positions[3 * i + 1], s.positions[3 * i + 2]];
+          // view then projection (column-major matrices)
+          const vx = e[0] * x + e[4] * y + e[8] * z + e[12];
+          const vy = e[1] * x + e[5] * y + e[9] * z + e[13];
+          const vz = e[2] * x + e[6] * y + e[10] * z + e[14];
+          const cx = pm[0] * vx + pm[4] * vy + pm[8] * vz + pm[12];
+          const cy = pm[1] * vx + pm[5] * vy + pm[9] * vz + pm[13];
+          const cw = pm[3] * vx + pm[7] * vy + pm[11] * vz + pm[15];
+          const sx = r.left + ((cx / cw + 1) / 2) * r.width;
+          const sy = r.top + ((1 - cy / cw) / 2) * r.height;
+          if (sx >= x0 && sx <= x1 && sy >= y0 && sy <= y1) n++;
+        }
+        return n;
+      },
+      [cx - 60, cy - 60, cx + 60, cy + 60],
+    );
+    expect(inBox).toBeGreaterThan(k);
+    expect(k).toBeLessThan(0.75 * inBox);
+    expect(k).toBeGreaterThan(0.25 * inBox);
     await page.fill('[data-testid="fork-n"]', '0');
     await page.click('[data-testid="fork"]');
-    await page.waitForFunction((n) => document.querySelectorAll('[data-testid="futures"] li').length === n, 3, { timeout: 60_000 });
-    await page.waitForFunction(() => !document.querySelector('[data-testid="futures"]')!.textContent!.includes('building'), undefined, { timeout: 120_000 });
-    expect(await page.textContent('[data-testid="futures"] li:nth-child(3)')).toContain(`fork @400: -${k} points`);
-    // split view: the other future on the right, same step
-    await page.check('[data-testid="split"]');
-    await scrubTo(450);
-    expect(await page.isVisible('[data-testid="view2"]')).toBe(true);
-    await page.screenshot({ path: `${shots}/app-split.png` });
-    // the link reproduces the view: the same future, step and face count
-    await scrubTo(1500);
-    const faces = await faceCount();
-    const link = page.url();
-    expect(link).toContain('forks=');
-    const p2 = await browser.newPage({ viewport: { width: 1200, height: 800 } });
-    p2.on('pageerror', (e) => problems.push(String(e)));
-    await p2.goto(link);
-    await p2.waitForFunction(() => document.querySelector('[data-testid="step"]')!.textContent === '1500' && document.querySelectorAll('[data-testid="futures"] li').length === 2, undefined, { timeout: 120_000 });
-    await p2.waitForFunction(() => !document.querySelector('[data-testid="futures"]')!.textContent!.includes('building'), undefined, { timeout: 120_000 });
-    expect(Number(await p2.textContent('[data-testid="face-count"]'))).toBe(faces);
-    await p2.close();
-    await page.uncheck('[data-testid="split"]');
+    await page.waitForFunction(() => document.querySelectorAll('[data-testid="futures"] li').length === 2, undefined, { timeout: 60_000 });
+    await settled(page);
+    expect(await page.textContent('[data-testid="futures"] li:nth-child(2)')).toContain(`fork @400: -${k} points`);
+    await scrubTo(page, 1500);
+    const faces = Number(await page.textContent('[data-testid="face-count"]'));
+    await page.waitForFunction(() => location.search.includes('forks=') && location.search.includes('step=1500'));
+    const other = await open(page.url().slice(url.length));
+    await other.page.waitForFunction(() => document.querySelectorAll('[data-testid="futures"] li').length === 2, undefined, { timeout: 120_000 });
+    await settled(other.page);
+    expect(await other.page.textContent('[data-testid="step"]')).toBe('1500');
+    expect(Number(await other.page.textContent('[data-testid="face-count"]'))).toBe(faces);
+    expect(other.problems).toEqual([]);
+    await other.page.context().close();
     expect(problems).toEqual([]);
-    expect(await page.textContent('[data-testid="error"]')).toBe('');
+    await page.context().close();
   }, 300_000);
 
-  it('shows a clear error for a bad file', async () => {
-    await page.setInputFiles('[data-testid="file-input"]', { name: 'bad.txt', mimeType: 'text/plain', buffer: Buffer.from('1 2 3\n4 five 6\n') });
-    await page.waitForFunction(() => document.querySelector('[data-testid="error"]')!.textContent!.length > 0);
-    expect(await page.textContent('[data-testid="error"]')).toBe("bad.txt: line 2: 'five' is not a number");
-    await page.screenshot({ path: `${shots}/app-bad-file.png` });
-    // and a good file builds
-    await page.setInputFiles('[data-testid="file-input"]', { name: 'cube.txt', mimeType: 'text/plain', buffer: Buffer.from('3\n9\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n0.5 0.5 0.5\n') });
-    await page.waitForFunction(() => document.body.dataset.state === 'ready');
-    await scrubTo(Number(await page.getAttribute('[data-testid="timeline"]', 'max')));
-    expect(await faceCount()).toBe(12);
-    expect(await page.textContent('[data-testid="error"]')).toBe('');
-  }, 60_000);
+  it('survives random sequences of its controls: no page error, and a page that agrees with itself', async () => {
+    const { page, problems } = await open('?dist=in-ball&n=1500&seed=2');
+    await settled(page);
+    let seed = Number(process.env.PTRI_RANDOM_SEED ?? 20261217);
+    console.log(`random control sequence: PTRI_RANDOM_SEED=${seed} replays it`);
+    const rnd = (n: number) => ((seed = (seed * 1103515245 + 12345) >>> 0) >>> 8) % n;
+    const log: string[] = [];
+    const actions: Record<string, () => Promise<void>> = {
+      build: async () => {
+        await page.selectOption('[data-testid="dist"]', ['on-sphere', 'in-ball', 'bord-heavy', 'eq-heavy', 'pol-heavy'][rnd(5)]);
+        await page.fill('[data-testid="n"]', String(200 + rnd(3000)));
+        await page.click('[data-testid="build"]');
+      },
+      badBuild: async () => {
+        await page.fill('[data-testid="n"]', ['3', '-1', '0.5', ''][rnd(4)]);
+        await page.click('[data-testid="build"]');
+      },
+      scrub: async () => {
+        const max = Number(await page.getAttribute('[data-testid="timeline"]', 'max'));
+        await page.$eval('[data-testid="timeline"]', (el, v) => {
+          (el as HTMLInputElement).value = String(v);
+          el.dispatchEvent(new Event('input'));
+        }, rnd(max + 1));
+      },
+      keys: async () => {
+        for (let i = rnd(4); i >= 0; i--) await page.keyboard.press(['ArrowRight', 'ArrowLeft', 'Shift+ArrowRight', 'Home', 'End'][rnd(5)]);
+      },
+      play: async () => {
+        await page.selectOption('[data-testid="speed"]', ['0', '1', '10', '100'][rnd(4)]);
+        await page.click('[data-testid="play"]');
+        await page.waitForTimeout(150 + rnd(400));
+        if ((await page.textContent('[data-testid="play"]')) !== '▶') await page.click('[data-testid="play"]');
+      },
+      fork: async () => {
+        await page.fill('[data-testid="fork-n"]', String(rnd(60)));
+        if (!(await page.isDisabled('[data-testid="fork"]'))) await page.click('[data-testid="fork"]');
+      },
+      future: async () => {
+        const n = await page.locator('[data-testid="futures"] li').count();
+        if (n) await page.click(`[data-testid="futures"] li:nth-child(${1 + rnd(n)}) span`);
+      },
+      split: async () => {
+        if (await page.isChecked('[data-testid="split"]')) await page.uncheck('[data-testid="split"]');
+        else await page.check('[data-testid="split"]');
+      },
+      right: async () => {
+        const b = page.locator('[data-testid="futures"] .to-right');
+        const n = await b.count();
+        if (n) await b.nth(rnd(n)).click();
+      },
+      export: async () => {
+        await page.click(`[data-testid="export-${['obj', 'ply', 'stl'][rnd(3)]}"]`);
+      },
+      file: async () => {
+        const files = [
+          ['t.txt', '0 0 0\n1 0 0\n0 1 0\n0 0 1\n0.2 0.2 0.2\n1 1 1\n'],
+          ['bad.txt', '1 2\n'],
+          ['flat.txt', '0 0 0\n1 0 0\n0 1 0\n1 1 0\n'],
+        ];
+        const [name, text] = files[rnd(files.length)];
+        await page.setInputFiles('[data-testid="file-input"]', { name, mimeType: 'text/plain', buffer: Buffer.from(text) });
+      },
+      reload: async () => {
+        await page.reload();
+      },
+    };
+    // rounds of every action in a random order: each is tried after many others
+    const names = Object.keys(actions);
+    const order: string[] = [];
+    for (let round = 0; round < 4; round++) {
+      const r = [...names];
+      for (let i = r.length - 1; i > 0; i--) {
+        const j = rnd(i + 1);
+        [r[i], r[j]] = [r[j], r[i]];
+      }
+      order.push(...r);
+    }
+    for (const a of order) {
+      log.push(a);
+      await actions[a]();
+      try {
+        await page.waitForFunction(() => (window as unknown as { ptriView?: View }).ptriView?.settled() && document.body.dataset.state !== 'idle', undefined, { timeout: 60_000 });
+      } catch (e) {
+        const state = await page.evaluate('JSON.stringify(window.ptriView?.debug())');
+        throw new Error(`not settled after ${log.join(', ')}: ${state}`, { cause: e });
+      }
+      const bad = await view(page, (v) => v.check());
+      expect(bad, `after ${log.join(', ')}`).toEqual([]);
+      expect(problems, `after ${log.join(', ')}`).toEqual([]);
+    }
+    console.log(`the sequence: ${log.join(', ')}`);
+    await page.context().close();
+  }, 600_000);
+
+  it('on a phone (390×844): the view first and full width, the timeline under it, touch to step', async () => {
+    const { page, problems } = await open('?dist=on-sphere&n=3000&seed=1', PHONE);
+    await settled(page);
+    const geo = await page.evaluate(() => {
+      const r = (s: string) => document.querySelector(s)!.getBoundingClientRect();
+      return { view: r('[data-testid="view"]'), timeline: r('[data-testid="timeline"]'), scroll: document.documentElement.scrollWidth };
+    });
+    expect(geo.view.width).toBeGreaterThanOrEqual(380);
+    expect(geo.view.height).toBeGreaterThan(300);
+    expect(geo.view.top).toBeLessThan(80);
+    expect(geo.timeline.bottom).toBeLessThanOrEqual(844);
+    expect(geo.scroll).toBeLessThanOrEqual(391);
+    const before = (await view(page, (v) => v.shown()))!;
+    await page.tap('[data-testid="back"]');
+    await page.waitForFunction((s) => (window as unknown as { ptriView: View }).ptriView.shown()?.phase !== s, before.phase);
+    await page.screenshot({ path: `${shots}/hull-phone.png` });
+    expect(problems).toEqual([]);
+    await page.context().close();
+  }, 120_000);
 });
 
 describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
-  let server2: ViteDevServer;
-  let b2: Browser;
-  let p: Page;
-  const errs: string[] = [];
-  beforeAll(async () => {
-    server2 = await createServer({ configFile: `${root}vite.config.ts`, server: { port: 5197, strictPort: false }, logLevel: 'error' });
-    await server2.listen();
-    b2 = await chromium.launch({
-      executablePath: CHROMIUM,
-      args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-    });
-    p = await b2.newPage({ viewport: { width: 1300, height: 800 } });
-    p.on('console', (m) => {
-      if (m.type() === 'error') errs.push(m.text());
-    });
-    p.on('pageerror', (e) => errs.push(String(e)));
-    await p.goto(`${server2.resolvedUrls!.local[0]}terrain.html`);
-  }, 120_000);
-  afterAll(async () => {
-    await b2?.close();
-    await server2?.close();
-  });
-
   it('builds the bundled DEM and moves the level of detail both ways, triangle counts as the library says', async () => {
-    const { buildTerrain, decodeDem } = await import('../js/index.js');
-    await init();
-    const { readFileSync } = await import('node:fs');
     const g = decodeDem(readFileSync(`${root}public/jacksboro.asc`));
     const lib = buildTerrain(g.heights, g.width, g.height, { maxError: 2, maxPoints: 200000 });
-    await p.click('[data-testid="terrain-build"]');
-    await p.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
-    const max = Number(await p.getAttribute('[data-testid="lod"]', 'max'));
+    const { page, problems } = await open('terrain.html?dem=jacksboro.asc&err=2&max=200000');
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    const max = Number(await page.getAttribute('[data-testid="lod"]', 'max'));
     expect(max).toBe(lib.length - 1);
-    for (const k of [max, 100, 5000, 20, max - 1]) {
-      await p.$eval('[data-testid="lod"]', (el, v) => {
+    const move = (k: number) =>
+      page.$eval('[data-testid="lod"]', (el, v) => {
         (el as HTMLInputElement).value = String(v);
         el.dispatchEvent(new Event('input'));
       }, k);
-      await p.waitForFunction((v) => document.body.dataset.shown === String(v), k);
-      expect(Number(await p.textContent('[data-testid="tri-count"]'))).toBe(lib.version(k).triangles);
+    for (const k of [max, 100, 5000, 20, max - 1]) {
+      await move(k);
+      await page.waitForFunction((v) => document.body.dataset.shown === String(v), k);
+      expect(Number(await page.textContent('[data-testid="tri-count"]'))).toBe(lib.version(k).triangles);
     }
-    await p.selectOption('[data-testid="look"]', 'hillshade');
-    await p.$eval('[data-testid="lod"]', (el) => {
-      (el as HTMLInputElement).value = '3000';
+    // thirty quick moves: only the newest waits while a mesh is out, so far fewer than 30 are made
+    const made = await page.evaluate(() => (window as unknown as { ptriView: { meshRequests: () => number } }).ptriView.meshRequests());
+    await page.evaluate(() => {
+      const el = document.querySelector('[data-testid="lod"]') as HTMLInputElement;
+      for (let i = 0; i < 30; i++) {
+        el.value = String(1000 + 97 * i);
+        el.dispatchEvent(new Event('input'));
+      }
+    });
+    await page.waitForFunction((v) => document.body.dataset.shown === String(v), 1000 + 97 * 29);
+    const after = await page.evaluate(() => (window as unknown as { ptriView: { meshRequests: () => number } }).ptriView.meshRequests());
+    expect(after - made).toBeLessThan(15);
+    await page.selectOption('[data-testid="look"]', 'shaded');
+    await move(3000);
+    await page.waitForFunction(() => document.body.dataset.shown === '3000');
+    await page.waitForTimeout(300);
+    await page.screenshot({ path: `${shots}/terrain.png` });
+    await page.waitForFunction(() => location.search.includes('points=') && location.search.includes('look=shaded'));
+    // the export of the shown level is the library's file
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="t-export-obj"]')]);
+    const chunks: Buffer[] = [];
+    for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
+    expect(Buffer.concat(chunks).equals(Buffer.from(lib.export(3000, 'obj', { exaggerate: 3 })))).toBe(true);
+    lib.free();
+    expect(problems).toEqual([]);
+    await page.context().close();
+  }, 240_000);
+
+  it('says in words what is wrong with a fake PNG, and keeps its terrain', async () => {
+    const { page, problems } = await open('terrain.html?dem=jacksboro.asc&err=20&max=2000');
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    const fake = Buffer.concat([Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]), Buffer.from('garbage after a PNG signature, no chunks at all')]);
+    await page.setInputFiles('[data-testid="dem-file"]', { name: 'tile.png', mimeType: 'image/png', buffer: fake });
+    await page.waitForFunction(() => document.querySelector('[data-testid="error"]')!.textContent!.length > 0);
+    const text = (await page.textContent('[data-testid="error"]'))!;
+    expect(text).toMatch(/^tile\.png: PNG: /);
+    expect(text).not.toMatch(/ChunkType|\{|\}/);
+    expect(await page.getAttribute('[data-testid="error"]', 'class')).toContain('error');
+    await page.screenshot({ path: `${shots}/terrain-fake-png.png` });
+    // the terrain built before is still shown and answers
+    const max = Number(await page.getAttribute('[data-testid="lod"]', 'max'));
+    await page.$eval('[data-testid="lod"]', (el) => {
+      (el as HTMLInputElement).value = '7';
       el.dispatchEvent(new Event('input'));
     });
-    await p.waitForFunction(() => document.body.dataset.shown === '3000');
-    await p.waitForTimeout(300);
-    await p.screenshot({ path: `${shots}/terrain.png` });
-    lib.free();
-    expect(errs).toEqual([]);
-  }, 240_000);
+    await page.waitForFunction(() => document.body.dataset.shown === '7');
+    expect(max).toBeGreaterThan(7);
+    expect(problems).toEqual([]);
+    await page.context().close();
+  }, 120_000);
 });
 
 describe.skipIf(!have && allowSkip)('the Delaunay view in Chromium', () => {
-  let server3: ViteDevServer;
-  let b3: Browser;
-  let p: Page;
-  const errs: string[] = [];
-  beforeAll(async () => {
-    server3 = await createServer({ configFile: `${root}vite.config.ts`, server: { port: 5195, strictPort: false }, logLevel: 'error' });
-    await server3.listen();
-    b3 = await chromium.launch({
-      executablePath: CHROMIUM,
-      args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-    });
-    p = await b3.newPage({ viewport: { width: 1300, height: 800 } });
-    p.on('console', (m) => {
-      if (m.type() === 'error') errs.push(m.text());
-    });
-    p.on('pageerror', (e) => errs.push(String(e)));
-    await p.goto(`${server3.resolvedUrls!.local[0]}delaunay.html`);
-  }, 120_000);
-  afterAll(async () => {
-    await b3?.close();
-    await server3?.close();
-  });
-
-  it('builds, scrubs to the library triangle counts, draws every edge, forks and verifies', async () => {
-    const { buildDelaunay, delaunayPoints } = await import('../js/index.js');
-    await init();
+  it('builds in its worker, scrubs to the library triangle counts, draws every edge, forks, verifies, zooms and pans', async () => {
     const lib = buildDelaunay(delaunayPoints('degenerate', 3000, 1));
-    await p.selectOption('[data-testid="d-family"]', 'degenerate');
-    await p.fill('[data-testid="d-n"]', '3000');
-    await p.click('[data-testid="d-build"]');
-    await p.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 60_000 });
-    expect(Number(await p.getAttribute('[data-testid="d-timeline"]', 'max'))).toBe(lib.length - 1);
+    const { page, problems } = await open('delaunay.html?family=degenerate&n=3000&seed=1');
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 60_000 });
+    expect(Number(await page.getAttribute('[data-testid="d-timeline"]', 'max'))).toBe(lib.length - 1);
     for (const k of [lib.length - 1, 0, 700, 42]) {
-      await p.$eval('[data-testid="d-timeline"]', (el, v) => {
+      await page.$eval('[data-testid="d-timeline"]', (el, v) => {
         (el as HTMLInputElement).value = String(v);
         el.dispatchEvent(new Event('input'));
       }, k);
-      await p.waitForFunction((v) => document.body.dataset.shown === String(v), k);
+      await page.waitForFunction((v) => document.body.dataset.shown === String(v), k);
       const s = lib.snapshot(k);
-      expect(Number(await p.textContent('[data-testid="d-tris"]'))).toBe(s.triangleCount);
+      expect(Number(await page.textContent('[data-testid="d-tris"]'))).toBe(s.triangleCount);
       // every edge drawn once: E = (3T + h) / 2
-      const drawn = await p.evaluate(() => (window as unknown as { ptriView: { edges: () => number } }).ptriView.edges());
+      const drawn = await page.evaluate(() => (window as unknown as { ptriView: { edges: () => number } }).ptriView.edges());
       expect(drawn).toBe((3 * s.triangleCount + s.hull.length) / 2);
     }
-    await p.click('[data-testid="d-verify"]');
-    expect(await p.textContent('[data-testid="d-verified"]')).toContain('version 42: Delaunay');
-    await p.click('[data-testid="d-fork"]');
-    await p.waitForSelector('[data-testid="future-1"]');
-    expect(await p.textContent('[data-testid="future-1"]')).toContain('fork of root at 42');
-    await p.click('[data-testid="d-verify"]');
-    expect(await p.textContent('[data-testid="d-verified"]')).toContain('Delaunay');
-    await p.click('[data-testid="future-0"]');
-    await p.waitForTimeout(200);
-    await p.screenshot({ path: `${shots}/delaunay.png` });
-    expect(await p.textContent('[data-testid="error"]')).toBe('');
+    await page.click('[data-testid="d-verify"]');
+    await page.waitForFunction(() => document.querySelector('[data-testid="d-verified"]')!.textContent!.includes('version 42: Delaunay'));
+    await page.click('[data-testid="d-fork"]');
+    await page.waitForSelector('[data-testid="future-1"]');
+    expect(await page.textContent('[data-testid="future-1"]')).toContain('fork of #0 at 42');
+    await page.waitForFunction(() => document.body.dataset.state === 'ready');
+    await page.click('[data-testid="d-verify"]');
+    await page.waitForFunction(() => /: Delaunay/.test(document.querySelector('[data-testid="d-verified"]')!.textContent!));
+    // zoom (the wheel) and pan (a drag)
+    const z0 = await page.evaluate(() => (window as unknown as { ptriView: { zoom: () => number } }).ptriView.zoom());
+    const box = (await page.locator('[data-testid="d-view"]').boundingBox())!;
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    for (let i = 0; i < 5; i++) await page.mouse.wheel(0, -300);
+    await page.waitForFunction((z) => (window as unknown as { ptriView: { zoom: () => number } }).ptriView.zoom() > z * 1.5, z0);
+    const t0 = await page.evaluate(() => (window as unknown as { ptriView: { target: () => number[] } }).ptriView.target());
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width / 2 + 120, box.y + box.height / 2 + 40, { steps: 6 });
+    await page.mouse.up();
+    const t1 = await page.evaluate(() => (window as unknown as { ptriView: { target: () => number[] } }).ptriView.target());
+    expect(t1[0]).not.toBe(t0[0]);
+    await page.screenshot({ path: `${shots}/delaunay.png` });
+    // (the degenerate family repeats points: a notice says how many were skipped, not an error)
+    expect(await page.getAttribute('[data-testid="error"]', 'class')).not.toContain('error');
     lib.free();
-    expect(errs).toEqual([]);
+    expect(problems).toEqual([]);
+    await page.context().close();
   }, 120_000);
+
+  it('says what is wrong with too few or collinear points, styled, and keeps its triangulation', async () => {
+    const { page, problems } = await open('delaunay.html?family=uniform&n=500&seed=1');
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 60_000 });
+    for (const n of ['2', '0', '']) {
+      await page.fill('[data-testid="d-n"]', n);
+      await page.click('[data-testid="d-build"]');
+      expect(await page.textContent('[data-testid="error"]')).toContain('n must be a whole number from 3');
+    }
+    await page.setInputFiles('[data-testid="d-file"]', { name: 'line.txt', mimeType: 'text/plain', buffer: Buffer.from('0 0\n1 1\n2 2\n3 3\n') });
+    await page.waitForFunction(() => document.querySelector('[data-testid="error"]')!.textContent!.startsWith('line.txt'));
+    expect(await page.textContent('[data-testid="error"]')).toBe('line.txt: these 4 points are collinear: they have no triangle (a Delaunay triangulation needs 3 points off one line)');
+    expect(await page.getAttribute('[data-testid="error"]', 'class')).toContain('error');
+    expect(await page.textContent('[data-testid="error"]')).not.toContain('freed');
+    // the 500-point triangulation still answers
+    await page.$eval('[data-testid="d-timeline"]', (el) => {
+      (el as HTMLInputElement).value = '10';
+      el.dispatchEvent(new Event('input'));
+    });
+    await page.waitForFunction(() => document.body.dataset.shown === '10');
+    expect(problems).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+});
+
+describe.skipIf(!have && allowSkip)('every page on a phone (390×844)', () => {
+  for (const [path, canvas] of [
+    ['terrain.html?err=20&max=2000', 't-view'],
+    ['delaunay.html?family=uniform&n=800', 'd-view'],
+  ] as const) {
+    it(`${path.split('?')[0]}: the view full width and first, no sideways scroll`, async () => {
+      const { page, problems } = await open(path, PHONE);
+      await page.waitForFunction(() => document.body.dataset.state === 'ready' && document.body.dataset.shown, undefined, { timeout: 120_000 });
+      const geo = await page.evaluate((id) => {
+        const r = document.querySelector(`[data-testid="${id}"]`)!.getBoundingClientRect();
+        return { w: r.width, h: r.height, top: r.top, scroll: document.documentElement.scrollWidth };
+      }, canvas);
+      expect(geo.w).toBeGreaterThanOrEqual(380);
+      expect(geo.h).toBeGreaterThan(300);
+      expect(geo.top).toBeLessThan(80);
+      expect(geo.scroll).toBeLessThanOrEqual(391);
+      await page.screenshot({ path: `${shots}/${path.split('.')[0]}-phone.png` });
+      expect(problems).toEqual([]);
+      await page.context().close();
+    }, 120_000);
+  }
 });

@@ -94,8 +94,8 @@ let playing = false;
 let lastHalf = 0;
 let specQueue: ForkSpec[] = [];
 let nextSpec: ForkSpec | null = null;
-/** The input of the shown root: a distribution, or a file (its name). */
-let source: { file: string | null } = { file: null };
+/** The input of the shown root: a distribution (as built, not as the fields say now), or a file. */
+let source: { file: string | null; dist?: string; n?: number; seed?: number } = { file: null };
 let forkClick: { at: number; local: number | null } | null = null;
 // edits of the pending points at the shown step, applied by "Fork here"
 const marked = new Set<number>();
@@ -112,6 +112,30 @@ let jumpAt: { wish: Wish; t: number } | null = null;
   states: (v = 0) => Array.from(views[v]?.states ?? []),
   shown: (v = 0) => views[v]?.shown ?? null,
   timings,
+  /** The views' requests, for a test's failure message. */
+  debug: () => ({ state: document.body.dataset.state, cur, views: views.map((vs) => vs && { wanted: vs.wanted, shown: vs.shown, inFlight: vs.inFlight }), futures: [...futures.values()].map((f) => ({ local: f.local, length: f.length, done: f.done })) }),
+  /** Nothing being built and every view showing what it was asked for. */
+  settled: () => document.body.dataset.state !== 'building' && views.every((vs) => !vs || (!vs.inFlight && (!vs.wanted || same(vs.wanted, vs.shown)))),
+  /** What the page shows that does not agree with itself (empty when consistent). */
+  check: () => {
+    const out: string[] = [];
+    if (!cur) return out;
+    const f = futures.get(cur.local);
+    if (!f) return [`the shown future ${cur.local} is unknown`];
+    if (timeline.value !== String(cur.step)) out.push(`timeline at ${timeline.value}, step ${cur.step}`);
+    if ($('step').textContent !== String(cur.step)) out.push(`step label ${$('step').textContent}, step ${cur.step}`);
+    if (timeline.max !== String(f.length - 1)) out.push(`timeline max ${timeline.max}, ${f.length} versions`);
+    if (same(main.shown, cur)) {
+      if ($('face-count').textContent !== String(main.scene.faces)) out.push(`face count ${$('face-count').textContent}, drawn ${main.scene.faces}`);
+      if (main.scene.drawnIndexCount() !== 3 * main.scene.faces) out.push(`draw range ${main.scene.drawnIndexCount()} for ${main.scene.faces} faces`);
+      if (main.states.length !== f.total) out.push(`${main.states.length} point states for ${f.total} points`);
+    }
+    if (!!views[1] !== document.body.classList.contains('split')) out.push('split view state');
+    if (views[1] && $('view2').clientWidth === 0) out.push('split on, right view 0 px wide');
+    const r = canvas.getBoundingClientRect();
+    if (r.width < 50 || r.height < 50) out.push(`main view ${r.width}x${r.height}`);
+    return out;
+  },
 };
 (window as unknown as { ptriScene: HullScene }).ptriScene = main.scene;
 
@@ -296,6 +320,7 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
         clearEdits();
         forkClick = null;
         showError('');
+        source = pendingSource;
       }
       const f: Future = {
         local: m.local,
@@ -454,11 +479,16 @@ function renderFutures(): void {
 
 // --- controls -------------------------------------------------------------------------------------------
 
+/** The input a build was asked for, the page's `source` once it has started. */
+let pendingSource: typeof source = { file: null };
+
 function readInt(id: string, what: string, lo: number, hi: number): number | null {
   const raw = $<HTMLInputElement>(id).value.trim();
   const v = Number(raw);
   if (raw === '' || !Number.isInteger(v) || v < lo || v > hi) {
     showError(`${what} must be a whole number from ${fmtInt(lo)} to ${fmtInt(hi)} (got "${raw}")`);
+    // nothing else changes; a page with nothing built says so
+    if (futures.size === 0) document.body.dataset.state = 'error';
     return null;
   }
   return v;
@@ -471,9 +501,10 @@ function build(): void {
   const seed = readInt('seed', 'the seed', 0, 2 ** 53);
   if (seed === null) return;
   showError('');
-  source = { file: null };
+  const dist = $<HTMLSelectElement>('dist').value;
+  pendingSource = { file: null, dist, n, seed };
   document.body.dataset.state = 'building';
-  send({ type: 'build', dist: $<HTMLSelectElement>('dist').value, n, seed });
+  send({ type: 'build', dist, n, seed });
 }
 
 $('build').onclick = () => {
@@ -640,9 +671,10 @@ async function loadFile(file: File): Promise<void> {
   showError('');
   landing = { kind: 'last' };
   specQueue = [];
-  source = { file: file.name };
+  const seed = Number($<HTMLInputElement>('seed').value);
+  pendingSource = { file: file.name, seed: Number.isInteger(seed) && seed >= 0 ? seed : 1 };
   document.body.dataset.state = 'building';
-  send({ type: 'build', dist: 'file', n: 0, seed: Number($<HTMLInputElement>('seed').value) || 1, text, name: file.name });
+  send({ type: 'build', dist: 'file', n: 0, seed: pendingSource.seed!, text, name: file.name });
 }
 
 $<HTMLInputElement>('file-input').onchange = (e) => {
@@ -794,9 +826,9 @@ function writeUrl(): void {
   if (source.file) {
     const small = root?.input && root.input.length / 3 <= LINK_POINTS;
     const hash = small ? `pts=${toBase64(new Uint8Array(root!.input!.buffer, root!.input!.byteOffset, root!.input!.byteLength))}` : '';
-    writeParams({ file: source.file, seed: $<HTMLInputElement>('seed').value, ...common }, hash);
+    writeParams({ file: source.file, seed: source.seed, ...common }, hash);
   } else {
-    writeParams({ dist: $<HTMLSelectElement>('dist').value, n: $<HTMLInputElement>('n').value, seed: $<HTMLInputElement>('seed').value, ...common });
+    writeParams({ dist: source.dist, n: source.n, seed: source.seed, ...common });
   }
 }
 
@@ -825,9 +857,9 @@ function readUrl(): void {
     }
     const bytes = fromBase64(m[1]);
     const pts = new Float64Array(bytes.buffer, 0, Math.floor(bytes.length / 8));
-    source = { file: name };
+    pendingSource = { file: name, seed: Number(p.get('seed')) || 1 };
     document.body.dataset.state = 'building';
-    send({ type: 'build', dist: 'file', n: pts.length / 3, seed: Number(p.get('seed')) || 1, points: pts, name });
+    send({ type: 'build', dist: 'file', n: pts.length / 3, seed: pendingSource.seed!, points: pts, name });
     return;
   }
   if (p.has('n')) {

@@ -24,6 +24,8 @@ let seq = 0;
 let fileName: string | null = null;
 /** The level to land on when a build is done (a link's, or a coarse one on a first visit). */
 let landAt: { points: number } | null = null;
+let meshRequests = 0;
+(window as unknown as { ptriView: object }).ptriView = { meshRequests: () => meshRequests };
 
 const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
 renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
@@ -127,6 +129,7 @@ function show(k: number): void {
 function pump(): void {
   if (inFlight || wanted < 0 || wanted === shown) return;
   inFlight = true;
+  meshRequests++;
   worker.postMessage({ type: 'mesh', version: wanted, seq: ++seq, exaggerate: Number($<HTMLInputElement>('exaggerate').value) || 1 });
 }
 

@@ -190,7 +190,7 @@ async function build(m: Extract<Request, { type: 'build' }>): Promise<void> {
     const h = c.finish();
     const text = degenerate(h, pts.length / 3);
     h.free();
-    post({ type: 'degenerate', message: text, name: m.name });
+    post({ type: 'degenerate', message: m.name ? `${m.name}: ${text}` : text, name: m.name });
     return;
   }
   dropAll();
