@@ -227,6 +227,8 @@ export interface HullPatch {
   readonly keys: Uint32Array;
   /** Another point set than the version shown before. */
   readonly newPoints: boolean;
+  /** With `newPoints`: the shown version's points, xyz (a fork's versions before its own steps are its parent's). */
+  readonly points: Float64Array | null;
 }
 
 /**

@@ -383,7 +383,8 @@ function stepInfo(w) {
  * `{ step, faceCount, full, faces, slots, pointsFull, indices, states, keys, newPoints }`. `full`:
  * `faces` is every slot's face (three indices each), else the new faces of `slots`; `pointsFull`:
  * `states` (0 pending, 1 on the hull, 2 discarded, 3 removed) and `keys` (of the face a pending
- * point waits on) cover every point, else the points in `indices`; `newPoints`: another point set.
+ * point waits on) cover every point, else the points in `indices`; `newPoints`: another point set,
+ * `points` (xyz): the shown version's (a fork's versions before its own steps are its parent's).
  */
 export class HullView extends Handle {
   constructor() {
@@ -408,6 +409,7 @@ export class HullView extends Handle {
       states: p.states(),
       keys: p.keys(),
       newPoints: p.newPoints,
+      points: p.newPoints ? p.positions() : null,
     });
     p.free();
     return out;

@@ -85,7 +85,11 @@ async function scrubTo(page: Page, k: number): Promise<void> {
     (el as HTMLInputElement).value = String(v);
     el.dispatchEvent(new Event('input'));
   }, k);
-  await page.waitForFunction((v) => (window as unknown as { ptriView: View }).ptriView.shown()?.step === v, k, { timeout: 60_000 });
+  try {
+    await page.waitForFunction((v) => (window as unknown as { ptriView: View }).ptriView.shown()?.step === v, k, { timeout: 60_000 });
+  } catch (e) {
+    throw new Error(`step ${k} not shown: ${await page.evaluate('JSON.stringify(window.ptriView.debug())')}`, { cause: e });
+  }
   await settled(page);
 }
 

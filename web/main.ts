@@ -3,9 +3,10 @@
 // The worker holds every history; the page asks for one version per view at a time and applies
 // the patch from the version it shows. What fits goes in the URL, so a link rebuilds the view.
 import { Vector3 } from 'three';
-import { HullScene } from './scene';
 import type { Edit, HullFormatName } from '../js/index.js';
+import { Picker } from './picker';
 import type { Patch, Phase, Reply, Request, StepView } from './protocol';
+import { renderHost, type RenderReply, type RenderRequest } from './render';
 import { $, download, drawChart, fromBase64, say, toBase64, writeParams } from './ui';
 
 interface Future {
@@ -50,7 +51,15 @@ interface Wish {
 }
 
 interface ViewState {
-  scene: HullScene;
+  index: number;
+  canvas: HTMLCanvasElement;
+  /** The points and camera of the view, for picking (the drawing may be in a worker). */
+  picker: Picker;
+  observer: ResizeObserver;
+  /** Faces drawn, and (for the tests) a copy of what the view draws. */
+  faces: number;
+  mirror: { faces: Uint32Array; colours: Uint8Array } | null;
+  frameTimes: number[];
   label: HTMLElement;
   shown: Wish | null;
   wanted: Wish | null;
@@ -69,18 +78,88 @@ const futuresList = $('futures');
 const hint = $('hint');
 const worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' });
 const futures = new Map<number, Future>();
-const newView = (scene: HullScene, label: HTMLElement): ViewState => ({
-  scene,
-  label,
-  shown: null,
-  wanted: null,
-  inFlight: false,
-  seq: 0,
-  states: new Uint8Array(0),
-  info: null,
-  pending: 0,
-});
-const views: (ViewState | null)[] = [newView(new HullScene(canvas), $('label0')), null];
+
+// --- drawing: in a worker of its own when the browser can hand it the canvas ------------------------
+const offscreen = typeof HTMLCanvasElement !== 'undefined' && 'transferControlToOffscreen' in HTMLCanvasElement.prototype;
+let draw: (m: RenderRequest, transfer?: Transferable[]) => void;
+if (offscreen) {
+  const r = new Worker(new URL('./render-worker.ts', import.meta.url), { type: 'module' });
+  r.onmessage = (e: MessageEvent<RenderReply>) => onRender(e.data);
+  draw = (m, transfer = []) => r.postMessage(m, transfer);
+} else {
+  const host = renderHost((m) => onRender(m));
+  draw = (m) => host(m);
+}
+const mirrored = import.meta.env.DEV;
+
+function onRender(m: RenderReply): void {
+  const vs = views[m.view];
+  if (!vs) return;
+  if (m.type === 'camera') vs.picker.setCamera(m.world, m.projection);
+  else vs.frameTimes = m.times;
+}
+
+const pointerFields = ['type', 'clientX', 'clientY', 'pointerId', 'pointerType', 'button', 'buttons', 'ctrlKey', 'metaKey', 'shiftKey', 'altKey', 'isPrimary', 'deltaX', 'deltaY', 'deltaMode'] as const;
+const eventData = (e: Event) => Object.fromEntries(pointerFields.map((k) => [k, (e as unknown as Record<string, unknown>)[k]]));
+
+/** A view on `canvas`: its drawing set up (in the render worker or here), sized as the page lays it out. */
+function newView(c: HTMLCanvasElement, label: HTMLElement, index: number, controls: boolean): ViewState {
+  const picker = new Picker();
+  const r = c.getBoundingClientRect();
+  const dpr = window.devicePixelRatio || 1;
+  const target = offscreen ? c.transferControlToOffscreen() : c;
+  draw({ type: 'init', view: index, canvas: target, width: r.width, height: r.height, dpr, controls }, offscreen ? [target as OffscreenCanvas] : []);
+  const observer = new ResizeObserver(() => {
+    const b = c.getBoundingClientRect();
+    picker.width = b.width;
+    picker.height = b.height;
+    draw({ type: 'resize', view: index, width: b.width, height: b.height, dpr: window.devicePixelRatio || 1, left: b.left, top: b.top });
+  });
+  observer.observe(c);
+  picker.width = r.width;
+  picker.height = r.height;
+  if (offscreen && controls) {
+    // the camera controls read these; they come to the worker as messages
+    let dragging = 0;
+    const forward = (e: Event) => draw({ type: 'event', view: index, event: eventData(e) });
+    c.addEventListener('pointerdown', (e) => {
+      if (e.shiftKey || e.altKey) return; // an edit of points, not a camera move
+      dragging++;
+      forward(e);
+    });
+    for (const t of ['pointermove', 'pointerup', 'pointercancel']) {
+      window.addEventListener(t, (e) => {
+        if (!dragging) return;
+        forward(e);
+        if (t !== 'pointermove') dragging = Math.max(0, dragging - 1);
+      });
+    }
+    c.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      forward(e);
+    }, { passive: false });
+    c.addEventListener('contextmenu', (e) => e.preventDefault());
+  }
+  return {
+    index,
+    canvas: c,
+    picker,
+    observer,
+    faces: 0,
+    mirror: mirrored ? { faces: new Uint32Array(0), colours: new Uint8Array(0) } : null,
+    frameTimes: [],
+    label,
+    shown: null,
+    wanted: null,
+    inFlight: false,
+    seq: 0,
+    states: new Uint8Array(0),
+    info: null,
+    pending: 0,
+  };
+}
+
+const views: (ViewState | null)[] = [newView(canvas, $('label0'), 0, true), null];
 const main = views[0]!;
 /** What the main view is asked to show (the controls follow it at once; the view when it arrives). */
 let cur: Wish | null = null;
@@ -101,14 +180,14 @@ let forkClick: { at: number; local: number | null } | null = null;
 const marked = new Set<number>();
 const moved = new Map<number, Vector3>();
 /** Click-to-drawn times (ms) of far jumps and forks, for the probes. */
-const timings = { jumps: [] as number[], forks: [] as number[] };
+const timings = { jumps: [] as number[], forks: [] as number[], apply: [] as number[] };
 let jumpAt: { wish: Wish; t: number } | null = null;
 
 // what the view draws, for the browser tests and the probes
 (window as unknown as { ptriView: object }).ptriView = {
-  faces: () => Array.from(main.scene.currentFaces()),
-  drawn: () => main.scene.drawnIndexCount(),
-  colours: (v = 0) => Array.from(views[v]?.scene.pointColours() ?? []),
+  faces: () => Array.from(main.mirror?.faces.subarray(0, 3 * main.faces) ?? []),
+  drawn: () => 3 * main.faces,
+  colours: (v = 0) => Array.from(views[v]?.mirror?.colours ?? []),
   states: (v = 0) => Array.from(views[v]?.states ?? []),
   shown: (v = 0) => views[v]?.shown ?? null,
   timings,
@@ -126,9 +205,9 @@ let jumpAt: { wish: Wish; t: number } | null = null;
     if ($('step').textContent !== String(cur.step)) out.push(`step label ${$('step').textContent}, step ${cur.step}`);
     if (timeline.max !== String(f.length - 1)) out.push(`timeline max ${timeline.max}, ${f.length} versions`);
     if (same(main.shown, cur)) {
-      if ($('face-count').textContent !== String(main.scene.faces)) out.push(`face count ${$('face-count').textContent}, drawn ${main.scene.faces}`);
-      if (main.scene.drawnIndexCount() !== 3 * main.scene.faces) out.push(`draw range ${main.scene.drawnIndexCount()} for ${main.scene.faces} faces`);
-      if (main.states.length !== f.total) out.push(`${main.states.length} point states for ${f.total} points`);
+      if ($('face-count').textContent !== String(main.faces)) out.push(`face count ${$('face-count').textContent}, drawn ${main.faces}`);
+      if (main.mirror && main.mirror.faces.length < 3 * main.faces) out.push(`${main.mirror.faces.length / 3} faces held for ${main.faces} drawn`);
+      if (main.states.length !== main.picker.positions.length / 3) out.push(`${main.states.length} point states for ${main.picker.positions.length / 3} points`);
     }
     if (!!views[1] !== document.body.classList.contains('split')) out.push('split view state');
     if (views[1] && $('view2').clientWidth === 0) out.push('split on, right view 0 px wide');
@@ -137,7 +216,21 @@ let jumpAt: { wish: Wish; t: number } | null = null;
     return out;
   },
 };
-(window as unknown as { ptriScene: HullScene }).ptriScene = main.scene;
+// for the frame probe and the tests: the main view's camera, points and frame times
+(window as unknown as { ptriScene: object }).ptriScene = {
+  get camera() {
+    return main.picker.camera;
+  },
+  get positions() {
+    return main.picker.positions;
+  },
+  get frameTimes() {
+    return main.frameTimes;
+  },
+  set frameTimes(t: number[]) {
+    main.frameTimes = t;
+  },
+};
 
 function send(r: Request, transfer: Transferable[] = []): void {
   worker.postMessage(r, transfer);
@@ -200,11 +293,12 @@ function onShown(m: Extract<Reply, { type: 'shown' }>): void {
   vs.inFlight = false;
   const f = futures.get(m.local);
   if (f) {
-    applyPatch(vs, f, m.patch);
+    const t0 = performance.now();
+    applyPatch(vs, m.patch);
     vs.info = m.info;
     vs.pending = m.pending;
     vs.shown = { local: m.local, step: m.step, phase: m.phase };
-    vs.scene.setStep(m.info, m.phase);
+    draw({ type: 'step', view: m.view, info: m.info, phase: m.phase });
     if (m.view === 0) {
       document.body.dataset.shown = `${m.local}:${m.step}:${m.phase}`;
       if (jumpAt && same(jumpAt.wish, vs.shown)) {
@@ -216,21 +310,44 @@ function onShown(m: Extract<Reply, { type: 'shown' }>): void {
         forkClick = null;
       }
       if (landing.kind === 'early' && f.done && m.info && m.step <= 40) {
-        vs.scene.lookAtPoint(m.info.light);
+        draw({ type: 'look', view: 0, point: m.info.light });
         landing = { kind: 'last' };
       }
       updatePanels();
+      timings.apply.push(performance.now() - t0);
+      if (timings.apply.length > 5000) timings.apply.shift();
     }
     label(m.view);
   }
   pump(m.view);
 }
 
-function applyPatch(vs: ViewState, f: Future, p: Patch): void {
-  if (p.newPoints) vs.scene.setPoints(f.positions);
-  vs.scene.applyPatch(p);
-  if (p.pointsFull) vs.states = p.states;
+function applyPatch(vs: ViewState, p: Patch): void {
+  if (p.newPoints && p.positions) {
+    // the shown version's points (a fork's versions before its own steps are its parent's)
+    vs.picker.setPoints(p.positions);
+    const copy = p.positions.slice();
+    draw({ type: 'points', view: vs.index, positions: copy }, [copy.buffer]);
+    const n = p.positions.length / 3;
+    if (vs.mirror) vs.mirror = { faces: new Uint32Array(3 * Math.max(2 * n - 4, 4)), colours: new Uint8Array(3 * n) };
+  }
+  if (p.pointsFull) vs.states = p.states.slice();
   else for (let j = 0; j < p.indices.length; j++) vs.states[p.indices[j]] = p.states[j];
+  vs.faces = p.faceCount;
+  const m = vs.mirror;
+  if (m) {
+    // what the view draws, for the tests: the same patch applied to a copy
+    if (m.faces.length < 3 * p.faceCount) {
+      const grown = new Uint32Array(3 * p.faceCount);
+      grown.set(m.faces);
+      m.faces = grown;
+    }
+    if (p.full) m.faces.set(p.faces);
+    else p.slots.forEach((s, j) => m.faces.set(p.faces.subarray(3 * j, 3 * j + 3), 3 * s));
+    if (p.pointsFull) m.colours.set(p.colors);
+    else p.indices.forEach((i, j) => m.colours.set(p.colors.subarray(3 * j, 3 * j + 3), 3 * i));
+  }
+  draw({ type: 'patch', view: vs.index, patch: p }, [p.faces.buffer, p.slots.buffer, p.indices.buffer, p.states.buffer, p.colors.buffer]);
 }
 
 function label(v: number): void {
@@ -261,7 +378,7 @@ function updatePanels(): void {
   if (!s) return;
   const f = futures.get(s.local);
   if (!f) return;
-  const faces = main.scene.faces;
+  const faces = main.faces;
   $('face-count').textContent = String(faces);
   $('vertex-count').textContent = String(faces / 2 + 2);
   $('pending').textContent = fmtInt(main.pending);
@@ -345,6 +462,7 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
       futures.set(m.local, f);
       if (forkClick && forkClick.local === null && m.parent !== null) forkClick.local = m.local;
       $<HTMLProgressElement>('progress').hidden = false;
+      document.body.dataset.state = 'building';
       if (m.parent === null) follow = true;
       go(m.local, m.forkStep);
       break;
@@ -373,7 +491,7 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
       Object.assign(f, { done: true, id: m.id, length: m.length, faces: m.faces, memoryBytes: m.memoryBytes, buildMs: m.buildMs, warning: m.warning, tests: m.planeSideTests, dict: m.dictOps });
       $<HTMLProgressElement>('progress').hidden = true;
       if (m.warning) showError(`${m.warning} (the ${m.length} versions that fit stay scrubbable)`);
-      document.body.dataset.state = 'ready';
+      if ([...futures.values()].every((g) => g.done)) document.body.dataset.state = 'ready';
       const more = specQueue.length > 0;
       if (cur?.local === m.local && !more) land(f);
       else if (cur?.local === m.local) go(m.local, f.length - 1);
@@ -702,15 +820,21 @@ $('export-stl').onclick = () => exportAs('stl');
 // click: mark / unmark a pending point for deletion; shift-drag: mark every pending point in a box
 // (on the side facing you); alt-drag a pending point: move it. "Fork here" applies the edits.
 
+function sendEdits(): void {
+  const m = Float32Array.from([...marked].flatMap((i) => main.picker.point(i).toArray()));
+  const v = Float32Array.from([...moved.values()].flatMap((p) => p.toArray()));
+  draw({ type: 'edits', view: 0, marked: m, moved: v }, [m.buffer, v.buffer]);
+}
+
 function clearEdits(): void {
   marked.clear();
   moved.clear();
-  main.scene.showEdits([], moved);
+  sendEdits();
   $('edits').textContent = 'none';
 }
 
 function showEdits(): void {
-  main.scene.showEdits([...marked], moved);
+  sendEdits();
   $('edits').textContent = marked.size || moved.size ? `${marked.size} to delete, ${moved.size} moved` : 'none';
 }
 
@@ -724,12 +848,12 @@ canvas.addEventListener('pointerdown', (e) => {
   const [x, y] = [e.clientX - r.left, e.clientY - r.top];
   if (e.shiftKey) {
     drag = { x, y, mode: 'box', index: null, moved: false };
-    main.scene.controls.enabled = false;
+    draw({ type: 'controls', view: 0, enabled: false });
   } else if (e.altKey) {
-    const i = main.scene.pick(x, y, isPending);
+    const i = main.picker.pick(x, y, isPending);
     if (i !== null) {
       drag = { x, y, mode: 'move', index: i, moved: false };
-      main.scene.controls.enabled = false;
+      draw({ type: 'controls', view: 0, enabled: false });
     }
   } else {
     drag = { x, y, mode: 'click', index: null, moved: false };
@@ -743,7 +867,7 @@ canvas.addEventListener('pointermove', (e) => {
   if (drag.mode === 'box') {
     Object.assign(box.style, { display: 'block', left: `${Math.min(x, drag.x)}px`, top: `${Math.min(y, drag.y)}px`, width: `${Math.abs(x - drag.x)}px`, height: `${Math.abs(y - drag.y)}px` });
   } else if (drag.mode === 'move' && drag.index !== null) {
-    moved.set(drag.index, main.scene.dragTo(x, y, moved.get(drag.index) ?? main.scene.point(drag.index)));
+    moved.set(drag.index, main.picker.dragTo(x, y, moved.get(drag.index) ?? main.picker.point(drag.index)));
     showEdits();
   }
 });
@@ -752,10 +876,10 @@ canvas.addEventListener('pointerup', (e) => {
   const r = canvas.getBoundingClientRect();
   const [x, y] = [e.clientX - r.left, e.clientY - r.top];
   if (drag.mode === 'box') {
-    for (const i of main.scene.inRect(drag.x, drag.y, x, y, isPending)) marked.add(i);
+    for (const i of main.picker.inRect(drag.x, drag.y, x, y, isPending)) marked.add(i);
     box.style.display = 'none';
   } else if (drag.mode === 'click' && !drag.moved) {
-    const i = main.scene.pick(x, y, isPending);
+    const i = main.picker.pick(x, y, isPending);
     if (i !== null) {
       if (marked.has(i)) marked.delete(i);
       else marked.add(i);
@@ -763,7 +887,7 @@ canvas.addEventListener('pointerup', (e) => {
   }
   showEdits();
   drag = null;
-  main.scene.controls.enabled = true;
+  draw({ type: 'controls', view: 0, enabled: true });
 });
 $('clear-edits').onclick = () => clearEdits();
 
@@ -773,10 +897,14 @@ function setSplit(on: boolean): void {
   $<HTMLInputElement>('split').checked = on;
   document.body.classList.toggle('split', on);
   if (on && !views[1]) {
-    const right = new HullScene($<HTMLCanvasElement>('view2'));
-    right.controls.enabled = false;
-    views[1] = newView(right, $('label1'));
-    main.scene.follower = right;
+    // a canvas hands its drawing to a worker once: a fresh one each time the split opens
+    const old = $<HTMLCanvasElement>('view2');
+    const c2 = document.createElement('canvas');
+    c2.id = 'view2';
+    c2.dataset.testid = 'view2';
+    old.replaceWith(c2);
+    views[1] = newView(c2, $('label1'), 1, false);
+    draw({ type: 'follow', on: true });
     if (cur) {
       const other = [...futures.values()].find((f) => f.local !== cur!.local) ?? futures.get(cur.local)!;
       splitLocal ??= other.local;
@@ -784,8 +912,9 @@ function setSplit(on: boolean): void {
       go(cur.local, cur.step, cur.phase);
     }
   } else if (!on && views[1]) {
-    main.scene.follower = null;
-    views[1].scene.dispose();
+    draw({ type: 'follow', on: false });
+    draw({ type: 'dispose', view: 1 });
+    views[1].observer.disconnect();
     views[1] = null;
     send({ type: 'forget', view: 1 });
     $('label1').textContent = '';

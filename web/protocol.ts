@@ -27,8 +27,9 @@ export interface Patch {
   states: Uint8Array;
   /** RGB per point listed (or per point when `pointsFull`). */
   colors: Uint8Array;
-  /** The shown future's points are another set than before: load its positions. */
+  /** Another point set than before: `positions` are the shown version's points. */
   newPoints: boolean;
+  positions: Float32Array | null;
 }
 
 export type Request =

@@ -1,7 +1,9 @@
 // The three.js scene of one hull view: the hull (flat-shaded; edges while the point set is small),
-// the input points coloured by state, and the shown step's light source, lit faces, horizon and
-// tent. Buffers are made once per point set and patched in place (HullView's patches); a frame is
-// drawn only when something changed. init / animate / render / resize.
+// the pending points coloured by the face they wait on, and the shown step's light source, lit
+// faces, horizon and tent. Buffers are made once per point set and patched in place (HullView's
+// patches); a frame is drawn only when something changed. It runs where its canvas is: in the
+// render worker (an OffscreenCanvas, so that a slow GPU never holds up the page) or in the page.
+// init / animate / render / resize.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { Patch, Phase, StepView } from './protocol';
@@ -11,7 +13,6 @@ export const COLOURS = { hull: 0x4f8fd6, lit: 0xff4d4d, tent: 0x44dd66, horizon:
 const EDGES_UP_TO = 30_000;
 
 const v3 = new THREE.Vector3();
-const ndc = new THREE.Vector2();
 
 export class HullScene {
   readonly renderer: THREE.WebGLRenderer;
@@ -22,6 +23,10 @@ export class HullScene {
   follower: HullScene | null = null;
   /** Intervals between drawn frames (ms), for the frame probe. */
   frameTimes: number[] = [];
+  /** Called after a frame whose camera moved: its world matrix and projection, for picking. */
+  onCamera: ((world: number[], projection: number[]) => void) | null = null;
+  /** Called after each frame drawn. */
+  onFrame: (() => void) | null = null;
   private geometry = new THREE.BufferGeometry();
   /** The same positions and colours, no index: every point. */
   private cloudGeometry = new THREE.BufferGeometry();
@@ -37,21 +42,27 @@ export class HullScene {
   private positions: Float32Array = new Float32Array(0);
   private index = new THREE.BufferAttribute(new Uint32Array(3), 1);
   private colours = new THREE.BufferAttribute(new Uint8Array(3), 3, true);
+  /** The points the cloud draws (pending ones; on the hull too for a small set), and where. */
+  private drawnPoints = new THREE.BufferAttribute(new Uint32Array(1), 1);
+  private pointSlot = new Int32Array(0);
+  private pointCount = 0;
   private count = 0;
   private centre = new THREE.Vector3();
   private radius = 1;
   private dirty = true;
   private last = 0;
-  private readonly canvas: HTMLCanvasElement;
-  private readonly observer: ResizeObserver;
+  private width = 1;
+  private height = 1;
+  private dpr = 1;
+  private cameraSent = '';
 
-  constructor(canvas: HTMLCanvasElement) {
-    this.canvas = canvas;
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+  /** `element` receives the pointer events the controls read (the canvas, or a proxy of it). */
+  constructor(canvas: HTMLCanvasElement | OffscreenCanvas, element: HTMLElement) {
+    // no multisampling: software GL pays for it on every triangle; small sets render supersampled
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false });
     this.scene.background = new THREE.Color(0x15171c);
     this.camera.position.set(2.4, 1.7, 3.0);
-    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls = new OrbitControls(this.camera, element);
     this.controls.enableDamping = true;
     this.controls.addEventListener('change', () => this.invalidate());
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x303040, 1.3));
@@ -78,9 +89,6 @@ export class HullScene {
     this.marked = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: 0.03, color: COLOURS.marked }));
     this.moved = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: 0.03, color: COLOURS.moved }));
     this.scene.add(this.hull, this.edges, this.cloud, this.lit, this.tent, this.horizon, this.light, this.marked, this.moved);
-    this.observer = new ResizeObserver(() => this.onWindowResize());
-    this.observer.observe(canvas);
-    this.onWindowResize();
     this.renderer.setAnimationLoop((t) => this.animate(t));
   }
 
@@ -89,13 +97,22 @@ export class HullScene {
     this.dirty = true;
   }
 
-  onWindowResize(): void {
-    const { clientWidth: w, clientHeight: h } = this.canvas;
+  /** The canvas's CSS size and the screen's pixel ratio. */
+  setSize(w: number, h: number, dpr: number): void {
     if (w === 0 || h === 0) return;
+    [this.width, this.height, this.dpr] = [w, h, dpr];
+    this.applyPixelRatio();
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
     this.invalidate();
+  }
+
+  /** Supersampled while the point set is small (what multisampling would give, cheaply). */
+  private applyPixelRatio(): void {
+    const small = this.positions.length / 3 <= EDGES_UP_TO;
+    this.renderer.setPixelRatio(Math.min(small ? Math.max(this.dpr, 1.5) : this.dpr, 2));
+    this.renderer.setSize(this.width, this.height, false);
   }
 
   private animate(t: number): void {
@@ -108,6 +125,14 @@ export class HullScene {
     }
     this.last = t;
     this.renderer.render(this.scene, this.camera);
+    this.onFrame?.();
+    if (this.onCamera) {
+      const key = `${this.camera.matrixWorld.elements.join(',')}|${this.camera.projectionMatrix.elements.join(',')}`;
+      if (key !== this.cameraSent) {
+        this.cameraSent = key;
+        this.onCamera(Array.from(this.camera.matrixWorld.elements), Array.from(this.camera.projectionMatrix.elements));
+      }
+    }
     if (this.follower) {
       this.follower.camera.position.copy(this.camera.position);
       this.follower.camera.quaternion.copy(this.camera.quaternion);
@@ -117,7 +142,6 @@ export class HullScene {
   }
 
   dispose(): void {
-    this.observer.disconnect();
     this.renderer.setAnimationLoop(null);
     this.controls.dispose();
     this.renderer.dispose();
@@ -136,6 +160,11 @@ export class HullScene {
     this.geometry.setAttribute('position', position);
     this.cloudGeometry.setAttribute('position', position);
     this.cloudGeometry.setAttribute('color', this.colours);
+    this.drawnPoints = new THREE.BufferAttribute(new Uint32Array(Math.max(n, 1)), 1);
+    this.cloudGeometry.setIndex(this.drawnPoints);
+    this.cloudGeometry.setDrawRange(0, 0);
+    this.pointSlot = new Int32Array(n).fill(-1);
+    this.pointCount = 0;
     this.index = new THREE.BufferAttribute(new Uint32Array(3 * Math.max(2 * n - 4, 4)), 1);
     this.geometry.setIndex(this.index);
     this.geometry.setDrawRange(0, 0);
@@ -151,6 +180,7 @@ export class HullScene {
     this.hull.geometry = this.geometry;
     this.edges.geometry = this.geometry;
     this.edges.visible = n <= EDGES_UP_TO;
+    this.applyPixelRatio();
     this.cloud.geometry = this.cloudGeometry;
     (this.cloud.material as THREE.PointsMaterial).size = this.radius * (n > 100_000 ? 0.006 : 0.012);
     for (const p of [this.marked, this.moved]) (p.material as THREE.PointsMaterial).size = this.radius * 0.03;
@@ -204,14 +234,21 @@ export class HullScene {
     this.index.needsUpdate = true;
     this.count = p.faceCount;
     this.geometry.setDrawRange(0, 3 * p.faceCount);
-    // the points: every colour, or the changed ones
+    // the points: every colour, or the changed ones; and which are drawn
     const c = this.colours.array as Uint8Array;
     this.colours.clearUpdateRanges();
+    const small = this.positions.length / 3 <= EDGES_UP_TO;
     if (p.pointsFull) {
       c.set(p.colors);
+      this.pointSlot.fill(-1);
+      this.pointCount = 0;
+      for (let i = 0; i < p.states.length; i++) this.showPoint(i, p.states[i] === 0 || (small && p.states[i] === 1));
+      this.drawnPoints.clearUpdateRanges();
+      this.drawnPoints.addUpdateRange(0, this.pointCount);
     } else {
       let lo = Infinity;
       let hi = -1;
+      const before = this.pointCount;
       for (let j = 0; j < p.indices.length; j++) {
         const i = p.indices[j];
         c[3 * i] = p.colors[3 * j];
@@ -219,11 +256,31 @@ export class HullScene {
         c[3 * i + 2] = p.colors[3 * j + 2];
         if (i < lo) lo = i;
         if (i > hi) hi = i;
+        this.showPoint(i, p.states[j] === 0 || (small && p.states[j] === 1));
       }
       if (hi >= 0) this.colours.addUpdateRange(3 * lo, 3 * (hi - lo + 1));
+      this.drawnPoints.clearUpdateRanges();
+      this.drawnPoints.addUpdateRange(0, Math.max(before, this.pointCount));
     }
     this.colours.needsUpdate = true;
+    this.drawnPoints.needsUpdate = true;
+    this.cloudGeometry.setDrawRange(0, this.pointCount);
     this.invalidate();
+  }
+
+  /** Puts point `i` in the cloud's draw list or takes it out (the last one fills its place). */
+  private showPoint(i: number, on: boolean): void {
+    const at = this.pointSlot[i];
+    const list = this.drawnPoints.array as Uint32Array;
+    if (on && at < 0) {
+      list[this.pointCount] = i;
+      this.pointSlot[i] = this.pointCount++;
+    } else if (!on && at >= 0) {
+      const last = list[--this.pointCount];
+      list[at] = last;
+      this.pointSlot[last] = at;
+      this.pointSlot[i] = -1;
+    }
   }
 
   /** The overlays of a step: before it (`lit`: its lit faces) or after it (`tent`). */
@@ -245,64 +302,17 @@ export class HullScene {
     this.invalidate();
   }
 
-  /** Pixels of the canvas in normalised device coordinates. */
-  private toNdc(x: number, y: number): THREE.Vector2 {
-    return ndc.set((x / this.canvas.clientWidth) * 2 - 1, -(y / this.canvas.clientHeight) * 2 + 1);
-  }
-
-  /** The input point under the pointer (canvas pixel coordinates), if any. */
-  pick(x: number, y: number, which: (i: number) => boolean): number | null {
-    const ray = new THREE.Raycaster();
-    ray.params.Points = { threshold: this.radius * 0.015 };
-    ray.setFromCamera(this.toNdc(x, y), this.camera);
-    for (const hit of ray.intersectObject(this.cloud)) if (hit.index !== undefined && which(hit.index) && this.facing(hit.index)) return hit.index;
-    return null;
-  }
-
-  /** Whether point `i` is on the side of the points that faces the camera (not behind the hull). */
-  private facing(i: number): boolean {
-    const p = this.point(i);
-    return p.clone().sub(this.centre).dot(this.camera.position.clone().sub(p)) > 0;
-  }
-
-  /** The chosen points whose screen position is inside the rectangle and that face the camera. */
-  inRect(x0: number, y0: number, x1: number, y1: number, which: (i: number) => boolean): number[] {
-    const out: number[] = [];
-    const [ax, bx, ay, by] = [Math.min(x0, x1), Math.max(x0, x1), Math.min(y0, y1), Math.max(y0, y1)];
-    const cam = this.camera.position;
-    for (let i = 0; i < this.positions.length / 3; i++) {
-      if (!which(i)) continue;
-      const [x, y, z] = [this.positions[3 * i], this.positions[3 * i + 1], this.positions[3 * i + 2]];
-      // front side only: (p - centre) · (camera - p) > 0
-      if ((x - this.centre.x) * (cam.x - x) + (y - this.centre.y) * (cam.y - y) + (z - this.centre.z) * (cam.z - z) <= 0) continue;
-      v3.set(x, y, z).project(this.camera);
-      const sx = ((v3.x + 1) / 2) * this.canvas.clientWidth;
-      const sy = ((1 - v3.y) / 2) * this.canvas.clientHeight;
-      if (sx >= ax && sx <= bx && sy >= ay && sy <= by && v3.z < 1) out.push(i);
-    }
-    return out;
-  }
-
-  /** The point where the pointer's ray meets the plane through `p` facing the camera. */
-  dragTo(x: number, y: number, p: THREE.Vector3): THREE.Vector3 {
-    const ray = new THREE.Raycaster();
-    ray.setFromCamera(this.toNdc(x, y), this.camera);
-    const n = this.camera.getWorldDirection(new THREE.Vector3());
-    const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(n, p);
-    return ray.ray.intersectPlane(plane, new THREE.Vector3()) ?? p.clone();
-  }
-
   point(i: number): THREE.Vector3 {
     return new THREE.Vector3(this.positions[3 * i], this.positions[3 * i + 1], this.positions[3 * i + 2]);
   }
 
-  /** Shows the points marked for deletion and the moved points (at their new places). */
-  showEdits(marked: number[], moved: Map<number, THREE.Vector3>): void {
-    const g = (pts: THREE.Vector3[]) => new THREE.BufferGeometry().setFromPoints(pts);
+  /** Shows the points marked for deletion and the moved points (at their new places), xyz. */
+  showEdits(marked: Float32Array, moved: Float32Array): void {
+    const g = (p: Float32Array) => new THREE.BufferGeometry().setAttribute('position', new THREE.BufferAttribute(p, 3));
     this.marked.geometry.dispose();
-    this.marked.geometry = g(marked.map((i) => this.point(i)));
+    this.marked.geometry = g(marked);
     this.moved.geometry.dispose();
-    this.moved.geometry = g([...moved.values()]);
+    this.moved.geometry = g(moved);
     this.invalidate();
   }
 

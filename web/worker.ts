@@ -25,7 +25,12 @@ function post(r: Reply, transfer: Transferable[] = []): void {
   (self as unknown as Worker).postMessage(r, transfer);
 }
 
-const message = (e: unknown) => (e instanceof Error ? e.message.replace(/^ptri: /, '') : String(e));
+const message = (e: unknown) =>
+  e instanceof WebAssembly.RuntimeError
+    ? `the library stopped on an internal error (a bug, please report it; reload the page to go on): ${e.message}`
+    : e instanceof Error
+      ? e.message.replace(/^ptri: /, '')
+      : String(e);
 
 // a yield that lets queued messages in without the clamp of nested timers
 const channel = new MessageChannel();
@@ -251,9 +256,11 @@ function show(m: Extract<Request, { type: 'show' }>): void {
     states: p.states,
     colors: colours(p.states, p.keys),
     newPoints: p.newPoints,
+    positions: p.points ? Float32Array.from(p.points) : null,
   };
   const info = stepView(src, step);
   const transfer: Transferable[] = [patch.faces.buffer, patch.slots.buffer, patch.indices.buffer, patch.states.buffer, patch.colors.buffer];
+  if (patch.positions) transfer.push(patch.positions.buffer);
   if (info) transfer.push(info.removed.buffer, info.added.buffer, info.horizon.buffer);
   post({ type: 'shown', view: m.view, seq: m.seq, local: m.local, step, phase, patch, info, pending: shownPending[m.view] }, transfer);
 }

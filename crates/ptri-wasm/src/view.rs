@@ -80,6 +80,10 @@ impl WasmPatch {
     pub fn new_points(&self) -> bool {
         self.p.new_points
     }
+    /// With `newPoints`: the shown version's points, xyz interleaved (else empty).
+    pub fn positions(&self) -> Vec<f64> {
+        self.p.positions.as_ref().map(|p| p.iter().flatten().copied().collect()).unwrap_or_default()
+    }
 }
 
 #[wasm_bindgen]

@@ -163,8 +163,15 @@ impl Construction {
             let (p, _) = self.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
             return p.snapshot(step);
         }
-        let record =
-            if step == 0 { None } else { Some(Arc::new(self.records[step - self.start - 1].expand(&self.rec_buf))) };
+        let record = match step.checked_sub(self.start + 1) {
+            Some(i) => Some(Arc::new(self.records[i].expand(&self.rec_buf))),
+            // the fork step's own version: what the parent's step did (none for version 0)
+            None if step > 0 => match &self.parent {
+                Some((p, _)) => Some(Arc::new(p.internal_record(step)?)),
+                None => None,
+            },
+            None => None,
+        };
         let make = |surface: Surface, lineage: Arc<Lineage>, version: Version| Snapshot {
             surface: Arc::new(surface),
             lineage,

@@ -6,7 +6,7 @@
 use super::*;
 
 /// What to write to go from the version shown before to the one asked for.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Patch {
     /// The step shown now.
     pub step: usize,
@@ -26,6 +26,9 @@ pub struct Patch {
     pub points: Vec<(u32, PointState)>,
     /// The input points are not those shown before (another future's): positions to load.
     pub new_points: bool,
+    /// With `new_points`: the shown version's input points (a fork's versions before its own
+    /// steps are its parent's, over the parent's points).
+    pub positions: Option<Arc<[Point]>>,
 }
 
 /// A shown version and its face layout. Cheap moves between versions one store can read
@@ -77,7 +80,7 @@ impl Cursor {
         };
         let patch = patch.unwrap_or_else(|| self.lay_out(s));
         self.shown = Some(s.clone());
-        Patch { new_points, ..patch }
+        Patch { new_points, positions: new_points.then(|| Arc::clone(s.points())), ..patch }
     }
 
     fn set_slot(&mut self, slot: usize, face: [u32; 3], id: u32) {
@@ -110,6 +113,7 @@ impl Cursor {
             points_full: true,
             points,
             new_points: true,
+            positions: None,
         }
     }
 
@@ -152,7 +156,17 @@ impl Cursor {
         } else {
             (false, changed_points(s, c))
         };
-        Some(Patch { step: s.step(), face_count: count, full, faces, slots, points_full, points, new_points })
+        Some(Patch {
+            step: s.step(),
+            face_count: count,
+            full,
+            faces,
+            slots,
+            points_full,
+            points,
+            new_points,
+            positions: None,
+        })
     }
 }
 

@@ -158,6 +158,25 @@ fn a_build_in_progress_shows_every_version_it_has_made() {
     model.apply(&p);
     model.check(&last, "the finished build");
     assert!(seen.last().unwrap().1.changes_to(&last).is_some());
+    // a fork's build in progress: its fork step (its own edited version), the steps before it (the
+    // parent's) and its own steps, each with what the step that made it did
+    for (step, edit) in [
+        (h.len() - 1, Edit { add_points: Distribution::OnSphere.points(30, 2), ..Edit::default() }),
+        (400, Edit { reseed: Some(9), ..Edit::default() }),
+    ] {
+        let mut c = h.fork_start(step, &edit).unwrap();
+        c.advance(7).unwrap();
+        for k in [0, 1, step - 1, step, c.len() - 1] {
+            let s = c.snapshot(k).unwrap();
+            assert_eq!(s.step(), k);
+            assert_eq!(s.step_summary().is_some(), k > 0, "fork at {step}: version {k}");
+            if k > 0 && k <= step {
+                assert_eq!(s.record(), Some(h.record(k).unwrap()), "fork at {step}: version {k}");
+            }
+            model.apply(&cursor.show(&s));
+            model.check(&s, &format!("fork at {step}, version {k}"));
+        }
+    }
 }
 
 #[test]

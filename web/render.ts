@@ -1,0 +1,128 @@
+// The hull page's drawing, where it runs: in a worker of its own when the browser can hand it the
+// canvases (OffscreenCanvas), so that however long a frame takes the GPU (software GL draws a
+// million triangles in about a second) the page never waits for it; else in the page. The page
+// sends what to draw and the pointer events the camera controls read; it gets back each view's
+// camera, for picking points.
+import { HullScene } from './scene';
+import type { Patch, Phase, StepView } from './protocol';
+
+export type RenderRequest =
+  | { type: 'init'; view: number; canvas: OffscreenCanvas | HTMLCanvasElement; width: number; height: number; dpr: number; controls: boolean }
+  | { type: 'resize'; view: number; width: number; height: number; dpr: number; left: number; top: number }
+  | { type: 'event'; view: number; event: Record<string, unknown> }
+  | { type: 'points'; view: number; positions: Float32Array }
+  | { type: 'patch'; view: number; patch: Patch }
+  | { type: 'step'; view: number; info: StepView | null; phase: Phase }
+  | { type: 'edits'; view: number; marked: Float32Array; moved: Float32Array }
+  | { type: 'look'; view: number; point: number | null }
+  | { type: 'follow'; on: boolean }
+  | { type: 'controls'; view: number; enabled: boolean }
+  | { type: 'dispose'; view: number };
+
+export type RenderReply =
+  | { type: 'camera'; view: number; world: number[]; projection: number[] }
+  | { type: 'frames'; view: number; times: number[] };
+
+/** What the controls need of an element, for events that come by message. */
+class ElementProxy extends EventTarget {
+  style: Record<string, string> = {};
+  clientWidth = 1;
+  clientHeight = 1;
+  left = 0;
+  top = 0;
+  get ownerDocument(): this {
+    return this;
+  }
+  getBoundingClientRect() {
+    return { left: this.left, top: this.top, width: this.clientWidth, height: this.clientHeight, right: this.left + this.clientWidth, bottom: this.top + this.clientHeight, x: this.left, y: this.top };
+  }
+  getRootNode(): this {
+    return this;
+  }
+  setPointerCapture(): void {}
+  releasePointerCapture(): void {}
+  hasPointerCapture(): boolean {
+    return false;
+  }
+  focus(): void {}
+}
+
+interface Slot {
+  scene: HullScene;
+  proxy: ElementProxy | null;
+}
+
+/** A drawing host: handles requests, answers with `reply`. */
+export function renderHost(reply: (m: RenderReply) => void) {
+  const slots: (Slot | null)[] = [null, null];
+  let follow = false;
+  const link = () => {
+    if (slots[0]) slots[0].scene.follower = follow && slots[1] ? slots[1].scene : null;
+  };
+  return (m: RenderRequest): void => {
+    if (m.type === 'follow') {
+      follow = m.on;
+      return link();
+    }
+    if (m.type === 'init') {
+      // in the page the controls listen to the canvas itself; in the worker, to a proxy fed by messages
+      const inPage = typeof HTMLCanvasElement !== 'undefined' && m.canvas instanceof HTMLCanvasElement;
+      const proxy = inPage ? null : new ElementProxy();
+      const element = (proxy ?? m.canvas) as unknown as HTMLElement;
+      const scene = new HullScene(m.canvas, element);
+      scene.controls.enabled = m.controls;
+      scene.setSize(m.width, m.height, m.dpr);
+      scene.onCamera = (world, projection) => reply({ type: 'camera', view: m.view, world, projection });
+      let sent = 0;
+      scene.onFrame = () => {
+        // frame times now and then, for the probe
+        if (scene.frameTimes.length - sent >= 10) {
+          sent = scene.frameTimes.length;
+          reply({ type: 'frames', view: m.view, times: scene.frameTimes.slice(-200) });
+        }
+      };
+      slots[m.view]?.scene.dispose();
+      slots[m.view] = { scene, proxy };
+      return link();
+    }
+    const s = slots[m.view];
+    if (!s) return;
+    switch (m.type) {
+      case 'resize':
+        if (s.proxy) Object.assign(s.proxy, { clientWidth: m.width, clientHeight: m.height, left: m.left, top: m.top });
+        s.scene.setSize(m.width, m.height, m.dpr);
+        break;
+      case 'event': {
+        if (!s.proxy) break;
+        const e = new Event(m.event.type as string, { cancelable: true });
+        Object.assign(e, m.event, { preventDefault() {}, stopPropagation() {} });
+        s.proxy.dispatchEvent(e);
+        break;
+      }
+      case 'points':
+        s.scene.setPoints(m.positions);
+        break;
+      case 'patch':
+        s.scene.applyPatch(m.patch);
+        break;
+      case 'step':
+        s.scene.setStep(m.info, m.phase);
+        break;
+      case 'edits':
+        s.scene.showEdits(m.marked, m.moved);
+        break;
+      case 'look':
+        if (m.point === null) s.scene.frame();
+        else s.scene.lookAtPoint(m.point);
+        break;
+      case 'controls':
+        s.scene.controls.enabled = m.enabled;
+        break;
+      case 'dispose':
+        s.scene.dispose();
+        slots[m.view] = null;
+        link();
+        break;
+    }
+  };
+}
