@@ -78,3 +78,47 @@ for (const dist of dists) {
     }
   }
 }
+
+// Futures as cheap as the paper promises: a fork shares its prefix, so adding k points to the last
+// version of an n-point history costs O(k log n) plus what changes, against building all n + k.
+// Two kinds of added points: new samples of the same sphere (a small change), and points 15%
+// outside it, which bury every face (the change is the whole hull: O(n) by nature).
+{
+  const n = Number(process.env.PTRI_BENCH_FORK_N ?? 200000);
+  const k = Number(process.env.PTRI_BENCH_FORK_K ?? 2000);
+  const base = points('on-sphere', n, 1);
+  const h = buildHull(base, { seed: 1, history: 'full' });
+  console.log();
+  console.log(`Forks of the last version of a ${n}-point OnSphere history (every version kept), +${k} points, best of ${rounds} interleaved rounds:`);
+  console.log();
+  console.log('| added points | fork ms | rebuild of all n + k, ms | fork / rebuild | same final hull |');
+  console.log('|---|---:|---:|---:|---|');
+  for (const [label, scale] of [['on the sphere (new samples)', 1], ['15% outside (bury the hull)', 1.15]]) {
+    const extra = points('on-sphere', k, 7).map((x) => x * scale);
+    const all = new Float64Array(3 * (n + k));
+    all.set(base);
+    all.set(extra, 3 * n);
+    let [tf, tb] = [Infinity, Infinity];
+    let same = true;
+    // the faces as a set, each turned to start at its smallest index
+    const faceSet = (ix) => {
+      const out = [];
+      for (let i = 0; i < ix.length; i += 3) {
+        const [a, b, c] = [ix[i], ix[i + 1], ix[i + 2]];
+        out.push(a < b && a < c ? `${a},${b},${c}` : b < c ? `${b},${c},${a}` : `${c},${a},${b}`);
+      }
+      return out.sort().join(';');
+    };
+    for (let r = 0; r < rounds; r++) {
+      const [a, f] = time(() => h.fork(h.length - 1, { addPoints: extra }));
+      const [b, g] = time(() => buildHull(all, { seed: 1, history: 'full' }));
+      tf = Math.min(tf, a);
+      tb = Math.min(tb, b);
+      if (r === 0) same = faceSet(f.snapshot(f.length - 1).indices) === faceSet(g.snapshot(g.length - 1).indices);
+      f.free();
+      g.free();
+    }
+    console.log(`| ${label} | ${fmt(tf)} | ${fmt(tb)} | ${ratio(tf, tb)} | ${same ? 'yes' : 'NO'} |`);
+  }
+  h.free();
+}

@@ -4,15 +4,15 @@
 //   - far jumps on the timeline: click to drawn (the patch applied and a frame rendered), and the
 //     page's own main-thread work per jump (applying the patch and the panels);
 //   - a scrub (300 moves, small and far): long tasks over 100 ms on the main thread, frame times;
-//   - forks from a late step: click to the fork's first step drawn (also at PTRI_PROBE_FORK_N,
-//     default 20,000 and the big history);
+//   - forks: click to the fork's first own step drawn, from the middle and the last version, at
+//     PTRI_PROBE_FORK_N (default 20,000 and 200,000 points) and from the big history's last;
 // and on the terrain page, 30 quick level-of-detail moves: the last one shown.
 // Prints one JSON line per part and a table; the bars are in the README.
 import { chromium } from 'playwright-core';
 import { createServer } from 'vite';
 
 const n = Number(process.env.PTRI_PROBE_N ?? 500000);
-const forkSmall = Number(process.env.PTRI_PROBE_FORK_N ?? 20000);
+const forkSizes = (process.env.PTRI_PROBE_FORK_N ?? '20000,200000').split(',').map(Number);
 const server = await createServer({ configFile: new URL('../vite.config.ts', import.meta.url).pathname, server: { port: 5198, strictPort: false }, logLevel: 'error' });
 await server.listen();
 const base = server.resolvedUrls.local[0];
@@ -137,8 +137,8 @@ async function jump(page, step) {
   await page.close();
 }
 
-// --- a fork at the small size ------------------------------------------------------------------------
-{
+// --- forks at other sizes -------------------------------------------------------------------------------
+for (const forkSmall of forkSizes) {
   const { page } = await hullPage(forkSmall);
   const max = Number(await page.getAttribute('[data-testid="timeline"]', 'max'));
   const out = [];
@@ -155,7 +155,7 @@ async function jump(page, step) {
     await page.click('[data-testid="fork"]');
     await page.waitForFunction((b) => window.ptriView.timings.forks.length > b, before, { timeout: 120_000 });
     out.push(await page.evaluate(() => window.ptriView.timings.forks.at(-1)));
-    await page.waitForFunction(() => window.ptriView.settled());
+    await page.waitForFunction(() => window.ptriView.settled(), undefined, { timeout: 300_000 });
     await page.click('[data-testid="futures"] li:nth-child(1) span');
     await page.waitForFunction(() => window.ptriView.settled());
   }
@@ -197,7 +197,7 @@ async function jump(page, step) {
 }
 
 const h = rows.find((r) => r.part === 'hull');
-const f = rows.find((r) => r.part === 'fork');
+const forks = rows.filter((r) => r.part === 'fork');
 const t = rows.find((r) => r.part === 'terrain');
 console.log(`
 | what (headless Chromium, SwiftShader, this machine) | figure | bar |
@@ -208,7 +208,7 @@ console.log(`
 | scrub of 300 moves: tasks over 50 ms / over 100 ms, the longest | ${h.scrubLongTasksOver50} / ${h.scrubLongTasksOver100} (longest ${fmt(h.scrubLongestTaskMs)} ms) | none over 100 ms |
 | scrub frame time (median / p95) | ${fmt(h.scrubFrameMedianMs)} / ${fmt(h.scrubFrameP95Ms)} ms | |
 | fork of the last version, +2000 points: first step drawn | ${fmt(h.forkFirstStepMs)} ms | ≤ 500 ms |
-| ${f.n} points: fork at the middle / the last version, first step drawn | ${fmt(f.forkMidFirstStepMs)} / ${fmt(f.forkLastFirstStepMs)} ms | ≤ 500 ms |
+${forks.map((f) => `| ${f.n} points, +200: fork at the middle / the last version, first step drawn | ${fmt(f.forkMidFirstStepMs)} / ${fmt(f.forkLastFirstStepMs)} ms | ≤ 500 ms |`).join('\n')}
 | terrain (${t.versions} versions): 30 quick moves, the last shown after the drag | ${fmt(t.lastShownMs)} ms (${t.meshes} meshes made) | ≤ 1000 ms |`);
 await browser.close();
 await server.close();

@@ -7,6 +7,7 @@ import type { Edit, HullFormatName } from '../js/index.js';
 import { Picker } from './picker';
 import type { Patch, Phase, Reply, Request, StepView } from './protocol';
 import { renderHost, type RenderReply, type RenderRequest } from './render';
+import { canOffscreen, forwardEvents } from './offscreen';
 import { $, download, drawChart, fromBase64, say, toBase64, writeParams } from './ui';
 
 interface Future {
@@ -80,7 +81,7 @@ const worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'modu
 const futures = new Map<number, Future>();
 
 // --- drawing: in a worker of its own when the browser can hand it the canvas ------------------------
-const offscreen = typeof HTMLCanvasElement !== 'undefined' && 'transferControlToOffscreen' in HTMLCanvasElement.prototype;
+const offscreen = canOffscreen();
 let draw: (m: RenderRequest, transfer?: Transferable[]) => void;
 if (offscreen) {
   const r = new Worker(new URL('./render-worker.ts', import.meta.url), { type: 'module' });
@@ -99,9 +100,6 @@ function onRender(m: RenderReply): void {
   else vs.frameTimes = m.times;
 }
 
-const pointerFields = ['type', 'clientX', 'clientY', 'pointerId', 'pointerType', 'button', 'buttons', 'ctrlKey', 'metaKey', 'shiftKey', 'altKey', 'isPrimary', 'deltaX', 'deltaY', 'deltaMode'] as const;
-const eventData = (e: Event) => Object.fromEntries(pointerFields.map((k) => [k, (e as unknown as Record<string, unknown>)[k]]));
-
 /** A view on `canvas`: its drawing set up (in the render worker or here), sized as the page lays it out. */
 function newView(c: HTMLCanvasElement, label: HTMLElement, index: number, controls: boolean): ViewState {
   const picker = new Picker();
@@ -118,28 +116,9 @@ function newView(c: HTMLCanvasElement, label: HTMLElement, index: number, contro
   observer.observe(c);
   picker.width = r.width;
   picker.height = r.height;
-  if (offscreen && controls) {
-    // the camera controls read these; they come to the worker as messages
-    let dragging = 0;
-    const forward = (e: Event) => draw({ type: 'event', view: index, event: eventData(e) });
-    c.addEventListener('pointerdown', (e) => {
-      if (e.shiftKey || e.altKey) return; // an edit of points, not a camera move
-      dragging++;
-      forward(e);
-    });
-    for (const t of ['pointermove', 'pointerup', 'pointercancel']) {
-      window.addEventListener(t, (e) => {
-        if (!dragging) return;
-        forward(e);
-        if (t !== 'pointermove') dragging = Math.max(0, dragging - 1);
-      });
-    }
-    c.addEventListener('wheel', (e) => {
-      e.preventDefault();
-      forward(e);
-    }, { passive: false });
-    c.addEventListener('contextmenu', (e) => e.preventDefault());
-  }
+  // the camera controls read these; they come to the worker as messages (an edit of points with
+  // shift or alt is the page's own)
+  if (offscreen && controls) forwardEvents(c, (event) => draw({ type: 'event', view: index, event }), (e) => e.shiftKey || e.altKey);
   return {
     index,
     canvas: c,
@@ -343,9 +322,23 @@ function applyPatch(vs: ViewState, p: Patch): void {
       m.faces = grown;
     }
     if (p.full) m.faces.set(p.faces);
-    else p.slots.forEach((s, j) => m.faces.set(p.faces.subarray(3 * j, 3 * j + 3), 3 * s));
+    else {
+      for (let j = 0; j < p.slots.length; j++) {
+        const s = 3 * p.slots[j];
+        m.faces[s] = p.faces[3 * j];
+        m.faces[s + 1] = p.faces[3 * j + 1];
+        m.faces[s + 2] = p.faces[3 * j + 2];
+      }
+    }
     if (p.pointsFull) m.colours.set(p.colors);
-    else p.indices.forEach((i, j) => m.colours.set(p.colors.subarray(3 * j, 3 * j + 3), 3 * i));
+    else {
+      for (let j = 0; j < p.indices.length; j++) {
+        const i = 3 * p.indices[j];
+        m.colours[i] = p.colors[3 * j];
+        m.colours[i + 1] = p.colors[3 * j + 1];
+        m.colours[i + 2] = p.colors[3 * j + 2];
+      }
+    }
   }
   draw({ type: 'patch', view: vs.index, patch: p }, [p.faces.buffer, p.slots.buffer, p.indices.buffer, p.states.buffer, p.colors.buffer]);
 }
@@ -407,12 +400,19 @@ function caption(s: Wish, info: StepView | null): string {
   return `Step ${s.step}, after: the ${m.lit} lit face${m.lit === 1 ? ' is' : 's are'} replaced by a tent of ${m.tent} faces (green) from the horizon to point ${info.light}. ${m.reassigned} point${m.reassigned === 1 ? '' : 's'} moved onto the tent, ${m.discarded} found inside${buried}.`;
 }
 
+/** The steps of a future's own counters (made once per future). */
+const stepsOf = new WeakMap<Float64Array, Float64Array>();
+
 function drawCounters(): void {
   const c = $<HTMLCanvasElement>('chart');
   const f = main.shown ? futures.get(main.shown.local) : undefined;
   const xs = (a: Float64Array) => {
-    const out = new Float64Array(a.length);
-    for (let i = 0; i < a.length; i++) out[i] = f!.forkStep + 1 + i;
+    let out = stepsOf.get(a);
+    if (!out) {
+      out = new Float64Array(a.length);
+      for (let i = 0; i < a.length; i++) out[i] = f!.forkStep + 1 + i;
+      stepsOf.set(a, out);
+    }
     return out;
   };
   const series = f?.tests && f.dict ? [
@@ -464,7 +464,10 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
       $<HTMLProgressElement>('progress').hidden = false;
       document.body.dataset.state = 'building';
       if (m.parent === null) follow = true;
-      go(m.local, m.forkStep);
+      // a fork the user asked for shows its first own step as soon as it is made (the step before
+      // is the version on screen already)
+      if (forkClick?.local === m.local) renderFutures();
+      else go(m.local, m.forkStep);
       break;
     }
     case 'progress': {
@@ -480,8 +483,8 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
         timeline.max = String(f.length - 1);
         $('last-step').textContent = String(f.length - 1);
         if (follow) go(m.local, f.length - 1);
-        else if (forkClick?.local === m.local && cur.step === f.forkStep && f.length > f.forkStep + 1) go(m.local, f.forkStep + 1, 'lit');
       }
+      if (forkClick?.local === m.local && f.length > f.forkStep + 1 && cur?.local !== m.local) go(m.local, f.forkStep + 1, 'lit');
       renderFutures();
       break;
     }

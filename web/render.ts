@@ -3,6 +3,7 @@
 // million triangles in about a second) the page never waits for it; else in the page. The page
 // sends what to draw and the pointer events the camera controls read; it gets back each view's
 // camera, for picking points.
+import { ElementProxy } from './offscreen';
 import { HullScene } from './scene';
 import type { Patch, Phase, StepView } from './protocol';
 
@@ -22,30 +23,6 @@ export type RenderRequest =
 export type RenderReply =
   | { type: 'camera'; view: number; world: number[]; projection: number[] }
   | { type: 'frames'; view: number; times: number[] };
-
-/** What the controls need of an element, for events that come by message. */
-class ElementProxy extends EventTarget {
-  style: Record<string, string> = {};
-  clientWidth = 1;
-  clientHeight = 1;
-  left = 0;
-  top = 0;
-  get ownerDocument(): this {
-    return this;
-  }
-  getBoundingClientRect() {
-    return { left: this.left, top: this.top, width: this.clientWidth, height: this.clientHeight, right: this.left + this.clientWidth, bottom: this.top + this.clientHeight, x: this.left, y: this.top };
-  }
-  getRootNode(): this {
-    return this;
-  }
-  setPointerCapture(): void {}
-  releasePointerCapture(): void {}
-  hasPointerCapture(): boolean {
-    return false;
-  }
-  focus(): void {}
-}
 
 interface Slot {
   scene: HullScene;
@@ -89,16 +66,12 @@ export function renderHost(reply: (m: RenderReply) => void) {
     if (!s) return;
     switch (m.type) {
       case 'resize':
-        if (s.proxy) Object.assign(s.proxy, { clientWidth: m.width, clientHeight: m.height, left: m.left, top: m.top });
+        s.proxy?.place(m);
         s.scene.setSize(m.width, m.height, m.dpr);
         break;
-      case 'event': {
-        if (!s.proxy) break;
-        const e = new Event(m.event.type as string, { cancelable: true });
-        Object.assign(e, m.event, { preventDefault() {}, stopPropagation() {} });
-        s.proxy.dispatchEvent(e);
+      case 'event':
+        s.proxy?.deliver(m.event);
         break;
-      }
       case 'points':
         s.scene.setPoints(m.positions);
         break;

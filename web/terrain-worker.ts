@@ -2,8 +2,12 @@
 // persistent complex), and makes each asked-for version into buffers ready to draw (positions in
 // view units, normals, colours by height), so the page only hands them to three.js.
 import { decodeDem, init, startTerrain, type TerrainHistory } from '../js/index.js';
+import { ElementProxy } from './offscreen';
+import { TerrainScene } from './terrain-scene';
 
 let t: TerrainHistory | null = null;
+/** The view, when the page handed its canvas over: meshes then stay here. */
+let view: { scene: TerrainScene; proxy: ElementProxy } | null = null;
 let grid = { width: 1, height: 1, zlo: 0, zhi: 1 };
 
 const post = (m: unknown, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(m, transfer);
@@ -54,6 +58,20 @@ function mesh(k: number, exaggerate: number) {
 }
 
 async function handle(m: { type: string; [k: string]: unknown }): Promise<void> {
+  if (m.type === 'init') {
+    const proxy = new ElementProxy();
+    proxy.place(m.rect as { width: number; height: number; left: number; top: number });
+    view = { scene: new TerrainScene(m.canvas as OffscreenCanvas, proxy as unknown as HTMLElement), proxy };
+    view.scene.setSize(proxy.clientWidth, proxy.clientHeight, m.dpr as number);
+    return;
+  }
+  if (m.type === 'resize') {
+    view?.proxy.place(m.rect as { width: number; height: number; left: number; top: number });
+    view?.scene.setSize(view.proxy.clientWidth, view.proxy.clientHeight, m.dpr as number);
+    return;
+  }
+  if (m.type === 'event') return view?.proxy.deliver(m.event as Record<string, unknown>);
+  if (m.type === 'look') return view?.scene.setLook(m.look as string);
   await init();
   if (m.type === 'build') {
     let g;
@@ -102,7 +120,13 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
   } else if (m.type === 'mesh') {
     if (!t) throw new Error('no terrain built yet');
     const r = mesh(m.version as number, m.exaggerate as number);
-    post({ type: 'mesh', seq: m.seq, ...r }, [r.positions.buffer, r.normals.buffer, r.colors.buffer, r.indices.buffer]);
+    if (view) {
+      // drawn here: the page hears only which level it is
+      view.scene.setMesh(r);
+      post({ type: 'mesh', seq: m.seq, version: r.version, points: r.points, triangles: r.triangles });
+    } else {
+      post({ type: 'mesh', seq: m.seq, ...r }, [r.positions.buffer, r.normals.buffer, r.colors.buffer, r.indices.buffer]);
+    }
   } else if (m.type === 'export') {
     if (!t) throw new Error('no terrain built yet');
     const bytes = t.export(m.version as number, m.format as 'obj', { exaggerate: m.exaggerate as number, skirt: !!m.skirt, base: !!m.base });

@@ -1,8 +1,8 @@
 // The terrain view: build every resolution of a DEM in a worker, then move across them. One mesh
 // request is out at a time; slider moves meanwhile only update the wish, so the newest level shows
 // next (30 quick moves cost two meshes, not thirty).
-import * as THREE from 'three';
-import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { canOffscreen, forwardEvents } from './offscreen';
+import { TerrainScene, type MeshBuffers } from './terrain-scene';
 import { $, download, drawChart, say, writeParams } from './ui';
 
 interface Lv {
@@ -27,45 +27,22 @@ let landAt: { points: number } | null = null;
 let meshRequests = 0;
 (window as unknown as { ptriView: object }).ptriView = { meshRequests: () => meshRequests };
 
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
-const scene = new THREE.Scene();
-scene.background = new THREE.Color(0x15171c);
-const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 100);
-camera.position.set(0, 1.05, 1.25);
-const controls = new OrbitControls(camera, canvas);
-controls.enableDamping = true;
-scene.add(new THREE.HemisphereLight(0xffffff, 0x404050, 1.0));
-const sun = new THREE.DirectionalLight(0xffffff, 2.2);
-sun.position.set(-1, 2, 1);
-scene.add(sun);
-const geometry = new THREE.BufferGeometry();
-const materials: Record<string, THREE.Material> = {
-  shaded: new THREE.MeshStandardMaterial({ vertexColors: true, flatShading: true }),
-  wireframe: new THREE.MeshBasicMaterial({ color: 0xdde6f0, wireframe: true }),
-  hillshade: new THREE.MeshLambertMaterial({ vertexColors: true }),
+// the view: drawn in the worker when the browser can hand it the canvas, else here
+let scene: TerrainScene | null = null;
+const rect = () => {
+  const r = canvas.getBoundingClientRect();
+  return { width: r.width, height: r.height, left: r.left, top: r.top };
 };
-const mesh = new THREE.Mesh<THREE.BufferGeometry, THREE.Material>(geometry, materials.hillshade);
-mesh.rotation.x = -Math.PI / 2;
-scene.add(mesh);
-let dirty = true;
-controls.addEventListener('change', () => (dirty = true));
-
-function onWindowResize(): void {
-  const { clientWidth: w, clientHeight: h } = canvas;
-  if (!w || !h) return;
-  renderer.setSize(w, h, false);
-  camera.aspect = w / h;
-  camera.updateProjectionMatrix();
-  dirty = true;
+if (canOffscreen()) {
+  const off = canvas.transferControlToOffscreen();
+  worker.postMessage({ type: 'init', canvas: off, rect: rect(), dpr: window.devicePixelRatio || 1 }, [off]);
+  new ResizeObserver(() => worker.postMessage({ type: 'resize', rect: rect(), dpr: window.devicePixelRatio || 1 })).observe(canvas);
+  forwardEvents(canvas, (event) => worker.postMessage({ type: 'event', event }));
+} else {
+  scene = new TerrainScene(canvas, canvas);
+  new ResizeObserver(() => scene!.setSize(canvas.clientWidth, canvas.clientHeight, window.devicePixelRatio || 1)).observe(canvas);
 }
-new ResizeObserver(onWindowResize).observe(canvas);
-renderer.setAnimationLoop(() => {
-  if (controls.update() || dirty) {
-    dirty = false;
-    renderer.render(scene, camera);
-  }
-});
+const setLook = (look: string) => (scene ? scene.setLook(look) : worker.postMessage({ type: 'look', look }));
 
 const showError = (m: string) => say(errorBox, m);
 
@@ -162,7 +139,7 @@ worker.onmessage = (ev: MessageEvent) => {
     show(k);
   } else if (m.type === 'mesh') {
     inFlight = false;
-    setMesh(m);
+    if (scene && m.positions) scene.setMesh(m as MeshBuffers);
     shown = m.version;
     document.body.dataset.state = 'ready';
     document.body.dataset.shown = String(m.version);
@@ -178,16 +155,6 @@ worker.onmessage = (ev: MessageEvent) => {
     fail(m.message);
   }
 };
-
-function setMesh(m: { positions: Float32Array; normals: Float32Array; colors: Float32Array; indices: Uint32Array }): void {
-  geometry.setAttribute('position', new THREE.BufferAttribute(m.positions, 3));
-  geometry.setAttribute('normal', new THREE.BufferAttribute(m.normals, 3));
-  geometry.setAttribute('color', new THREE.BufferAttribute(m.colors, 3));
-  geometry.setIndex(new THREE.BufferAttribute(m.indices, 1));
-  // the mesh spans [-0.5, 0.5] across: one sphere for every level, computed once here
-  geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(0, 0, 0), 1);
-  dirty = true;
-}
 
 function drawErrors(k: number): void {
   if (levels.length < 2) return;
@@ -216,8 +183,7 @@ $<HTMLInputElement>('dem-file').onchange = async (e) => {
   }
 };
 $<HTMLSelectElement>('look').onchange = (e) => {
-  mesh.material = materials[(e.target as HTMLSelectElement).value] ?? materials.hillshade;
-  dirty = true;
+  setLook((e.target as HTMLSelectElement).value);
   writeUrlSoon();
 };
 $<HTMLInputElement>('exaggerate').onchange = () => {
@@ -267,9 +233,9 @@ function readUrl(): void {
   set('t-max-error', 'err');
   set('t-max-points', 'max');
   set('exaggerate', 'z');
-  if (p.has('look') && materials[p.get('look')!]) {
+  if (p.has('look') && ['hillshade', 'shaded', 'wireframe'].includes(p.get('look')!)) {
     $<HTMLSelectElement>('look').value = p.get('look')!;
-    mesh.material = materials[p.get('look')!];
+    setLook(p.get('look')!);
   }
   if (p.has('dem')) $<HTMLSelectElement>('dem').value = p.get('dem')!;
   landAt = p.has('points') ? { points: Number(p.get('points')) } : p.toString() === '' ? { points: 2000 } : null;

@@ -65,7 +65,9 @@ export function drawChart(canvas: HTMLCanvasElement, series: Series[], o: ChartO
   const ph = h - pad.t - pad.b;
   let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
   for (const s of series) {
-    for (let i = 0; i < s.values.length; i++) {
+    // the range from a sample of at most a few thousand values, and the ends
+    const step = Math.max(1, Math.floor(s.values.length / 4096));
+    for (let i = 0; i < s.values.length; i = i + step < s.values.length || i === s.values.length - 1 ? i + step : s.values.length - 1) {
       const x = s.xs ? s.xs[i] : i;
       const y = s.values[i];
       if (!Number.isFinite(y) || (o.log && y <= 0)) continue;
