@@ -47,19 +47,42 @@ async function jump(page, step) {
   return page.evaluate(async (step) => {
     const tl = document.querySelector('[data-testid="timeline"]');
     const v = window.ptriView;
-    const applied = v.timings.apply.length;
+    const applied0 = v.timings.apply.length;
     const t0 = performance.now();
     tl.value = String(step);
     tl.dispatchEvent(new Event('input'));
     const input = performance.now() - t0;
     await new Promise((resolve) => {
-      const poll = () => (v.shown()?.step === step && v.settled() ? resolve() : setTimeout(poll, 2));
+      const poll = () => (v.shown()?.step === step && v.settled() ? resolve() : setTimeout(poll, 1));
       poll();
     });
-    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
-    const work = v.timings.apply.slice(applied).reduce((a, b) => a + b, 0) + input;
-    return { ms: performance.now() - t0, work };
+    const applied = performance.now() - t0;
+    // drawn: the drawing (in its worker) has rendered the frame with this version
+    await new Promise((resolve) => {
+      const poll = () => (v.onScreen() ? resolve() : setTimeout(poll, 1));
+      poll();
+    });
+    const work = v.timings.apply.slice(applied0).reduce((a, b) => a + b, 0) + input;
+    return { ms: performance.now() - t0, applied, work };
   }, step);
+}
+
+/** Clicks Fork here: ms until the fork's first own step is in the page's buffers, and drawn. */
+async function forkTimed(page) {
+  return page.evaluate(async () => {
+    const v = window.ptriView;
+    const before = v.timings.forks.length;
+    const poll = (ok) => new Promise((resolve) => {
+      const go = () => (ok() ? resolve() : setTimeout(go, 1));
+      go();
+    });
+    const t0 = performance.now();
+    document.querySelector('[data-testid="fork"]').click();
+    await poll(() => v.timings.forks.length > before);
+    const applied = performance.now() - t0;
+    await poll(() => v.onScreen());
+    return { applied, drawn: performance.now() - t0 };
+  });
 }
 
 // --- the big history: far jumps, a scrub, a fork ---------------------------------------------------
@@ -75,6 +98,7 @@ async function jump(page, step) {
     jumps.push(await jump(page, step));
   }
   const jumpMs = jumps.map((j) => j.ms);
+  const appliedMs = jumps.map((j) => j.applied);
   const work = jumps.map((j) => j.work);
   // a scrub: small moves mostly, a far jump now and then, one move a frame
   const scrub = await page.evaluate(async (max) => {
@@ -110,10 +134,7 @@ async function jump(page, step) {
     await page.waitForFunction((max) => window.ptriView.shown()?.step === max && window.ptriView.settled(), max);
     await page.fill('[data-testid="fork-n"]', '2000');
     await page.fill('[data-testid="fork-scale"]', '1');
-    const before = await page.evaluate(() => window.ptriView.timings.forks.length);
-    await page.click('[data-testid="fork"]');
-    await page.waitForFunction((b) => window.ptriView.timings.forks.length > b, before, { timeout: 120_000 });
-    return page.evaluate(() => window.ptriView.timings.forks.at(-1));
+    return forkTimed(page);
   };
   const forkMs = await fork();
   const row = {
@@ -121,6 +142,8 @@ async function jump(page, step) {
     n,
     versions: max + 1,
     buildMs,
+    farJumpAppliedMedianMs: q(appliedMs, 0.5),
+    farJumpAppliedMaxMs: Math.max(...appliedMs),
     farJumpMedianMs: q(jumpMs, 0.5),
     farJumpMaxMs: Math.max(...jumpMs),
     mainThreadPerJumpMedianMs: q(work, 0.5),
@@ -130,7 +153,8 @@ async function jump(page, step) {
     scrubLongestTaskMs: scrub.longest,
     scrubFrameMedianMs: q(scrub.frameTimes, 0.5),
     scrubFrameP95Ms: q(scrub.frameTimes, 0.95),
-    forkFirstStepMs: forkMs,
+    forkFirstStepAppliedMs: forkMs.applied,
+    forkFirstStepMs: forkMs.drawn,
   };
   console.log(JSON.stringify(row));
   rows.push(row);
@@ -151,15 +175,12 @@ for (const forkSmall of forkSizes) {
     await page.waitForFunction((at) => window.ptriView.shown()?.step === at && window.ptriView.settled(), at);
     await page.fill('[data-testid="fork-n"]', '200');
     await page.fill('[data-testid="fork-scale"]', '1');
-    const before = await page.evaluate(() => window.ptriView.timings.forks.length);
-    await page.click('[data-testid="fork"]');
-    await page.waitForFunction((b) => window.ptriView.timings.forks.length > b, before, { timeout: 120_000 });
-    out.push(await page.evaluate(() => window.ptriView.timings.forks.at(-1)));
+    out.push(await forkTimed(page));
     await page.waitForFunction(() => window.ptriView.settled(), undefined, { timeout: 300_000 });
     await page.click('[data-testid="futures"] li:nth-child(1) span');
     await page.waitForFunction(() => window.ptriView.settled());
   }
-  const row = { part: 'fork', n: forkSmall, forkMidFirstStepMs: out[0], forkLastFirstStepMs: out[1] };
+  const row = { part: 'fork', n: forkSmall, forkMidFirstStepMs: out[0].drawn, forkLastFirstStepMs: out[1].drawn, forkMidAppliedMs: out[0].applied, forkLastAppliedMs: out[1].applied };
   console.log(JSON.stringify(row));
   rows.push(row);
   await page.close();
@@ -203,12 +224,13 @@ console.log(`
 | what (headless Chromium, SwiftShader, this machine) | figure | bar |
 |---|---:|---:|
 | ${h.n} OnSphere, every version kept: built in the page | ${fmt(h.buildMs)} ms (${h.versions} versions) | |
-| far jump, click to drawn (median / max of 12) | ${fmt(h.farJumpMedianMs)} / ${fmt(h.farJumpMaxMs)} ms | ≤ 500 ms |
+| far jump, click to the version in the page's buffers (median / max of 12) | ${fmt(h.farJumpAppliedMedianMs)} / ${fmt(h.farJumpAppliedMaxMs)} ms | |
+| far jump, click to drawn (the frame with it rendered; median / max of 12) | ${fmt(h.farJumpMedianMs)} / ${fmt(h.farJumpMaxMs)} ms | ≤ 500 ms |
 | the page's main-thread work per far jump (median / max) | ${fmt(h.mainThreadPerJumpMedianMs)} / ${fmt(h.mainThreadPerJumpMaxMs)} ms | ≤ 50 ms |
 | scrub of 300 moves: tasks over 50 ms / over 100 ms, the longest | ${h.scrubLongTasksOver50} / ${h.scrubLongTasksOver100} (longest ${fmt(h.scrubLongestTaskMs)} ms) | none over 100 ms |
 | scrub frame time (median / p95) | ${fmt(h.scrubFrameMedianMs)} / ${fmt(h.scrubFrameP95Ms)} ms | |
-| fork of the last version, +2000 points: first step drawn | ${fmt(h.forkFirstStepMs)} ms | ≤ 500 ms |
-${forks.map((f) => `| ${f.n} points, +200: fork at the middle / the last version, first step drawn | ${fmt(f.forkMidFirstStepMs)} / ${fmt(f.forkLastFirstStepMs)} ms | ≤ 500 ms |`).join('\n')}
+| fork of the last version, +2000 points: first step in the buffers / drawn | ${fmt(h.forkFirstStepAppliedMs)} / ${fmt(h.forkFirstStepMs)} ms | |
+${forks.map((f) => `| ${f.n} points, +200: fork at the middle / the last version, first step drawn (in the buffers) | ${fmt(f.forkMidFirstStepMs)} / ${fmt(f.forkLastFirstStepMs)} ms (${fmt(f.forkMidAppliedMs)} / ${fmt(f.forkLastAppliedMs)}) | ≤ 500 ms |`).join('\n')}
 | terrain (${t.versions} versions): 30 quick moves, the last shown after the drag | ${fmt(t.lastShownMs)} ms (${t.meshes} meshes made) | ≤ 1000 ms |`);
 await browser.close();
 await server.close();

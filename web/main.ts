@@ -61,6 +61,8 @@ interface ViewState {
   faces: number;
   mirror: { faces: Uint32Array; colours: Uint8Array } | null;
   frameTimes: number[];
+  /** The newest request whose patch the drawing has shown on screen. */
+  drawn: number;
   label: HTMLElement;
   shown: Wish | null;
   wanted: Wish | null;
@@ -97,6 +99,7 @@ function onRender(m: RenderReply): void {
   const vs = views[m.view];
   if (!vs) return;
   if (m.type === 'camera') vs.picker.setCamera(m.world, m.projection);
+  else if (m.type === 'drawn') vs.drawn = m.seq;
   else vs.frameTimes = m.times;
 }
 
@@ -127,6 +130,7 @@ function newView(c: HTMLCanvasElement, label: HTMLElement, index: number, contro
     faces: 0,
     mirror: mirrored ? { faces: new Uint32Array(0), colours: new Uint8Array(0) } : null,
     frameTimes: [],
+    drawn: 0,
     label,
     shown: null,
     wanted: null,
@@ -169,6 +173,8 @@ let jumpAt: { wish: Wish; t: number } | null = null;
   colours: (v = 0) => Array.from(views[v]?.mirror?.colours ?? []),
   states: (v = 0) => Array.from(views[v]?.states ?? []),
   shown: (v = 0) => views[v]?.shown ?? null,
+  /** Whether the drawing has put the newest shown version on screen. */
+  onScreen: (v = 0) => !!views[v] && views[v]!.drawn === views[v]!.seq,
   timings,
   /** The views' requests, for a test's failure message. */
   debug: () => ({ state: document.body.dataset.state, cur, views: views.map((vs) => vs && { wanted: vs.wanted, shown: vs.shown, inFlight: vs.inFlight }), futures: [...futures.values()].map((f) => ({ local: f.local, length: f.length, done: f.done })) }),
@@ -340,7 +346,7 @@ function applyPatch(vs: ViewState, p: Patch): void {
       }
     }
   }
-  draw({ type: 'patch', view: vs.index, patch: p }, [p.faces.buffer, p.slots.buffer, p.indices.buffer, p.states.buffer, p.colors.buffer]);
+  draw({ type: 'patch', view: vs.index, patch: p, seq: vs.seq }, [p.faces.buffer, p.slots.buffer, p.indices.buffer, p.states.buffer, p.colors.buffer]);
 }
 
 function label(v: number): void {

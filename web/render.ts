@@ -12,7 +12,7 @@ export type RenderRequest =
   | { type: 'resize'; view: number; width: number; height: number; dpr: number; left: number; top: number }
   | { type: 'event'; view: number; event: Record<string, unknown> }
   | { type: 'points'; view: number; positions: Float32Array }
-  | { type: 'patch'; view: number; patch: Patch }
+  | { type: 'patch'; view: number; patch: Patch; seq: number }
   | { type: 'step'; view: number; info: StepView | null; phase: Phase }
   | { type: 'edits'; view: number; marked: Float32Array; moved: Float32Array }
   | { type: 'look'; view: number; point: number | null }
@@ -22,11 +22,15 @@ export type RenderRequest =
 
 export type RenderReply =
   | { type: 'camera'; view: number; world: number[]; projection: number[] }
-  | { type: 'frames'; view: number; times: number[] };
+  | { type: 'frames'; view: number; times: number[] }
+  /** The frame with patch `seq` in it has been drawn. */
+  | { type: 'drawn'; view: number; seq: number };
 
 interface Slot {
   scene: HullScene;
   proxy: ElementProxy | null;
+  /** The newest patch not drawn yet. */
+  undrawn: number | null;
 }
 
 /** A drawing host: handles requests, answers with `reply`. */
@@ -52,6 +56,11 @@ export function renderHost(reply: (m: RenderReply) => void) {
       scene.onCamera = (world, projection) => reply({ type: 'camera', view: m.view, world, projection });
       let sent = 0;
       scene.onFrame = () => {
+        const s = slots[m.view];
+        if (s && s.undrawn !== null) {
+          reply({ type: 'drawn', view: m.view, seq: s.undrawn });
+          s.undrawn = null;
+        }
         // frame times now and then, for the probe
         if (scene.frameTimes.length - sent >= 10) {
           sent = scene.frameTimes.length;
@@ -59,7 +68,7 @@ export function renderHost(reply: (m: RenderReply) => void) {
         }
       };
       slots[m.view]?.scene.dispose();
-      slots[m.view] = { scene, proxy };
+      slots[m.view] = { scene, proxy, undrawn: null };
       return link();
     }
     const s = slots[m.view];
@@ -77,6 +86,7 @@ export function renderHost(reply: (m: RenderReply) => void) {
         break;
       case 'patch':
         s.scene.applyPatch(m.patch);
+        s.undrawn = m.seq;
         break;
       case 'step':
         s.scene.setStep(m.info, m.phase);

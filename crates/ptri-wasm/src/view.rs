@@ -65,15 +65,23 @@ impl WasmPatch {
     }
     /// The points whose state changed (empty when `pointsFull`).
     pub fn indices(&self) -> Vec<u32> {
-        if self.p.points_full { Vec::new() } else { self.p.points.iter().map(|e| e.0).collect() }
+        self.p.points.iter().map(|e| e.0).collect()
     }
-    /// Their states (0 pending, 1 on the hull, 2 discarded, 3 removed).
+    /// Their states (or every point's: `pointsFull`): 0 pending, 1 on the hull, 2 discarded, 3 removed.
     pub fn states(&self) -> Vec<u8> {
-        self.p.points.iter().map(|e| code(e.1).0).collect()
+        if self.p.points_full {
+            self.p.states.iter().map(|&s| code(s).0).collect()
+        } else {
+            self.p.points.iter().map(|e| code(e.1).0).collect()
+        }
     }
     /// For each, a key of the face it waits on (0 when not pending).
     pub fn keys(&self) -> Vec<u32> {
-        self.p.points.iter().map(|e| code(e.1).1).collect()
+        if self.p.points_full {
+            self.p.states.iter().map(|&s| code(s).1).collect()
+        } else {
+            self.p.points.iter().map(|e| code(e.1).1).collect()
+        }
     }
     /// The points are not those shown before.
     #[wasm_bindgen(getter, js_name = newPoints)]

@@ -19,11 +19,13 @@ pub struct Patch {
     pub faces: Vec<[u32; 3]>,
     /// The slots whose face changed (empty when `full`), ascending.
     pub slots: Vec<u32>,
-    /// `points` is every point's state, by input index, rather than the changed ones.
+    /// `states` holds every point's state (by input index) rather than `points` the changed ones.
     pub points_full: bool,
     /// `(input index, state)` of each point whose state changed (pending faces smallest index
-    /// first), or of every point.
+    /// first); empty when `points_full`.
     pub points: Vec<(u32, PointState)>,
+    /// With `points_full`: every point's state, by input index (pending faces smallest first).
+    pub states: Vec<PointState>,
     /// The input points are not those shown before (another future's): positions to load.
     pub new_points: bool,
     /// With `new_points`: the shown version's input points (a fork's versions before its own
@@ -37,8 +39,11 @@ pub struct Patch {
 ///
 /// | operation | cost |
 /// |---|---|
-/// | [`show(s)`](Cursor::show), `s` related to the shown version | O(changed faces × log n + changed points) |
+/// | [`show(s)`](Cursor::show), `s` related to the shown version and near it | O(changed faces × log n + changed points) |
 /// | [`show(s)`](Cursor::show), otherwise | O(faces + points) |
+///
+/// "Near": fewer steps apart than a sixth of `s`'s faces (a step changes a handful of faces, so
+/// beyond that the change is about the whole surface).
 #[derive(Default)]
 pub struct Cursor {
     shown: Option<Snapshot>,
@@ -73,7 +78,10 @@ impl Cursor {
     /// Shows `s`: the patch from the version shown before.
     pub fn show(&mut self, s: &Snapshot) -> Patch {
         let new_points = self.shown.as_ref().is_none_or(|p| !Arc::ptr_eq(p.points(), s.points()));
-        let changes = self.shown.as_ref().and_then(|p| p.changes_to(s));
+        // a step changes a handful of faces: past about a face of the target per step apart, the
+        // changes are the target's whole surface, and laying it out reads one version, not two
+        let far = self.shown.as_ref().is_some_and(|p| p.step().abs_diff(s.step()).saturating_mul(6) > s.face_count());
+        let changes = if far { None } else { self.shown.as_ref().and_then(|p| p.changes_to(s)) };
         let patch = match changes {
             Some(c) => self.apply(s, &c, new_points),
             None => None,
@@ -95,26 +103,43 @@ impl Cursor {
         }
     }
 
-    /// Every face of `s` in slots, every point's state.
+    /// Every face of `s` in slots, every point's state: one walk of the version.
     fn lay_out(&mut self, s: &Snapshot) -> Patch {
         self.reset();
         let perm = &s.frame.perm;
+        let mut states = vec![PointState::Discarded; s.frame.points.len()];
+        for &r in s.frame.removed.iter() {
+            states[perm.input(r) as usize] = PointState::Removed;
+        }
+        let mut faces = Vec::with_capacity(s.face_count());
         s.for_each_face(&mut |f, id| {
+            let face = perm.face(f);
             let slot = self.slots.len();
-            self.set_slot(slot, perm.face(f), id);
+            self.set_slot(slot, face, id);
+            faces.push(face);
+            let pending = PointState::Pending(canon(face));
+            for &q in s.face_points(id) {
+                states[perm.input(q) as usize] = pending;
+            }
         });
-        let points = s.point_states().into_iter().enumerate().map(|(i, st)| (i as u32, canon_state(st))).collect();
+        s.surface.store.for_each_run(&s.version, &mut |v, _| states[perm.input(v) as usize] = PointState::OnHull);
         Patch {
             step: s.step(),
-            face_count: self.slots.len(),
+            face_count: faces.len(),
             full: true,
-            faces: self.slots.iter().map(|&(f, _)| f).collect(),
+            faces,
             slots: Vec::new(),
             points_full: true,
-            points,
+            points: Vec::new(),
+            states,
             new_points: true,
             positions: None,
         }
+    }
+
+    /// Every point's state at `s`, by input index (pending faces smallest first).
+    fn all_states(s: &Snapshot) -> Vec<PointState> {
+        s.point_states().into_iter().map(canon_state).collect()
     }
 
     /// The changes `c` from the shown version to `s` applied to the slots (`None` if the slots do
@@ -150,11 +175,10 @@ impl Cursor {
         } else {
             (touched.iter().map(|&t| self.slots[t as usize].0).collect(), touched)
         };
-        let (points_full, points) = if new_points {
-            let all = s.point_states().into_iter().enumerate().map(|(i, st)| (i as u32, canon_state(st))).collect();
-            (true, all)
+        let (points_full, points, states) = if new_points {
+            (true, Vec::new(), Self::all_states(s))
         } else {
-            (false, changed_points(s, c))
+            (false, changed_points(s, c), Vec::new())
         };
         Some(Patch {
             step: s.step(),
@@ -164,6 +188,7 @@ impl Cursor {
             slots,
             points_full,
             points,
+            states,
             new_points,
             positions: None,
         })

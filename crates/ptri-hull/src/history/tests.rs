@@ -75,7 +75,8 @@ impl Model {
             }
         }
         if p.points_full {
-            self.states = p.points.iter().map(|&(_, s)| s).collect();
+            assert!(p.points.is_empty());
+            self.states = p.states.clone();
         } else {
             for &(i, s) in &p.points {
                 self.states[i as usize] = s;
