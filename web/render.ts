@@ -54,7 +54,7 @@ export function renderHost(reply: (m: RenderReply) => void) {
       scene.controls.enabled = m.controls;
       scene.setSize(m.width, m.height, m.dpr);
       scene.onCamera = (world, projection) => reply({ type: 'camera', view: m.view, world, projection });
-      let sent = 0;
+      let frames = 0;
       scene.onFrame = () => {
         const s = slots[m.view];
         if (s && s.undrawn !== null) {
@@ -62,10 +62,7 @@ export function renderHost(reply: (m: RenderReply) => void) {
           s.undrawn = null;
         }
         // frame times now and then, for the probe
-        if (scene.frameTimes.length - sent >= 10) {
-          sent = scene.frameTimes.length;
-          reply({ type: 'frames', view: m.view, times: scene.frameTimes.slice(-200) });
-        }
+        if (++frames % 10 === 0) reply({ type: 'frames', view: m.view, times: scene.frameTimes.slice(-200) });
       };
       slots[m.view]?.scene.dispose();
       slots[m.view] = { scene, proxy, undrawn: null };
