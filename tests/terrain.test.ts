@@ -4,6 +4,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import Delatin from 'delatin';
+import { PNG } from 'pngjs';
 import { buildTerrain, decodeDem, init, startTerrain } from '../js/index.js';
 
 const asc = fileURLToPath(new URL('../crates/ptri-terrain/tests/data/jacksboro.asc', import.meta.url));
@@ -79,6 +80,38 @@ describe('buildTerrain', () => {
     expect(() => buildTerrain(Float64Array.of(0, 1, Infinity, 2), 2, 2)).toThrowError(/infinite/);
     const line = buildTerrain(Float64Array.of(1, 2, 3, 4), 4, 1);
     expect(line.meshAt(10).triangles).toBe(0);
+  });
+
+  it('decodes 8- and 16-bit gray heightmaps and Terrarium tiles exactly, and names what is wrong with a damaged PNG', () => {
+    const [w, h] = [7, 5];
+    const encode = (bitDepth: 8 | 16, colorType: 0 | 2 | 6, data: Buffer) => {
+      const png = new PNG({ width: w, height: h, bitDepth, colorType, inputColorType: colorType, inputHasAlpha: colorType === 6 });
+      png.data = data;
+      return new Uint8Array(PNG.sync.write(png, { bitDepth, colorType, inputColorType: colorType, inputHasAlpha: colorType === 6 }));
+    };
+    // 16-bit gray: every sample its value
+    const v16 = Uint16Array.from({ length: w * h }, (_, i) => (i * 2011 + 13) % 65536);
+    expect(Array.from(decodeDem(encode(16, 0, Buffer.from(v16.buffer)), { encoding: 'gray' }).heights)).toEqual(Array.from(v16));
+    // 8-bit gray
+    const v8 = Uint8Array.from({ length: w * h }, (_, i) => (i * 37) % 256);
+    expect(Array.from(decodeDem(encode(8, 0, Buffer.from(v8)), { encoding: 'gray' }).heights)).toEqual(Array.from(v8));
+    // Terrarium: height = r * 256 + g + b / 256 - 32768, alpha 0 is NODATA
+    const rgba = Buffer.alloc(4 * w * h);
+    const want: number[] = [];
+    for (let i = 0; i < w * h; i++) {
+      const [r, g, b] = [(i * 7) % 256, (i * 53) % 256, (i * 101) % 256];
+      rgba.set([r, g, b, i === 3 ? 0 : 255], 4 * i);
+      want.push(i === 3 ? NaN : r * 256 + g + b / 256 - 32768);
+    }
+    expect(Array.from(decodeDem(encode(8, 6, rgba), { encoding: 'terrarium' }).heights)).toEqual(want);
+    // damaged files: cut short, a flipped byte in the image data, not a PNG at all
+    const good = encode(16, 0, Buffer.from(v16.buffer));
+    expect(() => decodeDem(good.subarray(0, good.length - 20), { encoding: 'gray' })).toThrowError(/PNG: the file ends before the image does/);
+    const flipped = good.slice();
+    const idat = Buffer.from(flipped).indexOf('IDAT');
+    flipped[idat + 12] ^= 0x55;
+    expect(() => decodeDem(flipped, { encoding: 'gray' })).toThrowError(/PNG: (the image data is damaged|not a readable PNG image)/);
+    expect(() => decodeDem(encode(8, 2, Buffer.alloc(3 * w * h)), { encoding: 'gray' })).toThrowError(/must be 8- or 16-bit gray, this is 8-bit RGB/);
   });
 
   it('stops at its memory budget with a RangeError that keeps the versions that fit', () => {

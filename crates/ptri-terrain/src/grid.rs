@@ -234,26 +234,29 @@ pub fn read_dem(bytes: &[u8], encoding: Option<PngEncoding>) -> Result<Grid, Gri
     }
 }
 
-/// A PNG decoder's error in words (its own text prints chunk structures).
-fn png_error(e: png::DecodingError) -> GridError {
-    use png::DecodingError as E;
+/// A PNG decoder's error in words.
+fn png_error(e: minipng::Error) -> GridError {
+    use minipng::Error as E;
     GridError::Png(match e {
-        E::IoError(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => {
+        E::NotPng => "not a PNG file (it has no PNG signature)".to_string(),
+        E::UnexpectedEof | E::BadChunkSize | E::CompressedSizeTooSmall => {
             "the file ends before the image does (cut short?)".to_string()
         }
-        E::IoError(e) => format!("could not be read ({e})"),
-        E::Format(_) => "not a readable PNG image: the file is damaged, or is not a PNG".to_string(),
-        E::Parameter(e) => e.to_string(),
-        E::LimitsExceeded => "the image is too large to decode".to_string(),
+        E::UnsupportedInterlace => {
+            "an interlaced (Adam7) PNG, which this reader does not decode: save it without interlacing".to_string()
+        }
+        E::BadAdlerChecksum => "the image data is damaged (its checksum does not match)".to_string(),
+        E::TooLargeForUsize | E::BufferTooSmall => "the image is too large to decode".to_string(),
+        e => format!("not a readable PNG image: the file is damaged ({e})"),
     })
 }
 
 /// A PNG pixel format in words: "8-bit RGB".
-fn pixel_format(c: png::ColorType, d: png::BitDepth) -> String {
-    use png::ColorType as C;
+fn pixel_format(c: minipng::ColorType, d: minipng::BitDepth) -> String {
+    use minipng::ColorType as C;
     let kind = match c {
-        C::Grayscale => "gray",
-        C::GrayscaleAlpha => "gray with alpha",
+        C::Gray => "gray",
+        C::GrayAlpha => "gray with alpha",
         C::Rgb => "RGB",
         C::Rgba => "RGBA",
         C::Indexed => "indexed (palette)",
@@ -261,21 +264,37 @@ fn pixel_format(c: png::ColorType, d: png::BitDepth) -> String {
     format!("{}-bit {kind}", d as u8)
 }
 
-/// Decodes a PNG heightmap or elevation tile.
+/// The most samples a PNG grid may have (a 16K × 16K tile).
+const MAX_PNG_SAMPLES: usize = 1 << 28;
+
+/// Decodes a PNG heightmap or elevation tile (non-interlaced: `minipng`, chosen for its size: the
+/// WebAssembly module is 53 KB gzipped smaller than with the `png` crate).
 ///
 /// # Errors
-/// [`GridError::Png`] for a malformed or truncated file, [`GridError::PngFormat`] when the colour
-/// type does not fit the encoding.
+/// [`GridError::Png`] for a malformed, truncated, interlaced or too large file,
+/// [`GridError::PngFormat`] when the colour type does not fit the encoding.
 pub fn read_png(bytes: &[u8], enc: PngEncoding) -> Result<Grid, GridError> {
-    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
-    let mut reader = decoder.read_info().map_err(png_error)?;
-    let size = reader.output_buffer_size().ok_or_else(|| GridError::Png("the image is too large to decode".into()))?;
-    let mut buf = vec![0u8; size];
-    let info = reader.next_frame(&mut buf).map_err(png_error)?;
-    let (w, h) = (info.width as usize, info.height as usize);
-    let line = info.line_size;
-    let channels = info.color_type.samples();
-    let depth16 = info.bit_depth == png::BitDepth::Sixteen;
+    let header = minipng::decode_png_header(bytes).map_err(png_error)?;
+    if (header.width() as usize).saturating_mul(header.height() as usize) > MAX_PNG_SAMPLES {
+        return Err(GridError::Png(format!(
+            "the image is too large to decode ({} × {})",
+            header.width(),
+            header.height()
+        )));
+    }
+    let mut buf = vec![0u8; header.required_bytes()];
+    let img = minipng::decode_png(bytes, &mut buf).map_err(png_error)?;
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let line = img.bytes_per_row();
+    use minipng::{BitDepth as D, ColorType as C};
+    let channels = match img.color_type() {
+        C::Gray | C::Indexed => 1,
+        C::GrayAlpha => 2,
+        C::Rgb => 3,
+        C::Rgba => 4,
+    };
+    let depth16 = img.bit_depth() == D::Sixteen;
+    let pixels = img.pixels();
     let sample = |row: &[u8], x: usize, c: usize| -> f64 {
         if depth16 {
             let i = 2 * (x * channels + c);
@@ -285,33 +304,31 @@ pub fn read_png(bytes: &[u8], enc: PngEncoding) -> Result<Grid, GridError> {
         }
     };
     let mut heights = Vec::with_capacity(w * h);
-    use png::ColorType as C;
     match enc {
         PngEncoding::Gray => {
-            if !matches!(info.color_type, C::Grayscale | C::GrayscaleAlpha)
-                || !matches!(info.bit_depth, png::BitDepth::Eight | png::BitDepth::Sixteen)
+            if !matches!(img.color_type(), C::Gray | C::GrayAlpha) || !matches!(img.bit_depth(), D::Eight | D::Sixteen)
             {
                 return Err(GridError::PngFormat(format!(
                     "a grayscale heightmap must be 8- or 16-bit gray, this is {}",
-                    pixel_format(info.color_type, info.bit_depth)
+                    pixel_format(img.color_type(), img.bit_depth())
                 )));
             }
             for y in 0..h {
-                let row = &buf[y * line..(y + 1) * line];
+                let row = &pixels[y * line..(y + 1) * line];
                 for x in 0..w {
                     heights.push(sample(row, x, 0));
                 }
             }
         }
         PngEncoding::TerrainRgb | PngEncoding::Terrarium => {
-            if !matches!(info.color_type, C::Rgb | C::Rgba) || depth16 {
+            if !matches!(img.color_type(), C::Rgb | C::Rgba) || depth16 {
                 return Err(GridError::PngFormat(format!(
                     "an elevation tile must be 8-bit RGB or RGBA, this is {}",
-                    pixel_format(info.color_type, info.bit_depth)
+                    pixel_format(img.color_type(), img.bit_depth())
                 )));
             }
             for y in 0..h {
-                let row = &buf[y * line..(y + 1) * line];
+                let row = &pixels[y * line..(y + 1) * line];
                 for x in 0..w {
                     let (r, g, b) = (sample(row, x, 0), sample(row, x, 1), sample(row, x, 2));
                     let alpha = if channels == 4 { sample(row, x, 3) } else { 255.0 };
