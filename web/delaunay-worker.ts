@@ -1,11 +1,10 @@
 // The Delaunay page's worker: builds (reporting progress), forks and checks triangulations, and
 // makes each asked-for version into index buffers over the points (edges, hull, the new point's
 // tent, the pending points), so the page only hands them to three.js.
+import { post, serve, words } from './serve';
 import { buildDelaunay, delaunayPoints, init, parsePoints2, type DelaunayHistory } from '../js/index.js';
 
 const futures: DelaunayHistory[] = [];
-const post = (m: unknown, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(m, transfer);
-const words = (e: unknown) => (e instanceof Error ? e.message : String(e)).replace(/^ptri: /, '');
 
 function degenerate(d: DelaunayHistory, n: number): string {
   switch (d.dimension) {
@@ -127,12 +126,4 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
   }
 }
 
-init().then(
-  () => post({ type: 'ready' }),
-  (e: unknown) => post({ type: 'error', during: 'build', message: `the WebAssembly module did not load: ${words(e)}` }),
-);
-
-self.onmessage = (ev: MessageEvent) => {
-  const m = ev.data;
-  handle(m).catch((e: unknown) => post({ type: 'error', during: m.type, seq: m.seq, message: words(e) }));
-};
+serve<{ type: string; [k: string]: unknown }>(handle, (m, message) => ({ type: 'error', during: m.type, seq: m.seq, message }));

@@ -1,6 +1,7 @@
 // The terrain page's worker: decodes the DEM, builds every resolution (greedy insertion on the
 // persistent complex), and makes each asked-for version into buffers ready to draw (positions in
 // view units, normals, colours by height), so the page only hands them to three.js.
+import { post, serve, words } from './serve';
 import { decodeDem, init, startTerrain, type TerrainHistory } from '../js/index.js';
 import { ElementProxy } from './offscreen';
 import { TerrainScene } from './terrain-scene';
@@ -10,8 +11,6 @@ let t: TerrainHistory | null = null;
 let view: { scene: TerrainScene; proxy: ElementProxy } | null = null;
 let grid = { width: 1, height: 1, zlo: 0, zhi: 1 };
 
-const post = (m: unknown, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(m, transfer);
-const words = (e: unknown) => (e instanceof Error ? e.message : String(e)).replace(/^ptri: /, '');
 
 /** Version `k` as drawable buffers: x, y across the grid in [-0.5, 0.5], z the relief. */
 function mesh(k: number, exaggerate: number) {
@@ -134,12 +133,4 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
   }
 }
 
-init().then(
-  () => post({ type: 'ready' }),
-  (e: unknown) => post({ type: 'error', during: 'build', message: `the WebAssembly module did not load: ${words(e)}` }),
-);
-
-self.onmessage = (ev: MessageEvent) => {
-  const m = ev.data;
-  handle(m).catch((e: unknown) => post({ type: 'error', during: m.type, seq: m.seq, message: words(e) }));
-};
+serve<{ type: string; [k: string]: unknown }>(handle, (m, message) => ({ type: 'error', during: m.type, seq: m.seq, message }));

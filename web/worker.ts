@@ -4,6 +4,7 @@
 // points are made here, so the page only copies bytes.
 import { History, HullView, exportHull, init, parsePoints, points, startHull, type Construction, type DistributionName } from '../js/index.js';
 import type { Patch, Phase, Reply, Request, StepView } from './protocol';
+import { post as send, serve, words } from './serve';
 
 interface Entry {
   local: number;
@@ -21,16 +22,8 @@ const shownPending = [0, 0];
 let nextLocal = 1;
 let generation = 0;
 
-function post(r: Reply, transfer: Transferable[] = []): void {
-  (self as unknown as Worker).postMessage(r, transfer);
-}
-
-const message = (e: unknown) =>
-  e instanceof WebAssembly.RuntimeError
-    ? `the library stopped on an internal error (a bug, please report it; reload the page to go on): ${e.message}`
-    : e instanceof Error
-      ? e.message.replace(/^ptri: /, '')
-      : String(e);
+const post = (r: Reply, transfer: Transferable[] = []) => send(r, transfer);
+const message = words;
 
 // a yield that lets queued messages in without the clamp of nested timers
 const channel = new MessageChannel();
@@ -292,15 +285,9 @@ async function handle(m: Request): Promise<void> {
   }
 }
 
-init().then(
-  () => post({ type: 'ready' }),
-  (e: unknown) => post({ type: 'error', message: `the WebAssembly module did not load: ${message(e)}`, during: 'build' }),
-);
-
-self.onmessage = (ev: MessageEvent<Request>) => {
-  const m = ev.data;
-  handle(m).catch((e: unknown) => {
-    const during = m.type === 'forget' ? 'show' : m.type;
-    post({ type: 'error', message: message(e), during, ...(m.type === 'show' ? { view: m.view, seq: m.seq } : {}) });
-  });
-};
+serve<Request>(handle, (m, message) => ({
+  type: 'error',
+  message,
+  during: m.type === 'forget' ? 'show' : m.type,
+  ...(m.type === 'show' ? { view: m.view, seq: m.seq } : {}),
+}));

@@ -1,0 +1,25 @@
+// What the pages' workers share: the library loaded once and announced, each request handled with
+// its failure answered as an error the page shows (in words: a WebAssembly trap says it is a bug).
+import { init } from '../js/index.js';
+
+export const post = (m: unknown, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(m, transfer);
+
+/** An error as words for a person. */
+export const words = (e: unknown) =>
+  e instanceof WebAssembly.RuntimeError
+    ? `the library stopped on an internal error (a bug, please report it; reload the page to go on): ${e.message}`
+    : (e instanceof Error ? e.message : String(e)).replace(/^ptri: /, '');
+
+/** Loads the library (posting `ready`), then handles each message; `fail` makes a failure's reply. */
+export function serve<M extends { type: string }>(handle: (m: M) => Promise<void> | void, fail: (m: M, message: string) => unknown): void {
+  init().then(
+    () => post({ type: 'ready' }),
+    (e: unknown) => post({ type: 'error', during: 'build', message: `the WebAssembly module did not load: ${words(e)}` }),
+  );
+  self.onmessage = (ev: MessageEvent<M>) => {
+    const m = ev.data;
+    Promise.resolve()
+      .then(() => handle(m))
+      .catch((e: unknown) => post(fail(m, words(e))));
+  };
+}
