@@ -75,7 +75,8 @@ mkdir -p "$OUT"
 "$WBG" --target web --out-dir "$OUT" "$tdir/$TARGET/wasm/ptri_wasm.wasm"
 # binaryen's optimiser (the npm package: no system install): smaller and faster code, the same
 # IEEE arithmetic (no fast-math), so every output stays exact and identical to the native build's
-WASM_OPT="$ROOT/node_modules/binaryen/bin/wasm-opt"
+# (a packing test's clean copy points PTRI_WASM_OPT at this checkout's)
+WASM_OPT="${PTRI_WASM_OPT:-$ROOT/node_modules/binaryen/bin/wasm-opt}"
 [ -f "$WASM_OPT" ] || die "binaryen's wasm-opt is missing." "Run npm ci (scripts/setup.sh does) to install the npm dependencies."
 node "$WASM_OPT" -O3 "$OUT/ptri_wasm_bg.wasm" -o "$OUT/ptri_wasm_bg.wasm"
 say "built dist/wasm/ptri_wasm.wasm ($route toolchain, $(wc -c <"$OUT/ptri_wasm_bg.wasm") bytes, $(gzip -9 -c "$OUT/ptri_wasm_bg.wasm" | wc -c) gzipped)"

@@ -18,7 +18,7 @@ beforeAll(() => {
   execFileSync('mkdir', ['-p', clean]);
   execFileSync('sh', ['-c', `git ls-files -z -co --exclude-standard | xargs -0 tar -cf - | tar -xf - -C "${clean}"`], { cwd: root });
   expect(existsSync(join(clean, 'dist'))).toBe(false);
-  const env = { ...process.env, PTRI_WASM_TARGET_DIR: join(root, 'crates', 'target-wasm') };
+  const env = { ...process.env, PTRI_WASM_TARGET_DIR: join(root, 'crates', 'target-wasm'), PTRI_WASM_OPT: join(root, 'node_modules', 'binaryen', 'bin', 'wasm-opt') };
   const out = execFileSync('npm', ['pack', '--pack-destination', dir, '--json'], { cwd: clean, encoding: 'utf8', env, stdio: ['ignore', 'pipe', 'inherit'] });
   const [{ filename, files }] = JSON.parse(out) as { filename: string; files: { path: string }[] }[];
   const paths = files.map((f) => f.path);
