@@ -25,6 +25,8 @@ export class TerrainScene {
   };
   private readonly mesh: THREE.Mesh<THREE.BufferGeometry, THREE.Material>;
   private dirty = true;
+  /** The user has turned or moved the view: sizing no longer places the camera. */
+  private moved = false;
 
   constructor(canvas: HTMLCanvasElement | OffscreenCanvas, element: HTMLElement) {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false });
@@ -33,6 +35,7 @@ export class TerrainScene {
     this.controls = new OrbitControls(this.camera, element);
     this.controls.enableDamping = true;
     this.controls.addEventListener('change', () => (this.dirty = true));
+    this.controls.addEventListener('start', () => (this.moved = true));
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x404050, 1.0));
     const sun = new THREE.DirectionalLight(0xffffff, 2.2);
     sun.position.set(-1, 2, 1);
@@ -54,6 +57,9 @@ export class TerrainScene {
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    // the whole tile in view on a tall screen too: farther back as the view narrows
+    if (!this.moved) this.camera.position.set(0, 1.05, 1.25).multiplyScalar(Math.max(1, 1.15 / this.camera.aspect));
+    this.controls.update();
     this.dirty = true;
   }
 
