@@ -197,6 +197,8 @@ export interface StepSummary {
 
 /** What the step that made a version did. */
 export interface StepInfo {
+  /** The version's face count. */
+  readonly faceCount: number;
   /** The light source (null for version 0). */
   readonly light: number | null;
   /** The lit faces it removed, three indices each. */
@@ -227,7 +229,11 @@ export interface HullPatch {
   readonly keys: Uint32Array;
   /** Another point set than the version shown before. */
   readonly newPoints: boolean;
-  /** With `newPoints`: the shown version's points, xyz (a fork's versions before its own steps are its parent's). */
+  /** The point set shown before with points added or moved (a fork's edit): the buffers stay, `points` are the new positions. */
+  readonly edited: boolean;
+  /** With `edited`: the indices of the points added or moved, ascending (their states are in `indices`). */
+  readonly moved: Uint32Array;
+  /** With `newPoints` or `edited`: the shown version's points, xyz (a fork's versions before its own steps are its parent's). */
   readonly points: Float64Array | null;
 }
 

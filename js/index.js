@@ -361,11 +361,12 @@ export class Construction extends Future {
 
 const SUMMARY_NAMES = ['lit', 'horizon', 'tent', 'reassigned', 'discarded', 'buried'];
 
-/** A wasm step info as { light, removed, added, horizon, summary }. */
+/** A wasm step info as { light, removed, added, horizon, summary, faceCount }. */
 function stepInfo(w) {
   const light = w.light;
   const a = w.summary();
   const r = Object.freeze({
+    faceCount: w.faceCount,
     light: light < 0 ? null : light,
     removed: w.removed(),
     added: w.added(),
@@ -384,7 +385,9 @@ function stepInfo(w) {
  * `faces` is every slot's face (three indices each), else the new faces of `slots`; `pointsFull`:
  * `states` (0 pending, 1 on the hull, 2 discarded, 3 removed) and `keys` (of the face a pending
  * point waits on) cover every point, else the points in `indices`; `newPoints`: another point set,
- * `points` (xyz): the shown version's (a fork's versions before its own steps are its parent's).
+ * `points` (xyz): the shown version's (a fork's versions before its own steps are its parent's);
+ * `edited`: the point set shown before with points added or moved (a fork's), `moved` their
+ * indices, `points` the new positions, the rest a patch as usual (new points' states in `indices`).
  */
 export class HullView extends Handle {
   constructor() {
@@ -409,7 +412,9 @@ export class HullView extends Handle {
       states: p.states(),
       keys: p.keys(),
       newPoints: p.newPoints,
-      points: p.newPoints ? p.positions() : null,
+      edited: p.edited,
+      moved: p.moved(),
+      points: p.newPoints || p.edited ? p.positions() : null,
     });
     p.free();
     return out;

@@ -422,6 +422,15 @@ describe('HullView', () => {
         this.faces = f;
       }
       this.count = p.faceCount;
+      if (p.edited) {
+        // an edited point set (a fork's): the buffers grow, the new points' states follow
+        const n = p.points!.length / 3;
+        expect(n).toBeGreaterThanOrEqual(this.states.length);
+        const [s, k] = [new Uint8Array(n).fill(9), new Uint32Array(n)];
+        s.set(this.states);
+        k.set(this.keys);
+        [this.states, this.keys] = [s, k];
+      }
       if (p.pointsFull) {
         this.states = Uint8Array.from(p.states);
         this.keys = Uint32Array.from(p.keys);
@@ -479,6 +488,19 @@ describe('HullView', () => {
       m.check(src, step);
     }
     expect(patches).toBeGreaterThan(20);
+    // from the parent's version to its fork's: the same points and two more, a patch
+    m.apply(view.show(h, 60));
+    m.check(h, 60);
+    const onto = view.show(f, 60);
+    expect([onto.newPoints, onto.edited, onto.full]).toEqual([false, true, false]);
+    expect(Array.from(onto.moved)).toEqual([3000, 3001]);
+    expect(Array.from(onto.points!)).toEqual(Array.from(f.points));
+    m.apply(onto);
+    m.check(f, 60);
+    const back = view.show(h, 61);
+    expect(back.newPoints).toBe(true);
+    m.apply(back);
+    m.check(h, 61);
     // a build in progress, shown as it goes, then its finished history
     const c = startHull(points('on-sphere', 2000, 9), { seed: 1 });
     while (!c.done) {

@@ -308,13 +308,27 @@ function onShown(m: Extract<Reply, { type: 'shown' }>): void {
 }
 
 function applyPatch(vs: ViewState, p: Patch): void {
-  if (p.newPoints && p.positions) {
-    // the shown version's points (a fork's versions before its own steps are its parent's)
+  if ((p.newPoints || p.edited) && p.positions) {
+    // the shown version's points (a fork's versions before its own steps are its parent's); an
+    // edited set (a fork's) keeps what is shown, grown, for the patch to move on
     vs.picker.setPoints(p.positions);
     const copy = p.positions.slice();
-    draw({ type: 'points', view: vs.index, positions: copy }, [copy.buffer]);
+    draw({ type: 'points', view: vs.index, positions: copy, edited: !p.newPoints }, [copy.buffer]);
     const n = p.positions.length / 3;
-    if (vs.mirror) vs.mirror = { faces: new Uint32Array(3 * Math.max(2 * n - 4, 4)), colours: new Uint8Array(3 * n) };
+    if (p.newPoints) {
+      if (vs.mirror) vs.mirror = { faces: new Uint32Array(3 * Math.max(2 * n - 4, 4)), colours: new Uint8Array(3 * n) };
+    } else {
+      if (vs.states.length < n) {
+        const grown = new Uint8Array(n).fill(3);
+        grown.set(vs.states);
+        vs.states = grown;
+      }
+      if (vs.mirror && vs.mirror.colours.length < 3 * n) {
+        const c = new Uint8Array(3 * n).fill(140);
+        c.set(vs.mirror.colours);
+        vs.mirror.colours = c;
+      }
+    }
   }
   if (p.pointsFull) vs.states = p.states.slice();
   else for (let j = 0; j < p.indices.length; j++) vs.states[p.indices[j]] = p.states[j];

@@ -29,6 +29,9 @@ export interface Patch {
   colors: Uint8Array;
   /** Another point set than before: `positions` are the shown version's points. */
   newPoints: boolean;
+  /** The point set shown before with points added or moved (a fork's edit): the buffers stay and
+   * grow, `positions` are the new ones, the rest is a patch (the new points' states in `indices`). */
+  edited: boolean;
   positions: Float32Array | null;
 }
 

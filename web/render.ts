@@ -11,7 +11,7 @@ export type RenderRequest =
   | { type: 'init'; view: number; canvas: OffscreenCanvas | HTMLCanvasElement; width: number; height: number; dpr: number; controls: boolean }
   | { type: 'resize'; view: number; width: number; height: number; dpr: number; left: number; top: number }
   | { type: 'event'; view: number; event: Record<string, unknown> }
-  | { type: 'points'; view: number; positions: Float32Array }
+  | { type: 'points'; view: number; positions: Float32Array; edited: boolean }
   | { type: 'patch'; view: number; patch: Patch; seq: number }
   | { type: 'step'; view: number; info: StepView | null; phase: Phase }
   | { type: 'edits'; view: number; marked: Float32Array; moved: Float32Array }
@@ -79,7 +79,7 @@ export function renderHost(reply: (m: RenderReply) => void) {
         s.proxy?.deliver(m.event);
         break;
       case 'points':
-        s.scene.setPoints(m.positions);
+        s.scene.setPoints(m.positions, m.edited);
         break;
       case 'patch':
         s.scene.applyPatch(m.patch);

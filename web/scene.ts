@@ -147,9 +147,16 @@ export class HullScene {
     this.renderer.dispose();
   }
 
-  /** A new point set: buffers for it (room for the most faces a hull of it can have), framed. */
-  setPoints(positions: Float32Array): void {
+  /**
+   * A new point set: buffers for it (room for the most faces a hull of it can have), framed. With
+   * `edited`, the set shown before with points added or moved (a fork's edit): the faces, colours
+   * and drawn points stay (grown to the new size) for the patch that follows, and the camera stays.
+   */
+  setPoints(positions: Float32Array, edited = false): void {
     const n = positions.length / 3;
+    const before = edited
+      ? { index: this.index.array as Uint32Array, colours: this.colours.array as Uint8Array, drawn: this.drawnPoints.array as Uint32Array, slot: this.pointSlot, count: this.count, points: this.pointCount }
+      : null;
     this.positions = positions;
     this.geometry.dispose();
     this.cloudGeometry.dispose();
@@ -177,6 +184,18 @@ export class HullScene {
     this.radius = Math.sqrt(r) || 1;
     this.geometry.boundingSphere = new THREE.Sphere(this.centre.clone(), this.radius);
     this.cloudGeometry.boundingSphere = this.geometry.boundingSphere;
+    if (before) {
+      // what was shown, kept: the patch after this one moves it on
+      const fit = <T extends Uint32Array | Uint8Array | Int32Array>(to: T, from: T) => to.set(from.length > to.length ? from.subarray(0, to.length) : from);
+      fit(this.index.array as Uint32Array, before.index);
+      fit(this.colours.array as Uint8Array, before.colours);
+      fit(this.drawnPoints.array as Uint32Array, before.drawn);
+      fit(this.pointSlot, before.slot);
+      this.count = before.count;
+      this.pointCount = before.points;
+      this.geometry.setDrawRange(0, 3 * this.count);
+      this.cloudGeometry.setDrawRange(0, this.pointCount);
+    }
     this.hull.geometry = this.geometry;
     this.edges.geometry = this.geometry;
     this.edges.visible = n <= EDGES_UP_TO;
@@ -185,7 +204,7 @@ export class HullScene {
     (this.cloud.material as THREE.PointsMaterial).size = this.radius * (n > 100_000 ? 0.006 : 0.012);
     for (const p of [this.marked, this.moved]) (p.material as THREE.PointsMaterial).size = this.radius * 0.03;
     this.light.scale.setScalar(this.radius);
-    this.frame();
+    if (!before) this.frame();
     this.invalidate();
   }
 

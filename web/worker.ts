@@ -147,7 +147,7 @@ async function run(e: Entry, c: Construction, parent: number | null): Promise<vo
       local: e.local,
       id: h.id,
       length: h.length,
-      faces: h.snapshot(h.length - 1).faceCount,
+      faces: h.stepInfo(h.length - 1).faceCount,
       stats: { ...h.stats },
       memoryBytes: h.memoryBytes,
       buildMs,
@@ -223,15 +223,19 @@ function show(m: Extract<Request, { type: 'show' }>): void {
   const p = view.show(src, phase === 'lit' ? step - 1 : step);
   // the view's point states, for the count of pending points
   let states = shownStates[m.view];
-  if (p.pointsFull || !states || states.length !== p.states.length) {
-    if (p.pointsFull) {
-      states = Uint8Array.from(p.states);
-      let n = 0;
-      for (const s of states) if (s === 0) n++;
-      shownPending[m.view] = n;
-      shownStates[m.view] = states;
+  if (p.pointsFull) {
+    states = Uint8Array.from(p.states);
+    let n = 0;
+    for (const s of states) if (s === 0) n++;
+    shownPending[m.view] = n;
+    shownStates[m.view] = states;
+  } else if (states) {
+    if (p.edited && p.points && p.points.length / 3 > states.length) {
+      // an edit's new points: their states follow in the patch
+      const grown = new Uint8Array(p.points.length / 3).fill(3);
+      grown.set(states);
+      states = shownStates[m.view] = grown;
     }
-  } else {
     for (let j = 0; j < p.indices.length; j++) {
       const i = p.indices[j];
       if (states[i] === 0) shownPending[m.view]--;
@@ -249,6 +253,7 @@ function show(m: Extract<Request, { type: 'show' }>): void {
     states: p.states,
     colors: colours(p.states, p.keys),
     newPoints: p.newPoints,
+    edited: p.edited,
     positions: p.points ? Float32Array.from(p.points) : null,
   };
   const info = stepView(src, step);

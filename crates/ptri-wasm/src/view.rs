@@ -88,7 +88,17 @@ impl WasmPatch {
     pub fn new_points(&self) -> bool {
         self.p.new_points
     }
-    /// With `newPoints`: the shown version's points, xyz interleaved (else empty).
+    /// Not `newPoints` but the point set shown before edited (a fork's: points added or moved): the
+    /// buffers stay, the positions change (`positions`), the patch is a patch.
+    #[wasm_bindgen(getter)]
+    pub fn edited(&self) -> bool {
+        !self.p.moved.is_empty()
+    }
+    /// The input indices of the points added or moved by that edit, ascending.
+    pub fn moved(&self) -> Vec<u32> {
+        self.p.moved.iter().map(|e| e.0).collect()
+    }
+    /// With `newPoints` or `edited`: the shown version's points, xyz interleaved (else empty).
     pub fn positions(&self) -> Vec<f64> {
         self.p.positions.as_ref().map(|p| p.iter().flatten().copied().collect()).unwrap_or_default()
     }
@@ -137,11 +147,13 @@ pub struct WasmStepInfo {
     added: Vec<u32>,
     horizon: Vec<u32>,
     summary: Vec<f64>,
+    face_count: u32,
 }
 
 impl WasmStepInfo {
     fn of(s: &Snapshot) -> WasmStepInfo {
         let flat = |v: &[[u32; 3]]| v.iter().flatten().copied().collect::<Vec<u32>>();
+        let face_count = s.face_count() as u32;
         match (s.record(), s.step_summary()) {
             (Some(r), Some(m)) => WasmStepInfo {
                 light: i64::from(r.light),
@@ -149,6 +161,7 @@ impl WasmStepInfo {
                 added: flat(&r.added),
                 horizon: r.horizon.iter().flatten().copied().collect(),
                 summary: [m.lit, m.horizon, m.tent, m.reassigned, m.discarded, m.buried].map(|x| x as f64).to_vec(),
+                face_count,
             },
             _ => WasmStepInfo {
                 light: -1,
@@ -156,6 +169,7 @@ impl WasmStepInfo {
                 added: Vec::new(),
                 horizon: Vec::new(),
                 summary: Vec::new(),
+                face_count,
             },
         }
     }
@@ -163,6 +177,11 @@ impl WasmStepInfo {
 
 #[wasm_bindgen]
 impl WasmStepInfo {
+    /// The version's face count.
+    #[wasm_bindgen(getter, js_name = faceCount)]
+    pub fn face_count(&self) -> u32 {
+        self.face_count
+    }
     /// The light source (-1 for version 0).
     #[wasm_bindgen(getter)]
     pub fn light(&self) -> f64 {

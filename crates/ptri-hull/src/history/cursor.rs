@@ -28,8 +28,14 @@ pub struct Patch {
     pub states: Vec<PointState>,
     /// The input points are not those shown before (another future's): positions to load.
     pub new_points: bool,
-    /// With `new_points`: the shown version's input points (a fork's versions before its own
-    /// steps are its parent's, over the parent's points).
+    /// Not `new_points` but another point set all the same: the one shown before edited (a fork's:
+    /// points added, some moved). The points whose position is new or changed, `(input index,
+    /// position)`, ascending; their states are in `points`. The set now has `point_count` points.
+    pub moved: Vec<(u32, Point)>,
+    /// The number of input points of the shown version.
+    pub point_count: usize,
+    /// With `new_points` or `moved`: the shown version's input points (a fork's versions before
+    /// its own steps are its parent's, over the parent's points).
     pub positions: Option<Arc<[Point]>>,
 }
 
@@ -77,18 +83,43 @@ impl Cursor {
 
     /// Shows `s`: the patch from the version shown before.
     pub fn show(&mut self, s: &Snapshot) -> Patch {
-        let new_points = self.shown.as_ref().is_none_or(|p| !Arc::ptr_eq(p.points(), s.points()));
+        // another point set: a new one, or the shown one edited (a fork: added points, moved ones)
+        let (new_points, moved) = match &self.shown {
+            None => (true, Vec::new()),
+            Some(p) if Arc::ptr_eq(p.points(), s.points()) => (false, Vec::new()),
+            Some(p) => match edited(p.points(), s.points()) {
+                Some(m) => (false, m),
+                None => (true, Vec::new()),
+            },
+        };
         // a step changes a handful of faces: past about a face of the target per step apart, the
         // changes are the target's whole surface, and laying it out reads one version, not two
         let far = self.shown.as_ref().is_some_and(|p| p.step().abs_diff(s.step()).saturating_mul(6) > s.face_count());
-        let changes = if far { None } else { self.shown.as_ref().and_then(|p| p.changes_to(s)) };
+        let changes = if far || new_points { None } else { self.shown.as_ref().and_then(|p| p.changes_to(s)) };
+        // points taken out by one version's edits and not the other's: their state changed with no
+        // face (internal indices; an edited set numbers its old points as before)
+        let out_of_one = match &self.shown {
+            Some(p) if !new_points && !Arc::ptr_eq(&p.frame.removed, &s.frame.removed) => {
+                symmetric_difference(&p.frame.removed, &s.frame.removed)
+            }
+            _ => Vec::new(),
+        };
         let patch = match changes {
-            Some(c) => self.apply(s, &c, new_points),
+            Some(c) => self.apply(s, &c, &moved, &out_of_one),
             None => None,
         };
+        // laid out anew: every point's state, and the positions if the set changed at all
+        let relaid = patch.is_none();
         let patch = patch.unwrap_or_else(|| self.lay_out(s));
+        let changed_set = new_points || !moved.is_empty();
         self.shown = Some(s.clone());
-        Patch { new_points, positions: new_points.then(|| Arc::clone(s.points())), ..patch }
+        Patch {
+            new_points: new_points || (relaid && changed_set),
+            positions: changed_set.then(|| Arc::clone(s.points())),
+            moved: if relaid { Vec::new() } else { moved },
+            point_count: s.points().len(),
+            ..patch
+        }
     }
 
     fn set_slot(&mut self, slot: usize, face: [u32; 3], id: u32) {
@@ -134,17 +165,14 @@ impl Cursor {
             states,
             new_points: true,
             positions: None,
+            moved: Vec::new(),
+            point_count: 0,
         }
-    }
-
-    /// Every point's state at `s`, by input index (pending faces smallest first).
-    fn all_states(s: &Snapshot) -> Vec<PointState> {
-        s.point_states().into_iter().map(canon_state).collect()
     }
 
     /// The changes `c` from the shown version to `s` applied to the slots (`None` if the slots do
     /// not hold what they should: then lay out anew).
-    fn apply(&mut self, s: &Snapshot, c: &Changes, new_points: bool) -> Option<Patch> {
+    fn apply(&mut self, s: &Snapshot, c: &Changes, moved: &[(u32, Point)], out_of_one: &[u32]) -> Option<Patch> {
         let perm = &s.frame.perm;
         let mut touched: Vec<u32> = Vec::with_capacity(c.removed.len() + c.added.len());
         for &(_, id) in &c.removed {
@@ -169,17 +197,13 @@ impl Cursor {
         touched.dedup();
         // past half the faces the whole layout is the smaller message; another point set means
         // new buffers, which want every face
-        let full = new_points || touched.len() > count / 2;
+        let full = touched.len() > count / 2;
         let (faces, slots) = if full {
             (self.slots.iter().map(|&(f, _)| f).collect(), Vec::new())
         } else {
             (touched.iter().map(|&t| self.slots[t as usize].0).collect(), touched)
         };
-        let (points_full, points, states) = if new_points {
-            (true, Vec::new(), Self::all_states(s))
-        } else {
-            (false, changed_points(s, c), Vec::new())
-        };
+        let (points_full, points, states) = (false, changed_points(s, c, moved, out_of_one), Vec::new());
         Some(Patch {
             step: s.step(),
             face_count: count,
@@ -189,17 +213,11 @@ impl Cursor {
             points_full,
             points,
             states,
-            new_points,
+            new_points: false,
             positions: None,
+            moved: Vec::new(),
+            point_count: 0,
         })
-    }
-}
-
-/// A pending point's face with its smallest index first (one tint per face, however stored).
-fn canon_state(s: PointState) -> PointState {
-    match s {
-        PointState::Pending(f) => PointState::Pending(canon(f)),
-        s => s,
     }
 }
 
@@ -207,7 +225,7 @@ fn canon_state(s: PointState) -> PointState {
 /// `s`: the points of the faces that changed and the vertices of one version only. A point on a
 /// face both versions have waits on it in both (a face's list is written once, and a face that
 /// goes never comes back), so no other point changed.
-fn changed_points(s: &Snapshot, c: &Changes) -> Vec<(u32, PointState)> {
+fn changed_points(s: &Snapshot, c: &Changes, moved: &[(u32, Point)], out_of_one: &[u32]) -> Vec<(u32, PointState)> {
     let surface = &c.through;
     let perm = &s.frame.perm;
     let mut out: Vec<(u32, PointState)> = Vec::new();
@@ -217,6 +235,10 @@ fn changed_points(s: &Snapshot, c: &Changes) -> Vec<(u32, PointState)> {
     }
     let mut others: Vec<u32> = c.removed.iter().flat_map(|&(_, id)| surface.face_points(id).iter().copied()).collect();
     others.extend(c.vertices.iter().map(|&(v, _)| v));
+    // points added or moved by an edit: their state whatever it is (an added point found inside
+    // is on no list)
+    others.extend(moved.iter().filter_map(|&(i, _)| perm.internal(i)));
+    others.extend_from_slice(out_of_one);
     others.sort_unstable();
     others.dedup();
     let mut pending: Vec<u32> = out.iter().map(|&(q, _)| q).collect();
@@ -238,5 +260,42 @@ fn changed_points(s: &Snapshot, c: &Changes) -> Vec<(u32, PointState)> {
         e.0 = perm.input(e.0);
     }
     out.sort_unstable_by_key(|e| e.0);
+    out
+}
+
+/// The points of `new` whose position is not `old`'s (`new` longer or as long: `old` edited, as a
+/// fork edits its parent's points), or `None` when that is most of them (another set altogether).
+fn edited(old: &[Point], new: &[Point]) -> Option<Vec<(u32, Point)>> {
+    if new.len() < old.len() {
+        return None;
+    }
+    let same = |a: &Point, b: &Point| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+    let mut out: Vec<(u32, Point)> =
+        old.iter().zip(new).enumerate().filter(|(_, (a, b))| !same(a, b)).map(|(i, (_, b))| (i as u32, *b)).collect();
+    out.extend(new.iter().enumerate().skip(old.len()).map(|(i, p)| (i as u32, *p)));
+    (out.len() <= new.len() / 4).then_some(out)
+}
+
+/// The elements of exactly one of two sorted lists, sorted.
+fn symmetric_difference(a: &[u32], b: &[u32]) -> Vec<u32> {
+    let (mut i, mut j, mut out) = (0, 0, Vec::new());
+    while i < a.len() || j < b.len() {
+        match (a.get(i), b.get(j)) {
+            (Some(x), Some(y)) if x == y => (i, j) = (i + 1, j + 1),
+            (Some(x), Some(y)) if x < y => {
+                out.push(*x);
+                i += 1;
+            }
+            (Some(x), None) => {
+                out.push(*x);
+                i += 1;
+            }
+            (_, Some(y)) => {
+                out.push(*y);
+                j += 1;
+            }
+            (None, None) => break,
+        }
+    }
     out
 }

@@ -78,6 +78,9 @@ impl Model {
             assert!(p.points.is_empty());
             self.states = p.states.clone();
         } else {
+            // an edited point set (a fork's) grows: its new points' states are in the patch
+            assert!(p.point_count >= self.states.len());
+            self.states.resize(p.point_count, PointState::Discarded);
             for &(i, s) in &p.points {
                 self.states[i as usize] = s;
             }
@@ -125,6 +128,52 @@ fn a_cursor_moved_anywhere_shows_the_snapshot() {
         model.check(&s, &format!("move {i}: history {} step {step}", h.id()));
     }
     assert!(patched > 150, "only {patched} of 400 moves were patches");
+    // from a parent's version to its fork's: the fork's points are the parent's edited, a patch
+    let (root, fork) = (&fam[0], &fam[1]);
+    let k = fork.parent().unwrap().1;
+    let mut cursor = Cursor::new();
+    let mut model = Model::default();
+    model.apply(&cursor.show(&root.snapshot(k).unwrap()));
+    for step in [k, k + 1, k + 40] {
+        let s = fork.snapshot(step).unwrap();
+        let p = cursor.show(&s);
+        assert!(!p.new_points && !p.full, "fork step {step}: a patch");
+        // the first time, the edit's points: one moved, three added, at their places
+        let want: Vec<(u32, Point)> = if step == k {
+            let n = root.points().len() as u32;
+            let mut m: Vec<(u32, Point)> = s
+                .points()
+                .iter()
+                .enumerate()
+                .filter(|&(i, q)| (i as u32) < n && *q != root.points()[i])
+                .map(|(i, q)| (i as u32, *q))
+                .collect();
+            m.extend((n..n + 3).map(|i| (i, s.points()[i as usize])));
+            assert_eq!(m.len(), 4);
+            m
+        } else {
+            Vec::new()
+        };
+        assert_eq!(p.moved, want, "fork step {step}");
+        assert_eq!(p.point_count, s.points().len());
+        model.apply(&p);
+        model.check(&s, &format!("the fork at {step}"));
+    }
+    // from late in a parent (the points a fork removes long discarded there, inside) to late in
+    // the fork: those points changed state with no face changing for them
+    let root = history(Distribution::InBall.points(3000, 5), Retention::FULL);
+    let k = 40;
+    let pending: Vec<u32> = root.snapshot(k).unwrap().pending().iter().map(|&(q, _)| q).collect();
+    let fork = root.fork(k, &Edit { remove_points: pending[..6].to_vec(), ..Edit::default() }).unwrap();
+    let mut cursor = Cursor::new();
+    let mut model = Model::default();
+    for (h, step) in
+        [(&root, root.len() - 1), (&fork, fork.len() - 1), (&root, root.len() - 2), (&fork, fork.len() - 3)]
+    {
+        let s = h.snapshot(step).unwrap();
+        model.apply(&cursor.show(&s));
+        model.check(&s, &format!("history {} at {step}, late", h.id()));
+    }
 }
 
 #[test]
