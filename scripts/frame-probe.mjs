@@ -37,7 +37,9 @@ async function hullPage(points) {
     }).observe({ type: 'longtask', buffered: true });
   });
   const t0 = Date.now();
-  await page.goto(`${base}?dist=on-sphere&n=${points}&seed=1`);
+  // probe: each frame's "drawn" waits for its pixels (a one-pixel read in the render worker), so a
+  // jump's time includes the software rasterizer's, not only the commands sent
+  await page.goto(`${base}?dist=on-sphere&n=${points}&seed=1&probe`);
   await page.waitForFunction(() => window.ptriView?.settled() && document.body.dataset.state === 'ready', undefined, { timeout: 900_000, polling: 500 });
   return { page, buildMs: Date.now() - t0 };
 }

@@ -100,7 +100,10 @@ function onRender(m: RenderReply): void {
   if (!vs) return;
   if (m.type === 'camera') vs.picker.setCamera(m.world, m.projection);
   else if (m.type === 'drawn') vs.drawn = m.seq;
-  else vs.frameTimes = m.times;
+  else {
+    vs.frameTimes.push(...m.times);
+    if (vs.frameTimes.length > 2000) vs.frameTimes.splice(0, vs.frameTimes.length - 2000);
+  }
 }
 
 /** A view on `canvas`: its drawing set up (in the render worker or here), sized as the page lays it out. */
@@ -109,7 +112,9 @@ function newView(c: HTMLCanvasElement, label: HTMLElement, index: number, contro
   const r = c.getBoundingClientRect();
   const dpr = window.devicePixelRatio || 1;
   const target = offscreen ? c.transferControlToOffscreen() : c;
-  draw({ type: 'init', view: index, canvas: target, width: r.width, height: r.height, dpr, controls }, offscreen ? [target as OffscreenCanvas] : []);
+  // `?probe`: "drawn" waits for the frame's pixels (scripts/frame-probe.mjs)
+  const sync = new URLSearchParams(location.search).has('probe');
+  draw({ type: 'init', view: index, canvas: target, width: r.width, height: r.height, dpr, controls, sync }, offscreen ? [target as OffscreenCanvas] : []);
   const observer = new ResizeObserver(() => {
     const b = c.getBoundingClientRect();
     picker.width = b.width;

@@ -8,7 +8,7 @@ import { HullScene } from './scene';
 import type { Patch, Phase, StepView } from './protocol';
 
 export type RenderRequest =
-  | { type: 'init'; view: number; canvas: OffscreenCanvas | HTMLCanvasElement; width: number; height: number; dpr: number; controls: boolean }
+  | { type: 'init'; view: number; canvas: OffscreenCanvas | HTMLCanvasElement; width: number; height: number; dpr: number; controls: boolean; sync: boolean }
   | { type: 'resize'; view: number; width: number; height: number; dpr: number; left: number; top: number }
   | { type: 'event'; view: number; event: Record<string, unknown> }
   | { type: 'points'; view: number; positions: Float32Array; edited: boolean }
@@ -22,6 +22,7 @@ export type RenderRequest =
 
 export type RenderReply =
   | { type: 'camera'; view: number; world: number[]; projection: number[] }
+  /** Intervals between the frames drawn since the last such message (ms). */
   | { type: 'frames'; view: number; times: number[] }
   /** The frame with patch `seq` in it has been drawn. */
   | { type: 'drawn'; view: number; seq: number };
@@ -52,17 +53,17 @@ export function renderHost(reply: (m: RenderReply) => void) {
       const element = (proxy ?? m.canvas) as unknown as HTMLElement;
       const scene = new HullScene(m.canvas, element);
       scene.controls.enabled = m.controls;
+      scene.syncFrames = m.sync;
       scene.setSize(m.width, m.height, m.dpr);
       scene.onCamera = (world, projection) => reply({ type: 'camera', view: m.view, world, projection });
-      let frames = 0;
       scene.onFrame = () => {
         const s = slots[m.view];
         if (s && s.undrawn !== null) {
           reply({ type: 'drawn', view: m.view, seq: s.undrawn });
           s.undrawn = null;
         }
-        // frame times now and then, for the probe
-        if (++frames % 10 === 0) reply({ type: 'frames', view: m.view, times: scene.frameTimes.slice(-200) });
+        // the new frame times, for the probe (the page keeps the last ones)
+        if (scene.frameTimes.length) reply({ type: 'frames', view: m.view, times: scene.frameTimes.splice(0) });
       };
       slots[m.view]?.scene.dispose();
       slots[m.view] = { scene, proxy, undrawn: null };

@@ -11,6 +11,8 @@ import type { Patch, Phase, StepView } from './protocol';
 export const COLOURS = { hull: 0x4f8fd6, lit: 0xff4d4d, tent: 0x44dd66, horizon: 0x33d6ff, light: 0xffd23f, marked: 0xff3b3b, moved: 0xffa02b };
 /** Point sets up to this size draw the hull's edges too (three.js rebuilds them per change). */
 const EDGES_UP_TO = 30_000;
+/** At most about this many pending points are drawn (an even sample of a bigger set). */
+export const POINTS_DRAWN = 100_000;
 
 const v3 = new THREE.Vector3();
 
@@ -27,6 +29,9 @@ export class HullScene {
   onCamera: ((world: number[], projection: number[]) => void) | null = null;
   /** Called after each frame drawn. */
   onFrame: (() => void) | null = null;
+  /** Wait for each frame to be rasterized before `onFrame` (a one-pixel read): for the frame
+   * probe, whose "drawn" then means on screen, not just sent to the GPU. */
+  syncFrames = false;
   private geometry = new THREE.BufferGeometry();
   /** The same positions and colours, no index: every point. */
   private cloudGeometry = new THREE.BufferGeometry();
@@ -45,6 +50,9 @@ export class HullScene {
   /** The points the cloud draws (pending ones; on the hull too for a small set), and where. */
   private drawnPoints = new THREE.BufferAttribute(new Uint32Array(1), 1);
   private pointSlot = new Int32Array(0);
+  /** Pending points drawn: one in `sample` of a big set (software GL pays ~0.5 µs a point a frame;
+   * the colours of all are kept, the counts say how many there are). */
+  private sample = 1;
   private pointCount = 0;
   private count = 0;
   private centre = new THREE.Vector3();
@@ -125,6 +133,10 @@ export class HullScene {
     }
     this.last = t;
     this.renderer.render(this.scene, this.camera);
+    if (this.syncFrames) {
+      const gl = this.renderer.getContext();
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+    }
     this.onFrame?.();
     if (this.onCamera) {
       const key = `${this.camera.matrixWorld.elements.join(',')}|${this.camera.projectionMatrix.elements.join(',')}`;
@@ -171,6 +183,8 @@ export class HullScene {
     this.cloudGeometry.setIndex(this.drawnPoints);
     this.cloudGeometry.setDrawRange(0, 0);
     this.pointSlot = new Int32Array(n).fill(-1);
+    // (an edited set keeps its sample: the drawn list kept is of it)
+    if (!before) this.sample = Math.max(1, Math.ceil(n / POINTS_DRAWN));
     this.pointCount = 0;
     this.index = new THREE.BufferAttribute(new Uint32Array(3 * Math.max(2 * n - 4, 4)), 1);
     this.geometry.setIndex(this.index);
@@ -289,6 +303,7 @@ export class HullScene {
 
   /** Puts point `i` in the cloud's draw list or takes it out (the last one fills its place). */
   private showPoint(i: number, on: boolean): void {
+    if (i % this.sample !== 0) return;
     const at = this.pointSlot[i];
     const list = this.drawnPoints.array as Uint32Array;
     if (on && at < 0) {
