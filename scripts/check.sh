@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every check, in the order a failure is cheapest to see: formatting, lints, Rust tests (with doc
-# tests), benches compiled, TypeScript types, Vitest in Node. Run by `npm test` after scripts/setup.sh.
+# tests, the README's Rust example among them), benches compiled, ptri-complex without counters,
+# the fuzz targets compiled, TypeScript types, Vitest (Node, and Chromium for the pages). Run by `npm test` after scripts/setup.sh.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 cd "$ROOT"
@@ -14,6 +15,12 @@ say "cargo test (workspace)"
 cargo test "${M[@]}" --workspace --quiet
 say "benches compile"
 cargo bench "${M[@]}" --workspace --no-run --quiet
+say "ptri-complex without its counters feature (cargo test --no-default-features)"
+cargo test "${M[@]}" -p ptri-complex --no-default-features --lib --quiet
+say "fuzz targets compile (their own workspaces)"
+for f in ptri-hull ptri-terrain ptri-wasm; do
+  CARGO_TARGET_DIR="$CRATES/target/fuzz-check" cargo check --manifest-path "$CRATES/$f/fuzz/Cargo.toml" --bins --quiet
+done
 say "TypeScript type check"
 npx tsc --noEmit
 say "Vitest (Node + WASM)"

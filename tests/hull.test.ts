@@ -1,6 +1,6 @@
 // The npm package's hull API in Node: correctness (exact verifier exported from Rust), persistence,
 // agreement with the native CLI, errors, memory, and the three.js helper.
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -78,14 +78,25 @@ describe('buildHull', () => {
     for (const h of [random, furthest, f]) h.free();
   });
 
-  it('agrees with the native CLI (same seed, same triangles)', () => {
+  it('agrees with the native CLI (same seed, same triangles, the same steps taken)', () => {
+    // the CLI's --seed seeds the points and the build: the same here
     const pts = points('bord-heavy', 3000, 5);
-    const h = buildHull(pts, { seed: 1 });
-    const out = execFileSync(cli(), ['hull', '--dist', 'bord-heavy', '-n', '3000', '--seed', '5', '--format', 'qhull-i'], {
-      encoding: 'utf8',
-    });
-    const native = out.trim().split('\n').slice(1).join(' ').split(' ').map(Number);
-    expect(canon(h.snapshot(h.length - 1).indices)).toEqual(canon(native));
+    const h = buildHull(pts, { seed: 5 });
+    const native = (seed: number) => {
+      const r = spawnSync(cli(), ['hull', '--dist', 'bord-heavy', '-n', '3000', '--seed', String(seed), '--format', 'qhull-i', '--stats'], { encoding: 'utf8' });
+      expect(r.status).toBe(0);
+      return { faces: r.stdout.trim().split('\n').slice(1).join(' ').split(' ').map(Number), stats: JSON.parse(r.stderr) };
+    };
+    const n = native(5);
+    expect(canon(h.snapshot(h.length - 1).indices)).toEqual(canon(n.faces));
+    // the final hull does not depend on the seed; the construction does: its counters must agree
+    const pick = (s: { steps: number; planeSideTests: number; dictOps: number; pointMoves: number; facesCreated: number }) => [s.steps, s.planeSideTests, s.dictOps, s.pointMoves, s.facesCreated];
+    expect(pick(h.stats)).toEqual([n.stats.steps, n.stats.plane_side_tests, n.stats.dict_ops, n.stats.point_moves, n.stats.faces_created]);
+    expect(h.length).toBe(n.stats.versions);
+    // (and they would differ for another seed: this comparison can fail)
+    const other = buildHull(points('bord-heavy', 3000, 5), { seed: 6 });
+    expect(pick(other.stats)).not.toEqual(pick(h.stats));
+    other.free();
   });
 });
 

@@ -34,3 +34,9 @@ pub use complex::Complex;
 pub use error::{ComplexError, OptionError};
 pub use simplex::{MAX_DIM, Simplex};
 pub use vertex::{Vertex, Vertices};
+
+/// The README's Rust example, compiled and run as a doc test (from the README itself, so the two
+/// cannot drift).
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

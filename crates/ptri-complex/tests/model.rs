@@ -3,6 +3,8 @@
 //! (multiple futures), with every version re-checked at the end (persistence).
 
 use proptest::prelude::*;
+#[path = "../../shared/proptest_seed.rs"]
+mod proptest_seed;
 use ptri_complex::backend::{BTree, Backend, Ephemeral, RbTree, Trie};
 use ptri_complex::{Complex, ComplexError, Simplex, Vertex};
 use std::collections::{BTreeMap, BTreeSet};
@@ -342,7 +344,7 @@ macro_rules! suite {
         mod $name {
             use super::*;
             proptest! {
-                #![proptest_config(ProptestConfig::with_cases(200))]
+                #![proptest_config(crate::proptest_seed::seeded(200))]
                 #[test]
                 fn matches_the_model_in_every_version(ops in prop::collection::vec((any::<usize>(), op()), 1..80)) {
                     run_ops::<$b>(ops);

@@ -3,6 +3,8 @@
 //! constructed 2-complex against the directly implemented one; a tetrahedral 3-complex.
 
 use proptest::prelude::*;
+#[path = "../../shared/proptest_seed.rs"]
+mod proptest_seed;
 use ptri_complex::backend::Trie;
 use ptri_complex::ncomplex::{NComplex2, NComplex3, OneComplex, SimpComp};
 use ptri_complex::{Complex, Simplex, Vertex};
@@ -177,7 +179,7 @@ fn run<C: SimpComp<Data = i32>>(ops: Vec<Op>) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(proptest_seed::seeded(64))]
     #[test]
     fn the_one_complex_matches_the_model(o in ops(1)) { run::<OneComplex<i32>>(o); }
     #[test]

@@ -160,10 +160,28 @@ fn structure_is_shared<B: Backend>() {
         assert!(c.ptr_eq(&d), "clone shares the root");
     }
     let t = c.simplices(2).unwrap()[0];
+    // every triangle's datum before the update, read out and copied
+    let before: Vec<(Simplex, u64)> = c.triangles_with_data().into_iter().map(|(s, &d)| (s, d)).collect();
+    let was = before.iter().find(|x| x.0 == t).unwrap().1;
+    assert_ne!(was, 99);
     let e = c.update(&t, 99).unwrap();
     assert!(!e.ptr_eq(&c));
-    assert_eq!(c.data(&t), Some(&c.triangles_with_data().iter().find(|x| x.0 == t).unwrap().1.clone()));
+    // the old version still reads its own value, under each of the triangle's three rotations
+    assert_eq!(c.data(&t), Some(&was));
+    for r in [t.vertices()[1], t.vertices()[2]] {
+        let rest: Vec<_> = t.vertices().iter().copied().cycle().skip_while(|&x| x != r).take(3).collect();
+        let rot = Simplex::triangle(rest[0], rest[1], rest[2]).unwrap();
+        assert_eq!(c.data(&rot), Some(&was));
+        assert_eq!(e.data(&rot), Some(&99));
+    }
     assert_eq!(e.data(&t), Some(&99));
+    // and every other triangle is the same in both
+    for (s, d) in &before {
+        assert_eq!(c.data(s), Some(d));
+        if *s != t {
+            assert_eq!(e.data(s), Some(d));
+        }
+    }
 }
 
 macro_rules! suite {

@@ -2,6 +2,8 @@
 //! target in `fuzz/` runs the same check on raw bytes).
 
 use proptest::prelude::*;
+#[path = "../../shared/proptest_seed.rs"]
+mod proptest_seed;
 use ptri_hull::verify::{check_brute, check_snapshot};
 use ptri_hull::{BuildOptions, Degenerate, Hull, Point, Retention, build, kernel};
 
@@ -30,7 +32,7 @@ fn points() -> impl Strategy<Value = Vec<Point>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(proptest_seed::seeded(300))]
     #[test]
     fn any_points_give_an_exact_hull(pts in points(), seed in 0u64..4) {
         match build(pts.clone(), &BuildOptions { seed, retention: Retention::every(3).unwrap(), ..BuildOptions::default() }).unwrap() {

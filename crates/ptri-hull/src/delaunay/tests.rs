@@ -1,6 +1,8 @@
 //! The Delaunay history: every version exact, duplicates, degenerate sets, errors, forks, retention.
 
 use super::*;
+#[path = "../../../shared/proptest_seed.rs"]
+mod proptest_seed;
 
 fn planar(pts: &[Point2], r: Retention) -> Delaunay {
     match build(pts.to_vec(), r).unwrap() {
@@ -159,7 +161,7 @@ fn a_history_that_keeps_few_versions_rebuilds_the_others_the_same() {
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::test_runner::Config { cases: 300, ..Default::default() })]
+    #![proptest_config(proptest_seed::seeded(300))]
 
     /// Small sets on a tiny lattice (duplicates, collinear runs, cocircular quadruples
     /// everywhere), at several scales: every result exact, every fork too, never a panic.
