@@ -1,14 +1,15 @@
 // The three pages in real headless Chromium (Debian's, driven by playwright-core), each test on a
 // page of its own (so any one runs alone): what a person does — build, scrub, step in halves, fork,
 // split, export, files, bad input, a phone — checked against the library run in Node, and a random
-// sequence of the hull page's controls that must leave no error and a page that agrees with itself.
-// Screenshots go to test-results/.
+// sequence of the hull page's controls that must leave no error and a page that agrees with itself;
+// and the production build served by a plain HTTP server. Screenshots go to test-results/.
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { chromium, type Browser, type BrowserContextOptions, type Page } from 'playwright-core';
 import { PNG } from 'pngjs';
-import { createServer, type ViteDevServer } from 'vite';
+import { build, createServer, type ViteDevServer } from 'vite';
+import { serveDir } from './serve-static';
 import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, exportHull, init, points, type History } from '../js/index.js';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
@@ -642,4 +643,58 @@ describe.skipIf(!have && allowSkip)('every page on a phone (390×844)', () => {
       await page.context().close();
     }, 120_000);
   }
+});
+
+// The site a user hosts: `vite build` (what `npm run build` makes) served by a plain HTTP server —
+// no Vite, no dev transforms — and each page used as above: the production bundle, its workers and
+// its wasm are what is tested.
+describe.skipIf(!have && allowSkip)('the static site (vite build) on a plain HTTP server', () => {
+  let site: Awaited<ReturnType<typeof serveDir>> | null = null;
+  let base = '';
+  const outDir = `${root}test-results/site`;
+  beforeAll(async () => {
+    if (!have && allowSkip) return;
+    await build({ configFile: `${root}vite.config.ts`, logLevel: 'error', build: { outDir, emptyOutDir: true } });
+    site = await serveDir(outDir);
+    base = site.url;
+  }, 180_000);
+  afterAll(() => site?.close());
+
+  it('serves the three pages: each loads its wasm in its worker, builds, shows the library version and exports', async () => {
+    const ctx = await browser.newContext({ acceptDownloads: true, viewport: { width: 1400, height: 850 } });
+    const page = await ctx.newPage();
+    const problems: string[] = [];
+    page.on('console', (m) => m.type() === 'error' && problems.push(m.text()));
+    page.on('pageerror', (e) => problems.push(String(e)));
+    // the hull page: a build, a far step, an export
+    const lib = buildHull(points('in-ball', 3000, 4), { seed: 4 });
+    await page.goto(`${base}?dist=in-ball&n=3000&seed=4`);
+    await page.waitForFunction(() => document.body.dataset.wasm === 'ready' && document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    await settled(page);
+    await scrubTo(page, 57);
+    await showsVersion(page, lib, 57);
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="export-obj"]')]);
+    const chunks: Buffer[] = [];
+    for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
+    expect(Buffer.concat(chunks).toString('utf8')).toBe(exportHull(lib.points, lib.snapshot(57).indices, 'obj'));
+    lib.free();
+    // the terrain page: the bundled DEM from the site's static files
+    const g = decodeDem(readFileSync(`${root}public/jacksboro.asc`));
+    const tin = buildTerrain(g.heights, g.width, g.height, { maxError: 4, maxPoints: 50000 });
+    await page.goto(`${base}terrain.html?dem=jacksboro.asc&err=4&max=50000`);
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    expect(Number(await page.getAttribute('[data-testid="lod"]', 'max'))).toBe(tin.length - 1);
+    await page.waitForFunction(() => document.body.dataset.shown !== undefined);
+    const k = Number(await page.evaluate(() => document.body.dataset.shown));
+    expect(Number(await page.textContent('[data-testid="tri-count"]'))).toBe(tin.version(k).triangles);
+    tin.free();
+    // the Delaunay page
+    const d = buildDelaunay(delaunayPoints('degenerate', 2000, 1));
+    await page.goto(`${base}delaunay.html?family=degenerate&n=2000&seed=1`);
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 60_000 });
+    expect(Number(await page.getAttribute('[data-testid="d-timeline"]', 'max'))).toBe(d.length - 1);
+    d.free();
+    expect(problems).toEqual([]);
+    await ctx.close();
+  }, 240_000);
 });

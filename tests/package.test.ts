@@ -1,13 +1,17 @@
 // The packed npm package as a user gets it: `npm pack`, install the tarball into an empty folder,
-// run the README's example in plain Node, use it from a worker thread, and bundle it with Vite.
+// run the README's example in plain Node, use it from a worker thread, bundle it with Vite and run
+// the bundle in Chromium from a plain static server.
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
 import { beforeAll, describe, expect, it } from 'vitest';
+import { serveDir } from './serve-static';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
+const CHROMIUM = process.env.PTRI_CHROMIUM ?? '/usr/bin/chromium';
 let app = '';
 
 beforeAll(() => {
@@ -85,8 +89,8 @@ describe('the packed package', () => {
     execFileSync(tsc, ['-p', '.'], { cwd: app, encoding: 'utf8' });
   });
 
-  it('bundles with Vite, the wasm file emitted as an asset', () => {
-    writeFileSync(join(app, 'index.html'), '<!doctype html><script type="module" src="./web.js"></script>');
+  it('bundles with Vite, the wasm file emitted as an asset, and the bundle runs in Chromium from a plain HTTP server', async () => {
+    writeFileSync(join(app, 'index.html'), '<!doctype html><link rel="icon" href="data:,"><script type="module" src="./web.js"></script>');
     writeFileSync(
       join(app, 'web.js'),
       `import { init, points, buildHull } from 'ptri';
@@ -99,5 +103,23 @@ describe('the packed package', () => {
     expect(assets.some((f) => f.endsWith('.wasm'))).toBe(true);
     expect(assets.some((f) => f.endsWith('.js'))).toBe(true);
     expect(existsSync(join(app, 'dist', 'index.html'))).toBe(true);
-  });
+    if (!existsSync(CHROMIUM) && process.env.PTRI_ALLOW_SKIP === '1') return;
+    // and run where it is meant to: a browser, from a plain static server
+    const site = await serveDir(join(app, 'dist'));
+    const browser = await chromium.launch({ executablePath: CHROMIUM, args: ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run'] });
+    try {
+      const page = await browser.newPage();
+      const problems: string[] = [];
+      page.on('pageerror', (e) => problems.push(String(e)));
+      page.on('console', (m) => m.type() === 'error' && problems.push(m.text()));
+      await page.goto(site.url);
+      // the hull of 1,000 points on a sphere: 997 versions (996 steps after the first tetrahedron)
+      await page.waitForFunction(() => document.body.textContent !== '', undefined, { timeout: 60_000 });
+      expect(await page.textContent('body')).toBe('997');
+      expect(problems, problems.join('\n')).toEqual([]);
+    } finally {
+      await browser.close();
+      await site.close();
+    }
+  }, 120_000);
 });
