@@ -3,6 +3,7 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import Delaunator from 'delaunator';
 import { DelaunayHistory, buildDelaunay, init } from '../js/index.js';
+import { checkDelaunay } from './delaunay-check';
 
 beforeAll(async () => {
   await init();
@@ -63,6 +64,134 @@ const canon = (t: ArrayLike<number>): string[] => {
   }
   return out.sort();
 };
+
+/** The points in version k of `d`: version 0's triangle and each later version's inserted point. */
+function insertedBy(d: DelaunayHistory): (k: number) => number[] {
+  const first = Array.from(new Set(d.snapshot(0).triangles));
+  const order = Array.from({ length: d.length }, (_, k) => (k === 0 ? -1 : d.snapshot(k).inserted));
+  return (k) => [...first, ...order.slice(1, k + 1)];
+}
+
+/** Version k checked by the independent checker against the points inserted by then, and those
+ * with the pending ones against every point of the future but the `removed`. */
+function checkVersion(d: DelaunayHistory, by: (k: number) => number[], k: number, removed: Set<number> = new Set()): void {
+  const ins = by(k);
+  checkDelaunay(d.points, d.snapshot(k).triangles, ins);
+  // every other point of the future is pending, removed, or a duplicate of an inserted one (by
+  // its coordinates: resolved when its turn came)
+  const xy = d.points;
+  const place = (i: number) => `${xy[2 * i]},${xy[2 * i + 1]}`;
+  const placed = new Set(ins.map(place));
+  const seen = new Set([...ins, ...d.pending(k)]);
+  expect(seen.size, `version ${k}: a point both inserted and pending, or twice`).toBe(ins.length + d.pending(k).length);
+  for (let i = 0; i < xy.length / 2; i++) {
+    if (removed.has(i)) expect(seen.has(i), `version ${k}: removed point ${i} is there`).toBe(false);
+    else if (!seen.has(i)) expect(placed.has(place(i)), `version ${k}: point ${i} is neither inserted, pending nor a duplicate`).toBe(true);
+  }
+}
+
+describe('the independent Delaunay checker', () => {
+  for (const fam of ['uniform', 'gaussian', 'grid', 'degenerate']) {
+    it(`holds every 97th version of ${fam} points to the points inserted by then`, () => {
+      const d = buildDelaunay(family(fam, 2000, 3));
+      const by = insertedBy(d);
+      for (let k = 0; k < d.length; k += 97) checkVersion(d, by, k);
+      checkVersion(d, by, d.length - 1);
+      d.free();
+    });
+  }
+
+  it('holds forks and a fork of a fork: the parent shared, removed points gone, added ones in', () => {
+    const d = buildDelaunay(family('degenerate', 1200, 5));
+    const drop = Array.from(d.pending(300)).filter((_, i) => i % 3 === 0);
+    const f = d.fork(300, { addPoints: [3, 3, -150, 7, 0.25, 0.5, 3, 3], removePoints: drop });
+    const at = Math.floor(f.length * 0.6);
+    const fDrop = [Array.from(f.pending(at))[5], 1200].filter((i) => Array.from(f.pending(at)).includes(i));
+    expect(fDrop.length).toBe(2);
+    const g = f.fork(at, { addPoints: [200, 200], removePoints: fDrop });
+    // each future from its fork step on (before it, its versions are its parent's: the same
+    // triangles, checked above, as the persistence test shows)
+    for (const [h, from, removed] of [
+      [d, 0, new Set<number>()],
+      [f, 300, new Set(drop)],
+      [g, at, new Set([...drop, ...fDrop])],
+    ] as const) {
+      const by = insertedBy(h);
+      for (let k = from; k < h.length; k += 53) checkVersion(h, by, k, removed);
+      checkVersion(h, by, h.length - 1, removed);
+    }
+    // the fork of the fork kept its grandparent's removals and its parent's additions
+    const last = new Set(g.snapshot(g.length - 1).triangles);
+    expect([1201, 1202, 1204].every((i) => last.has(i)) && !last.has(1200) && !drop.some((i) => last.has(i))).toBe(true);
+    g.free();
+    f.free();
+    d.free();
+  });
+
+  it('fails a fork that drops a point it kept, an edge not Delaunay, a triangle turned, a hole, a double cover', () => {
+    const d = buildDelaunay(family('uniform', 400, 9));
+    const keep = Array.from(d.pending(100))[7];
+    // the fork removes `keep`: checked as if it had been kept, the fork "dropped" it
+    const f = d.fork(100, { removePoints: [keep] });
+    const t = f.snapshot(f.length - 1).triangles;
+    const all = Array.from({ length: 400 }, (_, i) => i);
+    expect(() => checkDelaunay(f.points, t, all)).toThrow(new RegExp(`point ${keep} .*expected`));
+    checkDelaunay(f.points, t, all.filter((i) => i !== keep));
+    const last = d.snapshot(d.length - 1).triangles;
+    checkDelaunay(d.points, last, all);
+    // an interior edge flipped: two triangles no longer Delaunay
+    const flipped = flipAnEdge(d.points, last);
+    expect(() => checkDelaunay(d.points, flipped, all)).toThrow(/not Delaunay/);
+    // a triangle turned clockwise
+    const turned = last.slice();
+    [turned[1], turned[2]] = [turned[2], turned[1]];
+    expect(() => checkDelaunay(d.points, turned, all)).toThrow(/does not turn left/);
+    // a triangle gone: a hole (or a dent in the boundary)
+    const holed = interiorTriangleRemoved(last);
+    expect(() => checkDelaunay(d.points, holed, all)).toThrow(/boundary/);
+    // every triangle twice
+    const twice = new Uint32Array([...last, ...last]);
+    expect(() => checkDelaunay(d.points, twice, all)).toThrow(/two triangles/);
+    // an extra point expected, and one vertex not expected
+    expect(() => checkDelaunay(d.points, last, all.slice(1))).toThrow(/vertex 0 was not expected/);
+    f.free();
+    d.free();
+  });
+});
+
+/** `t` with one interior edge flipped (the first whose flip keeps both triangles turning left). */
+function flipAnEdge(xy: Float64Array, t: Uint32Array): Uint32Array {
+  const orient = (a: number, b: number, c: number) => (xy[2 * b] - xy[2 * a]) * (xy[2 * c + 1] - xy[2 * a + 1]) - (xy[2 * b + 1] - xy[2 * a + 1]) * (xy[2 * c] - xy[2 * a]);
+  const tri = new Map<string, number>();
+  for (let i = 0; i < t.length; i += 3) for (let j = 0; j < 3; j++) tri.set(`${t[i + j]},${t[i + ((j + 1) % 3)]}`, i);
+  for (let i = 0; i < t.length; i += 3) {
+    for (let j = 0; j < 3; j++) {
+      const [a, b, c] = [t[i + j], t[i + ((j + 1) % 3)], t[i + ((j + 2) % 3)]];
+      const o = tri.get(`${b},${a}`);
+      if (o === undefined) continue;
+      const d = [t[o], t[o + 1], t[o + 2]].find((v) => v !== a && v !== b)!;
+      // (a, b, c) and (b, a, d) become (c, d, b) and (d, c, a) where the quad is convex
+      if (orient(c, d, b) > 1e-9 && orient(d, c, a) > 1e-9) {
+        const out = t.slice();
+        out.set([c, d, b], i);
+        out.set([d, c, a], o);
+        return out;
+      }
+    }
+  }
+  throw new Error('no edge to flip');
+}
+
+/** `t` without a triangle that touches no boundary edge. */
+function interiorTriangleRemoved(t: Uint32Array): Uint32Array {
+  const edges = new Set<string>();
+  for (let i = 0; i < t.length; i += 3) for (let j = 0; j < 3; j++) edges.add(`${t[i + j]},${t[i + ((j + 1) % 3)]}`);
+  for (let i = 0; i < t.length; i += 3) {
+    const inner = [0, 1, 2].every((j) => edges.has(`${t[i + ((j + 1) % 3)]},${t[i + j]}`));
+    if (inner) return new Uint32Array([...t.slice(0, i), ...t.slice(i + 3)]);
+  }
+  throw new Error('no interior triangle');
+}
 
 describe('buildDelaunay', () => {
   for (const fam of ['uniform', 'gaussian', 'grid', 'degenerate']) {
