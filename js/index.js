@@ -75,8 +75,14 @@ function editArgs(edit) {
   return [add, remove, mi, mp, hasSeed ? edit.reseed : 0, hasSeed];
 }
 
+/** A count argument: a TypeError if not an integer (a string, NaN, 1.5), a RangeError below `min`. */
+function checkCount(v, what, min = 0) {
+  if (!Number.isInteger(v)) throw new TypeError(`${what} must be ${min > 0 ? 'a positive' : 'a non-negative'} integer, got ${typeof v === 'number' ? v : typeof v === 'string' ? `the string '${v}'` : v === null ? 'null' : typeof v}`);
+  if (v < min) throw new RangeError(`${what} must be ${min > 0 ? 'a positive' : 'a non-negative'} integer, got ${v}`);
+}
+
 function checkStep(step, length, what = 'step') {
-  if (!Number.isInteger(step)) throw new TypeError(`${what} must be an integer, got ${step}`);
+  if (!Number.isInteger(step)) throw new TypeError(`${what} must be an integer, got ${typeof step === 'string' ? `the string '${step}'` : typeof step === 'object' && step !== null ? 'an object' : step}`);
   if (step < 0 || step >= length) {
     throw new RangeError(`${what} ${step} is out of range: this history has steps 0 to ${length - 1}`);
   }
@@ -86,7 +92,8 @@ function checkStep(step, length, what = 'step') {
 export function points(dist, n, seed = 1) {
   needInit();
   if (typeof dist !== 'string') throw new TypeError(`dist must be a string, got ${typeof dist}`);
-  if (!Number.isInteger(n) || n < 0 || n > 0xffffffff) throw new RangeError(`n must be a non-negative integer, got ${n}`);
+  checkCount(n, 'n');
+  if (n > 0xffffffff) throw new RangeError(`n must be at most 2^32 - 1, got ${n}`);
   return wasm.points(dist, n, seed);
 }
 
@@ -246,9 +253,10 @@ export class History extends Future {
   union(step, other, otherStep = other.length - 1) {
     const inner = live(this);
     if (!(other instanceof History)) throw new TypeError('union: other must be a History');
+    const theirs = live(other);
     checkStep(step, this.#length);
     checkStep(otherStep, other.length, 'otherStep');
-    return withBudget(inner.union(step, live(other), otherStep));
+    return withBudget(inner.union(step, theirs, otherStep));
   }
   /** Like fork, but returns the future's Construction before its first step. */
   forkStart(step, edit = {}) {
@@ -307,7 +315,7 @@ export class Construction extends Future {
    * construction stays as it was, and `finishHere()` gives the history of the steps taken.
    */
   advance(steps) {
-    if (!Number.isInteger(steps) || steps < 0) throw new RangeError(`steps must be a non-negative integer, got ${steps}`);
+    checkCount(steps, 'steps');
     const inner = live(this);
     try {
       return inner.advance(steps);
@@ -469,7 +477,7 @@ function terrainArgs(heights, width, height, options) {
   needInit();
   const h = floats(heights, 'heights');
   for (const [n, v] of [['width', width], ['height', height]]) {
-    if (!Number.isInteger(v) || v < 1) throw new RangeError(`${n} must be a positive integer, got ${v}`);
+    checkCount(v, n, 1);
   }
   if (h.length !== width * height) throw new RangeError(`heights has ${h.length} values; a ${width} x ${height} grid needs ${width * height}`);
   const { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes = Infinity } = options;
@@ -517,13 +525,16 @@ export class TerrainHistory extends Handle {
   }
   /** The mesh with `points` points (the finest if there are fewer). */
   meshAt(points) {
-    if (!Number.isInteger(points) || points < 0) throw new RangeError(`points must be a non-negative integer, got ${points}`);
-    return this.#mesh(live(this).atPoints(Math.min(points, 0xffffffff)));
+    const inner = live(this);
+    checkCount(points, 'points');
+    return this.#mesh(inner.atPoints(Math.min(points, 0xffffffff)));
   }
   /** The coarsest mesh whose max error is at most `e` (the finest if none is). */
   meshAtError(e) {
-    if (typeof e !== 'number' || !(e >= 0)) throw new RangeError(`the error must be a non-negative number, got ${e}`);
-    return this.#mesh(live(this).atError(e));
+    const inner = live(this);
+    if (typeof e !== 'number') throw new TypeError(`the error must be a number, got ${e === null ? 'null' : typeof e}`);
+    if (!(e >= 0)) throw new RangeError(`the error must be a non-negative number, got ${e}`);
+    return this.#mesh(inner.atError(e));
   }
   /** Version `k` as an OBJ, STL, PLY or GLB file ({ exaggerate = 1, skirt = false, base = false }). */
   export(k, format, options = {}) {
@@ -560,7 +571,7 @@ export class TerrainBuild extends Handle {
    * more: `finish()` still gives every version made.
    */
   advance(steps) {
-    if (!Number.isInteger(steps) || steps < 0) throw new RangeError(`steps must be a non-negative integer, got ${steps}`);
+    checkCount(steps, 'steps');
     try {
       return live(this).advance(Math.min(steps, 0xffffffff));
     } catch (e) {
@@ -720,7 +731,8 @@ export const POINT_FAMILIES = Object.freeze(['uniform', 'gaussian', 'grid', 'deg
 export function delaunayPoints(family, n, seed = 1) {
   needInit();
   if (typeof family !== 'string') throw new TypeError(`family must be a string, got ${typeof family}`);
-  if (!Number.isInteger(n) || n < 0 || n > 0xffffffff) throw new RangeError(`n must be a non-negative integer, got ${n}`);
+  checkCount(n, 'n');
+  if (n > 0xffffffff) throw new RangeError(`n must be at most 2^32 - 1, got ${n}`);
   return wasm.delaunayPoints(family, n, seed);
 }
 

@@ -16,7 +16,7 @@ cargo test "${M[@]}" --workspace --quiet
 say "benches compile"
 cargo bench "${M[@]}" --workspace --no-run --quiet
 say "ptri-complex without its counters feature (cargo test --no-default-features)"
-cargo test "${M[@]}" -p ptri-complex --no-default-features --lib --quiet
+cargo test "${M[@]}" -p ptri-complex --no-default-features --lib --test counters --test persistence --quiet
 say "fuzz targets compile (their own workspaces)"
 for f in ptri-hull ptri-terrain ptri-wasm; do
   CARGO_TARGET_DIR="$CRATES/target/fuzz-check" cargo check --manifest-path "$CRATES/$f/fuzz/Cargo.toml" --bins --quiet

@@ -88,26 +88,3 @@ pub(crate) fn compares(n: u64) {
         });
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::{Complex, Simplex, Vertex};
-
-    /// With the feature, a complex operation counts; without it (`cargo test --no-default-features`,
-    /// run by `npm test`), every reading is zero and the complex works the same.
-    #[test]
-    fn counts_with_the_feature_and_zeros_without() {
-        let [a, b, c] = [0, 1, 2].map(Vertex::from_id);
-        let (k, n) = measure(|| {
-            let k: Complex<u8> = Complex::empty().add(&Simplex::triangle(a, b, c).unwrap(), 7).unwrap();
-            k.find_edge(b, c).map(|(x, &d)| (x, d))
-        });
-        assert_eq!(k, Some((a, 7)));
-        if cfg!(feature = "counters") {
-            assert!(n.dict_ops > 0 && n.key_comparisons > 0, "{n:?}");
-        } else {
-            assert_eq!(n, Counts::default());
-        }
-    }
-}

@@ -473,7 +473,7 @@ pub(crate) fn check_coordinates<const D: usize>(
         }
     }
     if hi.0 > 0.0 && ptri_complex::pow2::exponent(hi.0) - ptri_complex::pow2::exponent(lo.0) > max_span {
-        return Err(HullError::RangeTooWide { small: lo.1, large: hi.1 });
+        return Err(HullError::RangeTooWide { small: lo.1, large: hi.1, limit: max_span });
     }
     Ok(hi.0)
 }

@@ -308,7 +308,9 @@ fn bad_coordinates_are_errors_naming_the_point() {
     assert!(build(pts.clone(), &BuildOptions::default()).is_ok());
     pts[8][0] = 1e200;
     match build(pts.clone(), &BuildOptions::default()).err() {
-        Some(HullError::RangeTooWide { large: 8, small }) => assert!(pts[small].iter().any(|x| x.abs() < 1.0)),
+        Some(HullError::RangeTooWide { large: 8, small, limit: ptri_hull::MAX_SPAN }) => {
+            assert!(pts[small].iter().any(|x| x.abs() < 1.0))
+        }
         e => panic!("expected RangeTooWide, got {e:?}"),
     }
     // and so is an edit that would make a history's set that wide, its history untouched

@@ -182,10 +182,12 @@ impl Delaunay {
         sorted_pending.sort_unstable();
         for &r in &removed {
             if sorted_pending.binary_search(&r).is_err() {
-                return Err(HullError::NotPending {
-                    index: r as usize,
-                    state: "not pending (inserted, left out, or no point)",
-                });
+                let state = if r as usize >= inner.points.len() {
+                    "not a point"
+                } else {
+                    "inserted already, or a duplicate left out"
+                };
+                return Err(HullError::NotPending { index: r as usize, state });
             }
         }
         pending.retain(|p| removed.binary_search(p).is_err());

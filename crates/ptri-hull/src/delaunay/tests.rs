@@ -88,7 +88,8 @@ fn bad_input_is_an_error_naming_it() {
     let e = build(vec![[0.0, 0.0], [1.0, f64::NAN]], Retention::FULL).err().unwrap();
     assert_eq!(e, HullError::NonFinite { index: 1, axis: 1 });
     let e = build(vec![[1e-300, 0.0], [1e100, 1.0], [0.0, 1.0]], Retention::FULL).err().unwrap();
-    assert!(matches!(e, HullError::RangeTooWide { small: 0, large: 1 }));
+    assert!(matches!(e, HullError::RangeTooWide { small: 0, large: 1, limit: MAX_SPAN_2D }));
+    assert!(e.to_string().contains("span more than 2^160"), "{e}");
 }
 
 #[test]
