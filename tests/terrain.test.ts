@@ -62,6 +62,75 @@ describe('buildTerrain', () => {
     expect(() => t.export(0, 'gif' as 'obj')).toThrowError(/format 'gif'/);
   });
 
+  it('writes every export format so that it reads back as the version: vertices, triangles, z exaggeration', () => {
+    const g = decodeDem(readFileSync(asc));
+    const t = buildTerrain(g.heights, g.width, g.height, { maxError: 20 });
+    const k = Math.floor(t.length / 2);
+    const v = t.version(k);
+    const n = v.positions.length / 3;
+    const tris = (ix: ArrayLike<number>) => {
+      const out: string[] = [];
+      for (let i = 0; i < ix.length; i += 3) {
+        const f = [ix[i], ix[i + 1], ix[i + 2]];
+        const m = f.indexOf(Math.min(...f));
+        out.push(`${f[m]},${f[(m + 1) % 3]},${f[(m + 2) % 3]}`);
+      }
+      return out.sort();
+    };
+    const want = tris(v.indices);
+    expect(want.length).toBe(v.triangles);
+    const dec = new TextDecoder();
+    for (const ex of [1, 2.5]) {
+      const xyz = (i: number) => [v.positions[3 * i], v.positions[3 * i + 1], v.positions[3 * i + 2] * ex];
+      // OBJ and PLY (text, every double written exactly)
+      const obj = dec.decode(t.export(k, 'obj', { exaggerate: ex })).split('\n');
+      const ov = obj.filter((l) => l.startsWith('v ')).map((l) => l.slice(2).split(' ').map(Number));
+      expect(ov).toEqual(Array.from({ length: n }, (_, i) => xyz(i)));
+      expect(tris(obj.filter((l) => l.startsWith('f ')).flatMap((l) => l.slice(2).split(' ').map((x) => Number(x.split('/')[0]) - 1)))).toEqual(want);
+      const ply = dec.decode(t.export(k, 'ply', { exaggerate: ex })).split('\n');
+      const body = ply.slice(ply.indexOf('end_header') + 1).filter((l) => l !== '');
+      expect(ply).toContain(`element vertex ${n}`);
+      expect(body.slice(0, n).map((l) => l.split(' ').map(Number))).toEqual(Array.from({ length: n }, (_, i) => xyz(i)));
+      expect(tris(body.slice(n).flatMap((l) => l.split(' ').slice(1).map(Number)))).toEqual(want);
+      // STL (binary, float32): each triangle's corners, and a unit normal square to it
+      const stl = t.export(k, 'stl', { exaggerate: ex });
+      const dv = new DataView(stl.buffer, stl.byteOffset, stl.byteLength);
+      const count = dv.getUint32(80, true);
+      expect(count).toBe(v.triangles);
+      const key = (p: number[]) => p.map(Math.fround).join(',');
+      const index = new Map(Array.from({ length: n }, (_, i) => [key(xyz(i)), i]));
+      const got: number[] = [];
+      for (let f = 0; f < count; f++) {
+        const o = 84 + 50 * f;
+        const nrm = [0, 1, 2].map((j) => dv.getFloat32(o + 4 * j, true));
+        const c = [0, 1, 2].map((q) => [0, 1, 2].map((j) => dv.getFloat32(o + 12 + 12 * q + 4 * j, true)));
+        for (const p of c) got.push(index.get(p.join(','))!);
+        expect(Math.hypot(...nrm)).toBeCloseTo(1, 5);
+        const e1 = [0, 1, 2].map((j) => c[1][j] - c[0][j]);
+        expect(Math.abs(nrm[0] * e1[0] + nrm[1] * e1[1] + nrm[2] * e1[2])).toBeLessThan(1e-3 * Math.hypot(...e1));
+      }
+      expect(tris(got)).toEqual(want);
+      // GLB: the JSON chunk's accessors and the binary chunk (float32 positions, y up: x, z, -y)
+      const glb = t.export(k, 'glb', { exaggerate: ex });
+      const gv = new DataView(glb.buffer, glb.byteOffset, glb.byteLength);
+      expect([dec.decode(glb.subarray(0, 4)), gv.getUint32(4, true), gv.getUint32(8, true)]).toEqual(['glTF', 2, glb.length]);
+      const jsonLen = gv.getUint32(12, true);
+      const gltf = JSON.parse(dec.decode(glb.subarray(20, 20 + jsonLen)));
+      const bin = 20 + jsonLen + 8;
+      const [pos, idx] = gltf.accessors;
+      expect([pos.count, pos.componentType, idx.count, idx.componentType]).toEqual([n, 5126, v.indices.length, 5125]);
+      const pv = gltf.bufferViews[pos.bufferView];
+      const iv = gltf.bufferViews[idx.bufferView];
+      for (let i = 0; i < n; i++) {
+        const p = xyz(i);
+        const q = [0, 1, 2].map((j) => gv.getFloat32(bin + pv.byteOffset + 12 * i + 4 * j, true));
+        expect(q).toEqual([Math.fround(p[0]), Math.fround(p[2]), Math.fround(-p[1])]);
+      }
+      expect(tris(Array.from({ length: idx.count }, (_, i) => gv.getUint32(bin + iv.byteOffset + 4 * i, true)))).toEqual(want);
+    }
+    t.free();
+  });
+
   it('decodes Terrain-RGB tiles and rejects bad input with messages', () => {
     const g = decodeDem(readFileSync(bay), { encoding: 'terrain-rgb' });
     expect([g.width, g.height]).toEqual([512, 512]);

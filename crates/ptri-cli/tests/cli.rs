@@ -86,12 +86,17 @@ fn hull_matches_qconvex_facets() {
         "key_comparisons",
         "faces_visited",
         "points_discarded",
+        "retained_bytes",
         "hull_ms",
     ] {
         assert!(stats.get(k).is_some(), "--stats lacks {k}");
     }
     assert_eq!(stats["n"], 3000);
     assert_eq!(stats["faces"].as_u64().unwrap() as usize, n);
+    // the hull's vertices are the points its faces name; a full history holds bytes
+    let named: BTreeSet<u32> = faces.iter().flatten().copied().collect();
+    assert_eq!(stats["hull_vertices"].as_u64().unwrap() as usize, named.len());
+    assert!(stats["retained_bytes"].as_u64().unwrap() > 0);
     let q = Command::new("qconvex").args(["Qt", "i"]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn();
     let Ok(mut q) = q else {
         // a missing peer fails the suite unless the run says it may skip (`npm test` installs it)
@@ -128,17 +133,19 @@ fn formats_and_lower_dimensional_output() {
     assert_eq!(j["vertices"].as_array().unwrap().len(), 4);
     let none = ptri(&["hull", "--format", "none", "--dist", "on-sphere", "-n", "100"], None);
     assert!(none.status.success() && text(&none).is_empty());
+    // the same hull for every backend, history and light: the same faces, as sets
+    let faces_of =
+        |o: &std::process::Output| -> BTreeSet<[u32; 3]> { triangles(&text(o)).1.into_iter().map(canon).collect() };
     let far = ptri(&["hull", "--dist", "in-ball", "-n", "3000", "--light", "furthest", "--history", "every:3"], None);
     assert!(far.status.success(), "{}", err(&far));
-    assert_eq!(triangles(&text(&far)).0, triangles(&text(&ptri(&["hull", "--dist", "in-ball", "-n", "3000"], None))).0);
+    assert_eq!(faces_of(&far), faces_of(&ptri(&["hull", "--dist", "in-ball", "-n", "3000"], None)));
+    let lean = faces_of(&ptri(&["hull", "--dist", "bord-heavy", "-n", "500"], None));
+    assert!(lean.len() > 100);
     for b in ["lean", "rbtree", "btree", "trie", "ephemeral"] {
         for h in ["full", "none", "every:7"] {
             let o = ptri(&["hull", "--dist", "bord-heavy", "-n", "500", "--backend", b, "--history", h], None);
             assert!(o.status.success(), "{b} {h}: {}", err(&o));
-            assert_eq!(
-                triangles(&text(&o)).0,
-                triangles(&text(&ptri(&["hull", "--dist", "bord-heavy", "-n", "500"], None))).0
-            );
+            assert_eq!(faces_of(&o), lean, "{b} {h}");
         }
     }
 }
