@@ -1,0 +1,67 @@
+// Mutations by hand: each breaks one promise of the README in the product (not in a test), runs
+// the test that holds the promise, and expects it to fail; the file is restored whatever happens.
+// Prints a table (docs/promises.md keeps the last one). Run: node scripts/mutations.mjs [name...]
+// (after `npm test` has built everything once). A mutation whose test still passes is a hole.
+import { execSync } from 'node:child_process';
+import { readFileSync, writeFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+
+const root = fileURLToPath(new URL('..', import.meta.url));
+const cargo = (args) => `cargo test --quiet --manifest-path crates/Cargo.toml ${args}`;
+const vitest = (file, name = '') => `npx vitest run ${file}${name ? ` -t "${name}"` : ''}`;
+
+// name, promise, file, what is replaced, by what, the test command
+const MUTATIONS = [
+  ['seed ignored', 'builds are reproducible from their seed, the same as the CLI', 'js/index.js', 'return [xyz, seed, history, light, maxBytes];', 'return [xyz, 1, history, light, maxBytes];', vitest('tests/hull.test.ts', 'agrees with the native CLI')],
+  ['budget ignored', 'builds stop cleanly at maxBytes', 'js/index.js', 'return [xyz, seed, history, light, maxBytes];', 'return [xyz, seed, history, light, Infinity];', vitest('tests/hull.test.ts', 'budget')],
+  ['step type', 'a step out of range gets a clear error (TypeError / RangeError)', 'js/index.js', "if (!Number.isInteger(step)) throw new TypeError(", "if (!Number.isInteger(step)) throw new RangeError(", vitest('tests/abuse.test.ts', 'succeeds on valid calls')],
+  ['union unchecked', 'a freed history is named as such', 'js/index.js', 'const theirs = live(other);', 'const theirs = handles.get(other).inner;', vitest('tests/abuse.test.ts', 'succeeds on valid calls')],
+  ['edited patch dropped', 'a fork shows at once: the view patched from its parent (HullView)', 'js/index.js', '      edited: p.edited,', '      edited: false,', vitest('tests/hull.test.ts', 'patches a viewer')],
+  ['z exaggeration ignored', 'terrain export with z exaggeration', 'js/index.js', 'exaggerate, !!skirt, !!base);', '1, !!skirt, !!base);', vitest('tests/terrain.test.ts', 'every export format')],
+  ['Delaunay fork keeps removed points', 'Delaunay forks drop the pending points they name', 'js/index.js', "inner.fork(step, add, indexArray(edit.removePoints, 'removePoints'))", 'inner.fork(step, add, new Uint32Array(0))', vitest('tests/delaunay.test.ts', 'forks and a fork of a fork')],
+  ['Delaunay fork drops a kept point', 'a Delaunay fork keeps every pending point it does not name (held by the independent checker)', 'js/index.js', "inner.fork(step, add, indexArray(edit.removePoints, 'removePoints'))", "inner.fork(step, add, Uint32Array.from(new Set([...indexArray(edit.removePoints, 'removePoints'), ...inner.pending(step).slice(-1)])))", vitest('tests/delaunay.test.ts', 'forks and a fork of a fork')],
+  ['counters always on', 'the counters feature off counts nothing', 'crates/ptri-complex/src/counters.rs', 'pub const ENABLED: bool = cfg!(feature = "counters");', 'pub const ENABLED: bool = true;', cargo('-p ptri-complex --no-default-features --test counters')],
+  ['removals not patched', 'time travel on screen: a patch from any version to any other equals the snapshot', 'crates/ptri-hull/src/history/cursor.rs', '    others.extend_from_slice(out_of_one);', '    let _ = out_of_one;', cargo('-p ptri-hull --lib cursor')],
+  ['README example', "the README's Rust example runs", 'README.md', 'assert_eq!((v1.len(), v2.len()), (1, 2)); // v1 is untouched', 'assert_eq!((v1.len(), v2.len()), (2, 2)); // v1 is untouched', cargo('-p ptri-complex --doc')],
+];
+
+const only = process.argv.slice(2);
+const rows = [];
+for (const [name, promise, file, from, to, test] of MUTATIONS) {
+  if (only.length && !only.includes(name)) continue;
+  const path = `${root}${file}`;
+  const before = readFileSync(path, 'utf8');
+  const at = before.split(from).length - 1;
+  if (at !== 1) {
+    rows.push({ name, promise, file, test, result: `NOT APPLIED (the text occurs ${at} times)` });
+    continue;
+  }
+  writeFileSync(path, before.replace(from, to));
+  let result;
+  const t0 = Date.now();
+  try {
+    // a mutant that does not compile proves nothing: build it first (Rust; doc tests build as they run)
+    if (test.startsWith('cargo') && !test.includes('--doc')) {
+      try {
+        execSync(`${test} --no-run`, { cwd: root, stdio: 'ignore' });
+      } catch {
+        result = 'NOT COMPILED (no evidence)';
+      }
+    }
+    if (!result) {
+      try {
+        execSync(test, { cwd: root, stdio: 'ignore', env: { ...process.env, PTRI_ABUSE_RUNS: '30' } });
+        result = 'SURVIVED (the test passed: a hole)';
+      } catch {
+        result = 'killed (the test failed)';
+      }
+    }
+  } finally {
+    writeFileSync(path, before);
+  }
+  rows.push({ name, promise, file, test, result: `${result}, ${((Date.now() - t0) / 1000).toFixed(0)} s` });
+  console.error(`${name}: ${result}`);
+}
+console.log('| promise | mutation (in the product) | test | result |\n|---|---|---|---|');
+for (const r of rows) console.log(`| ${r.promise} | ${r.name} (\`${r.file}\`) | \`${r.test.replace('--quiet --manifest-path crates/Cargo.toml ', '')}\` | ${r.result} |`);
+process.exit(rows.some((r) => !r.result.startsWith('killed')) ? 1 : 0);
