@@ -5,6 +5,7 @@ import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BufferGeometry } from 'three';
+import { above, checkHull } from './hull-check';
 import { DISTRIBUTIONS, HULL_FORMATS, History, HullView, PointState, buildHull, exportHull, init, parsePoints, points, startHull, wasmMemoryBytes } from '../js/index.js';
 import { applyDiff, geometryFaces, snapshotGeometry } from '../js/three.js';
 
@@ -99,6 +100,64 @@ describe('buildHull', () => {
     other.free();
   });
 });
+
+describe('the independent hull checker', () => {
+  it('holds versions of the five distributions: convex, closed, discarded points inside, pending ones outside their face, every vertex a corner', () => {
+    for (const dist of DISTRIBUTIONS) {
+      const pts = points(dist, 1000, 7);
+      const h = buildHull(pts, { seed: 3 });
+      for (const k of [0, 1, 17, Math.floor(h.length / 3), h.length - 1]) {
+        const s = h.snapshot(k);
+        const inside = [...s.states.entries()].filter(([, st]) => st === PointState.ON_HULL || st === PointState.DISCARDED).map(([i]) => i);
+        checkHull(pts, s.indices, inside);
+        // each pending point strictly above the face it waits on
+        const pending = [...s.states.entries()].filter(([, st]) => st === PointState.PENDING).map(([i]) => i);
+        expect(s.pendingFaces.length).toBe(3 * pending.length);
+        const faces = new Set(canonFaces(s.indices));
+        pending.forEach((p, j) => {
+          const face = s.pendingFaces.subarray(3 * j, 3 * j + 3);
+          expect(above(pts, face, p), `${dist} step ${k}: pending point ${p} is not above its face`).toBe(true);
+          expect(faces.has(canonFaces(face)[0]), `${dist} step ${k}: point ${p} waits on a face not in the version`).toBe(true);
+        });
+      }
+      // the last version holds every point
+      checkHull(pts, h.snapshot(h.length - 1).indices, Array.from({ length: pts.length / 3 }, (_, i) => i));
+      h.free();
+    }
+  }, 120_000);
+
+  it('fails what is not a convex hull: a face turned, a face gone, a point outside, a vertex that is no corner', () => {
+    const pts = points('in-ball', 400, 2);
+    const h = buildHull(pts);
+    const f = h.snapshot(h.length - 1).indices;
+    const all = Array.from({ length: 400 }, (_, i) => i);
+    checkHull(pts, f, all);
+    const turned = f.slice();
+    [turned[1], turned[2]] = [turned[2], turned[1]];
+    expect(() => checkHull(pts, turned, all)).toThrow(/two faces|no twin|above face/);
+    expect(() => checkHull(pts, f.slice(3), all)).toThrow(/no twin/);
+    const far = Float64Array.from([...pts, 5, 5, 5]);
+    expect(() => checkHull(far, f, [...all, 400])).toThrow(/point 400 is above face/);
+    // a square pyramid whose base is split at its centre: the centre is no corner
+    const pyr = Float64Array.of(0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 1, 1, 0, 1, 1, 2);
+    // the base, split at its centre (4), facing down (outward); the sides counter-clockwise from outside
+    const down = [0, 4, 1, 1, 4, 2, 2, 4, 3, 3, 4, 0];
+    const sides = [0, 1, 5, 1, 2, 5, 2, 3, 5, 3, 0, 5];
+    expect(() => checkHull(pyr, Uint32Array.from([...down, ...sides]), [0, 1, 2, 3, 4, 5])).toThrow(/vertex 4 is not a corner/);
+    h.free();
+  });
+});
+
+/** Faces as canonical strings (each turned to start at its smallest index). */
+function canonFaces(ix: ArrayLike<number>): string[] {
+  const out: string[] = [];
+  for (let i = 0; i < ix.length; i += 3) {
+    const t = [ix[i], ix[i + 1], ix[i + 2]];
+    const m = t.indexOf(Math.min(...t));
+    out.push(`${t[m]},${t[(m + 1) % 3]},${t[(m + 2) % 3]}`);
+  }
+  return out;
+}
 
 describe('persistence', () => {
   it('keeps every snapshot identical across forks and later steps', () => {
