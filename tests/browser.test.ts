@@ -528,6 +528,45 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
     await page.context().close();
   }, 240_000);
 
+  it("loads a user's DEM file, changes its look and relief, and exports the shown level as the library does", async () => {
+    const bytes = readFileSync(`${root}crates/ptri-terrain/tests/data/jacksboro.asc`);
+    const g = decodeDem(bytes);
+    const lib = buildTerrain(g.heights, g.width, g.height, { maxError: 20, maxPoints: 200000 });
+    const { page, problems } = await open('terrain.html?dem=jacksboro.asc&err=20&max=2000');
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    await page.fill('[data-testid="t-max-error"]', '20');
+    await page.fill('[data-testid="t-max-points"]', '200000');
+    await page.setInputFiles('[data-testid="dem-file"]', { name: 'my-dem.asc', mimeType: 'text/plain', buffer: bytes });
+    await page.waitForFunction((n) => document.body.dataset.state === 'ready' && Number(document.querySelector('[data-testid="lod"]')!.getAttribute('max')) === n, lib.length - 1, { timeout: 120_000 });
+    expect(await page.textContent('[data-testid="error"]')).toBe('');
+    // the link says it is a file of one's own, not the bundled DEM
+    await page.waitForFunction(() => new URLSearchParams(location.search).get('file') === 'my-dem.asc', undefined, { timeout: 10_000 });
+    expect(page.url()).not.toMatch(/dem=jacksboro/);
+    const k = 300;
+    await page.$eval('[data-testid="lod"]', (el, v) => {
+      (el as HTMLInputElement).value = String(v);
+      el.dispatchEvent(new Event('input'));
+    }, k);
+    await page.waitForFunction((v) => document.body.dataset.shown === String(v), k);
+    expect(Number(await page.textContent('[data-testid="tri-count"]'))).toBe(lib.version(k).triangles);
+    // looks and relief: no error, the same level still shown
+    for (const look of ['wireframe', 'shaded', 'hillshade']) await page.selectOption('[data-testid="look"]', look);
+    await page.fill('[data-testid="exaggerate"]', '2');
+    await page.dispatchEvent('[data-testid="exaggerate"]', 'change');
+    await page.waitForFunction((v) => document.body.dataset.shown === String(v), k);
+    // the exports: the library's bytes for that level and relief
+    for (const format of ['obj', 'stl', 'glb'] as const) {
+      const [dl] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid="t-export-${format}"]`)]);
+      const chunks: Buffer[] = [];
+      for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
+      expect(Buffer.concat(chunks).equals(Buffer.from(lib.export(k, format, { exaggerate: 2 }))), format).toBe(true);
+      expect(dl.suggestedFilename()).toBe(`terrain-${k}.${format}`);
+    }
+    expect(problems).toEqual([]);
+    lib.free();
+    await page.context().close();
+  }, 180_000);
+
   it('says in words what is wrong with a fake PNG, and keeps its terrain', async () => {
     const { page, problems } = await open('terrain.html?dem=jacksboro.asc&err=20&max=2000');
     await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
