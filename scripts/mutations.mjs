@@ -22,6 +22,9 @@ const MUTATIONS = [
   ['Delaunay fork drops a kept point', 'a Delaunay fork keeps every pending point it does not name (held by the independent checker)', 'js/index.js', "inner.fork(step, add, indexArray(edit.removePoints, 'removePoints'))", "inner.fork(step, add, Uint32Array.from(new Set([...indexArray(edit.removePoints, 'removePoints'), ...inner.pending(step).slice(-1)])))", vitest('tests/delaunay.test.ts', 'forks and a fork of a fork')],
   ['counters always on', 'the counters feature off counts nothing', 'crates/ptri-complex/src/counters.rs', 'pub const ENABLED: bool = cfg!(feature = "counters");', 'pub const ENABLED: bool = true;', cargo('-p ptri-complex --no-default-features --test counters')],
   ['removals not patched', 'time travel on screen: a patch from any version to any other equals the snapshot', 'crates/ptri-hull/src/history/cursor.rs', '    others.extend_from_slice(out_of_one);', '    let _ = out_of_one;', cargo('-p ptri-hull --lib cursor')],
+  ['union misses pending points', "a union is the hull of both point sets (the other's pending points too)", 'crates/ptri-hull/src/history/mod.rs', 'origin.extend(other.pending().into_iter().map(|(q, _)| q));', '', cargo('-p ptri-hull --test history union_of_two_snapshots')],
+  ['exit status 1', 'bad input: exit status 2 and one line saying what and where', 'crates/ptri-cli/src/main.rs', 'ExitCode::from(2)', 'ExitCode::from(1)', cargo('-p ptri-cli --test cli bad_input')],
+  ['terrain error halved', "each terrain version's max error is its true one", 'crates/ptri-terrain/src/fast/mod.rs', '        Some(s) => w.info[s as usize].err,', '        Some(s) => w.info[s as usize].err * 0.5,', cargo('-p ptri-terrain --test terrain jacksboro')],
   ['README example', "the README's Rust example runs", 'README.md', 'assert_eq!((v1.len(), v2.len()), (1, 2)); // v1 is untouched', 'assert_eq!((v1.len(), v2.len()), (2, 2)); // v1 is untouched', cargo('-p ptri-complex --doc')],
 ];
 
