@@ -25,6 +25,8 @@ const MUTATIONS = [
   ['union misses pending points', "a union is the hull of both point sets (the other's pending points too)", 'crates/ptri-hull/src/history/mod.rs', 'origin.extend(other.pending().into_iter().map(|(q, _)| q));', '', cargo('-p ptri-hull --test history union_of_two_snapshots')],
   ['exit status 1', 'bad input: exit status 2 and one line saying what and where', 'crates/ptri-cli/src/main.rs', 'ExitCode::from(2)', 'ExitCode::from(1)', cargo('-p ptri-cli --test cli bad_input')],
   ['terrain error halved', "each terrain version's max error is its true one", 'crates/ptri-terrain/src/fast/mod.rs', '        Some(s) => w.info[s as usize].err,', '        Some(s) => w.info[s as usize].err * 0.5,', cargo('-p ptri-terrain --test terrain jacksboro')],
+  ['OBJ faces turned', 'the hull files read back as the hull (vertices exact, faces oriented)', 'crates/ptri-hull/src/export.rs', 'writeln!(s, "f {} {} {}", a + 1, b + 1, c + 1)', 'writeln!(s, "f {} {} {}", a + 1, c + 1, b + 1)', cargo('-p ptri-cli --test cli every_hull_format')],
+  ['replay one step short', 'retention policies: a version not kept is replayed exactly', 'crates/ptri-hull/src/history/mod.rs', '    for r in &records[from - start..step - start] {', '    for r in &records[from - start..step - start - 1] {', cargo('-p ptri-hull --test history sparse_retention')],
   ['README example', "the README's Rust example runs", 'README.md', 'assert_eq!((v1.len(), v2.len()), (1, 2)); // v1 is untouched', 'assert_eq!((v1.len(), v2.len()), (2, 2)); // v1 is untouched', cargo('-p ptri-complex --doc')],
 ];
 

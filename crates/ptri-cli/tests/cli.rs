@@ -488,3 +488,88 @@ fn terrain_method_lift_and_circumcenter_insertion_on_a_bundled_dem() {
         assert!(err(&o).contains(want), "{args:?}: {}", err(&o));
     }
 }
+
+/// Every hull format read back: its vertices are input points, exactly (text doubles round-trip),
+/// and its faces, mapped back to input indices, are `qhull-i`'s with the same orientation; STL's
+/// normals are unit and point outward.
+#[test]
+fn every_hull_format_reads_back_as_the_hull() {
+    let pts_text = text(&ptri(&["points", "--dist", "in-ball", "-n", "300", "--seed", "4"], None));
+    let pts: Vec<[f64; 3]> = pts_text
+        .lines()
+        .skip(2)
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    assert_eq!(pts.len(), 300);
+    let index = |p: [f64; 3]| -> u32 {
+        pts.iter()
+            .position(|q| q.iter().zip(&p).all(|(a, b)| a.to_bits() == b.to_bits()))
+            .unwrap_or_else(|| panic!("{p:?} is no input point")) as u32
+    };
+    let want: BTreeSet<[u32; 3]> =
+        triangles(&text(&ptri(&["hull", "--input", "-", "--format", "qhull-i"], Some(&pts_text))))
+            .1
+            .into_iter()
+            .map(canon)
+            .collect();
+    assert!(want.len() > 100);
+    let hull = |format: &str| text(&ptri(&["hull", "--input", "-", "--format", format], Some(&pts_text)));
+    let floats = |l: &str| -> Vec<f64> { l.split_whitespace().map(|x| x.parse().unwrap()).collect() };
+    let p3 = |v: &[f64]| [v[0], v[1], v[2]];
+    // OBJ: v lines, then 1-based f lines
+    let obj = hull("obj");
+    let verts: Vec<u32> = obj.lines().filter_map(|l| l.strip_prefix("v ")).map(|l| index(p3(&floats(l)))).collect();
+    let faces: BTreeSet<[u32; 3]> = obj
+        .lines()
+        .filter_map(|l| l.strip_prefix("f "))
+        .map(|l| {
+            let f: Vec<usize> = l.split_whitespace().map(|x| x.parse::<usize>().unwrap() - 1).collect();
+            canon([verts[f[0]], verts[f[1]], verts[f[2]]])
+        })
+        .collect();
+    assert_eq!(faces, want, "obj");
+    // OFF and PLY: counts, vertices, then faces (PLY's with a count first, OFF's too)
+    for (format, header) in [("off", 2usize), ("ply", 9)] {
+        let s = hull(format);
+        let lines: Vec<&str> = s.lines().collect();
+        let (nv, nf) = if format == "off" {
+            let c: Vec<usize> = lines[1].split_whitespace().map(|x| x.parse().unwrap()).collect();
+            (c[0], c[1])
+        } else {
+            let count =
+                |p: &str| lines.iter().find_map(|l| l.strip_prefix(p)).unwrap().trim().parse::<usize>().unwrap();
+            (count("element vertex "), count("element face "))
+        };
+        let verts: Vec<u32> = lines[header..header + nv].iter().map(|l| index(p3(&floats(l)))).collect();
+        let faces: BTreeSet<[u32; 3]> = lines[header + nv..header + nv + nf]
+            .iter()
+            .map(|l| {
+                let f: Vec<usize> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                assert_eq!(f[0], 3, "{format}: a face of {} corners", f[0]);
+                canon([verts[f[1]], verts[f[2]], verts[f[3]]])
+            })
+            .collect();
+        assert_eq!(faces, want, "{format}");
+    }
+    // STL: each facet's corners and an outward unit normal
+    let stl = hull("stl");
+    let centre = pts.iter().fold([0.0; 3], |c, p| [c[0] + p[0] / 300.0, c[1] + p[1] / 300.0, c[2] + p[2] / 300.0]);
+    let mut faces = BTreeSet::new();
+    let lines: Vec<&str> = stl.lines().map(str::trim).collect();
+    for (i, l) in lines.iter().enumerate() {
+        let Some(n) = l.strip_prefix("facet normal ") else { continue };
+        let n = p3(&floats(n));
+        let c: Vec<[f64; 3]> = (0..3).map(|k| p3(&floats(lines[i + 2 + k].strip_prefix("vertex ").unwrap()))).collect();
+        assert!(
+            ((n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() - 1.0).abs() < 1e-12,
+            "a normal of length other than 1"
+        );
+        let out = (0..3).map(|k| n[k] * (c[0][k] - centre[k])).sum::<f64>();
+        assert!(out > 0.0, "a normal pointing inward");
+        faces.insert(canon([index(c[0]), index(c[1]), index(c[2])]));
+    }
+    assert_eq!(faces, want, "stl");
+}
