@@ -27,12 +27,18 @@ const MUTATIONS = [
   ['terrain error halved', "each terrain version's max error is its true one", 'crates/ptri-terrain/src/fast/mod.rs', '        Some(s) => w.info[s as usize].err,', '        Some(s) => w.info[s as usize].err * 0.5,', cargo('-p ptri-terrain --test terrain jacksboro')],
   ['OBJ faces turned', 'the hull files read back as the hull (vertices exact, faces oriented)', 'crates/ptri-hull/src/export.rs', 'writeln!(s, "f {} {} {}", a + 1, b + 1, c + 1)', 'writeln!(s, "f {} {} {}", a + 1, c + 1, b + 1)', cargo('-p ptri-cli --test cli every_hull_format')],
   ['replay one step short', 'retention policies: a version not kept is replayed exactly', 'crates/ptri-hull/src/history/mod.rs', '    for r in &records[from - start..step - start] {', '    for r in &records[from - start..step - start - 1] {', cargo('-p ptri-hull --test history sparse_retention')],
+  ['polygon called a segment', 'lower-dimensional inputs give a typed result (coplanar points: a polygon, dimension 2)', 'crates/ptri-hull/src/build.rs', '            Degenerate::Polygon { .. } => 2,', '            Degenerate::Polygon { .. } => 1,', cargo('-p ptri-cli --test cli formats_and_lower')],
+  // the builder's incircle never "inside": no edge is ever flipped. Held by the Rust tests (which
+  // share the builder's predicate, but compare with spade too) and by the independent checker,
+  // through the wasm build.
+  ['incircle never inside (Rust tests)', 'every Delaunay version is exactly Delaunay (Rust tests)', 'crates/ptri-hull/src/delaunay/mod.rs', '    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0', '    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0 && *n == 0', cargo('-p ptri-hull --lib delaunay')],
+  ['incircle never inside (independent checker)', 'every Delaunay version is exactly Delaunay — by the independent checker', 'crates/ptri-hull/src/delaunay/mod.rs', '    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0', '    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0 && *n == 0', `bash scripts/build-wasm.sh > /dev/null 2>&1 && ${vitest('tests/delaunay.test.ts', 'holds every 97th version of uniform')}`, 'bash scripts/build-wasm.sh > /dev/null 2>&1'],
   ['README example', "the README's Rust example runs", 'README.md', 'assert_eq!((v1.len(), v2.len()), (1, 2)); // v1 is untouched', 'assert_eq!((v1.len(), v2.len()), (2, 2)); // v1 is untouched', cargo('-p ptri-complex --doc')],
 ];
 
 const only = process.argv.slice(2);
 const rows = [];
-for (const [name, promise, file, from, to, test] of MUTATIONS) {
+for (const [name, promise, file, from, to, test, after] of MUTATIONS) {
   if (only.length && !only.includes(name)) continue;
   const path = `${root}${file}`;
   const before = readFileSync(path, 'utf8');
@@ -63,6 +69,8 @@ for (const [name, promise, file, from, to, test] of MUTATIONS) {
     }
   } finally {
     writeFileSync(path, before);
+    // what the mutant left built (the wasm), rebuilt from the restored source
+    if (after) execSync(after, { cwd: root, stdio: 'ignore' });
   }
   rows.push({ name, promise, file, test, result: `${result}, ${((Date.now() - t0) / 1000).toFixed(0)} s` });
   console.error(`${name}: ${result}`);
