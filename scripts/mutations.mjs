@@ -33,6 +33,12 @@ const MUTATIONS = [
   // through the wasm build.
   ['incircle never inside (Rust tests)', 'every Delaunay version is exactly Delaunay (Rust tests)', 'crates/ptri-hull/src/delaunay/mod.rs', '    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0', '    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0 && *n == 0', cargo('-p ptri-hull --lib delaunay')],
   ['incircle never inside (independent checker)', 'every Delaunay version is exactly Delaunay — by the independent checker', 'crates/ptri-hull/src/delaunay/mod.rs', '    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0', '    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0 && *n == 0', `bash scripts/build-wasm.sh > /dev/null 2>&1 && ${vitest('tests/delaunay.test.ts', 'holds every 97th version of uniform')}`, 'bash scripts/build-wasm.sh > /dev/null 2>&1'],
+  // (an error bound of 0 would send every test to the exact predicate: the filter treats a bound
+  // under PLANE_TINY as "unknown"; a bound 400 times too small is the mutant)
+  ['plane filter bound too small', 'exact on every input: a plane test in doubles is trusted only beyond its error bound', 'crates/ptri-hull/src/kernel.rs', 'const PLANE_ERR: f64 = 4.0 * f64::EPSILON;', 'const PLANE_ERR: f64 = 0.01 * f64::EPSILON;', cargo('-p ptri-hull --test hull nearly_coplanar')],
+  ["a fork's base read from its parent", 'a fork starts from its own edited version, its past shared', 'crates/ptri-hull/src/history/mod.rs', 'if step < inner.start || (step == inner.start && inner.base_is_parents) {', 'if step <= inner.start {', cargo('-p ptri-hull --test history forks_share_the_past')],
+  ['the page shows the step before', 'the explorer shows the version asked for, far and near', 'web/worker.ts', '  const step = Math.min(m.step, last);', '  const step = Math.max(0, Math.min(m.step, last) - (m.step > 50 ? 1 : 0));', vitest('tests/browser.test.ts', 'builds 20K and shows the library version')],
+  ['no phone layout', 'phones get the view first and full width, the controls below', 'web/style.css', '@media (max-width: 760px) {', '@media (max-width: 300px) {', vitest('tests/browser.test.ts', 'the view first and full width, the timeline under it')],
   ['README example', "the README's Rust example runs", 'README.md', 'assert_eq!((v1.len(), v2.len()), (1, 2)); // v1 is untouched', 'assert_eq!((v1.len(), v2.len()), (2, 2)); // v1 is untouched', cargo('-p ptri-complex --doc')],
 ];
 

@@ -162,6 +162,36 @@ fn degenerate_families_are_exact() {
     }
 }
 
+/// Points on the plane x + y + z = 1 as doubles round them (each a last-bit neighbour of the
+/// plane, not on it), two above: the plane tests among them are far below the
+/// rounding error of a floating-point orient3d, so only the filter's bound (and the exact test
+/// behind it) gets them right. A hull that trusted doubles there would not pass the exact checks.
+#[test]
+fn nearly_coplanar_points_are_decided_exactly() {
+    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut pts: Vec<Point> = (0..3000)
+        .map(|_| {
+            let (a, b) = (next() * 0.5, next() * 0.5);
+            [a, b, 1.0 - a - b]
+        })
+        .collect();
+    // two points above the plane only: the patch of near-coplanar points is the bottom of the hull
+    pts.extend([[0.3, 0.3, 0.5], [1.0, 1.0, 1.0]]);
+    for seed in [1, 2, 3] {
+        let h = polytope(pts.clone(), seed);
+        check_all_versions(&h, 7, true);
+        // (not against qconvex: with its default merging it takes points a last bit off the
+        // patch's plane for coplanar ones, 23 vertices here where the exact hull has 34)
+        assert!(h.last().vertex_count() > 30, "{} vertices", h.last().vertex_count());
+    }
+}
+
 #[test]
 fn scales_from_1e_minus_9_to_1e9() {
     for scale in [1e-9, 1e-3, 1.0, 1e3, 1e9] {
