@@ -39,6 +39,7 @@ const MUTATIONS = [
   ["a fork's base read from its parent", 'a fork starts from its own edited version, its past shared', 'crates/ptri-hull/src/history/mod.rs', 'if step < inner.start || (step == inner.start && inner.base_is_parents) {', 'if step <= inner.start {', cargo('-p ptri-hull --test history forks_share_the_past')],
   ['the page shows the step before', 'the explorer shows the version asked for, far and near', 'web/worker.ts', '  const step = Math.min(m.step, last);', '  const step = Math.max(0, Math.min(m.step, last) - (m.step > 50 ? 1 : 0));', vitest('tests/browser.test.ts', 'builds 20K and shows the library version')],
   ['no phone layout', 'phones get the view first and full width, the controls below', 'web/style.css', '@media (max-width: 760px) {', '@media (max-width: 300px) {', vitest('tests/browser.test.ts', 'the view first and full width, the timeline under it')],
+  ['16-bit PNG little-endian', '16-bit grayscale PNG heightmaps read as their values', 'crates/ptri-terrain/src/grid.rs', '            f64::from(u16::from_be_bytes([row[i], row[i + 1]]))', '            f64::from(u16::from_le_bytes([row[i], row[i + 1]]))', `bash scripts/build-wasm.sh > /dev/null 2>&1 && ${vitest('tests/terrain.test.ts', 'decodes 8- and 16-bit gray heightmaps')}`, 'bash scripts/build-wasm.sh > /dev/null 2>&1'],
   ['README example', "the README's Rust example runs", 'README.md', 'assert_eq!((v1.len(), v2.len()), (1, 2)); // v1 is untouched', 'assert_eq!((v1.len(), v2.len()), (2, 2)); // v1 is untouched', cargo('-p ptri-complex --doc')],
 ];
 
