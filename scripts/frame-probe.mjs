@@ -87,6 +87,19 @@ async function forkTimed(page) {
   });
 }
 
+/** Shows step `at`, then forks there adding `k` new samples of the sphere: timed as forkTimed. */
+async function forkAt(page, at, k) {
+  await page.evaluate((at) => {
+    const tl = document.querySelector('[data-testid="timeline"]');
+    tl.value = String(at);
+    tl.dispatchEvent(new Event('input'));
+  }, at);
+  await page.waitForFunction((at) => window.ptriView.shown()?.step === at && window.ptriView.settled(), at);
+  await page.fill('[data-testid="fork-n"]', String(k));
+  await page.fill('[data-testid="fork-scale"]', '1');
+  return forkTimed(page);
+}
+
 // --- the big history: far jumps, a scrub, a fork ---------------------------------------------------
 {
   const { page, buildMs } = await hullPage(n);
@@ -127,18 +140,7 @@ async function forkTimed(page) {
     return { frameTimes: [...scene.frameTimes], longTasks: long.length, over100: long.filter((t) => t.ms > 100).length, longest: Math.max(0, ...long.map((t) => t.ms)) };
   }, max);
   // a fork of the last version: +2,000 points on the sphere
-  const fork = async () => {
-    await page.evaluate((max) => {
-      const tl = document.querySelector('[data-testid="timeline"]');
-      tl.value = String(max);
-      tl.dispatchEvent(new Event('input'));
-    }, max);
-    await page.waitForFunction((max) => window.ptriView.shown()?.step === max && window.ptriView.settled(), max);
-    await page.fill('[data-testid="fork-n"]', '2000');
-    await page.fill('[data-testid="fork-scale"]', '1');
-    return forkTimed(page);
-  };
-  const forkMs = await fork();
+  const forkMs = await forkAt(page, max, 2000);
   const row = {
     part: 'hull',
     n,
@@ -169,15 +171,7 @@ for (const forkSmall of forkSizes) {
   const max = Number(await page.getAttribute('[data-testid="timeline"]', 'max'));
   const out = [];
   for (const at of [Math.floor(max / 2), max]) {
-    await page.evaluate((at) => {
-      const tl = document.querySelector('[data-testid="timeline"]');
-      tl.value = String(at);
-      tl.dispatchEvent(new Event('input'));
-    }, at);
-    await page.waitForFunction((at) => window.ptriView.shown()?.step === at && window.ptriView.settled(), at);
-    await page.fill('[data-testid="fork-n"]', '200');
-    await page.fill('[data-testid="fork-scale"]', '1');
-    out.push(await forkTimed(page));
+    out.push(await forkAt(page, at, 200));
     await page.waitForFunction(() => window.ptriView.settled(), undefined, { timeout: 300_000 });
     await page.click('[data-testid="futures"] li:nth-child(1) span');
     await page.waitForFunction(() => window.ptriView.settled());

@@ -9,6 +9,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { chromium, type Browser, type BrowserContextOptions, type Page } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { build, createServer, type ViteDevServer } from 'vite';
+import { canon } from './faces';
 import { serveDir } from './serve-static';
 import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, exportHull, init, points, type History } from '../js/index.js';
 
@@ -69,16 +70,6 @@ type View = {
 const view = <T>(page: Page, f: (v: View) => T) => page.evaluate(`(${f.toString()})(window.ptriView)`) as Promise<T>;
 const settled = (page: Page, timeout = 120_000) => page.waitForFunction(() => (window as unknown as { ptriView: View }).ptriView.settled(), undefined, { timeout });
 
-/** The triangles as a set (each turned to start at its smallest vertex). */
-const canon = (ix: ArrayLike<number>) => {
-  const out: string[] = [];
-  for (let i = 0; i < ix.length; i += 3) {
-    const t = [ix[i], ix[i + 1], ix[i + 2]];
-    const m = t.indexOf(Math.min(...t));
-    out.push(`${t[m]},${t[(m + 1) % 3]},${t[(m + 2) % 3]}`);
-  }
-  return out.sort();
-};
 
 /** Moves the timeline as a person drags it, and waits for the view to show that step. */
 async function scrubTo(page: Page, k: number): Promise<void> {

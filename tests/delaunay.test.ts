@@ -4,6 +4,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import Delaunator from 'delaunator';
 import { DelaunayHistory, buildDelaunay, init } from '../js/index.js';
 import { checkDelaunay } from './delaunay-check';
+import { canon } from './faces';
 
 beforeAll(async () => {
   await init();
@@ -55,15 +56,6 @@ function family(name: string, n: number, seed = 1): Float64Array {
   return out;
 }
 
-const canon = (t: ArrayLike<number>): string[] => {
-  const out: string[] = [];
-  for (let i = 0; i < t.length; i += 3) {
-    const [a, b, c] = [t[i], t[i + 1], t[i + 2]];
-    const m = Math.min(a, b, c);
-    out.push(m === a ? `${a},${b},${c}` : m === b ? `${b},${c},${a}` : `${c},${a},${b}`);
-  }
-  return out.sort();
-};
 
 /** The points in version k of `d`: version 0's triangle and each later version's inserted point. */
 function insertedBy(d: DelaunayHistory): (k: number) => number[] {

@@ -5,6 +5,7 @@ import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BufferGeometry } from 'three';
+import { canon } from './faces';
 import { above, checkHull } from './hull-check';
 import { DISTRIBUTIONS, HULL_FORMATS, History, HullView, PointState, buildHull, exportHull, init, parsePoints, points, startHull, wasmMemoryBytes } from '../js/index.js';
 import { applyDiff, geometryFaces, snapshotGeometry } from '../js/three.js';
@@ -13,15 +14,6 @@ beforeAll(async () => {
   await init();
 });
 
-const canon = (t: ArrayLike<number>): string[] => {
-  const out: string[] = [];
-  for (let i = 0; i < t.length; i += 3) {
-    const [a, b, c] = [t[i], t[i + 1], t[i + 2]];
-    const m = Math.min(a, b, c);
-    out.push(m === a ? `${a},${b},${c}` : m === b ? `${b},${c},${a}` : `${c},${a},${b}`);
-  }
-  return out.sort();
-};
 
 function cli(): string {
   const dbg = fileURLToPath(new URL('../crates/target/debug/ptri', import.meta.url));
@@ -113,11 +105,11 @@ describe('the independent hull checker', () => {
         // each pending point strictly above the face it waits on
         const pending = [...s.states.entries()].filter(([, st]) => st === PointState.PENDING).map(([i]) => i);
         expect(s.pendingFaces.length).toBe(3 * pending.length);
-        const faces = new Set(canonFaces(s.indices));
+        const faces = new Set(canon(s.indices));
         pending.forEach((p, j) => {
           const face = s.pendingFaces.subarray(3 * j, 3 * j + 3);
           expect(above(pts, face, p), `${dist} step ${k}: pending point ${p} is not above its face`).toBe(true);
-          expect(faces.has(canonFaces(face)[0]), `${dist} step ${k}: point ${p} waits on a face not in the version`).toBe(true);
+          expect(faces.has(canon(face)[0]), `${dist} step ${k}: point ${p} waits on a face not in the version`).toBe(true);
         });
       }
       // the last version holds every point
@@ -147,17 +139,6 @@ describe('the independent hull checker', () => {
     h.free();
   });
 });
-
-/** Faces as canonical strings (each turned to start at its smallest index). */
-function canonFaces(ix: ArrayLike<number>): string[] {
-  const out: string[] = [];
-  for (let i = 0; i < ix.length; i += 3) {
-    const t = [ix[i], ix[i + 1], ix[i + 2]];
-    const m = t.indexOf(Math.min(...t));
-    out.push(`${t[m]},${t[(m + 1) % 3]},${t[(m + 2) % 3]}`);
-  }
-  return out;
-}
 
 describe('persistence', () => {
   it('keeps every snapshot identical across forks and later steps', () => {

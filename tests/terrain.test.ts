@@ -6,6 +6,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import Delatin from 'delatin';
 import { PNG } from 'pngjs';
 import { buildTerrain, decodeDem, init, startTerrain } from '../js/index.js';
+import { canon } from './faces';
 
 const asc = fileURLToPath(new URL('../crates/ptri-terrain/tests/data/jacksboro.asc', import.meta.url));
 const bay = fileURLToPath(new URL('../crates/ptri-terrain/tests/data/bay.png', import.meta.url));
@@ -68,16 +69,7 @@ describe('buildTerrain', () => {
     const k = Math.floor(t.length / 2);
     const v = t.version(k);
     const n = v.positions.length / 3;
-    const tris = (ix: ArrayLike<number>) => {
-      const out: string[] = [];
-      for (let i = 0; i < ix.length; i += 3) {
-        const f = [ix[i], ix[i + 1], ix[i + 2]];
-        const m = f.indexOf(Math.min(...f));
-        out.push(`${f[m]},${f[(m + 1) % 3]},${f[(m + 2) % 3]}`);
-      }
-      return out.sort();
-    };
-    const want = tris(v.indices);
+    const want = canon(v.indices);
     expect(want.length).toBe(v.triangles);
     const dec = new TextDecoder();
     for (const ex of [1, 2.5]) {
@@ -86,12 +78,12 @@ describe('buildTerrain', () => {
       const obj = dec.decode(t.export(k, 'obj', { exaggerate: ex })).split('\n');
       const ov = obj.filter((l) => l.startsWith('v ')).map((l) => l.slice(2).split(' ').map(Number));
       expect(ov).toEqual(Array.from({ length: n }, (_, i) => xyz(i)));
-      expect(tris(obj.filter((l) => l.startsWith('f ')).flatMap((l) => l.slice(2).split(' ').map((x) => Number(x.split('/')[0]) - 1)))).toEqual(want);
+      expect(canon(obj.filter((l) => l.startsWith('f ')).flatMap((l) => l.slice(2).split(' ').map((x) => Number(x.split('/')[0]) - 1)))).toEqual(want);
       const ply = dec.decode(t.export(k, 'ply', { exaggerate: ex })).split('\n');
       const body = ply.slice(ply.indexOf('end_header') + 1).filter((l) => l !== '');
       expect(ply).toContain(`element vertex ${n}`);
       expect(body.slice(0, n).map((l) => l.split(' ').map(Number))).toEqual(Array.from({ length: n }, (_, i) => xyz(i)));
-      expect(tris(body.slice(n).flatMap((l) => l.split(' ').slice(1).map(Number)))).toEqual(want);
+      expect(canon(body.slice(n).flatMap((l) => l.split(' ').slice(1).map(Number)))).toEqual(want);
       // STL (binary, float32): each triangle's corners, and a unit normal square to it
       const stl = t.export(k, 'stl', { exaggerate: ex });
       const dv = new DataView(stl.buffer, stl.byteOffset, stl.byteLength);
@@ -109,7 +101,7 @@ describe('buildTerrain', () => {
         const e1 = [0, 1, 2].map((j) => c[1][j] - c[0][j]);
         expect(Math.abs(nrm[0] * e1[0] + nrm[1] * e1[1] + nrm[2] * e1[2])).toBeLessThan(1e-3 * Math.hypot(...e1));
       }
-      expect(tris(got)).toEqual(want);
+      expect(canon(got)).toEqual(want);
       // GLB: the JSON chunk's accessors and the binary chunk (float32 positions, y up: x, z, -y)
       const glb = t.export(k, 'glb', { exaggerate: ex });
       const gv = new DataView(glb.buffer, glb.byteOffset, glb.byteLength);
@@ -126,7 +118,7 @@ describe('buildTerrain', () => {
         const q = [0, 1, 2].map((j) => gv.getFloat32(bin + pv.byteOffset + 12 * i + 4 * j, true));
         expect(q).toEqual([Math.fround(p[0]), Math.fround(p[2]), Math.fround(-p[1])]);
       }
-      expect(tris(Array.from({ length: idx.count }, (_, i) => gv.getUint32(bin + iv.byteOffset + 4 * i, true)))).toEqual(want);
+      expect(canon(Array.from({ length: idx.count }, (_, i) => gv.getUint32(bin + iv.byteOffset + 4 * i, true)))).toEqual(want);
     }
     t.free();
   });

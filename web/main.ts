@@ -312,6 +312,11 @@ function onShown(m: Extract<Reply, { type: 'shown' }>): void {
   pump(m.view);
 }
 
+/** `dst[3 at[j] + k] = src[3 j + k]`: a patch's triples written to their places. */
+function scatter3(dst: Uint32Array | Uint8Array, at: Uint32Array, src: Uint32Array | Uint8Array): void {
+  for (let j = 0; j < at.length; j++) dst.set(src.subarray(3 * j, 3 * j + 3), 3 * at[j]);
+}
+
 function applyPatch(vs: ViewState, p: Patch): void {
   if ((p.newPoints || p.edited) && p.positions) {
     // the shown version's points (a fork's versions before its own steps are its parent's); an
@@ -347,23 +352,9 @@ function applyPatch(vs: ViewState, p: Patch): void {
       m.faces = grown;
     }
     if (p.full) m.faces.set(p.faces);
-    else {
-      for (let j = 0; j < p.slots.length; j++) {
-        const s = 3 * p.slots[j];
-        m.faces[s] = p.faces[3 * j];
-        m.faces[s + 1] = p.faces[3 * j + 1];
-        m.faces[s + 2] = p.faces[3 * j + 2];
-      }
-    }
+    else scatter3(m.faces, p.slots, p.faces);
     if (p.pointsFull) m.colours.set(p.colors);
-    else {
-      for (let j = 0; j < p.indices.length; j++) {
-        const i = 3 * p.indices[j];
-        m.colours[i] = p.colors[3 * j];
-        m.colours[i + 1] = p.colors[3 * j + 1];
-        m.colours[i + 2] = p.colors[3 * j + 2];
-      }
-    }
+    else scatter3(m.colours, p.indices, p.colors);
   }
   draw({ type: 'patch', view: vs.index, patch: p, seq: vs.seq }, [p.faces.buffer, p.slots.buffer, p.indices.buffer, p.states.buffer, p.colors.buffer]);
 }
