@@ -368,15 +368,35 @@ export class DelaunayHistory {
   pending(step: number): Uint32Array;
   /** Exact check of version `step`: true, or throws an Error saying what is wrong. */
   verify(step: number): true;
-  fork(step: number, edit?: { addPoints?: Float64Array | number[]; removePoints?: Uint32Array | number[] }): DelaunayHistory;
+  /** The budget forks take by default (the build's `maxBytes`). */
+  maxBytes: number;
+  /** @throws {DelaunayBudgetError} past `maxBytes` (the fork's versions that fit in `history`). */
+  fork(
+    step: number,
+    edit?: { addPoints?: Float64Array | number[]; removePoints?: Uint32Array | number[] },
+    options?: { maxBytes?: number },
+  ): DelaunayHistory;
   free(): void;
   [Symbol.dispose](): void;
 }
 
-/** The Delaunay triangulation of 2D points (xy interleaved), every insertion a version. */
+/** Thrown by `buildDelaunay` and `DelaunayHistory.fork` at the memory budget: the versions that fit are in `history`. */
+export interface DelaunayBudgetError extends RangeError {
+  history: DelaunayHistory;
+}
+
+/**
+ * The Delaunay triangulation of 2D points (xy interleaved), every insertion a version.
+ * @throws {DelaunayBudgetError} at the memory budget (`maxBytes`, or WebAssembly's 4 GiB).
+ */
 export function buildDelaunay(
   points: Float64Array | number[],
-  options?: { history?: 'full' | 'none' | `every:${number}`; onProgress?: (inserted: number, total: number) => void },
+  options?: {
+    history?: 'full' | 'none' | `every:${number}`;
+    onProgress?: (inserted: number, total: number) => void;
+    /** The most bytes the build may hold (default: what is left of WebAssembly's 4 GiB). */
+    maxBytes?: number;
+  },
 ): DelaunayHistory;
 
 export const POINT_FAMILIES: readonly ['uniform', 'gaussian', 'grid', 'degenerate'];

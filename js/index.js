@@ -67,12 +67,24 @@ function indexArray(x, what) {
 
 /** The wasm arguments of an edit: add, remove, move indices, move positions, reseed, has reseed. */
 function editArgs(edit) {
+  onlyKeys(edit, ['addPoints', 'removePoints', 'movePoints', 'reseed'], 'fork edit');
   const add = edit.addPoints === undefined ? new Float64Array(0) : floats(edit.addPoints, 'addPoints');
   const remove = indexArray(edit.removePoints, 'removePoints');
   const mi = indexArray(edit.movePoints?.indices, 'movePoints.indices');
   const mp = edit.movePoints?.positions === undefined ? new Float64Array(0) : floats(edit.movePoints.positions, 'movePoints.positions');
   const hasSeed = edit.reseed !== undefined;
   return [add, remove, mi, mp, hasSeed ? edit.reseed : 0, hasSeed];
+}
+
+/**
+ * Options or an edit with a key nobody reads is refused, not ignored: a TypeError naming it and
+ * what `what` takes (a misspelt `maxbytes`, a `seed` for a build that has no random choices).
+ */
+function onlyKeys(obj, allowed, what) {
+  if (obj === null || typeof obj !== 'object') throw new TypeError(`${what} must be an object, got ${obj === null ? 'null' : typeof obj}`);
+  for (const k of Object.keys(obj)) {
+    if (!allowed.includes(k)) throw new TypeError(`${what}: unknown option '${k}' (it takes ${allowed.join(', ')})`);
+  }
 }
 
 /** A count argument: a TypeError if not an integer (a string, NaN, 1.5), a RangeError below `min`. */
@@ -464,6 +476,7 @@ function budgetError(e) {
 function hullArgs(pts, options) {
   needInit();
   const xyz = floats(pts, 'points');
+  onlyKeys(options, ['seed', 'history', 'light', 'maxBytes'], 'hull options');
   const { seed = 1, history = 'full', light = 'random', maxBytes = Infinity } = options;
   // the words and numbers are checked once, in the core (its TypeError or RangeError comes back)
   if (typeof history !== 'string') throw new TypeError(`history must be a string ('full', 'none' or 'every:K'), got ${typeof history}`);
@@ -480,6 +493,7 @@ function terrainArgs(heights, width, height, options) {
     checkCount(v, n, 1);
   }
   if (h.length !== width * height) throw new RangeError(`heights has ${h.length} values; a ${width} x ${height} grid needs ${width * height}`);
+  onlyKeys(options, ['maxError', 'maxPoints', 'maxTriangles', 'maxBytes'], 'terrain options');
   const { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes = Infinity } = options;
   if (typeof maxBytes !== 'number') throw new TypeError(`maxBytes must be a number of bytes, got ${typeof maxBytes}`);
   return [h, width, height, maxError, maxPoints, maxTriangles, maxBytes];
@@ -630,6 +644,8 @@ export class DelaunaySnapshot {
 /** A Delaunay triangulation's versions: one per inserted point, with forks. */
 export class DelaunayHistory extends Handle {
   #length;
+  /** The budget forks take by default (the build's `maxBytes`). */
+  maxBytes = Infinity;
   constructor(inner) {
     super(inner, 'this DelaunayHistory has been freed');
     this.#length = inner.length;
@@ -698,31 +714,55 @@ export class DelaunayHistory extends Handle {
   }
   /**
    * A new future from version `step`: { addPoints (xy interleaved), removePoints (pending indices) }.
-   * The added points go in after the pending ones. This history is unchanged.
+   * The added points go in after the pending ones. This history is unchanged. Options:
+   * { maxBytes } for the fork's own versions (default: the budget this history was built with);
+   * past it, a RangeError whose `history` is the fork's versions that fit.
    */
-  fork(step, edit = {}) {
+  fork(step, edit = {}, options = {}) {
     const inner = this.#planar();
     checkStep(step, this.#length);
+    onlyKeys(edit, ['addPoints', 'removePoints'], 'Delaunay fork edit');
+    onlyKeys(options, ['maxBytes'], 'Delaunay fork options');
+    const { maxBytes = this.maxBytes } = options;
+    if (typeof maxBytes !== 'number') throw new TypeError(`maxBytes must be a number of bytes, got ${typeof maxBytes}`);
     const add = edit.addPoints === undefined ? new Float64Array(0) : floats(edit.addPoints, 'addPoints');
     if (add.length % 2 !== 0) throw new RangeError(`addPoints has ${add.length} numbers; xy pairs need an even count`);
-    return new DelaunayHistory(inner.fork(step, add, indexArray(edit.removePoints, 'removePoints')));
+    return delaunayWithBudget(inner.fork(step, add, indexArray(edit.removePoints, 'removePoints'), maxBytes), maxBytes);
   }
 }
 
 /**
  * The Delaunay triangulation of 2D points (Float64Array, xy interleaved), every insertion a
  * version: the lower hull of the points lifted to a paraboloid, exact for every double.
- * Options: { history = 'full' | 'none' | 'every:K', onProgress(inserted, total) } (called every
- * few thousand insertions while it builds: for a worker that reports how far it got).
+ * Options: { history = 'full' | 'none' | 'every:K', onProgress(inserted, total) (called every
+ * few thousand insertions while it builds: for a worker that reports how far it got), maxBytes =
+ * Infinity }. A build that would hold more than `maxBytes` (or than what is left of WebAssembly's
+ * 4 GiB) stops with a RangeError whose `history` is the versions that fit (the points not yet
+ * inserted are pending in its last version); the module and every other history stay usable.
  */
 export function buildDelaunay(pts, options = {}) {
   needInit();
   const xy = floats(pts, 'points');
   if (xy.length % 2 !== 0) throw new RangeError(`points has ${xy.length} numbers; xy pairs need an even count`);
-  const { history = 'full', onProgress } = options;
+  onlyKeys(options, ['history', 'onProgress', 'maxBytes'], 'Delaunay options');
+  const { history = 'full', onProgress, maxBytes = Infinity } = options;
   if (typeof history !== 'string') throw new TypeError(`history must be a string ('full', 'none' or 'every:K'), got ${typeof history}`);
   if (onProgress !== undefined && typeof onProgress !== 'function') throw new TypeError(`onProgress must be a function (inserted, total), got ${typeof onProgress}`);
-  return new DelaunayHistory(wasm.wasmBuildDelaunay(xy, history, onProgress));
+  if (typeof maxBytes !== 'number') throw new TypeError(`maxBytes must be a number of bytes, got ${typeof maxBytes}`);
+  return delaunayWithBudget(wasm.wasmBuildDelaunay(xy, history, onProgress, maxBytes), maxBytes);
+}
+
+/** A Delaunay history that remembers its budget (for its forks), or the RangeError of a stopped build. */
+function delaunayWithBudget(inner, maxBytes) {
+  const msg = inner.budgetError;
+  const d = new DelaunayHistory(inner);
+  d.maxBytes = maxBytes;
+  if (msg) {
+    const e = new RangeError(`ptri: ${msg}`);
+    e.history = d;
+    throw e;
+  }
+  return d;
 }
 
 export const POINT_FAMILIES = Object.freeze(['uniform', 'gaussian', 'grid', 'degenerate']);

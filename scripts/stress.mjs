@@ -1,9 +1,9 @@
 // `npm run stress [-- MINUTES]` (default 2; or PTRI_STRESS_MINUTES): builds, forks, unions,
-// step-by-step constructions, terrain builds and queries, and frees, in a loop in one process for
+// step-by-step constructions, terrain builds and queries, Delaunay builds and forks, and frees, in a loop in one process for
 // that long, with some wrong calls mixed in. Reports the operations made, the errors (expected:
 // the wrong calls; unexpected: anything else, which fails the run), and the module's live bytes
 // after the first round and at the end with everything freed: a leak fails the run.
-import { buildHull, buildTerrain, init, points, startHull, startTerrain, wasmLiveBytes, wasmMemoryBytes } from '../js/index.js';
+import { buildDelaunay, buildHull, buildTerrain, delaunayPoints, init, points, startHull, startTerrain, wasmLiveBytes, wasmMemoryBytes } from '../js/index.js';
 
 const minutes = Number(process.argv[2] ?? process.env.PTRI_STRESS_MINUTES ?? 2);
 if (!(minutes > 0)) {
@@ -18,7 +18,8 @@ const rnd = (n) => {
   return seed % n;
 };
 const dists = ['on-sphere', 'in-ball', 'bord-heavy', 'eq-heavy', 'pol-heavy'];
-const counts = { ops: 0, expected: 0, unexpected: 0, hulls: 0, forks: 0, unions: 0, constructions: 0, terrains: 0, verified: 0 };
+const counts = { ops: 0, expected: 0, unexpected: 0, hulls: 0, forks: 0, unions: 0, constructions: 0, terrains: 0, delaunays: 0, verified: 0 };
+const families = ['uniform', 'gaussian', 'grid', 'degenerate'];
 const problems = [];
 
 /** A call that must work. */
@@ -108,6 +109,30 @@ function round() {
     const bt = must('terrain finish', () => b.finish());
     if (bt) live.push(bt);
   }
+  const d = must('buildDelaunay', () => buildDelaunay(delaunayPoints(families[rnd(4)], 500 + rnd(20000), rnd(1000)), { history: rnd(3) === 0 ? 'every:8' : 'full' }));
+  if (d && d.dimension === 2) {
+    counts.delaunays++;
+    live.push(d);
+    const dBefore = Array.from(d.snapshot(d.length - 1).triangles).join(',');
+    const step = rnd(d.length);
+    const pend = must('pending', () => d.pending(step)) ?? [];
+    const df = must('Delaunay fork', () => d.fork(step, { addPoints: delaunayPoints('uniform', 20 + rnd(300), rnd(100)), removePoints: pend.slice(0, rnd(3)) }));
+    if (df) {
+      live.push(df);
+      if (rnd(2) === 0 && must('Delaunay verify', () => df.verify(df.length - 1))) counts.verified++;
+      const ff = must('fork of a fork', () => df.fork(Math.max(0, df.length - 1 - rnd(Math.max(1, df.length - step))), { addPoints: [1e-300, 1e300, -1e300, 5e-324] }));
+      if (ff) {
+        live.push(ff);
+        if (must('Delaunay verify', () => ff.verify(ff.length - 1))) counts.verified++;
+      }
+    }
+    wrong('Delaunay fork with a seed', () => d.fork(0, { reseed: 3 }));
+    wrong('Delaunay budget', () => buildDelaunay(delaunayPoints('uniform', 20000, 1), { maxBytes: 100000 }));
+    if (Array.from(d.snapshot(d.length - 1).triangles).join(',') !== dBefore) {
+      counts.unexpected++;
+      problems.push('a live Delaunay version changed');
+    }
+  } else if (d) live.push(d);
   // wrong calls, mixed in
   wrong('snapshot out of range', () => h.snapshot(h.length + rnd(5)));
   wrong('fork with NaN', () => h.fork(0, { addPoints: [NaN, 0, 0] }));
@@ -132,7 +157,7 @@ while (Date.now() - t0 < minutes * 60_000) {
 const end = wasmLiveBytes();
 const leak = end - start;
 console.log(`ptri stress: ${minutes} min, ${rounds} rounds, ${counts.ops} operations`);
-console.log(`  made: ${counts.hulls} hulls, ${counts.forks} forks, ${counts.unions} unions, ${counts.constructions} step-by-step builds, ${counts.terrains} terrains; ${counts.verified} versions verified`);
+console.log(`  made: ${counts.hulls} hulls, ${counts.forks} forks, ${counts.unions} unions, ${counts.constructions} step-by-step builds, ${counts.terrains} terrains, ${counts.delaunays} Delaunay histories; ${counts.verified} versions verified`);
 console.log(`  errors: ${counts.expected} expected (wrong calls, each an Error), ${counts.unexpected} unexpected`);
 console.log(`  live bytes after round 1: ${start}; at the end, all freed: ${end} (difference ${leak}); WebAssembly memory ${wasmMemoryBytes()} bytes (it only grows)`);
 for (const p of problems) console.log(`  problem: ${p}`);

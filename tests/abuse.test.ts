@@ -209,31 +209,12 @@ function budgetWant(b: number): Want {
   if (!(b > 0)) return bad([RangeError, /maxBytes must be a positive number/]);
   return b === Infinity ? OK : { bad: [], budget: true };
 }
-/** floor(log2 |x|) of a nonzero finite double, exactly (from its bits). */
-function exponent(x: number): number {
-  const v = new DataView(new ArrayBuffer(8));
-  v.setFloat64(0, Math.abs(x));
-  const hi = v.getUint32(0);
-  const biased = hi >>> 20;
-  if (biased !== 0) return biased - 1023;
-  const frac = (BigInt(hi & 0xfffff) << 32n) | BigInt(v.getUint32(4));
-  return frac.toString(2).length - 1075;
-}
-/** The library's span rule: the exponents of the largest and smallest nonzero magnitudes more than
- * `limit` apart (2^288 for the hull, 2^160 for the Delaunay triangulation) is refused — a refusal
- * the every-finite-input issue removes; until then, the error it is. */
-function spanTooWide(c: number[], limit: number): boolean {
-  const mags = c.filter((x) => Number.isFinite(x) && x !== 0).map(Math.abs);
-  return mags.length > 0 && exponent(Math.max(...mags)) - exponent(Math.min(...mags)) > limit;
-}
-
-/** Coordinates' failures: a length not a multiple of `dim`, a non-finite value, a span past 2^288
- * (a refusal the every-finite-input issue removes; until then, the error it is). */
-function coordsWant(c: number[], what = 'points', span = true): Want {
+/** Coordinates' failures: a length not a multiple of `dim`, a non-finite value (every finite
+ * coordinate is accepted, however wide the set). */
+function coordsWant(c: number[], what = 'points'): Want {
   const out: Bad[] = [];
   if (c.length % 3 !== 0) out.push([RangeError, new RegExp(`${what}: length ${c.length} is not a multiple of 3`)]);
   if (c.some((x) => !Number.isFinite(x))) out.push([RangeError, /non-finite/]);
-  if (span && spanTooWide(c, 288)) out.push([RangeError, /span more than 2\^288/]);
   return { bad: out };
 }
 /** 2D coordinates' failures (xy pairs). */
@@ -243,7 +224,6 @@ function coords2Want(c: number[], what: string): Want {
   if (c.some((x) => !Number.isFinite(x))) out.push([RangeError, /non-finite/]);
   return { bad: out };
 }
-const spanWant = (c: number[]): Want => (spanTooWide(c, 160) ? bad([RangeError, /span more than 2\^160/]) : OK);
 const NO_TRIANGLE: Want = bad([Error, /has no triangle/]);
 const isIndex = (v: unknown) => integer(v) && v >= 0 && v <= 0xffffffff;
 /** An edit's argument types (checked by the facade, before anything else of the edit). */
@@ -252,9 +232,7 @@ const editTypesWant = (e: { removePoints?: number[] }): Want => ((e.removePoints
 function editWant(h: History, step: number, e: { addPoints?: number[]; removePoints?: number[]; reseed?: number }): Want {
   const rm = e.removePoints ?? [];
   const states = h.snapshot(step).states;
-  const all = [...h.points, ...(e.addPoints ?? [])];
-  const out: Bad[] = [...coordsWant(e.addPoints ?? [], 'addPoints', false).bad];
-  if (coordsWant(all, 'points').bad.some(([, r]) => r.source.includes('span'))) out.push([RangeError, /span more than 2\^288/]);
+  const out: Bad[] = [...coordsWant(e.addPoints ?? [], 'addPoints').bad];
   if (rm.some((i) => !(states[i] === 0))) out.push([RangeError, /is not pending/]);
   if (new Set(rm).size !== rm.length) out.push([RangeError, /named twice/]);
   if (e.reseed !== undefined && !(integer(e.reseed) && e.reseed >= 0)) out.push([RangeError, /seed .* must be an integer/]);
@@ -433,7 +411,7 @@ function run(seq: Op[]): void {
         break;
       }
       case 'delaunay': {
-        const want = any(coords2Want(o.coords, 'points'), spanWant(o.coords), historyWant(o.history));
+        const want = any(coords2Want(o.coords, 'points'), historyWant(o.history));
         const d = attempt(want, `buildDelaunay(${o.coords.length} numbers, history ${o.history})`, () => buildDelaunay(o.coords, { history: o.history as 'full' }));
         if (d) {
           if (d.dimension === 2) expect(d.verify(d.length - 1)).toBe(true);
@@ -460,7 +438,6 @@ function run(seq: Op[]): void {
           const rm = e.removePoints ?? [];
           want = any(
             coords2Want(e.addPoints ?? [], 'addPoints'),
-            spanWant([...l.d.points, ...(e.addPoints ?? [])]),
             rm.some((i) => !pending.has(i)) ? bad([RangeError, /is not pending/]) : OK,
             new Set(rm).size !== rm.length ? bad([RangeError, /named twice/]) : OK,
           );

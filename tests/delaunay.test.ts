@@ -2,7 +2,7 @@
 // delaunator where the triangulation is unique, persistence (versions, forks), and errors.
 import { beforeAll, describe, expect, it } from 'vitest';
 import Delaunator from 'delaunator';
-import { DelaunayHistory, buildDelaunay, init } from '../js/index.js';
+import { DelaunayHistory, buildDelaunay, buildHull, delaunayPoints, init } from '../js/index.js';
 import { checkDelaunay } from './delaunay-check';
 import { canon } from './faces';
 
@@ -250,5 +250,49 @@ describe('buildDelaunay', () => {
     expect(() => d.fork(0, { addPoints: [1] })).toThrow(RangeError);
     d.free();
     expect(() => d.snapshot(0)).toThrow(/freed/);
+  });
+
+  it('refuses options it would not honour: an unknown key names itself', () => {
+    const xy = new Float64Array([0, 0, 1, 0, 0, 1, 1, 1, 0.3, 0.6]);
+    expect(() => buildDelaunay(xy, { seed: 3 } as never)).toThrow(/Delaunay options: unknown option 'seed' \(it takes history, onProgress, maxBytes\)/);
+    expect(() => buildDelaunay(xy, { maxbytes: 10 } as never)).toThrow(TypeError);
+    const d = buildDelaunay(xy);
+    expect(() => d.fork(1, { reseed: 4 } as never)).toThrow(/Delaunay fork edit: unknown option 'reseed'/);
+    expect(() => d.fork(1, {}, { history: 'none' } as never)).toThrow(/Delaunay fork options: unknown option 'history'/);
+    d.free();
+    expect(() => buildHull(new Float64Array([0, 0, 0]), { seeed: 1 } as never)).toThrow(/hull options: unknown option 'seeed'/);
+  });
+
+  it('keeps a memory budget: a RangeError whose history is the versions that fit, the rest pending', () => {
+    const xy = delaunayPoints('uniform', 30_000, 2);
+    const full = buildDelaunay(xy);
+    const limit = Math.floor(full.memoryBytes / 5);
+    let err: unknown;
+    try {
+      buildDelaunay(xy, { maxBytes: limit });
+    } catch (e) {
+      err = e;
+    }
+    expect(err).toBeInstanceOf(RangeError);
+    expect((err as Error).message).toMatch(/out of memory budget: the build stopped after \d+ steps/);
+    const part = (err as RangeError & { history: DelaunayHistory }).history;
+    expect(part).toBeInstanceOf(DelaunayHistory);
+    expect(part.length).toBeGreaterThan(100);
+    expect(part.length).toBeLessThan(full.length / 2);
+    expect(part.memoryBytes).toBeLessThanOrEqual(limit);
+    const k = part.length - 1;
+    // the versions that fit are the full build's, checked independently against their points
+    expect(Array.from(part.snapshot(k).triangles)).toEqual(Array.from(full.snapshot(k).triangles));
+    const pending = new Set(part.pending(k));
+    expect(pending.size).toBeGreaterThan(15_000);
+    checkDelaunay(xy, part.snapshot(k).triangles, Array.from({ length: 30_000 }, (_, i) => i).filter((i) => !pending.has(i)));
+    // its forks keep the budget too; a fork with room takes in every pending point
+    expect(() => part.fork(k)).toThrow(RangeError);
+    const rest = part.fork(k, {}, { maxBytes: Infinity });
+    checkDelaunay(xy, rest.snapshot(rest.length - 1).triangles, Array.from({ length: 30_000 }, (_, i) => i));
+    // the module goes on working
+    const again = buildDelaunay(xy, { history: 'none' });
+    expect(again.snapshot(again.length - 1).triangleCount).toBe(full.snapshot(full.length - 1).triangleCount);
+    for (const x of [full, part, rest, again]) x.free();
   });
 });

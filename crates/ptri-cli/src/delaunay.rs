@@ -48,6 +48,10 @@ pub struct DelaunayArgs {
     /// Print one JSON object of counters on stderr.
     #[arg(long)]
     pub stats: bool,
+    /// Memory budget of the build in bytes: past it the build stops, and the command fails
+    /// saying how far it got (like `ptri hull --max-bytes`).
+    #[arg(long)]
+    pub max_bytes: Option<u64>,
 }
 
 /// Reads `x y` lines; a first line `2` and a count line (qhull/rbox) are allowed. Errors name the
@@ -89,7 +93,10 @@ pub fn run(a: &DelaunayArgs) -> Result<(), UserError> {
     let retention = crate::parse_history(&a.history)?;
     let pts = read(a)?;
     let n = pts.len();
-    let built = delaunay::build(pts.clone(), retention)?;
+    let (built, stopped) = delaunay::build_within(pts.clone(), retention, a.max_bytes, &mut |_, _| {})?;
+    if let Some(e) = stopped {
+        return Err(UserError(format!("--max-bytes: {e}")));
+    }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
     let d = match built {

@@ -328,13 +328,8 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
     };
     let n = pts.len();
     let keep = matches!(a.format, Format::File(_)).then(|| pts.clone());
+    // every engine honours every light rule (the same steps): nothing to police here
     let light: ptri_hull::Light = a.light.parse()?;
-    if light != ptri_hull::Light::Random && a.backend != "lean" {
-        return Err(UserError(format!(
-            "--light {}: only the lean engine has it (not --backend {})",
-            a.light, a.backend
-        )));
-    }
     let opts = BuildOptions { seed: a.seed, retention, light };
     let b = match a.max_bytes {
         None => build_named(&a.backend, pts, &opts, a.stats)?,

@@ -30,17 +30,19 @@ pub struct TerrainArgs {
     pub max_triangles: Option<usize>,
     /// persistent (every version kept, the fast core), reference (every version kept, every change
     /// made on the paper's complex: the operations Figure 9 counts) or spade (ephemeral baseline).
-    #[arg(long, default_value = "persistent")]
-    pub backend: String,
-    /// The Delaunay step of each insertion: `flip` (split, then Lawson flips by incircle) or
-    /// `lift` (the paper's: a hull step on the samples lifted to a paraboloid, replacing the
-    /// triangles whose circumcircle holds the sample by the fan from it). `lift` runs on the
-    /// reference build (the paper's complex), also when --backend is left at its default.
-    #[arg(long, default_value = "flip")]
-    pub method: String,
+    /// Default: persistent, or reference for --method lift / --insert circumcenter.
+    #[arg(long)]
+    pub backend: Option<String>,
+    /// The Delaunay step of each insertion: `flip` (split, then Lawson flips by incircle; the
+    /// default) or `lift` (the paper's: a hull step on the samples lifted to a paraboloid,
+    /// replacing the triangles whose circumcircle holds the sample by the fan from it). `lift`
+    /// runs on the reference build (the paper's complex): with --backend left out it is chosen,
+    /// with another --backend named it is an error.
+    #[arg(long)]
+    pub method: Option<String>,
     /// The point each step inserts: `sample` (the worst one) or `circumcenter` (the paper's
     /// footnote 6: the circumcenter of the worst sample's triangle, a vertex off the grid with its
-    /// height interpolated from the grid; implies --method lift).
+    /// height interpolated from the grid; takes --method lift, and refuses --method flip).
     #[arg(long, default_value = "sample")]
     pub insert: String,
     /// Output mesh (.obj, .stl, .ply or .glb).
@@ -123,26 +125,22 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
         a.max_triangles.unwrap_or(usize::MAX),
     )
     .map_err(|e| UserError(e.named("--max-error")))?;
-    if a.max_bytes.is_some() && a.backend != "persistent" {
-        return Err(UserError(format!(
-            "--max-bytes: only the persistent backend has it (not --backend {})",
-            a.backend
-        )));
-    }
     let insert: ptri_terrain::Insert = a.insert.parse()?;
-    let mut method: ptri_terrain::Method = a.method.parse()?;
-    if insert == ptri_terrain::Insert::Circumcenter {
-        method = ptri_terrain::Method::Lift;
-    }
-    let backend = match (method, a.backend.as_str()) {
-        (ptri_terrain::Method::Lift, "persistent" | "reference") => "reference",
-        (ptri_terrain::Method::Lift, o) => {
+    let asked: Option<ptri_terrain::Method> = a.method.as_deref().map(str::parse).transpose()?;
+    // the pair is checked in the core (the package would say the same)
+    let method = insert.method(asked).map_err(|e| UserError(e.named("--method")))?;
+    let backend = match (method, a.backend.as_deref()) {
+        (ptri_terrain::Method::Lift, None | Some("reference")) => "reference",
+        (ptri_terrain::Method::Lift, Some(o)) => {
             return Err(UserError(format!(
-                "--method lift / --insert circumcenter: the reference build has it (not --backend {o})"
+                "--method lift / --insert circumcenter: only the reference build has it (not --backend {o})"
             )));
         }
-        (_, o) => o,
+        (_, o) => o.unwrap_or("persistent"),
     };
+    if a.max_bytes.is_some() && backend != "persistent" {
+        return Err(UserError(format!("--max-bytes: only the persistent backend has it (not --backend {backend})")));
+    }
     let built = build(a, &grid, limits, backend, method, insert)?;
     if let (Some(out), Some(format), Some(mesh)) = (&a.out, format, &built.mesh) {
         let o = ExportOptions { z_scale: a.exaggerate, skirt: a.skirt, base: a.base, ..ExportOptions::default() };
@@ -189,6 +187,7 @@ fn build(
             let (t, held) = crate::alloc::retained(a.stats, || {
                 ptri_terrain::reference::Terrain::<Trie>::build_rules(Arc::clone(grid), limits, method, insert)
             });
+            let t = t.map_err(|e| UserError(e.named("--method")))?;
             let k = t.len() - 1;
             Ok(Built {
                 level: t.level(k),

@@ -139,6 +139,21 @@ fn formats_and_lower_dimensional_output() {
     let far = ptri(&["hull", "--dist", "in-ball", "-n", "3000", "--light", "furthest", "--history", "every:3"], None);
     assert!(far.status.success(), "{}", err(&far));
     assert_eq!(faces_of(&far), faces_of(&ptri(&["hull", "--dist", "in-ball", "-n", "3000"], None)));
+    // the furthest light on the reference engine: honoured (its step count is the lean engine's)
+    let steps = |o: &std::process::Output| -> u64 {
+        let line = err(o).lines().last().unwrap_or("{}").to_string();
+        serde_json::from_str::<serde_json::Value>(&line).unwrap()["steps"].as_u64().unwrap()
+    };
+    let far_lean = ptri(&["hull", "--dist", "in-ball", "-n", "3000", "--light", "furthest", "--stats"], None);
+    let far_ref = ptri(
+        &["hull", "--dist", "in-ball", "-n", "3000", "--light", "furthest", "--backend", "rbtree", "--stats"],
+        None,
+    );
+    let random_ref = ptri(&["hull", "--dist", "in-ball", "-n", "3000", "--backend", "rbtree", "--stats"], None);
+    assert!(far_ref.status.success(), "{}", err(&far_ref));
+    assert_eq!(faces_of(&far_ref), faces_of(&far));
+    assert_eq!(steps(&far_ref), steps(&far_lean));
+    assert_ne!(steps(&far_ref), steps(&random_ref), "the furthest light takes other steps than the random one");
     let lean = faces_of(&ptri(&["hull", "--dist", "bord-heavy", "-n", "500"], None));
     assert!(lean.len() > 100);
     for b in ["lean", "rbtree", "btree", "trie", "ephemeral"] {
@@ -161,7 +176,21 @@ fn bad_input_exits_2_with_one_line_naming_where() {
         (&["hull", "--backend", "splay"], Some("0 0 0\n"), "--backend 'splay'"),
         (&["hull", "--history", "every:0"], Some("0 0 0\n"), "--history"),
         (&["hull", "--light", "nearest"], Some("0 0 0\n"), "--light 'nearest'"),
-        (&["hull", "--light", "furthest", "--backend", "rbtree"], Some("0 0 0\n"), "only the lean engine"),
+        (
+            &["terrain", "--synthetic", "30", "--insert", "circumcenter", "--method", "flip"],
+            None,
+            "--method 'flip': expected 'lift' with insert 'circumcenter'",
+        ),
+        (
+            &["terrain", "--synthetic", "30", "--method", "lift", "--backend", "persistent"],
+            None,
+            "only the reference build has it (not --backend persistent)",
+        ),
+        (
+            &["delaunay", "--dist", "uniform", "-n", "20000", "--max-bytes", "100000"],
+            None,
+            "--max-bytes: out of memory budget",
+        ),
         (&["points", "--dist", "cube", "-n", "3"], None, "unknown distribution 'cube'"),
         (
             &["hull", "--dist", "on-sphere", "-n", "20000", "--max-bytes", "4000000"],

@@ -24,6 +24,7 @@ pub mod clock;
 mod complex;
 pub mod counters;
 mod error;
+pub mod exact;
 pub mod lean;
 pub mod ncomplex;
 pub mod pow2;

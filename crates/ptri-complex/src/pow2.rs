@@ -22,6 +22,20 @@ pub fn exponent_to_fit(m: f64, safe: i32) -> i32 {
     if m == 0.0 || (scale(1.0, -safe)..=scale(1.0, safe)).contains(&m) { 0 } else { -exponent(m) }
 }
 
+/// [`exponent_to_fit`] for a set whose smallest nonzero magnitude is `lo` and largest `hi`,
+/// limited so that scaling by `2^k` is exact for every value of the set: nothing goes subnormal
+/// that was normal (or loses bits that it had), nothing overflows.
+#[must_use]
+pub fn exact_exponent_to_fit(lo: f64, hi: f64, safe: i32) -> i32 {
+    let k = exponent_to_fit(hi, safe);
+    if k < 0 && lo.is_finite() && lo > 0.0 {
+        // the smallest stays at or above 2^-1022 (a subnormal one: not scaled down at all)
+        k.max((-1022 - exponent(lo)).min(0))
+    } else {
+        k
+    }
+}
+
 /// `x * 2^k`, exactly when the result is normal (in two steps where `2^k` itself is not a double).
 #[inline]
 #[must_use]
@@ -48,5 +62,11 @@ mod test {
         assert_eq!(super::scale(f64::from_bits(1), 1074), 1.0);
         assert_eq!(super::exponent_to_fit(2f64.powi(500), 100), -500);
         assert_eq!(super::exponent_to_fit(7.0, 100), 0);
+        // 1e300 beside 1e-300: down only as far as 1e-300 stays normal
+        let k = super::exact_exponent_to_fit(1e-300, 1e300, 100);
+        assert_eq!(k, -1022 - super::exponent(1e-300));
+        assert_eq!(super::scale(super::scale(1e-300, k), -k), 1e-300);
+        assert_eq!(super::exact_exponent_to_fit(f64::from_bits(1), 1e300, 100), 0);
+        assert_eq!(super::exact_exponent_to_fit(f64::from_bits(1), 1e-300, 100), 1 + 996);
     }
 }

@@ -13,6 +13,7 @@
 //!                  c  (center, strictly inside every hull)
 //! ```
 
+use crate::kernel::Center;
 use crate::kernel::{self, orient, orient_perturbed, push_side};
 use crate::{HullError, Point};
 use ptri_complex::backend::Backend;
@@ -146,7 +147,7 @@ enum Chooser {
 }
 
 impl Chooser {
-    fn new(v: [&Point; 3], dir: [i8; 3], c: &Point, p: &Point) -> Chooser {
+    fn new(v: [&Point; 3], dir: [i8; 3], c: &Center, p: &Point) -> Chooser {
         let outs = [dir[0] > 0, dir[1] > 0, dir[2] > 0];
         match outs.iter().filter(|&&o| o).count() {
             1 => Chooser::One(outs.iter().position(|&o| o).unwrap_or(0)),
@@ -165,7 +166,7 @@ impl Chooser {
         }
     }
 
-    fn edge(&self, c: &Point, p: &Point, q: &Point) -> usize {
+    fn edge(&self, c: &Center, p: &Point, q: &Point) -> usize {
         match self {
             Chooser::One(k) => *k,
             Chooser::Two { k, w, reference } => {
@@ -206,7 +207,7 @@ pub(crate) struct StepOutcome {
 pub(crate) fn apply_step<B: Backend>(
     complex: &mut HullComplex<B>,
     pts: &[Point],
-    c: &Point,
+    c: &Center,
     p: u32,
     f0: [u32; 3],
     first_face_id: u32,
@@ -290,7 +291,7 @@ fn lit_faces<B: Backend>(
 
 /// Phase 2: the DAG: one test `orient(c, u, v, p)` per lit edge orients it away from `p`'s side;
 /// `indeg` gets each face's incoming arcs.
-fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Point, p: u32) {
+fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Center, p: u32) {
     let pp = &pts[p as usize];
     let at = |i: u32| &pts[i as usize];
     let n = lit.len();
@@ -326,7 +327,7 @@ fn push_points(
     order: &mut Vec<usize>,
     indeg: &mut [u8],
     pts: &[Point],
-    c: &Point,
+    c: &Center,
     p: u32,
 ) -> Result<WorkCounts, HullError> {
     let pp = &pts[p as usize];
@@ -437,51 +438,35 @@ fn order_cycle(lit: &[Lit], edges: &mut [(usize, usize)]) {
     }
 }
 
-/// Checks every coordinate; the first bad one is reported by index.
+/// Checks every coordinate; the first bad one is reported by index. Every finite coordinate is
+/// accepted: the predicates are exact on all of them ([`ptri_complex::exact`]).
 pub(crate) fn validate(points: &[Point]) -> Result<(), HullError> {
-    // scaled so that the largest is about 1, coordinates down to 2^-MAX_SPAN keep every product
-    // of three coordinate differences (and its rounding error) above the subnormals, where the
-    // exact predicates stay exact; a set that spans more has no exact test in doubles
-    check_coordinates(points, u32::MAX as usize, MAX_SPAN).map(|_| ())
+    check_coordinates(points, u32::MAX as usize).map(|_| ())
 }
 
-/// Fewer than `limit` points, every coordinate finite, the nonzero magnitudes within
-/// `2^max_span` of each other; returns the largest magnitude (0 for none). Errors name the first
-/// bad point (the hull's and the Delaunay triangulation's one check).
-pub(crate) fn check_coordinates<const D: usize>(
-    points: &[[f64; D]],
-    limit: usize,
-    max_span: i32,
-) -> Result<f64, HullError> {
+/// Fewer than `limit` points, every coordinate finite; returns the smallest nonzero and the
+/// largest magnitude (`(inf, 0)` for none), for an exact scaling
+/// ([`ptri_complex::pow2::exact_exponent_to_fit`]). Errors name the first bad point (the hull's
+/// and the Delaunay triangulation's one check).
+pub(crate) fn check_coordinates<const D: usize>(points: &[[f64; D]], limit: usize) -> Result<(f64, f64), HullError> {
     if points.len() >= limit {
         return Err(HullError::TooManyPoints(points.len()));
     }
-    // the smallest and largest nonzero magnitudes, and where
-    let (mut lo, mut hi) = ((f64::INFINITY, 0), (0.0f64, 0));
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for (index, p) in points.iter().enumerate() {
         for (axis, &x) in p.iter().enumerate() {
             if !x.is_finite() {
                 return Err(HullError::NonFinite { index, axis });
             }
             let a = x.abs();
-            if a > 0.0 && a < lo.0 {
-                lo = (a, index);
+            if a > 0.0 && a < lo {
+                lo = a;
             }
-            if a > hi.0 {
-                hi = (a, index);
-            }
+            hi = hi.max(a);
         }
     }
-    if hi.0 > 0.0 && ptri_complex::pow2::exponent(hi.0) - ptri_complex::pow2::exponent(lo.0) > max_span {
-        return Err(HullError::RangeTooWide { small: lo.1, large: hi.1, limit: max_span });
-    }
-    Ok(hi.0)
+    Ok((lo, hi))
 }
-
-/// The most a point set's nonzero coordinate magnitudes may span, as a power of two: the smallest
-/// difference of two coordinates is an ulp of the smallest (2^-(s + 52) after scaling), a product
-/// of three of them and its rounding error (2^-(3s + 209)) must stay at or above 2^-1074.
-pub const MAX_SPAN: i32 = 288;
 
 /// The shape of a point set that has no 3D hull.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -626,8 +611,10 @@ fn norm2(a: &Point) -> f64 {
     dot(a, a)
 }
 
-/// The four outward faces of the tetrahedron `t`, and a point strictly inside it.
-pub(crate) fn tetrahedron(pts: &[Point], t: [u32; 4]) -> Result<([[u32; 3]; 4], Point), HullError> {
+/// The four outward faces of the tetrahedron `t`, and a center strictly inside it: a double point
+/// where one of a few candidates near the centroid is inside (checked exactly), else the symbolic
+/// center of [`Center`] (a sliver can hold no double point: exact either way).
+pub(crate) fn tetrahedron(pts: &[Point], t: [u32; 4]) -> ([[u32; 3]; 4], Center) {
     let [a, mut b, mut c, d] = t;
     let at = |i: u32| &pts[i as usize];
     if orient(at(a), at(b), at(c), at(d)) > 0 {
@@ -649,17 +636,25 @@ pub(crate) fn tetrahedron(pts: &[Point], t: [u32; 4]) -> Result<([[u32; 3]; 4], 
     ] {
         candidates.push([0, 1, 2].map(|k| w[0] * pa[k] + w[1] * pb[k] + w[2] * pc[k] + w[3] * pd[k]));
     }
-    for cen in candidates {
+    // a sum may overflow near ±MAX: only finite candidates (the weighted ones do not overflow)
+    for cen in candidates.into_iter().filter(|c| c.iter().all(|x| x.is_finite())) {
         if faces.iter().all(|f| orient(at(f[0]), at(f[1]), at(f[2]), &cen) < 0) {
-            return Ok((faces, cen));
+            return (faces, Center::point(cen));
         }
     }
-    Err(HullError::NoInteriorPoint)
+    let center = Center { at: *pa, toward: Some([*pb, *pc, *pd]) };
+    debug_assert!(faces.iter().all(|f| center.side_of(at(f[0]), at(f[1]), at(f[2])) < 0));
+    (faces, center)
 }
 
 /// Assigns each point to the face of the tetrahedron its ray from `c` leaves through, keeping it
 /// only when strictly above that face. Returns the point lists per face and the discard count.
-pub(crate) fn assign_initial(pts: &[Point], faces: &[[u32; 3]; 4], c: &Point, skip: &[u32; 4]) -> ([Vec<u32>; 4], u64) {
+pub(crate) fn assign_initial(
+    pts: &[Point],
+    faces: &[[u32; 3]; 4],
+    c: &Center,
+    skip: &[u32; 4],
+) -> ([Vec<u32>; 4], u64) {
     let mut lists: [Vec<u32>; 4] = Default::default();
     let mut discarded = 0;
     let at = |i: u32| &pts[i as usize];
@@ -669,9 +664,9 @@ pub(crate) fn assign_initial(pts: &[Point], faces: &[[u32; 3]; 4], c: &Point, sk
             continue;
         }
         let f = faces.iter().position(|f| {
-            orient(c, at(f[0]), at(f[1]), qq) >= 0
-                && orient(c, at(f[1]), at(f[2]), qq) >= 0
-                && orient(c, at(f[2]), at(f[0]), qq) >= 0
+            c.orient(at(f[0]), at(f[1]), qq) >= 0
+                && c.orient(at(f[1]), at(f[2]), qq) >= 0
+                && c.orient(at(f[2]), at(f[0]), qq) >= 0
         });
         match f {
             Some(k) if orient(at(faces[k][0]), at(faces[k][1]), at(faces[k][2]), qq) > 0 => lists[k].push(q),

@@ -39,24 +39,10 @@ pub enum HullError {
         /// Its state at the fork step.
         state: &'static str,
     },
-    /// The nonzero coordinates span more than 2^`limit` (say 1 and 1e100 in one set): no
-    /// orientation test in doubles is exact over that range (the hull's limit is
-    /// `MAX_SPAN`, the Delaunay triangulation's `delaunay::MAX_SPAN_2D`).
-    RangeTooWide {
-        /// A point with the smallest nonzero coordinate magnitude.
-        small: usize,
-        /// A point with the largest.
-        large: usize,
-        /// The span allowed, as a power of two.
-        limit: i32,
-    },
     /// An edit names a point twice (removes and moves it, or moves it twice).
     NamedTwice(usize),
     /// An edit or operation that needs a 3D hull was given a lower-dimensional one.
     NotPolytope,
-    /// No floating-point point strictly inside the first tetrahedron could be found (coordinates
-    /// too close to the limits of `f64`).
-    NoInteriorPoint,
     /// A build reached its memory budget ([`Construction::set_max_bytes`](crate::Construction::set_max_bytes),
     /// `maxBytes` in JS, `--max-bytes` in the CLI, or what is left of WASM's 4 GiB). The
     /// construction stopped before the step that would have gone over: it can still be finished
@@ -97,16 +83,8 @@ impl fmt::Display for HullError {
             HullError::NotPending { index, state } => {
                 write!(f, "point {index} is not pending (it is {state}); only pending points can be edited")
             }
-            HullError::RangeTooWide { small, large, limit } => write!(
-                f,
-                "the coordinates span more than 2^{limit} (point {small} has the smallest nonzero one, point {large} the \
-                 largest): no exact orientation test in doubles covers that range; drop or rescale the outliers"
-            ),
             HullError::NamedTwice(i) => write!(f, "point {i} is named twice in one edit: remove it or move it, once"),
             HullError::NotPolytope => write!(f, "the input is lower-dimensional: there is no 3D hull to edit"),
-            HullError::NoInteriorPoint => {
-                write!(f, "no floating-point point strictly inside the first tetrahedron was found")
-            }
             HullError::OverBudget { steps, held, limit, need } => write!(
                 f,
                 "out of memory budget: the build stopped after {steps} steps holding {held} bytes (budget \

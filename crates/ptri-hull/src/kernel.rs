@@ -1,5 +1,7 @@
 //! The geometric kernel: exact orientation predicates (Shewchuk's adaptive `orient3d`/`orient2d`
-//! from the `robust` crate, the ones spade uses) and the symbolic perturbation that breaks ties.
+//! from the `robust` crate, the ones spade uses, with the big-integer fallback of
+//! [`ptri_complex::exact`] where doubles under- or overflow) and the symbolic perturbation that
+//! breaks ties.
 //!
 //! `orient(a, b, c, d)` is the exact sign of `(d - a) · ((b - a) × (c - a))`: positive when `d` is
 //! above the plane of the counter-clockwise triangle `(a, b, c)` (on the side its right-hand normal
@@ -39,25 +41,13 @@ fn charge(tests: u64, flops: u64) {
     FLOPS.with(|c| c.set(c.get() + flops));
 }
 
-#[inline]
-fn c3(p: &Point) -> robust::Coord3D<f64> {
-    robust::Coord3D { x: p[0], y: p[1], z: p[2] }
-}
-
 /// The exact sign of `(d - a) · ((b - a) × (c - a))`: 1, 0 or -1. One plane-side test.
 #[inline]
 #[must_use]
 pub fn orient(a: &Point, b: &Point, c: &Point, d: &Point) -> i32 {
     charge(1, FLOPS_ORIENT3D);
-    // robust's orient3d is positive when d is *below* (a, b, c) counter-clockwise
-    let o = robust::orient3d(c3(a), c3(b), c3(c), c3(d));
-    if o < 0.0 {
-        1
-    } else if o > 0.0 {
-        -1
-    } else {
-        0
-    }
+    // exact's orient3d (robust's sign) is positive when d is *below* (a, b, c) counter-clockwise
+    -ptri_complex::exact::orient3d(a, b, c, d)
 }
 
 /// The exact sign of the 2D orientation of `(a, b, c)` projected onto axes `(i, j)`:
@@ -66,14 +56,81 @@ pub fn orient(a: &Point, b: &Point, c: &Point, d: &Point) -> i32 {
 #[must_use]
 pub fn orient2(a: &Point, b: &Point, c: &Point, i: usize, j: usize) -> i32 {
     FLOPS.with(|f| f.set(f.get() + FLOPS_ORIENT2D));
-    let p = |q: &Point| robust::Coord { x: q[i], y: q[j] };
-    let o = robust::orient2d(p(a), p(b), p(c));
-    if o > 0.0 {
-        1
-    } else if o < 0.0 {
-        -1
-    } else {
-        0
+    ptri_complex::exact::orient2d(&[a[i], a[j]], &[b[i], b[j]], &[c[i], c[j]])
+}
+
+/// The bulldozer's center, strictly inside every version. Usually a double point inside the first
+/// tetrahedron (`toward` is `None`). A sliver tetrahedron can hold no double point at all; then
+/// the center is the symbolic point `a + γ(b - a) + γ²(c - a) + γ³(d - a)` of its vertices
+/// (barycentric weights `1 - γ - γ² - γ³, γ, γ², γ³`, all positive for an infinitesimal `γ`):
+/// `at = a`, `toward = [b, c, d]`. Every predicate the center enters is affine in it, so its sign
+/// is the first nonzero one of the predicate at `a`, `b`, `c`, `d` (γ is the largest of the
+/// infinitesimals, the light's ε and the pushed point's δ come after it): exact, in doubles.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Center {
+    /// The center, or the vertex `a` it is infinitesimally close to.
+    pub at: Point,
+    /// The other three vertices of a sliver first tetrahedron (see above).
+    pub toward: Option<[Point; 3]>,
+}
+
+impl Center {
+    /// A double point as the center.
+    #[must_use]
+    pub fn point(at: Point) -> Center {
+        Center { at, toward: None }
+    }
+
+    /// The first nonzero of `f` at the points the center is made of.
+    #[inline(always)]
+    fn first_nonzero(&self, f: impl Fn(&Point) -> i32) -> i32 {
+        let o = f(&self.at);
+        match &self.toward {
+            Some(t) if o == 0 => t.iter().map(f).find(|&o| o != 0).unwrap_or(0),
+            _ => o,
+        }
+    }
+
+    /// `orient(c, u, v, q)` with `c` the center: exact.
+    #[inline]
+    #[must_use]
+    pub fn orient(&self, u: &Point, v: &Point, q: &Point) -> i32 {
+        self.first_nonzero(|c| orient(c, u, v, q))
+    }
+
+    /// `orient(a, b, c, center)`: which side of the plane of `(a, b, c)` the center is on.
+    #[inline]
+    #[must_use]
+    pub fn side_of(&self, a: &Point, b: &Point, c: &Point) -> i32 {
+        // moving the last row of the determinant to the top is three transpositions
+        -self.orient(a, b, c)
+    }
+
+    /// [`orient2`] of `(c, u, v)` on axes `(i, j)` with `c` the center.
+    #[inline]
+    fn orient2(&self, u: &Point, v: &Point, i: usize, j: usize) -> i32 {
+        self.first_nonzero(|c| orient2(c, u, v, i, j))
+    }
+
+    /// The sign of `w_k - c_k`.
+    #[inline]
+    fn below(&self, w: &Point, k: usize) -> i32 {
+        self.first_nonzero(|c| w[k].partial_cmp(&c[k]).map_or(0, |o| o as i32))
+    }
+
+    /// The center scaled by `2^k` (see [`scale_exponent`]).
+    #[must_use]
+    pub fn scaled(&self, k: i32) -> Center {
+        Center { at: scale_point(&self.at, k), toward: self.toward.map(|t| t.map(|p| scale_point(&p, k))) }
+    }
+
+    /// A double point for display: the center, or the sliver's centroid rounded (on or near it).
+    #[must_use]
+    pub fn approx(&self) -> Point {
+        match &self.toward {
+            None => self.at,
+            Some([b, c, d]) => std::array::from_fn(|k| ((self.at[k] + b[k]) + (c[k] + d[k])) / 4.0),
+        }
     }
 }
 
@@ -81,10 +138,10 @@ pub fn orient2(a: &Point, b: &Point, c: &Point, i: usize, j: usize) -> i32 {
 /// direction in which `orient(c, u, v, x + t e_k)` grows with `t`. `0` only if `c, u, v` are
 /// collinear.
 #[inline]
-fn normal_sign(c: &Point, u: &Point, v: &Point) -> i32 {
+fn normal_sign(c: &Center, u: &Point, v: &Point) -> i32 {
     // ((u-c) × (v-c))_x is the orientation of (c, u, v) on axes (y, z), and so on.
     for (i, j) in [(1, 2), (2, 0), (0, 1)] {
-        let s = orient2(c, u, v, i, j);
+        let s = c.orient2(u, v, i, j);
         if s != 0 {
             return s;
         }
@@ -96,8 +153,8 @@ fn normal_sign(c: &Point, u: &Point, v: &Point) -> i32 {
 /// unless `c, u, v` are collinear. Used for the DAG arcs (`x` = the light source).
 #[inline]
 #[must_use]
-pub fn orient_perturbed(c: &Point, u: &Point, v: &Point, x: &Point) -> i32 {
-    let o = orient(c, u, v, x);
+pub fn orient_perturbed(c: &Center, u: &Point, v: &Point, x: &Point) -> i32 {
+    let o = c.orient(u, v, x);
     if o != 0 { o } else { normal_sign(c, u, v) }
 }
 
@@ -105,8 +162,8 @@ pub fn orient_perturbed(c: &Point, u: &Point, v: &Point, x: &Point) -> i32 {
 /// [`orient_perturbed`] and `q` perturbed the same way at a smaller scale (`δ ≪ ε³`). Never 0
 /// when `w ≠ c`. Consistent: the same inputs always give the same side.
 #[must_use]
-pub fn push_side(c: &Point, p: &Point, w: &Point, q: &Point) -> i32 {
-    let o = orient(c, p, w, q);
+pub fn push_side(c: &Center, p: &Point, w: &Point, q: &Point) -> i32 {
+    let o = c.orient(p, w, q);
     if o != 0 {
         return o;
     }
@@ -118,8 +175,8 @@ pub fn push_side(c: &Point, p: &Point, w: &Point, q: &Point) -> i32 {
     // q - c is parallel to W = w - c. Remaining terms in order of magnitude (δ ≪ ε³): the
     // q-terms δ^j P_j with P = (p - c) × W, interleaved with the mixed terms ε^i δ^j of
     // coefficient e_j · (e_i × W): δ P_x, ε²δ W_z, ε³δ (-W_y), δ² P_y, ε³δ² W_x, ...
-    let wd = |k: usize| w[k].partial_cmp(&c[k]).map_or(0, |o| o as i32);
-    let px = orient2(c, p, w, 1, 2);
+    let wd = |k: usize| c.below(w, k);
+    let px = c.orient2(p, w, 1, 2);
     if px != 0 {
         return px;
     }
@@ -129,7 +186,7 @@ pub fn push_side(c: &Point, p: &Point, w: &Point, q: &Point) -> i32 {
     if wd(1) != 0 {
         return -wd(1);
     }
-    let py = orient2(c, p, w, 2, 0);
+    let py = c.orient2(p, w, 2, 0);
     if py != 0 {
         return py;
     }
@@ -150,15 +207,23 @@ const PLANE_ERR: f64 = 4.0 * f64::EPSILON;
 const PLANE_TINY: f64 = 1e-250;
 
 /// The power of two, as an exponent `k`, that puts the largest coordinate magnitude of `pts` in
-/// `[1, 2)` when it is outside `[2^-100, 2^100]`, else 0 (no scaling: the usual case). Scaling by
-/// `2^k` is exact in floating point (no rounding, short of overflow or of going subnormal), and
-/// exact predicates are invariant under it, so a hull of the scaled points is the hull of the
-/// points: this is what lets 2^±500, 2^±1000 and subnormal coordinates through the products of
-/// `orient3d` without overflow or underflow.
+/// `[1, 2)` when it is outside `[2^-100, 2^100]`, else 0 (no scaling: the usual case), and never
+/// so far down that the smallest nonzero magnitude would go subnormal: scaling by `2^k` is then
+/// exact, and exact predicates are invariant under it, so a hull of the scaled points is the hull
+/// of the points. Scaling keeps the predicates of sets at 2^±500, 2^±1000 or subnormal on their
+/// fast path; sets spanning more than that (1e-300 beside 1e300) are exact too, through the
+/// big-integer fallback of [`ptri_complex::exact`].
 #[must_use]
 pub fn scale_exponent(pts: &[Point]) -> i32 {
-    let m = pts.iter().flat_map(|p| p.iter()).fold(0.0f64, |m, &x| m.max(x.abs()));
-    ptri_complex::pow2::exponent_to_fit(m, 100)
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for x in pts.iter().flatten() {
+        let a = x.abs();
+        if a > 0.0 && a < lo {
+            lo = a;
+        }
+        hi = hi.max(a);
+    }
+    ptri_complex::pow2::exact_exponent_to_fit(lo, hi, 100)
 }
 
 /// `x * 2^k`, exactly when the result is normal.
@@ -290,17 +355,19 @@ pub fn orient_filtered(a: &Point, b: &Point, c: &Point, d: &Point) -> i32 {
 /// [`orient_perturbed`] through the filter.
 #[inline]
 #[must_use]
-pub fn orient_perturbed_filtered(c: &Point, u: &Point, v: &Point, x: &Point) -> i32 {
-    let o = orient_filtered(c, u, v, x);
+pub fn orient_perturbed_filtered(c: &Center, u: &Point, v: &Point, x: &Point) -> i32 {
+    // a nonzero sign at `c.at` is the center's sign (see [`Center`])
+    let o = orient_filtered(&c.at, u, v, x);
+    let o = if o == 0 && c.toward.is_some() { c.orient(u, v, x) } else { o };
     if o != 0 { o } else { normal_sign(c, u, v) }
 }
 
-/// [`push_side`] with the plane `(c, p, w)` given: the filter first, the exact perturbed test
+/// [`push_side`] with the plane `(c.at, p, w)` given (its nonzero signs are the center's): the filter first, the exact perturbed test
 /// only where the filter cannot tell. Tests the filter answers are added to `filtered` (the
 /// caller charges them with [`charge_tests`] in one go); the exact ones count themselves.
 #[inline]
 #[must_use]
-pub fn push_side_plane(plane: &Plane, c: &Point, p: &Point, w: &Point, q: &Point, filtered: &mut u64) -> i32 {
+pub fn push_side_plane(plane: &Plane, c: &Center, p: &Point, w: &Point, q: &Point, filtered: &mut u64) -> i32 {
     match plane.side(q) {
         Some(s) => {
             *filtered += 1;
@@ -322,14 +389,7 @@ pub(crate) mod filter_check {
         CHECKED.with(Cell::get)
     }
     pub fn record(pts: &[super::Point; 3], q: &super::Point, s: i32) {
-        let o = robust::orient3d(super::c3(&pts[0]), super::c3(&pts[1]), super::c3(&pts[2]), super::c3(q));
-        let exact = if o < 0.0 {
-            1
-        } else if o > 0.0 {
-            -1
-        } else {
-            0
-        };
+        let exact = -ptri_complex::exact::orient3d(&pts[0], &pts[1], &pts[2], q);
         assert_eq!(exact, s, "the plane filter said {s} for {q:?} against {pts:?}; the exact sign is {exact}");
         CHECKED.with(|c| c.set(c.get() + 1));
     }

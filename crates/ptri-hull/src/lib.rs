@@ -41,7 +41,7 @@ pub mod reference;
 pub mod trace;
 pub mod verify;
 
-pub use build::{Degenerate, FaceData, HullComplex, MAX_SPAN, StepRecord, WorkCounts};
+pub use build::{Degenerate, FaceData, HullComplex, StepRecord, WorkCounts};
 pub use dist::Distribution;
 pub use error::HullError;
 pub use history::{Construction, Cursor, History, Hull, Patch, Snapshot, Started, StepSummary, build, start_build};

@@ -14,6 +14,7 @@
 //! [`check_brute`] adds the quadratic test "every point on or below every face".
 
 use crate::build::HullComplex;
+use crate::kernel::Center;
 use crate::kernel::{orient, orient2};
 use crate::{Point, PointState, Snapshot};
 use ptri_complex::Vertex;
@@ -28,7 +29,7 @@ pub trait Checkable {
     /// The points, internal numbering.
     fn internal_points(&self) -> &[Point];
     /// The center, in the coordinates of `internal_points`.
-    fn center(&self) -> Point;
+    fn center(&self) -> Center;
     /// Every point's state, internal numbering.
     fn internal_states(&self) -> Vec<PointState>;
 }
@@ -41,7 +42,7 @@ impl Checkable for Snapshot {
     fn internal_points(&self) -> &[Point] {
         Snapshot::internal_points(self)
     }
-    fn center(&self) -> Point {
+    fn center(&self) -> Center {
         Snapshot::internal_center(self)
     }
     fn internal_states(&self) -> Vec<PointState> {
@@ -57,7 +58,7 @@ impl<B: Backend> Checkable for crate::reference::Snapshot<B> {
     fn internal_points(&self) -> &[Point] {
         crate::reference::Snapshot::internal_points(self)
     }
-    fn center(&self) -> Point {
+    fn center(&self) -> Center {
         crate::reference::Snapshot::center(self)
     }
     fn internal_states(&self) -> Vec<PointState> {
@@ -97,7 +98,7 @@ pub fn check_snapshot<S: Checkable>(s: &S) -> Result<(), String> {
                 if orient(at(f[0]), at(f[1]), at(f[2]), at(q)) <= 0 {
                     return Err(format!("pending point {q} is not strictly above its face {f:?}"));
                 }
-                if !(0..3).all(|k| orient(&cen, at(f[k]), at(f[(k + 1) % 3]), at(q)) >= 0) {
+                if !(0..3).all(|k| cen.orient(at(f[k]), at(f[(k + 1) % 3]), at(q)) >= 0) {
                     return Err(format!("pending point {q}'s ray does not leave through its face {f:?}"));
                 }
             }
@@ -123,7 +124,7 @@ pub fn check_snapshot<S: Checkable>(s: &S) -> Result<(), String> {
 ///
 /// # Errors
 /// A message naming the first violation.
-pub fn check_surface<B: Backend>(c: &HullComplex<B>, pts: &[Point], cen: &Point) -> Result<(), String> {
+pub fn check_surface<B: Backend>(c: &HullComplex<B>, pts: &[Point], cen: &Center) -> Result<(), String> {
     c.check_consistent()?;
     if !c.is_closed() {
         return Err("the surface is not closed".into());
@@ -151,7 +152,7 @@ pub fn check_surface<B: Backend>(c: &HullComplex<B>, pts: &[Point], cen: &Point)
         }
     }
     for f in faces(c) {
-        if orient(at(f[0]), at(f[1]), at(f[2]), cen) >= 0 {
+        if cen.side_of(at(f[0]), at(f[1]), at(f[2])) >= 0 {
             return Err(format!("face {f:?} is not oriented outward (center not strictly below)"));
         }
         for k in 0..3 {
@@ -192,15 +193,15 @@ fn exit_face<B: Backend>(
     c: &HullComplex<B>,
     fs: &[[u32; 3]],
     pts: &[Point],
-    cen: &Point,
+    cen: &Center,
     q: &Point,
 ) -> Option<[u32; 3]> {
     let at = |i: u32| &pts[i as usize];
-    let inside = |f: &[u32; 3]| (0..3).all(|k| orient(cen, at(f[k]), at(f[(k + 1) % 3]), q) >= 0);
+    let inside = |f: &[u32; 3]| (0..3).all(|k| cen.orient(at(f[k]), at(f[(k + 1) % 3]), q) >= 0);
     // walk first (fast), then scan
     let mut f = *fs.first()?;
     for step in 0..fs.len() + 8 {
-        let k = (0..3).map(|j| (j + step) % 3).find(|&k| orient(cen, at(f[k]), at(f[(k + 1) % 3]), q) < 0);
+        let k = (0..3).map(|j| (j + step) % 3).find(|&k| cen.orient(at(f[k]), at(f[(k + 1) % 3]), q) < 0);
         match k {
             None => return Some(f),
             Some(k) => {
@@ -264,8 +265,8 @@ mod test {
         fn internal_points(&self) -> &[Point] {
             &self.pts
         }
-        fn center(&self) -> Point {
-            self.cen
+        fn center(&self) -> Center {
+            Center::point(self.cen)
         }
         fn internal_states(&self) -> Vec<PointState> {
             self.states.clone()

@@ -84,3 +84,99 @@ proptest! {
         }
     }
 }
+
+/// A coordinate anywhere in the doubles: zero, subnormals, 1e-300, ordinary, 1e300, ±MAX and
+/// last-bit neighbours of each.
+fn wide_coord() -> impl Strategy<Value = f64> {
+    let base = prop_oneof![
+        Just(0.0),
+        Just(f64::from_bits(1)),
+        Just(f64::MIN_POSITIVE),
+        Just(1e-300),
+        Just(1e-200),
+        Just(1e-30),
+        Just(0.5),
+        Just(1.0),
+        Just(3.0),
+        Just(1e30),
+        Just(1e200),
+        Just(1e300),
+        Just(f64::MAX),
+        (-1e3f64..1e3),
+        (-1074i32..1023).prop_map(|e| 2f64.powi(e.max(-1022)) * if e < -1022 { 2f64.powi(e + 1022) } else { 1.0 }),
+    ];
+    (base, -1i64..=1, any::<bool>()).prop_map(|(x, step, neg)| {
+        let y = if x == 0.0 || x == f64::MAX { x } else { f64::from_bits((x.to_bits() as i64 + step) as u64) };
+        if neg { -y } else { y }
+    })
+}
+
+proptest! {
+    #![proptest_config(proptest_seed::seeded(200))]
+    /// Point sets mixing every magnitude (1e-300 beside 1e300, subnormals, ±MAX): an exact hull,
+    /// every kept version checked, and the brute-force check of the last.
+    #[test]
+    fn coordinates_across_the_whole_exponent_range_give_an_exact_hull(
+        pts in prop::collection::vec([wide_coord(), wide_coord(), wide_coord()], 4..24),
+        seed in 0u64..4,
+    ) {
+        if let Hull::Polytope(h) = build(pts.clone(), &BuildOptions { seed, ..BuildOptions::default() }).unwrap() {
+            for k in 0..h.len() {
+                check_snapshot(&h.snapshot(k).unwrap()).map_err(|e| TestCaseError::fail(format!("step {k}: {e}")))?;
+            }
+            check_brute(&h.last()).map_err(TestCaseError::fail)?;
+        }
+    }
+
+    /// Slivers: a near-segment `a, b` with a point a last bit off its line, and a far point; the
+    /// first tetrahedron then often holds no double point, and the symbolic center is used.
+    #[test]
+    fn sliver_tetrahedra_give_their_four_faces(
+        a in [-10.0f64..10.0, -10.0f64..10.0, -10.0f64..10.0],
+        b in [-10.0f64..10.0, -10.0f64..10.0, -10.0f64..10.0],
+        t in 0.05f64..0.95,
+        nudge in [-2i64..=2, -2i64..=2, -2i64..=2],
+        far in [-1e3f64..1e3, -1e3f64..1e3, -1e3f64..1e3],
+        extra in prop::collection::vec(0.0f64..1.0, 0..4),
+    ) {
+        let mid: Point = std::array::from_fn(|k| f64::from_bits(((a[k] + t * (b[k] - a[k])).to_bits() as i64 + nudge[k]) as u64));
+        let mut pts = vec![a, mid, far, b];
+        // more points along the sliver's long edge: still one thin polytope
+        pts.extend(extra.iter().map(|&s| -> Point { std::array::from_fn(|k| a[k] + s * (far[k] - a[k])) }));
+        if let Hull::Polytope(h) = build(pts.clone(), &BuildOptions::default()).unwrap() {
+            for k in 0..h.len() {
+                check_snapshot(&h.snapshot(k).unwrap()).map_err(|e| TestCaseError::fail(format!("step {k}: {e}")))?;
+            }
+            check_brute(&h.last()).map_err(TestCaseError::fail)?;
+            SYMBOLIC.with(|c| c.set(c.get() + u32::from(h.last().internal_center().toward.is_some())));
+        }
+    }
+}
+
+thread_local! {
+    static SYMBOLIC: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+}
+
+/// The sliver: no double point strictly inside its tetrahedron; four faces, exactly.
+#[test]
+fn the_sliver_without_a_double_interior_point_gives_four_faces() {
+    let pts: Vec<Point> =
+        vec![[0.0, 1.0, 1.0], [0.0, 0.3333333333333333, 0.0], [890.51, -2.0, -812.17], [0.0, -1.0, -2.0]];
+    let Hull::Polytope(h) = build(pts.clone(), &BuildOptions::default()).unwrap() else { panic!("a tetrahedron") };
+    assert!(h.last().internal_center().toward.is_some(), "this sliver needs the symbolic center");
+    assert_eq!(h.last().faces().len(), 4);
+    check_snapshot(&h.last()).unwrap();
+    check_brute(&h.last()).unwrap();
+    // the reference engine on the paper's complex: the same
+    let Ok(ptri_hull::reference::Hull::Polytope(r)) =
+        ptri_hull::reference::build::<ptri_complex::backend::Trie>(pts, &BuildOptions::default())
+    else {
+        panic!("a tetrahedron")
+    };
+    assert!(r.last().center().toward.is_some());
+    check_snapshot(&r.last()).unwrap();
+    check_brute(&r.last()).unwrap();
+    // and the slivers of the property test reach the symbolic center too
+    sliver_tetrahedra_give_their_four_faces();
+    assert!(SYMBOLIC.with(std::cell::Cell::get) > 0, "no random sliver needed the symbolic center");
+}

@@ -210,8 +210,12 @@ fn scales_from_1e_minus_9_to_1e9() {
 /// The fast engine takes the reference engine's steps: the same records, faces, pending lists and
 /// counted plane-side tests at every version, on every backend of the reference, and in a fork.
 fn same_as_reference<B: Backend>(pts: &[Point], seed: u64, stride: usize) {
-    let opts = BuildOptions { seed, retention: Retention::FULL, ..BuildOptions::default() };
-    let fast = polytope(pts.to_vec(), seed);
+    same_as_reference_lit::<B>(pts, seed, stride, ptri_hull::Light::Random);
+}
+
+fn same_as_reference_lit<B: Backend>(pts: &[Point], seed: u64, stride: usize, light: ptri_hull::Light) {
+    let opts = BuildOptions { seed, retention: Retention::FULL, light };
+    let Ok(Hull::Polytope(fast)) = build(pts.to_vec(), &opts) else { panic!() };
     let Ok(reference::Hull::Polytope(slow)) = reference::build::<B>(pts.to_vec(), &opts) else { panic!() };
     assert_eq!(fast.len(), slow.len(), "{}", B::NAME);
     let (fs, ss) = (fast.stats(), slow.stats());
@@ -260,6 +264,8 @@ fn the_fast_engine_takes_the_reference_engines_steps() {
     }
     let pts = Distribution::BordHeavy.points(3000, 5);
     same_as_reference::<RbTree>(&pts, 9, 101);
+    // the furthest light (qhull's rule) is honoured by both engines, the same steps
+    same_as_reference_lit::<Trie>(&Distribution::InBall.points(2000, 5), 9, 37, ptri_hull::Light::Furthest);
     same_as_reference::<BTree>(&pts, 9, 101);
     for (name, pts) in degenerate_families() {
         if pts.len() < 4000 {
@@ -331,24 +337,27 @@ fn bad_coordinates_are_errors_naming_the_point() {
     assert_eq!(build(pts.clone(), &BuildOptions::default()).err(), Some(HullError::NonFinite { index: 7, axis: 1 }));
     pts[7][1] = 0.0;
     assert_eq!(build(pts.clone(), &BuildOptions::default()).err(), Some(HullError::NonFinite { index: 8, axis: 0 }));
-    // any finite coordinates whose nonzero magnitudes span at most 2^MAX_SPAN (every power-of-two
-    // scale of any set: see below); one at 1e200 among unit points spans 2^664, where no
-    // orientation test in doubles is exact: refused, naming the two ends, rather than built wrong
-    pts[8][0] = 1e80;
-    assert!(build(pts.clone(), &BuildOptions::default()).is_ok());
-    pts[8][0] = 1e200;
-    match build(pts.clone(), &BuildOptions::default()).err() {
-        Some(HullError::RangeTooWide { large: 8, small, limit: ptri_hull::MAX_SPAN }) => {
-            assert!(pts[small].iter().any(|x| x.abs() < 1.0))
+    // every finite coordinate is accepted and built exactly: one at 1e200 among unit points spans
+    // 2^664, where the products of orient3d in doubles underflow (the big-integer fallback decides)
+    for big in [1e80, 1e200, -f64::MAX] {
+        pts[8][0] = big;
+        let h = polytope(pts.clone(), 1);
+        for j in 0..h.len() {
+            check_snapshot(&h.snapshot(j).unwrap()).unwrap_or_else(|e| panic!("{big}: step {j}: {e}"));
         }
-        e => panic!("expected RangeTooWide, got {e:?}"),
+        assert!(h.last().vertices().contains(&8), "{big}: the far point is a vertex");
     }
-    // and so is an edit that would make a history's set that wide, its history untouched
+    // and so is an edit that makes a history's set that wide, its base untouched
     pts[8][0] = 0.5;
     let h = polytope(pts.clone(), 1);
     let before = h.last().faces();
-    let edit = ptri_hull::Edit { add_points: vec![[1e200, 0.0, 0.0]], ..ptri_hull::Edit::default() };
-    assert!(matches!(h.fork(0, &edit).err(), Some(HullError::RangeTooWide { .. })));
+    let edit =
+        ptri_hull::Edit { add_points: vec![[1e200, 0.0, 0.0], [0.0, 1e-300, 0.0]], ..ptri_hull::Edit::default() };
+    let f = h.fork(0, &edit).expect("a wide edit is a valid edit");
+    for j in 0..f.len() {
+        check_snapshot(&f.snapshot(j).unwrap()).unwrap_or_else(|e| panic!("wide fork step {j}: {e}"));
+    }
+    assert!(f.last().vertices().contains(&(pts.len() as u32)), "1e200 is a vertex of the fork");
     assert_eq!(h.last().faces(), before);
 }
 

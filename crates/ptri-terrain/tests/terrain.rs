@@ -551,9 +551,10 @@ fn footnote_6_circumcenter_insertion_gives_delaunay_versions_with_true_errors_on
         let t = reference::Terrain::<Trie>::build_rules(
             Arc::clone(&g),
             limits,
-            reference::Method::Flip, // circumcenters imply the lifted step
+            reference::Method::Lift,
             reference::Insert::Circumcenter,
-        );
+        )
+        .unwrap();
         for k in (0..t.len()).step_by(307).chain([t.len() - 1]) {
             check_reference_version(&t, k).unwrap_or_else(|e| panic!("{name}, circumcenter, version {k}: {e}"));
         }

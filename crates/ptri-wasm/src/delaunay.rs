@@ -29,6 +29,8 @@ pub struct WasmDelaunay {
     kind: Kind,
     /// Bytes its build allocated and kept (shared with a parent: not counted again).
     retained: i64,
+    /// Why the build stopped before the end (its memory budget).
+    budget_error: Option<String>,
 }
 
 /// One version.
@@ -44,23 +46,34 @@ pub struct WasmDelaunaySnapshot {
 /// Builds the Delaunay triangulation of `xy` (interleaved), keeping versions as `history` says
 /// (`full`, `none`, `every:K`).
 ///
+/// Past `max_bytes` (or what is left of WebAssembly's 4 GiB) the build stops with the versions
+/// that fit, and [`budget_error`](WasmDelaunay::budget_error) says so.
+///
 /// # Errors
-/// An odd length, a non-finite coordinate (naming the point), a range too wide, a bad history.
+/// An odd length, a non-finite coordinate (naming the point), a bad history or budget.
 #[wasm_bindgen(js_name = wasmBuildDelaunay)]
-pub fn build_delaunay(xy: &[f64], history: &str, progress: Option<Progress>) -> Result<WasmDelaunay, Failure> {
+pub fn build_delaunay(
+    xy: &[f64],
+    history: &str,
+    progress: Option<Progress>,
+    max_bytes: f64,
+) -> Result<WasmDelaunay, Failure> {
     let pts = crate::args::flat_points2(xy, "points")?;
     let retention: ptri_hull::Retention = crate::args::retention_of(history)?;
+    let budget = crate::hull::budget_of(max_bytes)?;
     let before = crate::alloc::net();
     let mut report = |done: usize, total: usize| {
         if let Some(f) = &progress {
             f.report(&JsValue::NULL, done as f64, total as f64);
         }
     };
-    let kind = match delaunay::build_with_progress(pts, retention, &mut report).map_err(err)? {
+    let (built, stopped) = delaunay::build_within(pts, retention, budget, &mut report).map_err(err)?;
+    let kind = match built {
         Built::Planar(d) => Kind::Planar(d),
         Built::Degenerate(g) => Kind::Degenerate(g, xy.to_vec()),
     };
-    Ok(WasmDelaunay { kind, retained: crate::alloc::net() - before })
+    let budget_error = stopped.map(|e| e.to_string());
+    Ok(WasmDelaunay { kind, retained: crate::alloc::net() - before, budget_error })
 }
 
 impl WasmDelaunay {
@@ -117,6 +130,12 @@ impl WasmDelaunay {
     #[wasm_bindgen(getter, js_name = memoryBytes)]
     pub fn memory_bytes(&self) -> f64 {
         self.retained.max(0) as f64
+    }
+
+    /// Why the build stopped before the end (its memory budget), or an empty string.
+    #[wasm_bindgen(getter, js_name = budgetError)]
+    pub fn budget_error(&self) -> String {
+        self.budget_error.clone().unwrap_or_default()
     }
 
     /// `[parent length, fork step]` of the future this was forked from, or empty.
@@ -201,13 +220,21 @@ impl WasmDelaunay {
     ///
     /// # Errors
     /// A step out of range, a bad length, a non-finite point, a removed point not pending.
-    pub fn fork(&self, step: u32, add_points: &[f64], remove_points: &[u32]) -> Result<WasmDelaunay, Failure> {
+    pub fn fork(
+        &self,
+        step: u32,
+        add_points: &[f64],
+        remove_points: &[u32],
+        max_bytes: f64,
+    ) -> Result<WasmDelaunay, Failure> {
         let d = self.planar()?;
         let add = crate::args::flat_points2(add_points, "addPoints")?;
+        let budget = crate::hull::budget_of(max_bytes)?;
         let before = crate::alloc::net();
-        let f =
-            d.fork(step as usize, &Edit2 { add_points: add, remove_points: remove_points.to_vec() }).map_err(err)?;
-        Ok(WasmDelaunay { kind: Kind::Planar(f), retained: crate::alloc::net() - before })
+        let edit = Edit2 { add_points: add, remove_points: remove_points.to_vec() };
+        let (f, stopped) = d.fork_within(step as usize, &edit, budget).map_err(err)?;
+        let budget_error = stopped.map(|e| e.to_string());
+        Ok(WasmDelaunay { kind: Kind::Planar(f), retained: crate::alloc::net() - before, budget_error })
     }
 }
 

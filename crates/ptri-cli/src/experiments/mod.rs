@@ -323,7 +323,8 @@ fn figure9(out: &Path, data: &str) -> Result<(String, String, Vec<(String, Strin
             limits,
             Method::Lift,
             Insert::Circumcenter,
-        );
+        )
+        .map_err(|e| UserError(e.to_string()))?;
         if name != "bay.png" && fast.len() > 1000 {
             let k = fast.at_points(1000);
             let file = format!("fig{}.svg", 7 + tins.len());

@@ -166,10 +166,25 @@ impl Delaunay {
     /// order). Shares every version up to `step`.
     ///
     /// # Errors
-    /// [`HullError::StepOutOfRange`]; [`HullError::NonFinite`] or [`HullError::RangeTooWide`] for
-    /// an added point (indices from this future's point count); [`HullError::NotPending`] for a
-    /// removed point that is not pending at `step`; [`HullError::NamedTwice`].
+    /// [`HullError::StepOutOfRange`]; [`HullError::NonFinite`] for an added point (indices from
+    /// this future's point count); [`HullError::NotPending`] for a removed point that is not
+    /// pending at `step`; [`HullError::NamedTwice`].
     pub fn fork(&self, step: usize, edit: &Edit2) -> Result<Delaunay, HullError> {
+        Ok(self.fork_within(step, edit, None)?.0)
+    }
+
+    /// [`fork`](Self::fork) within a memory budget for the fork's own versions (the shared past
+    /// is its parent's): stopped as [`build_within`](super::build_within) is, with the
+    /// [`HullError::OverBudget`] that stopped it beside the future of the versions that fit.
+    ///
+    /// # Errors
+    /// As [`fork`](Self::fork).
+    pub fn fork_within(
+        &self,
+        step: usize,
+        edit: &Edit2,
+        max_bytes: Option<u64>,
+    ) -> Result<(Delaunay, Option<HullError>), HullError> {
         self.check(step)?;
         let inner = &self.inner;
         let mut pending = self.pending(step)?;
@@ -223,9 +238,9 @@ impl Delaunay {
             stats: DelaunayStats::default(),
         };
         let clock = crate::reference::Clock::now();
-        let mut d = run(child, last, &mut |_, _| {})?;
+        let (mut d, stopped) = run(child, last, &mut |_, _| {}, max_bytes)?;
         d.stats.build_ms = clock.ms();
-        Ok(Delaunay { inner: Arc::new(d) })
+        Ok((Delaunay { inner: Arc::new(d) }, stopped))
     }
 
     /// The store holding version `step` (this future's, or an ancestor's for its shared past).

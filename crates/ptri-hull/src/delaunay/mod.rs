@@ -41,11 +41,6 @@ pub type Point2 = [f64; 2];
 /// The vertex id of the point at (vertical) infinity; point `i` is vertex `i + 1`.
 pub const GHOST: u32 = 0;
 
-/// The most a point set's nonzero coordinate magnitudes may span, as a power of two: the
-/// `incircle` determinant's products of four differences (and their rounding errors) stay above
-/// the subnormals, where the exact predicate stays exact.
-pub const MAX_SPAN_2D: i32 = 160;
-
 /// Operation counts of a build.
 #[derive(Copy, Clone, Debug, Default, PartialEq)]
 pub struct DelaunayStats {
@@ -140,26 +135,14 @@ pub struct Snapshot2 {
 
 fn orient(a: &Point2, b: &Point2, c: &Point2, n: &mut u64) -> i32 {
     *n += 1;
-    let o = robust::orient2d(
-        robust::Coord { x: a[0], y: a[1] },
-        robust::Coord { x: b[0], y: b[1] },
-        robust::Coord { x: c[0], y: c[1] },
-    );
-    if o > 0.0 {
-        1
-    } else if o < 0.0 {
-        -1
-    } else {
-        0
-    }
+    ptri_complex::exact::orient2d(a, b, c)
 }
 
 /// Whether `d` is strictly inside the circumcircle of the counter-clockwise triangle `(a, b, c)`:
 /// the sign of `orient3d` of the four points lifted to `z = x² + y²`, exactly.
 fn in_circle(a: &Point2, b: &Point2, c: &Point2, d: &Point2, n: &mut u64) -> bool {
     *n += 1;
-    let c2 = |p: &Point2| robust::Coord { x: p[0], y: p[1] };
-    robust::incircle(c2(a), c2(b), c2(c), c2(d)) > 0.0
+    ptri_complex::exact::incircle(a, b, c, d) > 0
 }
 
 /// Whether `p`, on the line of `a` and `b`, lies strictly between them (exact: coordinate
@@ -208,11 +191,12 @@ fn morton_sorted(pts: &[Point2], idx: &mut [u32]) {
     }
 }
 
-/// Checks every coordinate and the span (the hull's check, with the Delaunay span); returns the
-/// exact scaling exponent.
+/// Checks every coordinate (the hull's check); returns the exact scaling exponent: the largest
+/// magnitude put in `[1, 2)` unless that would lose bits of the smallest (the predicates are exact
+/// either way; scaling keeps most of them on the fast path).
 fn validate(points: &[Point2]) -> Result<i32, HullError> {
-    let hi = crate::build::check_coordinates(points, (u32::MAX - 1) as usize, MAX_SPAN_2D)?;
-    Ok(if hi > 0.0 { ptri_complex::pow2::exponent_to_fit(hi, 0) } else { 0 })
+    let (lo, hi) = crate::build::check_coordinates(points, (u32::MAX - 1) as usize)?;
+    Ok(ptri_complex::pow2::exact_exponent_to_fit(lo, hi, 0))
 }
 
 fn scaled(points: &[Point2], k: i32) -> Arc<[Point2]> {
@@ -408,9 +392,11 @@ impl Builder<'_> {
 
 /// Builds the Delaunay triangulation of `points` with every version kept as `retention` says.
 ///
+/// Builds the persistent Delaunay triangulation of `points`, keeping the versions `retention`
+/// names. Every finite coordinate is accepted, and every test on it is exact.
+///
 /// # Errors
 /// [`HullError::NonFinite`] naming the first NaN or infinite coordinate;
-/// [`HullError::RangeTooWide`] for nonzero magnitudes spanning more than 2^[`MAX_SPAN_2D`];
 /// [`HullError::TooManyPoints`].
 pub fn build(points: impl Into<Arc<[Point2]>>, retention: Retention) -> Result<Built, HullError> {
     build_with_progress(points, retention, &mut |_, _| {})
@@ -426,6 +412,22 @@ pub fn build_with_progress(
     retention: Retention,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Built, HullError> {
+    Ok(build_within(points, retention, None, progress)?.0)
+}
+
+/// [`build_with_progress`] within a memory budget: a build that would hold more than `max_bytes`
+/// stops before the insertions that would go over, and gives the history of the versions that
+/// fit (the points not inserted stay pending in its last version: a fork can go on from there)
+/// with the [`HullError::OverBudget`] that stopped it.
+///
+/// # Errors
+/// As [`build`].
+pub fn build_within(
+    points: impl Into<Arc<[Point2]>>,
+    retention: Retention,
+    max_bytes: Option<u64>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<(Built, Option<HullError>), HullError> {
     let clock = crate::reference::Clock::now();
     let points: Arc<[Point2]> = points.into();
     let scale = validate(&points)?;
@@ -435,15 +437,15 @@ pub fn build_with_progress(
     // the first triangle: the first point, the next distinct one, the next off their line
     let at = |i: u32| &internal[i as usize];
     let Some(&a) = order.first() else {
-        return Ok(Built::Degenerate(Degenerate2 { dim: 0, vertices: Vec::new() }));
+        return Ok((Built::Degenerate(Degenerate2 { dim: 0, vertices: Vec::new() }), None));
     };
     let Some(bpos) = order.iter().position(|&j| at(j) != at(a)) else {
-        return Ok(Built::Degenerate(Degenerate2 { dim: 0, vertices: vec![a] }));
+        return Ok((Built::Degenerate(Degenerate2 { dim: 0, vertices: vec![a] }), None));
     };
     let b = order[bpos];
     let mut n = 0;
     let Some(cpos) = order.iter().position(|&j| orient(at(a), at(b), at(j), &mut n) != 0) else {
-        return Ok(Built::Degenerate(Degenerate2 { dim: 1, vertices: along_line(&internal, &order) }));
+        return Ok((Built::Degenerate(Degenerate2 { dim: 1, vertices: along_line(&internal, &order) }), None));
     };
     let mut c = order[cpos];
     let mut b = b;
@@ -473,9 +475,9 @@ pub fn build_with_progress(
         retention,
         stats: DelaunayStats { orient_tests: n, ..DelaunayStats::default() },
     };
-    let mut d = run(inner, va, progress)?;
+    let (mut d, stopped) = run(inner, va, progress, max_bytes)?;
     d.stats.build_ms = clock.ms();
-    Ok(Built::Planar(Delaunay { inner: Arc::new(d) }))
+    Ok((Built::Planar(Delaunay { inner: Arc::new(d) }), stopped))
 }
 
 /// The distinct points of a collinear set in order along their line.
@@ -489,8 +491,17 @@ fn along_line(pts: &[Point2], order: &[u32]) -> Vec<u32> {
     v
 }
 
-/// Inserts `inner.order` from `inner.base`, recording versions.
-fn run(mut inner: Inner, last: u32, progress: &mut dyn FnMut(usize, usize)) -> Result<Inner, HullError> {
+/// Insertions between two checks of the memory budget.
+const BUDGET_EVERY: usize = 64;
+
+/// Inserts `inner.order` from `inner.base`, recording versions; within `max_bytes`, stops before
+/// the insertions that would go over (returning the error that says so beside the history).
+fn run(
+    mut inner: Inner,
+    last: u32,
+    progress: &mut dyn FnMut(usize, usize),
+    max_bytes: Option<u64>,
+) -> Result<(Inner, Option<HullError>), HullError> {
     let pts = Arc::clone(&inner.internal);
     let mut store = std::mem::take(&mut inner.store);
     store.freeze();
@@ -508,9 +519,34 @@ fn run(mut inner: Inner, last: u32, progress: &mut dyn FnMut(usize, usize)) -> R
         stats: inner.stats,
     };
     let total = inner.order.len();
+    let start_bytes = b.store.bytes() as u64;
+    // what the build holds beside its store's growth: its points (input and scaled), its order,
+    // the builder's run cache and its step records (reserved once)
+    let fixed = if max_bytes.is_some() {
+        inner.steps.reserve_exact(total);
+        (inner.points.len() * 2 * std::mem::size_of::<Point2>() + (inner.order.capacity() + b.runs.capacity()) * 4)
+            as u64
+    } else {
+        0
+    };
+    let mut stopped = None;
     for (pos, &i) in inner.order.iter().enumerate() {
         if pos % 8192 == 0 && pos > 0 {
             progress(pos, total);
+        }
+        if let Some(limit) = max_bytes
+            && pos % BUDGET_EVERY == 0
+        {
+            // what this future holds: its own store's growth and its step records; the next
+            // batch costs about what the last ones did (at least a chunk of the arena's)
+            let grown = (b.store.bytes() as u64).saturating_sub(start_bytes);
+            let held = fixed + grown + (inner.steps.capacity() * std::mem::size_of::<Step>()) as u64;
+            let per = if pos > 0 { grown / pos as u64 } else { 0 };
+            if held + per * 2 * BUDGET_EVERY as u64 > limit {
+                let steps = inner.steps.len();
+                stopped = Some(HullError::OverBudget { steps, held, limit, need: per * (total - pos) as u64 });
+                break;
+            }
         }
         match b.insert(i)? {
             Inserted::Duplicate(d) => {
@@ -527,7 +563,8 @@ fn run(mut inner: Inner, last: u32, progress: &mut dyn FnMut(usize, usize)) -> R
             }
         }
     }
-    // the last version is always kept (also when the last points were duplicates)
+    // the last version is always kept (also when the last points were duplicates, or the
+    // budget stopped the build)
     if let Some(s) = inner.steps.last_mut()
         && s.version.is_none()
     {
@@ -537,7 +574,7 @@ fn run(mut inner: Inner, last: u32, progress: &mut dyn FnMut(usize, usize)) -> R
     progress(total, total);
     inner.stats = b.stats;
     inner.store = b.store;
-    Ok(inner)
+    Ok((inner, stopped))
 }
 
 mod family;

@@ -87,9 +87,34 @@ fn collinear_and_equal_sets_are_degenerate() {
 fn bad_input_is_an_error_naming_it() {
     let e = build(vec![[0.0, 0.0], [1.0, f64::NAN]], Retention::FULL).err().unwrap();
     assert_eq!(e, HullError::NonFinite { index: 1, axis: 1 });
-    let e = build(vec![[1e-300, 0.0], [1e100, 1.0], [0.0, 1.0]], Retention::FULL).err().unwrap();
-    assert!(matches!(e, HullError::RangeTooWide { small: 0, large: 1, limit: MAX_SPAN_2D }));
-    assert!(e.to_string().contains("span more than 2^160"), "{e}");
+}
+
+/// Every finite coordinate is accepted and triangulated exactly, however wide the set: the
+/// incircle products that underflow or overflow in doubles are decided in big integers.
+#[test]
+fn every_finite_coordinate_is_triangulated_exactly() {
+    let t = 3.4211388289180104e-49; // about 2^-161: beside 1, incircle's products underflow
+    let sets: Vec<Vec<Point2>> = vec![
+        vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [t, t]],
+        vec![[1e-300, 0.0], [1e100, 1.0], [0.0, 1.0]],
+        vec![[1e-300, 1e-300], [1e300, 0.0], [0.0, 1e300], [-1e300, -1e300], [1e-300, -1e-300], [0.0, 0.0], [1.0, 1.0]],
+        vec![
+            [f64::MAX, 0.0],
+            [0.0, f64::MAX],
+            [-f64::MAX, -f64::MAX],
+            [f64::from_bits(1), 0.0],
+            [0.0, f64::from_bits(1)],
+        ],
+        // cocircular at 1e300 (a square) with a point just off its circle, and subnormals
+        vec![[1e300, 0.0], [0.0, 1e300], [-1e300, 0.0], [0.0, -1e300], [5e-324, 5e-324], [-1e-310, 2e-310]],
+    ];
+    for pts in sets {
+        let d = planar(&pts, Retention::FULL);
+        verify(&pts[..], &d.last().triangles()).unwrap_or_else(|e| panic!("{pts:?}: {e}"));
+        let used: std::collections::BTreeSet<u32> = d.last().triangles().iter().flatten().copied().collect();
+        let dup: std::collections::BTreeSet<u32> = d.duplicates().iter().map(|&(a, _)| a).collect();
+        assert_eq!(used.len() + dup.len(), pts.len(), "{pts:?}: every distinct point a vertex");
+    }
 }
 
 #[test]
@@ -204,4 +229,34 @@ proptest::proptest! {
             }
         }
     }
+}
+
+/// A budget stops a build before it goes over, keeping the versions that fit, the points not
+/// inserted pending in the last one; a fork from there inserts them, within its own budget.
+#[test]
+fn a_memory_budget_stops_the_build_and_keeps_what_fits() {
+    let pts = Family::Uniform.points(20_000, 3);
+    let full = planar(&pts, Retention::FULL);
+    let limit = (full.store_bytes() / 4) as u64;
+    let (built, stopped) = build_within(pts.clone(), Retention::FULL, Some(limit), &mut |_, _| {}).unwrap();
+    let Built::Planar(d) = built else { panic!("planar") };
+    let Some(HullError::OverBudget { steps, held, limit: l, need }) = stopped else { panic!("{stopped:?}") };
+    assert_eq!((steps + 1, l), (d.len(), limit));
+    assert!(held <= limit && need > 0, "{held} {limit} {need}");
+    assert!(d.len() > 100 && d.len() < full.len() / 2, "{} of {}", d.len(), full.len());
+    // every kept version is the full build's (the same insertion order), and verifies
+    for k in (0..d.len()).step_by(997).chain([d.len() - 1]) {
+        assert_eq!(d.snapshot(k).unwrap().triangles(), full.snapshot(k).unwrap().triangles(), "version {k}");
+    }
+    let pending = d.pending(d.len() - 1).unwrap();
+    assert_eq!(pending.len() + d.len() + 2 + d.duplicates().len(), pts.len(), "the rest is pending");
+    // a fork from the last version takes them all in, and is the full triangulation
+    let f = d.fork(d.len() - 1, &Edit2::default()).unwrap();
+    verify(&pts, &f.last().triangles()).unwrap();
+    assert_eq!(f.last().triangle_count(), full.last().triangle_count());
+    // and a fork within a budget stops too, its parent untouched
+    let (g, stopped) = d.fork_within(d.len() - 1, &Edit2::default(), Some(limit / 4)).unwrap();
+    assert!(matches!(stopped, Some(HullError::OverBudget { .. })));
+    assert!(g.len() < f.len());
+    assert_eq!(d.last().triangles(), d.snapshot(d.len() - 1).unwrap().triangles());
 }

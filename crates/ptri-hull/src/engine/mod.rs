@@ -16,6 +16,7 @@
 //!   entries are `(second, third, face id)`: 12 bytes, no reference counts.
 
 use crate::build::{StepRecord, WorkCounts};
+use crate::kernel::Center;
 use crate::kernel::{self, Plane, orient, orient_perturbed_filtered, push_side_plane};
 use crate::{HullError, Point};
 use ptri_complex::lean::{NIL, Pool, RunPool, Store, Version};
@@ -227,7 +228,7 @@ pub(crate) fn step(
     s: &mut Surface,
     ver: &mut Version,
     pts: &[Point],
-    c: &Point,
+    c: &Center,
     ext: &Point,
     p: u32,
     f0: [u32; 3],
@@ -394,7 +395,7 @@ fn lit_faces(
 /// Phase 2: the DAG, one test `orient(c, u, v, p)` per lit edge (shared by its two faces); the
 /// in-degree of each lit face.
 #[inline(always)]
-fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Point, p: u32) {
+fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Center, p: u32) {
     let pp = &pts[p as usize];
     let n = lit.len();
     indeg.clear();
@@ -596,21 +597,28 @@ fn reference_order(
 }
 
 /// [`crate::build::assign_initial`] with the planes of the tetrahedron computed once.
-pub(crate) fn assign_initial(pts: &[Point], faces: &[[u32; 3]; 4], c: &Point, skip: &[u32; 4]) -> ([Vec<u32>; 4], u64) {
+pub(crate) fn assign_initial(
+    pts: &[Point],
+    faces: &[[u32; 3]; 4],
+    c: &Center,
+    skip: &[u32; 4],
+) -> ([Vec<u32>; 4], u64) {
     let mut lists: [Vec<u32>; 4] = Default::default();
     let mut discarded = 0;
     let at = |i: u32| &pts[i as usize];
     let filtered = std::cell::Cell::new(0u64);
-    let side = |pl: &Plane, a: &Point, b: &Point, cc: &Point, q: &Point| match pl.side(q) {
-        Some(sgn) => {
-            filtered.set(filtered.get() + 1);
-            sgn
-        }
-        None => orient(a, b, cc, q),
+    // the filter's nonzero signs at `c.at` are the center's (see `kernel::Center`)
+    let filter = |pl: &Plane, q: &Point| {
+        let s = pl.side(q);
+        filtered.set(filtered.get() + u64::from(s.is_some()));
+        s
     };
-    let ext = kernel::extent(pts.iter().chain([c]));
+    let cone_side = |pl: &Plane, u: &Point, v: &Point, q: &Point| filter(pl, q).unwrap_or_else(|| c.orient(u, v, q));
+    let own_side =
+        |pl: &Plane, f: &[u32; 3], q: &Point| filter(pl, q).unwrap_or_else(|| orient(at(f[0]), at(f[1]), at(f[2]), q));
+    let ext = kernel::extent(pts.iter().chain([&c.at]));
     let cone: Vec<[Plane; 3]> =
-        faces.iter().map(|f| std::array::from_fn(|k| Plane::new(c, at(f[k]), at(f[(k + 1) % 3]), &ext))).collect();
+        faces.iter().map(|f| std::array::from_fn(|k| Plane::new(&c.at, at(f[k]), at(f[(k + 1) % 3]), &ext))).collect();
     let own: Vec<Plane> = faces.iter().map(|f| Plane::new(at(f[0]), at(f[1]), at(f[2]), &ext)).collect();
     for (q, qq) in pts.iter().enumerate() {
         let q = q as u32;
@@ -620,9 +628,9 @@ pub(crate) fn assign_initial(pts: &[Point], faces: &[[u32; 3]; 4], c: &Point, sk
         let f = faces
             .iter()
             .enumerate()
-            .position(|(j, f)| (0..3).all(|k| side(&cone[j][k], c, at(f[k]), at(f[(k + 1) % 3]), qq) >= 0));
+            .position(|(j, f)| (0..3).all(|k| cone_side(&cone[j][k], at(f[k]), at(f[(k + 1) % 3]), qq) >= 0));
         match f {
-            Some(k) if side(&own[k], at(faces[k][0]), at(faces[k][1]), at(faces[k][2]), qq) > 0 => lists[k].push(q),
+            Some(k) if own_side(&own[k], &faces[k], qq) > 0 => lists[k].push(q),
             _ => discarded += 1,
         }
     }

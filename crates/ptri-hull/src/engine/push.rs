@@ -1,8 +1,9 @@
 //! Phase 3 of the step: the lit faces in topological order, each pushing its points on, with
 //! the planes each face tests against made once per face.
 
-#[allow(clippy::wildcard_imports)]
 use super::*;
+#[allow(clippy::wildcard_imports)]
+use crate::kernel::Center;
 
 /// How a lit face sends a point on (see `crate::build`), with its planes computed once. One lives
 /// on the stack per lit face: its size is no cost, a box would be an allocation per face.
@@ -14,7 +15,7 @@ enum Chooser {
 }
 
 impl Chooser {
-    fn new(v: [&Point; 3], dir: [i8; 3], c: &Point, p: &Point, ext: &Point, t: &mut u64) -> Chooser {
+    fn new(v: [&Point; 3], dir: [i8; 3], c: &Center, p: &Point, ext: &Point, t: &mut u64) -> Chooser {
         let outs = [dir[0] > 0, dir[1] > 0, dir[2] > 0];
         match outs.iter().filter(|&&o| o).count() {
             1 => Chooser::One(outs.iter().position(|&o| o).unwrap_or(0)),
@@ -22,11 +23,12 @@ impl Chooser {
                 let missing = outs.iter().position(|&o| !o).unwrap_or(0);
                 let k = (missing + 1) % 3;
                 let (x, w) = (v[k], v[(k + 1) % 3]);
-                let plane = Plane::new(c, p, w, ext);
+                let plane = Plane::new(&c.at, p, w, ext);
                 Chooser::Two { k, w: *w, plane, reference: push_side_plane(&plane, c, p, w, x, t) }
             }
             _ => {
-                let planes = [Plane::new(c, p, v[0], ext), Plane::new(c, p, v[1], ext), Plane::new(c, p, v[2], ext)];
+                let planes =
+                    [Plane::new(&c.at, p, v[0], ext), Plane::new(&c.at, p, v[1], ext), Plane::new(&c.at, p, v[2], ext)];
                 Chooser::Three {
                     v: [*v[0], *v[1], *v[2]],
                     r_xy: push_side_plane(&planes[0], c, p, v[0], v[1], t),
@@ -39,7 +41,7 @@ impl Chooser {
     }
 
     #[inline]
-    fn edge(&self, c: &Point, p: &Point, q: &Point, t: &mut u64) -> usize {
+    fn edge(&self, c: &Center, p: &Point, q: &Point, t: &mut u64) -> usize {
         match self {
             Chooser::One(k) => *k,
             Chooser::Two { k, w, plane, reference } => {
@@ -120,7 +122,7 @@ impl Push<'_> {
 pub(super) fn push_points(
     s: &Surface,
     pts: &[Point],
-    c: &Point,
+    c: &Center,
     ext: &Point,
     p: u32,
     n: usize,

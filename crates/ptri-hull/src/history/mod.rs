@@ -9,7 +9,7 @@
 use crate::build::{Degenerate, StepRecord, initial_simplex, tetrahedron, validate};
 use crate::dist::SplitMix64;
 use crate::engine::{self, LeanRecord, Scratch, Surface};
-use crate::kernel;
+use crate::kernel::{self, Center};
 use crate::reference::{
     BuildOptions, Clock, Diff, Edit, EditPlan, FaceIndex, Frame, HullStats, Light, NEXT_FUTURE_ID, PointState,
     Retention, StepCounters, canon, edited_lists, internal_order, locate_all, map_record, named_points, plan_edit,
@@ -155,15 +155,16 @@ impl Snapshot {
     pub fn input_index(&self, v: u32) -> u32 {
         self.frame.perm.input(v)
     }
-    /// The center (strictly inside every version), in input coordinates.
+    /// The center (strictly inside every version), in input coordinates; for a sliver first
+    /// tetrahedron's symbolic center ([`kernel::Center`]) a double point on or near it.
     #[must_use]
     pub fn center(&self) -> Point {
-        kernel::scale_point(&self.frame.center, -self.frame.scale)
+        kernel::scale_point(&self.frame.center.approx(), -self.frame.scale)
     }
     /// The center in internal coordinates (those of [`internal_points`](Self::internal_points):
     /// the input scaled by a power of two where it lies beyond 2^±100).
     #[must_use]
-    pub fn internal_center(&self) -> Point {
+    pub fn internal_center(&self) -> Center {
         self.frame.center
     }
     /// What the step that made this version did (`None` for version 0), in input indices.
@@ -315,9 +316,9 @@ pub enum Hull {
 ///
 /// # Errors
 /// [`HullError::NonFinite`] naming the first point with a NaN or infinite coordinate (every
-/// finite coordinate is accepted: sets beyond 2^±100 are scaled by an exact power of two);
-/// [`HullError::TooManyPoints`]; [`HullError::NoInteriorPoint`] for coordinates at the limits of
-/// `f64`.
+/// finite coordinate is accepted and every test on it is exact: sets beyond 2^±100 are scaled by
+/// an exact power of two, and tests whose products would under- or overflow are decided in big
+/// integers); [`HullError::TooManyPoints`].
 pub fn build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Hull, HullError> {
     Ok(match start_build(points, opts)? {
         Started::Construction(c) => Hull::Polytope(c.finish()?),
@@ -348,7 +349,7 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
     let started = Clock::now();
     let (points, t, perm) = internal_order(&scaled, t);
     let before = kernel::counts();
-    let (faces, center) = tetrahedron(&points, t)?;
+    let (faces, center) = tetrahedron(&points, t);
     let (lists, discarded) = engine::assign_initial(&points, &faces, &center, &t);
     let mut surface = Surface::default();
     let mut ver = Version::empty();
@@ -367,7 +368,7 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
         ..HullStats::default()
     };
     init.build_ms = started.ms();
-    let ext = kernel::extent(points.iter().chain([&center]));
+    let ext = kernel::extent(points.iter().chain([&center.at]));
     let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext, scale: k };
     let mut c = Construction::new(
         Lineage::root(),
@@ -462,7 +463,7 @@ impl History {
     /// The center point, in input coordinates.
     #[must_use]
     pub fn center(&self) -> Point {
-        kernel::scale_point(&self.inner.frame.center, -self.inner.frame.scale)
+        kernel::scale_point(&self.inner.frame.center.approx(), -self.inner.frame.scale)
     }
 
     /// The counters of this future's own build.

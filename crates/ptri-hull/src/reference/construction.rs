@@ -26,6 +26,7 @@ impl<B: Backend> Construction<B> {
             base,
             base_next_face: next_face,
             seed,
+            light: Light::Random,
             retention,
             stats,
             initial_discarded,
@@ -61,7 +62,7 @@ impl<B: Backend> Construction<B> {
         let mut taken = 0;
         while taken < max_steps {
             let b = &mut self.builder;
-            let Some((p, f0, d0)) = b.pick() else {
+            let Some((p, f0, d0)) = b.pick(self.light, &self.frame) else {
                 self.done = true;
                 // the final version is always kept
                 if let Some(last) = self.kept.last_mut()
@@ -173,6 +174,7 @@ impl<B: Backend> Construction<B> {
                 kept: self.kept,
                 retention: self.retention,
                 seed: self.seed,
+                light: self.light,
                 stats: self.stats,
                 per_step: self.per_step,
                 initial_discarded: self.initial_discarded,

@@ -1,7 +1,8 @@
 //! A fork's edit planned on a version: the edited point set, scaled as a fresh build, and its lists.
 
-#[allow(clippy::wildcard_imports)]
 use super::*;
+#[allow(clippy::wildcard_imports)]
+use crate::kernel::Center;
 
 /// The faces through which the rays from `c` through the points `qs` leave a closed hull, one per
 /// point: walks across the faces (each step across an edge the ray is beyond, chosen at random
@@ -13,14 +14,14 @@ use super::*;
 pub(crate) fn locate_all(
     qs: &[u32],
     pts: &[Point],
-    c: &Point,
+    c: &Center,
     start: [u32; 3],
     faces: usize,
     third: impl Fn(u32, u32) -> Option<u32>,
     all: impl Fn() -> Vec<[u32; 3]>,
 ) -> Result<Vec<[u32; 3]>, HullError> {
     let at = |i: u32| &pts[i as usize];
-    let side = |f: [u32; 3], k: usize, q: &Point| orient(c, at(f[k]), at(f[(k + 1) % 3]), q);
+    let side = |f: [u32; 3], k: usize, q: &Point| c.orient(at(f[k]), at(f[(k + 1) % 3]), q);
     // the faces around `f` that the ray meets too (across edges it passes through), the smallest
     let tied = |f: [u32; 3], q: &Point| -> Result<[u32; 3], HullError> {
         if (0..3).all(|k| side(f, k, q) > 0) {
@@ -136,7 +137,7 @@ pub(crate) fn plan_edit(
         for (j, q) in points.iter_mut().enumerate() {
             *q = crate::kernel::scale_point(&input_points[perm.to_input[j] as usize], scale);
         }
-        crate::kernel::scale_point(&base.center, scale - base.scale)
+        base.center.scaled(scale - base.scale)
     };
     let internal = |i: u32| if (i as usize) < old_n { perm.internal(i) } else { None };
     let mut drop: Vec<(u32, [u32; 3])> = Vec::new();
@@ -157,7 +158,7 @@ pub(crate) fn plan_edit(
     removed.extend(edit.remove_points.iter().filter_map(|&i| internal(i)));
     removed.sort_unstable();
     removed.dedup();
-    let ext = crate::kernel::extent(points.iter().chain([&center]));
+    let ext = crate::kernel::extent(points.iter().chain([&center.at]));
     let frame = Frame {
         points: points.into(),
         input_points: input_points.into(),

@@ -41,10 +41,11 @@ impl<B: Backend> History<B> {
         &self.inner.frame.input_points
     }
 
-    /// The center point.
+    /// The center point (a double point near it for a sliver's symbolic center, see
+    /// [`crate::kernel::Center`]), in internal coordinates.
     #[must_use]
     pub fn center(&self) -> Point {
-        self.inner.frame.center
+        self.inner.frame.center.approx()
     }
 
     /// The counters of this future's own build.
@@ -219,7 +220,7 @@ impl<B: Backend> History<B> {
             ..HullStats::default()
         };
         let seed = edit.reseed.unwrap_or_else(|| self.inner.seed ^ (step as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
-        Ok(Construction::new(
+        let mut c = Construction::new(
             Some((self.clone(), step)),
             edit.summary(),
             frame,
@@ -230,7 +231,9 @@ impl<B: Backend> History<B> {
             self.inner.retention,
             stats,
             0,
-        ))
+        );
+        c.light = self.inner.light;
+        Ok(c)
     }
 
     /// Several futures of version `step` built at once on the rayon thread pool. The shared

@@ -14,6 +14,7 @@ use crate::build::{
     tri, validate,
 };
 use crate::dist::SplitMix64;
+use crate::kernel::Center;
 use crate::kernel::{self, orient};
 use crate::{HullError, Point};
 use ptri_complex::backend::{Backend, Trie};
@@ -90,8 +91,7 @@ pub struct BuildOptions {
     pub seed: u64,
     /// Which versions to keep.
     pub retention: Retention,
-    /// Which point of the random face is the light source (the fast engine; the reference engine
-    /// always takes the paper's random point).
+    /// Which point of the random face is the light source (both engines, the same rule).
     pub light: Light,
 }
 
@@ -273,7 +273,7 @@ pub(crate) struct Frame {
     pub(crate) perm: Arc<Perm>,
     /// Points taken out by edits (internal indices, sorted).
     pub(crate) removed: Arc<[u32]>,
-    pub(crate) center: Point,
+    pub(crate) center: Center,
     /// [`kernel::extent`](crate::kernel::extent) of the points and the center.
     pub(crate) ext: Point,
     /// `points` and `center` are the input scaled by `2^scale` ([`crate::kernel::scale_exponent`]).
@@ -336,6 +336,7 @@ struct Inner<B: Backend> {
     kept: Vec<Option<HullComplex<B>>>,
     retention: Retention,
     seed: u64,
+    light: Light,
     stats: HullStats,
     /// Counters after each own step, cumulative from `start` (for charts).
     per_step: Vec<StepCounters>,
@@ -448,7 +449,7 @@ impl<B: Backend> Snapshot<B> {
     /// The center (strictly inside every version), in internal coordinates (those of
     /// `internal_points`: the input scaled by a power of two where it lies beyond 2^±100).
     #[must_use]
-    pub fn center(&self) -> Point {
+    pub fn center(&self) -> Center {
         self.frame.center
     }
     /// What the step that made this version did (`None` for version 0), in input indices.
@@ -566,9 +567,9 @@ pub enum Hull<B: Backend = Trie> {
 ///
 /// # Errors
 /// [`HullError::NonFinite`] naming the first point with a NaN or infinite coordinate (every
-/// finite coordinate is accepted: sets beyond 2^±100 are scaled by an exact power of two);
-/// [`HullError::TooManyPoints`]; [`HullError::NoInteriorPoint`] for coordinates at the limits of
-/// `f64`.
+/// finite coordinate is accepted and every test on it is exact: sets beyond 2^±100 are scaled by
+/// an exact power of two, and tests whose products would under- or overflow are decided in big
+/// integers); [`HullError::TooManyPoints`].
 pub fn build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Hull<B>, HullError> {
     Ok(match start_build(points, opts)? {
         Started::Construction(c) => Hull::Polytope(c.finish()?),
@@ -601,7 +602,7 @@ pub fn start_build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOpti
     let (points, t, perm) = internal_order(&scaled, t);
     let before = kernel::counts();
     let (made, cmp) = counters::measure(|| -> Result<_, HullError> {
-        let (faces, center) = tetrahedron(&points, t)?;
+        let (faces, center) = tetrahedron(&points, t);
         let (lists, discarded) = assign_initial(&points, &faces, &center, &t);
         let mut c: HullComplex<B> = HullComplex::empty();
         for (k, (f, l)) in faces.iter().zip(lists).enumerate() {
@@ -622,20 +623,12 @@ pub fn start_build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOpti
         ..HullStats::default()
     };
     init.build_ms = started.ms();
-    let ext = crate::kernel::extent(points.iter().chain([&center]));
+    let ext = crate::kernel::extent(points.iter().chain([&center.at]));
     let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext, scale: k };
-    Ok(Started::Construction(Box::new(Construction::new(
-        None,
-        String::from("root"),
-        frame,
-        0,
-        complex,
-        4,
-        opts.seed,
-        opts.retention,
-        init,
-        discarded,
-    ))))
+    let mut c =
+        Construction::new(None, String::from("root"), frame, 0, complex, 4, opts.seed, opts.retention, init, discarded);
+    c.light = opts.light;
+    Ok(Started::Construction(Box::new(c)))
 }
 
 /// A build in progress: [`advance`](Construction::advance) it some steps at a time (a viewer shows
@@ -648,6 +641,7 @@ pub struct Construction<B: Backend = Trie> {
     base: HullComplex<B>,
     base_next_face: u32,
     seed: u64,
+    light: Light,
     retention: Retention,
     stats: HullStats,
     initial_discarded: u64,
@@ -739,11 +733,27 @@ impl<B: Backend> Builder<B> {
         b
     }
 
-    /// A random face that has points, and a random point of it (and the face's data).
-    fn pick(&mut self) -> Option<(u32, [u32; 3], FaceData)> {
+    /// A random face that has points, and a point of it by `light` (and the face's data): the
+    /// fast engine's rule, so both engines take the same steps.
+    fn pick(&mut self, light: Light, frame: &Frame) -> Option<(u32, [u32; 3], FaceData)> {
         let (_, f, d) = self.nonempty.random(&mut self.rng)?;
         let pts = d.points();
-        Some((pts[self.rng.below(pts.len())], *f, d.clone()))
+        let q = match light {
+            Light::Random => pts[self.rng.below(pts.len())],
+            Light::Furthest => {
+                let at = |i: u32| &frame.points[i as usize];
+                let plane = crate::kernel::Plane::new(at(f[0]), at(f[1]), at(f[2]), &frame.ext);
+                let mut best = (f64::NEG_INFINITY, pts[0]);
+                for &q in pts {
+                    let h = plane.height(at(q));
+                    if h > best.0 {
+                        best = (h, q);
+                    }
+                }
+                best.1
+            }
+        };
+        Some((q, *f, d.clone()))
     }
 }
 

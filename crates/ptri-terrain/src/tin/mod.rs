@@ -190,16 +190,25 @@ impl<B: Backend> Terrain<B> {
     /// [`build`](Terrain::build) with the Delaunay step done by `method`.
     #[must_use]
     pub fn build_with(grid: Arc<Grid>, limits: Limits, method: Method) -> Terrain<B> {
-        Self::build_rules(grid, limits, method, Insert::Sample)
+        let mut b = TerrainBuild::<B>::with_method(grid, limits, method);
+        while b.advance(usize::MAX) {}
+        b.finish()
     }
 
     /// [`build`](Terrain::build) with the Delaunay step done by `method` and the point of each
     /// step chosen by `insert`.
-    #[must_use]
-    pub fn build_rules(grid: Arc<Grid>, limits: Limits, method: Method, insert: Insert) -> Terrain<B> {
-        let mut b = TerrainBuild::<B>::with_rules(grid, limits, method, insert);
+    ///
+    /// # Errors
+    /// A pair that cannot be honoured ([`Insert::method`]).
+    pub fn build_rules(
+        grid: Arc<Grid>,
+        limits: Limits,
+        method: Method,
+        insert: Insert,
+    ) -> Result<Terrain<B>, OptionError> {
+        let mut b = TerrainBuild::<B>::with_rules(grid, limits, method, insert)?;
         while b.advance(usize::MAX) {}
-        b.finish()
+        Ok(b.finish())
     }
 
     /// The number of versions.
@@ -309,6 +318,27 @@ pub enum Insert {
     /// the circumcenter is off the grid or by NODATA. Needs [`Method::Lift`]: the circumcenter
     /// need not lie in the worst triangle, only in its circumcircle, which makes that triangle lit.
     Circumcenter,
+}
+
+impl Insert {
+    /// The Delaunay step to use for this insertion rule with `asked` (`None`: none asked for):
+    /// [`Insert::Circumcenter`] needs [`Method::Lift`] and takes it by default; asked together
+    /// with [`Method::Flip`] it is refused (a pair that cannot be honoured), never overridden.
+    ///
+    /// # Errors
+    /// [`OptionError`] for circumcenters with the flip step.
+    pub fn method(self, asked: Option<Method>) -> Result<Method, OptionError> {
+        match (self, asked) {
+            (Insert::Circumcenter, Some(Method::Flip)) => Err(OptionError::word(
+                "method",
+                "flip",
+                "'lift' with insert 'circumcenter' (a circumcenter need not lie in the triangle it improves: \
+                 only the lifted step inserts it)",
+            )),
+            (Insert::Circumcenter, _) => Ok(Method::Lift),
+            (Insert::Sample, m) => Ok(m.unwrap_or_default()),
+        }
+    }
 }
 
 impl std::str::FromStr for Insert {
@@ -593,21 +623,30 @@ impl<B: Backend> TerrainBuild<B> {
     /// Sets up the build with the Delaunay step done by `method`.
     #[must_use]
     pub fn with_method(grid: Arc<Grid>, limits: Limits, method: Method) -> Self {
-        Self::with_rules(grid, limits, method, Insert::Sample)
-    }
-
-    /// Sets up the build with the Delaunay step done by `method` and the point chosen by
-    /// `insert` ([`Insert::Circumcenter`] uses [`Method::Lift`] whatever `method` says).
-    #[must_use]
-    pub fn with_rules(grid: Arc<Grid>, limits: Limits, method: Method, insert: Insert) -> Self {
         let started = clock();
         let mut b = Builder::<B>::new(Arc::new(Geo::new(grid)));
-        b.method = if insert == Insert::Circumcenter { Method::Lift } else { method };
-        b.insert = insert;
+        b.method = method;
         let (more, cmp) = counters::measure(|| b.start());
         b.stats.dict_ops += cmp.dict_ops;
         b.stats.key_comparisons += cmp.key_comparisons;
         TerrainBuild { b, limits, more, ms: since(started) }
+    }
+
+    /// Sets up the build with the Delaunay step done by `method` and the point chosen by
+    /// `insert`.
+    ///
+    /// # Errors
+    /// A pair that cannot be honoured ([`Insert::method`]: circumcenters with the flip step).
+    pub fn with_rules(grid: Arc<Grid>, limits: Limits, method: Method, insert: Insert) -> Result<Self, OptionError> {
+        let method = insert.method(Some(method))?;
+        let started = clock();
+        let mut b = Builder::<B>::new(Arc::new(Geo::new(grid)));
+        b.method = method;
+        b.insert = insert;
+        let (more, cmp) = counters::measure(|| b.start());
+        b.stats.dict_ops += cmp.dict_ops;
+        b.stats.key_comparisons += cmp.key_comparisons;
+        Ok(TerrainBuild { b, limits, more, ms: since(started) })
     }
 
     /// Up to `max` more insertions; false once a limit is reached (the build is complete).
