@@ -80,6 +80,32 @@ pub fn incircle(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2], d: &[f64; 2]) -> i32 {
     }
 }
 
+/// Whether every nonzero coordinate of `pts` lies where `incircle` (and so `orient2d`, whose range
+/// holds it) is exact in doubles: a builder that checks its point set once can then call
+/// [`incircle_in_range`] and [`orient2d_in_range`], which skip the per-call check.
+#[must_use]
+pub fn incircle_range_holds(pts: &[[f64; 2]]) -> bool {
+    pts.iter().all(|p| in_range(*p, -170, 200))
+}
+
+/// [`incircle`] of points from a set for which [`incircle_range_holds`]: no per-call check.
+#[inline]
+#[must_use]
+pub fn incircle_in_range(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2], d: &[f64; 2]) -> i32 {
+    debug_assert!(incircle_range_holds(&[*a, *b, *c, *d]));
+    let p = |q: &[f64; 2]| robust::Coord { x: q[0], y: q[1] };
+    sign(robust::incircle(p(a), p(b), p(c), p(d)))
+}
+
+/// [`orient2d`] of points from a set for which [`incircle_range_holds`]: no per-call check.
+#[inline]
+#[must_use]
+pub fn orient2d_in_range(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> i32 {
+    debug_assert!(incircle_range_holds(&[*a, *b, *c]));
+    let p = |q: &[f64; 2]| robust::Coord { x: q[0], y: q[1] };
+    sign(robust::orient2d(p(a), p(b), p(c)))
+}
+
 /// The big-integer evaluations, public for tests and for checking the fast paths: each point is
 /// given as the average of one, two or four points of doubles (a centroid is exact this way).
 pub mod big {

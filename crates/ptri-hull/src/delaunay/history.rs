@@ -114,6 +114,7 @@ impl Delaunay {
             tent: Vec::new(),
             runs: vec![UNKNOWN; inner.internal.len() + 1],
             stats: DelaunayStats::default(),
+            fast: ptri_complex::exact::incircle_range_holds(&inner.internal),
         };
         for &pt in &inner.order[lo as usize..=inner.steps[i].pos as usize] {
             b.insert(pt)?;

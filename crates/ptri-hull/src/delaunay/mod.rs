@@ -138,11 +138,33 @@ fn orient(a: &Point2, b: &Point2, c: &Point2, n: &mut u64) -> i32 {
     ptri_complex::exact::orient2d(a, b, c)
 }
 
+/// [`orient`] on a set checked once to lie in the fast range (`fast`: no per-call range check).
+#[inline]
+fn orient_of(fast: bool, a: &Point2, b: &Point2, c: &Point2, n: &mut u64) -> i32 {
+    if fast {
+        *n += 1;
+        ptri_complex::exact::orient2d_in_range(a, b, c)
+    } else {
+        orient(a, b, c, n)
+    }
+}
+
 /// Whether `d` is strictly inside the circumcircle of the counter-clockwise triangle `(a, b, c)`:
 /// the sign of `orient3d` of the four points lifted to `z = x² + y²`, exactly.
 fn in_circle(a: &Point2, b: &Point2, c: &Point2, d: &Point2, n: &mut u64) -> bool {
     *n += 1;
     ptri_complex::exact::incircle(a, b, c, d) > 0
+}
+
+/// [`in_circle`] on a set checked once to lie in the fast range.
+#[inline]
+fn in_circle_of(fast: bool, a: &Point2, b: &Point2, c: &Point2, d: &Point2, n: &mut u64) -> bool {
+    if fast {
+        *n += 1;
+        ptri_complex::exact::incircle_in_range(a, b, c, d) > 0
+    } else {
+        in_circle(a, b, c, d, n)
+    }
 }
 
 /// Whether `p`, on the line of `a` and `b`, lies strictly between them (exact: coordinate
@@ -219,6 +241,9 @@ struct Builder<'a> {
     /// not a vertex): saves the trie walk of every lookup, and is what `replace_cached` keeps.
     runs: Vec<u32>,
     stats: DelaunayStats,
+    /// Every coordinate in the predicates' fast range (checked once for the set: the usual case),
+    /// so no test checks its own.
+    fast: bool,
 }
 
 /// A vertex whose run in the working version has not been read yet.
@@ -276,14 +301,14 @@ impl Builder<'_> {
         if k == 3 {
             let (a, b, c) = (self.at(t[0]), self.at(t[1]), self.at(t[2]));
             let mut n = self.stats.incircle_tests;
-            let r = in_circle(a, b, c, p, &mut n);
+            let r = in_circle_of(self.fast, a, b, c, p, &mut n);
             self.stats.incircle_tests = n;
             return r;
         }
         // ghost (u, v, GHOST): the outside of hull edge u -> v is on its left
         let (u, v) = (t[(k + 1) % 3], t[(k + 2) % 3]);
         let (pu, pv) = (*self.at(u), *self.at(v));
-        match orient(&pu, &pv, p, &mut self.stats.orient_tests) {
+        match orient_of(self.fast, &pu, &pv, p, &mut self.stats.orient_tests) {
             1 => true,
             0 => strictly_between(&pu, &pv, p),
             _ => false,
@@ -317,7 +342,7 @@ impl Builder<'_> {
                 let k = (s + j) % 3;
                 let (a, b) = (t[k], t[(k + 1) % 3]);
                 let (pa, pb) = (*self.at(a), *self.at(b));
-                if orient(&pa, &pb, p, &mut self.stats.orient_tests) < 0 {
+                if orient_of(self.fast, &pa, &pb, p, &mut self.stats.orient_tests) < 0 {
                     let w = self.third(b, a)?;
                     self.stats.walk_steps += 1;
                     if w == GHOST {
@@ -517,6 +542,7 @@ fn run(
         tent: Vec::new(),
         runs: vec![UNKNOWN; pts.len() + 1],
         stats: inner.stats,
+        fast: ptri_complex::exact::incircle_range_holds(&pts),
     };
     let total = inner.order.len();
     let start_bytes = b.store.bytes() as u64;
