@@ -135,13 +135,25 @@ struct HullArgs {
     #[arg(long, default_value = "full")]
     history: String,
     /// Light source of each step: `random` (a random point of a random face, the paper's rule)
-    /// or `furthest` (that face's point furthest above it, qhull's rule; the lean engine only).
+    /// or `furthest` (that face's point furthest above it, qhull's rule; every engine).
     #[arg(long, default_value = "random")]
     light: String,
     /// Memory budget of the build in bytes (the lean engine): past it the build stops with an
     /// error saying how far it got and how much more it would need.
     #[arg(long)]
     max_bytes: Option<u64>,
+    /// Check the last version exactly (a closed convex surface, every face outward, every point on
+    /// or below the face its ray from the center leaves through); exit status 2 if it is not.
+    #[arg(long)]
+    verify: bool,
+}
+
+/// `ptri hull --verify`: set once by the command, read by the builds (one command per process).
+static VERIFY: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// The exact check of a built history's last version, when `--verify` asked for it.
+fn check_last<S: ptri_hull::verify::Checkable>(last: &S) -> Option<String> {
+    VERIFY.load(std::sync::atomic::Ordering::Relaxed).then(|| ptri_hull::verify::check_snapshot(last).err()).flatten()
 }
 
 /// A user error: exit status 2, one line.
@@ -215,6 +227,8 @@ fn read_input(path: &str) -> Result<Vec<Point>, UserError> {
 
 /// The result of a build, backend-independent.
 pub(crate) struct Built {
+    /// What `--verify` found wrong with the last version (`None`: nothing, or not asked).
+    pub check: Option<String>,
     pub hull_vertices: usize,
     pub faces: Vec<[u32; 3]>,
     pub degenerate: Option<Degenerate>,
@@ -226,6 +240,7 @@ pub(crate) struct Built {
 fn degenerate_built(d: Degenerate, retained: i64) -> Built {
     let hull_vertices = d.vertices().len();
     Built {
+        check: None,
         hull_vertices,
         faces: Vec::new(),
         degenerate: Some(d),
@@ -265,6 +280,7 @@ pub(crate) fn build_lean_budget(
         Hull::Polytope(h) => {
             let last = h.last();
             Built {
+                check: check_last(&last),
                 hull_vertices: last.vertex_count(),
                 faces: last.faces(),
                 degenerate: None,
@@ -285,6 +301,7 @@ pub(crate) fn build_with<B: Backend>(pts: Vec<Point>, opts: &BuildOptions, count
         reference::Hull::Polytope(h) => {
             let last = h.last();
             Built {
+                check: check_last(&last),
                 hull_vertices: last.vertex_count(),
                 faces: last.faces(),
                 degenerate: None,
@@ -327,6 +344,7 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
         (None, None) => read_input("-")?,
     };
     let n = pts.len();
+    VERIFY.store(a.verify, std::sync::atomic::Ordering::Relaxed);
     let keep = matches!(a.format, Format::File(_)).then(|| pts.clone());
     // every engine honours every light rule (the same steps): nothing to police here
     let light: ptri_hull::Light = a.light.parse()?;
@@ -338,6 +356,9 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
         }
         Some(m) => build_lean_budget(pts, &opts, a.stats, Some(m))?,
     };
+    if let Some(e) = &b.check {
+        return Err(UserError(format!("--verify: the last version: {e}")));
+    }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
     match a.format {

@@ -602,3 +602,42 @@ fn every_hull_format_reads_back_as_the_hull() {
     }
     assert_eq!(faces, want, "stl");
 }
+
+/// Every finite coordinate, exactly, from the command line: the sliver with no double point inside
+/// its first tetrahedron, point sets mixing 1e-300 and 1e300 (hull and Delaunay, each checked by
+/// `--verify`), the Delaunay 2^-161 repro, and a grid of such heights.
+#[test]
+fn every_finite_coordinate_is_exact_from_the_command_line() {
+    let sliver = "0 1 1\n0 0.3333333333333333 0\n890.51 -2 -812.17\n0 -1 -2\n";
+    let o = ptri(&["hull", "--verify"], Some(sliver));
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(triangles(&text(&o)).1.len(), 4, "the sliver's four faces");
+    let wide3 = "1e-300 0 0\n0 1e300 0\n0 0 -1e300\n1 1 1\n-1e300 -1e300 1e300\n5e-324 0 1\n0 -1.7976931348623157e308 0\n0.5 0.5 0.5\n";
+    let o = ptri(&["hull", "--verify", "--format", "json"], Some(wide3));
+    assert!(o.status.success(), "{}", err(&o));
+    let wide2 = "1e-300 1e-300\n1e300 0\n0 1e300\n-1e300 -1e300\n1e-300 -1e-300\n0 0\n1 1\n5e-324 0\n";
+    let o = ptri(&["delaunay", "--verify"], Some(wide2));
+    assert!(o.status.success(), "{}", err(&o));
+    let t = "0 0\n1 0\n0 1\n3.4211388289180104e-49 3.4211388289180104e-49\n";
+    let o = ptri(&["delaunay", "--verify"], Some(t));
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(triangles(&text(&o)).1.len(), 3);
+    // heights mixing every magnitude: a TIN of every sample (max error 0), its figures finite
+    let dir = std::env::temp_dir().join(format!("ptri-wide-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let vals = ["1e300", "-1e300", "1e-300", "0", "5e-324", "1.7976931348623157e308", "2.5", "-1"];
+    let mut asc = String::from("ncols 12\nnrows 9\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n");
+    for r in 0..9 {
+        let row: Vec<&str> = (0..12).map(|c| vals[(r * 7 + c * 3) % vals.len()]).collect();
+        asc.push_str(&row.join(" "));
+        asc.push('\n');
+    }
+    let f = dir.join("wide.asc");
+    std::fs::write(&f, asc).unwrap();
+    let o = ptri(&["terrain", "--input", f.to_str().unwrap(), "--stats"], None);
+    assert!(o.status.success(), "{}", err(&o));
+    let j: serde_json::Value = serde_json::from_str(err(&o).trim().lines().last().unwrap()).unwrap();
+    assert!(j["max_error"].as_f64().is_some_and(f64::is_finite), "{j}");
+    assert!(j["points"].as_u64().unwrap() > 4, "{j}");
+    std::fs::remove_dir_all(&dir).ok();
+}
