@@ -231,6 +231,26 @@ mod test {
         }
     }
 
+    /// Just outside each fast range the doubles go wrong (a range drawn too wide fails here): the
+    /// public predicates still agree with the big integers there.
+    #[test]
+    fn just_outside_their_ranges_the_predicates_are_still_exact() {
+        let (mut p2, mut p3, mut pc) =
+            (picker(edge_values(-560, 480)), picker(edge_values(-400, 299)), picker(edge_values(-330, 199)));
+        for _ in 0..3000 {
+            let a: [[f64; 2]; 3] = std::array::from_fn(|_| [p2(), p2()]);
+            assert_eq!(orient2d(&a[0], &a[1], &a[2]), big::orient2d(&[&[a[0]], &[a[1]], &[a[2]]]), "{a:?}");
+            let b: [[f64; 3]; 4] = std::array::from_fn(|_| [p3(), p3(), p3()]);
+            assert_eq!(orient3d(&b[0], &b[1], &b[2], &b[3]), big::orient3d(&[&[b[0]], &[b[1]], &[b[2]], &[b[3]]]), "{b:?}");
+            let c: [[f64; 2]; 4] = std::array::from_fn(|_| [pc(), pc()]);
+            assert_eq!(
+                incircle(&c[0], &c[1], &c[2], &c[3]),
+                big::incircle(&[&[c[0]], &[c[1]], &[c[2]], &[c[3]]]),
+                "{c:?}"
+            );
+        }
+    }
+
     #[test]
     fn the_range_check_sends_subnormals_and_extremes_to_big_integers() {
         assert!(in_range([0.0, 1.0, -2f64.powi(-250), 2f64.powi(300)], -250, 300));
