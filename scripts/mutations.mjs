@@ -51,6 +51,14 @@ const MUTATIONS = [
   ['no phone layout', 'phones get the view first and full width, the controls below', 'web/style.css', '@media (max-width: 760px) {', '@media (max-width: 300px) {', vitest('tests/browser.test.ts', 'the view first and full width, the timeline under it')],
   ['16-bit PNG little-endian', '16-bit grayscale PNG heightmaps read as their values', 'crates/ptri-terrain/src/grid.rs', '            f64::from(u16::from_be_bytes([row[i], row[i + 1]]))', '            f64::from(u16::from_le_bytes([row[i], row[i + 1]]))', `bash scripts/build-wasm.sh > /dev/null 2>&1 && ${vitest('tests/terrain.test.ts', 'decodes 8- and 16-bit gray heightmaps')}`, 'bash scripts/build-wasm.sh > /dev/null 2>&1'],
   ['README example', "the README's Rust example runs", 'README.md', 'assert_eq!((v1.len(), v2.len()), (1, 2)); // v1 is untouched', 'assert_eq!((v1.len(), v2.len()), (2, 2)); // v1 is untouched', cargo('-p ptri-complex --doc')],
+  // the issue of tests that can fail: rows that had no mutation
+  ['reference picks the first point', 'the two engines take the same steps', 'crates/ptri-hull/src/reference/mod.rs', '            Light::Random => pts[self.rng.below(pts.len())],', '            Light::Random => pts[0],', cargo('-p ptri-hull --test hull the_fast_engine_takes')],
+  ['--stats key renamed', '`--stats` prints `n`, `hull_vertices`, `faces`, every counter, `retained_bytes`, `hull_ms`', 'crates/ptri-cli/src/main.rs', '"retained_bytes": b.retained_bytes,', '"retained": b.retained_bytes,', cargo('-p ptri-cli --test cli hull_matches_qconvex')],
+  ['some outside points discarded', "the result's vertices are exactly the extreme points", 'crates/ptri-hull/src/engine/mod.rs', '        Some(k) if own_side(&own[k], &faces[k], qq) > 0 => lists[k].push(q),', '        Some(k) if own_side(&own[k], &faces[k], qq) > 0 && q % 101 != 7 => lists[k].push(q),', cargo('-p ptri-hull --test hull five_distributions_every_version')],
+  ['snapshot one step behind', 'time travel: `snapshot(k)` is the hull so far', 'crates/ptri-hull/src/history/mod.rs', '        if let Some(v) = inner.kept.get(step) {', '        if let Some(v) = inner.kept.get(step.saturating_sub(usize::from(step > 1))) {', cargo('-p ptri-hull --test history snapshots_are_the_hulls_so_far')],
+  ['a wrong dimension panics', 'typed errors, never a panic', 'crates/ptri-complex/src/complex.rs', '    pub fn add_mut(&mut self, t: &Simplex, data: T) -> Result<(), ComplexError> {\n        need_dim(t, 2)?;', '    pub fn add_mut(&mut self, t: &Simplex, data: T) -> Result<(), ComplexError> {\n        assert!(need_dim(t, 2).is_ok());', cargo('-p ptri-complex --test model')],
+  ['red-black map loses a key', 'four backends, one trait, the same answers', 'crates/ptri-complex/src/backend/rbtree.rs', '        self.0.get(&CountedKey(k.id()))', '        self.0.get(&CountedKey(k.id())).filter(|_| k.id() % 5 != 3)', cargo('-p ptri-complex --test model')],
+  ['incircle never inside (against delaunator)', 'agrees with delaunator where the triangulation is unique', 'crates/ptri-hull/src/delaunay/mod.rs', '        ptri_complex::exact::incircle_in_range(a, b, c, d) > 0', '        ptri_complex::exact::incircle_in_range(a, b, c, d) > 0 && *n == 0', `bash scripts/build-wasm.sh > /dev/null 2>&1 && ${vitest('tests/delaunay.test.ts', 'agrees with delaunator')}`, 'bash scripts/build-wasm.sh > /dev/null 2>&1'],
 ];
 
 const only = process.argv.slice(2);
@@ -86,6 +94,8 @@ for (const [name, promise, file, from, to, test, after] of MUTATIONS) {
     }
   } finally {
     writeFileSync(path, before);
+    // a mutant's failures are not regressions to keep: proptest's files back as committed
+    execSync("git checkout -- ':(glob)crates/**/*.proptest-regressions'", { cwd: root, stdio: 'ignore' });
     // what the mutant left built (the wasm), rebuilt from the restored source
     if (after) execSync(after, { cwd: root, stdio: 'ignore' });
   }

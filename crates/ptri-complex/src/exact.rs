@@ -241,7 +241,11 @@ mod test {
             let a: [[f64; 2]; 3] = std::array::from_fn(|_| [p2(), p2()]);
             assert_eq!(orient2d(&a[0], &a[1], &a[2]), big::orient2d(&[&[a[0]], &[a[1]], &[a[2]]]), "{a:?}");
             let b: [[f64; 3]; 4] = std::array::from_fn(|_| [p3(), p3(), p3()]);
-            assert_eq!(orient3d(&b[0], &b[1], &b[2], &b[3]), big::orient3d(&[&[b[0]], &[b[1]], &[b[2]], &[b[3]]]), "{b:?}");
+            assert_eq!(
+                orient3d(&b[0], &b[1], &b[2], &b[3]),
+                big::orient3d(&[&[b[0]], &[b[1]], &[b[2]], &[b[3]]]),
+                "{b:?}"
+            );
             let c: [[f64; 2]; 4] = std::array::from_fn(|_| [pc(), pc()]);
             assert_eq!(
                 incircle(&c[0], &c[1], &c[2], &c[3]),
