@@ -62,6 +62,10 @@ const MUTATIONS = [
   ['fork step off by one', "the README's JS example prints what its comments say", 'js/index.js', 'return p.length ? { id: p[0], step: p[1] } : null;', 'return p.length ? { id: p[0], step: p[1] + 1 } : null;', vitest('tests/package.test.ts', 'runs the README example')],
   ['buildHull typed wrong', 'the package type-checks for a TypeScript user', 'js/index.d.ts', 'export function buildHull(points: Float64Array | number[], options?: BuildOptions): History;', 'export function buildHull(points: Float64Array | number[], options?: BuildOptions): Snapshot;', vitest('tests/package.test.ts', 'has types')],
   ['terrain page left out of the build', 'the pages a user hosts (`npm run build`) work', 'vite.config.ts', "terrain: page('terrain.html'), ", '', vitest('tests/browser.test.ts', 'serves the three pages')],
+  ['trie clone copies its root', '`clone` is O(1) and shares structure', 'crates/ptri-complex/src/backend/trie.rs', 'impl<V> Clone for TrieMap<V> {\n    fn clone(&self) -> Self {\n        TrieMap { root: self.root.clone(), height: self.height, len: self.len }', 'impl<V: Clone> Clone for TrieMap<V> {\n    fn clone(&self) -> Self {\n        TrieMap { root: self.root.as_ref().map(|r| Arc::new(Node::clone(r))), height: self.height, len: self.len }', cargo('-p ptri-complex --test persistence')],
+  // (tried: a fork's `frozen` mark halved, so that it would write into nodes its parent keeps —
+  // it survives as an equivalent mutant: the arenas' chunks are copy-on-write (`Arc::make_mut`),
+  // so safe code cannot write into a shared version; the type system holds that promise)
 ];
 
 const only = process.argv.slice(2);
