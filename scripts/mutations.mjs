@@ -66,6 +66,8 @@ const MUTATIONS = [
   // (tried: a fork's `frozen` mark halved, so that it would write into nodes its parent keeps —
   // it survives as an equivalent mutant: the arenas' chunks are copy-on-write (`Arc::make_mut`),
   // so safe code cannot write into a shared version; the type system holds that promise)
+  ['ephemeral map loses a key', 'the same hull for every backend, history and light', 'crates/ptri-complex/src/backend/ephemeral.rs', '            Some(slot) => slot.as_ref(),', '            Some(slot) => slot.as_ref().filter(|_| k.id() % 5 != 3),', cargo('-p ptri-cli --test cli formats_and_lower')],
+  ['export one version behind', 'export straight after a build (the version shown)', 'web/worker.ts', '  const s = h.snapshot(Math.min(m.step, h.length - 1));', '  const s = h.snapshot(Math.max(0, Math.min(m.step, h.length - 1) - 1));', vitest('tests/browser.test.ts', 'exports the shown version straight after a build')],
 ];
 
 const only = process.argv.slice(2);
