@@ -68,6 +68,8 @@ const MUTATIONS = [
   // so safe code cannot write into a shared version; the type system holds that promise)
   ['ephemeral map loses a key', 'the same hull for every backend, history and light', 'crates/ptri-complex/src/backend/ephemeral.rs', '            Some(slot) => slot.as_ref(),', '            Some(slot) => slot.as_ref().filter(|_| k.id() % 5 != 3),', cargo('-p ptri-cli --test cli formats_and_lower')],
   ['export one version behind', 'export straight after a build (the version shown)', 'web/worker.ts', '  const s = h.snapshot(Math.min(m.step, h.length - 1));', '  const s = h.snapshot(Math.max(0, Math.min(m.step, h.length - 1) - 1));', vitest('tests/browser.test.ts', 'exports the shown version straight after a build')],
+  ['resumed from the version before', 'versions stay complete; `resume` goes on from any version', 'crates/ptri-terrain/src/fast/mod.rs', '        let ver = self.versions[k];', '        let ver = self.versions[k.saturating_sub(1)];', cargo('-p ptri-terrain --test terrain a_build_resumed')],
+  ['a first visit lands on the last step', 'opens on a small build at an early step, in two halves, lit faces visible', 'web/main.ts', "  landing = { kind: 'early' };", "  landing = { kind: 'last' };", vitest('tests/browser.test.ts', 'opens on a small build')],
 ];
 
 const only = process.argv.slice(2);
