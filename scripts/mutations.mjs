@@ -70,6 +70,8 @@ const MUTATIONS = [
   ['export one version behind', 'export straight after a build (the version shown)', 'web/worker.ts', '  const s = h.snapshot(Math.min(m.step, h.length - 1));', '  const s = h.snapshot(Math.max(0, Math.min(m.step, h.length - 1) - 1));', vitest('tests/browser.test.ts', 'exports the shown version straight after a build')],
   ['resumed from the version before', 'versions stay complete; `resume` goes on from any version', 'crates/ptri-terrain/src/fast/mod.rs', '        let ver = self.versions[k];', '        let ver = self.versions[k.saturating_sub(1)];', cargo('-p ptri-terrain --test terrain a_build_resumed')],
   ['a first visit lands on the last step', 'opens on a small build at an early step, in two halves, lit faces visible', 'web/main.ts', "  landing = { kind: 'early' };", "  landing = { kind: 'last' };", vitest('tests/browser.test.ts', 'opens on a small build')],
+  ['not the worst sample', 'the same greedy rule as delatin (insert the worst-approximated sample)', 'crates/ptri-terrain/src/fast/scan.rs', '                if err > info.err {', '                if err > info.err && (info.cand == NONE || err > 2.0 * info.err) {', `bash scripts/build-wasm.sh > /dev/null 2>&1 && ${vitest('tests/terrain.test.ts', 'decodes Terrain-RGB tiles')}`, 'bash scripts/build-wasm.sh > /dev/null 2>&1'],
+  ['a refused n still builds', 'refused input changes nothing (the old history intact and answering)', 'web/main.ts', "  const n = readInt('n', 'n', 4, 2_000_000);\n  if (n === null) return;", "  const n = readInt('n', 'n', 4, 2_000_000);\n  if (n === null) return void send({ type: 'build', dist: 'on-sphere', n: 4, seed: 1 });", vitest('tests/browser.test.ts', 'refuses a bad n')],
 ];
 
 const only = process.argv.slice(2);
