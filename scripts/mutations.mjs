@@ -72,6 +72,7 @@ const MUTATIONS = [
   ['a first visit lands on the last step', 'opens on a small build at an early step, in two halves, lit faces visible', 'web/main.ts', "  landing = { kind: 'early' };", "  landing = { kind: 'last' };", vitest('tests/browser.test.ts', 'opens on a small build')],
   ['not the worst sample', 'the same greedy rule as delatin (insert the worst-approximated sample)', 'crates/ptri-terrain/src/fast/scan.rs', '                if err > info.err {', '                if err > info.err && (info.cand == NONE || err > 2.0 * info.err) {', `bash scripts/build-wasm.sh > /dev/null 2>&1 && ${vitest('tests/terrain.test.ts', 'decodes Terrain-RGB tiles')}`, 'bash scripts/build-wasm.sh > /dev/null 2>&1'],
   ['a refused n still builds', 'refused input changes nothing (the old history intact and answering)', 'web/main.ts', "  const n = readInt('n', 'n', 4, 2_000_000);\n  if (n === null) return;", "  const n = readInt('n', 'n', 4, 2_000_000);\n  if (n === null) return void send({ type: 'build', dist: 'on-sphere', n: 4, seed: 1 });", vitest('tests/browser.test.ts', 'refuses a bad n')],
+  ['wasm-opt skipped', 'the wasm is optimised by `wasm-opt`', 'scripts/build-wasm.sh', 'node "$WASM_OPT" -O3 "$OUT/ptri_wasm_bg.wasm" -o "$OUT/ptri_wasm_bg.wasm"', 'true', `bash scripts/build-wasm.sh > /dev/null 2>&1 && ${vitest('tests/wasm.test.ts', 'is optimised by wasm-opt')}`, 'bash scripts/build-wasm.sh > /dev/null 2>&1'],
 ];
 
 const only = process.argv.slice(2);

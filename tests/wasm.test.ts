@@ -27,6 +27,16 @@ function key(t: number[]): string {
 }
 
 describe('ptri-wasm in Node', () => {
+  it('is optimised by wasm-opt: a second -O3 pass finds almost nothing left to shrink', () => {
+    const again = `${fileURLToPath(new URL('../test-results/', import.meta.url))}reoptimised.wasm`;
+    execFileSync('mkdir', ['-p', fileURLToPath(new URL('../test-results/', import.meta.url))]);
+    const opt = fileURLToPath(new URL('../node_modules/binaryen/bin/wasm-opt', import.meta.url));
+    execFileSync('node', [opt, '-O3', wasmPath, '-o', again]);
+    const [have, best] = [readFileSync(wasmPath).length, readFileSync(again).length];
+    // unoptimised (wasm-bindgen's output) the module is about 30% larger than after -O3
+    expect(best / have).toBeGreaterThan(0.98);
+  }, 120_000);
+
   it('reports the crate version', () => {
     const v = /\[workspace\.package\][^[]*?version = "([^"]+)"/s.exec(cargoToml)?.[1];
     expect(v).toBeDefined();
