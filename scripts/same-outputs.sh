@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Usage: scripts/same-outputs.sh OLD_PTRI NEW_PTRI — the outputs of two ptri binaries on the five
-# distributions (hull: qhull-i, OFF, JSON; points) and the three DEMs (terrain OBJ, PLY, STL, GLB, the
+# distributions (hull: qhull-i, OFF, JSON; points), the four Delaunay families (tri, JSON) and the three DEMs (terrain OBJ, PLY, STL, GLB, the
 # reference build, the figures), compared byte for byte: a refactor must change none of them.
 set -u
 A=$1; B=$2; D=${PTRI_DATA:-$(cd "$(dirname "$0")/.." && pwd)/../shared/data}
@@ -11,6 +11,11 @@ for d in on-sphere eq-heavy pol-heavy in-ball bord-heavy; do
     "$A" hull --dist $d -n 20000 --format $f > /tmp/sa.txt; "$B" hull --dist $d -n 20000 --format $f > /tmp/sb.txt; cmpo /tmp/sa.txt /tmp/sb.txt "hull $d $f"
   done
   "$A" points --dist $d -n 5000 > /tmp/sa.txt; "$B" points --dist $d -n 5000 > /tmp/sb.txt; cmpo /tmp/sa.txt /tmp/sb.txt "points $d"
+done
+for fam in uniform gaussian grid degenerate; do
+  for f in tri json; do
+    "$A" delaunay --dist $fam -n 20000 --format $f > /tmp/sa.txt; "$B" delaunay --dist $fam -n 20000 --format $f > /tmp/sb.txt; cmpo /tmp/sa.txt /tmp/sb.txt "delaunay $fam $f"
+  done
 done
 for dem in jacksboro.asc bay.png fuji.png; do
   for ext in obj ply stl glb; do
