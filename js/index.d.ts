@@ -321,6 +321,7 @@ export class TerrainBuild {
   readonly level: TerrainLevel;
   finish(): TerrainHistory;
   free(): void;
+  [Symbol.dispose](): void;
 }
 
 /** Like buildTerrain, but returns the build before its first insertion. */

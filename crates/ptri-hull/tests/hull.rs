@@ -386,6 +386,13 @@ fn every_finite_scale_gives_the_same_exact_hull() {
             let back =
                 c.map(|x| if k.abs() == 1000 { x * 2f64.powi(-k / 2) * 2f64.powi(-k / 2) } else { x * 2f64.powi(-k) });
             assert_eq!(back, c0, "the center is reported in input coordinates");
+            // and the reference engine reports the same center, in the same coordinates
+            let Ok(reference::Hull::Polytope(r)) =
+                reference::build::<Trie>(h.points().to_vec(), &BuildOptions { seed: 1, ..BuildOptions::default() })
+            else {
+                panic!()
+            };
+            assert_eq!(r.center(), c, "{d:?} 2^{k}: both engines report one center");
         }
     }
     // subnormal coordinates: integers times 2^-1074 against the same integers

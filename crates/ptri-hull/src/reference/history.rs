@@ -41,11 +41,12 @@ impl<B: Backend> History<B> {
         &self.inner.frame.input_points
     }
 
-    /// The center point (a double point near it for a sliver's symbolic center, see
-    /// [`crate::kernel::Center`]), in internal coordinates.
+    /// The center (strictly inside every version), in input coordinates, as the fast engine's
+    /// [`crate::History::center`] gives it; for a sliver first tetrahedron's symbolic center
+    /// ([`crate::kernel::Center`]) a double point on or near it.
     #[must_use]
     pub fn center(&self) -> Point {
-        self.inner.frame.center.approx()
+        crate::kernel::scale_point(&self.inner.frame.center.approx(), -self.inner.frame.scale)
     }
 
     /// The counters of this future's own build.
