@@ -124,6 +124,8 @@ export interface BuildOptions {
 
 /** Thrown by `buildHull` at the memory budget: the steps that fit are in `history`. */
 export interface BudgetError extends RangeError {
+  /** Always true: how a budget stop is told from other RangeErrors. */
+  readonly budget: true;
   history: History;
 }
 
@@ -296,6 +298,8 @@ export interface TerrainOptions {
 
 /** The RangeError of a terrain build stopped by its memory budget: the versions that fit. */
 export interface TerrainBudgetError extends RangeError {
+  /** Always true: how a budget stop is told from other RangeErrors. */
+  readonly budget: true;
   terrain: TerrainHistory;
 }
 
@@ -383,6 +387,8 @@ export class DelaunayHistory {
 
 /** Thrown by `buildDelaunay` and `DelaunayHistory.fork` at the memory budget: the versions that fit are in `history`. */
 export interface DelaunayBudgetError extends RangeError {
+  /** Always true: how a budget stop is told from other RangeErrors. */
+  readonly budget: true;
   history: DelaunayHistory;
 }
 

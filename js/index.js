@@ -459,17 +459,20 @@ function withBudget(inner, Wrap = History, key = 'history') {
   const h = new Wrap(inner);
   if (msg) {
     const e = new RangeError(`ptri: ${msg}`);
+    e.budget = true;
     e[key] = h;
     throw e;
   }
   return h;
 }
 
-/** A wasm error of a build's memory budget as a RangeError (the others unchanged). */
+/** A wasm error of a build's memory budget (a RangeError marked `budget: true` by the core's
+ * error class, not recognised by its message) as the package's RangeError; the others unchanged. */
 function budgetError(e) {
-  const msg = e instanceof Error ? e.message : String(e);
-  if (!msg.startsWith('out of memory budget')) return e;
-  return new RangeError(`ptri: ${msg}`);
+  if (!(e instanceof RangeError && e.budget === true)) return e;
+  const r = new RangeError(`ptri: ${e.message}`);
+  r.budget = true;
+  return r;
 }
 
 /** The wasm arguments of a hull build, checked: points, seed, history. */
@@ -759,6 +762,7 @@ function delaunayWithBudget(inner, maxBytes) {
   d.maxBytes = maxBytes;
   if (msg) {
     const e = new RangeError(`ptri: ${msg}`);
+    e.budget = true;
     e.history = d;
     throw e;
   }

@@ -274,6 +274,7 @@ describe('buildDelaunay', () => {
       err = e;
     }
     expect(err).toBeInstanceOf(RangeError);
+    expect((err as { budget?: boolean }).budget).toBe(true);
     expect((err as Error).message).toMatch(/out of memory budget: the build stopped after \d+ steps/);
     const part = (err as RangeError & { history: DelaunayHistory }).history;
     expect(part).toBeInstanceOf(DelaunayHistory);

@@ -300,6 +300,9 @@ describe('errors are JavaScript errors with messages', () => {
     const c = startHull(p, { maxBytes: 4_000_000 });
     expect(() => c.advance(1_000_000_000)).toThrowError(RangeError);
     expect(() => c.advance(10)).toThrowError(/out of memory budget/);
+    // told apart from other RangeErrors by its field, not its message
+    expect(() => c.advance(10)).toThrowError(expect.objectContaining({ budget: true }));
+    expect(() => c.stepInfo(-1)).toThrowError(expect.not.objectContaining({ budget: true }));
     const hh = c.finishHere();
     expect(hh.length).toBe(h.length);
     expect(() => buildHull(p, { maxBytes: -1 })).toThrowError(/maxBytes/);

@@ -199,7 +199,7 @@ describe('buildTerrain', () => {
     let steps = 0;
     expect(() => {
       while (b.advance(100)) steps++;
-    }).toThrowError(RangeError);
+    }).toThrowError(expect.objectContaining({ name: 'RangeError', budget: true }));
     expect(steps).toBeGreaterThan(0);
     const made = b.finish();
     expect(made.length).toBeGreaterThan(10);

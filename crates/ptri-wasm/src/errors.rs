@@ -23,6 +23,13 @@ extern "C" {
     fn new(message: &str) -> JsRangeError;
 }
 
+#[wasm_bindgen]
+extern "C" {
+    /// `Reflect.set`: marks an error object with a field (no js-sys needed for one call).
+    #[wasm_bindgen(js_namespace = Reflect, js_name = set)]
+    fn reflect_set(target: &JsValue, key: &JsValue, value: &JsValue) -> bool;
+}
+
 /// Which JavaScript class an error becomes.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Class {
@@ -30,6 +37,9 @@ pub enum Class {
     Type,
     /// `RangeError`.
     Range,
+    /// A `RangeError` with `budget: true`: a build stopped by its memory budget (the facade
+    /// recognises it by that field, not by its message).
+    Budget,
     /// `Error`.
     Error,
 }
@@ -56,6 +66,10 @@ impl Failure {
     pub fn error(message: impl Into<String>) -> Failure {
         Failure { class: Class::Error, message: message.into() }
     }
+    /// A budget stop (`RangeError`, `budget: true`).
+    pub fn budget(message: impl Into<String>) -> Failure {
+        Failure { class: Class::Budget, message: message.into() }
+    }
 }
 
 impl std::fmt::Display for Failure {
@@ -68,6 +82,7 @@ impl From<HullError> for Failure {
     fn from(e: HullError) -> Failure {
         let class = match e {
             HullError::Internal(_) | HullError::NotPolytope => Class::Error,
+            HullError::OverBudget { .. } => Class::Budget,
             _ => Class::Range,
         };
         Failure { class, message: e.to_string() }
@@ -116,6 +131,11 @@ impl From<Failure> for JsValue {
         match f.class {
             Class::Type => JsTypeError::new(&f.message).into(),
             Class::Range => JsRangeError::new(&f.message).into(),
+            Class::Budget => {
+                let e: JsValue = JsRangeError::new(&f.message).into();
+                reflect_set(&e, &JsValue::from_str("budget"), &JsValue::TRUE);
+                e
+            }
             Class::Error => JsError::new(&f.message).into(),
         }
     }

@@ -122,7 +122,7 @@ impl WasmTerrainBuild {
     pub fn advance(&mut self, steps: u32) -> Result<bool, Failure> {
         match self.b.as_mut() {
             None => Ok(false),
-            Some(b) => b.advance(steps as usize).map_err(|e| Failure::range(e.to_string())),
+            Some(b) => b.advance(steps as usize).map_err(|e| Failure::budget(e.to_string())),
         }
     }
     /// The current points, triangles, max error and RMSE.
