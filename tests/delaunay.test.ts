@@ -5,22 +5,12 @@ import Delaunator from 'delaunator';
 import { DelaunayHistory, buildDelaunay, buildHull, delaunayPoints, init } from '../js/index.js';
 import { checkDelaunay } from './delaunay-check';
 import { canon } from './faces';
+import { rng } from './rng';
 
 beforeAll(async () => {
   await init();
 });
 
-/** A small deterministic generator (mulberry32). */
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 function family(name: string, n: number, seed = 1): Float64Array {
   const r = rng(seed);

@@ -7,22 +7,12 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { buildDelaunay, buildHull, buildTerrain, init } from '../js/index.js';
 import { checkDelaunay } from './delaunay-check';
 import { checkHull } from './hull-check';
+import { rng } from './rng';
 
 beforeAll(async () => {
   await init();
 });
 
-/** mulberry32: the same cases every run (the seed is printed by a failure's message). */
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 const view = new DataView(new ArrayBuffer(8));
 /** The double `k` ulps from `x` (same sign side; 0 and ±MAX stay put). */

@@ -208,13 +208,17 @@ mod test {
         }
     }
 
-    #[test]
-    fn fast_paths_agree_with_big_integers_at_the_edges_of_their_ranges() {
+    /// The three public predicates against the big integers on 3000 draws each, the coordinates
+    /// drawn from values at or beside 2^`lo` (orient2d, orient3d, incircle in that order); with
+    /// `inside`, the draws must lie in orient2d's fast range (the edges of the ranges themselves).
+    fn agree_with_big_integers(lo: [i32; 3], inside: bool) {
         let (mut p2, mut p3, mut pc) =
-            (picker(edge_values(-400, 480)), picker(edge_values(-250, 299)), picker(edge_values(-170, 199)));
+            (picker(edge_values(lo[0], 480)), picker(edge_values(lo[1], 299)), picker(edge_values(lo[2], 199)));
         for _ in 0..3000 {
             let a: [[f64; 2]; 3] = std::array::from_fn(|_| [p2(), p2()]);
-            assert!(in_range(a.as_flattened().try_into().unwrap_or([0.0; 6]), -400, 480));
+            if inside {
+                assert!(in_range(a.as_flattened().try_into().unwrap_or([0.0; 6]), -400, 480));
+            }
             assert_eq!(orient2d(&a[0], &a[1], &a[2]), big::orient2d(&[&[a[0]], &[a[1]], &[a[2]]]), "{a:?}");
             let b: [[f64; 3]; 4] = std::array::from_fn(|_| [p3(), p3(), p3()]);
             assert_eq!(
@@ -231,28 +235,16 @@ mod test {
         }
     }
 
+    #[test]
+    fn fast_paths_agree_with_big_integers_at_the_edges_of_their_ranges() {
+        agree_with_big_integers([-400, -250, -170], true);
+    }
+
     /// Just outside each fast range the doubles go wrong (a range drawn too wide fails here): the
     /// public predicates still agree with the big integers there.
     #[test]
     fn just_outside_their_ranges_the_predicates_are_still_exact() {
-        let (mut p2, mut p3, mut pc) =
-            (picker(edge_values(-560, 480)), picker(edge_values(-400, 299)), picker(edge_values(-330, 199)));
-        for _ in 0..3000 {
-            let a: [[f64; 2]; 3] = std::array::from_fn(|_| [p2(), p2()]);
-            assert_eq!(orient2d(&a[0], &a[1], &a[2]), big::orient2d(&[&[a[0]], &[a[1]], &[a[2]]]), "{a:?}");
-            let b: [[f64; 3]; 4] = std::array::from_fn(|_| [p3(), p3(), p3()]);
-            assert_eq!(
-                orient3d(&b[0], &b[1], &b[2], &b[3]),
-                big::orient3d(&[&[b[0]], &[b[1]], &[b[2]], &[b[3]]]),
-                "{b:?}"
-            );
-            let c: [[f64; 2]; 4] = std::array::from_fn(|_| [pc(), pc()]);
-            assert_eq!(
-                incircle(&c[0], &c[1], &c[2], &c[3]),
-                big::incircle(&[&[c[0]], &[c[1]], &[c[2]], &[c[3]]]),
-                "{c:?}"
-            );
-        }
+        agree_with_big_integers([-560, -400, -330], false);
     }
 
     #[test]

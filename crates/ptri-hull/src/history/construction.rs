@@ -75,18 +75,7 @@ impl Construction {
         let pts = self.surface.points.get(run);
         let q = match self.light {
             Light::Random => pts[self.rng.below(pts.len())],
-            Light::Furthest => {
-                let at = |i: u32| &self.frame.points[i as usize];
-                let plane = kernel::Plane::new(at(f[0]), at(f[1]), at(f[2]), &self.frame.ext);
-                let mut best = (f64::NEG_INFINITY, pts[0]);
-                for &q in pts {
-                    let h = plane.height(at(q));
-                    if h > best.0 {
-                        best = (h, q);
-                    }
-                }
-                best.1
-            }
+            Light::Furthest => self.frame.furthest_above(f, pts),
         };
         Some((q, f, id))
     }

@@ -281,6 +281,21 @@ pub(crate) struct Frame {
 }
 
 impl Frame {
+    /// The point of `pts` furthest above face `f` (the furthest light, both engines' rule: the
+    /// plane's height in floating point, a choice and never a decision; ties by list order).
+    pub(crate) fn furthest_above(&self, f: [u32; 3], pts: &[u32]) -> u32 {
+        let at = |i: u32| &self.points[i as usize];
+        let plane = crate::kernel::Plane::new(at(f[0]), at(f[1]), at(f[2]), &self.ext);
+        let mut best = (f64::NEG_INFINITY, pts[0]);
+        for &q in pts {
+            let h = plane.height(at(q));
+            if h > best.0 {
+                best = (h, q);
+            }
+        }
+        best.1
+    }
+
     /// Internal pending points with their faces, in input indices, sorted.
     pub(crate) fn input_pending(&self, internal: Vec<(u32, [u32; 3])>) -> Vec<(u32, [u32; 3])> {
         let perm = &self.perm;
@@ -740,18 +755,7 @@ impl<B: Backend> Builder<B> {
         let pts = d.points();
         let q = match light {
             Light::Random => pts[self.rng.below(pts.len())],
-            Light::Furthest => {
-                let at = |i: u32| &frame.points[i as usize];
-                let plane = crate::kernel::Plane::new(at(f[0]), at(f[1]), at(f[2]), &frame.ext);
-                let mut best = (f64::NEG_INFINITY, pts[0]);
-                for &q in pts {
-                    let h = plane.height(at(q));
-                    if h > best.0 {
-                        best = (h, q);
-                    }
-                }
-                best.1
-            }
+            Light::Furthest => frame.furthest_above(*f, pts),
         };
         Some((q, *f, d.clone()))
     }
