@@ -30,14 +30,13 @@ pub struct TerrainArgs {
     pub max_triangles: Option<usize>,
     /// persistent (every version kept, the fast core), reference (every version kept, every change
     /// made on the paper's complex: the operations Figure 9 counts) or spade (ephemeral baseline).
-    /// Default: persistent, or reference for --method lift / --insert circumcenter.
+    /// Default: persistent.
     #[arg(long)]
     pub backend: Option<String>,
     /// The Delaunay step of each insertion: `flip` (split, then Lawson flips by incircle; the
     /// default) or `lift` (the paper's: a hull step on the samples lifted to a paraboloid,
-    /// replacing the triangles whose circumcircle holds the sample by the fan from it). `lift`
-    /// runs on the reference build (the paper's complex): with --backend left out it is chosen,
-    /// with another --backend named it is an error.
+    /// replacing the triangles whose circumcircle holds the sample by the fan from it), on the
+    /// persistent and the reference build (the same meshes); not on the spade baseline.
     #[arg(long)]
     pub method: Option<String>,
     /// The point each step inserts: `sample` (the worst one) or `circumcenter` (the paper's
@@ -66,6 +65,10 @@ pub struct TerrainArgs {
     /// Print one JSON object of figures on stderr.
     #[arg(long)]
     pub stats: bool,
+    /// Check the last version exactly (a triangulation of the grid, Delaunay by exact `incircle`,
+    /// every sample within the max error it reports) and fail if it is not.
+    #[arg(long)]
+    pub verify: bool,
     /// Memory budget of the build in bytes (the persistent backend): past it the build stops
     /// with an error saying how far it got.
     #[arg(long)]
@@ -114,6 +117,8 @@ struct Built {
     retained: (i64, usize),
     /// The persistent record's node and list bytes.
     record: (usize, usize),
+    /// What `--verify` found wrong with the last version.
+    violation: Option<String>,
 }
 
 pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
@@ -129,19 +134,24 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
     let asked: Option<ptri_terrain::Method> = a.method.as_deref().map(str::parse).transpose()?;
     // the pair is checked in the core (the package would say the same)
     let method = insert.method(asked).map_err(|e| UserError(e.named("--method")))?;
-    let backend = match (method, a.backend.as_deref()) {
-        (ptri_terrain::Method::Lift, None | Some("reference")) => "reference",
-        (ptri_terrain::Method::Lift, Some(o)) => {
-            return Err(UserError(format!(
-                "--method lift / --insert circumcenter: only the reference build has it (not --backend {o})"
-            )));
-        }
-        (_, o) => o.unwrap_or("persistent"),
-    };
+    let backend = a.backend.as_deref().unwrap_or("persistent");
+    if method == ptri_terrain::Method::Lift && backend == "spade" {
+        return Err(UserError(
+            "--method lift / --insert circumcenter: the spade baseline inserts by its own flips (use --backend \
+             persistent or reference)"
+                .into(),
+        ));
+    }
     if a.max_bytes.is_some() && backend != "persistent" {
         return Err(UserError(format!("--max-bytes: only the persistent backend has it (not --backend {backend})")));
     }
+    if a.verify && backend == "spade" {
+        return Err(UserError("--verify: the spade baseline keeps no versions to check".into()));
+    }
     let built = build(a, &grid, limits, backend, method, insert)?;
+    if let Some(e) = &built.violation {
+        return Err(UserError(format!("--verify: the last version: {e}")));
+    }
     if let (Some(out), Some(format), Some(mesh)) = (&a.out, format, &built.mesh) {
         let o = ExportOptions { z_scale: a.exaggerate, skirt: a.skirt, base: a.base, ..ExportOptions::default() };
         std::fs::write(out, format.write(mesh, &o)).map_err(|e| UserError(format!("{out}: {e}")))?;
@@ -164,15 +174,15 @@ fn build(
     match backend {
         "persistent" => {
             let build = || {
-                let mut b = TerrainBuild::new(Arc::clone(grid), limits);
+                let mut b = TerrainBuild::with_rules(Arc::clone(grid), limits, Some(method), insert)?;
                 b.set_max_bytes(a.max_bytes);
                 match b.run() {
                     (t, None) => Ok(t),
-                    (_, Some(e)) => Err(e),
+                    (_, Some(e)) => Err(UserError(e.to_string())),
                 }
             };
             let (t, held) = crate::alloc::retained(a.stats, build);
-            let t = t.map_err(|e| UserError(e.to_string()))?;
+            let t = t?;
             let k = t.len() - 1;
             Ok(Built {
                 level: t.level(k),
@@ -181,6 +191,7 @@ fn build(
                 ms: t.build_ms(),
                 retained: (held, t.len()),
                 record: t.record_bytes(),
+                violation: a.verify.then(|| ptri_terrain::verify::check_version(&t, k).err()).flatten(),
             })
         }
         "reference" => {
@@ -196,6 +207,7 @@ fn build(
                 ms: t.build_ms(),
                 retained: (held, t.len()),
                 record: (0, 0),
+                violation: a.verify.then(|| ptri_terrain::verify::check_reference_version(&t, k).err()).flatten(),
             })
         }
         "spade" => {
@@ -211,7 +223,15 @@ fn build(
                 flops: s.stats.flops,
                 key_comparisons: 0,
             };
-            Ok(Built { level, mesh: None, counters: s.stats, ms: s.build_ms, retained: (0, 0), record: (0, 0) })
+            Ok(Built {
+                level,
+                mesh: None,
+                counters: s.stats,
+                ms: s.build_ms,
+                retained: (0, 0),
+                record: (0, 0),
+                violation: None,
+            })
         }
         o => Err(UserError(format!("--backend '{o}': expected persistent, reference or spade"))),
     }

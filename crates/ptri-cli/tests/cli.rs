@@ -182,9 +182,9 @@ fn bad_input_exits_2_with_one_line_naming_where() {
             "--method 'flip': expected 'lift' with insert 'circumcenter'",
         ),
         (
-            &["terrain", "--synthetic", "30", "--method", "lift", "--backend", "persistent"],
+            &["terrain", "--synthetic", "30", "--method", "lift", "--backend", "spade"],
             None,
-            "only the reference build has it (not --backend persistent)",
+            "the spade baseline inserts by its own flips",
         ),
         (
             &["delaunay", "--dist", "uniform", "-n", "20000", "--max-bytes", "100000"],
@@ -496,9 +496,16 @@ fn terrain_method_lift_and_circumcenter_insertion_on_a_bundled_dem() {
         serde_json::from_str::<serde_json::Value>(err(&o).trim()).unwrap()
     };
     let flip = run(&["--backend", "reference"]);
-    let lift = run(&["--method", "lift"]);
-    let circ = run(&["--insert", "circumcenter"]);
-    assert_eq!(lift["backend"], "reference");
+    let lift = run(&["--method", "lift", "--verify"]);
+    let circ = run(&["--insert", "circumcenter", "--verify"]);
+    // the default build does the paper's method; the reference build the same steps
+    assert_eq!(lift["backend"], "persistent");
+    let lift_ref = run(&["--method", "lift", "--backend", "reference"]);
+    let circ_ref = run(&["--insert", "circumcenter", "--backend", "reference"]);
+    for key in ["points", "triangles", "max_error", "orient_tests", "incircle_tests", "circumcenters"] {
+        assert_eq!(lift[key], lift_ref[key], "lift {key}");
+        assert_eq!(circ[key], circ_ref[key], "circumcenter {key}");
+    }
     assert_eq!((lift["method"].as_str(), lift["flips"].as_u64()), (Some("lift"), Some(0)));
     assert!(flip["flips"].as_u64().unwrap() > 0);
     assert_eq!(lift["points"], 2000);
@@ -508,7 +515,7 @@ fn terrain_method_lift_and_circumcenter_insertion_on_a_bundled_dem() {
     for (args, want) in [
         (vec!["--method", "bend"], "method 'bend': expected 'flip' or 'lift'"),
         (vec!["--insert", "centroid"], "insert 'centroid': expected 'sample' or 'circumcenter'"),
-        (vec!["--method", "lift", "--backend", "spade"], "the reference build has it (not --backend spade)"),
+        (vec!["--method", "lift", "--backend", "spade"], "the spade baseline inserts by its own flips"),
     ] {
         let mut a = vec!["terrain", "--input", asc, "--max-points", "100"];
         a.extend_from_slice(&args);

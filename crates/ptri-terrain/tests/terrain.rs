@@ -577,3 +577,72 @@ fn footnote_6_circumcenter_insertion_gives_delaunay_versions_with_true_errors_on
         assert_ne!(t.mesh(t.len() - 1).samples, s.mesh(s.len() - 1).samples, "{name}");
     }
 }
+
+/// The default build does the paper's method and footnote 6: with `--method lift` and with
+/// `--insert circumcenter` it makes the reference build's meshes (vertices off the grid
+/// included), figures and counted tests at every version, each checked version exactly Delaunay
+/// with true errors; a build resumed at a version goes on as the fresh one.
+#[test]
+fn the_default_build_lifts_and_inserts_circumcenters_as_the_reference_does() {
+    use ptri_terrain::{Insert, Method};
+    let jacksboro = Arc::new(read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap());
+    let bay = Arc::new(read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap());
+    let holes = synthetic(50, 40, |x, y| {
+        if (10..20).contains(&x) && (5..30).contains(&y) { f64::NAN } else { ((x * y) as f64).sqrt() }
+    });
+    let steps = synthetic(33, 33, |x, y| ((x / 4 + y / 4) % 3) as f64); // cocircular ties everywhere
+    for (name, g, points) in
+        [("jacksboro", jacksboro, 2500), ("bay", bay, 2500), ("holes", holes, 900), ("steps", steps, 700)]
+    {
+        let limits = Limits { max_points: points, ..Limits::default() };
+        for insert in [Insert::Sample, Insert::Circumcenter] {
+            let f = Terrain::build_rules(Arc::clone(&g), limits, Some(Method::Lift), insert).unwrap();
+            let r = reference::Terrain::<Trie>::build_rules(Arc::clone(&g), limits, Method::Lift, insert).unwrap();
+            assert_eq!((f.method(), f.insert()), (Method::Lift, insert));
+            assert_eq!(f.len(), r.len(), "{name} {insert:?}: versions");
+            for k in 0..f.len() {
+                let (a, b) = (f.mesh(k), r.mesh(k));
+                assert_eq!(a.samples, b.samples, "{name} {insert:?} version {k}: vertices");
+                assert_eq!(a.indices, b.indices, "{name} {insert:?} version {k}: triangles");
+                assert_eq!(a.positions, b.positions, "{name} {insert:?} version {k}: positions");
+                assert_eq!(a.level.max_error, b.level.max_error, "{name} {insert:?} version {k}");
+            }
+            let (a, b) = (f.stats(), r.stats());
+            assert_eq!(
+                (a.orient_tests, a.incircle_tests, a.flips, a.circumcenters),
+                (b.orient_tests, b.incircle_tests, b.flips, b.circumcenters),
+                "{name} {insert:?}: counted tests"
+            );
+            assert_eq!(a.flips, 0);
+            if insert == Insert::Circumcenter {
+                assert!(a.circumcenters * 2 > f.len() as u64, "{name}: {} circumcenters", a.circumcenters);
+            }
+            check_many(&f, f.len() / 7);
+            // resumed at a third: the same versions as the fresh build
+            let k = f.len() / 3;
+            let mut b = f.resume(k, Limits { max_points: points + 300, ..Limits::default() });
+            while b.advance(100).unwrap() {}
+            let resumed = b.finish();
+            let longer = Terrain::build_rules(
+                Arc::clone(&g),
+                Limits { max_points: points + 300, ..Limits::default() },
+                Some(Method::Lift),
+                insert,
+            )
+            .unwrap();
+            assert_eq!(resumed.len(), longer.len(), "{name} {insert:?}: resumed");
+            for j in (0..longer.len()).step_by(37).chain([k, k + 1, longer.len() - 1]) {
+                let (a, b) = (resumed.mesh(j), longer.mesh(j));
+                let same = a.samples == b.samples && a.indices == b.indices && a.positions == b.positions;
+                assert!(same && a.level.max_error == b.level.max_error, "{name} {insert:?}: resumed version {j}");
+            }
+            check_version(&resumed, resumed.len() - 1).unwrap();
+            // the original is untouched by the resumed build's vertices
+            check_version(&f, f.len() - 1).unwrap();
+            assert!(f.mesh(f.len() - 1).positions == r.mesh(r.len() - 1).positions, "{name} {insert:?}");
+        }
+    }
+    // circumcenters with the flip step are refused, not overridden
+    let g = synthetic(9, 9, |x, y| (x * y) as f64);
+    assert!(TerrainBuild::with_rules(g, Limits::default(), Some(Method::Flip), Insert::Circumcenter).is_err());
+}

@@ -7,10 +7,32 @@ impl TerrainBuild {
     /// Sets up the build (the first version: the grid's two corner triangles).
     #[must_use]
     pub fn new(grid: Arc<Grid>, limits: Limits) -> Self {
+        Self::with(grid, limits, Rules::default())
+    }
+
+    /// Sets up the build with the Delaunay step done by `method` (`None`: the one `insert`
+    /// takes) and the point of each step chosen by `insert`: the flip step (the default), the
+    /// paper's lifted hull step ([`Method::Lift`]), or footnote 6's circumcenters
+    /// ([`Insert::Circumcenter`], which take the lifted step). The meshes, figures and counted
+    /// tests are those of the reference build with the same rules.
+    ///
+    /// # Errors
+    /// A pair that cannot be honoured ([`Insert::method`]: circumcenters with the flip step).
+    pub fn with_rules(
+        grid: Arc<Grid>,
+        limits: Limits,
+        method: Option<Method>,
+        insert: Insert,
+    ) -> Result<Self, ptri_complex::OptionError> {
+        let method = insert.method(method)?;
+        Ok(Self::with(grid, limits, Rules { method, insert }))
+    }
+
+    fn with(grid: Arc<Grid>, limits: Limits, rules: Rules) -> Self {
         let started = clock();
         let geo = Arc::new(Geo::for_build(grid));
         let limits = Limits { max_error: pow2_scale(limits.max_error, geo.k), ..limits };
-        let ids = Ids::of(&geo);
+        let ids = Ids::of(&geo, rules.insert);
         let rec =
             Recorder::new(Store::without_data(), Version::empty(), Vec::new(), ids, vec![NIL; geo.grid.heights.len()]);
         let held = Arc::clone(&rec.held);
@@ -32,6 +54,7 @@ impl TerrainBuild {
             buf: Buffers::default(),
             max_bytes: None,
             held,
+            rules,
         };
         b.more = b.start();
         b.ms = since(started);
@@ -133,7 +156,14 @@ impl TerrainBuild {
             {
                 return Err(e);
             }
-            let p = self.w.info[top as usize].cand;
+            let mut p = self.w.info[top as usize].cand;
+            if self.rules.insert == Insert::Circumcenter {
+                // the build's own vertices (a resumed build copied its prefix's)
+                let t = self.w.tv[top as usize];
+                if let Some(c) = Arc::get_mut(&mut self.geo).and_then(|g| g.circumcenter_vertex(t, &mut self.stats)) {
+                    p = c;
+                }
+            }
             self.insert(p, top);
             self.inserted.push(p);
             self.points += 1;
@@ -237,6 +267,8 @@ impl TerrainBuild {
             best,
             stats: self.stats,
             build_ms: self.ms,
+            ids: self.ids,
+            rules: self.rules,
         }
     }
 
@@ -251,13 +283,17 @@ impl TerrainBuild {
         buf.removed.clear();
         buf.removed_sse.clear();
         buf.added.clear();
-        let t = w.tv[t0 as usize];
-        let o: [i64; 3] = std::array::from_fn(|k| orient_grid(&g, t[k], t[(k + 1) % 3], p, st));
-        match (0..3).find(|&k| o[k] == 0) {
-            Some(k) => w.split_edge(p, t0, k, now, buf),
-            None => w.split_triangle(p, t0, now, buf),
+        if self.rules.method == Method::Lift {
+            w.lift(&g, p, t0, now, buf, st);
+        } else {
+            let t = w.tv[t0 as usize];
+            let o: [i64; 3] = std::array::from_fn(|k| orient_grid(&g, t[k], t[(k + 1) % 3], p, st));
+            match (0..3).find(|&k| o[k] == 0) {
+                Some(k) => w.split_edge(p, t0, k, now, buf),
+                None => w.split_triangle(p, t0, now, buf),
+            }
+            w.flip_to_delaunay(&g, p, now, buf, st);
         }
-        w.flip_to_delaunay(&g, p, now, buf, st);
         // the insertion's triangles, settled: scanned once each, into the heap and the record
         for &old in &buf.removed_sse {
             w.sse.add(-old);
@@ -266,7 +302,7 @@ impl TerrainBuild {
         buf.made.dedup();
         for &s in &buf.made {
             let tv = w.tv[s as usize];
-            let info = scan_rows(&g, tv, st);
+            let info = scan(&g, tv, st);
             w.info[s as usize] = info;
             w.sse.add(info.sse);
             w.heap.update(&w.info, s);
@@ -350,6 +386,74 @@ impl Work {
                 buf.check.extend([sa, sb]);
             }
         }
+    }
+}
+
+impl Work {
+    /// The paper's step on the lifted samples: the triangles whose circumcircle strictly holds
+    /// `p` (lit: lifted `orient3d` is `incircle`), found from slot `t0` across their edges in the
+    /// reference build's order (so the same tests are made and counted), are replaced by the fan
+    /// from `p` to the cavity's boundary; a border edge of the grid that `p` lies on is split (no
+    /// triangle on it). The fan has more triangles than the cavity: its first ones take the
+    /// cavity's slots.
+    fn lift(&mut self, g: &Geo, p: u32, t0: u32, now: u32, buf: &mut Buffers, st: &mut TinStats) {
+        let w = self;
+        let off_grid = !g.extra.is_empty();
+        let orient = |a: u32, b: u32, c: u32, st: &mut TinStats| {
+            if off_grid {
+                g.orient(a, b, c, st).partial_cmp(&0.0).map_or(0, |o| o as i64)
+            } else {
+                orient_grid(g, a, b, c, st)
+            }
+        };
+        let incircle = |a: u32, b: u32, c: u32, d: u32, st: &mut TinStats| {
+            if off_grid {
+                g.incircle(a, b, c, d, st).partial_cmp(&0.0).map_or(0, |o| o as i32)
+            } else {
+                incircle_grid(g, a, b, c, d, st)
+            }
+        };
+        let (lit, todo, fan) = (&mut buf.lit, &mut buf.todo, &mut buf.fan);
+        lit.clear();
+        todo.clear();
+        fan.clear();
+        lit.push(t0);
+        todo.push((t0, 0));
+        while let Some((f, first)) = todo.pop() {
+            for j in 0..3 {
+                let k = (first + j) % 3;
+                let (u, v) = (w.tv[f as usize][k], w.tv[f as usize][(k + 1) % 3]);
+                let n = w.adj[f as usize][k];
+                if n == NONE {
+                    // the grid's border: split where p lies on it
+                    if orient(u, v, p, st) != 0 {
+                        fan.push((u, v, NONE));
+                    }
+                    continue;
+                }
+                if lit.contains(&n) {
+                    continue;
+                }
+                let e = w.edge_of(n, v, u);
+                let q = w.tv[n as usize][(e + 2) % 3];
+                if incircle(v, u, q, p, st) > 0 {
+                    lit.push(n);
+                    todo.push((n, e));
+                } else {
+                    fan.push((u, v, n));
+                }
+            }
+        }
+        let (lit, fan) = (std::mem::take(&mut buf.lit), std::mem::take(&mut buf.fan));
+        let slots: Vec<u32> = (0..fan.len()).map(|i| lit.get(i).copied().unwrap_or_else(|| w.new_slot())).collect();
+        for (i, &(u, v, n)) in fan.iter().enumerate() {
+            // across (v, p): the fan triangle from v; across (p, u): the one to u
+            let next = fan.iter().position(|f| f.0 == v).map_or(NONE, |j| slots[j]);
+            let prev = fan.iter().position(|f| f.1 == u).map_or(NONE, |j| slots[j]);
+            w.set(slots[i], [u, v, p], [n, next, prev], now, buf, i >= lit.len());
+            w.relink(slots[i], n, u, v);
+        }
+        (buf.lit, buf.fan) = (lit, fan);
     }
 }
 

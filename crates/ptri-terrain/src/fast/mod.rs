@@ -18,7 +18,7 @@
 //!   its live triangles' sums: it does not drift over a million additions and subtractions.
 
 use crate::grid::Grid;
-use crate::tin::{FLOPS_SAMPLE, Geo, Level, Limits, Mesh, TinStats, TriInfo, clock, pow2_scale, since};
+use crate::tin::{FLOPS_SAMPLE, Geo, Insert, Level, Limits, Mesh, Method, TinStats, TriInfo, clock, pow2_scale, since};
 use ptri_complex::lean::{NIL, ReplaceScratch, Store, Version};
 use std::sync::Arc;
 
@@ -63,6 +63,11 @@ struct Buffers {
     removed: Vec<[u32; 3]>,
     removed_sse: Vec<f64>,
     added: Vec<([u32; 3], u32)>,
+    /// The lifted step's cavity: its slots, the slots still to walk from (with the edge they were
+    /// reached by), and the fan's edges `(u, v)` with the slot across each.
+    lit: Vec<u32>,
+    todo: Vec<(u32, usize)>,
+    fan: Vec<(u32, u32, u32)>,
 }
 
 impl Work {
@@ -162,6 +167,15 @@ pub struct Terrain {
     best: Vec<f64>,
     stats: TinStats,
     build_ms: f64,
+    ids: Ids,
+    rules: Rules,
+}
+
+/// How a build inserts: the Delaunay step and the point of each step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Rules {
+    method: Method,
+    insert: Insert,
 }
 
 impl Terrain {
@@ -170,6 +184,32 @@ impl Terrain {
     pub fn build(grid: Arc<Grid>, limits: Limits) -> Terrain {
         // no budget: nothing stops the build but its limits
         TerrainBuild::new(grid, limits).run().0
+    }
+
+    /// [`build`](Terrain::build) with the Delaunay step done by `method` (`None`: the one
+    /// `insert` takes) and the point of each step chosen by `insert`.
+    ///
+    /// # Errors
+    /// A pair that cannot be honoured ([`Insert::method`]).
+    pub fn build_rules(
+        grid: Arc<Grid>,
+        limits: Limits,
+        method: Option<Method>,
+        insert: Insert,
+    ) -> Result<Terrain, ptri_complex::OptionError> {
+        Ok(TerrainBuild::with_rules(grid, limits, method, insert)?.run().0)
+    }
+
+    /// The Delaunay step of this build.
+    #[must_use]
+    pub fn method(&self) -> Method {
+        self.rules.method
+    }
+
+    /// The insertion rule of this build.
+    #[must_use]
+    pub fn insert(&self) -> Insert {
+        self.rules.insert
     }
 
     /// The number of versions.
@@ -253,7 +293,7 @@ impl Terrain {
     #[must_use]
     pub fn triangles(&self, k: usize) -> Vec<[u32; 3]> {
         let v = self.version(k);
-        let ids = Ids::of(&self.geo);
+        let ids = self.ids;
         let mut out = Vec::with_capacity(v.triangles());
         self.store.for_each_triangle(v, &mut |t, _| out.push(smallest_first(t.map(|x| ids.sample(x)))));
         out
@@ -268,14 +308,14 @@ impl Terrain {
     /// In version `k`, the third vertex of the triangle on the oriented edge `(a, b)`: O(log n).
     #[must_use]
     pub fn find_edge(&self, k: usize, a: u32, b: u32) -> Option<u32> {
-        let ids = Ids::of(&self.geo);
+        let ids = self.ids;
         self.store.find_edge(self.version(k), ids.key(a), ids.key(b)).map(|(w, _)| ids.sample(w))
     }
 
     /// The vertices (grid samples) of version `k`, ascending.
     #[must_use]
     pub fn vertices(&self, k: usize) -> Vec<u32> {
-        let ids = Ids::of(&self.geo);
+        let ids = self.ids;
         let mut v: Vec<u32> = self.store.vertex_ids(self.version(k)).into_iter().map(|x| ids.sample(x)).collect();
         v.sort_unstable();
         v
@@ -306,19 +346,35 @@ impl Terrain {
         // triangle made by an insertion ends at the sample it inserted, the newest of its three;
         // the corners' two start at the first corner, the smallest), so that the resumed build
         // takes its flips in the original order; their neighbours, their scans
-        let mut step = vec![0u32; self.geo.grid.heights.len()];
+        // a build that inserts circumcenters goes on with its own copy of the vertices off the
+        // grid, those of versions 0..=k (the later ones are the original's)
+        let geo = if self.rules.insert == Insert::Circumcenter {
+            let n = self.geo.grid.heights.len() as u32;
+            let mut g = Geo::clone(&self.geo);
+            g.extra.truncate(self.inserted[..=k].iter().filter(|&&p| p != NONE && p >= n).count());
+            Arc::new(g)
+        } else {
+            Arc::clone(&self.geo)
+        };
+        let vertices = geo.grid.heights.len() + geo.extra.len();
+        let mut step = vec![0u32; vertices];
         for (j, &p) in self.inserted[..=k].iter().enumerate().skip(1) {
             step[p as usize] = j as u32;
         }
+        // the corners' two triangles as the build made them, from the corner at (0, 0)
+        let corner = geo.index(0, 0);
         let newest = |t: [u32; 3]| -> [u32; 3] {
             let r = t.map(|x| step[x as usize]);
             match (0..3).max_by_key(|&j| r[j]) {
                 Some(m) if r[m] > 0 => [t[(m + 1) % 3], t[(m + 2) % 3], t[m]],
-                _ => t,
+                _ => match (0..3).find(|&j| t[j] == corner) {
+                    Some(m) => [t[m], t[(m + 1) % 3], t[(m + 2) % 3]],
+                    None => t,
+                },
             }
         };
         let mut tris = Vec::with_capacity(ver.triangles());
-        let ids = Ids::of(&self.geo);
+        let ids = self.ids;
         store.for_each_triangle(&ver, &mut |t, _| tris.push(newest(smallest_first(t.map(|x| ids.sample(x))))));
         let mut slot_of = std::collections::HashMap::with_capacity(tris.len() * 3);
         for (s, t) in tris.iter().enumerate() {
@@ -330,13 +386,13 @@ impl Terrain {
             let s = w.new_slot();
             w.tv[s as usize] = *t;
             w.adj[s as usize] = std::array::from_fn(|e| slot_of.get(&(t[(e + 1) % 3], t[e])).copied().unwrap_or(NONE));
-            let info = scan_rows(&self.geo, *t, &mut st);
+            let info = scan(&geo, *t, &mut st);
             w.info[s as usize] = info;
             w.sse.add(info.sse);
             w.heap.update(&w.info, s);
         }
         // the record's table of each vertex's list run in version k (complete: NIL where none)
-        let mut runs = vec![NIL; self.geo.grid.heights.len()];
+        let mut runs = vec![NIL; vertices];
         store.for_each_run(&ver, &mut |x, r| runs[ids.sample(x) as usize] = r);
         let points = self.base + k;
         let more = k + 1 == self.versions.len() || limits_allow(&w, points, ver.triangles(), limits);
@@ -344,7 +400,8 @@ impl Terrain {
         let held = Arc::clone(&rec.held);
         TerrainBuild {
             ids,
-            geo: Arc::clone(&self.geo),
+            rules: self.rules,
+            geo,
             w,
             sink: Sink::new(rec),
             batch: Batch::default(),
@@ -368,16 +425,21 @@ impl Terrain {
 /// one insertion touches (near each other on the grid) share most of their trie path: fewer
 /// nodes copied per version, fewer cache misses. Grids wider or taller than 2^16 keep sample
 /// indices.
+///
+/// A build that inserts vertices off the grid (circumcenters, numbered from the sample count on)
+/// keeps indices too, and grows its table of runs as they come.
 #[derive(Clone, Copy)]
 struct Ids {
     w: u32,
     morton: bool,
+    off_grid: bool,
 }
 
 impl Ids {
-    fn of(geo: &Geo) -> Ids {
+    fn of(geo: &Geo, insert: Insert) -> Ids {
         let (w, h) = (geo.grid.width, geo.grid.height);
-        Ids { w: w as u32, morton: w <= 1 << 16 && h <= 1 << 16 }
+        let off_grid = insert == Insert::Circumcenter;
+        Ids { w: w as u32, morton: w <= 1 << 16 && h <= 1 << 16 && !off_grid, off_grid }
     }
     #[inline]
     fn key(self, s: u32) -> u32 {
@@ -416,6 +478,17 @@ impl Ids {
 fn smallest_first(t: [u32; 3]) -> [u32; 3] {
     let m = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
     [t[m], t[(m + 1) % 3], t[(m + 2) % 3]]
+}
+
+/// A triangle's scan: by row spans on the grid, exactly as [`Geo::scan`] (a test checks it), which
+/// scans a triangle with a vertex off the grid.
+#[inline]
+fn scan(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
+    if geo.extra.is_empty() || !t.iter().any(|&i| geo.is_extra(i)) {
+        scan_rows(geo, t, st)
+    } else {
+        geo.scan_off_grid(t, st)
+    }
 }
 
 fn valid_count(geo: &Geo) -> u64 {
@@ -460,6 +533,7 @@ pub struct TerrainBuild {
     buf: Buffers,
     max_bytes: Option<u64>,
     held: Arc<Held>,
+    rules: Rules,
 }
 
 #[cfg(test)]

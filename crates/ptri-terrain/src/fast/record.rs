@@ -55,6 +55,13 @@ impl Recorder {
     /// One version: the triangles removed and added (keys), then frozen and kept.
     pub(super) fn commit(&mut self, removed: &[[u32; 3]], added: &[([u32; 3], u32)]) {
         let ids = self.ids;
+        if ids.off_grid {
+            // a new vertex off the grid: its place in the table of runs
+            let top = added.iter().flat_map(|t| t.0).max().map_or(0, |k| ids.sample(k) as usize + 1);
+            if top > self.runs.len() {
+                self.runs.resize(top, NIL);
+            }
+        }
         let at = move |k: u32| ids.sample(k) as usize;
         self.store.replace_cached(&mut self.ver, removed, added, &mut self.scratch, Some((&mut self.runs, &at)));
         self.store.freeze();

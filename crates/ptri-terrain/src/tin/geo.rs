@@ -238,4 +238,40 @@ impl Geo {
         let z = (a * (1.0 - fx) + b * fx) * (1.0 - fy) + (c * (1.0 - fx) + d * fx) * fy;
         z.is_finite().then_some(z)
     }
+
+    /// The circumcenter of the counter-clockwise `t` (its center computed from `t[0]`, so the
+    /// same rotation gives the same bits in every build) as a new vertex off the grid, its height
+    /// interpolated from the four samples around it, or the sample there when it falls on one;
+    /// `None` (insert the worst sample) when it is off the grid, by NODATA, or not strictly inside
+    /// `t`'s circumcircle once rounded (a needle's far-away center). Counted in
+    /// [`TinStats::circumcenters`].
+    pub fn circumcenter_vertex(&mut self, t: [u32; 3], st: &mut TinStats) -> Option<u32> {
+        let p = t.map(|i| self.xy(i));
+        let (bx, by) = (p[1].0 - p[0].0, p[1].1 - p[0].1);
+        let (cx, cy) = (p[2].0 - p[0].0, p[2].1 - p[0].1);
+        let d = 2.0 * (bx * cy - by * cx);
+        if d == 0.0 {
+            return None;
+        }
+        let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
+        let x = p[0].0 + (cy * b2 - by * c2) / d;
+        let y = p[0].1 + (bx * c2 - cx * b2) / d;
+        let z = self.height_at(x, y)?;
+        let n = self.grid.heights.len() as u32;
+        let id = if x.fract() == 0.0 && y.fract() == 0.0 {
+            self.index(x as i64, y as i64) // on a sample: that sample
+        } else {
+            self.extra.push([x, y, z]);
+            n + self.extra.len() as u32 - 1
+        };
+        // strictly inside the circle: not a vertex (a Delaunay triangulation has none there)
+        if self.incircle(t[0], t[1], t[2], id, st) <= 0.0 {
+            if id >= n {
+                self.extra.pop();
+            }
+            return None;
+        }
+        st.circumcenters += 1;
+        Some(id)
+    }
 }

@@ -124,6 +124,7 @@ pub struct Mesh {
 /// power of two `2^k` for the build ([`Geo::for_build`]: the squared errors can then neither
 /// overflow nor underflow; the choices are those of the unscaled heights, exactly), and the
 /// figures it reports are scaled back.
+#[derive(Clone)]
 pub(crate) struct Geo {
     pub grid: Arc<Grid>,
     fill: f64,
@@ -460,7 +461,8 @@ impl<B: Backend> Builder<B> {
                 (Method::Flip, _) => self.insert(top.cand, top.tri),
                 (Method::Lift, Insert::Sample) => self.insert_lifted(top.cand, top.tri),
                 (Method::Lift, Insert::Circumcenter) => {
-                    let p = self.circumcenter_vertex(top.tri).unwrap_or(top.cand);
+                    let c = Arc::get_mut(&mut self.geo).and_then(|g| g.circumcenter_vertex(top.tri, &mut self.stats));
+                    let p = c.unwrap_or(top.cand);
                     self.insert_lifted(p, top.tri);
                 }
             }
@@ -518,45 +520,6 @@ impl<B: Backend> Builder<B> {
 }
 
 impl<B: Backend> Builder<B> {
-    /// The circumcenter of `t` as a new vertex off the grid (its height interpolated from the four
-    /// samples around it), or the sample there when it falls on one; `None` (insert the worst
-    /// sample) when it is off the grid, by NODATA, or not strictly inside `t`'s circumcircle once
-    /// rounded (a needle's far-away center).
-    fn circumcenter_vertex(&mut self, t: [u32; 3]) -> Option<u32> {
-        let p = t.map(|i| self.geo.xy(i));
-        let (bx, by) = (p[1].0 - p[0].0, p[1].1 - p[0].1);
-        let (cx, cy) = (p[2].0 - p[0].0, p[2].1 - p[0].1);
-        let d = 2.0 * (bx * cy - by * cx);
-        if d == 0.0 {
-            return None;
-        }
-        let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
-        let x = p[0].0 + (cy * b2 - by * c2) / d;
-        let y = p[0].1 + (bx * c2 - cx * b2) / d;
-        let z = self.geo.height_at(x, y)?;
-        let n = self.geo.grid.heights.len() as u32;
-        let id = if x.fract() == 0.0 && y.fract() == 0.0 {
-            self.geo.index(x as i64, y as i64) // on a sample: that sample
-        } else {
-            let geo = Arc::get_mut(&mut self.geo)?;
-            geo.extra.push([x, y, z]);
-            n + geo.extra.len() as u32 - 1
-        };
-        let g = Arc::clone(&self.geo);
-        // strictly inside the circle: not a vertex (a Delaunay triangulation has none there)
-        if g.incircle(t[0], t[1], t[2], id, &mut self.stats) <= 0.0 {
-            drop(g);
-            if id >= n
-                && let Some(geo) = Arc::get_mut(&mut self.geo)
-            {
-                geo.extra.pop();
-            }
-            return None;
-        }
-        self.stats.circumcenters += 1;
-        Some(id)
-    }
-
     /// Inserts sample `p`, which lies in (or on the boundary of) triangle `t`, as a hull step on
     /// the lifted samples: the lit faces (circumcircle strictly holding `p`, found from `t`
     /// across their edges) are replaced by the fan from `p` to the cavity's boundary. A boundary
