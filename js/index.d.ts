@@ -278,6 +278,14 @@ export interface TerrainLevel {
 export class TerrainHistory {
   private constructor();
   readonly length: number;
+  /** The Delaunay step: split and flips, or the paper's hull step on the lifted samples. */
+  readonly method: TerrainMethod;
+  /** What each step inserted: the worst sample, or the circumcenter of its triangle (footnote 6). */
+  readonly insert: TerrainInsert;
+  /** Steps that inserted a circumcenter. */
+  readonly circumcenters: number;
+  /** Checks version `k` exactly; throws an Error naming what is wrong. */
+  verify(k: number): void;
   readonly levels: TerrainLevel[];
   meshAt(points: number): TerrainMesh;
   meshAtError(e: number): TerrainMesh;
@@ -288,7 +296,14 @@ export class TerrainHistory {
   [Symbol.dispose](): void;
 }
 
+export type TerrainMethod = 'flip' | 'lift';
+export type TerrainInsert = 'sample' | 'circumcenter';
+
 export interface TerrainOptions {
+  /** The Delaunay step (default: 'flip', or 'lift' for circumcenters). */
+  method?: TerrainMethod;
+  /** The point each step inserts (default 'sample'); 'circumcenter' takes method 'lift'. */
+  insert?: TerrainInsert;
   maxError?: number;
   maxPoints?: number;
   maxTriangles?: number;

@@ -496,10 +496,12 @@ function terrainArgs(heights, width, height, options) {
     checkCount(v, n, 1);
   }
   if (h.length !== width * height) throw new RangeError(`heights has ${h.length} values; a ${width} x ${height} grid needs ${width * height}`);
-  onlyKeys(options, ['maxError', 'maxPoints', 'maxTriangles', 'maxBytes'], 'terrain options');
-  const { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes = Infinity } = options;
+  onlyKeys(options, ['maxError', 'maxPoints', 'maxTriangles', 'maxBytes', 'method', 'insert'], 'terrain options');
+  const { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes = Infinity, method = '', insert = '' } = options;
   if (typeof maxBytes !== 'number') throw new TypeError(`maxBytes must be a number of bytes, got ${typeof maxBytes}`);
-  return [h, width, height, maxError, maxPoints, maxTriangles, maxBytes];
+  if (typeof method !== 'string') throw new TypeError(`method must be a string ('flip' or 'lift'), got ${typeof method}`);
+  if (typeof insert !== 'string') throw new TypeError(`insert must be a string ('sample' or 'circumcenter'), got ${typeof insert}`);
+  return [h, width, height, maxError, maxPoints, maxTriangles, maxBytes, method, insert];
 }
 
 /**
@@ -526,6 +528,23 @@ export class TerrainHistory extends Handle {
   /** Number of versions (the corners, then one more point each). */
   get length() {
     return live(this).length;
+  }
+  /** The Delaunay step of the build: 'flip' (split, then Lawson flips) or 'lift' (the paper's hull step on the lifted samples). */
+  get method() {
+    return live(this).method;
+  }
+  /** What each step inserted: 'sample' (the worst one) or 'circumcenter' (the paper's footnote 6). */
+  get insert() {
+    return live(this).insert;
+  }
+  /** Steps that inserted a circumcenter (the others, off the grid or by NODATA, the worst sample). */
+  get circumcenters() {
+    return live(this).circumcenters;
+  }
+  /** Checks version `k` exactly (a triangulation of the grid, Delaunay by exact incircle, every sample within its max error); throws an Error naming what is wrong. */
+  verify(k) {
+    checkStep(k, this.length, 'version');
+    live(this).verify(k);
   }
   /** Points, triangles, maxError and rmse of every version. */
   get levels() {
@@ -569,7 +588,8 @@ export class TerrainHistory extends Handle {
 /**
  * Greedy insertion (Garland-Heckbert) on a width x height grid of heights (row-major, NaN for
  * NODATA). Options: { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes =
- * Infinity }. A build that would hold more than `maxBytes` (or than what is left of WebAssembly's
+ * Infinity, method = 'flip' | 'lift', insert = 'sample' | 'circumcenter' } (circumcenters take the
+ * lifted step; with 'flip' they are refused). A build that would hold more than `maxBytes` (or than what is left of WebAssembly's
  * 4 GiB) stops with a RangeError saying how far it got; its `terrain` property is the
  * TerrainHistory of the versions that fit. The module and every other history stay usable.
  */

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Usage: scripts/same-outputs.sh OLD_PTRI NEW_PTRI — the outputs of two ptri binaries on the five
 # distributions (hull: qhull-i, OFF, JSON; points), the four Delaunay families (tri, JSON) and the three DEMs (terrain OBJ, PLY, STL, GLB, the
-# reference build, the figures), compared byte for byte: a refactor must change none of them.
+# reference build, the lifted step and circumcenters, the figures), compared byte for byte: a refactor must change none of them.
 set -u
 A=$1; B=$2; D=${PTRI_DATA:-$(cd "$(dirname "$0")/.." && pwd)/../shared/data}
 ok=0; bad=0
@@ -22,6 +22,9 @@ for dem in jacksboro.asc bay.png fuji.png; do
     "$A" terrain --input $D/$dem --max-error 2 --out /tmp/sa.$ext 2>/dev/null; "$B" terrain --input $D/$dem --max-error 2 --out /tmp/sb.$ext 2>/dev/null; cmpo /tmp/sa.$ext /tmp/sb.$ext "terrain $dem $ext"
   done
   "$A" terrain --input $D/$dem --max-error 2 --backend reference --out /tmp/sa.obj 2>/dev/null; "$B" terrain --input $D/$dem --max-error 2 --backend reference --out /tmp/sb.obj 2>/dev/null; cmpo /tmp/sa.obj /tmp/sb.obj "terrain reference $dem"
+  for rule in "--method lift" "--insert circumcenter"; do
+    "$A" terrain --input $D/$dem --max-points 20000 $rule --out /tmp/sa.obj 2>/dev/null; "$B" terrain --input $D/$dem --max-points 20000 $rule --out /tmp/sb.obj 2>/dev/null; cmpo /tmp/sa.obj /tmp/sb.obj "terrain $dem $rule"
+  done
   for k in points triangles max_error rmse flops key_comparisons orient_tests incircle_tests; do
     a=$("$A" terrain --input $D/$dem --max-error 2 --stats 2>&1 >/dev/null | python3 -c "import json,sys; print(json.load(sys.stdin)['$k'])")
     b=$("$B" terrain --input $D/$dem --max-error 2 --stats 2>&1 >/dev/null | python3 -c "import json,sys; print(json.load(sys.stdin)['$k'])")

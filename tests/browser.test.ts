@@ -558,6 +558,36 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
     await page.context().close();
   }, 180_000);
 
+  it("builds by the paper's rules from its select and its link: the lifted step, circumcenters off the grid, as the library", async () => {
+    const g = decodeDem(readFileSync(`${root}crates/ptri-terrain/tests/data/jacksboro.asc`));
+    const lib = buildTerrain(g.heights, g.width, g.height, { maxError: 20, maxPoints: 2000, insert: 'circumcenter' });
+    const { page, problems } = await open('terrain.html?dem=jacksboro.asc&err=20&max=2000&rule=circumcenter');
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    expect(await page.inputValue('[data-testid="t-rule"]')).toBe('circumcenter');
+    expect(Number(await page.getAttribute('[data-testid="lod"]', 'max'))).toBe(lib.length - 1);
+    expect(await page.textContent('#t-build')).toContain(`${lib.circumcenters.toLocaleString('en-US')} circumcenters`);
+    expect(await page.textContent('#t-caption')).toMatch(/circumcenters off the grid/);
+    const k = Math.floor(lib.length / 2);
+    await page.$eval('[data-testid="lod"]', (el, v) => {
+      (el as HTMLInputElement).value = String(v);
+      el.dispatchEvent(new Event('input'));
+    }, k);
+    await page.waitForFunction((v) => document.body.dataset.shown === String(v), k);
+    expect(Number(await page.textContent('[data-testid="tri-count"]'))).toBe(lib.version(k).triangles);
+    // the select changes the rule of the next build, and the link says it
+    await page.selectOption('[data-testid="t-rule"]', 'lift');
+    await page.click('[data-testid="terrain-build"]');
+    const lift = buildTerrain(g.heights, g.width, g.height, { maxError: 20, maxPoints: 2000, method: 'lift' });
+    await page.waitForFunction(() => document.body.dataset.state === 'ready' && !document.querySelector('#t-build')!.textContent!.includes('circumcenters'), undefined, { timeout: 120_000 });
+    await page.waitForFunction(() => new URLSearchParams(location.search).get('rule') === 'lift', undefined, { timeout: 10_000 });
+    expect(Number(await page.getAttribute('[data-testid="lod"]', 'max'))).toBe(lift.length - 1);
+    expect(await page.textContent('#t-caption')).toMatch(/lifted hull step/);
+    expect(problems).toEqual([]);
+    lib.free();
+    lift.free();
+    await page.context().close();
+  }, 180_000);
+
   it('says in words what is wrong with a fake PNG, and keeps its terrain', async () => {
     const { page, problems } = await open('terrain.html?dem=jacksboro.asc&err=20&max=2000');
     await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });

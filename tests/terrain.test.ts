@@ -47,6 +47,36 @@ describe('buildTerrain', () => {
     expect(() => t.length).toThrowError(/freed/);
   });
 
+  it("does the paper's lifted step and footnote 6's circumcenters, as the native build, each checked version exact", () => {
+    const g = decodeDem(readFileSync(asc));
+    for (const [opts, flag] of [
+      [{ method: 'lift' as const }, '--method lift'],
+      [{ insert: 'circumcenter' as const }, '--insert circumcenter'],
+    ] as const) {
+      const t = buildTerrain(g.heights, g.width, g.height, { maxPoints: 1500, ...opts });
+      expect([t.method, t.insert]).toEqual(['lift', 'insert' in opts ? 'circumcenter' : 'sample']);
+      for (let k = 0; k < t.length; k += 149) t.verify(k);
+      t.verify(t.length - 1);
+      const out = execFileSync('sh', ['-c', `"${cli()}" terrain --input "${asc}" --max-points 1500 ${flag} --stats 2>&1 >/dev/null`], { encoding: 'utf8' });
+      const native = JSON.parse(out.trim());
+      const last = t.levels[t.length - 1];
+      expect([last.points, last.triangles, last.maxError, t.circumcenters]).toEqual([native.points, native.triangles, native.max_error, native.circumcenters]);
+      if ('insert' in opts) {
+        expect(t.circumcenters).toBeGreaterThan(1000);
+        // vertices off the grid: positions no sample has
+        const m = t.version(t.length - 1);
+        let off = 0;
+        for (let i = 0; i < m.positions.length; i += 3) if (!Number.isInteger(m.positions[i] / g.cellSize) || !Number.isInteger(m.positions[i + 1] / g.cellSize)) off++;
+        expect(off).toBeGreaterThan(500);
+      }
+      t.free();
+    }
+    // a pair that cannot be honoured, and unknown words, are refused by name
+    expect(() => buildTerrain(g.heights, g.width, g.height, { method: 'flip', insert: 'circumcenter' })).toThrowError(/'flip': expected 'lift' with insert 'circumcenter'/);
+    expect(() => buildTerrain(g.heights, g.width, g.height, { method: 'bend' as 'flip' })).toThrowError(/method 'bend': expected 'flip' or 'lift'/);
+    expect(() => startTerrain(g.heights, g.width, g.height, { insert: 'centroid' as 'sample' })).toThrowError(/insert 'centroid'/);
+  });
+
   it('builds the same versions when advanced a chunk at a time, and exports files', () => {
     const g = decodeDem(readFileSync(asc));
     const whole = buildTerrain(g.heights, g.width, g.height, { maxError: 20 });

@@ -89,7 +89,8 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
     }
     if (!Number.isFinite(zlo)) throw new Error(`${m.name ?? 'the DEM'}: every sample is NODATA: there is no terrain to build`);
     const t0 = performance.now();
-    const b = startTerrain(g.heights, g.width, g.height, { maxError: m.maxError as number, maxPoints: m.maxPoints as number });
+    const rule = { method: m.method as 'flip' | 'lift', insert: m.insert as 'sample' | 'circumcenter' };
+    const b = startTerrain(g.heights, g.width, g.height, { maxError: m.maxError as number, maxPoints: m.maxPoints as number, ...rule });
     t?.free();
     t = null;
     grid = { width: g.width, height: g.height, zlo, zhi };
@@ -115,7 +116,8 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
     const levels = t.levels;
     const flat = new Float64Array(4 * levels.length);
     levels.forEach((l, i) => flat.set([l.points, l.triangles, l.maxError, l.rmse], 4 * i));
-    post({ type: 'built', width: g.width, height: g.height, levels: flat, ms: performance.now() - t0, warning }, [flat.buffer]);
+    const how = { method: t.method, insert: t.insert, circumcenters: t.circumcenters };
+    post({ type: 'built', width: g.width, height: g.height, levels: flat, ms: performance.now() - t0, warning, ...how }, [flat.buffer]);
   } else if (m.type === 'mesh') {
     if (!t) throw new Error('no terrain built yet');
     const r = mesh(m.version as number, m.exaggerate as number);

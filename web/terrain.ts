@@ -24,6 +24,8 @@ let seq = 0;
 let fileName: string | null = null;
 /** The level to land on when a build is done (a link's, or a coarse one on a first visit). */
 let landAt: { points: number } | null = null;
+/** The rule the shown terrain was built with (the select may have changed since). */
+let builtRule: 'flip' | 'lift' | 'circumcenter' = 'flip';
 let meshRequests = 0;
 (window as unknown as { ptriView: object }).ptriView = { meshRequests: () => meshRequests };
 
@@ -56,6 +58,12 @@ function readNumber(id: string, what: string, lo: number, integer = false): numb
   return v;
 }
 
+/** The build's rule: the Delaunay step and the point each step inserts. */
+function ruleOptions(): { method: 'flip' | 'lift'; insert: 'sample' | 'circumcenter' } {
+  const r = $<HTMLSelectElement>('t-rule').value;
+  return r === 'circumcenter' ? { method: 'lift', insert: 'circumcenter' } : { method: r === 'lift' ? 'lift' : 'flip', insert: 'sample' };
+}
+
 async function build(bytes?: ArrayBuffer, name?: string): Promise<void> {
   const maxError = readNumber('t-max-error', 'the max error', 0);
   if (maxError === null) return;
@@ -74,7 +82,7 @@ async function build(bytes?: ArrayBuffer, name?: string): Promise<void> {
   } else {
     fileName = name ?? 'the file';
   }
-  worker.postMessage({ type: 'build', bytes: new Uint8Array(b), name, maxError, maxPoints });
+  worker.postMessage({ type: 'build', bytes: new Uint8Array(b), name, maxError, maxPoints, ...ruleOptions() });
 }
 
 function fail(m: string): void {
@@ -96,8 +104,8 @@ function show(k: number): void {
   $('t-rmse').textContent = l.rmse.toFixed(3);
   $('t-caption').textContent =
     k === 0
-      ? `Version 0: the grid's corners, ${l.triangles} triangles, max error ${l.maxError.toFixed(2)}. Each version inserts the worst-fitted sample; drag the slider to refine.`
-      : `Version ${k}: ${l.points.toLocaleString('en-US')} of the samples, ${l.triangles.toLocaleString('en-US')} triangles (Delaunay); the worst sample is ${l.maxError.toFixed(2)} off (RMSE ${l.rmse.toFixed(3)}). The next version inserts that sample.`;
+      ? `Version 0: the grid's corners, ${l.triangles} triangles, max error ${l.maxError.toFixed(2)}. Each version inserts ${builtRule === 'circumcenter' ? 'the circumcenter of the worst-fitted sample\'s triangle' : 'the worst-fitted sample'}; drag the slider to refine.`
+      : `Version ${k}: ${l.points.toLocaleString('en-US')} ${builtRule === 'circumcenter' ? 'points (circumcenters off the grid, heights interpolated, and samples)' : 'of the samples'}, ${l.triangles.toLocaleString('en-US')} triangles (Delaunay${builtRule === 'lift' || builtRule === 'circumcenter' ? ', each step a lifted hull step' : ''}); the worst sample is ${l.maxError.toFixed(2)} off (RMSE ${l.rmse.toFixed(3)}). The next version inserts ${builtRule === 'circumcenter' ? 'the circumcenter of its triangle' : 'that sample'}.`;
   drawErrors(k);
   pump();
   writeUrlSoon();
@@ -126,7 +134,9 @@ worker.onmessage = (ev: MessageEvent) => {
     for (let i = 0; i < f.length; i += 4) levels.push({ points: f[i], triangles: f[i + 1], maxError: f[i + 2], rmse: f[i + 3] });
     shown = -1;
     lod.max = String(levels.length - 1);
-    $('t-build').textContent = `${levels.length.toLocaleString('en-US')} versions, ${(m.ms / 1000).toFixed(2)} s`;
+    builtRule = m.insert === 'circumcenter' ? 'circumcenter' : m.method === 'lift' ? 'lift' : 'flip';
+    const centers = builtRule === 'circumcenter' ? `, ${m.circumcenters.toLocaleString('en-US')} circumcenters` : '';
+    $('t-build').textContent = `${levels.length.toLocaleString('en-US')} versions${centers}, ${(m.ms / 1000).toFixed(2)} s`;
     $('t-status').textContent = 'ready';
     if (m.warning) say(errorBox, `${m.warning} (the ${levels.length} versions that fit stay scrubbable)`);
     let k = levels.length - 1;
@@ -218,6 +228,7 @@ function writeUrlSoon(): void {
       file: fileName ?? undefined,
       err: $<HTMLInputElement>('t-max-error').value,
       max: $<HTMLInputElement>('t-max-points').value,
+      rule: $<HTMLSelectElement>('t-rule').value === 'flip' ? undefined : $<HTMLSelectElement>('t-rule').value,
       points: l?.points,
       look: $<HTMLSelectElement>('look').value,
       z: $<HTMLInputElement>('exaggerate').value,
@@ -238,6 +249,10 @@ function readUrl(): void {
     setLook(p.get('look')!);
   }
   if (p.has('dem')) $<HTMLSelectElement>('dem').value = p.get('dem')!;
+  if (p.has('rule')) {
+    if (['flip', 'lift', 'circumcenter'].includes(p.get('rule')!)) $<HTMLSelectElement>('t-rule').value = p.get('rule')!;
+    else say(errorBox, `This link asks for the rule "${p.get('rule')}", which is not one of flip, lift or circumcenter: built with flips.`, 'notice');
+  }
   landAt = p.has('points') ? { points: Number(p.get('points')) } : p.toString() === '' ? { points: 2000 } : null;
   void build().then(() => {
     if (p.has('file')) say(errorBox, `This link was made from the file ${p.get('file')}, which a link cannot carry: open it (above) to see it. Meanwhile, the sample DEM.`, 'notice');

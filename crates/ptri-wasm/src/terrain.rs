@@ -1,7 +1,7 @@
 //! The terrain binding: every resolution of a greedy-insertion TIN, and DEM decoding from bytes.
 
 use crate::errors::Failure;
-use ptri_terrain::{Grid, Limits, PngEncoding, Terrain, TerrainBuild, read_dem};
+use ptri_terrain::{Grid, Insert, Limits, Method, PngEncoding, Terrain, TerrainBuild, read_dem};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
@@ -47,25 +47,40 @@ fn limits_of(max_error: f64, max_points: f64, max_triangles: f64) -> Result<Limi
     crate::args::limits_of(max_error, max_points, max_triangles)
 }
 
-/// The grid and limits of a build, checked.
-fn terrain_input(
+/// A build set up from its checked input: the grid, the limits, the Delaunay step (`method`:
+/// `flip` or `lift`, empty for the one `insert` takes) and the insertion rule (`insert`:
+/// `sample` or `circumcenter`, empty for `sample`), and the memory budget.
+#[allow(clippy::too_many_arguments)]
+fn terrain_build(
     heights: &[f64],
     width: u32,
     height: u32,
     max_error: f64,
     max_points: f64,
     max_triangles: f64,
-) -> Result<(Grid, Limits), Failure> {
+    max_bytes: f64,
+    method: &str,
+    insert: &str,
+) -> Result<TerrainBuild, Failure> {
     let grid =
         Grid::new(width as usize, height as usize, heights.to_vec()).map_err(|e| Failure::range(e.to_string()))?;
-    Ok((grid, limits_of(max_error, max_points, max_triangles)?))
+    let limits = limits_of(max_error, max_points, max_triangles)?;
+    let method: Option<Method> = if method.is_empty() { None } else { Some(method.parse()?) };
+    let insert: Insert = if insert.is_empty() { Insert::Sample } else { insert.parse()? };
+    // what is left once the grid is in
+    let budget = crate::hull::budget_of(max_bytes)?;
+    let mut b = TerrainBuild::with_rules(Arc::new(grid), limits, method, insert)?;
+    b.set_max_bytes(budget);
+    Ok(b)
 }
 
 /// Greedy insertion on a `width` × `height` grid of heights (row-major, NaN for NODATA).
 ///
 /// # Errors
-/// A length that is not `width * height`, an infinite height, bad limits.
+/// A length that is not `width * height`, an infinite height, bad limits, an unknown method or
+/// insertion rule, circumcenters with the flip step.
 #[wasm_bindgen(js_name = wasmBuildTerrain)]
+#[allow(clippy::too_many_arguments)]
 pub fn build_terrain(
     heights: &[f64],
     width: u32,
@@ -74,12 +89,10 @@ pub fn build_terrain(
     max_points: f64,
     max_triangles: f64,
     max_bytes: f64,
+    method: &str,
+    insert: &str,
 ) -> Result<WasmTerrain, Failure> {
-    let (grid, limits) = terrain_input(heights, width, height, max_error, max_points, max_triangles)?;
-    // what is left once the grid is in
-    let budget = crate::hull::budget_of(max_bytes)?;
-    let mut b = TerrainBuild::new(Arc::new(grid), limits);
-    b.set_max_bytes(budget);
+    let b = terrain_build(heights, width, height, max_error, max_points, max_triangles, max_bytes, method, insert)?;
     // at the budget, the versions that fit are kept: the error goes to the caller with them
     let (t, stopped) = b.run();
     Ok(WasmTerrain { t, budget_error: stopped.map(|e| e.to_string()) })
@@ -96,6 +109,7 @@ pub struct WasmTerrainBuild {
 /// # Errors
 /// As `wasmBuildTerrain`.
 #[wasm_bindgen(js_name = wasmStartTerrain)]
+#[allow(clippy::too_many_arguments)]
 pub fn start_terrain(
     heights: &[f64],
     width: u32,
@@ -104,12 +118,10 @@ pub fn start_terrain(
     max_points: f64,
     max_triangles: f64,
     max_bytes: f64,
+    method: &str,
+    insert: &str,
 ) -> Result<WasmTerrainBuild, Failure> {
-    let (grid, limits) = terrain_input(heights, width, height, max_error, max_points, max_triangles)?;
-    // what is left once the grid is in
-    let budget = crate::hull::budget_of(max_bytes)?;
-    let mut b = TerrainBuild::new(Arc::new(grid), limits);
-    b.set_max_bytes(budget);
+    let b = terrain_build(heights, width, height, max_error, max_points, max_triangles, max_bytes, method, insert)?;
     Ok(WasmTerrainBuild { b: Some(b) })
 }
 
@@ -153,6 +165,36 @@ impl WasmTerrain {
     #[wasm_bindgen(getter)]
     pub fn length(&self) -> u32 {
         self.t.len() as u32
+    }
+    /// The Delaunay step of the build: `flip` or `lift`.
+    #[wasm_bindgen(getter)]
+    pub fn method(&self) -> String {
+        match self.t.method() {
+            Method::Flip => "flip".into(),
+            Method::Lift => "lift".into(),
+        }
+    }
+    /// The insertion rule of the build: `sample` or `circumcenter`.
+    #[wasm_bindgen(getter)]
+    pub fn insert(&self) -> String {
+        match self.t.insert() {
+            Insert::Sample => "sample".into(),
+            Insert::Circumcenter => "circumcenter".into(),
+        }
+    }
+    /// Steps that inserted a circumcenter (the others inserted the worst sample).
+    #[wasm_bindgen(getter)]
+    pub fn circumcenters(&self) -> f64 {
+        self.t.stats().circumcenters as f64
+    }
+    /// Checks version `k` exactly (a triangulation of the grid, Delaunay by exact `incircle`,
+    /// every sample within the max error it reports).
+    ///
+    /// # Errors
+    /// What is wrong with it.
+    pub fn verify(&self, k: u32) -> Result<(), Failure> {
+        let k = (k as usize).min(self.t.len() - 1);
+        ptri_terrain::verify::check_version(&self.t, k).map_err(|e| Failure::error(format!("version {k}: {e}")))
     }
     /// The version with this many points (the finest if fewer).
     #[wasm_bindgen(js_name = atPoints)]
