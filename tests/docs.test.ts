@@ -6,7 +6,7 @@ import { graph, mermaid } from '../scripts/module-graph.mjs';
 
 describe('docs/ARCHITECTURE.md', () => {
   const doc = readFileSync(new URL('../docs/ARCHITECTURE.md', import.meta.url), 'utf8');
-  for (const crate of ['ptri-complex', 'ptri-hull', 'ptri-terrain', 'ptri-wasm']) {
+  for (const crate of ['ptri-geom', 'ptri-complex', 'ptri-hull', 'ptri-delaunay', 'ptri-terrain', 'ptri-wasm']) {
     it(`draws ${crate}'s module graph as its source has it`, () => {
       const g = graph(crate) as Map<string, Set<string>>;
       expect(g.size).toBeGreaterThan(3);

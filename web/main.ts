@@ -4,75 +4,14 @@
 // the patch from the version it shows. What fits goes in the URL, so a link rebuilds the view.
 import { Vector3 } from 'three';
 import type { Edit, HullFormatName } from '../js/index.js';
-import { Picker } from './picker';
-import type { Patch, Phase, Reply, Request, StepView } from './protocol';
+import type { Phase, Reply, Request } from './protocol';
 import { renderHost, type RenderReply, type RenderRequest } from './render';
-import { canOffscreen, forwardEvents } from './offscreen';
+import { canOffscreen } from './offscreen';
 import { $, download, drawChart, fromBase64, say, toBase64, writeParams } from './ui';
 
-interface Future {
-  local: number;
-  id: number | null;
-  parent: number | null;
-  forkStep: number;
-  summary: string;
-  positions: Float32Array;
-  /** A first build's input (for a link that carries a small file). */
-  input: Float64Array | null;
-  length: number;
-  done: boolean;
-  pending: number;
-  total: number;
-  faces: number | null;
-  memoryBytes: number;
-  buildMs: number;
-  warning?: string;
-  tests: Float64Array | null;
-  dict: Float64Array | null;
-  /** How it was forked, for the URL (null for the root or an edit too large to share). */
-  spec: ForkSpec | null;
-}
-
-/** A fork's edit, small enough for a link: regenerated points, removed and moved pending points. */
-interface ForkSpec {
-  step: number;
-  n: number;
-  dist: string;
-  scale: number;
-  gen: number;
-  reseed?: number;
-  rm?: number[];
-  mv?: [number, number, number, number][];
-}
-
-interface Wish {
-  local: number;
-  step: number;
-  phase: Phase;
-}
-
-interface ViewState {
-  index: number;
-  canvas: HTMLCanvasElement;
-  /** The points and camera of the view, for picking (the drawing may be in a worker). */
-  picker: Picker;
-  observer: ResizeObserver;
-  /** Faces drawn, and (for the tests) a copy of what the view draws. */
-  faces: number;
-  mirror: { faces: Uint32Array; colours: Uint8Array } | null;
-  frameTimes: number[];
-  /** The newest request whose patch the drawing has shown on screen. */
-  drawn: number;
-  label: HTMLElement;
-  shown: Wish | null;
-  wanted: Wish | null;
-  inFlight: boolean;
-  seq: number;
-  /** The shown version's point states (0 pending, 1 on the hull, 2 inside, 3 removed). */
-  states: Uint8Array;
-  info: StepView | null;
-  pending: number;
-}
+import type { ForkSpec, Future, ViewState, Wish } from './explorer-types';
+import { randomPoints } from './fork-points';
+import { applyPatch, caption, exposeProbes, newView, same } from './explorer-view';
 
 const canvas = $<HTMLCanvasElement>('view');
 const errorBox = $('error');
@@ -106,48 +45,7 @@ function onRender(m: RenderReply): void {
   }
 }
 
-/** A view on `canvas`: its drawing set up (in the render worker or here), sized as the page lays it out. */
-function newView(c: HTMLCanvasElement, label: HTMLElement, index: number, controls: boolean): ViewState {
-  const picker = new Picker();
-  const r = c.getBoundingClientRect();
-  const dpr = window.devicePixelRatio || 1;
-  const target = offscreen ? c.transferControlToOffscreen() : c;
-  // `?probe`: "drawn" waits for the frame's pixels (scripts/frame-probe.mjs)
-  const sync = new URLSearchParams(location.search).has('probe');
-  draw({ type: 'init', view: index, canvas: target, width: r.width, height: r.height, dpr, controls, sync }, offscreen ? [target as OffscreenCanvas] : []);
-  const observer = new ResizeObserver(() => {
-    const b = c.getBoundingClientRect();
-    picker.width = b.width;
-    picker.height = b.height;
-    draw({ type: 'resize', view: index, width: b.width, height: b.height, dpr: window.devicePixelRatio || 1, left: b.left, top: b.top });
-  });
-  observer.observe(c);
-  picker.width = r.width;
-  picker.height = r.height;
-  // the camera controls read these; they come to the worker as messages (an edit of points with
-  // shift or alt is the page's own)
-  if (offscreen && controls) forwardEvents(c, (event) => draw({ type: 'event', view: index, event }), (e) => e.shiftKey || e.altKey);
-  return {
-    index,
-    canvas: c,
-    picker,
-    observer,
-    faces: 0,
-    mirror: mirrored ? { faces: new Uint32Array(0), colours: new Uint8Array(0) } : null,
-    frameTimes: [],
-    drawn: 0,
-    label,
-    shown: null,
-    wanted: null,
-    inFlight: false,
-    seq: 0,
-    states: new Uint8Array(0),
-    info: null,
-    pending: 0,
-  };
-}
-
-const views: (ViewState | null)[] = [newView(canvas, $('label0'), 0, true), null];
+const views: (ViewState | null)[] = [newView(canvas, $('label0'), 0, true, { draw, offscreen, mirrored }), null];
 const main = views[0]!;
 /** What the main view is asked to show (the controls follow it at once; the view when it arrives). */
 let cur: Wish | null = null;
@@ -171,63 +69,13 @@ const moved = new Map<number, Vector3>();
 const timings = { jumps: [] as number[], forks: [] as number[], apply: [] as number[] };
 let jumpAt: { wish: Wish; t: number } | null = null;
 
-// what the view draws, for the browser tests and the probes
-(window as unknown as { ptriView: object }).ptriView = {
-  faces: () => Array.from(main.mirror?.faces.subarray(0, 3 * main.faces) ?? []),
-  drawn: () => 3 * main.faces,
-  colours: (v = 0) => Array.from(views[v]?.mirror?.colours ?? []),
-  states: (v = 0) => Array.from(views[v]?.states ?? []),
-  shown: (v = 0) => views[v]?.shown ?? null,
-  /** Whether the drawing has put the newest shown version on screen. */
-  onScreen: (v = 0) => !!views[v] && views[v]!.drawn === views[v]!.seq,
-  timings,
-  /** The views' requests, for a test's failure message. */
-  debug: () => ({ state: document.body.dataset.state, cur, views: views.map((vs) => vs && { wanted: vs.wanted, shown: vs.shown, inFlight: vs.inFlight }), futures: [...futures.values()].map((f) => ({ local: f.local, length: f.length, done: f.done })) }),
-  /** Nothing being built and every view showing what it was asked for. */
-  settled: () => document.body.dataset.state !== 'building' && views.every((vs) => !vs || (!vs.inFlight && (!vs.wanted || same(vs.wanted, vs.shown)))),
-  /** What the page shows that does not agree with itself (empty when consistent). */
-  check: () => {
-    const out: string[] = [];
-    if (!cur) return out;
-    const f = futures.get(cur.local);
-    if (!f) return [`the shown future ${cur.local} is unknown`];
-    if (timeline.value !== String(cur.step)) out.push(`timeline at ${timeline.value}, step ${cur.step}`);
-    if ($('step').textContent !== String(cur.step)) out.push(`step label ${$('step').textContent}, step ${cur.step}`);
-    if (timeline.max !== String(f.length - 1)) out.push(`timeline max ${timeline.max}, ${f.length} versions`);
-    if (same(main.shown, cur)) {
-      if ($('face-count').textContent !== String(main.faces)) out.push(`face count ${$('face-count').textContent}, drawn ${main.faces}`);
-      if (main.mirror && main.mirror.faces.length < 3 * main.faces) out.push(`${main.mirror.faces.length / 3} faces held for ${main.faces} drawn`);
-      if (main.states.length !== main.picker.positions.length / 3) out.push(`${main.states.length} point states for ${main.picker.positions.length / 3} points`);
-    }
-    if (!!views[1] !== document.body.classList.contains('split')) out.push('split view state');
-    if (views[1] && $('view2').clientWidth === 0) out.push('split on, right view 0 px wide');
-    const r = canvas.getBoundingClientRect();
-    if (r.width < 50 || r.height < 50) out.push(`main view ${r.width}x${r.height}`);
-    return out;
-  },
-};
-// for the frame probe and the tests: the main view's camera, points and frame times
-(window as unknown as { ptriScene: object }).ptriScene = {
-  get camera() {
-    return main.picker.camera;
-  },
-  get positions() {
-    return main.picker.positions;
-  },
-  get frameTimes() {
-    return main.frameTimes;
-  },
-  set frameTimes(t: number[]) {
-    main.frameTimes = t;
-  },
-};
+exposeProbes({ views, futures, timings, timeline, canvas, cur: () => cur });
 
 function send(r: Request, transfer: Transferable[] = []): void {
   worker.postMessage(r, transfer);
 }
 
 const showError = (m: string) => say(errorBox, m);
-const same = (a: Wish | null, b: Wish | null) => !!a && !!b && a.local === b.local && a.step === b.step && a.phase === b.phase;
 const lengthOf = (f: Future) => f.length;
 
 // --- versions ---------------------------------------------------------------------------------------
@@ -284,7 +132,7 @@ function onShown(m: Extract<Reply, { type: 'shown' }>): void {
   const f = futures.get(m.local);
   if (f) {
     const t0 = performance.now();
-    applyPatch(vs, m.patch);
+    applyPatch(vs, m.patch, draw);
     vs.info = m.info;
     vs.pending = m.pending;
     vs.shown = { local: m.local, step: m.step, phase: m.phase };
@@ -313,52 +161,6 @@ function onShown(m: Extract<Reply, { type: 'shown' }>): void {
 }
 
 /** `dst[3 at[j] + k] = src[3 j + k]`: a patch's triples written to their places. */
-function scatter3(dst: Uint32Array | Uint8Array, at: Uint32Array, src: Uint32Array | Uint8Array): void {
-  for (let j = 0; j < at.length; j++) dst.set(src.subarray(3 * j, 3 * j + 3), 3 * at[j]);
-}
-
-function applyPatch(vs: ViewState, p: Patch): void {
-  if ((p.newPoints || p.edited) && p.positions) {
-    // the shown version's points (a fork's versions before its own steps are its parent's); an
-    // edited set (a fork's) keeps what is shown, grown, for the patch to move on
-    vs.picker.setPoints(p.positions);
-    const copy = p.positions.slice();
-    draw({ type: 'points', view: vs.index, positions: copy, edited: !p.newPoints }, [copy.buffer]);
-    const n = p.positions.length / 3;
-    if (p.newPoints) {
-      if (vs.mirror) vs.mirror = { faces: new Uint32Array(3 * Math.max(2 * n - 4, 4)), colours: new Uint8Array(3 * n) };
-    } else {
-      if (vs.states.length < n) {
-        const grown = new Uint8Array(n).fill(3);
-        grown.set(vs.states);
-        vs.states = grown;
-      }
-      if (vs.mirror && vs.mirror.colours.length < 3 * n) {
-        const c = new Uint8Array(3 * n).fill(140);
-        c.set(vs.mirror.colours);
-        vs.mirror.colours = c;
-      }
-    }
-  }
-  if (p.pointsFull) vs.states = p.states.slice();
-  else for (let j = 0; j < p.indices.length; j++) vs.states[p.indices[j]] = p.states[j];
-  vs.faces = p.faceCount;
-  const m = vs.mirror;
-  if (m) {
-    // what the view draws, for the tests: the same patch applied to a copy
-    if (m.faces.length < 3 * p.faceCount) {
-      const grown = new Uint32Array(3 * p.faceCount);
-      grown.set(m.faces);
-      m.faces = grown;
-    }
-    if (p.full) m.faces.set(p.faces);
-    else scatter3(m.faces, p.slots, p.faces);
-    if (p.pointsFull) m.colours.set(p.colors);
-    else scatter3(m.colours, p.indices, p.colors);
-  }
-  draw({ type: 'patch', view: vs.index, patch: p, seq: vs.seq }, [p.faces.buffer, p.slots.buffer, p.indices.buffer, p.states.buffer, p.colors.buffer]);
-}
-
 function label(v: number): void {
   const vs = views[v];
   if (!vs?.shown) return;
@@ -401,19 +203,6 @@ function updatePanels(): void {
     : `building… ${fmtInt(f.total - f.pending)} of ${fmtInt(f.total)} points considered`;
   $('caption').textContent = caption(s, main.info);
   drawCounters();
-}
-
-function caption(s: Wish, info: StepView | null): string {
-  if (s.step === 0 || !info) {
-    return 'Version 0: the first tetrahedron. Every other point waits on the face its ray from the centre passes through. → shows step 1, in two halves.';
-  }
-  const m = info.summary;
-  const moving = m.reassigned + m.discarded + 1;
-  if (s.phase === 'lit') {
-    return `Step ${s.step}, before: the light source, point ${info.light} (yellow), sees ${m.lit} face${m.lit === 1 ? '' : 's'} (red), rimmed by a horizon of ${m.horizon} edges (cyan). ${moving} point${moving === 1 ? ' waits' : 's wait'} on the lit faces, the light source among them.`;
-  }
-  const buried = m.buried ? `, ${m.buried} vertex${m.buried === 1 ? '' : 'es'} buried` : '';
-  return `Step ${s.step}, after: the ${m.lit} lit face${m.lit === 1 ? ' is' : 's are'} replaced by a tent of ${m.tent} faces (green) from the horizon to point ${info.light}. ${m.reassigned} point${m.reassigned === 1 ? '' : 's'} moved onto the tent, ${m.discarded} found inside${buried}.`;
 }
 
 /** The steps of a future's own counters (made once per future). */
@@ -672,7 +461,7 @@ $('fork').onclick = () => {
 function forkWith(spec: ForkSpec, local = cur?.local): void {
   if (local === undefined) return;
   const edit: Edit = {};
-  if (spec.n > 0) edit.addPoints = randomPoints(spec.dist, spec.n, spec.gen, spec.scale, futures.get(local));
+  if (spec.n > 0) edit.addPoints = randomPoints(spec.dist, spec.n, spec.gen, spec.scale, source.file ? (futures.get(local)?.positions ?? null) : null);
   if (spec.reseed !== undefined) edit.reseed = spec.reseed;
   if (spec.rm) edit.removePoints = spec.rm;
   if (spec.mv) edit.movePoints = { indices: spec.mv.map((m) => m[0]), positions: Float64Array.from(spec.mv.flatMap((m) => m.slice(1))) };
@@ -681,50 +470,6 @@ function forkWith(spec: ForkSpec, local = cur?.local): void {
 }
 
 /** Points for a fork's edit (a simple seeded generator), the shape of a distribution around the points' middle. */
-function randomPoints(dist: string, n: number, seed: number, scale: number, f?: Future): Float64Array {
-  let s = (seed * 2654435761) >>> 0 || 1;
-  const rnd = () => {
-    s ^= s << 13;
-    s ^= s >>> 17;
-    s ^= s << 5;
-    return (s >>> 0) / 4294967296;
-  };
-  // centre and radius of the points, so added points sit with them whatever their units
-  let [cx, cy, cz, r] = [0, 0, 0, 1];
-  if (f && source.file) {
-    const p = f.positions;
-    let [lo, hi] = [[Infinity, Infinity, Infinity], [-Infinity, -Infinity, -Infinity]];
-    for (let i = 0; i < p.length; i++) {
-      lo[i % 3] = Math.min(lo[i % 3], p[i]);
-      hi[i % 3] = Math.max(hi[i % 3], p[i]);
-    }
-    [cx, cy, cz] = [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2);
-    r = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2 || 1;
-    [lo, hi] = [[], []];
-  }
-  const out = new Float64Array(3 * n);
-  for (let i = 0; i < n; i++) {
-    let x: number, y: number, z: number, r2: number;
-    do {
-      x = 2 * rnd() - 1;
-      y = 2 * rnd() - 1;
-      z = 2 * rnd() - 1;
-      r2 = x * x + y * y + z * z;
-    } while (r2 > 1 || r2 < 1e-9);
-    let p: [number, number, number];
-    if (dist === 'bord-heavy') {
-      p = [x * scale, y * scale, r2 * scale];
-    } else if (dist === 'in-ball') {
-      p = [x * scale, y * scale, z * scale];
-    } else {
-      const k = scale / Math.sqrt(r2);
-      p = [x * k, y * k, z * k];
-    }
-    out.set([cx + r * p[0], cy + r * p[1], cz + r * p[2]], 3 * i);
-  }
-  return out;
-}
-
 timeline.oninput = () => cur && go(cur.local, Number(timeline.value), 'tent', { user: true });
 $('back').onclick = () => halfStep(-1);
 $('fwd').onclick = () => halfStep(1);
@@ -922,7 +667,7 @@ function setSplit(on: boolean): void {
     c2.id = 'view2';
     c2.dataset.testid = 'view2';
     old.replaceWith(c2);
-    views[1] = newView(c2, $('label1'), 1, false);
+    views[1] = newView(c2, $('label1'), 1, false, { draw, offscreen, mirrored });
     draw({ type: 'follow', on: true });
     if (cur) {
       const other = [...futures.values()].find((f) => f.local !== cur!.local) ?? futures.get(cur.local)!;

@@ -3,7 +3,7 @@
 
 use crate::UserError;
 use clap::{Args, ValueEnum};
-use ptri_hull::delaunay::{self, Built, Family, Point2, io::TriFormat};
+use ptri_delaunay::{self as delaunay, Built, Family, Point, io::TriFormat};
 use std::io::Write;
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq)]
@@ -56,7 +56,7 @@ pub struct DelaunayArgs {
 
 /// Reads `x y` lines; a first line `2` and a count line (qhull/rbox) are allowed. Errors name the
 /// line.
-fn read(a: &DelaunayArgs) -> Result<Vec<Point2>, UserError> {
+fn read(a: &DelaunayArgs) -> Result<Vec<Point>, UserError> {
     if let Some(d) = &a.dist {
         let f: Family = d.parse().map_err(|e: ptri_complex::OptionError| UserError(e.named("--dist")))?;
         return Ok(f.points(a.n.unwrap_or(0), a.seed));
@@ -70,18 +70,18 @@ fn read(a: &DelaunayArgs) -> Result<Vec<Point2>, UserError> {
     } else {
         std::fs::read_to_string(path).map_err(|e| UserError(format!("{path}: {e}")))?
     };
-    delaunay::io::parse_points2(&text)
+    delaunay::io::parse_points(&text)
         .map_err(|e| UserError(format!("{}: {e}", if path == "-" { "<stdin>" } else { path })))
 }
 
 /// `--verify`: the version checked exactly (a past version holds the points inserted so far, the
 /// last one every point).
-fn verify(pts: &[Point2], snap: &delaunay::Snapshot2, tris: &[[u32; 3]], last: bool) -> Result<(), UserError> {
+fn verify(pts: &[Point], snap: &delaunay::Snapshot, tris: &[[u32; 3]], last: bool) -> Result<(), UserError> {
     let check = if last {
         delaunay::verify(pts, tris)
     } else {
         let verts = snap.vertices();
-        let sub: Vec<Point2> = verts.iter().map(|&v| pts[v as usize]).collect();
+        let sub: Vec<Point> = verts.iter().map(|&v| pts[v as usize]).collect();
         let idx = |v: u32| verts.binary_search(&v).map_or(u32::MAX, |i| i as u32);
         let local: Vec<[u32; 3]> = tris.iter().map(|t| t.map(idx)).collect();
         delaunay::verify(&sub, &local)
@@ -187,7 +187,7 @@ pub struct BenchDelaunayArgs {
     pub no_verify: bool,
 }
 
-fn spade_ms(pts: &[Point2]) -> (f64, usize) {
+fn spade_ms(pts: &[Point]) -> (f64, usize) {
     use spade::{DelaunayTriangulation, Point2 as SP, Triangulation};
     let t = std::time::Instant::now();
     let v: Vec<SP<f64>> = pts.iter().map(|p| SP::new(p[0], p[1])).collect();
@@ -198,7 +198,7 @@ fn spade_ms(pts: &[Point2]) -> (f64, usize) {
 
 /// spade inserting one point at a time, located through its hierarchy (its fast incremental
 /// mode; the default last-vertex hint walks O(√n) per point on unordered input).
-fn spade_incremental_ms(pts: &[Point2]) -> f64 {
+fn spade_incremental_ms(pts: &[Point]) -> f64 {
     use spade::{DelaunayTriangulation, HierarchyHintGenerator, Point2 as SP, Triangulation};
     let t = std::time::Instant::now();
     let mut tri: DelaunayTriangulation<SP<f64>, (), (), (), HierarchyHintGenerator<f64>> = DelaunayTriangulation::new();

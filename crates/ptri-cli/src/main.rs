@@ -165,6 +165,12 @@ impl From<HullError> for UserError {
     }
 }
 
+impl From<ptri_delaunay::DelaunayError> for UserError {
+    fn from(e: ptri_delaunay::DelaunayError) -> Self {
+        UserError(e.to_string())
+    }
+}
+
 /// The core names each option as its flag, so the message is the flag's.
 impl From<ptri_complex::OptionError> for UserError {
     fn from(e: ptri_complex::OptionError) -> Self {

@@ -456,7 +456,7 @@ fn delaunay_reads_files_writes_past_versions_and_names_bad_input() {
 
 #[test]
 fn delaunay_in_general_position_is_spades_triangulation() {
-    use ptri_hull::delaunay::{Built, Family, build};
+    use ptri_delaunay::{Built, Family, build};
     use spade::{DelaunayTriangulation, Point2, Triangulation};
     for fam in [Family::Uniform, Family::Gaussian] {
         let pts = fam.points(20_000, 11);

@@ -20,19 +20,17 @@
 #![forbid(unsafe_code)]
 
 pub mod backend;
-pub mod clock;
 mod complex;
 pub mod counters;
 mod error;
-pub mod exact;
 pub mod lean;
 pub mod ncomplex;
-pub mod pow2;
 mod simplex;
 mod vertex;
 
 pub use complex::Complex;
-pub use error::{ComplexError, OptionError};
+pub use error::ComplexError;
+pub use ptri_geom::OptionError;
 pub use simplex::{MAX_DIM, Simplex};
 pub use vertex::{Vertex, Vertices};
 

@@ -439,33 +439,15 @@ fn order_cycle(lit: &[Lit], edges: &mut [(usize, usize)]) {
 }
 
 /// Checks every coordinate; the first bad one is reported by index. Every finite coordinate is
-/// accepted: the predicates are exact on all of them ([`ptri_complex::exact`]).
+/// accepted: the predicates are exact on all of them ([`ptri_geom::exact`]).
 pub(crate) fn validate(points: &[Point]) -> Result<(), HullError> {
     check_coordinates(points, u32::MAX as usize).map(|_| ())
 }
 
-/// Fewer than `limit` points, every coordinate finite; returns the smallest nonzero and the
-/// largest magnitude (`(inf, 0)` for none), for an exact scaling
-/// ([`ptri_complex::pow2::exact_exponent_to_fit`]). Errors name the first bad point (the hull's
-/// and the Delaunay triangulation's one check).
+/// Fewer than `limit` points, every coordinate finite ([`ptri_geom::coords::check`]): the
+/// smallest nonzero and the largest magnitude.
 pub(crate) fn check_coordinates<const D: usize>(points: &[[f64; D]], limit: usize) -> Result<(f64, f64), HullError> {
-    if points.len() >= limit {
-        return Err(HullError::TooManyPoints(points.len()));
-    }
-    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-    for (index, p) in points.iter().enumerate() {
-        for (axis, &x) in p.iter().enumerate() {
-            if !x.is_finite() {
-                return Err(HullError::NonFinite { index, axis });
-            }
-            let a = x.abs();
-            if a > 0.0 && a < lo {
-                lo = a;
-            }
-            hi = hi.max(a);
-        }
-    }
-    Ok((lo, hi))
+    Ok(ptri_geom::coords::check(points, limit)?)
 }
 
 /// The shape of a point set that has no 3D hull.

@@ -97,3 +97,12 @@ impl fmt::Display for HullError {
 }
 
 impl std::error::Error for HullError {}
+
+impl From<ptri_geom::CoordError> for HullError {
+    fn from(e: ptri_geom::CoordError) -> HullError {
+        match e {
+            ptri_geom::CoordError::TooMany(n) => HullError::TooManyPoints(n),
+            ptri_geom::CoordError::NonFinite { index, axis } => HullError::NonFinite { index, axis },
+        }
+    }
+}

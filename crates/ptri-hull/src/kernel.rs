@@ -1,6 +1,6 @@
 //! The geometric kernel: exact orientation predicates (Shewchuk's adaptive `orient3d`/`orient2d`
 //! from the `robust` crate, the ones spade uses, with the big-integer fallback of
-//! [`ptri_complex::exact`] where doubles under- or overflow) and the symbolic perturbation that
+//! [`ptri_geom::exact`] where doubles under- or overflow) and the symbolic perturbation that
 //! breaks ties.
 //!
 //! `orient(a, b, c, d)` is the exact sign of `(d - a) · ((b - a) × (c - a))`: positive when `d` is
@@ -47,7 +47,7 @@ fn charge(tests: u64, flops: u64) {
 pub fn orient(a: &Point, b: &Point, c: &Point, d: &Point) -> i32 {
     charge(1, FLOPS_ORIENT3D);
     // exact's orient3d (robust's sign) is positive when d is *below* (a, b, c) counter-clockwise
-    -ptri_complex::exact::orient3d(a, b, c, d)
+    -ptri_geom::exact::orient3d(a, b, c, d)
 }
 
 /// The exact sign of the 2D orientation of `(a, b, c)` projected onto axes `(i, j)`:
@@ -56,7 +56,7 @@ pub fn orient(a: &Point, b: &Point, c: &Point, d: &Point) -> i32 {
 #[must_use]
 pub fn orient2(a: &Point, b: &Point, c: &Point, i: usize, j: usize) -> i32 {
     FLOPS.with(|f| f.set(f.get() + FLOPS_ORIENT2D));
-    ptri_complex::exact::orient2d(&[a[i], a[j]], &[b[i], b[j]], &[c[i], c[j]])
+    ptri_geom::exact::orient2d(&[a[i], a[j]], &[b[i], b[j]], &[c[i], c[j]])
 }
 
 /// The bulldozer's center, strictly inside every version. Usually a double point inside the first
@@ -212,7 +212,7 @@ const PLANE_TINY: f64 = 1e-250;
 /// exact, and exact predicates are invariant under it, so a hull of the scaled points is the hull
 /// of the points. Scaling keeps the predicates of sets at 2^±500, 2^±1000 or subnormal on their
 /// fast path; sets spanning more than that (1e-300 beside 1e300) are exact too, through the
-/// big-integer fallback of [`ptri_complex::exact`].
+/// big-integer fallback of [`ptri_geom::exact`].
 #[must_use]
 pub fn scale_exponent(pts: &[Point]) -> i32 {
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
@@ -223,11 +223,11 @@ pub fn scale_exponent(pts: &[Point]) -> i32 {
         }
         hi = hi.max(a);
     }
-    ptri_complex::pow2::exact_exponent_to_fit(lo, hi, 100)
+    ptri_geom::pow2::exact_exponent_to_fit(lo, hi, 100)
 }
 
 /// `x * 2^k`, exactly when the result is normal.
-pub use ptri_complex::pow2::scale;
+pub use ptri_geom::pow2::scale;
 
 /// A point scaled by `2^k` (see [`scale_exponent`]).
 #[inline]
@@ -389,7 +389,7 @@ pub(crate) mod filter_check {
         CHECKED.with(Cell::get)
     }
     pub fn record(pts: &[super::Point; 3], q: &super::Point, s: i32) {
-        let exact = -ptri_complex::exact::orient3d(&pts[0], &pts[1], &pts[2], q);
+        let exact = -ptri_geom::exact::orient3d(&pts[0], &pts[1], &pts[2], q);
         assert_eq!(exact, s, "the plane filter said {s} for {q:?} against {pts:?}; the exact sign is {exact}");
         CHECKED.with(|c| c.set(c.get() + 1));
     }

@@ -29,7 +29,6 @@
 #![forbid(unsafe_code)]
 
 mod build;
-pub mod delaunay;
 pub mod dist;
 mod engine;
 mod error;

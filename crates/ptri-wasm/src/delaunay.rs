@@ -1,18 +1,18 @@
 //! The Delaunay binding: a history of triangulations of 2D points (the lifted hull seen from
-//! vertical infinity, `ptri_hull::delaunay`), its snapshots, forks and exact check.
+//! vertical infinity, `ptri_delaunay`), its snapshots, forks and exact check.
 
 use crate::errors::Failure;
-use ptri_hull::HullError;
-use ptri_hull::delaunay::{self, Built, Degenerate2, Delaunay, Edit2};
+use ptri_delaunay::DelaunayError;
+use ptri_delaunay::{self as delaunay, Built, Degenerate, Delaunay, Edit};
 use wasm_bindgen::prelude::*;
 
-fn err(e: HullError) -> Failure {
+fn err(e: DelaunayError) -> Failure {
     Failure::from(e)
 }
 
 enum Kind {
     Planar(Delaunay),
-    Degenerate(Degenerate2, Vec<f64>),
+    Degenerate(Degenerate, Vec<f64>),
 }
 
 #[wasm_bindgen]
@@ -231,7 +231,7 @@ impl WasmDelaunay {
         let add = crate::args::flat_points2(add_points, "addPoints")?;
         let budget = crate::hull::budget_of(max_bytes)?;
         let before = crate::alloc::net();
-        let edit = Edit2 { add_points: add, remove_points: remove_points.to_vec() };
+        let edit = Edit { add_points: add, remove_points: remove_points.to_vec() };
         let (f, stopped) = d.fork_within(step as usize, &edit, budget).map_err(err)?;
         let budget_error = stopped.map(|e| e.to_string());
         Ok(WasmDelaunay { kind: Kind::Planar(f), retained: crate::alloc::net() - before, budget_error })

@@ -89,6 +89,18 @@ impl From<HullError> for Failure {
     }
 }
 
+impl From<ptri_delaunay::DelaunayError> for Failure {
+    fn from(e: ptri_delaunay::DelaunayError) -> Failure {
+        use ptri_delaunay::DelaunayError as E;
+        let class = match e {
+            E::Internal(_) => Class::Error,
+            E::OverBudget { .. } => Class::Budget,
+            _ => Class::Range,
+        };
+        Failure { class, message: e.to_string() }
+    }
+}
+
 /// A word an option does not take is a `TypeError`, a value out of its range a `RangeError`; the
 /// message names the option as the core does (an argument named otherwise in JavaScript is
 /// translated where it is read, by [`OptionError::named`]).

@@ -51,7 +51,7 @@ pub fn points(dist: &str, n: u32, seed: f64) -> Result<Vec<f64>, Failure> {
 /// An unknown family, a bad seed.
 #[wasm_bindgen(js_name = delaunayPoints)]
 pub fn delaunay_points(family: &str, n: u32, seed: f64) -> Result<Vec<f64>, Failure> {
-    let f: ptri_hull::delaunay::Family = family.parse()?;
+    let f: ptri_delaunay::Family = family.parse()?;
     let seed = args::seed_of(seed)?;
     Ok(f.points(n as usize, seed).into_iter().flatten().collect())
 }
@@ -147,8 +147,8 @@ pub fn parse_points(text: &str) -> Result<Vec<f64>, Failure> {
 /// # Errors
 /// What is wrong and on which line.
 #[wasm_bindgen(js_name = parsePoints2)]
-pub fn parse_points2(text: &str) -> Result<Vec<f64>, Failure> {
-    let pts = ptri_hull::delaunay::io::parse_points2(text).map_err(Failure::range)?;
+pub fn parse_points_2d(text: &str) -> Result<Vec<f64>, Failure> {
+    let pts = ptri_delaunay::io::parse_points(text).map_err(Failure::range)?;
     Ok(pts.into_iter().flatten().collect())
 }
 

@@ -5,8 +5,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use ptri_hull::Retention;
-use ptri_hull::delaunay::{Built, Edit2, build, verify};
+use ptri_delaunay::Retention;
+use ptri_delaunay::{Built, Edit, build, verify};
 
 fuzz_target!(|data: &[u8]| {
     let mut pts: Vec<[f64; 2]> = Vec::new();
@@ -31,7 +31,7 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(Built::Planar(d)) = build(keep.clone(), Retention::FULL) {
         verify(&keep, &d.last().triangles()).unwrap_or_else(|e| panic!("last version: {e}"));
         let step = d.len() / 2;
-        if let Ok(f) = d.fork(step, &Edit2 { add_points: add.to_vec(), remove_points: Vec::new() }) {
+        if let Ok(f) = d.fork(step, &Edit { add_points: add.to_vec(), remove_points: Vec::new() }) {
             let mut all = keep.clone();
             all.extend_from_slice(add);
             verify(&all, &f.last().triangles()).unwrap_or_else(|e| panic!("fork of {step}: {e}"));

@@ -30,59 +30,9 @@ mod edit;
 mod history;
 pub(crate) use edit::{edited_lists, locate_all, named_points, plan_edit};
 
-pub(crate) use ptri_complex::clock::Clock;
+pub(crate) use ptri_geom::clock::Clock;
 
-/// Which versions a history keeps. Versions in between are rebuilt on demand by replaying the
-/// recorded steps (deterministic), so every step stays reachable.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum Retention {
-    /// Keep only the final version (and the first): the fastest build.
-    None,
-    /// Keep every `k`-th version (`Every(1)`: every version, O(1) access to each).
-    Every(std::num::NonZeroUsize),
-}
-
-impl std::str::FromStr for Retention {
-    type Err = OptionError;
-    /// `full`, `none` or `every:K`, `K` a positive integer written in plain decimal (no sign, no
-    /// leading zero): the one grammar the CLI, the WASM binding and the package accept.
-    fn from_str(s: &str) -> Result<Self, OptionError> {
-        let bad = || OptionError::word("history", s, "'full', 'none' or 'every:K' with K a positive integer");
-        match s {
-            "full" => Ok(Retention::FULL),
-            "none" => Ok(Retention::None),
-            _ => {
-                let k = s.strip_prefix("every:").ok_or_else(bad)?;
-                if k.is_empty() || k.starts_with('0') || !k.bytes().all(|b| b.is_ascii_digit()) {
-                    return Err(bad());
-                }
-                k.parse::<std::num::NonZeroUsize>().map(Retention::Every).map_err(|_| bad())
-            }
-        }
-    }
-}
-
-impl Retention {
-    /// Every version.
-    pub const FULL: Retention = Retention::Every(std::num::NonZeroUsize::MIN);
-
-    /// Every `k`-th version.
-    ///
-    /// # Errors
-    /// `k` = 0.
-    pub fn every(k: usize) -> Result<Retention, OptionError> {
-        std::num::NonZeroUsize::new(k)
-            .map(Retention::Every)
-            .ok_or_else(|| OptionError::range("every:K", k, "at least 1"))
-    }
-
-    pub(crate) fn keeps(self, step: usize) -> bool {
-        match self {
-            Retention::None => false,
-            Retention::Every(k) => step.is_multiple_of(k.get()),
-        }
-    }
-}
+pub use ptri_geom::Retention;
 
 /// How to build.
 #[derive(Clone, Debug)]
@@ -180,59 +130,7 @@ impl Perm {
     }
 }
 
-/// Spreads the low 21 bits of `x` to every third bit.
-fn spread(x: u64) -> u64 {
-    let mut x = x & 0x1f_ffff;
-    x = (x | x << 32) & 0x1f_0000_0000_ffff;
-    x = (x | x << 16) & 0x1f_0000_ff00_00ff;
-    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
-    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
-    (x | x << 2) & 0x1249_2492_4924_9249
-}
-
-/// Input indices in Morton order of the points' bounding box (21 bits per axis; ties by index).
-/// A counting sort on the keys' top bits (buckets of about two points), then a sort of each
-/// bucket: the same order as sorting all `(key, index)` pairs, in about half the time.
-pub(crate) fn morton_order(pts: &[Point]) -> Vec<u32> {
-    let mut lo = [f64::MAX; 3];
-    let mut hi = [f64::MIN; 3];
-    for p in pts {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let scale: [f64; 3] = std::array::from_fn(|k| if hi[k] > lo[k] { 2_097_151.0 / (hi[k] - lo[k]) } else { 0.0 });
-    let q = |p: &Point, k: usize| (((p[k] - lo[k]) * scale[k]).clamp(0.0, 2_097_151.0)) as u64;
-    let keys: Vec<u64> = pts.iter().map(|p| spread(q(p, 0)) | spread(q(p, 1)) << 1 | spread(q(p, 2)) << 2).collect();
-    // the top `bits` of the 63-bit keys pick the bucket
-    let bits = (usize::BITS - pts.len().leading_zeros()).saturating_sub(1).clamp(1, 22);
-    let shift = 63 - bits;
-    let mut start = vec![0u32; (1usize << bits) + 1];
-    for &k in &keys {
-        start[(k >> shift) as usize + 1] += 1;
-    }
-    for c in 0..1usize << bits {
-        start[c + 1] += start[c];
-    }
-    let mut keyed = vec![(0u64, 0u32); pts.len()];
-    let mut at = start.clone();
-    for (i, &k) in keys.iter().enumerate() {
-        let b = &mut at[(k >> shift) as usize];
-        keyed[*b as usize] = (k, i as u32);
-        *b += 1;
-    }
-    for w in start.windows(2) {
-        let bucket = &mut keyed[w[0] as usize..w[1] as usize];
-        if bucket.len() > 1 {
-            bucket.sort_unstable();
-        }
-    }
-    keyed.into_iter().map(|(_, i)| i).collect()
-}
-
-#[cfg(test)]
-mod tests;
+pub(crate) use ptri_geom::morton::order3 as morton_order;
 
 /// The input as the engines see it: scaled by `2^k` where it lies beyond 2^±100
 /// ([`crate::kernel::scale_exponent`]; `k = 0` shares the input).

@@ -446,28 +446,14 @@ impl Ids {
         if !self.morton {
             return s;
         }
-        fn spread(x: u32) -> u32 {
-            let mut x = x & 0xffff;
-            x = (x | x << 8) & 0x00ff_00ff;
-            x = (x | x << 4) & 0x0f0f_0f0f;
-            x = (x | x << 2) & 0x3333_3333;
-            (x | x << 1) & 0x5555_5555
-        }
-        spread(s % self.w) | spread(s / self.w) << 1
+        ptri_geom::morton::key2(s % self.w, s / self.w)
     }
     #[inline]
     fn sample(self, k: u32) -> u32 {
         if !self.morton {
             return k;
         }
-        fn compact(x: u32) -> u32 {
-            let mut x = x & 0x5555_5555;
-            x = (x | x >> 1) & 0x3333_3333;
-            x = (x | x >> 2) & 0x0f0f_0f0f;
-            x = (x | x >> 4) & 0x00ff_00ff;
-            (x | x >> 8) & 0xffff
-        }
-        compact(k >> 1) * self.w + compact(k)
+        ptri_geom::morton::compact2(k >> 1) * self.w + ptri_geom::morton::compact2(k)
     }
     fn keys(self, t: [u32; 3]) -> [u32; 3] {
         t.map(|s| self.key(s))

@@ -13,7 +13,7 @@ impl Geo {
     pub fn for_build(grid: Arc<Grid>) -> Geo {
         let mut g = Geo::new(grid);
         let m = g.grid.heights.iter().filter(|h| !h.is_nan()).fold(0.0f64, |m, &h| m.max(h.abs()));
-        g.k = ptri_complex::pow2::exponent_to_fit(m, 200);
+        g.k = ptri_geom::pow2::exponent_to_fit(m, 200);
         if g.k != 0 {
             g.scaled = Some(g.grid.heights.iter().map(|&h| pow2_scale(h, g.k)).collect());
             g.fill = pow2_scale(g.fill, g.k);

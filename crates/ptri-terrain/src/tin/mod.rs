@@ -12,11 +12,11 @@ use std::sync::Arc;
 const NONE: u32 = u32::MAX;
 
 /// The build clock (0 on wasm32-unknown-unknown, where the JavaScript caller times the build).
-pub(crate) fn clock() -> ptri_complex::clock::Clock {
-    ptri_complex::clock::Clock::now()
+pub(crate) fn clock() -> ptri_geom::clock::Clock {
+    ptri_geom::clock::Clock::now()
 }
 /// Milliseconds since `t`.
-pub(crate) fn since(t: ptri_complex::clock::Clock) -> f64 {
+pub(crate) fn since(t: ptri_geom::clock::Clock) -> f64 {
     t.ms()
 }
 
@@ -136,7 +136,7 @@ pub(crate) struct Geo {
     pub extra: Vec<[f64; 3]>,
 }
 
-pub(crate) use ptri_complex::pow2::scale as pow2_scale;
+pub(crate) use ptri_geom::pow2::scale as pow2_scale;
 
 /// A candidate in the priority queue (largest error first; ties by sample index, for determinism).
 #[derive(Clone, Copy)]

@@ -1,6 +1,6 @@
 //! The exact check of a Delaunay triangulation.
 
-use super::{Point2, in_circle, orient, scaled, strictly_between, validate};
+use super::{Point, in_circle, orient, scaled, strictly_between, validate};
 use std::collections::{HashMap, HashSet};
 
 type Edges = HashMap<(u32, u32), u32>;
@@ -14,12 +14,12 @@ type Edges = HashMap<(u32, u32), u32>;
 ///
 /// # Errors
 /// A line naming the first failure.
-pub fn verify(points: &[Point2], triangles: &[[u32; 3]]) -> Result<(), String> {
+pub fn verify(points: &[Point], triangles: &[[u32; 3]]) -> Result<(), String> {
     // the tests read the points scaled by the build's exact power of two (tiny or huge
     // coordinates would underflow or overflow the determinants' products otherwise)
     let k = validate(points).map_err(|e| e.to_string())?;
     let scaled = scaled(points, k);
-    let points: &[Point2] = &scaled;
+    let points: &[Point] = &scaled;
     let edges = oriented_edges(points, triangles)?;
     let next = locally_delaunay(points, &edges)?;
     if !triangles.is_empty() {
@@ -29,12 +29,12 @@ pub fn verify(points: &[Point2], triangles: &[[u32; 3]]) -> Result<(), String> {
     Ok(())
 }
 
-fn at(points: &[Point2], i: u32) -> Result<&Point2, String> {
+fn at(points: &[Point], i: u32) -> Result<&Point, String> {
     points.get(i as usize).ok_or_else(|| format!("vertex {i} is not a point (of {})", points.len()))
 }
 
 /// Every triangle counter-clockwise, every oriented edge in one triangle: edge -> opposite vertex.
-fn oriented_edges(points: &[Point2], triangles: &[[u32; 3]]) -> Result<Edges, String> {
+fn oriented_edges(points: &[Point], triangles: &[[u32; 3]]) -> Result<Edges, String> {
     let mut n = 0u64;
     let mut edges = Edges::with_capacity(triangles.len() * 3);
     for t in triangles {
@@ -51,7 +51,7 @@ fn oriented_edges(points: &[Point2], triangles: &[[u32; 3]]) -> Result<Edges, St
 }
 
 /// Every interior edge locally Delaunay; returns the boundary edges (no twin) as start -> end.
-fn locally_delaunay(points: &[Point2], edges: &Edges) -> Result<HashMap<u32, u32>, String> {
+fn locally_delaunay(points: &[Point], edges: &Edges) -> Result<HashMap<u32, u32>, String> {
     let mut n = 0u64;
     let mut next = HashMap::new();
     for (&(a, b), &c) in edges {
@@ -74,7 +74,7 @@ fn locally_delaunay(points: &[Point2], edges: &Edges) -> Result<HashMap<u32, u32
 }
 
 /// The boundary is one cycle, turning left (or going straight on) at every vertex, winding once.
-fn convex_boundary(points: &[Point2], next: &HashMap<u32, u32>) -> Result<(), String> {
+fn convex_boundary(points: &[Point], next: &HashMap<u32, u32>) -> Result<(), String> {
     let mut n = 0u64;
     let Some(&s) = next.keys().min() else { return Err("no boundary".into()) };
     let (mut x, mut count, mut turn) = (s, 0usize, 0i64);
@@ -114,7 +114,7 @@ fn convex_boundary(points: &[Point2], next: &HashMap<u32, u32>) -> Result<(), St
 }
 
 /// A disk by Euler (V - E + F = 1), and every point a vertex or equal to one.
-fn covers(points: &[Point2], triangles: &[[u32; 3]], oriented: usize, boundary: usize) -> Result<(), String> {
+fn covers(points: &[Point], triangles: &[[u32; 3]], oriented: usize, boundary: usize) -> Result<(), String> {
     let mut verts: Vec<u32> = triangles.iter().flatten().copied().collect();
     verts.sort_unstable();
     verts.dedup();
@@ -122,7 +122,7 @@ fn covers(points: &[Point2], triangles: &[[u32; 3]], oriented: usize, boundary: 
     if verts.len() as i64 - e_count as i64 + triangles.len() as i64 != 1 {
         return Err(format!("not a disk: {} vertices, {e_count} edges, {} triangles", verts.len(), triangles.len()));
     }
-    let key = |p: &Point2| ((p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits());
+    let key = |p: &Point| ((p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits());
     let mut have: HashSet<(u64, u64)> = HashSet::with_capacity(verts.len());
     for &v in &verts {
         have.insert(key(at(points, v)?));

@@ -2,7 +2,7 @@
 //! header allowed; errors name the line), and the triangles in qhull's `i` layout or as OFF. The
 //! CLI reads and writes through these.
 
-use super::Point2;
+use super::Point;
 use std::fmt::Write as _;
 
 /// A file format for a triangulation.
@@ -16,7 +16,7 @@ pub enum TriFormat {
 
 /// `tris` over `points` in `format` (coordinates in the shortest decimal that reads back exactly).
 #[must_use]
-pub fn write(format: TriFormat, points: &[Point2], tris: &[[u32; 3]]) -> String {
+pub fn write(format: TriFormat, points: &[Point], tris: &[[u32; 3]]) -> String {
     let mut s = String::with_capacity(tris.len() * 24 + points.len() * 40 + 32);
     match format {
         TriFormat::Tri => {
@@ -43,7 +43,7 @@ pub fn write(format: TriFormat, points: &[Point2], tris: &[[u32; 3]]) -> String 
 /// # Errors
 /// A message naming the line: a wrong count of numbers, a bad or infinite number, a header of
 /// another dimension or a count the file does not have.
-pub fn parse_points2(text: &str) -> Result<Vec<Point2>, String> {
+pub fn parse_points(text: &str) -> Result<Vec<Point>, String> {
     let mut rows: Vec<(usize, Vec<&str>)> = text
         .lines()
         .enumerate()
@@ -89,13 +89,13 @@ mod tests {
 
     #[test]
     fn reads_what_it_is_given_and_names_the_line_otherwise() {
-        assert_eq!(parse_points2("# two\n0 0\n1.5 -2 # c\n").unwrap(), vec![[0.0, 0.0], [1.5, -2.0]]);
-        assert_eq!(parse_points2("2\n1\n3 4\n").unwrap(), vec![[3.0, 4.0]]);
-        assert_eq!(parse_points2("0 0\n1 x\n").unwrap_err(), "line 2: 'x' is not a number");
-        assert_eq!(parse_points2("0 0 0\n").unwrap_err(), "line 1: 3 numbers, expected 2 (x y)");
-        assert_eq!(parse_points2("3\n1\n0 0\n").unwrap_err(), "line 1: dimension 3, expected 2");
-        assert_eq!(parse_points2("2\n3\n0 0\n").unwrap_err(), "the header says 3 points, the file has 1");
-        assert_eq!(parse_points2("1 inf\n").unwrap_err(), "line 1: 'inf' is not finite");
+        assert_eq!(parse_points("# two\n0 0\n1.5 -2 # c\n").unwrap(), vec![[0.0, 0.0], [1.5, -2.0]]);
+        assert_eq!(parse_points("2\n1\n3 4\n").unwrap(), vec![[3.0, 4.0]]);
+        assert_eq!(parse_points("0 0\n1 x\n").unwrap_err(), "line 2: 'x' is not a number");
+        assert_eq!(parse_points("0 0 0\n").unwrap_err(), "line 1: 3 numbers, expected 2 (x y)");
+        assert_eq!(parse_points("3\n1\n0 0\n").unwrap_err(), "line 1: dimension 3, expected 2");
+        assert_eq!(parse_points("2\n3\n0 0\n").unwrap_err(), "the header says 3 points, the file has 1");
+        assert_eq!(parse_points("1 inf\n").unwrap_err(), "line 1: 'inf' is not finite");
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Point families for tests and benchmarks.
 
-use super::Point2;
+use super::Point;
 
 /// Point families for tests and benchmarks of the Delaunay triangulation.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -35,8 +35,8 @@ impl Family {
 
     /// `n` points of the family from `seed`.
     #[must_use]
-    pub fn points(self, n: usize, seed: u64) -> Vec<Point2> {
-        let mut r = crate::dist::SplitMix64::new(seed);
+    pub fn points(self, n: usize, seed: u64) -> Vec<Point> {
+        let mut r = ptri_geom::SplitMix64::new(seed);
         match self {
             Family::Uniform => (0..n).map(|_| [r.unit(), r.unit()]).collect(),
             Family::Gaussian => (0..n)

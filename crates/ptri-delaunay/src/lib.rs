@@ -30,13 +30,14 @@
 //! duplicates); collinear points on the hull become hull vertices. A set with no three points off a
 //! line has no triangle: [`Built::Degenerate`].
 
-use crate::HullError;
-use crate::reference::Retention;
+mod error;
+pub use error::DelaunayError;
 use ptri_complex::lean::{NIL, ReplaceScratch, Store, Version};
+pub use ptri_geom::Retention;
 use std::sync::Arc;
 
 /// A point in the plane.
-pub type Point2 = [f64; 2];
+pub type Point = [f64; 2];
 
 /// The vertex id of the point at (vertical) infinity; point `i` is vertex `i + 1`.
 pub const GHOST: u32 = 0;
@@ -62,7 +63,7 @@ pub struct DelaunayStats {
 
 /// The lower-dimensional result of a set with no three points off a line.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Degenerate2 {
+pub struct Degenerate {
     /// 0 (every point equal, or none) or 1 (all on a line).
     pub dim: u8,
     /// The distinct points, in order along the line (input indices; the first of equal ones).
@@ -74,14 +75,14 @@ pub enum Built {
     /// At least three points off a line: a history of triangulations.
     Planar(Delaunay),
     /// None, one, or all on a line.
-    Degenerate(Degenerate2),
+    Degenerate(Degenerate),
 }
 
 /// Points to add to a fork, or pending ones to drop before they are inserted.
 #[derive(Clone, Debug, Default)]
-pub struct Edit2 {
+pub struct Edit {
     /// New points (they get the next input indices, in this order).
-    pub add_points: Vec<Point2>,
+    pub add_points: Vec<Point>,
     /// Pending points (not yet inserted in the version forked) that the fork leaves out.
     pub remove_points: Vec<u32>,
 }
@@ -101,9 +102,9 @@ struct Inner {
     start: usize,
     base: Version,
     /// Input points of this future (a fork's: its parent's, then the added ones).
-    points: Arc<[Point2]>,
+    points: Arc<[Point]>,
     /// The same scaled by a power of two, exactly: what the predicates read.
-    internal: Arc<[Point2]>,
+    internal: Arc<[Point]>,
     /// The three points of version 0 (root) — or the parent's.
     first: [u32; 3],
     /// The points this future inserts after `start`, in order (duplicates included).
@@ -126,24 +127,24 @@ pub struct Delaunay {
 
 /// One version: the triangulation after `step` insertions.
 #[derive(Clone)]
-pub struct Snapshot2 {
+pub struct Snapshot {
     owner: Delaunay,
     store: Option<Arc<Store>>,
     version: Version,
     step: usize,
 }
 
-fn orient(a: &Point2, b: &Point2, c: &Point2, n: &mut u64) -> i32 {
+fn orient(a: &Point, b: &Point, c: &Point, n: &mut u64) -> i32 {
     *n += 1;
-    ptri_complex::exact::orient2d(a, b, c)
+    ptri_geom::exact::orient2d(a, b, c)
 }
 
 /// [`orient`] on a set checked once to lie in the fast range (`fast`: no per-call range check).
 #[inline]
-fn orient_of(fast: bool, a: &Point2, b: &Point2, c: &Point2, n: &mut u64) -> i32 {
+fn orient_of(fast: bool, a: &Point, b: &Point, c: &Point, n: &mut u64) -> i32 {
     if fast {
         *n += 1;
-        ptri_complex::exact::orient2d_in_range(a, b, c)
+        ptri_geom::exact::orient2d_in_range(a, b, c)
     } else {
         orient(a, b, c, n)
     }
@@ -151,17 +152,17 @@ fn orient_of(fast: bool, a: &Point2, b: &Point2, c: &Point2, n: &mut u64) -> i32
 
 /// Whether `d` is strictly inside the circumcircle of the counter-clockwise triangle `(a, b, c)`:
 /// the sign of `orient3d` of the four points lifted to `z = x² + y²`, exactly.
-fn in_circle(a: &Point2, b: &Point2, c: &Point2, d: &Point2, n: &mut u64) -> bool {
+fn in_circle(a: &Point, b: &Point, c: &Point, d: &Point, n: &mut u64) -> bool {
     *n += 1;
-    ptri_complex::exact::incircle(a, b, c, d) > 0
+    ptri_geom::exact::incircle(a, b, c, d) > 0
 }
 
 /// [`in_circle`] on a set checked once to lie in the fast range.
 #[inline]
-fn in_circle_of(fast: bool, a: &Point2, b: &Point2, c: &Point2, d: &Point2, n: &mut u64) -> bool {
+fn in_circle_of(fast: bool, a: &Point, b: &Point, c: &Point, d: &Point, n: &mut u64) -> bool {
     if fast {
         *n += 1;
-        ptri_complex::exact::incircle_in_range(a, b, c, d) > 0
+        ptri_geom::exact::incircle_in_range(a, b, c, d) > 0
     } else {
         in_circle(a, b, c, d, n)
     }
@@ -169,26 +170,20 @@ fn in_circle_of(fast: bool, a: &Point2, b: &Point2, c: &Point2, d: &Point2, n: &
 
 /// Whether `p`, on the line of `a` and `b`, lies strictly between them (exact: coordinate
 /// comparisons along an axis where they differ).
-fn strictly_between(a: &Point2, b: &Point2, p: &Point2) -> bool {
+fn strictly_between(a: &Point, b: &Point, p: &Point) -> bool {
     let k = usize::from(a[0] == b[0]);
     (a[k] < p[k] && p[k] < b[k]) || (b[k] < p[k] && p[k] < a[k])
 }
 
 /// The Morton (Z-order) key of a point in a bounding box, 16 bits per axis.
-fn morton(p: &Point2, lo: &Point2, span: &Point2) -> u32 {
+fn morton(p: &Point, lo: &Point, span: &Point) -> u32 {
     let q = |k: usize| -> u32 {
         if span[k] > 0.0 { (((p[k] - lo[k]) / span[k]) * 65535.0).clamp(0.0, 65535.0) as u32 } else { 0 }
     };
-    let spread = |mut x: u32| {
-        x = (x | (x << 8)) & 0x00ff_00ff;
-        x = (x | (x << 4)) & 0x0f0f_0f0f;
-        x = (x | (x << 2)) & 0x3333_3333;
-        (x | (x << 1)) & 0x5555_5555
-    };
-    spread(q(0)) | (spread(q(1)) << 1)
+    ptri_geom::morton::key2(q(0), q(1))
 }
 
-fn morton_sorted(pts: &[Point2], idx: &mut [u32]) {
+fn morton_sorted(pts: &[Point], idx: &mut [u32]) {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for &i in idx.iter() {
         for k in 0..2 {
@@ -200,7 +195,7 @@ fn morton_sorted(pts: &[Point2], idx: &mut [u32]) {
     // a biased randomized insertion order (Amenta, Choi, Rote 2003): rounds of doubling size, a
     // random sample each, Morton order within a round; the random rounds keep the cavities and
     // walks of ordered or cocircular inputs short, the spatial order the walks local
-    let mut rng = crate::dist::SplitMix64::new(0x005e_ed0f_b410);
+    let mut rng = ptri_geom::SplitMix64::new(0x005e_ed0f_b410);
     let mut rank: Vec<u32> = (0..idx.len() as u32).collect();
     for i in (1..rank.len()).rev() {
         rank.swap(i, rng.below(i + 1));
@@ -216,18 +211,18 @@ fn morton_sorted(pts: &[Point2], idx: &mut [u32]) {
 /// Checks every coordinate (the hull's check); returns the exact scaling exponent: the largest
 /// magnitude put in `[1, 2)` unless that would lose bits of the smallest (the predicates are exact
 /// either way; scaling keeps most of them on the fast path).
-fn validate(points: &[Point2]) -> Result<i32, HullError> {
-    let (lo, hi) = crate::build::check_coordinates(points, (u32::MAX - 1) as usize)?;
-    Ok(ptri_complex::pow2::exact_exponent_to_fit(lo, hi, 0))
+fn validate(points: &[Point]) -> Result<i32, DelaunayError> {
+    let (lo, hi) = ptri_geom::coords::check(points, (u32::MAX - 1) as usize)?;
+    Ok(ptri_geom::pow2::exact_exponent_to_fit(lo, hi, 0))
 }
 
-fn scaled(points: &[Point2], k: i32) -> Arc<[Point2]> {
-    points.iter().map(|p| [ptri_complex::pow2::scale(p[0], k), ptri_complex::pow2::scale(p[1], k)]).collect()
+fn scaled(points: &[Point], k: i32) -> Arc<[Point]> {
+    points.iter().map(|p| [ptri_geom::pow2::scale(p[0], k), ptri_geom::pow2::scale(p[1], k)]).collect()
 }
 
 /// The working state of one future's build: the store, the newest version, and buffers.
 struct Builder<'a> {
-    pts: &'a [Point2],
+    pts: &'a [Point],
     store: Store,
     v: Version,
     last: u32,
@@ -263,7 +258,7 @@ fn rot(t: [u32; 3]) -> [u32; 3] {
 }
 
 impl Builder<'_> {
-    fn at(&self, v: u32) -> &Point2 {
+    fn at(&self, v: u32) -> &Point {
         &self.pts[(v - 1) as usize]
     }
 
@@ -281,7 +276,7 @@ impl Builder<'_> {
 
     /// The third vertex of the face on the oriented edge `(a, b)`.
     #[inline]
-    fn third(&mut self, a: u32, b: u32) -> Result<u32, HullError> {
+    fn third(&mut self, a: u32, b: u32) -> Result<u32, DelaunayError> {
         let r = self.run_of(a);
         let s = self.store.stride();
         self.store
@@ -290,10 +285,10 @@ impl Builder<'_> {
             .chunks_exact(s)
             .find(|e| e[0] == b)
             .map(|e| e[1])
-            .ok_or_else(|| HullError::Internal(format!("delaunay: edge ({a}, {b}) has no face")))
+            .ok_or_else(|| DelaunayError::Internal(format!("delaunay: edge ({a}, {b}) has no face")))
     }
 
-    fn lit(&mut self, t: [u32; 3], p: &Point2) -> bool {
+    fn lit(&mut self, t: [u32; 3], p: &Point) -> bool {
         let mut k = 0;
         while k < 3 && t[k] != GHOST {
             k += 1;
@@ -317,7 +312,7 @@ impl Builder<'_> {
 
     /// The face where a walk from the last point's faces to `p` stops: a solid face whose closed
     /// triangle holds `p`, or the ghost face of a hull edge `p` is strictly outside of.
-    fn locate(&mut self, p: &Point2) -> Result<[u32; 3], HullError> {
+    fn locate(&mut self, p: &Point) -> Result<[u32; 3], DelaunayError> {
         let r = self.run_of(self.last);
         let list = self.store.lists.get(r);
         let mut t = None;
@@ -328,13 +323,13 @@ impl Builder<'_> {
             }
         }
         let mut t =
-            t.ok_or_else(|| HullError::Internal(format!("delaunay: vertex {} has no solid face", self.last)))?;
+            t.ok_or_else(|| DelaunayError::Internal(format!("delaunay: vertex {} has no solid face", self.last)))?;
         let limit = 4 * (self.v.triangles() as u64 + 8);
         let mut steps = 0u64;
         'walk: loop {
             steps += 1;
             if steps > limit {
-                return Err(HullError::Internal("delaunay: the walk does not end".into()));
+                return Err(DelaunayError::Internal("delaunay: the walk does not end".into()));
             }
             // start at a different edge each step, so a walk cannot circle (a cheap remembering)
             let s = (steps % 3) as usize;
@@ -357,7 +352,7 @@ impl Builder<'_> {
     }
 
     /// Inserts point `i` (vertex `i + 1`): one hull step, one change of the complex.
-    fn insert(&mut self, i: u32) -> Result<Inserted, HullError> {
+    fn insert(&mut self, i: u32) -> Result<Inserted, DelaunayError> {
         let pv = i + 1;
         let p = *self.at(pv);
         let start = self.locate(&p)?;
@@ -365,7 +360,7 @@ impl Builder<'_> {
             return Ok(Inserted::Duplicate(d - 1));
         }
         if !self.lit(start, &p) {
-            return Err(HullError::Internal(format!("delaunay: the face {start:?} holding point {i} is not lit")));
+            return Err(DelaunayError::Internal(format!("delaunay: the face {start:?} holding point {i} is not lit")));
         }
         self.lit.clear();
         self.todo.clear();
@@ -421,9 +416,9 @@ impl Builder<'_> {
 /// names. Every finite coordinate is accepted, and every test on it is exact.
 ///
 /// # Errors
-/// [`HullError::NonFinite`] naming the first NaN or infinite coordinate;
-/// [`HullError::TooManyPoints`].
-pub fn build(points: impl Into<Arc<[Point2]>>, retention: Retention) -> Result<Built, HullError> {
+/// [`DelaunayError::NonFinite`] naming the first NaN or infinite coordinate;
+/// [`DelaunayError::TooManyPoints`].
+pub fn build(points: impl Into<Arc<[Point]>>, retention: Retention) -> Result<Built, DelaunayError> {
     build_with_progress(points, retention, &mut |_, _| {})
 }
 
@@ -433,28 +428,28 @@ pub fn build(points: impl Into<Arc<[Point2]>>, retention: Retention) -> Result<B
 /// # Errors
 /// As [`build`].
 pub fn build_with_progress(
-    points: impl Into<Arc<[Point2]>>,
+    points: impl Into<Arc<[Point]>>,
     retention: Retention,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<Built, HullError> {
+) -> Result<Built, DelaunayError> {
     Ok(build_within(points, retention, None, progress)?.0)
 }
 
 /// [`build_with_progress`] within a memory budget: a build that would hold more than `max_bytes`
 /// stops before the insertions that would go over, and gives the history of the versions that
 /// fit (the points not inserted stay pending in its last version: a fork can go on from there)
-/// with the [`HullError::OverBudget`] that stopped it.
+/// with the [`DelaunayError::OverBudget`] that stopped it.
 ///
 /// # Errors
 /// As [`build`].
 pub fn build_within(
-    points: impl Into<Arc<[Point2]>>,
+    points: impl Into<Arc<[Point]>>,
     retention: Retention,
     max_bytes: Option<u64>,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<(Built, Option<HullError>), HullError> {
-    let clock = crate::reference::Clock::now();
-    let points: Arc<[Point2]> = points.into();
+) -> Result<(Built, Option<DelaunayError>), DelaunayError> {
+    let clock = ptri_geom::clock::Clock::now();
+    let points: Arc<[Point]> = points.into();
     let scale = validate(&points)?;
     let internal = scaled(&points, scale);
     let mut order: Vec<u32> = (0..points.len() as u32).collect();
@@ -462,15 +457,15 @@ pub fn build_within(
     // the first triangle: the first point, the next distinct one, the next off their line
     let at = |i: u32| &internal[i as usize];
     let Some(&a) = order.first() else {
-        return Ok((Built::Degenerate(Degenerate2 { dim: 0, vertices: Vec::new() }), None));
+        return Ok((Built::Degenerate(Degenerate { dim: 0, vertices: Vec::new() }), None));
     };
     let Some(bpos) = order.iter().position(|&j| at(j) != at(a)) else {
-        return Ok((Built::Degenerate(Degenerate2 { dim: 0, vertices: vec![a] }), None));
+        return Ok((Built::Degenerate(Degenerate { dim: 0, vertices: vec![a] }), None));
     };
     let b = order[bpos];
     let mut n = 0;
     let Some(cpos) = order.iter().position(|&j| orient(at(a), at(b), at(j), &mut n) != 0) else {
-        return Ok((Built::Degenerate(Degenerate2 { dim: 1, vertices: along_line(&internal, &order) }), None));
+        return Ok((Built::Degenerate(Degenerate { dim: 1, vertices: along_line(&internal, &order) }), None));
     };
     let mut c = order[cpos];
     let mut b = b;
@@ -506,7 +501,7 @@ pub fn build_within(
 }
 
 /// The distinct points of a collinear set in order along their line.
-fn along_line(pts: &[Point2], order: &[u32]) -> Vec<u32> {
+fn along_line(pts: &[Point], order: &[u32]) -> Vec<u32> {
     let mut v = order.to_vec();
     v.sort_by(|&i, &j| {
         let (p, q) = (pts[i as usize], pts[j as usize]);
@@ -526,7 +521,7 @@ fn run(
     last: u32,
     progress: &mut dyn FnMut(usize, usize),
     max_bytes: Option<u64>,
-) -> Result<(Inner, Option<HullError>), HullError> {
+) -> Result<(Inner, Option<DelaunayError>), DelaunayError> {
     let pts = Arc::clone(&inner.internal);
     let mut store = std::mem::take(&mut inner.store);
     store.freeze();
@@ -542,7 +537,7 @@ fn run(
         tent: Vec::new(),
         runs: vec![UNKNOWN; pts.len() + 1],
         stats: inner.stats,
-        fast: ptri_complex::exact::incircle_range_holds(&pts),
+        fast: ptri_geom::exact::incircle_range_holds(&pts),
     };
     let total = inner.order.len();
     let start_bytes = b.store.bytes() as u64;
@@ -550,7 +545,7 @@ fn run(
     // the builder's run cache and its step records (reserved once)
     let fixed = if max_bytes.is_some() {
         inner.steps.reserve_exact(total);
-        (inner.points.len() * 2 * std::mem::size_of::<Point2>() + (inner.order.capacity() + b.runs.capacity()) * 4)
+        (inner.points.len() * 2 * std::mem::size_of::<Point>() + (inner.order.capacity() + b.runs.capacity()) * 4)
             as u64
     } else {
         0
@@ -570,7 +565,7 @@ fn run(
             let per = if pos > 0 { grown / pos as u64 } else { 0 };
             if held + per * 2 * BUDGET_EVERY as u64 > limit {
                 let steps = inner.steps.len();
-                stopped = Some(HullError::OverBudget { steps, held, limit, need: per * (total - pos) as u64 });
+                stopped = Some(DelaunayError::OverBudget { steps, held, limit, need: per * (total - pos) as u64 });
                 break;
             }
         }

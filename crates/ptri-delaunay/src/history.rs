@@ -17,7 +17,7 @@ impl Delaunay {
 
     /// The input points of this future.
     #[must_use]
-    pub fn points(&self) -> &Arc<[Point2]> {
+    pub fn points(&self) -> &Arc<[Point]> {
         &self.inner.points
     }
 
@@ -52,23 +52,23 @@ impl Delaunay {
         self.inner.store.bytes()
     }
 
-    fn check(&self, step: usize) -> Result<(), HullError> {
-        if step < self.len() { Ok(()) } else { Err(HullError::StepOutOfRange { step, len: self.len() }) }
+    fn check(&self, step: usize) -> Result<(), DelaunayError> {
+        if step < self.len() { Ok(()) } else { Err(DelaunayError::StepOutOfRange { step, len: self.len() }) }
     }
 
     /// The input index of the point version `step` inserted (for version 0, the first triangle's
     /// third point).
     ///
     /// # Errors
-    /// [`HullError::StepOutOfRange`].
-    pub fn inserted(&self, step: usize) -> Result<u32, HullError> {
+    /// [`DelaunayError::StepOutOfRange`].
+    pub fn inserted(&self, step: usize) -> Result<u32, DelaunayError> {
         self.check(step)?;
         let inner = &self.inner;
         if step == 0 && inner.parent.is_none() {
             return Ok(inner.first[2]);
         }
         if step <= inner.start {
-            let (p, _) = inner.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
+            let (p, _) = inner.parent.as_ref().ok_or_else(|| DelaunayError::Internal("no parent".into()))?;
             return p.inserted(step);
         }
         Ok(inner.steps[step - inner.start - 1].point)
@@ -78,23 +78,23 @@ impl Delaunay {
     /// before them, in a copy that shares it).
     ///
     /// # Errors
-    /// [`HullError::StepOutOfRange`].
-    pub fn snapshot(&self, step: usize) -> Result<Snapshot2, HullError> {
+    /// [`DelaunayError::StepOutOfRange`].
+    pub fn snapshot(&self, step: usize) -> Result<Snapshot, DelaunayError> {
         self.check(step)?;
         let inner = &self.inner;
         if step < inner.start {
-            let (p, _) = inner.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
+            let (p, _) = inner.parent.as_ref().ok_or_else(|| DelaunayError::Internal("no parent".into()))?;
             return p.snapshot(step);
         }
         if step == inner.start {
             if let Some((p, _)) = &inner.parent {
                 return p.snapshot(step);
             }
-            return Ok(Snapshot2 { owner: self.clone(), store: None, version: inner.base, step });
+            return Ok(Snapshot { owner: self.clone(), store: None, version: inner.base, step });
         }
         let i = step - inner.start - 1;
         if let Some(v) = inner.steps[i].version {
-            return Ok(Snapshot2 { owner: self.clone(), store: None, version: v, step });
+            return Ok(Snapshot { owner: self.clone(), store: None, version: v, step });
         }
         // rebuild from the nearest kept version before it
         let from = (0..i).rev().find(|&j| inner.steps[j].version.is_some());
@@ -114,17 +114,17 @@ impl Delaunay {
             tent: Vec::new(),
             runs: vec![UNKNOWN; inner.internal.len() + 1],
             stats: DelaunayStats::default(),
-            fast: ptri_complex::exact::incircle_range_holds(&inner.internal),
+            fast: ptri_geom::exact::incircle_range_holds(&inner.internal),
         };
         for &pt in &inner.order[lo as usize..=inner.steps[i].pos as usize] {
             b.insert(pt)?;
         }
-        Ok(Snapshot2 { owner: self.clone(), store: Some(Arc::new(b.store)), version: b.v, step })
+        Ok(Snapshot { owner: self.clone(), store: Some(Arc::new(b.store)), version: b.v, step })
     }
 
     /// The newest version.
     #[must_use]
-    pub fn last(&self) -> Snapshot2 {
+    pub fn last(&self) -> Snapshot {
         let inner = &self.inner;
         let version = inner.steps.last().and_then(|s| s.version).unwrap_or(inner.base);
         if inner.steps.is_empty()
@@ -133,11 +133,11 @@ impl Delaunay {
         {
             return snap;
         }
-        Snapshot2 { owner: self.clone(), store: None, version, step: self.len() - 1 }
+        Snapshot { owner: self.clone(), store: None, version, step: self.len() - 1 }
     }
 
     /// The vertex last inserted in version `start` (where a walk begins).
-    fn base_last(&self) -> Result<u32, HullError> {
+    fn base_last(&self) -> Result<u32, DelaunayError> {
         let inner = &self.inner;
         match &inner.parent {
             None => Ok(inner.first[0] + 1),
@@ -149,13 +149,13 @@ impl Delaunay {
     /// them (duplicates included).
     ///
     /// # Errors
-    /// [`HullError::StepOutOfRange`].
-    pub fn pending(&self, step: usize) -> Result<Vec<u32>, HullError> {
+    /// [`DelaunayError::StepOutOfRange`].
+    pub fn pending(&self, step: usize) -> Result<Vec<u32>, DelaunayError> {
         self.check(step)?;
         let inner = &self.inner;
         if step < inner.start {
             // this future's pending at its base, and those its parent had before it
-            let (p, _) = inner.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
+            let (p, _) = inner.parent.as_ref().ok_or_else(|| DelaunayError::Internal("no parent".into()))?;
             return p.pending(step);
         }
         let from = if step == inner.start { 0 } else { inner.steps[step - inner.start - 1].pos as usize + 1 };
@@ -167,32 +167,32 @@ impl Delaunay {
     /// order). Shares every version up to `step`.
     ///
     /// # Errors
-    /// [`HullError::StepOutOfRange`]; [`HullError::NonFinite`] for an added point (indices from
-    /// this future's point count); [`HullError::NotPending`] for a removed point that is not
-    /// pending at `step`; [`HullError::NamedTwice`].
-    pub fn fork(&self, step: usize, edit: &Edit2) -> Result<Delaunay, HullError> {
+    /// [`DelaunayError::StepOutOfRange`]; [`DelaunayError::NonFinite`] for an added point (indices from
+    /// this future's point count); [`DelaunayError::NotPending`] for a removed point that is not
+    /// pending at `step`; [`DelaunayError::NamedTwice`].
+    pub fn fork(&self, step: usize, edit: &Edit) -> Result<Delaunay, DelaunayError> {
         Ok(self.fork_within(step, edit, None)?.0)
     }
 
     /// [`fork`](Self::fork) within a memory budget for the fork's own versions (the shared past
     /// is its parent's): stopped as [`build_within`](super::build_within) is, with the
-    /// [`HullError::OverBudget`] that stopped it beside the future of the versions that fit.
+    /// [`DelaunayError::OverBudget`] that stopped it beside the future of the versions that fit.
     ///
     /// # Errors
     /// As [`fork`](Self::fork).
     pub fn fork_within(
         &self,
         step: usize,
-        edit: &Edit2,
+        edit: &Edit,
         max_bytes: Option<u64>,
-    ) -> Result<(Delaunay, Option<HullError>), HullError> {
+    ) -> Result<(Delaunay, Option<DelaunayError>), DelaunayError> {
         self.check(step)?;
         let inner = &self.inner;
         let mut pending = self.pending(step)?;
         let mut removed = edit.remove_points.clone();
         removed.sort_unstable();
         if let Some(w) = removed.windows(2).find(|w| w[0] == w[1]) {
-            return Err(HullError::NamedTwice(w[0] as usize));
+            return Err(DelaunayError::NamedTwice(w[0] as usize));
         }
         let mut sorted_pending = pending.clone();
         sorted_pending.sort_unstable();
@@ -203,11 +203,11 @@ impl Delaunay {
                 } else {
                     "inserted already, or a duplicate left out"
                 };
-                return Err(HullError::NotPending { index: r as usize, state });
+                return Err(DelaunayError::NotPending { index: r as usize, state });
             }
         }
         pending.retain(|p| removed.binary_search(p).is_err());
-        let mut points: Vec<Point2> = inner.points.to_vec();
+        let mut points: Vec<Point> = inner.points.to_vec();
         let first_new = points.len() as u32;
         points.extend_from_slice(&edit.add_points);
         let scale = validate(&points)?;
@@ -238,7 +238,7 @@ impl Delaunay {
             retention: inner.retention,
             stats: DelaunayStats::default(),
         };
-        let clock = crate::reference::Clock::now();
+        let clock = ptri_geom::clock::Clock::now();
         let (mut d, stopped) = run(child, last, &mut |_, _| {}, max_bytes)?;
         d.stats.build_ms = clock.ms();
         Ok((Delaunay { inner: Arc::new(d) }, stopped))
@@ -267,7 +267,7 @@ impl Delaunay {
     }
 }
 
-impl Snapshot2 {
+impl Snapshot {
     fn store(&self) -> &Store {
         match &self.store {
             Some(s) => s,

@@ -1,10 +1,10 @@
 //! The Delaunay history: every version exact, duplicates, degenerate sets, errors, forks, retention.
 
 use super::*;
-#[path = "../../../shared/proptest_seed.rs"]
+#[path = "../../shared/proptest_seed.rs"]
 mod proptest_seed;
 
-fn planar(pts: &[Point2], r: Retention) -> Delaunay {
+fn planar(pts: &[Point], r: Retention) -> Delaunay {
     match build(pts.to_vec(), r).unwrap() {
         Built::Planar(d) => d,
         Built::Degenerate(d) => panic!("degenerate: {d:?}"),
@@ -12,7 +12,7 @@ fn planar(pts: &[Point2], r: Retention) -> Delaunay {
 }
 
 /// Every circumcircle empty, by brute force (small sets).
-fn empty_circles(pts: &[Point2], tris: &[[u32; 3]]) {
+fn empty_circles(pts: &[Point], tris: &[[u32; 3]]) {
     let mut n = 0;
     for t in tris {
         let (a, b, c) = (&pts[t[0] as usize], &pts[t[1] as usize], &pts[t[2] as usize]);
@@ -31,7 +31,7 @@ fn every_family_every_version_is_delaunay() {
             let s = d.snapshot(k).unwrap();
             let tris = s.triangles();
             let verts = s.vertices();
-            let sub: Vec<Point2> = verts.iter().map(|&v| pts[v as usize]).collect();
+            let sub: Vec<Point> = verts.iter().map(|&v| pts[v as usize]).collect();
             // renumbered to the version's own vertices
             let idx = |v: u32| verts.binary_search(&v).unwrap() as u32;
             let local: Vec<[u32; 3]> = tris.iter().map(|t| t.map(idx)).collect();
@@ -68,7 +68,7 @@ fn duplicates_are_skipped_and_named() {
 
 #[test]
 fn collinear_and_equal_sets_are_degenerate() {
-    let line: Vec<Point2> = (0..10).map(|i| [f64::from(i), 2.0 * f64::from(i)]).rev().collect();
+    let line: Vec<Point> = (0..10).map(|i| [f64::from(i), 2.0 * f64::from(i)]).rev().collect();
     match build(line, Retention::FULL).unwrap() {
         Built::Degenerate(d) => {
             assert_eq!(d.dim, 1);
@@ -80,13 +80,13 @@ fn collinear_and_equal_sets_are_degenerate() {
         Built::Degenerate(d) => assert_eq!((d.dim, d.vertices.len()), (0, 1)),
         Built::Planar(_) => panic!(),
     }
-    assert!(matches!(build(Vec::new(), Retention::FULL).unwrap(), Built::Degenerate(Degenerate2 { dim: 0, .. })));
+    assert!(matches!(build(Vec::new(), Retention::FULL).unwrap(), Built::Degenerate(Degenerate { dim: 0, .. })));
 }
 
 #[test]
 fn bad_input_is_an_error_naming_it() {
     let e = build(vec![[0.0, 0.0], [1.0, f64::NAN]], Retention::FULL).err().unwrap();
-    assert_eq!(e, HullError::NonFinite { index: 1, axis: 1 });
+    assert_eq!(e, DelaunayError::NonFinite { index: 1, axis: 1 });
 }
 
 /// Every finite coordinate is accepted and triangulated exactly, however wide the set: the
@@ -94,7 +94,7 @@ fn bad_input_is_an_error_naming_it() {
 #[test]
 fn every_finite_coordinate_is_triangulated_exactly() {
     let t = 3.4211388289180104e-49; // about 2^-161: beside 1, incircle's products underflow
-    let sets: Vec<Vec<Point2>> = vec![
+    let sets: Vec<Vec<Point>> = vec![
         vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [t, t]],
         vec![[1e-300, 0.0], [1e100, 1.0], [0.0, 1.0]],
         vec![[1e-300, 1e-300], [1e300, 0.0], [0.0, 1e300], [-1e300, -1e300], [1e-300, -1e-300], [0.0, 0.0], [1.0, 1.0]],
@@ -139,7 +139,7 @@ fn forks_share_the_past_and_add_or_drop_pending_points() {
     let before: Vec<Vec<[u32; 3]>> = (0..d.len()).map(|s| d.snapshot(s).unwrap().triangles()).collect();
     let pending = d.pending(k).unwrap();
     let drop: Vec<u32> = pending.iter().copied().step_by(3).collect();
-    let edit = Edit2 { add_points: vec![[0.5, 0.5], [2.0, 2.0], [-1.0, 0.25]], remove_points: drop.clone() };
+    let edit = Edit { add_points: vec![[0.5, 0.5], [2.0, 2.0], [-1.0, 0.25]], remove_points: drop.clone() };
     let f = d.fork(k, &edit).unwrap();
     assert_eq!(f.points().len(), 403);
     for (s, b) in before.iter().enumerate().take(k + 1) {
@@ -153,7 +153,7 @@ fn forks_share_the_past_and_add_or_drop_pending_points() {
     for x in [400, 401, 402] {
         assert!(verts.binary_search(&x).is_ok(), "added point {x} is missing");
     }
-    let sub: Vec<Point2> = verts.iter().map(|&v| f.points()[v as usize]).collect();
+    let sub: Vec<Point> = verts.iter().map(|&v| f.points()[v as usize]).collect();
     let idx = |v: u32| verts.binary_search(&v).unwrap() as u32;
     let local: Vec<[u32; 3]> = last.triangles().iter().map(|t| t.map(idx)).collect();
     verify(&sub, &local).unwrap();
@@ -162,13 +162,13 @@ fn forks_share_the_past_and_add_or_drop_pending_points() {
         assert_eq!(&d.snapshot(s).unwrap().triangles(), b);
     }
     assert!(matches!(
-        d.fork(k, &Edit2 { remove_points: vec![d.inserted(3).unwrap()], ..Edit2::default() }),
-        Err(HullError::NotPending { .. })
+        d.fork(k, &Edit { remove_points: vec![d.inserted(3).unwrap()], ..Edit::default() }),
+        Err(DelaunayError::NotPending { .. })
     ));
-    assert!(matches!(d.fork(d.len(), &Edit2::default()), Err(HullError::StepOutOfRange { .. })));
+    assert!(matches!(d.fork(d.len(), &Edit::default()), Err(DelaunayError::StepOutOfRange { .. })));
     assert!(matches!(
-        d.fork(3, &Edit2 { add_points: vec![[f64::INFINITY, 0.0]], ..Edit2::default() }),
-        Err(HullError::NonFinite { index: 400, axis: 0 })
+        d.fork(3, &Edit { add_points: vec![[f64::INFINITY, 0.0]], ..Edit::default() }),
+        Err(DelaunayError::NonFinite { index: 400, axis: 0 })
     ));
 }
 
@@ -198,7 +198,7 @@ proptest::proptest! {
         k in 0usize..40,
         add in proptest::collection::vec((0i32..8, 0i32..8), 0..10),
     ) {
-        let pts: Vec<Point2> = raw.iter().map(|&(x, y)| [f64::from(x) * scale, f64::from(y) * scale]).collect();
+        let pts: Vec<Point> = raw.iter().map(|&(x, y)| [f64::from(x) * scale, f64::from(y) * scale]).collect();
         match build(pts.clone(), Retention::every(3).unwrap()).unwrap() {
             Built::Degenerate(g) => {
                 // no three distinct points off a line
@@ -211,7 +211,7 @@ proptest::proptest! {
             Built::Planar(d) => {
                 verify(&pts, &d.last().triangles()).map_err(proptest::test_runner::TestCaseError::fail)?;
                 let step = k % d.len();
-                let edit = Edit2 {
+                let edit = Edit {
                     add_points: add.iter().map(|&(x, y)| [f64::from(x) * scale, f64::from(y) * scale]).collect(),
                     remove_points: d.pending(step).unwrap().into_iter().step_by(2).collect(),
                 };
@@ -219,7 +219,7 @@ proptest::proptest! {
                 let last = f.last();
                 let verts = last.vertices();
                 let all = f.points();
-                let sub: Vec<Point2> = verts.iter().map(|&v| all[v as usize]).collect();
+                let sub: Vec<Point> = verts.iter().map(|&v| all[v as usize]).collect();
                 let idx = |v: u32| verts.binary_search(&v).unwrap() as u32;
                 let local: Vec<[u32; 3]> = last.triangles().iter().map(|t| t.map(idx)).collect();
                 verify(&sub, &local).map_err(proptest::test_runner::TestCaseError::fail)?;
@@ -240,7 +240,7 @@ fn a_memory_budget_stops_the_build_and_keeps_what_fits() {
     let limit = (full.store_bytes() / 4) as u64;
     let (built, stopped) = build_within(pts.clone(), Retention::FULL, Some(limit), &mut |_, _| {}).unwrap();
     let Built::Planar(d) = built else { panic!("planar") };
-    let Some(HullError::OverBudget { steps, held, limit: l, need }) = stopped else { panic!("{stopped:?}") };
+    let Some(DelaunayError::OverBudget { steps, held, limit: l, need }) = stopped else { panic!("{stopped:?}") };
     assert_eq!((steps + 1, l), (d.len(), limit));
     assert!(held <= limit && need > 0, "{held} {limit} {need}");
     assert!(d.len() > 100 && d.len() < full.len() / 2, "{} of {}", d.len(), full.len());
@@ -251,12 +251,12 @@ fn a_memory_budget_stops_the_build_and_keeps_what_fits() {
     let pending = d.pending(d.len() - 1).unwrap();
     assert_eq!(pending.len() + d.len() + 2 + d.duplicates().len(), pts.len(), "the rest is pending");
     // a fork from the last version takes them all in, and is the full triangulation
-    let f = d.fork(d.len() - 1, &Edit2::default()).unwrap();
+    let f = d.fork(d.len() - 1, &Edit::default()).unwrap();
     verify(&pts, &f.last().triangles()).unwrap();
     assert_eq!(f.last().triangle_count(), full.last().triangle_count());
     // and a fork within a budget stops too, its parent untouched
-    let (g, stopped) = d.fork_within(d.len() - 1, &Edit2::default(), Some(limit / 4)).unwrap();
-    assert!(matches!(stopped, Some(HullError::OverBudget { .. })));
+    let (g, stopped) = d.fork_within(d.len() - 1, &Edit::default(), Some(limit / 4)).unwrap();
+    assert!(matches!(stopped, Some(DelaunayError::OverBudget { .. })));
     assert!(g.len() < f.len());
     assert_eq!(d.last().triangles(), d.snapshot(d.len() - 1).unwrap().triangles());
 }

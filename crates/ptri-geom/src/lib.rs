@@ -1,0 +1,30 @@
+//! # ptri-geom
+//!
+//! The small geometry base the hull, the Delaunay triangulation and the terrain share, so that
+//! `ptri-complex` holds topology only:
+//!
+//! - [`exact`]: `orient2d`, `orient3d` and `incircle`, exact in sign on every finite double
+//!   (Shewchuk's adaptive predicates where their expansions stay exact, big integers beyond).
+//! - [`pow2`]: exact power-of-two scaling (no bit lost, no sign changed).
+//! - [`coords`]: the one check of a point set's coordinates (finite, how many, their range).
+//! - [`morton`]: Z-order bit spreading in two and three dimensions, and a point set's Morton order.
+//! - [`SplitMix64`]: the seeded generator behind every random choice.
+//! - [`clock`]: a wall clock where the platform has one (0 in WASM, where JavaScript times).
+//! - [`Retention`]: which versions a history keeps, and its one grammar.
+//! - [`OptionError`]: the one error of every option of every crate.
+
+#![forbid(unsafe_code)]
+
+pub mod clock;
+pub mod coords;
+pub mod exact;
+pub mod morton;
+mod options;
+pub mod pow2;
+mod retention;
+mod rng;
+
+pub use coords::CoordError;
+pub use options::OptionError;
+pub use retention::Retention;
+pub use rng::SplitMix64;
