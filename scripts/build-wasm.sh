@@ -80,3 +80,10 @@ WASM_OPT="${PTRI_WASM_OPT:-$ROOT/node_modules/binaryen/bin/wasm-opt}"
 [ -f "$WASM_OPT" ] || die "binaryen's wasm-opt is missing." "Run npm ci (scripts/setup.sh does) to install the npm dependencies."
 node "$WASM_OPT" -O3 "$OUT/ptri_wasm_bg.wasm" -o "$OUT/ptri_wasm_bg.wasm"
 say "built dist/wasm/ptri_wasm.wasm ($route toolchain, $(wc -c <"$OUT/ptri_wasm_bg.wasm") bytes, $(gzip -9 -c "$OUT/ptri_wasm_bg.wasm" | wc -c) gzipped)"
+# the package's facade: TypeScript compiled with its declarations (js/*.ts -> js/*.js + js/*.d.ts),
+# type-checked against wasm-bindgen's declarations of the module just built (a packing test's clean
+# copy points PTRI_TSC at this checkout's compiler)
+TSC="${PTRI_TSC:-$ROOT/node_modules/typescript/bin/tsc}"
+[ -f "$TSC" ] || die "the TypeScript compiler is missing." "Run npm ci (scripts/setup.sh does) to install the npm dependencies."
+node "$TSC" -p "$ROOT/js" || die "the package's facade (js/*.ts) does not compile."
+say "compiled the facade (js/*.ts -> js/*.js, js/*.d.ts)"

@@ -2,7 +2,7 @@
 // run the README's example in plain Node, use it from a worker thread, bundle it with Vite and run
 // the bundle in Chromium from a plain static server.
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, readdirSync, symlinkSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -22,7 +22,10 @@ beforeAll(() => {
   execFileSync('mkdir', ['-p', clean]);
   execFileSync('sh', ['-c', `git ls-files -z -co --exclude-standard | xargs -0 tar -cf - | tar -xf - -C "${clean}"`], { cwd: root });
   expect(existsSync(join(clean, 'dist'))).toBe(false);
-  const env = { ...process.env, PTRI_WASM_TARGET_DIR: join(root, 'crates', 'target-wasm'), PTRI_WASM_OPT: join(root, 'node_modules', 'binaryen', 'bin', 'wasm-opt') };
+  // a clone packs after `npm ci` (prepack compiles the facade against three's types): the same
+  // installed dependencies, linked (npm pack leaves node_modules out)
+  symlinkSync(join(root, 'node_modules'), join(clean, 'node_modules'));
+  const env = { ...process.env, PTRI_WASM_TARGET_DIR: join(root, 'crates', 'target-wasm'), PTRI_WASM_OPT: join(root, 'node_modules', 'binaryen', 'bin', 'wasm-opt'), PTRI_TSC: join(root, 'node_modules', 'typescript', 'bin', 'tsc') };
   const out = execFileSync('npm', ['pack', '--pack-destination', dir, '--json'], { cwd: clean, encoding: 'utf8', env, stdio: ['ignore', 'pipe', 'inherit'] });
   const [{ filename, files }] = JSON.parse(out) as { filename: string; files: { path: string }[] }[];
   const paths = files.map((f) => f.path);

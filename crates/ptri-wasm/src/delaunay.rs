@@ -2,6 +2,7 @@
 //! vertical infinity, `ptri_delaunay`), its snapshots, forks and exact check.
 
 use crate::errors::Failure;
+use crate::shapes::WasmDelaunayStats;
 use ptri_delaunay::DelaunayError;
 use ptri_delaunay::{self as delaunay, Built, Degenerate, Delaunay, Edit};
 use wasm_bindgen::prelude::*;
@@ -138,32 +139,20 @@ impl WasmDelaunay {
         self.budget_error.clone().unwrap_or_default()
     }
 
-    /// `[parent length, fork step]` of the future this was forked from, or empty.
-    #[wasm_bindgen(js_name = parentStep)]
-    pub fn parent_step(&self) -> Vec<u32> {
+    /// The step this future was forked from, `undefined` for a root.
+    #[wasm_bindgen(getter, js_name = parentStep)]
+    pub fn parent_step(&self) -> Option<u32> {
         match &self.kind {
-            Kind::Planar(d) => d.parent().map(|(_, s)| vec![s as u32]).unwrap_or_default(),
-            Kind::Degenerate(..) => Vec::new(),
+            Kind::Planar(d) => d.parent().map(|(_, s)| s as u32),
+            Kind::Degenerate(..) => None,
         }
     }
 
-    /// `[orient tests, incircle tests, walk steps, faces removed, faces added, duplicates, ms]`.
-    #[wasm_bindgen(js_name = statsArray)]
-    pub fn stats_array(&self) -> Vec<f64> {
+    /// The counters of the build.
+    pub fn stats(&self) -> WasmDelaunayStats {
         match &self.kind {
-            Kind::Planar(d) => {
-                let s = d.stats();
-                vec![
-                    s.orient_tests as f64,
-                    s.incircle_tests as f64,
-                    s.walk_steps as f64,
-                    s.faces_removed as f64,
-                    s.faces_added as f64,
-                    s.duplicates as f64,
-                    s.build_ms,
-                ]
-            }
-            Kind::Degenerate(..) => vec![0.0; 7],
+            Kind::Planar(d) => d.stats().into(),
+            Kind::Degenerate(..) => WasmDelaunayStats::default(),
         }
     }
 

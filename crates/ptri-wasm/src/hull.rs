@@ -2,6 +2,7 @@
 //! JavaScript facade (`js/index.js`) turns them into the package's API.
 
 use crate::errors::Failure;
+use crate::shapes::{WasmDiff, WasmHullStats, WasmRecords, WasmStepCounters};
 use ptri_hull::{BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Started, start_build};
 use wasm_bindgen::prelude::*;
 
@@ -144,12 +145,21 @@ impl WasmHistory {
         }
     }
 
-    /// The parent future's id and the fork step, as `[id, step]`, or empty for a root.
-    #[wasm_bindgen(js_name = parentInfo)]
-    pub fn parent_info(&self) -> Vec<u32> {
+    /// The parent future's id, `undefined` for a root.
+    #[wasm_bindgen(getter, js_name = parentId)]
+    pub fn parent_id(&self) -> Option<u32> {
         match &self.kind {
-            Kind::Polytope(h) => h.parent().map(|(p, s)| vec![p.id(), s as u32]).unwrap_or_default(),
-            Kind::Degenerate(..) => Vec::new(),
+            Kind::Polytope(h) => h.parent().map(|(p, _)| p.id()),
+            Kind::Degenerate(..) => None,
+        }
+    }
+
+    /// The step this future was forked from, `undefined` for a root.
+    #[wasm_bindgen(getter, js_name = parentStep)]
+    pub fn parent_step(&self) -> Option<u32> {
+        match &self.kind {
+            Kind::Polytope(h) => h.parent().map(|(_, s)| s as u32),
+            Kind::Degenerate(..) => None,
         }
     }
 
@@ -180,27 +190,11 @@ impl WasmHistory {
         }
     }
 
-    /// The counters of the build: steps, planeSideTests, flops, dictOps, keyComparisons,
-    /// facesVisited, pointsDiscarded, pointMoves, facesCreated, buildMs (in that order).
-    #[wasm_bindgen(js_name = statsArray)]
-    pub fn stats_array(&self) -> Vec<f64> {
+    /// The counters of the build.
+    pub fn stats(&self) -> WasmHullStats {
         match &self.kind {
-            Kind::Polytope(h) => {
-                let s = h.stats();
-                vec![
-                    s.steps as f64,
-                    s.plane_side_tests as f64,
-                    s.flops as f64,
-                    s.dict_ops as f64,
-                    s.key_comparisons as f64,
-                    s.faces_visited as f64,
-                    s.points_discarded as f64,
-                    s.point_moves as f64,
-                    s.faces_created as f64,
-                    s.build_ms,
-                ]
-            }
-            Kind::Degenerate(..) => vec![0.0; 10],
+            Kind::Polytope(h) => h.stats().into(),
+            Kind::Degenerate(..) => WasmHullStats::default(),
         }
     }
 
@@ -281,19 +275,14 @@ impl WasmHistory {
         Ok(())
     }
 
-    /// Faces added and removed going from version `a` to version `b`: `[added..., removed...]`
-    /// flattened, with the number of added faces first.
+    /// Faces added and removed going from version `a` to version `b`.
     ///
     /// # Errors
     /// A step out of range.
-    #[wasm_bindgen(js_name = diffFlat)]
-    pub fn diff_flat(&self, a: u32, b: u32) -> Result<Vec<u32>, Failure> {
+    pub fn diff(&self, a: u32, b: u32) -> Result<WasmDiff, Failure> {
         let h = self.polytope()?;
         let d = h.diff(a as usize, b as usize).map_err(err)?;
-        let mut out = vec![d.added.len() as u32];
-        out.extend(flat3(&d.added));
-        out.extend(flat3(&d.removed));
-        Ok(out)
+        Ok(WasmDiff::of(&d))
     }
 
     pub(crate) fn polytope(&self) -> Result<&History, Failure> {
@@ -489,32 +478,32 @@ impl WasmConstruction {
         self.c.as_ref().map_or(0, |c| c.pending_count() as u32)
     }
 
-    /// The records of the steps made since the last call, flattened: for each step `light,
-    /// nRemoved, removed (3 each)..., nAdded, added (3 each)...`. The first step is `firstStep`.
+    /// The records of the steps made since the last call.
     #[wasm_bindgen(js_name = takeRecords)]
-    pub fn take_records(&mut self) -> Vec<u32> {
-        let Some(c) = &self.c else { return Vec::new() };
-        let mut out = Vec::new();
+    pub fn take_records(&mut self) -> WasmRecords {
+        let Some(c) = &self.c else { return WasmRecords::default() };
         let base = c.len() - 1; // the last step made
         let from = self.sent_from(c);
+        let mut out = WasmRecords::starting(from);
         for step in from..=base {
             if let Some(r) = c.record(step) {
-                out.push(r.light);
-                out.push(r.removed.len() as u32);
-                out.extend(r.removed.iter().flatten());
-                out.push(r.added.len() as u32);
-                out.extend(r.added.iter().flatten());
+                out.push(&r);
             }
         }
         self.sent = base;
         out
     }
 
-    /// The parent future's id and the fork step, as `[id, step]`, or empty for a root (as the
-    /// history it finishes into will say).
-    #[wasm_bindgen(js_name = parentInfo)]
-    pub fn parent_info(&self) -> Vec<u32> {
-        self.c.as_ref().and_then(|c| c.parent().map(|(p, s)| vec![p.id(), s as u32])).unwrap_or_default()
+    /// The parent future's id, `undefined` for a root (as the history it finishes into will say).
+    #[wasm_bindgen(getter, js_name = parentId)]
+    pub fn parent_id(&self) -> Option<u32> {
+        self.c.as_ref().and_then(|c| c.parent().map(|(p, _)| p.id()))
+    }
+
+    /// The step this future was forked from, `undefined` for a root.
+    #[wasm_bindgen(getter, js_name = parentStep)]
+    pub fn parent_step(&self) -> Option<u32> {
+        self.c.as_ref().and_then(|c| c.parent().map(|(_, s)| s as u32))
     }
 
     /// What the fork changed ("root" for a first build).
@@ -600,33 +589,24 @@ impl WasmHistory {
     }
 
     /// Cumulative plane-side tests, key comparisons and dictionary operations after each of this
-    /// future's own steps, interleaved (three numbers per step).
+    /// future's own steps.
     #[wasm_bindgen(js_name = stepCounters)]
-    pub fn step_counters(&self) -> Vec<f64> {
+    pub fn step_counters(&self) -> WasmStepCounters {
         match &self.kind {
-            Kind::Polytope(h) => h
-                .step_counters()
-                .iter()
-                .flat_map(|c| [c.plane_side_tests as f64, c.key_comparisons as f64, c.dict_ops as f64])
-                .collect(),
-            Kind::Degenerate(..) => Vec::new(),
+            Kind::Polytope(h) => WasmStepCounters::of(h.step_counters()),
+            Kind::Degenerate(..) => WasmStepCounters::default(),
         }
     }
 
-    /// The flattened records of steps `from..=to` (as `takeRecords`).
+    /// The records of steps `from..=to` (version 0 has none: from 1 at the least).
     ///
     /// # Errors
     /// A step out of range.
-    pub fn records(&self, from: u32, to: u32) -> Result<Vec<u32>, Failure> {
+    pub fn records(&self, from: u32, to: u32) -> Result<WasmRecords, Failure> {
         let h = self.polytope()?;
-        let mut out = Vec::new();
+        let mut out = WasmRecords::starting(from.max(1) as usize);
         for step in from.max(1)..=to {
-            let r = h.record(step as usize).map_err(err)?;
-            out.push(r.light);
-            out.push(r.removed.len() as u32);
-            out.extend(r.removed.iter().flatten());
-            out.push(r.added.len() as u32);
-            out.extend(r.added.iter().flatten());
+            out.push(&h.record(step as usize).map_err(err)?);
         }
         Ok(out)
     }

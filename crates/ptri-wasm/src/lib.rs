@@ -13,6 +13,7 @@ pub mod args;
 mod delaunay;
 pub mod errors;
 mod hull;
+mod shapes;
 mod terrain;
 mod view;
 pub use terrain::{WasmGrid, WasmMesh, WasmTerrain, WasmTerrainBuild, build_terrain, decode_dem, start_terrain};

@@ -1,6 +1,7 @@
 //! The terrain binding: every resolution of a greedy-insertion TIN, and DEM decoding from bytes.
 
 use crate::errors::Failure;
+use crate::shapes::{WasmLevel, WasmLevels};
 use ptri_terrain::{Grid, Insert, Limits, Method, PngEncoding, Terrain, TerrainBuild, read_dem};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
@@ -137,12 +138,9 @@ impl WasmTerrainBuild {
             Some(b) => b.advance(steps as usize).map_err(|e| Failure::budget(e.to_string())),
         }
     }
-    /// The current points, triangles, max error and RMSE.
-    pub fn level(&self) -> Vec<f64> {
-        self.b
-            .as_ref()
-            .map(|b| b.level())
-            .map_or_else(Vec::new, |l| vec![l.points as f64, l.triangles as f64, l.max_error, l.rmse])
+    /// The current points, triangles, max error and RMSE (`undefined` once finished).
+    pub fn level(&self) -> Option<WasmLevel> {
+        self.b.as_ref().map(|b| b.level().into())
     }
     /// The finished terrain.
     ///
@@ -206,9 +204,9 @@ impl WasmTerrain {
     pub fn at_error(&self, e: f64) -> u32 {
         self.t.at_error(e) as u32
     }
-    /// Every version's points, triangles, max error and RMSE, four numbers each.
-    pub fn levels(&self) -> Vec<f64> {
-        self.t.levels().iter().flat_map(|l| [l.points as f64, l.triangles as f64, l.max_error, l.rmse]).collect()
+    /// Every version's points, triangles, max error and RMSE, a column each.
+    pub fn levels(&self) -> WasmLevels {
+        WasmLevels::of(&self.t.levels())
     }
     /// Version `k` as a file: `obj`, `stl`, `ply` or `glb`, heights times `exaggerate`, with
     /// optional skirts and a base.

@@ -1,6 +1,7 @@
 //! A viewer's copy of one shown version ([`ptri_hull::Cursor`]): the patches that move its buffers
 //! from version to version, and what a step did, for a caption.
 
+use crate::shapes::WasmStepSummary;
 use crate::errors::Failure;
 use crate::hull::{WasmConstruction, WasmHistory};
 use ptri_hull::{Cursor, Patch, PointState, Snapshot};
@@ -146,7 +147,7 @@ pub struct WasmStepInfo {
     removed: Vec<u32>,
     added: Vec<u32>,
     horizon: Vec<u32>,
-    summary: Vec<f64>,
+    summary: Option<WasmStepSummary>,
     face_count: u32,
 }
 
@@ -160,7 +161,7 @@ impl WasmStepInfo {
                 removed: flat(&r.removed),
                 added: flat(&r.added),
                 horizon: r.horizon.iter().flatten().copied().collect(),
-                summary: [m.lit, m.horizon, m.tent, m.reassigned, m.discarded, m.buried].map(|x| x as f64).to_vec(),
+                summary: Some(WasmStepSummary::from(&m)),
                 face_count,
             },
             _ => WasmStepInfo {
@@ -168,7 +169,7 @@ impl WasmStepInfo {
                 removed: Vec::new(),
                 added: Vec::new(),
                 horizon: Vec::new(),
-                summary: Vec::new(),
+                summary: None,
                 face_count,
             },
         }
@@ -201,8 +202,8 @@ impl WasmStepInfo {
     }
     /// Lit faces, horizon edges, tent faces, points reassigned, discarded, vertices buried
     /// (empty for version 0).
-    pub fn summary(&self) -> Vec<f64> {
-        self.summary.clone()
+    pub fn summary(&self) -> Option<WasmStepSummary> {
+        self.summary
     }
 }
 

@@ -1,8 +1,15 @@
 // ptri/three: a Snapshot as a three.js BufferGeometry, updated in place from a diff so that moving
 // through a history never rebuilds buffers.
 import { BufferAttribute, BufferGeometry } from 'three';
+import type { Diff, Snapshot } from './index.js';
 
-const key = (a, b, c) => {
+/** What a geometry made by snapshotGeometry keeps: each face's slot, and the faces in use. */
+interface State {
+  slots: Map<string, number>;
+  count: number;
+}
+
+const key = (a: number, b: number, c: number): string => {
   // rotation-independent key of an oriented triangle (smallest index first)
   if (a < b && a < c) return `${a},${b},${c}`;
   if (b < c) return `${b},${c},${a}`;
@@ -14,7 +21,7 @@ const key = (a, b, c) => {
  * buffer has room for every face any version of a hull of these points can have (2n - 4), so
  * `applyDiff` only writes into it.
  */
-export function snapshotGeometry(snapshot, positions, geometry = new BufferGeometry()) {
+export function snapshotGeometry(snapshot: Snapshot, positions: Float32Array | Float64Array, geometry: BufferGeometry = new BufferGeometry()): BufferGeometry {
   if (!(positions instanceof Float64Array || positions instanceof Float32Array)) {
     throw new TypeError('positions must be a Float32Array or Float64Array (xyz interleaved)');
   }
@@ -25,28 +32,28 @@ export function snapshotGeometry(snapshot, positions, geometry = new BufferGeome
   const capacity = Math.max(2 * n - 4, snapshot.faceCount, 4);
   const index = new BufferAttribute(new Uint32Array(3 * capacity), 1);
   geometry.setIndex(index);
-  const slots = new Map();
+  const slots = new Map<string, number>();
   const tri = snapshot.indices;
   for (let f = 0; f < tri.length / 3; f++) {
     index.array.set(tri.subarray(3 * f, 3 * f + 3), 3 * f);
     slots.set(key(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2]), f);
   }
-  geometry.userData.ptri = { slots, count: tri.length / 3 };
+  geometry.userData.ptri = { slots, count: tri.length / 3 } satisfies State;
   geometry.setDrawRange(0, tri.length);
   geometry.computeBoundingSphere();
   return geometry;
 }
 
 /** Applies `diff` (from `history.diff(a, b)`) to a geometry showing version `a`: it then shows `b`. */
-export function applyDiff(geometry, diff) {
-  const state = geometry.userData.ptri;
+export function applyDiff(geometry: BufferGeometry, diff: Diff): BufferGeometry {
+  const state = geometry.userData.ptri as State | undefined;
   if (!state) throw new Error('applyDiff: the geometry was not made by snapshotGeometry');
-  const index = geometry.getIndex();
+  const index = geometry.getIndex()!;
   const arr = index.array;
   const { slots } = state;
   let lo = Infinity;
   let hi = -1;
-  const touch = (f) => {
+  const touch = (f: number) => {
     lo = Math.min(lo, f);
     hi = Math.max(hi, f);
   };
@@ -91,7 +98,7 @@ export function applyDiff(geometry, diff) {
 }
 
 /** The faces currently in a geometry made by snapshotGeometry (three indices each). */
-export function geometryFaces(geometry) {
-  const state = geometry.userData.ptri;
-  return geometry.getIndex().array.slice(0, 3 * state.count);
+export function geometryFaces(geometry: BufferGeometry): Uint32Array {
+  const state = geometry.userData.ptri as State;
+  return (geometry.getIndex()!.array as Uint32Array).slice(0, 3 * state.count);
 }

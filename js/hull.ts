@@ -1,0 +1,532 @@
+// The hull: the bulldozer's histories, their snapshots and futures, builds in progress, and a
+// viewer's copy of a shown version.
+import type { WasmConstruction, WasmHistory, WasmRecords, WasmSnapshot, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
+import {
+  type BudgetStop,
+  type DistributionName,
+  type HullFormatName,
+  Handle,
+  budgetError,
+  checkBytes,
+  checkCount,
+  checkStep,
+  checkWord,
+  floats,
+  indexArray,
+  live,
+  named,
+  needInit,
+  onlyKeys,
+  take,
+  wasm,
+  withBudget,
+} from './core.js';
+
+/** Point states in `Snapshot.states`. */
+export const PointState = Object.freeze({ PENDING: 0, ON_HULL: 1, DISCARDED: 2, REMOVED: 3 } as const);
+
+/** `n` points of a distribution, xyz interleaved; bit-for-bit the points `ptri points` prints. */
+export function points(dist: DistributionName, n: number, seed = 1): Float64Array {
+  needInit();
+  checkWord(dist, 'dist', 'a distribution');
+  checkCount(n, 'n');
+  if (n > 0xffffffff) throw new RangeError(`n must be at most 2^32 - 1, got ${n}`);
+  return wasm.points(dist, n, seed);
+}
+
+/** What the step that made a version did. */
+export interface StepRecord {
+  /** The light source of the step (an input index), null for version 0. */
+  readonly light: number | null;
+  /** Faces removed (three indices each). */
+  readonly removed: Uint32Array;
+  /** Tent faces added (three indices each; the third is the light source). */
+  readonly added: Uint32Array;
+  /** The horizon as a cycle of edges (two indices each). */
+  readonly horizon: Uint32Array;
+}
+
+/** An immutable version of a hull. */
+export class Snapshot {
+  /** Its step number. */
+  readonly stepNumber: number;
+  readonly faceCount: number;
+  readonly vertexCount: number;
+  /** 3 for a polytope; 2, 1, 0 or -1 for a lower-dimensional result. */
+  readonly dimension: number;
+  /** Triangles (input point indices, counter-clockwise from outside), three per face. */
+  readonly indices: Uint32Array;
+  /** Per input point: PointState.PENDING, ON_HULL, DISCARDED or REMOVED. */
+  readonly states: Uint8Array;
+  /** The faces the pending points wait on, in index order (three indices each). */
+  readonly pendingFaces: Uint32Array;
+  /** What the step that made it did. */
+  readonly step: StepRecord;
+  /** @internal made by `History.snapshot` */
+  constructor(inner: WasmSnapshot) {
+    this.stepNumber = inner.step;
+    this.faceCount = inner.faceCount;
+    this.vertexCount = inner.vertexCount;
+    this.dimension = inner.dimension;
+    this.indices = inner.indices();
+    this.states = inner.states();
+    this.pendingFaces = inner.pendingFaces();
+    const light = inner.light;
+    this.step = Object.freeze({ light: light < 0 ? null : light, removed: inner.removed(), added: inner.added(), horizon: inner.horizon() });
+    inner.free();
+    Object.freeze(this);
+  }
+}
+
+/** A fork's edit of the pending points. */
+export interface Edit {
+  /** New points, xyz interleaved; they get the next indices. */
+  addPoints?: Float64Array | number[];
+  /** Pending points to drop. */
+  removePoints?: Uint32Array | number[];
+  /** Pending points to move. */
+  movePoints?: { indices: Uint32Array | number[]; positions: Float64Array | number[] };
+  /** A new seed for the future's random choices. */
+  reseed?: number;
+}
+
+/** The wasm arguments of an edit: add, remove, move indices, move positions, reseed, has reseed. */
+function editArgs(edit: unknown): [Float64Array, Uint32Array, Uint32Array, Float64Array, number, boolean] {
+  onlyKeys(edit, ['addPoints', 'removePoints', 'movePoints', 'reseed'], 'fork edit');
+  const e = edit as Edit;
+  const add = e.addPoints === undefined ? new Float64Array(0) : floats(e.addPoints, 'addPoints');
+  const remove = indexArray(e.removePoints, 'removePoints');
+  const mi = indexArray(e.movePoints?.indices, 'movePoints.indices');
+  const mp = e.movePoints?.positions === undefined ? new Float64Array(0) : floats(e.movePoints.positions, 'movePoints.positions');
+  const hasSeed = e.reseed !== undefined;
+  return [add, remove, mi, mp, hasSeed ? (e.reseed as number) : 0, hasSeed];
+}
+
+/** The counters of a hull build. */
+export interface HullStats {
+  readonly steps: number;
+  readonly planeSideTests: number;
+  readonly flops: number;
+  readonly dictOps: number;
+  readonly keyComparisons: number;
+  readonly facesVisited: number;
+  readonly pointsDiscarded: number;
+  readonly pointMoves: number;
+  readonly facesCreated: number;
+  readonly buildMs: number;
+}
+
+/** Faces added and removed between two versions. */
+export interface Diff {
+  readonly added: Uint32Array;
+  readonly removed: Uint32Array;
+}
+
+/** One step's change: its light source and the faces it removed and added. */
+export interface StepChange {
+  readonly light: number;
+  readonly removed: Uint32Array;
+  readonly added: Uint32Array;
+}
+
+/** Records of consecutive steps, the first numbered `first`. */
+export interface Records {
+  readonly first: number;
+  readonly steps: StepChange[];
+}
+
+/** What one step did, in numbers. */
+export interface StepSummary {
+  /** Lit faces (removed). */
+  readonly lit: number;
+  /** Horizon edges. */
+  readonly horizon: number;
+  /** Tent faces (added). */
+  readonly tent: number;
+  /** Points of the lit faces moved to a tent face. */
+  readonly reassigned: number;
+  /** Points of the lit faces found inside the new hull. */
+  readonly discarded: number;
+  /** Vertices inside the lit region, no longer on the hull. */
+  readonly buried: number;
+}
+
+/** What the step that made a version did. */
+export interface StepInfo {
+  /** The version's face count. */
+  readonly faceCount: number;
+  /** The light source (null for version 0). */
+  readonly light: number | null;
+  /** The lit faces it removed, three indices each. */
+  readonly removed: Uint32Array;
+  /** The tent faces it added. */
+  readonly added: Uint32Array;
+  /** The horizon, two indices per edge. */
+  readonly horizon: Uint32Array;
+  readonly summary: StepSummary | null;
+}
+
+/** The core's records as step changes, by their named columns. */
+function records(r: WasmRecords): Records {
+  const [lights, re, removed, ae, added] = [r.lights(), r.removedEnds(), r.removed(), r.addedEnds(), r.added()];
+  const steps: StepChange[] = [];
+  for (let i = 0; i < lights.length; i++) {
+    const [r0, a0] = i === 0 ? [0, 0] : [re[i - 1], ae[i - 1]];
+    steps.push({ light: lights[i], removed: removed.slice(3 * r0, 3 * re[i]), added: added.slice(3 * a0, 3 * ae[i]) });
+  }
+  const first = r.first;
+  r.free();
+  return { first, steps };
+}
+
+/** A wasm step info as { light, removed, added, horizon, summary, faceCount }. */
+function stepInfo(w: WasmStepInfo): StepInfo {
+  const light = w.light;
+  const m = w.summary();
+  const summary = m
+    ? named(m, (m) => ({ lit: m.lit, horizon: m.horizon, tent: m.tent, reassigned: m.reassigned, discarded: m.discarded, buried: m.buried }))
+    : null;
+  const r = Object.freeze({ faceCount: w.faceCount, light: light < 0 ? null : light, removed: w.removed(), added: w.added(), horizon: w.horizon(), summary });
+  w.free();
+  return r;
+}
+
+/** Where a future was forked from (null for a first build). */
+function parentOf(inner: WasmHistory | WasmConstruction): { id: number; step: number } | null {
+  const [id, step] = [inner.parentId, inner.parentStep];
+  return id === undefined || step === undefined ? null : { id, step };
+}
+
+/**
+ * What a hull future and its construction both know from the core: where it was forked from,
+ * what the fork changed, and its input points.
+ */
+class Future extends Handle {
+  /** { id, step } of the future this was forked from, or null. */
+  get parent(): { id: number; step: number } | null {
+    return parentOf(live<WasmHistory | WasmConstruction>(this));
+  }
+  /** A one-line description of the fork's edit ("root" for a first build). */
+  get editSummary(): string {
+    return live<WasmHistory | WasmConstruction>(this).editSummary();
+  }
+  /** The input points of this future, xyz interleaved. */
+  get points(): Float64Array {
+    return live<WasmHistory | WasmConstruction>(this).pointCoords();
+  }
+}
+
+/** A hull's versions: time travel, futures, unions. Free it with `free()` (or `using`). */
+export class History extends Future {
+  #length: number;
+  /** @internal made by `buildHull`, `fork`, `union` and `Construction.finish` */
+  constructor(inner: WasmHistory) {
+    super(inner, 'this History has been freed');
+    this.#length = inner.length;
+  }
+  /** Number of versions (steps + 1). */
+  get length(): number {
+    live(this);
+    return this.#length;
+  }
+  /** 3 for a polytope; 2 polygon, 1 segment, 0 point, -1 empty input. */
+  get dimension(): number {
+    return live<WasmHistory>(this).dimension;
+  }
+  /** Stable id of this future. */
+  get id(): number {
+    return live<WasmHistory>(this).id;
+  }
+  /** The lower-dimensional hull's vertex indices (empty for a polytope). */
+  get degenerateVertices(): Uint32Array {
+    return live<WasmHistory>(this).degenerateVertices();
+  }
+  /** Bytes of WebAssembly memory this history's build holds (shared versions counted once, with the parent). */
+  get memoryBytes(): number {
+    return live<WasmHistory>(this).memoryBytes;
+  }
+  /** Counters of the build. */
+  get stats(): HullStats {
+    return named(live<WasmHistory>(this).stats(), (s) => ({
+      steps: s.steps,
+      planeSideTests: s.planeSideTests,
+      flops: s.flops,
+      dictOps: s.dictOps,
+      keyComparisons: s.keyComparisons,
+      facesVisited: s.facesVisited,
+      pointsDiscarded: s.pointsDiscarded,
+      pointMoves: s.pointMoves,
+      facesCreated: s.facesCreated,
+      buildMs: s.buildMs,
+    }));
+  }
+  /** Version `step`. */
+  snapshot(step: number): Snapshot {
+    const inner = live<WasmHistory>(this);
+    checkStep(step, this.#length);
+    return new Snapshot(inner.snapshot(step));
+  }
+  /**
+   * Checks version `step` exactly (Rust's verifier: closed oriented manifold, convex, every point
+   * inside or pending above its face, vertices extreme). True, or throws an Error saying what is wrong.
+   */
+  verify(step: number): true {
+    const inner = live<WasmHistory>(this);
+    checkStep(step, this.#length);
+    inner.verify(step);
+    return true;
+  }
+  /** Faces added and removed going from version `a` to version `b`. */
+  diff(a: number, b: number): Diff {
+    const inner = live<WasmHistory>(this);
+    checkStep(a, this.#length, 'a');
+    checkStep(b, this.#length, 'b');
+    return named(inner.diff(a, b), (d) => ({ added: d.added(), removed: d.removed() }));
+  }
+  /**
+   * A new future from version `step`, with an edit of the pending points:
+   * { addPoints, removePoints, movePoints: { indices, positions }, reseed }. This history is unchanged.
+   * @throws {BudgetError} at the memory budget (the fork's steps that fit in `history`).
+   */
+  fork(step: number, edit: Edit = {}): History {
+    const inner = live<WasmHistory>(this);
+    checkStep(step, this.#length);
+    return hullWithBudget(inner.fork(step, ...editArgs(edit)));
+  }
+  /** The hull of the union of version `step` of this history and version `otherStep` of `other`. */
+  union(step: number, other: History, otherStep: number = other.length - 1): History {
+    const inner = live<WasmHistory>(this);
+    if (!(other instanceof History)) throw new TypeError('union: other must be a History');
+    const theirs = live<WasmHistory>(other);
+    checkStep(step, this.#length);
+    checkStep(otherStep, other.length, 'otherStep');
+    return hullWithBudget(inner.union(step, theirs, otherStep));
+  }
+  /** Like fork, but returns the future's Construction before its first step. */
+  forkStart(step: number, edit: Edit = {}): Construction {
+    const inner = live<WasmHistory>(this);
+    checkStep(step, this.#length);
+    return new Construction(inner.forkStart(step, ...editArgs(edit)));
+  }
+  /** What step `step` did (version 0: light null, no faces, summary null). */
+  stepInfo(step: number): StepInfo {
+    const inner = live<WasmHistory>(this);
+    checkStep(step, this.#length);
+    return stepInfo(inner.stepInfo(step));
+  }
+  /** Steps `from..=to` as records (see `Construction.takeRecords`). */
+  records(from: number, to: number): Records {
+    const inner = live<WasmHistory>(this);
+    checkStep(from, this.#length, 'from');
+    checkStep(to, this.#length, 'to');
+    return records(inner.records(from, to));
+  }
+  /** Cumulative { planeSideTests, keyComparisons, dictOps } after each of this future's own steps. */
+  get stepCounters(): { planeSideTests: Float64Array; keyComparisons: Float64Array; dictOps: Float64Array } {
+    const c = live<WasmHistory>(this).stepCounters();
+    const out = { planeSideTests: c.planeSideTests(), keyComparisons: c.keyComparisons(), dictOps: c.dictOps() };
+    c.free();
+    return out;
+  }
+}
+
+/** A build in progress: advance it a few steps at a time, take the new steps' records, finish it. */
+export class Construction extends Future {
+  /** @internal made by `startHull` and `History.forkStart` */
+  constructor(inner: WasmConstruction) {
+    super(inner, 'this Construction has been finished or freed');
+  }
+  /**
+   * Takes up to `steps` more steps; returns how many it took. At the memory budget (`maxBytes`, or
+   * what is left of WebAssembly's 4 GiB) it throws a RangeError and takes no more steps: the
+   * construction stays as it was, and `finishHere()` gives the history of the steps taken.
+   */
+  advance(steps: number): number {
+    checkCount(steps, 'steps');
+    const inner = live<WasmConstruction>(this);
+    try {
+      return inner.advance(steps);
+    } catch (e) {
+      throw budgetError(e);
+    }
+  }
+  /** The History of the steps taken so far, without taking more (e.g. after a budget error). */
+  finishHere(): History {
+    return this.#end((inner) => inner.finishHere());
+  }
+  get done(): boolean {
+    return live<WasmConstruction>(this).done;
+  }
+  /** Versions made so far. */
+  get length(): number {
+    return live<WasmConstruction>(this).length;
+  }
+  get pendingCount(): number {
+    return live<WasmConstruction>(this).pendingCount;
+  }
+  /** Faces of the version it started from (the first tetrahedron, or the fork step's version). */
+  get baseFaces(): Uint32Array {
+    return live<WasmConstruction>(this).baseFaces();
+  }
+  /** The steps made since the last call: { first, steps: [{ light, removed, added }] }. */
+  takeRecords(): Records {
+    return records(live<WasmConstruction>(this).takeRecords());
+  }
+  /** What step `step` of the build so far did (`step < length`). */
+  stepInfo(step: number): StepInfo {
+    const inner = live<WasmConstruction>(this);
+    checkStep(step, inner.length);
+    return stepInfo(inner.stepInfo(step));
+  }
+  /** Runs to the end and returns the History. */
+  finish(): History {
+    return this.#end((inner) => inner.finish());
+  }
+  /** The History `end` makes of the wasm construction, which is then freed. */
+  #end(end: (inner: WasmConstruction) => WasmHistory): History {
+    const inner = take<WasmConstruction>(this);
+    const h = new History(end(inner));
+    inner.free();
+    return h;
+  }
+}
+
+/** What to write to a viewer's buffers to show the next version (`HullView.show`). */
+export interface HullPatch {
+  readonly step: number;
+  /** Faces in use: slots `0..faceCount`. */
+  readonly faceCount: number;
+  /** `faces` is every slot's face; else the new faces of `slots`. */
+  readonly full: boolean;
+  /** Three indices per face. */
+  readonly faces: Uint32Array;
+  readonly slots: Uint32Array;
+  /** `states` and `keys` cover every point; else the points in `indices`. */
+  readonly pointsFull: boolean;
+  readonly indices: Uint32Array;
+  /** 0 pending, 1 on the hull, 2 discarded, 3 removed. */
+  readonly states: Uint8Array;
+  /** A key of the face a pending point waits on (0 when not pending). */
+  readonly keys: Uint32Array;
+  /** Another point set than the version shown before. */
+  readonly newPoints: boolean;
+  /** The point set shown before with points added or moved (a fork's edit): the buffers stay, `points` are the new positions. */
+  readonly edited: boolean;
+  /** With `edited`: the indices of the points added or moved, ascending (their states are in `indices`). */
+  readonly moved: Uint32Array;
+  /** With `newPoints` or `edited`: the shown version's points, xyz (a fork's versions before its own steps are its parent's). */
+  readonly points: Float64Array | null;
+}
+
+/**
+ * A viewer's copy of one shown hull version: `show(source, step)` (a History or a Construction)
+ * returns the patch that turns the buffers of the version shown before into this one's, from what
+ * changed between the two (read off the persistent record: O(change × log n), never a walk over
+ * the steps between).
+ */
+export class HullView extends Handle {
+  constructor() {
+    needInit();
+    super(new wasm.WasmView(), 'this HullView has been freed');
+  }
+  show(source: History | Construction, step: number): HullPatch {
+    const inner = live<WasmView>(this);
+    if (!(source instanceof History || source instanceof Construction)) throw new TypeError('show: source must be a History or a Construction');
+    if (!Number.isInteger(step) || step < 0) throw new TypeError(`step must be a non-negative integer, got ${step}`);
+    checkStep(step, source.length);
+    const p = source instanceof History ? inner.showHistory(live<WasmHistory>(source), step) : inner.showConstruction(live<WasmConstruction>(source), step);
+    return named(p, (p) => ({
+      step: p.step,
+      faceCount: p.faceCount,
+      full: p.full,
+      faces: p.faces(),
+      slots: p.slots(),
+      pointsFull: p.pointsFull,
+      indices: p.indices(),
+      states: p.states(),
+      keys: p.keys(),
+      newPoints: p.newPoints,
+      edited: p.edited,
+      moved: p.moved(),
+      points: p.newPoints || p.edited ? p.positions() : null,
+    }));
+  }
+  /** Forgets the shown version: the next `show` lays every face out. */
+  reset(): void {
+    live<WasmView>(this).reset();
+  }
+}
+
+/** How to build a hull. */
+export interface BuildOptions {
+  seed?: number;
+  /** 'full' (every version), 'none' (records only) or 'every:K'. */
+  history?: 'full' | 'none' | `every:${number}`;
+  /**
+   * The light source of each step: 'random' (a random point of a random face: the paper's rule,
+   * the default) or 'furthest' (that face's point furthest above it: qhull's rule, fewer tests).
+   */
+  light?: 'random' | 'furthest';
+  /**
+   * The most bytes the build may hold (default: no limit beyond what is left of WebAssembly's
+   * 4 GiB). Past it the build stops with a `BudgetError`, a RangeError carrying the history of the
+   * steps that fit.
+   */
+  maxBytes?: number;
+}
+
+/** Thrown by `buildHull` (and forks, unions) at the memory budget: the steps that fit are in `history`. */
+export type BudgetError = BudgetStop<'history', History>;
+
+function hullWithBudget(inner: WasmHistory): History {
+  return withBudget(inner, (i) => new History(i), 'history');
+}
+
+/** The wasm arguments of a hull build, checked: points, seed, history, light, budget. */
+function hullArgs(pts: unknown, options: unknown): [Float64Array, number, string, string, number] {
+  needInit();
+  const xyz = floats(pts, 'points');
+  onlyKeys(options, ['seed', 'history', 'light', 'maxBytes'], 'hull options');
+  const { seed = 1, history = 'full', light = 'random', maxBytes = Infinity } = options as BuildOptions;
+  // the words and numbers are checked once, in the core (its TypeError or RangeError comes back)
+  checkWord(history, 'history', "'full', 'none' or 'every:K'");
+  checkWord(light, 'light', "'random' or 'furthest'");
+  checkBytes(maxBytes);
+  return [xyz, seed, history, light, maxBytes];
+}
+
+/**
+ * Builds the convex hull of `pts` (Float64Array, xyz interleaved) with the bulldozer algorithm.
+ * Options: { seed = 1, history = 'full' | 'none' | 'every:K', light = 'random' | 'furthest',
+ * maxBytes = Infinity }. A build that would hold more than `maxBytes` (or than what is left of
+ * WebAssembly's 4 GiB) stops with a RangeError saying how far it got; its `history` property is
+ * the History of the steps that fit. The module and every other history stay usable.
+ * @throws {BudgetError} at the memory budget.
+ */
+export function buildHull(pts: Float64Array | number[], options: BuildOptions = {}): History {
+  return hullWithBudget(wasm.wasmBuildHull(...hullArgs(pts, options)));
+}
+
+/** Sets up a hull build without taking a step: advance it yourself (e.g. in a worker, streaming steps). */
+export function startHull(pts: Float64Array | number[], options: BuildOptions = {}): Construction {
+  return new Construction(wasm.wasmStartHull(...hullArgs(pts, options)));
+}
+
+/** The hull of the union of two versions' point sets, as a new history built from `a`'s version `stepA`. */
+export function union(a: History, stepA: number, b: History, stepB: number): History {
+  return a.union(stepA, b, stepB);
+}
+
+/** Points from the text of a qhull/rbox or `x y z` file (the CLI's reader), xyz interleaved. Errors name the line. */
+export function parsePoints(text: string): Float64Array {
+  needInit();
+  if (typeof text !== 'string') throw new TypeError('parsePoints: text must be a string');
+  return wasm.parsePoints(text);
+}
+
+/** A hull's faces over its points as a `qhull-i`, `off`, `obj`, `ply` or `stl` file (the CLI's writers). */
+export function exportHull(pts: Float64Array | number[], faces: Uint32Array | number[], format: HullFormatName): string {
+  needInit();
+  checkWord(format, 'format', 'a hull format');
+  return wasm.exportHull(floats(pts, 'points'), indexArray(faces, 'faces'), format);
+}

@@ -1,0 +1,227 @@
+// The terrain: every resolution of a greedy-insertion TIN, builds in progress, DEM decoding.
+import type { WasmLevel, WasmTerrain, WasmTerrainBuild } from '../dist/wasm/ptri_wasm.js';
+import {
+  type BudgetStop,
+  type MeshFormatName,
+  Handle,
+  budgetError,
+  checkBytes,
+  checkCount,
+  checkStep,
+  checkWord,
+  floats,
+  live,
+  named,
+  needInit,
+  onlyKeys,
+  take,
+  wasm,
+  withBudget,
+} from './core.js';
+
+/** One resolution's mesh. */
+export interface TerrainMesh {
+  readonly version: number;
+  /** xyz interleaved (x east, y north, z up). */
+  readonly positions: Float64Array;
+  /** Three per triangle, counter-clockwise from above. */
+  readonly indices: Uint32Array;
+  readonly maxError: number;
+  readonly rmse: number;
+  readonly points: number;
+  readonly triangles: number;
+}
+
+/** One resolution's figures. */
+export interface TerrainLevel {
+  readonly points: number;
+  readonly triangles: number;
+  readonly maxError: number;
+  readonly rmse: number;
+}
+
+/** The Delaunay step: split and flips, or the paper's hull step on the lifted samples. */
+export type TerrainMethod = 'flip' | 'lift';
+/** What each step inserts: the worst sample, or the circumcenter of its triangle (footnote 6). */
+export type TerrainInsert = 'sample' | 'circumcenter';
+
+/** How to build a terrain. */
+export interface TerrainOptions {
+  /** The Delaunay step (default: 'flip', or 'lift' for circumcenters). */
+  method?: TerrainMethod;
+  /** The point each step inserts (default 'sample'); 'circumcenter' takes method 'lift'. */
+  insert?: TerrainInsert;
+  maxError?: number;
+  maxPoints?: number;
+  maxTriangles?: number;
+  /** Memory budget in bytes (default: what is left of WebAssembly's 4 GiB). */
+  maxBytes?: number;
+}
+
+/** The RangeError of a terrain build stopped by its memory budget: the versions that fit. */
+export type TerrainBudgetError = BudgetStop<'terrain', TerrainHistory>;
+
+function level(l: WasmLevel): TerrainLevel {
+  return named(l, (l) => ({ points: l.points, triangles: l.triangles, maxError: l.maxError, rmse: l.rmse }));
+}
+
+/** A terrain's resolutions: every version of a greedy-insertion TIN. */
+export class TerrainHistory extends Handle {
+  /** @internal made by `buildTerrain` and `TerrainBuild.finish` */
+  constructor(inner: WasmTerrain) {
+    super(inner, 'this TerrainHistory has been freed');
+  }
+  /** Number of versions (the corners, then one more point each). */
+  get length(): number {
+    return live<WasmTerrain>(this).length;
+  }
+  /** The Delaunay step of the build: 'flip' (split, then Lawson flips) or 'lift' (the paper's hull step on the lifted samples). */
+  get method(): TerrainMethod {
+    return live<WasmTerrain>(this).method as TerrainMethod;
+  }
+  /** What each step inserted: 'sample' (the worst one) or 'circumcenter' (the paper's footnote 6). */
+  get insert(): TerrainInsert {
+    return live<WasmTerrain>(this).insert as TerrainInsert;
+  }
+  /** Steps that inserted a circumcenter (the others, off the grid or by NODATA, the worst sample). */
+  get circumcenters(): number {
+    return live<WasmTerrain>(this).circumcenters;
+  }
+  /** Checks version `k` exactly (a triangulation of the grid, Delaunay by exact incircle, every sample within its max error); throws an Error naming what is wrong. */
+  verify(k: number): void {
+    checkStep(k, this.length, 'version');
+    live<WasmTerrain>(this).verify(k);
+  }
+  /** Points, triangles, maxError and rmse of every version. */
+  get levels(): TerrainLevel[] {
+    const c = live<WasmTerrain>(this).levels();
+    const [points, triangles, maxError, rmse] = [c.points(), c.triangles(), c.maxError(), c.rmse()];
+    c.free();
+    return Array.from(points, (p, i) => ({ points: p, triangles: triangles[i], maxError: maxError[i], rmse: rmse[i] }));
+  }
+  #mesh(k: number): TerrainMesh {
+    return named(live<WasmTerrain>(this).mesh(k), (m) => ({
+      version: m.version,
+      positions: m.positions(),
+      indices: m.indices(),
+      maxError: m.maxError,
+      rmse: m.rmse,
+      points: m.points,
+      triangles: m.triangles,
+    }));
+  }
+  /** The mesh with `points` points (the finest if there are fewer). */
+  meshAt(points: number): TerrainMesh {
+    const inner = live<WasmTerrain>(this);
+    checkCount(points, 'points');
+    return this.#mesh(inner.atPoints(Math.min(points, 0xffffffff)));
+  }
+  /** The coarsest mesh whose max error is at most `e` (the finest if none is). */
+  meshAtError(e: number): TerrainMesh {
+    const inner = live<WasmTerrain>(this);
+    if (typeof e !== 'number') throw new TypeError(`the error must be a number, got ${e === null ? 'null' : typeof e}`);
+    if (!(e >= 0)) throw new RangeError(`the error must be a non-negative number, got ${e}`);
+    return this.#mesh(inner.atError(e));
+  }
+  /** Version `k` as an OBJ, STL, PLY or GLB file ({ exaggerate = 1, skirt = false, base = false }). */
+  export(k: number, format: MeshFormatName, options: { exaggerate?: number; skirt?: boolean; base?: boolean } = {}): Uint8Array {
+    checkStep(k, this.length, 'version');
+    const { exaggerate = 1, skirt = false, base = false } = options;
+    return live<WasmTerrain>(this).export(k, format, exaggerate, !!skirt, !!base);
+  }
+  /** The mesh of version `k`. */
+  version(k: number): TerrainMesh {
+    checkStep(k, this.length, 'version');
+    return this.#mesh(k);
+  }
+}
+
+/** The wasm arguments of a terrain build, checked: heights, width, height, the three limits, the budget and the rules. */
+function terrainArgs(heights: unknown, width: number, height: number, options: unknown): [Float64Array, number, number, number, number, number, number, string, string] {
+  needInit();
+  const h = floats(heights, 'heights');
+  checkCount(width, 'width', 1);
+  checkCount(height, 'height', 1);
+  if (h.length !== width * height) throw new RangeError(`heights has ${h.length} values; a ${width} x ${height} grid needs ${width * height}`);
+  onlyKeys(options, ['maxError', 'maxPoints', 'maxTriangles', 'maxBytes', 'method', 'insert'], 'terrain options');
+  const o = options as TerrainOptions;
+  const { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes = Infinity } = o;
+  const method: unknown = o.method ?? '';
+  const insert: unknown = o.insert ?? '';
+  checkBytes(maxBytes);
+  checkWord(method, 'method', "'flip' or 'lift'");
+  checkWord(insert, 'insert', "'sample' or 'circumcenter'");
+  return [h, width, height, maxError, maxPoints, maxTriangles, maxBytes, method, insert];
+}
+
+/**
+ * Greedy insertion (Garland-Heckbert) on a width x height grid of heights (row-major, NaN for
+ * NODATA). Options: { maxError = 0, maxPoints = Infinity, maxTriangles = Infinity, maxBytes =
+ * Infinity, method = 'flip' | 'lift', insert = 'sample' | 'circumcenter' } (circumcenters take the
+ * lifted step; with 'flip' they are refused). A build that would hold more than `maxBytes` (or
+ * than what is left of WebAssembly's 4 GiB) stops with a RangeError saying how far it got; its
+ * `terrain` property is the TerrainHistory of the versions that fit. The module and every other
+ * history stay usable.
+ * @throws {TerrainBudgetError} at the memory budget.
+ */
+export function buildTerrain(heights: Float64Array | number[], width: number, height: number, options: TerrainOptions = {}): TerrainHistory {
+  return withBudget(wasm.wasmBuildTerrain(...terrainArgs(heights, width, height, options)), (i) => new TerrainHistory(i), 'terrain');
+}
+
+/** A terrain build in progress: advance it some insertions at a time, then finish it. */
+export class TerrainBuild extends Handle {
+  /** @internal made by `startTerrain` */
+  constructor(inner: WasmTerrainBuild) {
+    super(inner, 'this TerrainBuild has been finished or freed');
+  }
+  /**
+   * Up to `steps` more insertions; false once the build is complete. At the memory budget
+   * (`maxBytes`, or what is left of WebAssembly's 4 GiB) it throws a RangeError and inserts no
+   * more: `finish()` still gives every version made.
+   */
+  advance(steps: number): boolean {
+    checkCount(steps, 'steps');
+    try {
+      return live<WasmTerrainBuild>(this).advance(Math.min(steps, 0xffffffff));
+    } catch (e) {
+      throw budgetError(e);
+    }
+  }
+  /** The current { points, triangles, maxError, rmse }. */
+  get level(): TerrainLevel {
+    const l = live<WasmTerrainBuild>(this).level();
+    if (!l) throw new Error('ptri: this TerrainBuild has been finished');
+    return level(l);
+  }
+  /** The TerrainHistory of every version made. */
+  finish(): TerrainHistory {
+    const inner = take<WasmTerrainBuild>(this);
+    const t = new TerrainHistory(inner.finish());
+    inner.free();
+    return t;
+  }
+}
+
+/** Like buildTerrain, but returns the build before its first insertion, to advance yourself. */
+export function startTerrain(heights: Float64Array | number[], width: number, height: number, options: TerrainOptions = {}): TerrainBuild {
+  return new TerrainBuild(wasm.wasmStartTerrain(...terrainArgs(heights, width, height, options)));
+}
+
+/** A decoded DEM. */
+export interface Dem {
+  width: number;
+  height: number;
+  cellSize: number;
+  heights: Float64Array;
+}
+
+/** Decodes a DEM from bytes: ESRI ASCII grid or PNG ({ encoding: 'gray' | 'terrain-rgb' | 'terrarium' }). */
+export function decodeDem(bytes: Uint8Array | ArrayBuffer, options: { encoding?: 'gray' | 'terrain-rgb' | 'terrarium' } = {}): Dem {
+  needInit();
+  const b = bytes instanceof Uint8Array ? bytes : bytes instanceof ArrayBuffer ? new Uint8Array(bytes) : null;
+  if (!b) throw new TypeError('decodeDem: bytes must be a Uint8Array or ArrayBuffer');
+  const g = wasm.decodeDem(b, options.encoding ?? '');
+  const r = { width: g.width, height: g.height, cellSize: g.cellSize, heights: g.heights() };
+  g.free();
+  return r;
+}
