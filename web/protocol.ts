@@ -2,16 +2,11 @@
 // page holds only what it draws. A view asks for one version at a time and gets the patch from the
 // version it shows (the library's HullView), so a jump costs what differs between the two, never a
 // walk over the steps between; while a request is out the page only remembers the newest wish.
-import type { Edit, HullFormatName } from '../js/index.js';
+import type { Edit, HullFormatName, StepInfo, StepSummary } from '../js/index.js';
 
-/** What a step did, for its overlays and caption (null for version 0). */
-export interface StepView {
-  light: number;
-  removed: Uint32Array;
-  added: Uint32Array;
-  horizon: Uint32Array;
-  summary: { lit: number; horizon: number; tent: number; reassigned: number; discarded: number; buried: number };
-}
+/** What a step did, for its overlays and caption: the library's `StepInfo` of a step after
+ * version 0 (its light and summary present), posted as the library gives it. */
+export type StepView = StepInfo & { readonly light: number; readonly summary: StepSummary };
 
 /** Which half of a step is shown: before it (its lit faces) or after it (its tent). */
 export type Phase = 'lit' | 'tent';

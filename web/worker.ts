@@ -77,8 +77,7 @@ function colours(states: Uint8Array, keys: Uint32Array): Uint8Array {
 function stepView(src: History | Construction, step: number): StepView | null {
   if (step <= 0) return null;
   const i = src.stepInfo(step);
-  if (i.light === null || !i.summary) return null;
-  return { light: i.light, removed: i.removed, added: i.added, horizon: i.horizon, summary: { ...i.summary } };
+  return i.light === null || !i.summary ? null : (i as StepView);
 }
 
 /** Plain words for a lower-dimensional input. */

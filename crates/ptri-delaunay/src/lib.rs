@@ -603,7 +603,7 @@ mod history;
 pub mod io;
 mod verify;
 pub use family::Family;
-pub use verify::verify;
+pub use verify::{Violation, verify};
 
 #[cfg(test)]
 mod tests;

@@ -124,11 +124,15 @@ fn the_verifier_rejects_what_is_not_delaunay() {
     assert!(verify(&pts, &[[0, 1, 3], [1, 2, 3]]).is_ok() || verify(&pts, &[[0, 1, 2], [0, 2, 3]]).is_ok());
     let both = [verify(&pts, &[[0, 1, 3], [1, 2, 3]]), verify(&pts, &[[0, 1, 2], [0, 2, 3]])];
     assert_eq!(both.iter().filter(|r| r.is_err()).count(), 1, "{both:?}");
-    assert!(verify(&pts, &[[0, 3, 1], [1, 3, 2]]).unwrap_err().contains("counter-clockwise"));
-    assert!(verify(&pts, &[[0, 1, 2]]).unwrap_err().contains("not a vertex"));
+    // the wrong diagonal: the invariant it breaks, by name
+    assert!(both.iter().any(|r| matches!(r, Err(Violation::NotLocallyDelaunay { .. }))), "{both:?}");
+    assert_eq!(verify(&pts, &[[0, 3, 1], [1, 3, 2]]), Err(Violation::NotCounterClockwise([0, 3, 1])));
+    assert_eq!(verify(&pts, &[[0, 1, 2]]), Err(Violation::MissingPoint(3)));
+    assert_eq!(verify(&pts, &[[0, 1, 9]]), Err(Violation::NoSuchPoint { vertex: 9, points: 4 }));
+    assert!(verify(&pts, &[[0, 3, 1], [1, 3, 2]]).unwrap_err().to_string().contains("counter-clockwise"));
     // a non-convex boundary
     let pts = vec![[0.0, 0.0], [4.0, 0.0], [2.0, 1.0], [2.0, 4.0]];
-    assert!(verify(&pts, &[[0, 1, 2], [0, 2, 3]]).is_err());
+    assert_eq!(verify(&pts, &[[0, 1, 2], [0, 2, 3]]), Err(Violation::TurnsRight(2)));
 }
 
 #[test]
@@ -209,7 +213,7 @@ proptest::proptest! {
                 }
             }
             Built::Planar(d) => {
-                verify(&pts, &d.last().triangles()).map_err(proptest::test_runner::TestCaseError::fail)?;
+                verify(&pts, &d.last().triangles()).map_err(|e| proptest::test_runner::TestCaseError::fail(e.to_string()))?;
                 let step = k % d.len();
                 let edit = Edit {
                     add_points: add.iter().map(|&(x, y)| [f64::from(x) * scale, f64::from(y) * scale]).collect(),
@@ -222,7 +226,7 @@ proptest::proptest! {
                 let sub: Vec<Point> = verts.iter().map(|&v| all[v as usize]).collect();
                 let idx = |v: u32| verts.binary_search(&v).unwrap() as u32;
                 let local: Vec<[u32; 3]> = last.triangles().iter().map(|t| t.map(idx)).collect();
-                verify(&sub, &local).map_err(proptest::test_runner::TestCaseError::fail)?;
+                verify(&sub, &local).map_err(|e| proptest::test_runner::TestCaseError::fail(e.to_string()))?;
                 for x in &edit.remove_points {
                     proptest::prop_assert!(verts.binary_search(x).is_err());
                 }

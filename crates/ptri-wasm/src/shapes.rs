@@ -303,7 +303,10 @@ pub struct WasmDiff {
 
 impl WasmDiff {
     pub(crate) fn of(d: &ptri_hull::Diff) -> WasmDiff {
-        WasmDiff { added: d.added.iter().flatten().copied().collect(), removed: d.removed.iter().flatten().copied().collect() }
+        WasmDiff {
+            added: d.added.iter().flatten().copied().collect(),
+            removed: d.removed.iter().flatten().copied().collect(),
+        }
     }
 }
 

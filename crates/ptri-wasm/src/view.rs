@@ -1,9 +1,9 @@
 //! A viewer's copy of one shown version ([`ptri_hull::Cursor`]): the patches that move its buffers
 //! from version to version, and what a step did, for a caption.
 
-use crate::shapes::WasmStepSummary;
 use crate::errors::Failure;
 use crate::hull::{WasmConstruction, WasmHistory};
+use crate::shapes::WasmStepSummary;
 use ptri_hull::{Cursor, Patch, PointState, Snapshot};
 use wasm_bindgen::prelude::*;
 

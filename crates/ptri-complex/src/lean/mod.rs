@@ -274,13 +274,32 @@ impl RunPool {
     }
 }
 
+/// One rotation's change in a [`Store::replace`]: in `vertex`'s list, the entry `second → third`
+/// (with `data`) removed or added.
+#[derive(Clone, Copy, Debug)]
+struct ListOp {
+    vertex: u32,
+    second: u32,
+    third: u32,
+    data: u32,
+    added: bool,
+}
+
+/// One touched vertex of a [`Store::replace`]: its ops `ops[first..end]` and its old list's run.
+#[derive(Clone, Copy, Debug)]
+struct Group {
+    vertex: u32,
+    first: u32,
+    end: u32,
+    old_run: u32,
+}
+
 /// Buffers for [`Store::replace`], kept between calls.
 #[derive(Default, Debug)]
 pub struct ReplaceScratch {
-    ops: Vec<(u32, u32, u32, u32, bool)>,
+    ops: Vec<ListOp>,
     list: Vec<u32>,
-    /// Per touched vertex: `(vertex, first op, end of its ops, old run)`.
-    groups: Vec<(u32, u32, u32, u32)>,
+    groups: Vec<Group>,
 }
 
 /// One version of a lean complex: 16 bytes, `Copy`. Read it through the [`Store`] it was made in
@@ -708,27 +727,28 @@ impl Store {
         mut cache: Option<(&mut [u32], &dyn Fn(u32) -> usize)>,
     ) {
         let ReplaceScratch { ops, list, groups } = scratch;
-        // every rotation's change, (vertex, second, third, data, added), grouped by vertex by a
-        // stable sort (a vertex's entries keep their order): an insertion sort for the usual few
+        // every rotation's change, grouped by vertex by a stable sort (a vertex's entries keep
+        // their order): an insertion sort for the usual few
         ops.clear();
+        let op = |vertex, second, third, data, added| ListOp { vertex, second, third, data, added };
         for &[a, b, c] in removed {
-            ops.extend([(a, b, c, 0, false), (b, c, a, 0, false), (c, a, b, 0, false)]);
+            ops.extend([op(a, b, c, 0, false), op(b, c, a, 0, false), op(c, a, b, 0, false)]);
         }
         for &([a, b, c], d) in added {
-            ops.extend([(a, b, c, d, true), (b, c, a, d, true), (c, a, b, d, true)]);
+            ops.extend([op(a, b, c, d, true), op(b, c, a, d, true), op(c, a, b, d, true)]);
         }
         if ops.len() <= 64 {
             for i in 1..ops.len() {
                 let o = ops[i];
                 let mut j = i;
-                while j > 0 && ops[j - 1].0 > o.0 {
+                while j > 0 && ops[j - 1].vertex > o.vertex {
                     ops[j] = ops[j - 1];
                     j -= 1;
                 }
                 ops[j] = o;
             }
         } else {
-            ops.sort_by_key(|o| o.0);
+            ops.sort_by_key(|o| o.vertex);
         }
         // each vertex's old list first, all of them before any is read: their loads (from all
         // over the arena) go out together
@@ -736,9 +756,9 @@ impl Store {
         let mut words = 0;
         let mut i = 0;
         while i < ops.len() {
-            let x = ops[i].0;
+            let x = ops[i].vertex;
             let mut j = i + 1;
-            while j < ops.len() && ops[j].0 == x {
+            while j < ops.len() && ops[j].vertex == x {
                 j += 1;
             }
             let old = match cache.as_mut() {
@@ -746,21 +766,21 @@ impl Store {
                 None => self.run(v, x),
             };
             words += self.lists.get(old).len();
-            groups.push((x, i as u32, j as u32, old));
+            groups.push(Group { vertex: x, first: i as u32, end: j as u32, old_run: old });
             i = j;
         }
         list.reserve(words + ops.len() * 3);
         let stride = self.stride;
-        for &(x, i, j, old) in groups.iter() {
-            let group = &ops[i as usize..j as usize];
+        for &Group { vertex: x, first, end, old_run: old } in groups.iter() {
+            let group = &ops[first as usize..end as usize];
             list.clear();
             for e in self.lists.get(old).chunks_exact(stride) {
-                if !group.iter().any(|o| !o.4 && o.1 == e[0] && o.2 == e[1]) {
+                if !group.iter().any(|o| !o.added && o.second == e[0] && o.third == e[1]) {
                     list.extend_from_slice(e);
                 }
             }
-            for o in group.iter().filter(|o| o.4) {
-                list.extend_from_slice(&[o.1, o.2, o.3][..stride]);
+            for o in group.iter().filter(|o| o.added) {
+                list.extend_from_slice(&[o.second, o.third, o.data][..stride]);
             }
             let run = self.lists.put(list);
             let prev = self.set_run(v, x, run);

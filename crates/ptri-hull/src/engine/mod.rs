@@ -162,6 +162,31 @@ struct Lit {
     tent: [Vec<u32>; 3],
 }
 
+/// A vertex whose list a step changes: its ops, chained from `first_op` to `last_op`.
+#[derive(Clone, Copy)]
+struct Touched {
+    vertex: u32,
+    first_op: u32,
+    last_op: u32,
+}
+
+/// One rotation's change to a vertex's list: the entry `second → third` removed (`data` is
+/// [`NIL`]) or added with face id `data`; `next` is the vertex's next op ([`NONE`] at the end).
+#[derive(Clone, Copy)]
+struct ListOp {
+    second: u32,
+    third: u32,
+    data: u32,
+    next: u32,
+}
+
+/// A built list: `list[start..start + len]`.
+#[derive(Clone, Copy)]
+struct Span {
+    start: u32,
+    len: u32,
+}
+
 /// Buffers reused from step to step.
 #[derive(Default)]
 pub(crate) struct Scratch {
@@ -173,10 +198,10 @@ pub(crate) struct Scratch {
     order: Vec<usize>,
     indeg: Vec<u8>,
     horizon: Vec<(usize, usize)>,
-    /// Per touched vertex: (vertex, first op, last op).
-    touched: Vec<(u32, u32, u32)>,
-    /// Ops: (second, third, data or NIL for a removal, next op of the same vertex).
-    ops: Vec<(u32, u32, u32, u32)>,
+    touched: Vec<Touched>,
+    /// Where each touched vertex's new list lies in `list`, once built.
+    spans: Vec<Span>,
+    ops: Vec<ListOp>,
     list: Vec<u32>,
     pub removed_with_points: Vec<u32>,
     /// New faces that have points: (face, id, points run).
@@ -454,27 +479,39 @@ fn update_surface(
     scratch: &mut Scratch,
 ) -> Result<(), HullError> {
     let Scratch {
-        lit, verts, runs, horizon, touched, ops, list, removed_with_points, added_with_points, dict_ops, ..
+        lit,
+        verts,
+        runs,
+        horizon,
+        touched,
+        spans,
+        ops,
+        list,
+        removed_with_points,
+        added_with_points,
+        dict_ops,
+        ..
     } = scratch;
     let lit = &lit[..n];
     verts.clear(3 * n + 1);
     touched.clear();
     ops.clear();
-    let mut add_op = |verts: &mut SmallMap, touched: &mut Vec<(u32, u32, u32)>, x: u32, op: (u32, u32, u32)| {
-        let o = ops.len() as u32;
-        ops.push((op.0, op.1, op.2, NONE));
-        match verts.get(x) {
-            Some(t) => {
-                let last = touched[t as usize].2;
-                ops[last as usize].3 = o;
-                touched[t as usize].2 = o;
+    let mut add_op =
+        |verts: &mut SmallMap, touched: &mut Vec<Touched>, x: u32, (second, third, data): (u32, u32, u32)| {
+            let o = ops.len() as u32;
+            ops.push(ListOp { second, third, data, next: NONE });
+            match verts.get(x) {
+                Some(t) => {
+                    let last = touched[t as usize].last_op;
+                    ops[last as usize].next = o;
+                    touched[t as usize].last_op = o;
+                }
+                None => {
+                    verts.insert(x, touched.len() as u32);
+                    touched.push(Touched { vertex: x, first_op: o, last_op: o });
+                }
             }
-            None => {
-                verts.insert(x, touched.len() as u32);
-                touched.push((x, o, o));
-            }
-        }
-    };
+        };
     for f in lit {
         let [a, b, cc] = f.v;
         for (x, y, z) in [(a, b, cc), (b, cc, a), (cc, a, b)] {
@@ -499,7 +536,7 @@ fn update_surface(
         }
     }
     *dict_ops += 2 * touched.len() as u64;
-    rewrite_lists(s, ver, runs, touched, ops, list)
+    rewrite_lists(s, ver, runs, touched, spans, ops, list)
 }
 
 /// Every touched vertex's new list, built from its old one by its ops (removals by
@@ -510,19 +547,20 @@ fn rewrite_lists(
     s: &mut Surface,
     ver: &mut Version,
     runs: &SmallMap,
-    touched: &mut [(u32, u32, u32)],
-    ops: &[(u32, u32, u32, u32)],
+    touched: &[Touched],
+    spans: &mut Vec<Span>,
+    ops: &[ListOp],
     list: &mut Vec<u32>,
 ) -> Result<(), HullError> {
     list.clear();
-    for t in touched.iter_mut() {
-        let (x, first, _) = *t;
+    spans.clear();
+    for &Touched { vertex: x, first_op: first, .. } in touched {
         let start = list.len();
         let run = runs.get(x).unwrap_or_else(|| s.store.run(ver, x));
         list.extend_from_slice(s.store.lists.get(run));
         let mut o = first;
         while o != NONE {
-            let (y, z, d, next) = ops[o as usize];
+            let ListOp { second: y, third: z, data: d, next } = ops[o as usize];
             if d == NIL {
                 let pos = list[start..]
                     .chunks_exact(3)
@@ -538,10 +576,10 @@ fn rewrite_lists(
             }
             o = next;
         }
-        *t = (x, start as u32, (list.len() - start) as u32);
+        spans.push(Span { start: start as u32, len: (list.len() - start) as u32 });
     }
-    for &(x, start, len) in touched.iter() {
-        s.store.set_list(ver, x, &list[start as usize..(start + len) as usize]);
+    for (t, &Span { start, len }) in touched.iter().zip(spans.iter()) {
+        s.store.set_list(ver, t.vertex, &list[start as usize..(start + len) as usize]);
     }
     Ok(())
 }
