@@ -63,12 +63,9 @@ impl fmt::Display for DelaunayError {
                 write!(f, "point {index} is not pending (it is {state}); only pending points can be edited")
             }
             DelaunayError::NamedTwice(i) => write!(f, "point {i} is named twice in one edit: remove it, once"),
-            DelaunayError::OverBudget { steps, held, limit, need } => write!(
-                f,
-                "out of memory budget: the build stopped after {steps} steps holding {held} bytes (budget \
-                 {limit}); the points still pending need about {need} bytes more at this rate. Keep fewer \
-                 versions (history 'every:16' or 'none') or allow more memory"
-            ),
+            DelaunayError::OverBudget { steps, held, limit, need } => {
+                f.write_str(&ptri_geom::budget_message(*steps, *held, *limit, *need))
+            }
             DelaunayError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }
     }

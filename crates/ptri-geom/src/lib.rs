@@ -25,6 +25,18 @@ mod retention;
 mod rng;
 
 pub use coords::CoordError;
+
+/// The message of a build stopped at its memory budget after `steps` steps, holding `held` bytes
+/// of `limit`, the points still pending needing about `need` more: the hull's and the Delaunay
+/// triangulation's (the terrain counts versions, and says so in its own words).
+#[must_use]
+pub fn budget_message(steps: usize, held: u64, limit: u64, need: u64) -> String {
+    format!(
+        "out of memory budget: the build stopped after {steps} steps holding {held} bytes (budget {limit}); the \
+         points still pending need about {need} bytes more at this rate. Keep fewer versions (history 'every:16' or \
+         'none') or allow more memory"
+    )
+}
 pub use options::OptionError;
 pub use retention::Retention;
 pub use rng::SplitMix64;

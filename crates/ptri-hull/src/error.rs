@@ -85,12 +85,9 @@ impl fmt::Display for HullError {
             }
             HullError::NamedTwice(i) => write!(f, "point {i} is named twice in one edit: remove it or move it, once"),
             HullError::NotPolytope => write!(f, "the input is lower-dimensional: there is no 3D hull to edit"),
-            HullError::OverBudget { steps, held, limit, need } => write!(
-                f,
-                "out of memory budget: the build stopped after {steps} steps holding {held} bytes (budget \
-                 {limit}); the points still pending need about {need} bytes more at this rate. Keep fewer \
-                 versions (history 'every:16' or 'none') or allow more memory"
-            ),
+            HullError::OverBudget { steps, held, limit, need } => {
+                f.write_str(&ptri_geom::budget_message(*steps, *held, *limit, *need))
+            }
             HullError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }
     }
