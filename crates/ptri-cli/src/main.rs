@@ -153,7 +153,10 @@ static VERIFY: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::ne
 
 /// The exact check of a built history's last version, when `--verify` asked for it.
 fn check_last<S: ptri_hull::verify::Checkable>(last: &S) -> Option<String> {
-    VERIFY.load(std::sync::atomic::Ordering::Relaxed).then(|| ptri_hull::verify::check_snapshot(last).err()).flatten()
+    VERIFY
+        .load(std::sync::atomic::Ordering::Relaxed)
+        .then(|| ptri_hull::verify::check_snapshot(last).err().map(String::from))
+        .flatten()
 }
 
 /// A user error: exit status 2, one line.

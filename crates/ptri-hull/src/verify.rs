@@ -20,6 +20,102 @@ use crate::{Point, PointState, Snapshot};
 use ptri_complex::Vertex;
 use ptri_complex::backend::Backend;
 
+/// The first invariant a version breaks, by name (as rpds's `InvariantViolation`), so a test can
+/// say which one broke; its `Display` is the line the CLI and the package print.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Violation {
+    /// The complex itself is inconsistent (a triangle missing a rotation): the complex's words.
+    Inconsistent(String),
+    /// The surface has a boundary.
+    NotClosed,
+    /// The Euler characteristic is not 2.
+    Euler(i64),
+    /// A vertex's link stops.
+    LinkBroken(u32),
+    /// A vertex's link is more than one cycle.
+    LinkNotOneCycle {
+        /// The vertex.
+        vertex: u32,
+        /// The cycle's length from its first neighbour.
+        cycle: usize,
+        /// Its triangles.
+        star: usize,
+    },
+    /// A face is not oriented outward (the center not strictly below it).
+    FaceInward([u32; 3]),
+    /// An edge has no twin.
+    EdgeMissing(u32, u32),
+    /// An edge is reflex: the neighbour's far vertex is above the face.
+    Reflex {
+        /// The edge.
+        edge: (u32, u32),
+        /// The face.
+        face: [u32; 3],
+    },
+    /// A pending point is not strictly above the face it waits on.
+    PendingNotAbove {
+        /// The point (internal numbering).
+        point: u32,
+        /// Its face.
+        face: [u32; 3],
+    },
+    /// A pending point's ray from the center does not leave through its face.
+    PendingRayElsewhere {
+        /// The point.
+        point: u32,
+        /// Its face.
+        face: [u32; 3],
+    },
+    /// No face is left by a point's ray (a broken surface).
+    NoExitFace(u32),
+    /// A point the version calls inside is above a face.
+    Outside {
+        /// The point.
+        point: u32,
+        /// The face.
+        face: [u32; 3],
+    },
+    /// A hull vertex is not an extreme point.
+    NotExtreme(u32),
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Violation::Inconsistent(m) => f.write_str(m),
+            Violation::NotClosed => f.write_str("the surface is not closed"),
+            Violation::Euler(x) => write!(f, "Euler characteristic {x} != 2"),
+            Violation::LinkBroken(v) => write!(f, "vertex {v}'s link is broken"),
+            Violation::LinkNotOneCycle { vertex, cycle, star } => {
+                write!(f, "vertex {vertex}'s link is not a single cycle ({cycle} of {star})")
+            }
+            Violation::FaceInward(face) => {
+                write!(f, "face {face:?} is not oriented outward (center not strictly below)")
+            }
+            Violation::EdgeMissing(a, b) => write!(f, "edge ({a}, {b}) missing"),
+            Violation::Reflex { edge: (a, b), face } => write!(f, "edge ({a}, {b}) of face {face:?} is reflex"),
+            Violation::PendingNotAbove { point, face } => {
+                write!(f, "pending point {point} is not strictly above its face {face:?}")
+            }
+            Violation::PendingRayElsewhere { point, face } => {
+                write!(f, "pending point {point}'s ray does not leave through its face {face:?}")
+            }
+            Violation::NoExitFace(q) => write!(f, "no exit face for point {q}"),
+            Violation::Outside { point, face } => write!(f, "point {point} is above face {face:?}: outside the hull"),
+            Violation::NotExtreme(v) => write!(f, "hull vertex {v} is not an extreme point"),
+        }
+    }
+}
+
+impl std::error::Error for Violation {}
+
+/// The line a caller that speaks in strings prints.
+impl From<Violation> for String {
+    fn from(v: Violation) -> String {
+        v.to_string()
+    }
+}
+
 /// A version to check: the fast engine's [`Snapshot`] or the reference engine's.
 pub trait Checkable {
     /// The backend of its complex.
@@ -80,8 +176,8 @@ fn faces<B: Backend>(c: &HullComplex<B>) -> Vec<[u32; 3]> {
 /// Checks a snapshot as described in the module docs.
 ///
 /// # Errors
-/// A message naming the first violation.
-pub fn check_snapshot<S: Checkable>(s: &S) -> Result<(), String> {
+/// The first [`Violation`].
+pub fn check_snapshot<S: Checkable>(s: &S) -> Result<(), Violation> {
     let c = s.hull_complex();
     let c = &*c;
     let pts = s.internal_points();
@@ -96,17 +192,17 @@ pub fn check_snapshot<S: Checkable>(s: &S) -> Result<(), String> {
         match st {
             PointState::Pending(f) => {
                 if orient(at(f[0]), at(f[1]), at(f[2]), at(q)) <= 0 {
-                    return Err(format!("pending point {q} is not strictly above its face {f:?}"));
+                    return Err(Violation::PendingNotAbove { point: q, face: *f });
                 }
                 if !(0..3).all(|k| cen.orient(at(f[k]), at(f[(k + 1) % 3]), at(q)) >= 0) {
-                    return Err(format!("pending point {q}'s ray does not leave through its face {f:?}"));
+                    return Err(Violation::PendingRayElsewhere { point: q, face: *f });
                 }
             }
             PointState::OnHull | PointState::Removed => {}
             PointState::Discarded => {
-                let f = exit_face(c, &fs, pts, &cen, at(q)).ok_or_else(|| format!("no exit face for point {q}"))?;
+                let f = exit_face(c, &fs, pts, &cen, at(q)).ok_or(Violation::NoExitFace(q))?;
                 if orient(at(f[0]), at(f[1]), at(f[2]), at(q)) > 0 {
-                    return Err(format!("discarded point {q} is above face {f:?}: outside the hull"));
+                    return Err(Violation::Outside { point: q, face: f });
                 }
             }
         }
@@ -114,7 +210,7 @@ pub fn check_snapshot<S: Checkable>(s: &S) -> Result<(), String> {
     // 4. extreme points
     for v in c.vertices() {
         if !is_extreme(c, pts, v) {
-            return Err(format!("hull vertex {} is not an extreme point", v.id()));
+            return Err(Violation::NotExtreme(v.id()));
         }
     }
     Ok(())
@@ -123,24 +219,24 @@ pub fn check_snapshot<S: Checkable>(s: &S) -> Result<(), String> {
 /// Checks (1) and (2) for any hull complex.
 ///
 /// # Errors
-/// A message naming the first violation.
-pub fn check_surface<B: Backend>(c: &HullComplex<B>, pts: &[Point], cen: &Center) -> Result<(), String> {
-    c.check_consistent()?;
+/// The first [`Violation`].
+pub fn check_surface<B: Backend>(c: &HullComplex<B>, pts: &[Point], cen: &Center) -> Result<(), Violation> {
+    c.check_consistent().map_err(Violation::Inconsistent)?;
     if !c.is_closed() {
-        return Err("the surface is not closed".into());
+        return Err(Violation::NotClosed);
     }
     if c.euler_characteristic() != 2 {
-        return Err(format!("Euler characteristic {} != 2", c.euler_characteristic()));
+        return Err(Violation::Euler(c.euler_characteristic()));
     }
     let at = |i: u32| &pts[i as usize];
     for v in c.vertices() {
-        let star = c.grep(0, &ptri_complex::Simplex::vertex(v)).map_err(|e| e.to_string())?;
+        let star = c.grep(0, &ptri_complex::Simplex::vertex(v)).map_err(|e| Violation::Inconsistent(e.to_string()))?;
         // the link is one cycle: follow third -> second around v
         let first = star[0].vertices()[1];
         let mut w = first;
         let mut n = 0;
         loop {
-            let (next, _) = c.find_edge(v, w).ok_or_else(|| format!("vertex {v}'s link is broken"))?;
+            let (next, _) = c.find_edge(v, w).ok_or(Violation::LinkBroken(v.id()))?;
             w = next;
             n += 1;
             if w == first || n > star.len() {
@@ -148,20 +244,18 @@ pub fn check_surface<B: Backend>(c: &HullComplex<B>, pts: &[Point], cen: &Center
             }
         }
         if n != star.len() {
-            return Err(format!("vertex {v}'s link is not a single cycle ({n} of {})", star.len()));
+            return Err(Violation::LinkNotOneCycle { vertex: v.id(), cycle: n, star: star.len() });
         }
     }
     for f in faces(c) {
         if cen.side_of(at(f[0]), at(f[1]), at(f[2])) >= 0 {
-            return Err(format!("face {f:?} is not oriented outward (center not strictly below)"));
+            return Err(Violation::FaceInward(f));
         }
         for k in 0..3 {
             let (a, b) = (f[k], f[(k + 1) % 3]);
-            let (y, _) = c
-                .find_edge(Vertex::from_id(b), Vertex::from_id(a))
-                .ok_or_else(|| format!("edge ({b}, {a}) missing"))?;
+            let (y, _) = c.find_edge(Vertex::from_id(b), Vertex::from_id(a)).ok_or(Violation::EdgeMissing(b, a))?;
             if orient(at(f[0]), at(f[1]), at(f[2]), at(y.id())) > 0 {
-                return Err(format!("edge ({a}, {b}) of face {f:?} is reflex"));
+                return Err(Violation::Reflex { edge: (a, b), face: f });
             }
         }
     }
@@ -171,8 +265,8 @@ pub fn check_surface<B: Backend>(c: &HullComplex<B>, pts: &[Point], cen: &Center
 /// The quadratic check: every input point on or below every face.
 ///
 /// # Errors
-/// A message naming the first point above a face.
-pub fn check_brute<S: Checkable>(s: &S) -> Result<(), String> {
+/// The first point above a face ([`Violation::Outside`]).
+pub fn check_brute<S: Checkable>(s: &S) -> Result<(), Violation> {
     let pts = s.internal_points();
     let at = |i: u32| &pts[i as usize];
     let states = s.internal_states();
@@ -182,7 +276,7 @@ pub fn check_brute<S: Checkable>(s: &S) -> Result<(), String> {
                 continue;
             }
             if orient(at(f[0]), at(f[1]), at(f[2]), &pts[q]) > 0 {
-                return Err(format!("point {q} is above face {f:?}"));
+                return Err(Violation::Outside { point: q as u32, face: f });
             }
         }
     }
@@ -316,9 +410,11 @@ mod test {
         Case { c: complex(faces), pts, cen, states }
     }
 
-    fn fails(c: &Case, want: &str) {
-        let e = check_snapshot(c).expect_err(want);
-        assert!(e.contains(want), "'{e}' should say '{want}'");
+    /// The check fails with the violation `want` names (its variant), saying `words`.
+    fn fails(c: &Case, want: fn(&Violation) -> bool, words: &str) {
+        let e = check_snapshot(c).expect_err(words);
+        assert!(want(&e), "{e:?} is not the violation expected ({words})");
+        assert!(e.to_string().contains(words), "'{e}' should say '{words}'");
     }
 
     #[test]
@@ -329,28 +425,33 @@ mod test {
         check_brute(&good).unwrap();
         // every face turned inward
         let inward: Vec<[u32; 3]> = faces.iter().map(|f| [f[0], f[2], f[1]]).collect();
-        fails(&case(pts.clone(), &inward, [0.0; 3]), "not oriented outward");
+        fails(&case(pts.clone(), &inward, [0.0; 3]), |v| matches!(v, Violation::FaceInward(_)), "not oriented outward");
         // an open surface
-        fails(&case(pts.clone(), &faces[1..], [0.0; 3]), "not closed");
+        fails(&case(pts.clone(), &faces[1..], [0.0; 3]), |v| *v == Violation::NotClosed, "not closed");
         // a reflex edge: +x pushed in past the square of its neighbours (a dent), the center
         // still inside
         let mut dented = pts.clone();
         dented[0] = [-0.2, 0.0, 0.0];
-        fails(&case(dented, &faces, [-0.6, 0.0, 0.0]), "reflex");
+        fails(&case(dented, &faces, [-0.6, 0.0, 0.0]), |v| matches!(v, Violation::Reflex { .. }), "reflex");
         // a point outside that the version says is inside
         let mut outside = pts.clone();
         outside.push([2.0, 2.0, 2.0]);
         let c = case(outside, &faces, [0.0; 3]);
-        fails(&c, "outside the hull");
+        fails(&c, |v| matches!(v, Violation::Outside { point: 6, .. }), "outside the hull");
         assert!(check_brute(&c).is_err());
         // a pending point on a face it is below, and one whose ray leaves through another face
         let f = faces[0]; // the +x +y +z face
-        for (q, want) in [([-0.5, -0.5, -0.5], "not strictly above"), ([3.0, -0.01, 0.01], "ray does not leave")] {
+        let below = |v: &Violation| matches!(v, Violation::PendingNotAbove { point: 6, .. });
+        let elsewhere = |v: &Violation| matches!(v, Violation::PendingRayElsewhere { point: 6, .. });
+        for (q, want, words) in [
+            ([-0.5, -0.5, -0.5], below as fn(&Violation) -> bool, "not strictly above"),
+            ([3.0, -0.01, 0.01], elsewhere, "ray does not leave"),
+        ] {
             let mut p = pts.clone();
             p.push(q);
             let mut c = case(p, &faces, [0.0; 3]);
             c.states[6] = PointState::Pending(f);
-            fails(&c, want);
+            fails(&c, want, words);
         }
         // a vertex in the middle of a face: not an extreme point
         let mut flat = pts.clone();
@@ -358,6 +459,6 @@ mod test {
         let [a, b, c] = f;
         let mut split: Vec<[u32; 3]> = faces[1..].to_vec();
         split.extend([[a, b, 6], [b, c, 6], [c, a, 6]]);
-        fails(&case(flat, &split, [0.0; 3]), "not an extreme point");
+        fails(&case(flat, &split, [0.0; 3]), |v| *v == Violation::NotExtreme(6), "not an extreme point");
     }
 }

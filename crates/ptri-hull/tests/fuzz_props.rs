@@ -41,7 +41,7 @@ proptest! {
                     let s = h.snapshot(k).unwrap();
                     check_snapshot(&s).map_err(|e| TestCaseError::fail(format!("step {k}: {e}")))?;
                 }
-                check_brute(&h.last()).map_err(TestCaseError::fail)?;
+                check_brute(&h.last()).map_err(|e| TestCaseError::fail(e.to_string()))?;
             }
             Hull::Degenerate(Degenerate::Polygon { vertices, axes }) => {
                 // every point in the polygon's plane, every point inside or on it
@@ -124,7 +124,7 @@ proptest! {
             for k in 0..h.len() {
                 check_snapshot(&h.snapshot(k).unwrap()).map_err(|e| TestCaseError::fail(format!("step {k}: {e}")))?;
             }
-            check_brute(&h.last()).map_err(TestCaseError::fail)?;
+            check_brute(&h.last()).map_err(|e| TestCaseError::fail(e.to_string()))?;
         }
     }
 
@@ -147,7 +147,7 @@ proptest! {
             for k in 0..h.len() {
                 check_snapshot(&h.snapshot(k).unwrap()).map_err(|e| TestCaseError::fail(format!("step {k}: {e}")))?;
             }
-            check_brute(&h.last()).map_err(TestCaseError::fail)?;
+            check_brute(&h.last()).map_err(|e| TestCaseError::fail(e.to_string()))?;
             SYMBOLIC.with(|c| c.set(c.get() + u32::from(h.last().internal_center().toward.is_some())));
         }
     }
