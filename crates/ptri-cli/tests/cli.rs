@@ -93,6 +93,10 @@ fn hull_matches_qconvex_facets() {
     }
     assert_eq!(stats["n"], 3000);
     assert_eq!(stats["faces"].as_u64().unwrap() as usize, n);
+    // no counter is a constant 0: the lean record counts the trie nodes and list entries its
+    // lookups visit, at least one of each per dictionary operation
+    let (keys, ops) = (stats["key_comparisons"].as_u64().unwrap(), stats["dict_ops"].as_u64().unwrap());
+    assert!(keys >= ops && keys < 40 * ops, "{keys} key comparisons for {ops} dictionary operations");
     // the hull's vertices are the points its faces name; a full history holds bytes
     let named: BTreeSet<u32> = faces.iter().flatten().copied().collect();
     assert_eq!(stats["hull_vertices"].as_u64().unwrap() as usize, named.len());

@@ -312,6 +312,16 @@ pub struct Version {
     vertices: u32,
 }
 
+impl Version {
+    /// Trie nodes a lookup in this version visits (its height plus one; 0 when empty): what the
+    /// lean record counts as its key comparisons, beside the list entries it compares.
+    #[inline]
+    #[must_use]
+    pub fn depth(&self) -> u64 {
+        if self.root == NIL { 0 } else { u64::from(self.height) + 1 }
+    }
+}
+
 impl Default for Version {
     fn default() -> Self {
         Version { root: NIL, height: 0, triangles: 0, vertices: 0 }

@@ -208,6 +208,9 @@ pub(crate) struct Scratch {
     pub added_with_points: Vec<([u32; 3], u32, u32)>,
     /// Operations on the lean record in the last step: edge lookups, list reads and writes.
     pub dict_ops: u64,
+    /// The lean record's key comparisons in the last step: trie nodes visited by its lookups and
+    /// writes, and list entries compared (its trie has no search: no node compares a key).
+    pub key_comparisons: u64,
 }
 
 /// A step's record, lean: the horizon cycle and the removed faces in one shared buffer.
@@ -263,6 +266,7 @@ pub(crate) fn step(
     rec_buf: &mut Vec<u32>,
 ) -> Result<(LeanRecord, WorkCounts), HullError> {
     scratch.dict_ops = 0;
+    scratch.key_comparisons = 0;
     scratch.removed_with_points.clear();
     scratch.added_with_points.clear();
     let n = lit_faces(s, ver, pts, p, f0, id0, scratch)?;
@@ -318,6 +322,7 @@ fn probe_edges(
     probe: [bool; 3],
     runs: &mut SmallMap,
     dict_ops: &mut u64,
+    keys: &mut u64,
 ) -> Result<([(u32, u32); 3], [Option<i32>; 3]), HullError> {
     let at = |i: u32| &pts[i as usize];
     let mut run = [NIL; 3];
@@ -328,6 +333,7 @@ fn probe_edges(
                 Some(r) => r,
                 None => {
                     let r = s.store.run(ver, b);
+                    *keys += ver.depth();
                     runs.insert(b, r);
                     r
                 }
@@ -340,14 +346,13 @@ fn probe_edges(
         if probe[k] {
             let (a, b) = (v[k], v[(k + 1) % 3]);
             *dict_ops += 1;
-            found[k] = s
-                .store
-                .lists
-                .get(run[k])
+            let list = s.store.lists.get(run[k]);
+            let at_entry = list
                 .chunks_exact(3)
-                .find(|e| e[0] == a)
-                .map(|e| (e[1], e[2]))
+                .position(|e| e[0] == a)
                 .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
+            *keys += at_entry as u64 + 1;
+            found[k] = (list[3 * at_entry + 1], list[3 * at_entry + 2]);
             side[k] = Plane::side_once(at(b), at(a), at(found[k].0), pp);
         }
     }
@@ -369,7 +374,7 @@ fn lit_faces(
 ) -> Result<usize, HullError> {
     let pp = &pts[p as usize];
     let at = |i: u32| &pts[i as usize];
-    let Scratch { lit, faces, runs, dict_ops, .. } = scratch;
+    let Scratch { lit, faces, runs, dict_ops, key_comparisons, .. } = scratch;
     faces.clear(16);
     runs.clear(16);
     let mut n = 0usize;
@@ -381,7 +386,7 @@ fn lit_faces(
     while i < n {
         let v = lit[i].v;
         let probe = [0, 1, 2].map(|k| lit[i].nbr[k] == NONE);
-        let (found, side) = probe_edges(s, ver, pts, pp, v, probe, runs, dict_ops)?;
+        let (found, side) = probe_edges(s, ver, pts, pp, v, probe, runs, dict_ops, key_comparisons)?;
         for k in 0..3 {
             if !probe[k] {
                 continue;
@@ -490,6 +495,7 @@ fn update_surface(
         removed_with_points,
         added_with_points,
         dict_ops,
+        key_comparisons,
         ..
     } = scratch;
     let lit = &lit[..n];
@@ -536,7 +542,7 @@ fn update_surface(
         }
     }
     *dict_ops += 2 * touched.len() as u64;
-    rewrite_lists(s, ver, runs, touched, spans, ops, list)
+    rewrite_lists(s, ver, runs, touched, spans, ops, list, key_comparisons)
 }
 
 /// Every touched vertex's new list, built from its old one by its ops (removals by
@@ -551,12 +557,16 @@ fn rewrite_lists(
     spans: &mut Vec<Span>,
     ops: &[ListOp],
     list: &mut Vec<u32>,
+    keys: &mut u64,
 ) -> Result<(), HullError> {
     list.clear();
     spans.clear();
     for &Touched { vertex: x, first_op: first, .. } in touched {
         let start = list.len();
-        let run = runs.get(x).unwrap_or_else(|| s.store.run(ver, x));
+        let run = runs.get(x).unwrap_or_else(|| {
+            *keys += ver.depth();
+            s.store.run(ver, x)
+        });
         list.extend_from_slice(s.store.lists.get(run));
         let mut o = first;
         while o != NONE {
@@ -566,6 +576,7 @@ fn rewrite_lists(
                     .chunks_exact(3)
                     .position(|e| e[0] == y && e[1] == z)
                     .ok_or_else(|| HullError::Internal(format!("face ({x}, {y}, {z}) is not in the hull")))?;
+                *keys += pos as u64 + 1;
                 let last = list.len() - 3;
                 if start + 3 * pos != last {
                     list.copy_within(last..last + 3, start + 3 * pos);
@@ -581,6 +592,7 @@ fn rewrite_lists(
     for (t, &Span { start, len }) in touched.iter().zip(spans.iter()) {
         s.store.set_list(ver, t.vertex, &list[start as usize..(start + len) as usize]);
     }
+    *keys += touched.len() as u64 * ver.depth();
     Ok(())
 }
 

@@ -188,10 +188,12 @@ impl Construction {
             st.points_discarded += work.points_discarded;
             st.point_moves += work.point_moves;
             st.faces_created += u64::from(rec.horizon);
-            // operations on the lean record (its trie is not a search tree: no key comparisons;
-            // the reference engine counts the paper's)
+            // operations on the lean record, and its key comparisons: trie nodes visited and list
+            // entries compared (the reference engine counts the paper's search trees')
             let ops = self.scratch.dict_ops;
+            let keys = self.scratch.key_comparisons;
             st.dict_ops += ops;
+            st.key_comparisons += keys;
             self.records.push(rec);
             let step = self.start + self.records.len();
             let keep = self.retention.keeps(step);
@@ -201,6 +203,7 @@ impl Construction {
             }
             self.cumulative.plane_side_tests += kernel::counts().0 - t0;
             self.cumulative.dict_ops += ops;
+            self.cumulative.key_comparisons += keys;
             self.per_step.push(self.cumulative);
             taken += 1;
         }
