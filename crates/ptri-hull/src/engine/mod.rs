@@ -549,6 +549,7 @@ fn update_surface(
 /// `swap_remove`, additions appended), first all of them (the old lists' loads go out together),
 /// then the writes.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn rewrite_lists(
     s: &mut Surface,
     ver: &mut Version,
