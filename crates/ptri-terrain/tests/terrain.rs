@@ -245,6 +245,14 @@ fn the_fast_core_makes_the_reference_builds_meshes() {
         }
         let (a, b) = (f.stats(), r.stats());
         assert_eq!((a.orient_tests, a.incircle_tests, a.flips), (b.orient_tests, b.incircle_tests, b.flips), "{name}");
+        // the fast core's record counts its key comparisons too (trie nodes, list entries): per
+        // version, growing, the last one the build's
+        let last = f.level(f.len() - 1).key_comparisons;
+        assert!(
+            last > 0 && (1..f.len()).all(|k| f.level(k).key_comparisons >= f.level(k - 1).key_comparisons),
+            "{name}"
+        );
+        assert_eq!(a.key_comparisons, last, "{name}");
         assert!(a.samples_scanned < b.samples_scanned, "{name}: deferred scans scan fewer samples");
         check_version(&f, f.len() - 1).unwrap();
         check_reference_version(&r, r.len() / 2).unwrap();

@@ -718,8 +718,8 @@ impl Store {
         removed: &[[u32; 3]],
         added: &[([u32; 3], u32)],
         scratch: &mut ReplaceScratch,
-    ) {
-        self.replace_cached(v, removed, added, scratch, None);
+    ) -> u64 {
+        self.replace_cached(v, removed, added, scratch, None)
     }
 
     /// [`replace`](Store::replace) with the caller's table of each vertex's list run in `v`:
@@ -727,6 +727,9 @@ impl Store {
     /// table is complete: it saves the trie walk that finds each old list, and the one that
     /// finds nothing for a new vertex); the runs written are put there. Valid only while `v` is
     /// changed through this table alone (a build's working version).
+    ///
+    /// Returns its key comparisons: trie nodes visited (a lookup the table did not save, and each
+    /// write) and list entries compared.
     #[allow(clippy::type_complexity)]
     pub fn replace_cached(
         &mut self,
@@ -735,8 +738,9 @@ impl Store {
         added: &[([u32; 3], u32)],
         scratch: &mut ReplaceScratch,
         mut cache: Option<(&mut [u32], &dyn Fn(u32) -> usize)>,
-    ) {
+    ) -> u64 {
         let ReplaceScratch { ops, list, groups } = scratch;
+        let mut keys = 0u64;
         // every rotation's change, grouped by vertex by a stable sort (a vertex's entries keep
         // their order): an insertion sort for the usual few
         ops.clear();
@@ -773,7 +777,10 @@ impl Store {
             }
             let old = match cache.as_mut() {
                 Some((c, at)) => c[at(x)],
-                None => self.run(v, x),
+                None => {
+                    keys += v.depth();
+                    self.run(v, x)
+                }
             };
             words += self.lists.get(old).len();
             groups.push(Group { vertex: x, first: i as u32, end: j as u32, old_run: old });
@@ -781,6 +788,8 @@ impl Store {
         }
         list.reserve(words + ops.len() * 3);
         let stride = self.stride;
+        // every old entry is compared with the vertex's removals; each list written walks the trie
+        keys += (words / stride) as u64 + groups.len() as u64 * v.depth();
         for &Group { vertex: x, first, end, old_run: old } in groups.iter() {
             let group = &ops[first as usize..end as usize];
             list.clear();
@@ -800,6 +809,7 @@ impl Store {
             }
         }
         v.triangles = v.triangles + added.len() as u32 - removed.len() as u32;
+        keys
     }
 
     /// Sets the data of triangle `t` under all three rotations, in place in each list.

@@ -33,8 +33,14 @@ impl TerrainBuild {
         let geo = Arc::new(Geo::for_build(grid));
         let limits = Limits { max_error: pow2_scale(limits.max_error, geo.k), ..limits };
         let ids = Ids::of(&geo, rules.insert);
-        let rec =
-            Recorder::new(Store::without_data(), Version::empty(), Vec::new(), ids, vec![NIL; geo.grid.heights.len()]);
+        let rec = Recorder::new(
+            Store::without_data(),
+            Version::empty(),
+            Vec::new(),
+            Vec::new(),
+            ids,
+            vec![NIL; geo.grid.heights.len()],
+        );
         let held = Arc::clone(&rec.held);
         let mut b = TerrainBuild {
             ids,
@@ -238,7 +244,8 @@ impl TerrainBuild {
             max_error: f.max_error,
             rmse: f.rmse,
             flops: f.flops,
-            key_comparisons: 0,
+            // what the record (perhaps on its own thread) has counted so far
+            key_comparisons: self.held.keys.load(std::sync::atomic::Ordering::Relaxed),
         }
     }
 
@@ -255,12 +262,15 @@ impl TerrainBuild {
         self.flush();
         let mut rec = std::mem::replace(&mut self.sink, Sink::Gone).join();
         rec.versions.shrink_to_fit();
+        rec.keys.shrink_to_fit();
+        self.stats.key_comparisons = rec.keys.last().copied().unwrap_or(0);
         self.figures.shrink_to_fit();
         self.inserted.shrink_to_fit();
         Terrain {
             geo: self.geo,
             store: rec.store,
             versions: rec.versions,
+            keys: rec.keys,
             figures: self.figures,
             inserted: self.inserted,
             base,

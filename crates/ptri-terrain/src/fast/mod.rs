@@ -113,14 +113,14 @@ struct Figures {
     flops: u64,
 }
 
-fn level_of(base: usize, k: usize, ver: &Version, f: &Figures) -> Level {
+fn level_of(base: usize, k: usize, ver: &Version, f: &Figures, keys: u64) -> Level {
     Level {
         points: base + k,
         triangles: ver.triangles(),
         max_error: f.max_error,
         rmse: f.rmse,
         flops: f.flops,
-        key_comparisons: 0,
+        key_comparisons: keys,
     }
 }
 
@@ -159,6 +159,8 @@ pub struct Terrain {
     pub(crate) geo: Arc<Geo>,
     store: Store,
     versions: Vec<Version>,
+    /// The record's key comparisons up to each version.
+    keys: Vec<u64>,
     figures: Vec<Figures>,
     /// The sample each version inserted (`NONE` for version 0).
     inserted: Vec<u32>,
@@ -228,7 +230,7 @@ impl Terrain {
     #[must_use]
     pub fn level(&self, k: usize) -> Level {
         let k = k.min(self.versions.len() - 1);
-        level_of(self.base, k, &self.versions[k], &self.figures[k])
+        level_of(self.base, k, &self.versions[k], &self.figures[k], self.keys[k])
     }
 
     /// Every version's figures.
@@ -274,6 +276,7 @@ impl Terrain {
         self.store.bytes()
             + self.versions.capacity() * std::mem::size_of::<Version>()
             + self.figures.capacity() * std::mem::size_of::<Figures>()
+            + self.keys.capacity() * 8
             + self.inserted.capacity() * 4
             + self.best.capacity() * 8
     }
@@ -396,7 +399,7 @@ impl Terrain {
         store.for_each_run(&ver, &mut |x, r| runs[ids.sample(x) as usize] = r);
         let points = self.base + k;
         let more = k + 1 == self.versions.len() || limits_allow(&w, points, ver.triangles(), limits);
-        let rec = Recorder::new(store, ver, self.versions[..=k].to_vec(), ids, runs);
+        let rec = Recorder::new(store, ver, self.versions[..=k].to_vec(), self.keys[..=k].to_vec(), ids, runs);
         let held = Arc::clone(&rec.held);
         TerrainBuild {
             ids,

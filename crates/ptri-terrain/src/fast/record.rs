@@ -8,6 +8,9 @@ pub(super) struct Recorder {
     pub(super) store: Store,
     pub(super) ver: Version,
     pub(super) versions: Vec<Version>,
+    /// The record's key comparisons up to each version (trie nodes visited, list entries
+    /// compared: [`Store::replace_cached`]'s count), cumulative.
+    pub(super) keys: Vec<u64>,
     pub(super) ids: Ids,
     /// Each sample's list run in the working version (`NIL`: not a vertex).
     pub(super) runs: Vec<u32>,
@@ -25,15 +28,32 @@ pub(super) struct Held {
     /// Bytes and versions when the build started (a resumed build starts with its prefix's).
     pub(super) start: std::sync::atomic::AtomicU64,
     pub(super) start_versions: std::sync::atomic::AtomicU64,
+    /// Key comparisons so far.
+    pub(super) keys: std::sync::atomic::AtomicU64,
 }
 
 impl Recorder {
     /// A recorder going on from `ver` (the last of `versions`), its table of runs `runs`, with
     /// what it holds now published as the build's start.
-    pub(super) fn new(store: Store, ver: Version, versions: Vec<Version>, ids: Ids, runs: Vec<u32>) -> Recorder {
+    pub(super) fn new(
+        store: Store,
+        ver: Version,
+        versions: Vec<Version>,
+        keys: Vec<u64>,
+        ids: Ids,
+        runs: Vec<u32>,
+    ) -> Recorder {
         use std::sync::atomic::Ordering::Relaxed;
-        let rec =
-            Recorder { store, ver, versions, ids, runs, scratch: ReplaceScratch::default(), held: Arc::default() };
+        let rec = Recorder {
+            store,
+            ver,
+            versions,
+            keys,
+            ids,
+            runs,
+            scratch: ReplaceScratch::default(),
+            held: Arc::default(),
+        };
         rec.publish();
         rec.held.start.store(rec.bytes(), Relaxed);
         rec.held.start_versions.store(rec.versions.len() as u64, Relaxed);
@@ -41,13 +61,16 @@ impl Recorder {
     }
 
     pub(super) fn bytes(&self) -> u64 {
-        (self.store.bytes() + self.versions.capacity() * std::mem::size_of::<Version>() + self.runs.capacity() * 4)
-            as u64
+        (self.store.bytes()
+            + self.versions.capacity() * std::mem::size_of::<Version>()
+            + self.keys.capacity() * 8
+            + self.runs.capacity() * 4) as u64
     }
     pub(super) fn publish(&self) {
         use std::sync::atomic::Ordering::Relaxed;
         self.held.bytes.store(self.bytes(), Relaxed);
         self.held.versions.store(self.versions.len() as u64, Relaxed);
+        self.held.keys.store(self.keys.last().copied().unwrap_or(0), Relaxed);
     }
 }
 
@@ -63,9 +86,11 @@ impl Recorder {
             }
         }
         let at = move |k: u32| ids.sample(k) as usize;
-        self.store.replace_cached(&mut self.ver, removed, added, &mut self.scratch, Some((&mut self.runs, &at)));
+        let keys =
+            self.store.replace_cached(&mut self.ver, removed, added, &mut self.scratch, Some((&mut self.runs, &at)));
         self.store.freeze();
         self.versions.push(self.ver);
+        self.keys.push(self.keys.last().copied().unwrap_or(0) + keys);
     }
 }
 
