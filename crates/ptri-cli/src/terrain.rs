@@ -191,7 +191,10 @@ fn build(
                 ms: t.build_ms(),
                 retained: (held, t.len()),
                 record: t.record_bytes(),
-                violation: a.verify.then(|| ptri_terrain::verify::check_version(&t, k).err()).flatten(),
+                violation: a
+                    .verify
+                    .then(|| ptri_terrain::verify::check_version(&t, k).err().map(String::from))
+                    .flatten(),
             })
         }
         "reference" => {
@@ -207,7 +210,10 @@ fn build(
                 ms: t.build_ms(),
                 retained: (held, t.len()),
                 record: (0, 0),
-                violation: a.verify.then(|| ptri_terrain::verify::check_reference_version(&t, k).err()).flatten(),
+                violation: a
+                    .verify
+                    .then(|| ptri_terrain::verify::check_reference_version(&t, k).err().map(String::from))
+                    .flatten(),
             })
         }
         "spade" => {

@@ -5,20 +5,116 @@ use crate::tin::{Geo, Level, Terrain, TinStats};
 use ptri_complex::Vertex;
 use ptri_complex::backend::Backend;
 
+/// The first invariant a terrain version breaks, by name (as rpds's `InvariantViolation`), so a
+/// test can say which one; its `Display` is the line the CLI and the package print.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Violation {
+    /// The complex itself is inconsistent (a triangle missing a rotation).
+    Inconsistent(String),
+    /// A triangle is not in the list of one of its vertices.
+    MissingRotation {
+        /// The triangle.
+        triangle: [u32; 3],
+        /// The vertex whose list lacks it.
+        vertex: u32,
+    },
+    /// A 1 × N grid has triangles.
+    TrianglesOnALine,
+    /// A triangle is clockwise or flat.
+    NotCounterClockwise([u32; 3]),
+    /// An edge whose opposite vertex is strictly inside the other triangle's circle.
+    NotDelaunay {
+        /// The edge.
+        edge: (u32, u32),
+        /// The vertex inside the circle.
+        inside: u32,
+        /// The triangle.
+        triangle: [u32; 3],
+    },
+    /// The triangles do not cover the grid's rectangle (twice their area, of the grid's).
+    Cover {
+        /// Twice the area covered.
+        covered: f64,
+        /// Twice the grid's area.
+        full: f64,
+    },
+    /// The samples owned by triangles and the vertices are not the valid samples.
+    SampleCount {
+        /// Samples owned by triangles.
+        owned: u32,
+        /// Valid vertices.
+        vertices: u32,
+        /// Valid samples.
+        valid: u32,
+    },
+    /// A sample in no triangle.
+    Uncovered(usize),
+    /// The version's max error is not its samples'.
+    MaxError {
+        /// What the version reports.
+        reported: f64,
+        /// What its samples give.
+        found: f64,
+    },
+    /// The version's RMSE is not its samples'.
+    Rmse {
+        /// What the version reports.
+        reported: f64,
+        /// What its samples give.
+        found: f64,
+    },
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Violation::Inconsistent(m) => f.write_str(m),
+            Violation::MissingRotation { triangle, vertex } => {
+                write!(f, "triangle {triangle:?} is missing from the list of {vertex}")
+            }
+            Violation::TrianglesOnALine => f.write_str("a 1 x N grid has triangles"),
+            Violation::NotCounterClockwise(t) => write!(f, "triangle {t:?} is not counter-clockwise"),
+            Violation::NotDelaunay { edge: (x, y), inside, triangle } => {
+                write!(f, "edge ({x}, {y}) is not Delaunay: {inside} is inside the circle of {triangle:?}")
+            }
+            Violation::Cover { covered, full } => write!(f, "the triangles cover {covered}/2 of the grid's {full}/2"),
+            Violation::SampleCount { owned, vertices, valid } => {
+                write!(f, "{owned} samples owned by triangles + {vertices} vertices != {valid} valid samples")
+            }
+            Violation::Uncovered(i) => write!(f, "sample {i} is in no triangle"),
+            Violation::MaxError { reported, found } => {
+                write!(f, "the version reports max error {reported} but its samples give {found}")
+            }
+            Violation::Rmse { reported, found } => {
+                write!(f, "the version reports RMSE {reported} but its samples give {found}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for Violation {}
+
+/// The line a caller that speaks in strings prints.
+impl From<Violation> for String {
+    fn from(v: Violation) -> String {
+        v.to_string()
+    }
+}
+
 /// Checks version `k` of a build: a consistent complex (every triangle under its three
 /// rotations), triangles counter-clockwise, areas summing to the grid's, locally Delaunay at every
 /// interior edge, and the max error and RMSE it reports, recomputed from the samples.
 ///
 /// # Errors
-/// A message naming the first violation.
-pub fn check_version(t: &crate::Terrain, k: usize) -> Result<(), String> {
+/// The first [`Violation`].
+pub fn check_version(t: &crate::Terrain, k: usize) -> Result<(), Violation> {
     let tris: Vec<[u32; 3]> = t.triangles(k);
     // the record's lists hold each triangle under its three rotations: find it from each vertex
     for tr in &tris {
         for e in 0..3 {
             let (a, b, c) = (tr[e], tr[(e + 1) % 3], tr[(e + 2) % 3]);
             if t.find_edge(k, a, b) != Some(c) {
-                return Err(format!("triangle {tr:?} is missing from the list of {a}"));
+                return Err(Violation::MissingRotation { triangle: *tr, vertex: a });
             }
         }
     }
@@ -28,13 +124,13 @@ pub fn check_version(t: &crate::Terrain, k: usize) -> Result<(), String> {
 /// [`check_version`] for the reference build.
 ///
 /// # Errors
-/// A message naming the first violation.
-pub fn check_reference_version<B: Backend>(t: &Terrain<B>, k: usize) -> Result<(), String> {
+/// The first [`Violation`].
+pub fn check_reference_version<B: Backend>(t: &Terrain<B>, k: usize) -> Result<(), Violation> {
     let c = t.complex(k);
-    c.check_consistent()?;
+    c.check_consistent().map_err(Violation::Inconsistent)?;
     let tris: Vec<[u32; 3]> = c
         .simplices(2)
-        .map_err(|e| e.to_string())?
+        .map_err(|e| Violation::Inconsistent(e.to_string()))?
         .iter()
         .map(|s| {
             let v = s.vertices();
@@ -57,10 +153,10 @@ fn check_parts(
     find_edge: &dyn Fn(u32, u32) -> Option<u32>,
     vertices: &[u32],
     l: Level,
-) -> Result<(), String> {
+) -> Result<(), Violation> {
     let g = &geo.grid;
     if g.width < 2 || g.height < 2 {
-        return if tris.is_empty() { Ok(()) } else { Err("a 1 x N grid has triangles".into()) };
+        return if tris.is_empty() { Ok(()) } else { Err(Violation::TrianglesOnALine) };
     }
     let mut st = TinStats::default();
     let mut area2 = 0i64;
@@ -75,14 +171,14 @@ fn check_parts(
             let p = t3.map(|i| geo.xy(i));
             let c = |q: (f64, f64)| robust::Coord { x: q.0, y: q.1 };
             if robust::orient2d(c(p[0]), c(p[1]), c(p[2])) <= 0.0 {
-                return Err(format!("triangle {t3:?} is not counter-clockwise"));
+                return Err(Violation::NotCounterClockwise(t3));
             }
             area_off += (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
         } else {
             let p = t3.map(|i| geo.uv(i));
             let a = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
             if a <= 0 {
-                return Err(format!("triangle {t3:?} is not counter-clockwise"));
+                return Err(Violation::NotCounterClockwise(t3));
             }
             area2 += a;
         }
@@ -91,7 +187,7 @@ fn check_parts(
             if let Some(q) = find_edge(y, x)
                 && geo.incircle(x, y, z, q, &mut st) > 0.0
             {
-                return Err(format!("edge ({x}, {y}) is not Delaunay: {q} is inside the circle of {t3:?}"));
+                return Err(Violation::NotDelaunay { edge: (x, y), inside: q, triangle: t3 });
             }
         }
         let info = geo.scan(t3, &mut st);
@@ -103,26 +199,26 @@ fn check_parts(
     }
     let full = 2 * (g.width as i64 - 1) * (g.height as i64 - 1);
     if area_off == 0.0 && area2 != full {
-        return Err(format!("the triangles cover {area2}/2 of the grid's {full}/2"));
+        return Err(Violation::Cover { covered: area2 as f64, full: full as f64 });
     }
     let covered = area2 as f64 + area_off;
     if area_off != 0.0 && (covered - full as f64).abs() > 1e-9 * full as f64 {
-        return Err(format!("the triangles cover {covered}/2 of the grid's {full}/2"));
+        return Err(Violation::Cover { covered, full: full as f64 });
     }
     let valid = g.heights.iter().filter(|h| !h.is_nan()).count() as u32;
     let vertices_valid =
         vertices.iter().filter(|&&v| !geo.is_extra(v) && !g.heights[v as usize].is_nan()).count() as u32;
     if count + vertices_valid != valid {
-        return Err(format!("{count} samples owned by triangles + {vertices_valid} vertices != {valid} valid samples"));
+        return Err(Violation::SampleCount { owned: count, vertices: vertices_valid, valid });
     }
     // the build's figures are in the grid's units; the scans here in the build's (scaled) ones
     let max_err = geo.unscale(max_err);
     if (max_err - l.max_error).abs() > 1e-9 * (1.0 + max_err) {
-        return Err(format!("the version reports max error {} but the samples give {max_err}", l.max_error));
+        return Err(Violation::MaxError { reported: l.max_error, found: max_err });
     }
     let rmse = geo.unscale((sse / f64::from(valid.max(1))).sqrt());
     if (rmse - l.rmse).abs() > 1e-6 * (1.0 + rmse) {
-        return Err(format!("the version reports RMSE {} but the samples give {rmse}", l.rmse));
+        return Err(Violation::Rmse { reported: l.rmse, found: rmse });
     }
     check_samples(geo, tris, vertices, l)
 }
@@ -131,7 +227,7 @@ fn check_parts(
 /// triangle by exact orientation (on its edges counts), interpolated on that triangle's
 /// plane solved by Cramer's rule (not the scan's edge-function form), and the largest error and
 /// the RMSE over the samples that are not vertices must be the version's (up to rounding).
-fn check_samples(geo: &Geo, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Result<(), String> {
+fn check_samples(geo: &Geo, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Result<(), Violation> {
     let g = &geo.grid;
     let n = g.heights.len();
     let mut err = vec![f64::NAN; n];
@@ -180,7 +276,7 @@ fn check_samples(geo: &Geo, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Re
         }
         valid += 1;
         if e.is_nan() {
-            return Err(format!("sample {i} is in no triangle"));
+            return Err(Violation::Uncovered(i));
         }
         if e.is_finite() {
             max = max.max(e);
@@ -190,15 +286,12 @@ fn check_samples(geo: &Geo, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Re
     let (max, rmse) = (geo.unscale(max), geo.unscale((sse / valid.max(1) as f64).sqrt()));
     let slack = geo.unscale(slack);
     if (max - l.max_error).abs() > 1e-9 * (1.0 + max) + slack {
-        return Err(format!(
-            "the version reports max error {} but its samples, located exactly, give {max}",
-            l.max_error
-        ));
+        return Err(Violation::MaxError { reported: l.max_error, found: max });
     }
     // every error within `slack` of the other computation's: the RMSEs too (the triangle
     // inequality of the root mean square)
     if (rmse - l.rmse).abs() > 1e-6 * (1.0 + rmse) + slack {
-        return Err(format!("the version reports RMSE {} but its samples, located exactly, give {rmse}", l.rmse));
+        return Err(Violation::Rmse { reported: l.rmse, found: rmse });
     }
     Ok(())
 }
@@ -211,7 +304,7 @@ mod test {
     use std::sync::Arc;
 
     /// `check_parts` on a triangle list, its edges looked up in the list itself.
-    fn check(t: &crate::Terrain, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Result<(), String> {
+    fn check(t: &crate::Terrain, tris: &[[u32; 3]], vertices: &[u32], l: Level) -> Result<(), Violation> {
         let mut third = HashMap::new();
         for tr in tris {
             for e in 0..3 {
@@ -237,16 +330,18 @@ mod test {
         let (t, k) = version();
         let (tris, vertices, l) = (t.triangles(k), t.vertices(k), t.level(k));
         check(&t, &tris, &vertices, l).unwrap();
-        let fails = |tris: &[[u32; 3]], vertices: &[u32], l: Level, want: &str| {
-            let e = check(&t, tris, vertices, l).expect_err(want);
-            assert!(e.contains(want), "'{e}' should say '{want}'");
+        // the check fails with the violation `want` names (its variant), saying `words`
+        let fails = |tris: &[[u32; 3]], vertices: &[u32], l: Level, want: fn(&Violation) -> bool, words: &str| {
+            let e = check(&t, tris, vertices, l).expect_err(words);
+            assert!(want(&e), "{e:?} is not the violation expected ({words})");
+            assert!(e.to_string().contains(words), "'{e}' should say '{words}'");
         };
         // a triangle turned clockwise
         let mut cw = tris.clone();
         cw[3].swap(1, 2);
-        fails(&cw, &vertices, l, "not counter-clockwise");
+        fails(&cw, &vertices, l, |v| matches!(v, Violation::NotCounterClockwise(_)), "not counter-clockwise");
         // a hole
-        fails(&tris[1..], &vertices, l, "cover");
+        fails(&tris[1..], &vertices, l, |v| matches!(v, Violation::Cover { .. }), "cover");
         // a non-Delaunay edge: an interior edge of a convex quadrilateral, strictly Delaunay,
         // flipped to the other diagonal
         let mut st = TinStats::default();
@@ -274,12 +369,19 @@ mod test {
             }
         }
         let m = flipped.expect("a flippable edge");
-        fails(&m, &vertices, l, "not Delaunay");
+        fails(&m, &vertices, l, |v| matches!(v, Violation::NotDelaunay { .. }), "not Delaunay");
         // a sample counted twice or missing: a vertex left out of the vertex list
-        fails(&tris, &vertices[1..], l, "valid samples");
+        fails(&tris, &vertices[1..], l, |v| matches!(v, Violation::SampleCount { .. }), "valid samples");
         // misreported figures
-        fails(&tris, &vertices, Level { max_error: l.max_error * 1.01 + 0.01, ..l }, "max error");
-        fails(&tris, &vertices, Level { rmse: l.rmse * 1.01 + 0.01, ..l }, "RMSE");
+        let max = |v: &Violation| matches!(v, Violation::MaxError { .. });
+        fails(&tris, &vertices, Level { max_error: l.max_error * 1.01 + 0.01, ..l }, max, "max error");
+        fails(
+            &tris,
+            &vertices,
+            Level { rmse: l.rmse * 1.01 + 0.01, ..l },
+            |v| matches!(v, Violation::Rmse { .. }),
+            "RMSE",
+        );
     }
 
     #[test]
@@ -290,6 +392,7 @@ mod test {
         let (tris, vertices, l) = (t.triangles(k), t.vertices(k), t.level(k));
         check_samples(&t.geo, &tris, &vertices, l).unwrap();
         assert!(check_samples(&t.geo, &tris, &vertices, Level { max_error: l.max_error + 0.5, ..l }).is_err());
-        assert!(check_samples(&t.geo, &tris[1..], &vertices, l).unwrap_err().contains("in no triangle"));
+        assert!(matches!(check_samples(&t.geo, &tris[1..], &vertices, l), Err(Violation::Uncovered(_))));
+        assert!(check_samples(&t.geo, &tris[1..], &vertices, l).unwrap_err().to_string().contains("in no triangle"));
     }
 }
