@@ -5,7 +5,7 @@ import Delaunator from 'delaunator';
 import { DelaunayHistory, buildDelaunay, buildHull, delaunayPoints, init } from '../js/index.js';
 import { checkDelaunay } from './delaunay-check';
 import { canon } from './faces';
-import { rng } from './rng';
+import { rng } from './support';
 
 beforeAll(async () => {
   await init();

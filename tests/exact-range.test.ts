@@ -7,7 +7,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { buildDelaunay, buildHull, buildTerrain, init } from '../js/index.js';
 import { checkDelaunay } from './delaunay-check';
 import { checkHull } from './hull-check';
-import { rng } from './rng';
+import { rng } from './support';
 
 beforeAll(async () => {
   await init();

@@ -1,25 +1,19 @@
 // The npm package's hull API in Node: correctness (exact verifier exported from Rust), persistence,
 // agreement with the native CLI, errors, memory, and the three.js helper.
 import { execFileSync, spawnSync } from 'node:child_process';
-import { existsSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BufferGeometry } from 'three';
 import { canon } from './faces';
 import { above, checkHull } from './hull-check';
 import { DISTRIBUTIONS, HULL_FORMATS, History, HullView, PointState, buildHull, exportHull, init, parsePoints, points, startHull, wasmMemoryBytes } from '../js/index.js';
 import { applyDiff, geometryFaces, snapshotGeometry } from '../js/three.js';
+import { cli } from './support';
 
 beforeAll(async () => {
   await init();
 });
 
 
-function cli(): string {
-  const dbg = fileURLToPath(new URL('../crates/target/debug/ptri', import.meta.url));
-  const rel = fileURLToPath(new URL('../crates/target/release/ptri', import.meta.url));
-  return existsSync(dbg) ? dbg : rel;
-}
 
 describe('buildHull', () => {
   it('gives exact hulls on the five distributions, in every version checked', () => {

@@ -1,12 +1,13 @@
 // Terrain in WASM: DEM decoding, every resolution on demand, agreement with the native CLI, errors.
 import { execFileSync } from 'node:child_process';
-import { existsSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import Delatin from 'delatin';
 import { PNG } from 'pngjs';
 import { buildTerrain, decodeDem, init, startTerrain } from '../js/index.js';
 import { canon } from './faces';
+import { cli } from './support';
 
 const asc = fileURLToPath(new URL('../crates/ptri-terrain/tests/data/jacksboro.asc', import.meta.url));
 const bay = fileURLToPath(new URL('../crates/ptri-terrain/tests/data/bay.png', import.meta.url));
@@ -15,11 +16,6 @@ beforeAll(async () => {
   await init();
 });
 
-function cli(): string {
-  const dbg = fileURLToPath(new URL('../crates/target/debug/ptri', import.meta.url));
-  const rel = fileURLToPath(new URL('../crates/target/release/ptri', import.meta.url));
-  return existsSync(dbg) ? dbg : rel;
-}
 
 describe('buildTerrain', () => {
   it('gives every resolution of the Jacksboro DEM, matching the native build', () => {
