@@ -628,32 +628,3 @@ pub(crate) fn tetrahedron(pts: &[Point], t: [u32; 4]) -> ([[u32; 3]; 4], Center)
     debug_assert!(faces.iter().all(|f| center.side_of(at(f[0]), at(f[1]), at(f[2])) < 0));
     (faces, center)
 }
-
-/// Assigns each point to the face of the tetrahedron its ray from `c` leaves through, keeping it
-/// only when strictly above that face. Returns the point lists per face and the discard count.
-pub(crate) fn assign_initial(
-    pts: &[Point],
-    faces: &[[u32; 3]; 4],
-    c: &Center,
-    skip: &[u32; 4],
-) -> ([Vec<u32>; 4], u64) {
-    let mut lists: [Vec<u32>; 4] = Default::default();
-    let mut discarded = 0;
-    let at = |i: u32| &pts[i as usize];
-    for (q, qq) in pts.iter().enumerate() {
-        let q = q as u32;
-        if skip.contains(&q) {
-            continue;
-        }
-        let f = faces.iter().position(|f| {
-            c.orient(at(f[0]), at(f[1]), qq) >= 0
-                && c.orient(at(f[1]), at(f[2]), qq) >= 0
-                && c.orient(at(f[2]), at(f[0]), qq) >= 0
-        });
-        match f {
-            Some(k) if orient(at(faces[k][0]), at(faces[k][1]), at(faces[k][2]), qq) > 0 => lists[k].push(q),
-            _ => discarded += 1,
-        }
-    }
-    (lists, discarded)
-}

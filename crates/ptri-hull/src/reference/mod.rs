@@ -10,8 +10,7 @@
 //! [`Complex`]: ptri_complex::Complex
 
 use crate::build::{
-    Degenerate, FaceData, HullComplex, Scratch, StepRecord, apply_step, assign_initial, initial_simplex, tetrahedron,
-    tri, validate,
+    Degenerate, FaceData, HullComplex, Scratch, StepRecord, apply_step, initial_simplex, tetrahedron, tri, validate,
 };
 use crate::dist::SplitMix64;
 use crate::kernel::Center;
@@ -516,7 +515,9 @@ pub fn start_build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOpti
     let before = kernel::counts();
     let (made, cmp) = counters::measure(|| -> Result<_, HullError> {
         let (faces, center) = tetrahedron(&points, t);
-        let (lists, discarded) = assign_initial(&points, &faces, &center, &t);
+        // the first assignment, written once for both engines (its filtered tests charged as the
+        // exact ones they stand for)
+        let (lists, discarded) = crate::engine::assign_initial(&points, &faces, &center, &t);
         let mut c: HullComplex<B> = HullComplex::empty();
         for (k, (f, l)) in faces.iter().zip(lists).enumerate() {
             let data = FaceData { id: k as u32, points: (!l.is_empty()).then(|| Arc::from(l)) };
