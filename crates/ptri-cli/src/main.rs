@@ -259,6 +259,24 @@ fn degenerate_built(d: Degenerate, retained: i64) -> Built {
     }
 }
 
+/// The result of a build with a 3D hull, from its last version (either engine's: one shape).
+fn polytope_built<S: ptri_hull::verify::Checkable>(
+    last: &S,
+    stats: ptri_hull::HullStats,
+    versions: usize,
+    retained: i64,
+) -> Built {
+    Built {
+        check: check_last(last),
+        hull_vertices: last.vertex_count(),
+        faces: last.faces(),
+        degenerate: None,
+        stats,
+        versions,
+        retained_bytes: retained,
+    }
+}
+
 /// A build on the fast engine (the default, `--backend lean`).
 pub(crate) fn build_lean(pts: Vec<Point>, opts: &BuildOptions, count: bool) -> Result<Built, HullError> {
     build_lean_budget(pts, opts, count, None)
@@ -286,18 +304,7 @@ pub(crate) fn build_lean_budget(
     };
     let (hull, retained) = alloc::retained(count, run);
     Ok(match hull? {
-        Hull::Polytope(h) => {
-            let last = h.last();
-            Built {
-                check: check_last(&last),
-                hull_vertices: last.vertex_count(),
-                faces: last.faces(),
-                degenerate: None,
-                stats: h.stats(),
-                versions: h.len(),
-                retained_bytes: retained,
-            }
-        }
+        Hull::Polytope(h) => polytope_built(&h.last(), h.stats(), h.len(), retained),
         Hull::Degenerate(d) => degenerate_built(d, retained),
     })
 }
@@ -307,18 +314,7 @@ pub(crate) fn build_with<B: Backend>(pts: Vec<Point>, opts: &BuildOptions, count
     let pts: std::sync::Arc<[Point]> = pts.into();
     let (hull, retained) = alloc::retained(count, || reference::build::<B>(std::sync::Arc::clone(&pts), opts));
     Ok(match hull? {
-        reference::Hull::Polytope(h) => {
-            let last = h.last();
-            Built {
-                check: check_last(&last),
-                hull_vertices: last.vertex_count(),
-                faces: last.faces(),
-                degenerate: None,
-                stats: h.stats(),
-                versions: h.len(),
-                retained_bytes: retained,
-            }
-        }
+        reference::Hull::Polytope(h) => polytope_built(&h.last(), h.stats(), h.len(), retained),
         reference::Hull::Degenerate(d) => degenerate_built(d, retained),
     })
 }

@@ -128,6 +128,14 @@ pub trait Checkable {
     fn center(&self) -> Center;
     /// Every point's state, internal numbering.
     fn internal_states(&self) -> Vec<PointState>;
+    /// Its faces, each once (input indices; by default the complex's own ids).
+    fn faces(&self) -> Vec<[u32; 3]> {
+        faces(&self.hull_complex())
+    }
+    /// Its vertices' count.
+    fn vertex_count(&self) -> usize {
+        self.hull_complex().vertices().len()
+    }
 }
 
 impl Checkable for Snapshot {
@@ -144,6 +152,12 @@ impl Checkable for Snapshot {
     fn internal_states(&self) -> Vec<PointState> {
         Snapshot::internal_states(self)
     }
+    fn faces(&self) -> Vec<[u32; 3]> {
+        Snapshot::faces(self)
+    }
+    fn vertex_count(&self) -> usize {
+        Snapshot::vertex_count(self)
+    }
 }
 
 impl<B: Backend> Checkable for crate::reference::Snapshot<B> {
@@ -159,6 +173,12 @@ impl<B: Backend> Checkable for crate::reference::Snapshot<B> {
     }
     fn internal_states(&self) -> Vec<PointState> {
         crate::reference::Snapshot::internal_states(self)
+    }
+    fn faces(&self) -> Vec<[u32; 3]> {
+        crate::reference::Snapshot::faces(self)
+    }
+    fn vertex_count(&self) -> usize {
+        crate::reference::Snapshot::vertex_count(self)
     }
 }
 
