@@ -1,12 +1,13 @@
 // The module graph of each core crate, from its source: an arrow A --> B when a file of module A
-// names `crate::B`. `node scripts/module-graph.mjs` prints the graphs as Mermaid blocks;
+// names `crate::B` in library code (its test modules, `tests.rs` files and `#[cfg(test)] mod … {`
+// blocks at a file's end, left out: they may reach across the crate to compare its parts). `node scripts/module-graph.mjs` prints the graphs as Mermaid blocks;
 // `--check FILE` exits 1 if FILE's blocks (between the `module-graph:CRATE` markers) differ.
 import { readFileSync, readdirSync, statSync } from 'node:fs';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..', 'crates');
-const CRATES = ['ptri-complex', 'ptri-hull', 'ptri-terrain', 'ptri-wasm'];
+const CRATES = ['ptri-geom', 'ptri-complex', 'ptri-hull', 'ptri-delaunay', 'ptri-terrain', 'ptri-wasm'];
 
 function files(dir) {
   return readdirSync(dir).flatMap((n) => {
@@ -34,8 +35,10 @@ export function graph(crate) {
     const p = join(src, m);
     const list = statSync(src).isDirectory() && mods.has(m) && exists(p) ? files(p) : [];
     if (exists(p + '.rs')) list.push(p + '.rs');
-    for (const f of list) {
-      const text = readFileSync(f, 'utf8').replace(/\/\/.*$/gm, '');
+    for (const f of list.filter((f) => !/(^|\/)tests?\.rs$/.test(f))) {
+      const text = readFileSync(f, 'utf8')
+        .replace(/#\[cfg\(test\)\]\s*mod \w+ \{[\s\S]*$/, '')
+        .replace(/\/\/.*$/gm, '');
       const add = (d) => {
         const x = target(d);
         if (x && x !== m) deps.add(x);

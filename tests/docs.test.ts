@@ -14,5 +14,22 @@ describe('docs/ARCHITECTURE.md', () => {
       expect(block, `no module-graph block for ${crate}`).not.toBeNull();
       expect(block![1]).toBe(mermaid(crate));
     });
+    it(`has no cycle in ${crate}'s module graph (layers, not a tangle)`, () => {
+      const g = graph(crate) as Map<string, Set<string>>;
+      const state = new Map<string, 1 | 2>();
+      const cycle = (m: string, path: string[]): string[] | null => {
+        state.set(m, 1);
+        for (const d of g.get(m) ?? []) {
+          if (state.get(d) === 1) return [...path, m, d];
+          if (!state.has(d)) {
+            const c = cycle(d, [...path, m]);
+            if (c) return c;
+          }
+        }
+        state.set(m, 2);
+        return null;
+      };
+      for (const m of g.keys()) if (!state.has(m)) expect(cycle(m, []), `${crate}: a cycle`).toBeNull();
+    });
   }
 });

@@ -22,16 +22,14 @@
 pub mod backend;
 mod complex;
 pub mod counters;
-mod error;
 pub mod lean;
 pub mod ncomplex;
 mod simplex;
 mod vertex;
 
 pub use complex::Complex;
-pub use error::ComplexError;
 pub use ptri_geom::OptionError;
-pub use simplex::{MAX_DIM, Simplex};
+pub use simplex::{ComplexError, MAX_DIM, Simplex};
 pub use vertex::{Vertex, Vertices};
 
 /// The README's Rust example, compiled and run as a doc test (from the README itself, so the two

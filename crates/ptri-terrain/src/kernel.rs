@@ -2,7 +2,26 @@
 //! arithmetic. Exact `orient2d` and `incircle` (robust's adaptive ones on doubles, and exact
 //! integer forms on grid coordinates), each counted with its floating-point operations.
 
-use crate::tin::TinStats;
+/// Counters of a build.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TinStats {
+    /// Exact `orient2d` calls.
+    pub orient_tests: u64,
+    /// Exact `incircle` calls.
+    pub incircle_tests: u64,
+    /// Samples visited by scan conversion.
+    pub samples_scanned: u64,
+    /// Floating-point operations (see [`FLOPS_ORIENT2D`]).
+    pub flops: u64,
+    /// Dictionary operations on the complex.
+    pub dict_ops: u64,
+    /// Key comparisons on the complex.
+    pub key_comparisons: u64,
+    /// Edge flips.
+    pub flips: u64,
+    /// Steps that inserted a circumcenter ([`Insert::Circumcenter`](crate::Insert::Circumcenter)), not the worst sample.
+    pub circumcenters: u64,
+}
 
 /// Floating-point operations charged per exact `orient2d`, per `incircle`, and per sample
 /// interpolated during scan conversion (documented in docs/experiments.md).

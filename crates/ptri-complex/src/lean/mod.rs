@@ -274,34 +274,6 @@ impl RunPool {
     }
 }
 
-/// One rotation's change in a [`Store::replace`]: in `vertex`'s list, the entry `second → third`
-/// (with `data`) removed or added.
-#[derive(Clone, Copy, Debug)]
-struct ListOp {
-    vertex: u32,
-    second: u32,
-    third: u32,
-    data: u32,
-    added: bool,
-}
-
-/// One touched vertex of a [`Store::replace`]: its ops `ops[first..end]` and its old list's run.
-#[derive(Clone, Copy, Debug)]
-struct Group {
-    vertex: u32,
-    first: u32,
-    end: u32,
-    old_run: u32,
-}
-
-/// Buffers for [`Store::replace`], kept between calls.
-#[derive(Default, Debug)]
-pub struct ReplaceScratch {
-    ops: Vec<ListOp>,
-    list: Vec<u32>,
-    groups: Vec<Group>,
-}
-
 /// One version of a lean complex: 16 bytes, `Copy`. Read it through the [`Store`] it was made in
 /// (or a fork of that store).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -708,110 +680,6 @@ impl Store {
         v.triangles += 1;
     }
 
-    /// One change of a complex made for the callers that know it whole: the triangles `removed`
-    /// (each present) go, the triangles `added` (`(t, data)`, each absent) come, and every
-    /// vertex they touch gets its new list built once, from its old list and its changes, and
-    /// written once. `scratch` is reused between calls (no allocation once it has grown).
-    pub fn replace(
-        &mut self,
-        v: &mut Version,
-        removed: &[[u32; 3]],
-        added: &[([u32; 3], u32)],
-        scratch: &mut ReplaceScratch,
-    ) -> u64 {
-        self.replace_cached(v, removed, added, scratch, None)
-    }
-
-    /// [`replace`](Store::replace) with the caller's table of each vertex's list run in `v`:
-    /// `cache.0[cache.1(x)]` is vertex `x`'s run, [`NIL`] when `x` is not a vertex of `v` (the
-    /// table is complete: it saves the trie walk that finds each old list, and the one that
-    /// finds nothing for a new vertex); the runs written are put there. Valid only while `v` is
-    /// changed through this table alone (a build's working version).
-    ///
-    /// Returns its key comparisons: trie nodes visited (a lookup the table did not save, and each
-    /// write) and list entries compared.
-    #[allow(clippy::type_complexity)]
-    pub fn replace_cached(
-        &mut self,
-        v: &mut Version,
-        removed: &[[u32; 3]],
-        added: &[([u32; 3], u32)],
-        scratch: &mut ReplaceScratch,
-        mut cache: Option<(&mut [u32], &dyn Fn(u32) -> usize)>,
-    ) -> u64 {
-        let ReplaceScratch { ops, list, groups } = scratch;
-        let mut keys = 0u64;
-        // every rotation's change, grouped by vertex by a stable sort (a vertex's entries keep
-        // their order): an insertion sort for the usual few
-        ops.clear();
-        let op = |vertex, second, third, data, added| ListOp { vertex, second, third, data, added };
-        for &[a, b, c] in removed {
-            ops.extend([op(a, b, c, 0, false), op(b, c, a, 0, false), op(c, a, b, 0, false)]);
-        }
-        for &([a, b, c], d) in added {
-            ops.extend([op(a, b, c, d, true), op(b, c, a, d, true), op(c, a, b, d, true)]);
-        }
-        if ops.len() <= 64 {
-            for i in 1..ops.len() {
-                let o = ops[i];
-                let mut j = i;
-                while j > 0 && ops[j - 1].vertex > o.vertex {
-                    ops[j] = ops[j - 1];
-                    j -= 1;
-                }
-                ops[j] = o;
-            }
-        } else {
-            ops.sort_by_key(|o| o.vertex);
-        }
-        // each vertex's old list first, all of them before any is read: their loads (from all
-        // over the arena) go out together
-        groups.clear();
-        let mut words = 0;
-        let mut i = 0;
-        while i < ops.len() {
-            let x = ops[i].vertex;
-            let mut j = i + 1;
-            while j < ops.len() && ops[j].vertex == x {
-                j += 1;
-            }
-            let old = match cache.as_mut() {
-                Some((c, at)) => c[at(x)],
-                None => {
-                    keys += v.depth();
-                    self.run(v, x)
-                }
-            };
-            words += self.lists.get(old).len();
-            groups.push(Group { vertex: x, first: i as u32, end: j as u32, old_run: old });
-            i = j;
-        }
-        list.reserve(words + ops.len() * 3);
-        let stride = self.stride;
-        // every old entry is compared with the vertex's removals; each list written walks the trie
-        keys += (words / stride) as u64 + groups.len() as u64 * v.depth();
-        for &Group { vertex: x, first, end, old_run: old } in groups.iter() {
-            let group = &ops[first as usize..end as usize];
-            list.clear();
-            for e in self.lists.get(old).chunks_exact(stride) {
-                if !group.iter().any(|o| !o.added && o.second == e[0] && o.third == e[1]) {
-                    list.extend_from_slice(e);
-                }
-            }
-            for o in group.iter().filter(|o| o.added) {
-                list.extend_from_slice(&[o.second, o.third, o.data][..stride]);
-            }
-            let run = self.lists.put(list);
-            let prev = self.set_run(v, x, run);
-            self.lists.release(prev);
-            if let Some((c, at)) = cache.as_mut() {
-                c[at(x)] = run;
-            }
-        }
-        v.triangles = v.triangles + added.len() as u32 - removed.len() as u32;
-        keys
-    }
-
     /// Sets the data of triangle `t` under all three rotations, in place in each list.
     /// Whether the triangle was there (false too in a store without data).
     pub fn update_data(&mut self, v: &mut Version, t: [u32; 3], data: u32) -> bool {
@@ -831,6 +699,9 @@ impl Store {
         found
     }
 }
+
+mod replace;
+pub use replace::ReplaceScratch;
 
 #[cfg(test)]
 mod tests;

@@ -84,26 +84,7 @@ pub struct Level {
     pub key_comparisons: u64,
 }
 
-/// Counters of a build.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct TinStats {
-    /// Exact `orient2d` calls.
-    pub orient_tests: u64,
-    /// Exact `incircle` calls.
-    pub incircle_tests: u64,
-    /// Samples visited by scan conversion.
-    pub samples_scanned: u64,
-    /// Floating-point operations (see [`crate::kernel::FLOPS_ORIENT2D`]).
-    pub flops: u64,
-    /// Dictionary operations on the complex.
-    pub dict_ops: u64,
-    /// Key comparisons on the complex.
-    pub key_comparisons: u64,
-    /// Edge flips.
-    pub flips: u64,
-    /// Steps that inserted a circumcenter ([`Insert::Circumcenter`]), not the worst sample.
-    pub circumcenters: u64,
-}
+pub use crate::kernel::TinStats;
 
 /// A triangle mesh at one resolution: positions `(x, y, z)` with y north, indices counter-clockwise
 /// seen from above.
