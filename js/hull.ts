@@ -1,6 +1,6 @@
 // The hull: the bulldozer's histories, their snapshots and futures, builds in progress, and a
 // viewer's copy of a shown version.
-import type { WasmConstruction, WasmHistory, WasmRecords, WasmSnapshot, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
+import type { WasmConstruction, WasmEdit, WasmHistory, WasmRecords, WasmSnapshot, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
 import {
   type BudgetStop,
   type DistributionName,
@@ -90,16 +90,25 @@ export interface Edit {
   reseed?: number;
 }
 
-/** The wasm arguments of an edit: add, remove, move indices, move positions, reseed, has reseed. */
-function editArgs(edit: unknown): [Float64Array, Uint32Array, Uint32Array, Float64Array, number, boolean] {
+/** An edit as the core takes it (checked there: lengths, coordinates, the seed); free it after use. */
+function wasmEdit(edit: unknown): WasmEdit {
   onlyKeys(edit, ['addPoints', 'removePoints', 'movePoints', 'reseed'], 'fork edit');
   const e = edit as Edit;
   const add = e.addPoints === undefined ? new Float64Array(0) : floats(e.addPoints, 'addPoints');
   const remove = indexArray(e.removePoints, 'removePoints');
   const mi = indexArray(e.movePoints?.indices, 'movePoints.indices');
   const mp = e.movePoints?.positions === undefined ? new Float64Array(0) : floats(e.movePoints.positions, 'movePoints.positions');
-  const hasSeed = e.reseed !== undefined;
-  return [add, remove, mi, mp, hasSeed ? (e.reseed as number) : 0, hasSeed];
+  return new wasm.WasmEdit(add, remove, mi, mp, e.reseed);
+}
+
+/** `use` with the wasm edit of `edit`, freed after. */
+function withEdit<T>(edit: unknown, use: (e: WasmEdit) => T): T {
+  const e = wasmEdit(edit);
+  try {
+    return use(e);
+  } finally {
+    e.free();
+  }
 }
 
 /** The counters of a hull build. */
@@ -291,7 +300,7 @@ export class History extends Future {
   fork(step: number, edit: Edit = {}): History {
     const inner = live<WasmHistory>(this);
     checkStep(step, this.#length);
-    return hullWithBudget(inner.fork(step, ...editArgs(edit)));
+    return withEdit(edit, (e) => hullWithBudget(inner.fork(step, e)));
   }
   /** The hull of the union of version `step` of this history and version `otherStep` of `other`. */
   union(step: number, other: History, otherStep: number = other.length - 1): History {
@@ -306,7 +315,7 @@ export class History extends Future {
   forkStart(step: number, edit: Edit = {}): Construction {
     const inner = live<WasmHistory>(this);
     checkStep(step, this.#length);
-    return new Construction(inner.forkStart(step, ...editArgs(edit)));
+    return withEdit(edit, (e) => new Construction(inner.forkStart(step, e)));
   }
   /** What step `step` did (version 0: light null, no faces, summary null). */
   stepInfo(step: number): StepInfo {

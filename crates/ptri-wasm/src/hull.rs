@@ -296,21 +296,10 @@ impl WasmHistory {
     ///
     /// # Errors
     /// A step out of range, an edit of a point that is not pending, bad coordinates.
-    #[allow(clippy::too_many_arguments)]
-    pub fn fork(
-        &self,
-        step: u32,
-        add_points: &[f64],
-        remove_points: &[u32],
-        move_indices: &[u32],
-        move_points: &[f64],
-        reseed: f64,
-        has_reseed: bool,
-    ) -> Result<WasmHistory, Failure> {
+    pub fn fork(&self, step: u32, edit: &WasmEdit) -> Result<WasmHistory, Failure> {
         let h = self.polytope()?;
-        let edit = make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)?;
         let before = crate::alloc::net();
-        let c = h.fork_start(step as usize, &edit).map_err(err)?;
+        let c = h.fork_start(step as usize, &edit.edit).map_err(err)?;
         finish_within(c, before, wasm_room())
     }
 
@@ -568,22 +557,14 @@ impl WasmHistory {
     ///
     /// # Errors
     /// As `fork`.
-    #[allow(clippy::too_many_arguments)]
+    ///
+    /// # Errors
+    /// As `fork`.
     #[wasm_bindgen(js_name = forkStart)]
-    pub fn fork_start(
-        &self,
-        step: u32,
-        add_points: &[f64],
-        remove_points: &[u32],
-        move_indices: &[u32],
-        move_points: &[f64],
-        reseed: f64,
-        has_reseed: bool,
-    ) -> Result<WasmConstruction, Failure> {
+    pub fn fork_start(&self, step: u32, edit: &WasmEdit) -> Result<WasmConstruction, Failure> {
         let h = self.polytope()?;
-        let edit = make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)?;
         let before = crate::alloc::net();
-        let mut c = h.fork_start(step as usize, &edit).map_err(err)?;
+        let mut c = h.fork_start(step as usize, &edit.edit).map_err(err)?;
         c.set_max_bytes(wasm_room());
         Ok(WasmConstruction { c: Some(c), degenerate: None, before, sent: step as usize })
     }
@@ -612,13 +593,35 @@ impl WasmHistory {
     }
 }
 
-fn make_edit(
-    add_points: &[f64],
-    remove_points: &[u32],
-    move_indices: &[u32],
-    move_points: &[f64],
-    reseed: f64,
-    has_reseed: bool,
-) -> Result<Edit, Failure> {
-    crate::args::make_edit(add_points, remove_points, move_indices, move_points, reseed, has_reseed)
+/// A fork's edit of the pending points, checked once where it is made: points added (xyz
+/// interleaved), pending points removed, pending points moved, and a new seed.
+#[wasm_bindgen]
+pub struct WasmEdit {
+    edit: Edit,
+}
+
+#[wasm_bindgen]
+impl WasmEdit {
+    /// The edit.
+    ///
+    /// # Errors
+    /// Bad lengths, non-finite coordinates, a bad seed.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        add_points: &[f64],
+        remove_points: &[u32],
+        move_indices: &[u32],
+        move_points: &[f64],
+        reseed: Option<f64>,
+    ) -> Result<WasmEdit, Failure> {
+        let edit = crate::args::make_edit(
+            add_points,
+            remove_points,
+            move_indices,
+            move_points,
+            reseed.unwrap_or(0.0),
+            reseed.is_some(),
+        )?;
+        Ok(WasmEdit { edit })
+    }
 }
