@@ -1,5 +1,5 @@
 // The terrain: every resolution of a greedy-insertion TIN, builds in progress, DEM decoding.
-import type { WasmLevel, WasmTerrain, WasmTerrainBuild } from '../dist/wasm/ptri_wasm.js';
+import type { WasmLevel, WasmTerrain, WasmTerrainBuild, WasmTerrainOptions } from '../dist/wasm/ptri_wasm.js';
 import {
   type BudgetStop,
   type MeshFormatName,
@@ -136,8 +136,14 @@ export class TerrainHistory extends Handle {
   }
 }
 
-/** The wasm arguments of a terrain build, checked: heights, width, height, the three limits, the budget and the rules. */
-function terrainArgs(heights: unknown, width: number, height: number, options: unknown): [Float64Array, number, number, number, number, number, number, string, string] {
+/** A terrain build's input, checked (the grid's shape here, the options in the core), handed to `build` with the options freed after. */
+function withTerrainInput<T>(
+  heights: unknown,
+  width: number,
+  height: number,
+  options: unknown,
+  build: (h: Float64Array, width: number, height: number, o: WasmTerrainOptions) => T,
+): T {
   needInit();
   const h = floats(heights, 'heights');
   checkCount(width, 'width', 1);
@@ -151,7 +157,12 @@ function terrainArgs(heights: unknown, width: number, height: number, options: u
   checkBytes(maxBytes);
   checkWord(method, 'method', "'flip' or 'lift'");
   checkWord(insert, 'insert', "'sample' or 'circumcenter'");
-  return [h, width, height, maxError, maxPoints, maxTriangles, maxBytes, method, insert];
+  const w = new wasm.WasmTerrainOptions(maxError, maxPoints, maxTriangles, maxBytes, method, insert);
+  try {
+    return build(h, width, height, w);
+  } finally {
+    w.free();
+  }
 }
 
 /**
@@ -165,7 +176,8 @@ function terrainArgs(heights: unknown, width: number, height: number, options: u
  * @throws {TerrainBudgetError} at the memory budget.
  */
 export function buildTerrain(heights: Float64Array | number[], width: number, height: number, options: TerrainOptions = {}): TerrainHistory {
-  return withBudget(wasm.wasmBuildTerrain(...terrainArgs(heights, width, height, options)), (i) => new TerrainHistory(i), 'terrain');
+  const inner = withTerrainInput(heights, width, height, options, wasm.wasmBuildTerrain);
+  return withBudget(inner, (i) => new TerrainHistory(i), 'terrain');
 }
 
 /** A terrain build in progress: advance it some insertions at a time, then finish it. */
@@ -204,7 +216,7 @@ export class TerrainBuild extends Handle {
 
 /** Like buildTerrain, but returns the build before its first insertion, to advance yourself. */
 export function startTerrain(heights: Float64Array | number[], width: number, height: number, options: TerrainOptions = {}): TerrainBuild {
-  return new TerrainBuild(wasm.wasmStartTerrain(...terrainArgs(heights, width, height, options)));
+  return new TerrainBuild(withTerrainInput(heights, width, height, options, wasm.wasmStartTerrain));
 }
 
 /** A decoded DEM. */

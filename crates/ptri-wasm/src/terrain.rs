@@ -48,52 +48,63 @@ fn limits_of(max_error: f64, max_points: f64, max_triangles: f64) -> Result<Limi
     crate::args::limits_of(max_error, max_points, max_triangles)
 }
 
-/// A build set up from its checked input: the grid, the limits, the Delaunay step (`method`:
-/// `flip` or `lift`, empty for the one `insert` takes) and the insertion rule (`insert`:
-/// `sample` or `circumcenter`, empty for `sample`), and the memory budget.
-#[allow(clippy::too_many_arguments)]
-fn terrain_build(
-    heights: &[f64],
-    width: u32,
-    height: u32,
-    max_error: f64,
-    max_points: f64,
-    max_triangles: f64,
-    max_bytes: f64,
-    method: &str,
-    insert: &str,
-) -> Result<TerrainBuild, Failure> {
+/// How a terrain is built, checked once where it is made: the limits (max error, max points, max
+/// triangles; `Infinity` for none), the memory budget, the Delaunay step (`method`: `flip` or
+/// `lift`, empty for the one `insert` takes) and the insertion rule (`insert`: `sample` or
+/// `circumcenter`, empty for `sample`).
+#[wasm_bindgen]
+pub struct WasmTerrainOptions {
+    limits: Limits,
+    budget: Option<u64>,
+    method: Option<Method>,
+    insert: Insert,
+}
+
+#[wasm_bindgen]
+impl WasmTerrainOptions {
+    /// The options.
+    ///
+    /// # Errors
+    /// Bad limits or budget, an unknown method or insertion rule.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        max_error: f64,
+        max_points: f64,
+        max_triangles: f64,
+        max_bytes: f64,
+        method: &str,
+        insert: &str,
+    ) -> Result<WasmTerrainOptions, Failure> {
+        let limits = limits_of(max_error, max_points, max_triangles)?;
+        let method: Option<Method> = if method.is_empty() { None } else { Some(method.parse()?) };
+        let insert: Insert = if insert.is_empty() { Insert::Sample } else { insert.parse()? };
+        // what is left once the grid is in
+        let budget = crate::hull::budget_of(max_bytes)?;
+        Ok(WasmTerrainOptions { limits, budget, method, insert })
+    }
+}
+
+/// A build set up from its checked input.
+fn terrain_build(heights: &[f64], width: u32, height: u32, o: &WasmTerrainOptions) -> Result<TerrainBuild, Failure> {
     let grid =
         Grid::new(width as usize, height as usize, heights.to_vec()).map_err(|e| Failure::range(e.to_string()))?;
-    let limits = limits_of(max_error, max_points, max_triangles)?;
-    let method: Option<Method> = if method.is_empty() { None } else { Some(method.parse()?) };
-    let insert: Insert = if insert.is_empty() { Insert::Sample } else { insert.parse()? };
-    // what is left once the grid is in
-    let budget = crate::hull::budget_of(max_bytes)?;
-    let mut b = TerrainBuild::with_rules(Arc::new(grid), limits, method, insert)?;
-    b.set_max_bytes(budget);
+    let mut b = TerrainBuild::with_rules(Arc::new(grid), o.limits, o.method, o.insert)?;
+    b.set_max_bytes(o.budget);
     Ok(b)
 }
 
 /// Greedy insertion on a `width` × `height` grid of heights (row-major, NaN for NODATA).
 ///
 /// # Errors
-/// A length that is not `width * height`, an infinite height, bad limits, an unknown method or
-/// insertion rule, circumcenters with the flip step.
+/// A length that is not `width * height`, an infinite height, circumcenters with the flip step.
 #[wasm_bindgen(js_name = wasmBuildTerrain)]
-#[allow(clippy::too_many_arguments)]
 pub fn build_terrain(
     heights: &[f64],
     width: u32,
     height: u32,
-    max_error: f64,
-    max_points: f64,
-    max_triangles: f64,
-    max_bytes: f64,
-    method: &str,
-    insert: &str,
+    options: &WasmTerrainOptions,
 ) -> Result<WasmTerrain, Failure> {
-    let b = terrain_build(heights, width, height, max_error, max_points, max_triangles, max_bytes, method, insert)?;
+    let b = terrain_build(heights, width, height, options)?;
     // at the budget, the versions that fit are kept: the error goes to the caller with them
     let (t, stopped) = b.run();
     Ok(WasmTerrain { t, budget_error: stopped.map(|e| e.to_string()) })
@@ -110,19 +121,13 @@ pub struct WasmTerrainBuild {
 /// # Errors
 /// As `wasmBuildTerrain`.
 #[wasm_bindgen(js_name = wasmStartTerrain)]
-#[allow(clippy::too_many_arguments)]
 pub fn start_terrain(
     heights: &[f64],
     width: u32,
     height: u32,
-    max_error: f64,
-    max_points: f64,
-    max_triangles: f64,
-    max_bytes: f64,
-    method: &str,
-    insert: &str,
+    options: &WasmTerrainOptions,
 ) -> Result<WasmTerrainBuild, Failure> {
-    let b = terrain_build(heights, width, height, max_error, max_points, max_triangles, max_bytes, method, insert)?;
+    let b = terrain_build(heights, width, height, options)?;
     Ok(WasmTerrainBuild { b: Some(b) })
 }
 
