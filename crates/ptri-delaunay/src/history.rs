@@ -102,20 +102,7 @@ impl Delaunay {
             Some(j) => (inner.steps[j].version.unwrap_or(inner.base), inner.steps[j].point + 1, inner.steps[j].pos + 1),
             None => (inner.base, self.base_last()?, 0),
         };
-        let mut b = Builder {
-            pts: &inner.internal,
-            store: inner.store.fork(),
-            v,
-            last,
-            scratch: ReplaceScratch::default(),
-            lit: Vec::new(),
-            big: std::collections::HashSet::new(),
-            todo: Vec::new(),
-            tent: Vec::new(),
-            runs: vec![UNKNOWN; inner.internal.len() + 1],
-            stats: DelaunayStats::default(),
-            fast: ptri_geom::exact::incircle_range_holds(&inner.internal),
-        };
+        let mut b = Builder::new(&inner.internal, inner.store.fork(), v, last, DelaunayStats::default());
         for &pt in &inner.order[lo as usize..=inner.steps[i].pos as usize] {
             b.insert(pt)?;
         }

@@ -244,6 +244,26 @@ struct Builder<'a> {
 /// A vertex whose run in the working version has not been read yet.
 const UNKNOWN: u32 = u32::MAX - 1;
 
+impl<'a> Builder<'a> {
+    /// A builder going on from version `v` of `store` (`last`: the newest vertex inserted).
+    fn new(pts: &'a [Point], store: Store, v: Version, last: u32, stats: DelaunayStats) -> Builder<'a> {
+        Builder {
+            pts,
+            store,
+            v,
+            last,
+            scratch: ReplaceScratch::default(),
+            lit: Vec::new(),
+            big: std::collections::HashSet::new(),
+            todo: Vec::new(),
+            tent: Vec::new(),
+            runs: vec![UNKNOWN; pts.len() + 1],
+            stats,
+            fast: ptri_geom::exact::incircle_range_holds(pts),
+        }
+    }
+}
+
 /// What inserting one point did.
 enum Inserted {
     Point,
@@ -525,20 +545,7 @@ fn run(
     let pts = Arc::clone(&inner.internal);
     let mut store = std::mem::take(&mut inner.store);
     store.freeze();
-    let mut b = Builder {
-        pts: &pts,
-        store,
-        v: inner.base,
-        last,
-        scratch: ReplaceScratch::default(),
-        lit: Vec::new(),
-        big: std::collections::HashSet::new(),
-        todo: Vec::new(),
-        tent: Vec::new(),
-        runs: vec![UNKNOWN; pts.len() + 1],
-        stats: inner.stats,
-        fast: ptri_geom::exact::incircle_range_holds(&pts),
-    };
+    let mut b = Builder::new(&pts, store, inner.base, last, inner.stats);
     let total = inner.order.len();
     let start_bytes = b.store.bytes() as u64;
     // what the build holds beside its store's growth: its points (input and scaled), its order,
