@@ -12,6 +12,17 @@ for d in on-sphere eq-heavy pol-heavy in-ball bord-heavy; do
   done
   "$A" points --dist $d -n 5000 > /tmp/sa.txt; "$B" points --dist $d -n 5000 > /tmp/sb.txt; cmpo /tmp/sa.txt /tmp/sb.txt "points $d"
 done
+# every store (the lean one and the paper's complex on each backend): the hull and its counters
+for d in on-sphere in-ball; do
+  for b in lean trie rbtree btree ephemeral; do
+    "$A" hull --dist $d -n 20000 --backend $b --format qhull-i > /tmp/sa.txt; "$B" hull --dist $d -n 20000 --backend $b --format qhull-i > /tmp/sb.txt; cmpo /tmp/sa.txt /tmp/sb.txt "hull $d --backend $b"
+    for k in dict_ops key_comparisons plane_side_tests flops faces_visited point_moves points_discarded; do
+      a=$("$A" hull --dist $d -n 20000 --backend $b --stats --format none 2>&1 | python3 -c "import json,sys; print(json.load(sys.stdin)['$k'])")
+      b2=$("$B" hull --dist $d -n 20000 --backend $b --stats --format none 2>&1 | python3 -c "import json,sys; print(json.load(sys.stdin)['$k'])")
+      [ "$a" = "$b2" ] && ok=$((ok+1)) || { bad=$((bad+1)); echo "DIFFERS: hull $d --backend $b stats $k: $a vs $b2"; }
+    done
+  done
+done
 for fam in uniform gaussian grid degenerate; do
   for f in tri json; do
     "$A" delaunay --dist $fam -n 20000 --format $f > /tmp/sa.txt; "$B" delaunay --dist $fam -n 20000 --format $f > /tmp/sb.txt; cmpo /tmp/sa.txt /tmp/sb.txt "delaunay $fam $f"

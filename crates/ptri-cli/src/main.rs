@@ -10,9 +10,11 @@ use ptri_hull::input;
 mod terrain;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use ptri_complex::backend::{BTree, Backend, Ephemeral, RbTree, Trie};
+use ptri_complex::backend::{BTree, Ephemeral, RbTree, Trie};
 use ptri_hull::export::HullFormat;
-use ptri_hull::{BuildOptions, Degenerate, Distribution, Hull, HullError, Point, Retention, build, reference};
+use ptri_hull::{
+    BuildOptions, ComplexStore, Degenerate, Distribution, FaceStore, Hull, HullError, Lean, Point, Retention, Started,
+};
 use std::io::{Read, Write};
 use std::process::ExitCode;
 
@@ -259,78 +261,65 @@ fn degenerate_built(d: Degenerate, retained: i64) -> Built {
     }
 }
 
-/// The result of a build with a 3D hull, from its last version (either engine's: one shape).
-fn polytope_built<S: ptri_hull::verify::Checkable>(
-    last: &S,
-    stats: ptri_hull::HullStats,
-    versions: usize,
-    retained: i64,
-) -> Built {
-    Built {
-        check: check_last(last),
-        hull_vertices: last.vertex_count(),
-        faces: last.faces(),
-        degenerate: None,
-        stats,
-        versions,
-        retained_bytes: retained,
-    }
-}
-
-/// A build on the fast engine (the default, `--backend lean`).
-pub(crate) fn build_lean(pts: Vec<Point>, opts: &BuildOptions, count: bool) -> Result<Built, HullError> {
-    build_lean_budget(pts, opts, count, None)
-}
-
-/// [`build_lean`] within a memory budget (bytes the build may hold).
-pub(crate) fn build_lean_budget(
+/// A build on store `S` (the lean store, or the paper's complex on a backend), within a memory
+/// budget (bytes the build may hold) if given: one function for every store, one result.
+pub(crate) fn build_on<S: FaceStore>(
     pts: Vec<Point>,
     opts: &BuildOptions,
     count: bool,
     max_bytes: Option<u64>,
 ) -> Result<Built, HullError> {
     let pts: std::sync::Arc<[Point]> = pts.into();
-    let run = || -> Result<Hull, HullError> {
-        if max_bytes.is_none() {
-            return build(std::sync::Arc::clone(&pts), opts);
-        }
-        Ok(match ptri_hull::start_build(std::sync::Arc::clone(&pts), opts)? {
-            ptri_hull::Started::Construction(mut c) => {
+    let run = || -> Result<Hull<S>, HullError> {
+        Ok(match ptri_hull::start_build_on::<S>(std::sync::Arc::clone(&pts), opts)? {
+            Started::Construction(mut c) => {
                 c.set_max_bytes(max_bytes);
                 Hull::Polytope(c.finish()?)
             }
-            ptri_hull::Started::Degenerate(d) => Hull::Degenerate(d),
+            Started::Degenerate(d) => Hull::Degenerate(d),
         })
     };
     let (hull, retained) = alloc::retained(count, run);
     Ok(match hull? {
-        Hull::Polytope(h) => polytope_built(&h.last(), h.stats(), h.len(), retained),
+        Hull::Polytope(h) => {
+            let last = h.last();
+            Built {
+                check: check_last(&last),
+                hull_vertices: last.vertex_count(),
+                faces: last.faces(),
+                degenerate: None,
+                stats: h.stats(),
+                versions: h.len(),
+                retained_bytes: retained,
+            }
+        }
         Hull::Degenerate(d) => degenerate_built(d, retained),
     })
 }
 
-/// A build on the reference engine over the paper's complex with vertex-map backend `B`.
-pub(crate) fn build_with<B: Backend>(pts: Vec<Point>, opts: &BuildOptions, count: bool) -> Result<Built, HullError> {
-    let pts: std::sync::Arc<[Point]> = pts.into();
-    let (hull, retained) = alloc::retained(count, || reference::build::<B>(std::sync::Arc::clone(&pts), opts));
-    Ok(match hull? {
-        reference::Hull::Polytope(h) => polytope_built(&h.last(), h.stats(), h.len(), retained),
-        reference::Hull::Degenerate(d) => degenerate_built(d, retained),
-    })
-}
-
+/// [`build_on`] the store named by `--backend`: `lean`, or the complex on a vertex-map backend.
 pub(crate) fn build_named(
     backend: &str,
     pts: Vec<Point>,
     opts: &BuildOptions,
     count: bool,
 ) -> Result<Built, UserError> {
+    build_named_budget(backend, pts, opts, count, None)
+}
+
+fn build_named_budget(
+    backend: &str,
+    pts: Vec<Point>,
+    opts: &BuildOptions,
+    count: bool,
+    max_bytes: Option<u64>,
+) -> Result<Built, UserError> {
     let r = match backend {
-        "lean" => build_lean(pts, opts, count),
-        "trie" => build_with::<Trie>(pts, opts, count),
-        "rbtree" => build_with::<RbTree>(pts, opts, count),
-        "btree" => build_with::<BTree>(pts, opts, count),
-        "ephemeral" => build_with::<Ephemeral>(pts, opts, count),
+        "lean" => build_on::<Lean>(pts, opts, count, max_bytes),
+        "trie" => build_on::<ComplexStore<Trie>>(pts, opts, count, max_bytes),
+        "rbtree" => build_on::<ComplexStore<RbTree>>(pts, opts, count, max_bytes),
+        "btree" => build_on::<ComplexStore<BTree>>(pts, opts, count, max_bytes),
+        "ephemeral" => build_on::<ComplexStore<Ephemeral>>(pts, opts, count, max_bytes),
         _ => {
             return Err(UserError(format!(
                 "--backend '{backend}': expected one of lean, {}",
@@ -354,13 +343,11 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
     // every engine honours every light rule (the same steps): nothing to police here
     let light: ptri_hull::Light = a.light.parse()?;
     let opts = BuildOptions { seed: a.seed, retention, light };
-    let b = match a.max_bytes {
-        None => build_named(&a.backend, pts, &opts, a.stats)?,
-        Some(_) if a.backend != "lean" => {
-            return Err(UserError(format!("--max-bytes: only the lean engine has it (not --backend {})", a.backend)));
-        }
-        Some(m) => build_lean_budget(pts, &opts, a.stats, Some(m))?,
-    };
+    if a.max_bytes.is_some() && a.backend != "lean" {
+        // the complex's versions own their nodes: the store cannot count what a build holds
+        return Err(UserError(format!("--max-bytes: only the lean store has it (not --backend {})", a.backend)));
+    }
+    let b = build_named_budget(&a.backend, pts, &opts, a.stats, a.max_bytes)?;
     if let Some(e) = &b.check {
         return Err(UserError(format!("--verify: the last version: {e}")));
     }

@@ -394,3 +394,90 @@ pub(crate) mod filter_check {
         CHECKED.with(|c| c.set(c.get() + 1));
     }
 }
+
+/// How a step decides a plane side: [`Filtered`] (a static floating-point filter, the exact
+/// predicate only where it cannot tell) or [`Exact`] (the exact predicate on every test, as the
+/// paper counts them). Both give the same signs and count the same tests; the step is written
+/// once over this trait (as geo's `Kernel`), and each [`FaceStore`](crate::FaceStore) names its
+/// kernel.
+pub trait Kernel: Send + Sync + 'static {
+    /// A plane many points are tested against, made once.
+    type Plane: Copy;
+    /// The plane of `(a, b, c)` for points within `ext` of `a` (see [`extent`]).
+    fn plane(a: &Point, b: &Point, c: &Point, ext: &Point) -> Self::Plane;
+    /// A plane never tested (a placeholder).
+    const NO_PLANE: Self::Plane;
+    /// The sign of `orient(a, b, c, q)` when the kernel can tell without the exact predicate.
+    fn side(plane: &Self::Plane, q: &Point) -> Option<i32>;
+    /// [`side`](Self::side) for one point and a plane made for it alone.
+    fn side_once(a: &Point, b: &Point, c: &Point, q: &Point) -> Option<i32>;
+    /// [`orient_perturbed`] (the DAG's arcs).
+    fn orient_perturbed(c: &Center, u: &Point, v: &Point, x: &Point) -> i32;
+}
+
+/// The filtered kernel: [`Plane`]'s static filter, then the exact predicates.
+#[derive(Copy, Clone, Debug, Default)]
+pub struct Filtered;
+
+/// The exact kernel: every test by the exact predicates (no filter).
+#[derive(Copy, Clone, Debug, Default)]
+pub struct Exact;
+
+impl Kernel for Filtered {
+    type Plane = Plane;
+    const NO_PLANE: Plane = Plane::ZERO;
+    #[inline(always)]
+    fn plane(a: &Point, b: &Point, c: &Point, ext: &Point) -> Plane {
+        Plane::new(a, b, c, ext)
+    }
+    #[inline(always)]
+    fn side(plane: &Plane, q: &Point) -> Option<i32> {
+        plane.side(q)
+    }
+    #[inline(always)]
+    fn side_once(a: &Point, b: &Point, c: &Point, q: &Point) -> Option<i32> {
+        Plane::side_once(a, b, c, q)
+    }
+    #[inline(always)]
+    fn orient_perturbed(c: &Center, u: &Point, v: &Point, x: &Point) -> i32 {
+        orient_perturbed_filtered(c, u, v, x)
+    }
+}
+
+impl Kernel for Exact {
+    type Plane = ();
+    const NO_PLANE: () = ();
+    #[inline(always)]
+    fn plane(_: &Point, _: &Point, _: &Point, _: &Point) {}
+    #[inline(always)]
+    fn side((): &(), _: &Point) -> Option<i32> {
+        None
+    }
+    #[inline(always)]
+    fn side_once(_: &Point, _: &Point, _: &Point, _: &Point) -> Option<i32> {
+        None
+    }
+    #[inline(always)]
+    fn orient_perturbed(c: &Center, u: &Point, v: &Point, x: &Point) -> i32 {
+        orient_perturbed(c, u, v, x)
+    }
+}
+
+/// [`push_side`] through kernel `K` (see [`push_side_plane`]).
+#[inline(always)]
+pub(crate) fn push_side_with<K: Kernel>(
+    plane: &K::Plane,
+    c: &Center,
+    p: &Point,
+    w: &Point,
+    q: &Point,
+    filtered: &mut u64,
+) -> i32 {
+    match K::side(plane, q) {
+        Some(s) => {
+            *filtered += 1;
+            s
+        }
+        None => push_side(c, p, w, q),
+    }
+}

@@ -36,13 +36,21 @@ pub mod export;
 mod history;
 pub mod input;
 pub mod kernel;
+mod options;
 pub mod reference;
 pub mod trace;
 pub mod verify;
 
 pub use build::{Degenerate, FaceData, HullComplex, StepRecord, WorkCounts};
 pub use dist::Distribution;
+pub use engine::complex::ComplexStore;
+pub use engine::lean::{Lean, LeanScratch};
+pub use engine::store::{Across, ChangedFaces, FaceStore, Put};
+pub use engine::{Lit, Tent};
 pub use error::HullError;
-pub use history::{Construction, Cursor, History, Hull, Patch, Snapshot, Started, StepSummary, build, start_build};
+pub use history::{
+    Construction, Cursor, History, Hull, Patch, Snapshot, Started, StepSummary, build, build_on, start_build,
+    start_build_on,
+};
 pub use kernel::Point;
-pub use reference::{BuildOptions, Diff, Edit, HullStats, Light, PointState, Retention, StepCounters, canon};
+pub use options::{BuildOptions, Diff, Edit, HullStats, Light, PointState, Retention, StepCounters, canon};

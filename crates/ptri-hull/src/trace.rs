@@ -4,20 +4,19 @@
 //! The paper could not time its ML code against Quickhull's C directly, so it "instrumented [its]
 //! code to dump out traces of all the operations on the simplicial complex" and replayed them in C
 //! on balanced trees and linked lists, to set the cost of the complex beside Quickhull's whole
-//! time. [`Trace::of`] records the same thing from a reference build: per step, every edge lookup
+//! time. [`Trace::of`] records the same thing from a build on any store: per step, every edge lookup
 //! the lit-face search made (in its order) and the one replacement of the lit faces by the tent.
 //! [`Trace::replay`] runs exactly those operations on a [`Complex`] over any backend (the paper's
-//! red-black tree, the trie, the ephemeral map), and [`Trace::replay_lean`] on the fast engine's
+//! red-black tree, the trie, the ephemeral map), and [`Trace::replay_lean`] on the lean
 //! store, each either keeping every version (full persistence) or only the newest.
 //!
-//! The lookups are those of the reference engine's search (`apply_step`, phase 1): from the face
+//! The lookups are those of the step's search (`engine::lit_faces`, phase 1): from the face
 //! the light source was kept on, each lit face looks up the faces across its edges, except the
 //! edge it was reached by, which is its first (`removed[j]` for `j > 0` starts with that edge).
 //! `cargo test -p ptri-hull --test trace` checks that a replay on the red-black tree makes the
 //! build's key comparisons exactly and ends at its hull.
 
-use crate::HullError;
-use crate::reference::History;
+use crate::{FaceStore, History, HullError};
 use ptri_complex::backend::Backend;
 use ptri_complex::lean::{ReplaceScratch, Store, Version};
 use ptri_complex::{Complex, Simplex, Vertex};
@@ -64,15 +63,14 @@ fn tri(v: [u32; 3]) -> Result<Simplex, HullError> {
 /// The first tetrahedron's faces as the build added them, in order and rotation (the order the
 /// dictionary's first keys went in): `[a, b, c], [a, d, b], [b, d, c], [c, d, a]`, face `k` having
 /// data `k`, so `a` is the vertex not on face 2, `b` not on 3, `c` not on 1, `d` not on 0.
-fn first_tetrahedron<B: Backend>(h: &History<B>) -> Result<Vec<[u32; 3]>, HullError> {
+fn first_tetrahedron<S: FaceStore>(h: &History<S>) -> Result<Vec<[u32; 3]>, HullError> {
     let snap = h.snapshot(0)?;
     let mut faces = [[u32::MAX; 3]; 4];
-    for (s, d) in snap.complex().triangles_with_data() {
-        let v = s.vertices();
-        if let Some(f) = faces.get_mut(d.id as usize) {
-            *f = [v[0].id(), v[1].id(), v[2].id()];
+    snap.for_each_face(&mut |v, id| {
+        if let Some(f) = faces.get_mut(id as usize) {
+            *f = v;
         }
-    }
+    });
     let all: Vec<u32> = {
         let mut v: Vec<u32> = faces.iter().flatten().copied().collect();
         v.sort_unstable();
@@ -87,12 +85,12 @@ fn first_tetrahedron<B: Backend>(h: &History<B>) -> Result<Vec<[u32; 3]>, HullEr
 }
 
 impl Trace {
-    /// The trace of a reference build's history (its own steps and any shared past), in the
+    /// The trace of a build's history on any store (its own steps and any shared past), in the
     /// build's internal vertex ids (those its dictionary was keyed by).
     ///
     /// # Errors
     /// Only an internal inconsistency of the history.
-    pub fn of<B: Backend>(h: &History<B>) -> Result<Trace, HullError> {
+    pub fn of<S: FaceStore>(h: &History<S>) -> Result<Trace, HullError> {
         let initial = first_tetrahedron(h)?;
         let mut steps = Vec::with_capacity(h.len().saturating_sub(1));
         for s in 1..h.len() {

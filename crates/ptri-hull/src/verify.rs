@@ -16,7 +16,7 @@
 use crate::build::HullComplex;
 use crate::kernel::Center;
 use crate::kernel::{orient, orient2};
-use crate::{Point, PointState, Snapshot};
+use crate::{FaceStore, Point, PointState, Snapshot};
 use ptri_complex::Vertex;
 use ptri_complex::backend::Backend;
 
@@ -116,7 +116,7 @@ impl From<Violation> for String {
     }
 }
 
-/// A version to check: the fast engine's [`Snapshot`] or the reference engine's.
+/// A version to check: a [`Snapshot`] on any store (or a test's own case).
 pub trait Checkable {
     /// The backend of its complex.
     type B: Backend;
@@ -138,10 +138,10 @@ pub trait Checkable {
     }
 }
 
-impl Checkable for Snapshot {
-    type B = ptri_complex::backend::Trie;
-    fn hull_complex(&self) -> std::borrow::Cow<'_, HullComplex<Self::B>> {
-        std::borrow::Cow::Owned(self.to_complex())
+impl<S: FaceStore> Checkable for Snapshot<S> {
+    type B = S::Backend;
+    fn hull_complex(&self) -> std::borrow::Cow<'_, HullComplex<S::Backend>> {
+        self.as_complex()
     }
     fn internal_points(&self) -> &[Point] {
         Snapshot::internal_points(self)
@@ -157,28 +157,6 @@ impl Checkable for Snapshot {
     }
     fn vertex_count(&self) -> usize {
         Snapshot::vertex_count(self)
-    }
-}
-
-impl<B: Backend> Checkable for crate::reference::Snapshot<B> {
-    type B = B;
-    fn hull_complex(&self) -> std::borrow::Cow<'_, HullComplex<B>> {
-        std::borrow::Cow::Borrowed(self.complex())
-    }
-    fn internal_points(&self) -> &[Point] {
-        crate::reference::Snapshot::internal_points(self)
-    }
-    fn center(&self) -> Center {
-        crate::reference::Snapshot::center(self)
-    }
-    fn internal_states(&self) -> Vec<PointState> {
-        crate::reference::Snapshot::internal_states(self)
-    }
-    fn faces(&self) -> Vec<[u32; 3]> {
-        crate::reference::Snapshot::faces(self)
-    }
-    fn vertex_count(&self) -> usize {
-        crate::reference::Snapshot::vertex_count(self)
     }
 }
 

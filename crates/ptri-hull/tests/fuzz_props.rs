@@ -173,7 +173,7 @@ fn the_sliver_without_a_double_interior_point_gives_four_faces() {
     else {
         panic!("a tetrahedron")
     };
-    assert!(r.last().center().toward.is_some());
+    assert!(r.last().internal_center().toward.is_some());
     check_snapshot(&r.last()).unwrap();
     check_brute(&r.last()).unwrap();
     // and the slivers of the property test reach the symbolic center too

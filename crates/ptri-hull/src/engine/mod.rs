@@ -1,77 +1,34 @@
-//! The fast engine's step: the bulldozer step of [`crate::build`] on the lean persistent record
-//! (`ptri_complex::lean`), with the same choices in the same order, so it makes the same faces,
-//! ids and pending lists as the reference engine.
+//! The bulldozer step, written once: G. E. Blelloch et al., *Persistent Triangulations* (JFP
+//! 2001), Section 3, as made precise in `docs/bulldozer.md`, generic over where the faces live
+//! ([`FaceStore`]) and over the plane test ([`Kernel`]):
 //!
-//! What differs is the cost:
-//! - **Numerics**: plane-side tests go through [`Plane`]: each plane a step tests many points
-//!   against (the push planes `(c, p, w)` and each tent face's plane at the horizon) is computed
-//!   once; a test is a dot product with a static error bound, and only tests inside the bound run
-//!   the exact, perturbed predicates. The tests counted are the same tests.
-//! - **The surface update**: no sort, no validation or undo log, no returned data: per touched
-//!   vertex its list is built once from the old one (removals as `swap_remove`, in the reference's
-//!   order, then the tent rotations) and written as one run.
-//! - **Sets of the step**: lit faces and touched vertices are found in small open-addressing
-//!   tables sized to the step, not in arrays indexed by every face id.
-//! - **Point lists** live outside the complex, one run per face id, written once; the complex's
-//!   entries are `(second, third, face id)`: 12 bytes, no reference counts.
+//! ```text
+//!                 p  (light source)               the lit faces V (p on or above their planes)
+//!               / | \                             are removed; each horizon edge (u, v) gets a
+//!             /   |   \                           tent face (u, v, p). Points on lit faces are
+//!    ------ u --- w --- v ------   horizon        walked across V in a topological order of the
+//!          unlit   lit    unlit                   DAG of lit edges, away from p, to the horizon
+//!                                                 edge whose tent face their ray now leaves by.
+//!                  c  (center, strictly inside every hull)
+//! ```
+//!
+//! Five phases: the lit faces by a search from the light source's face ([`lit_faces`]), the DAG
+//! of arcs between them ([`orient_arcs`]), the points pushed outward in the DAG's order
+//! (`push::push_points`), the horizon as a cycle ([`horizon_cycle`]), and the lit faces replaced
+//! by the tent ([`FaceStore::raise_tent`]). Two stores implement the trait: [`lean::Lean`] (the
+//! fast engine: the filtered kernel, each plane a step tests many points against made once; lit
+//! faces and touched vertices in small open-addressing tables sized to the step; per touched
+//! vertex its list built once and written as one run) and [`complex::ComplexStore`] (the paper's
+//! complex on any backend, exact kernel, one `replace` per step).
 
 use crate::build::{StepRecord, WorkCounts};
-use crate::kernel::Center;
-use crate::kernel::{self, Plane, orient, orient_perturbed_filtered, push_side_plane};
+use crate::kernel::{self, Center, Kernel, Plane, orient};
 use crate::{HullError, Point};
-use ptri_complex::lean::{NIL, Pool, RunPool, Store, Version};
 
-/// The arenas of a history: the complex, the face table (face id → its pending points) and the
-/// point lists. Shared with forks chunk by chunk.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Surface {
-    pub store: Store,
-    pub faces: Pool<u32, 12>,
-    pub points: RunPool,
-}
-
-impl Surface {
-    pub fn fork(&self) -> Surface {
-        Surface { store: self.store.fork(), faces: self.faces.clone(), points: self.points.fork() }
-    }
-
-    /// Everything made so far belongs to kept versions from now on.
-    pub fn freeze(&mut self) {
-        self.store.freeze();
-        self.points.freeze();
-    }
-
-    /// The run of face `id`'s points.
-    #[inline]
-    pub fn face_run(&self, id: u32) -> u32 {
-        if id < self.faces.len() { self.faces.get(id) } else { NIL }
-    }
-
-    /// The pending points of face `id`.
-    #[inline]
-    pub fn face_points(&self, id: u32) -> &[u32] {
-        self.points.get(self.face_run(id))
-    }
-
-    /// Gives face `id` its points (ids are fresh: each is written once).
-    pub fn set_face(&mut self, id: u32, pts: &[u32]) -> u32 {
-        let run = self.points.put(pts);
-        while self.faces.len() < id {
-            self.faces.push(NIL);
-        }
-        if self.faces.len() == id {
-            self.faces.push(run);
-        } else {
-            *self.faces.get_mut(id) = run;
-        }
-        run
-    }
-
-    /// Bytes held by the arenas.
-    pub fn bytes(&self) -> usize {
-        self.store.bytes() + self.faces.bytes() + self.points.bytes()
-    }
-}
+pub mod complex;
+pub mod lean;
+pub mod store;
+pub use store::{ChangedFaces, FaceStore, Put};
 
 /// A small open-addressing map `u32 → u32` cleared in O(1) per step by an epoch.
 #[derive(Default)]
@@ -149,68 +106,91 @@ impl SmallMap {
     }
 }
 
-const NONE: u32 = u32::MAX;
+pub(crate) const NONE: u32 = u32::MAX;
 const UNLIT: u32 = u32::MAX;
 
-#[derive(Default)]
-struct Lit {
-    v: [u32; 3],
-    id: u32,
-    nbr: [u32; 3],
-    dir: [i8; 3],
-    incoming: Vec<u32>,
-    tent: [Vec<u32>; 3],
+/// A lit face of a step: its vertices and handle, its lit neighbours, its arcs, the points
+/// pushed into it and those kept on its tent faces.
+pub struct Lit<F> {
+    /// Its vertices, counter-clockwise from outside.
+    pub(crate) v: [u32; 3],
+    /// Its handle in the store.
+    pub(crate) face: F,
+    /// The lit neighbour across edge `k = (v[k], v[k+1])`, or `NONE`.
+    pub(crate) nbr: [u32; 3],
+    /// +1: the arc across edge `k` leaves this face; -1: it enters.
+    pub(crate) dir: [i8; 3],
+    pub(crate) incoming: Vec<u32>,
+    /// Points kept on the tent face over edge `k` (a horizon edge).
+    pub(crate) tent: [Vec<u32>; 3],
 }
 
-/// A vertex whose list a step changes: its ops, chained from `first_op` to `last_op`.
-#[derive(Clone, Copy)]
-struct Touched {
-    vertex: u32,
-    first_op: u32,
-    last_op: u32,
+impl<F> Lit<F> {
+    /// Its vertices.
+    #[must_use]
+    pub fn vertices(&self) -> [u32; 3] {
+        self.v
+    }
+    /// Its handle.
+    pub fn face(&self) -> &F {
+        &self.face
+    }
+    /// The points kept on the tent face over its edge `k`.
+    #[must_use]
+    pub fn tent_points(&self, k: usize) -> &[u32] {
+        &self.tent[k]
+    }
 }
 
-/// One rotation's change to a vertex's list: the entry `second → third` removed (`data` is
-/// [`NIL`]) or added with face id `data`; `next` is the vertex's next op ([`NONE`] at the end).
-#[derive(Clone, Copy)]
-struct ListOp {
-    second: u32,
-    third: u32,
-    data: u32,
-    next: u32,
+/// What a tent raised: the removed faces that had points (ids), the added faces that have points.
+pub struct Tent<F> {
+    pub(crate) removed_with_points: Vec<u32>,
+    pub(crate) added_with_points: Vec<([u32; 3], F)>,
 }
 
-/// A built list: `list[start..start + len]`.
-#[derive(Clone, Copy)]
-struct Span {
-    start: u32,
-    len: u32,
+impl<F> Default for Tent<F> {
+    fn default() -> Self {
+        Tent { removed_with_points: Vec::new(), added_with_points: Vec::new() }
+    }
+}
+
+impl<F> Tent<F> {
+    /// Notes a removed face that had points.
+    pub fn removed_with_points(&mut self, id: u32) {
+        self.removed_with_points.push(id);
+    }
+    /// Notes an added face that has points.
+    pub fn added_with_points(&mut self, face: [u32; 3], handle: F) {
+        self.added_with_points.push((face, handle));
+    }
 }
 
 /// Buffers reused from step to step.
-#[derive(Default)]
-pub(crate) struct Scratch {
-    lit: Vec<Lit>,
+pub(crate) struct Scratch<S: FaceStore> {
+    lit: Vec<Lit<S::Face>>,
     faces: SmallMap,
-    verts: SmallMap,
-    /// Vertex → its list run, as found in this step (each list looked up once).
-    runs: SmallMap,
+    starts: SmallMap,
     order: Vec<usize>,
     indeg: Vec<u8>,
     horizon: Vec<(usize, usize)>,
-    touched: Vec<Touched>,
-    /// Where each touched vertex's new list lies in `list`, once built.
-    spans: Vec<Span>,
-    ops: Vec<ListOp>,
-    list: Vec<u32>,
-    pub removed_with_points: Vec<u32>,
-    /// New faces that have points: (face, id, points run).
-    pub added_with_points: Vec<([u32; 3], u32, u32)>,
-    /// Operations on the lean record in the last step: edge lookups, list reads and writes.
-    pub dict_ops: u64,
-    /// The lean record's key comparisons in the last step: trie nodes visited by its lookups and
-    /// writes, and list entries compared (its trie has no search: no node compares a key).
-    pub key_comparisons: u64,
+    pub tent: Tent<S::Face>,
+    /// The store's own buffers and counters.
+    pub store: S::Scratch,
+}
+
+impl<S: FaceStore> Default for Scratch<S> {
+    fn default() -> Self {
+        Scratch {
+            lit: Vec::new(),
+            faces: SmallMap::default(),
+            starts: SmallMap::default(),
+            order: Vec::new(),
+            indeg: Vec::new(),
+            horizon: Vec::new(),
+            tent: Tent::default(),
+            store: S::Scratch::default(),
+        }
+    }
 }
 
 /// A step's record, lean: the horizon cycle and the removed faces in one shared buffer.
@@ -249,29 +229,28 @@ impl LeanRecord {
 }
 
 /// Runs one step on version `ver` of `s` (changed in place): light source `p` on face `f0`
-/// (face id `id0`), new faces numbered from `first_face_id`. Appends the record's variable part
-/// to `rec_buf`. The phases are those of `crate::build`'s step, in its order.
+/// (handle `face0`), new faces numbered from `first_face_id`. Appends the record's variable part
+/// to `rec_buf`.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn step(
-    s: &mut Surface,
-    ver: &mut Version,
+pub(crate) fn step<S: FaceStore>(
+    s: &mut S,
+    ver: &mut S::Version,
     pts: &[Point],
     c: &Center,
     ext: &Point,
     p: u32,
     f0: [u32; 3],
-    id0: u32,
+    face0: S::Face,
     first_face_id: u32,
-    scratch: &mut Scratch,
+    scratch: &mut Scratch<S>,
     rec_buf: &mut Vec<u32>,
 ) -> Result<(LeanRecord, WorkCounts), HullError> {
-    scratch.dict_ops = 0;
-    scratch.key_comparisons = 0;
-    scratch.removed_with_points.clear();
-    scratch.added_with_points.clear();
-    let n = lit_faces(s, ver, pts, p, f0, id0, scratch)?;
-    orient_arcs(&mut scratch.lit[..n], &mut scratch.indeg, pts, c, p);
-    let (work, discarded) = push_points(s, pts, c, ext, p, n, scratch)?;
+    S::begin_count(&mut scratch.store);
+    scratch.tent.removed_with_points.clear();
+    scratch.tent.added_with_points.clear();
+    let n = lit_faces::<S>(s, ver, pts, p, f0, face0, scratch)?;
+    orient_arcs::<S::Kernel, S::Face>(&mut scratch.lit[..n], &mut scratch.indeg, pts, c, p);
+    let (work, discarded) = push::push_points::<S>(s, pts, c, ext, p, n, scratch)?;
     let h = horizon_cycle(n, scratch);
 
     // the record: horizon starts, then the removed faces
@@ -282,118 +261,68 @@ pub(crate) fn step(
         rec_buf.extend_from_slice(&f.v);
     }
 
-    update_surface(s, ver, p, first_face_id, n, scratch)?;
-    ver.set_triangles(ver.triangles() + h - n);
+    let Scratch { lit, horizon, tent, store, .. } = scratch;
+    s.raise_tent(ver, &lit[..n], horizon, p, first_face_id, tent, store)?;
     let record =
         LeanRecord { light: p, first_face: f0, first_face_id, discarded, off, horizon: h as u32, removed: n as u32 };
     Ok((record, work))
 }
 
-/// Appends lit face `v` (face id `id`) to `lit[..n]`, reusing the slot's buffers.
+/// Appends lit face `v` (handle `face`) to `lit[..n]`, reusing the slot's buffers.
 #[inline]
-fn push_lit(lit: &mut Vec<Lit>, n: &mut usize, v: [u32; 3], id: u32) {
+fn push_lit<F>(lit: &mut Vec<Lit<F>>, n: &mut usize, v: [u32; 3], face: F) {
     if *n == lit.len() {
-        lit.push(Lit::default());
-    }
-    let l = &mut lit[*n];
-    l.v = v;
-    l.id = id;
-    l.nbr = [NONE; 3];
-    l.dir = [0; 3];
-    l.incoming.clear();
-    for t in &mut l.tent {
-        t.clear();
+        lit.push(Lit { v, face, nbr: [NONE; 3], dir: [0; 3], incoming: Vec::new(), tent: Default::default() });
+    } else {
+        let l = &mut lit[*n];
+        l.v = v;
+        l.face = face;
+        l.nbr = [NONE; 3];
+        l.dir = [0; 3];
+        l.incoming.clear();
+        for t in &mut l.tent {
+            t.clear();
+        }
     }
     *n += 1;
 }
 
-/// The faces across lit face `v`'s edges `k` with `probe[k]`: per edge the far vertex and face
-/// id, and the filtered side of `pp` to that face (`None`: the exact test must decide). The three
-/// probes are independent: their loads go out together (lists, then the far vertices and their
-/// filtered tests), before the sequential bookkeeping of the search.
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
-#[inline(always)]
-fn probe_edges(
-    s: &Surface,
-    ver: &Version,
-    pts: &[Point],
-    pp: &Point,
-    v: [u32; 3],
-    probe: [bool; 3],
-    runs: &mut SmallMap,
-    dict_ops: &mut u64,
-    keys: &mut u64,
-) -> Result<([(u32, u32); 3], [Option<i32>; 3]), HullError> {
-    let at = |i: u32| &pts[i as usize];
-    let mut run = [NIL; 3];
-    for k in 0..3 {
-        if probe[k] {
-            let b = v[(k + 1) % 3];
-            run[k] = match runs.get(b) {
-                Some(r) => r,
-                None => {
-                    let r = s.store.run(ver, b);
-                    *keys += ver.depth();
-                    runs.insert(b, r);
-                    r
-                }
-            };
-        }
-    }
-    let mut found = [(NIL, NIL); 3];
-    let mut side = [None; 3];
-    for k in 0..3 {
-        if probe[k] {
-            let (a, b) = (v[k], v[(k + 1) % 3]);
-            *dict_ops += 1;
-            let list = s.store.lists.get(run[k]);
-            let at_entry = list
-                .chunks_exact(3)
-                .position(|e| e[0] == a)
-                .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
-            *keys += at_entry as u64 + 1;
-            found[k] = (list[3 * at_entry + 1], list[3 * at_entry + 2]);
-            side[k] = Plane::side_once(at(b), at(a), at(found[k].0), pp);
-        }
-    }
-    Ok((found, side))
-}
-
 /// Phase 1: the lit faces, by a search from `f0` (`p` is on or above each of them). Fills
-/// `scratch.lit[..n]` with each face and its lit neighbours, `scratch.runs` with the lists it
-/// read; returns `n`.
+/// `scratch.lit[..n]` with each face and its lit neighbours; returns `n`. Per lit face the faces
+/// across its unvisited edges are looked up together, then tested.
 #[inline(always)]
-fn lit_faces(
-    s: &Surface,
-    ver: &Version,
+fn lit_faces<S: FaceStore>(
+    s: &S,
+    ver: &S::Version,
     pts: &[Point],
     p: u32,
     f0: [u32; 3],
-    id0: u32,
-    scratch: &mut Scratch,
+    face0: S::Face,
+    scratch: &mut Scratch<S>,
 ) -> Result<usize, HullError> {
     let pp = &pts[p as usize];
     let at = |i: u32| &pts[i as usize];
-    let Scratch { lit, faces, runs, dict_ops, key_comparisons, .. } = scratch;
+    let Scratch { lit, faces, store, .. } = scratch;
     faces.clear(16);
-    runs.clear(16);
     let mut n = 0usize;
 
-    faces.insert(id0, 0);
-    push_lit(lit, &mut n, f0, id0);
+    faces.insert(S::face_id(&face0), 0);
+    push_lit(lit, &mut n, f0, face0);
     let mut i = 0;
     let mut lit_filtered = 0u64;
     while i < n {
         let v = lit[i].v;
         let probe = [0, 1, 2].map(|k| lit[i].nbr[k] == NONE);
-        let (found, side) = probe_edges(s, ver, pts, pp, v, probe, runs, dict_ops, key_comparisons)?;
-        for k in 0..3 {
-            if !probe[k] {
-                continue;
-            }
+        let found = s.find_across(ver, v, probe, store)?;
+        let side: [Option<i32>; 3] = std::array::from_fn(|k| match &found[k] {
+            Some((w, _)) => S::Kernel::side_once(at(v[(k + 1) % 3]), at(v[k]), at(*w), pp),
+            None => None,
+        });
+        for (k, found) in found.into_iter().enumerate() {
+            let Some((w, g)) = found else { continue };
             let (a, b) = (v[k], v[(k + 1) % 3]);
-            let (w, g) = found[k];
-            match faces.get(g) {
+            let gid = S::face_id(&g);
+            match faces.get(gid) {
                 Some(UNLIT) => {}
                 Some(j) => lit[i].nbr[k] = j,
                 None => {
@@ -406,12 +335,12 @@ fn lit_faces(
                     };
                     if o >= 0 {
                         let j = n as u32;
-                        faces.insert(g, j);
+                        faces.insert(gid, j);
                         push_lit(lit, &mut n, [b, a, w], g);
                         lit[i].nbr[k] = j;
                         lit[j as usize].nbr[0] = i as u32;
                     } else {
-                        faces.insert(g, UNLIT);
+                        faces.insert(gid, UNLIT);
                     }
                 }
             }
@@ -422,10 +351,10 @@ fn lit_faces(
     Ok(n)
 }
 
-/// Phase 2: the DAG, one test `orient(c, u, v, p)` per lit edge (shared by its two faces); the
-/// in-degree of each lit face.
+/// Phase 2: the DAG, one test `orient(c, u, v, p)` per lit edge (shared by its two faces) orients
+/// it away from `p`'s side; `indeg` gets each face's incoming arcs.
 #[inline(always)]
-fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Center, p: u32) {
+fn orient_arcs<K: Kernel, F>(lit: &mut [Lit<F>], indeg: &mut Vec<u8>, pts: &[Point], c: &Center, p: u32) {
     let pp = &pts[p as usize];
     let n = lit.len();
     indeg.clear();
@@ -434,7 +363,7 @@ fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Center, 
         for k in 0..3 {
             let j = lit[i].nbr[k];
             if j == NONE {
-                lit[i].dir[k] = 1;
+                lit[i].dir[k] = 1; // horizon edges only receive arcs
                 continue;
             }
             let j = j as usize;
@@ -444,7 +373,7 @@ fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Center, 
             } else {
                 let (a, b) = (lit[i].v[k], lit[i].v[(k + 1) % 3]);
                 let (a, b) = (&pts[a as usize], &pts[b as usize]);
-                lit[i].dir[k] = if orient_perturbed_filtered(c, a, b, pp) > 0 { 1 } else { -1 };
+                lit[i].dir[k] = if K::orient_perturbed(c, a, b, pp) > 0 { 1 } else { -1 };
             }
             if lit[i].dir[k] < 0 {
                 indeg[i] += 1;
@@ -453,11 +382,11 @@ fn orient_arcs(lit: &mut [Lit], indeg: &mut Vec<u8>, pts: &[Point], c: &Center, 
     }
 }
 
-/// Phase 4: the horizon as a cycle of (lit face, edge), in the reference's order. Returns its
-/// length.
+/// Phase 4: the horizon as a cycle of (lit face, edge), each edge starting where the previous
+/// one ended. Returns its length.
 #[inline(always)]
-fn horizon_cycle(n: usize, scratch: &mut Scratch) -> usize {
-    let Scratch { lit, horizon, verts, .. } = scratch;
+fn horizon_cycle<S: FaceStore>(n: usize, scratch: &mut Scratch<S>) -> usize {
+    let Scratch { lit, horizon, starts, .. } = scratch;
     let lit = &lit[..n];
     horizon.clear();
     for (i, f) in lit.iter().enumerate() {
@@ -467,140 +396,14 @@ fn horizon_cycle(n: usize, scratch: &mut Scratch) -> usize {
             }
         }
     }
-    order_cycle(lit, horizon, verts);
+    order_cycle(lit, horizon, starts);
     horizon.len()
 }
 
-/// Phase 5: the surface update. Ops per vertex, in the reference's order: removals (lit order,
-/// rotations), then additions (tent order, rotations); each touched vertex's new list is built
-/// once from its old one and written as one run. The tent faces get their point lists.
-#[inline(always)]
-fn update_surface(
-    s: &mut Surface,
-    ver: &mut Version,
-    p: u32,
-    first_face_id: u32,
-    n: usize,
-    scratch: &mut Scratch,
-) -> Result<(), HullError> {
-    let Scratch {
-        lit,
-        verts,
-        runs,
-        horizon,
-        touched,
-        spans,
-        ops,
-        list,
-        removed_with_points,
-        added_with_points,
-        dict_ops,
-        key_comparisons,
-        ..
-    } = scratch;
-    let lit = &lit[..n];
-    verts.clear(3 * n + 1);
-    touched.clear();
-    ops.clear();
-    let mut add_op =
-        |verts: &mut SmallMap, touched: &mut Vec<Touched>, x: u32, (second, third, data): (u32, u32, u32)| {
-            let o = ops.len() as u32;
-            ops.push(ListOp { second, third, data, next: NONE });
-            match verts.get(x) {
-                Some(t) => {
-                    let last = touched[t as usize].last_op;
-                    ops[last as usize].next = o;
-                    touched[t as usize].last_op = o;
-                }
-                None => {
-                    verts.insert(x, touched.len() as u32);
-                    touched.push(Touched { vertex: x, first_op: o, last_op: o });
-                }
-            }
-        };
-    for f in lit {
-        let [a, b, cc] = f.v;
-        for (x, y, z) in [(a, b, cc), (b, cc, a), (cc, a, b)] {
-            add_op(verts, touched, x, (y, z, NIL));
-        }
-        let run = s.face_run(f.id);
-        if run != NIL {
-            removed_with_points.push(f.id);
-            s.points.release(run);
-        }
-    }
-    for (t, &(i, k)) in horizon.iter().enumerate() {
-        let (a, b) = (lit[i].v[k], lit[i].v[(k + 1) % 3]);
-        let id = first_face_id + t as u32;
-        for (x, y, z) in [(a, b, p), (b, p, a), (p, a, b)] {
-            add_op(verts, touched, x, (y, z, id));
-        }
-        let tl = &lit[i].tent[k];
-        let run = s.set_face(id, tl);
-        if !tl.is_empty() {
-            added_with_points.push(([a, b, p], id, run));
-        }
-    }
-    *dict_ops += 2 * touched.len() as u64;
-    rewrite_lists(s, ver, runs, touched, spans, ops, list, key_comparisons)
-}
-
-/// Every touched vertex's new list, built from its old one by its ops (removals by
-/// `swap_remove`, additions appended), first all of them (the old lists' loads go out together),
-/// then the writes.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn rewrite_lists(
-    s: &mut Surface,
-    ver: &mut Version,
-    runs: &SmallMap,
-    touched: &[Touched],
-    spans: &mut Vec<Span>,
-    ops: &[ListOp],
-    list: &mut Vec<u32>,
-    keys: &mut u64,
-) -> Result<(), HullError> {
-    list.clear();
-    spans.clear();
-    for &Touched { vertex: x, first_op: first, .. } in touched {
-        let start = list.len();
-        let run = runs.get(x).unwrap_or_else(|| {
-            *keys += ver.depth();
-            s.store.run(ver, x)
-        });
-        list.extend_from_slice(s.store.lists.get(run));
-        let mut o = first;
-        while o != NONE {
-            let ListOp { second: y, third: z, data: d, next } = ops[o as usize];
-            if d == NIL {
-                let pos = list[start..]
-                    .chunks_exact(3)
-                    .position(|e| e[0] == y && e[1] == z)
-                    .ok_or_else(|| HullError::Internal(format!("face ({x}, {y}, {z}) is not in the hull")))?;
-                *keys += pos as u64 + 1;
-                let last = list.len() - 3;
-                if start + 3 * pos != last {
-                    list.copy_within(last..last + 3, start + 3 * pos);
-                }
-                list.truncate(last);
-            } else {
-                list.extend_from_slice(&[y, z, d]);
-            }
-            o = next;
-        }
-        spans.push(Span { start: start as u32, len: (list.len() - start) as u32 });
-    }
-    for (t, &Span { start, len }) in touched.iter().zip(spans.iter()) {
-        s.store.set_list(ver, t.vertex, &list[start as usize..(start + len) as usize]);
-    }
-    *keys += touched.len() as u64 * ver.depth();
-    Ok(())
-}
-
-/// Sorts the horizon edges into a cycle, as the reference does (each edge starting where the
+/// Sorts the horizon edges into a cycle (each edge starting where the
 /// previous one ended): by a table of starts when every start is distinct (a simple cycle, the
 /// usual case), else by the reference's own search.
-fn order_cycle(lit: &[Lit], edges: &mut [(usize, usize)], starts: &mut SmallMap) {
+fn order_cycle<F>(lit: &[Lit<F>], edges: &mut [(usize, usize)], starts: &mut SmallMap) {
     let start = |&(i, k): &(usize, usize)| lit[i].v[k];
     let end = |&(i, k): &(usize, usize)| lit[i].v[(k + 1) % 3];
     let m = edges.len();
@@ -693,7 +496,6 @@ pub(crate) fn assign_initial(
 }
 
 mod push;
-use push::push_points;
 
 #[cfg(test)]
 mod tests;

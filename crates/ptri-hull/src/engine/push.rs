@@ -1,21 +1,25 @@
 //! Phase 3 of the step: the lit faces in topological order, each pushing its points on, with
 //! the planes each face tests against made once per face.
 
-use super::*;
-#[allow(clippy::wildcard_imports)]
-use crate::kernel::Center;
+use super::{FaceStore, Lit, NONE, Scratch};
+use crate::build::WorkCounts;
+use crate::kernel::{self, Center, Kernel, orient, push_side_with};
+use crate::{HullError, Point};
 
 /// How a lit face sends a point on (see `crate::build`), with its planes computed once. One lives
 /// on the stack per lit face: its size is no cost, a box would be an allocation per face.
 #[allow(clippy::large_enum_variant)]
-enum Chooser {
+enum Chooser<K: Kernel> {
+    /// One edge leaves: every point takes it.
     One(usize),
-    Two { k: usize, w: Point, plane: Plane, reference: i32 },
-    Three { v: [Point; 3], planes: [Plane; 3], r_xy: i32, r_yx: i32, r_zx: i32 },
+    /// Edges k and k+1 leave, sharing vertex w; points on v[k]'s side of (c, p, w) take edge k.
+    Two { k: usize, w: Point, plane: K::Plane, reference: i32 },
+    /// The source face: sectors cut by the planes (c, p, x), (c, p, y), (c, p, z).
+    Three { v: [Point; 3], planes: [K::Plane; 3], r_xy: i32, r_yx: i32, r_zx: i32 },
 }
 
-impl Chooser {
-    fn new(v: [&Point; 3], dir: [i8; 3], c: &Center, p: &Point, ext: &Point, t: &mut u64) -> Chooser {
+impl<K: Kernel> Chooser<K> {
+    fn new(v: [&Point; 3], dir: [i8; 3], c: &Center, p: &Point, ext: &Point, t: &mut u64) -> Chooser<K> {
         let outs = [dir[0] > 0, dir[1] > 0, dir[2] > 0];
         match outs.iter().filter(|&&o| o).count() {
             1 => Chooser::One(outs.iter().position(|&o| o).unwrap_or(0)),
@@ -23,17 +27,17 @@ impl Chooser {
                 let missing = outs.iter().position(|&o| !o).unwrap_or(0);
                 let k = (missing + 1) % 3;
                 let (x, w) = (v[k], v[(k + 1) % 3]);
-                let plane = Plane::new(&c.at, p, w, ext);
-                Chooser::Two { k, w: *w, plane, reference: push_side_plane(&plane, c, p, w, x, t) }
+                let plane = K::plane(&c.at, p, w, ext);
+                Chooser::Two { k, w: *w, plane, reference: push_side_with::<K>(&plane, c, p, w, x, t) }
             }
             _ => {
                 let planes =
-                    [Plane::new(&c.at, p, v[0], ext), Plane::new(&c.at, p, v[1], ext), Plane::new(&c.at, p, v[2], ext)];
+                    [K::plane(&c.at, p, v[0], ext), K::plane(&c.at, p, v[1], ext), K::plane(&c.at, p, v[2], ext)];
                 Chooser::Three {
                     v: [*v[0], *v[1], *v[2]],
-                    r_xy: push_side_plane(&planes[0], c, p, v[0], v[1], t),
-                    r_yx: push_side_plane(&planes[1], c, p, v[1], v[0], t),
-                    r_zx: push_side_plane(&planes[2], c, p, v[2], v[0], t),
+                    r_xy: push_side_with::<K>(&planes[0], c, p, v[0], v[1], t),
+                    r_yx: push_side_with::<K>(&planes[1], c, p, v[1], v[0], t),
+                    r_zx: push_side_with::<K>(&planes[2], c, p, v[2], v[0], t),
                     planes,
                 }
             }
@@ -45,16 +49,16 @@ impl Chooser {
         match self {
             Chooser::One(k) => *k,
             Chooser::Two { k, w, plane, reference } => {
-                if push_side_plane(plane, c, p, w, q, t) == *reference {
+                if push_side_with::<K>(plane, c, p, w, q, t) == *reference {
                     *k
                 } else {
                     (k + 1) % 3
                 }
             }
             Chooser::Three { v, planes, r_xy, r_yx, r_zx } => {
-                if push_side_plane(&planes[0], c, p, &v[0], q, t) == *r_xy {
-                    if push_side_plane(&planes[1], c, p, &v[1], q, t) == *r_yx { 0 } else { 1 }
-                } else if push_side_plane(&planes[2], c, p, &v[2], q, t) == *r_zx {
+                if push_side_with::<K>(&planes[0], c, p, &v[0], q, t) == *r_xy {
+                    if push_side_with::<K>(&planes[1], c, p, &v[1], q, t) == *r_yx { 0 } else { 1 }
+                } else if push_side_with::<K>(&planes[2], c, p, &v[2], q, t) == *r_zx {
                     2
                 } else {
                     1
@@ -65,11 +69,11 @@ impl Chooser {
 }
 
 /// The push of one lit face's points: each to the next lit face or to a tent face (or discarded).
-struct Push<'a> {
-    lit: &'a mut [Lit],
+struct Push<'a, K: Kernel, F> {
+    lit: &'a mut [Lit<F>],
     i: usize,
     nbr: [u32; 3],
-    tent_planes: [Plane; 3],
+    tent_planes: [K::Plane; 3],
     pts: &'a [Point],
     p: u32,
     work: &'a mut WorkCounts,
@@ -77,7 +81,7 @@ struct Push<'a> {
     filtered: &'a mut u64,
 }
 
-impl Push<'_> {
+impl<K: Kernel, F> Push<'_, K, F> {
     #[inline(always)]
     fn run(&mut self, own: &[u32], incoming: &[u32], choose: impl Fn(&Point, &mut u64) -> usize) {
         for list in [own, incoming] {
@@ -93,7 +97,7 @@ impl Push<'_> {
                     self.lit[j as usize].incoming.push(q);
                     continue;
                 }
-                let above = match self.tent_planes[k].side(qq) {
+                let above = match K::side(&self.tent_planes[k], qq) {
                     Some(sgn) => {
                         *self.filtered += 1;
                         sgn > 0
@@ -119,14 +123,14 @@ impl Push<'_> {
 /// Kept out of line: measured against the step written as one function, OnSphere 1.5% faster and
 /// InBall 2% slower at 2M points (2026-12-16), where inlining it was 3% slower on InBall.
 #[inline(never)]
-pub(super) fn push_points(
-    s: &Surface,
+pub(super) fn push_points<S: FaceStore>(
+    s: &S,
     pts: &[Point],
     c: &Center,
     ext: &Point,
     p: u32,
     n: usize,
-    scratch: &mut Scratch,
+    scratch: &mut Scratch<S>,
 ) -> Result<(WorkCounts, u32), HullError> {
     let pp = &pts[p as usize];
     let at = |i: u32| &pts[i as usize];
@@ -148,14 +152,15 @@ pub(super) fn push_points(
         let v = lit[i].v;
         let dir = lit[i].dir;
         let nbr = lit[i].nbr;
-        let chooser = Chooser::new([at(v[0]), at(v[1]), at(v[2])], dir, c, pp, ext, &mut filtered);
-        let own = s.face_points(lit[i].id);
+        let chooser = Chooser::<S::Kernel>::new([at(v[0]), at(v[1]), at(v[2])], dir, c, pp, ext, &mut filtered);
+        let face = lit[i].face.clone();
+        let own = s.points(&face);
         let incoming = std::mem::take(&mut lit[i].incoming);
         // the tent planes of this face's horizon edges, made once
-        let tent_planes: [Plane; 3] = std::array::from_fn(|k| {
-            if nbr[k] == NONE { Plane::new(at(v[k]), at(v[(k + 1) % 3]), pp, ext) } else { Plane::ZERO }
+        let tent_planes: [<S::Kernel as Kernel>::Plane; 3] = std::array::from_fn(|k| {
+            if nbr[k] == NONE { S::Kernel::plane(at(v[k]), at(v[(k + 1) % 3]), pp, ext) } else { S::Kernel::NO_PLANE }
         });
-        let mut ctx = Push {
+        let mut ctx = Push::<S::Kernel, S::Face> {
             lit: &mut *lit,
             i,
             nbr,
@@ -169,7 +174,7 @@ pub(super) fn push_points(
         match &chooser {
             Chooser::One(k) => ctx.run(own, &incoming, |_, _| *k),
             Chooser::Two { k, w, plane, reference } => ctx.run(own, &incoming, |q, t| {
-                if push_side_plane(plane, c, pp, w, q, t) == *reference { *k } else { (k + 1) % 3 }
+                if push_side_with::<S::Kernel>(plane, c, pp, w, q, t) == *reference { *k } else { (k + 1) % 3 }
             }),
             three => ctx.run(own, &incoming, |q, t| three.edge(c, pp, q, t)),
         }

@@ -8,7 +8,7 @@
 
 #[allow(clippy::wildcard_imports)]
 use super::*;
-use crate::reference::Perm;
+use crate::options::Perm;
 use ptri_complex::lean::Store;
 use std::sync::atomic::AtomicU64;
 
@@ -54,24 +54,23 @@ pub(crate) struct Changes {
     pub(crate) added: Vec<([u32; 3], u32)>,
     /// Vertices of the target only (`true`) or of the source only (`false`).
     pub(crate) vertices: Vec<(u32, bool)>,
-    pub(crate) through: Arc<Surface>,
+    pub(crate) through: Arc<Lean>,
 }
 
-impl Changes {
-    /// As a [`Diff`] in input indices: faces whose only change is their data (a fork's edit gave
-    /// them new point lists) are no change of the surface.
-    pub(crate) fn diff(&self, perm: &Perm) -> Diff {
-        let faces = |v: &[([u32; 3], u32)]| {
-            let mut out: Vec<[u32; 3]> = v.iter().map(|(f, _)| canon(perm.face(*f))).collect();
-            out.sort_unstable();
-            out
-        };
-        let (removed, added) = (faces(&self.removed), faces(&self.added));
-        let keep = |x: &Vec<[u32; 3]>, other: &Vec<[u32; 3]>| -> Vec<[u32; 3]> {
-            x.iter().filter(|f| other.binary_search(f).is_err()).copied().collect()
-        };
-        Diff { added: keep(&added, &removed), removed: keep(&removed, &added) }
-    }
+/// Faces removed and added (internal ids, as a store reads them) as a [`Diff`] in input indices:
+/// faces whose only change is their data (a fork's edit gave them new point lists) are no change
+/// of the surface.
+pub(crate) fn input_diff(removed: &[[u32; 3]], added: &[[u32; 3]], perm: &Perm) -> Diff {
+    let faces = |v: &[[u32; 3]]| {
+        let mut out: Vec<[u32; 3]> = v.iter().map(|f| canon(perm.face(*f))).collect();
+        out.sort_unstable();
+        out
+    };
+    let (removed, added) = (faces(removed), faces(added));
+    let keep = |x: &Vec<[u32; 3]>, other: &Vec<[u32; 3]>| -> Vec<[u32; 3]> {
+        x.iter().filter(|f| other.binary_search(f).is_err()).copied().collect()
+    };
+    Diff { added: keep(&added, &removed), removed: keep(&removed, &added) }
 }
 
 /// What one step did, in numbers (for a caption): its light source, the faces it saw, the horizon,
@@ -95,24 +94,12 @@ pub struct StepSummary {
     pub buried: usize,
 }
 
-impl Snapshot {
+impl Snapshot<Lean> {
     /// What changed from this version to `other`, read off the stored versions without replaying
     /// a step: `None` when no one store reads both (versions of unrelated futures, or a replayed
     /// version against another replay), O(change × log n) otherwise.
     pub(crate) fn changes_to(&self, other: &Snapshot) -> Option<Changes> {
-        let (a, b) = (&self.lineage, &other.lineage);
-        // a store reads the other's version if it descends from the other's store; two snapshots
-        // of one store at different times (a build in progress): the later one reads both
-        let later = |x: &Snapshot, y: &Snapshot| x.surface.store.node_slots() >= y.surface.store.node_slots();
-        let through = if a.token == b.token {
-            if later(other, self) { &other.surface } else { &self.surface }
-        } else if b.reads(a.token) {
-            &other.surface
-        } else if a.reads(b.token) {
-            &self.surface
-        } else {
-            return None;
-        };
+        let through = self.reader_with(other)?;
         let store: &Store = &through.store;
         let (mut removed, mut added, mut vertices) = (Vec::new(), Vec::new(), Vec::new());
         store.for_each_changed_triangle(
@@ -124,13 +111,41 @@ impl Snapshot {
         );
         Some(Changes { removed, added, vertices, through: Arc::clone(through) })
     }
+}
+
+impl<S: FaceStore> Snapshot<S> {
+    /// The store that reads both this version and `other`'s, if one does: a store reads its own
+    /// versions and those of the stores it descends from; of two snapshots of one store at
+    /// different times (a build in progress), the later one reads both.
+    pub(crate) fn reader_with<'a>(&'a self, other: &'a Snapshot<S>) -> Option<&'a Arc<S>> {
+        let (a, b) = (&self.lineage, &other.lineage);
+        if a.token == b.token {
+            Some(if other.surface.written() >= self.surface.written() { &other.surface } else { &self.surface })
+        } else if b.reads(a.token) {
+            Some(&other.surface)
+        } else if a.reads(b.token) {
+            Some(&self.surface)
+        } else {
+            None
+        }
+    }
+
+    /// The faces that differ from this version to `other` (internal ids), read off the stores.
+    pub(crate) fn changed_faces(&self, other: &Snapshot<S>) -> Option<ChangedFaces> {
+        self.reader_with(other)?.changed_faces(&self.version, &other.version)
+    }
 
     /// What the step that made this version did, in numbers (`None` for version 0).
     #[must_use]
     pub fn step_summary(&self) -> Option<StepSummary> {
         let r = self.record.as_deref()?;
-        let reassigned =
-            (0..r.added.len() as u32).map(|i| self.surface.face_points(r.first_face_id + i).len()).sum::<usize>();
+        let s = &*self.surface;
+        let reassigned = r
+            .added
+            .iter()
+            .filter_map(|f| s.find_edge(&self.version, f[0], f[1]))
+            .map(|(_, g)| s.points(&g).len())
+            .sum::<usize>();
         let mut inside: Vec<u32> = r.removed.iter().flatten().copied().collect();
         inside.sort_unstable();
         inside.dedup();
@@ -147,7 +162,7 @@ impl Snapshot {
     }
 }
 
-impl Construction {
+impl<S: FaceStore> Construction<S> {
     /// Version `step` of the build so far (`step < len()`): the versions it shares with its parent,
     /// and its own, kept ones in O(chunks of its arenas) — a snapshot of the arenas as they are,
     /// which the build goes on writing apart from — and the others replayed from the nearest
@@ -155,7 +170,7 @@ impl Construction {
     ///
     /// # Errors
     /// [`HullError::StepOutOfRange`] beyond the steps made.
-    pub fn snapshot(&self, step: usize) -> Result<Snapshot, HullError> {
+    pub fn snapshot(&self, step: usize) -> Result<Snapshot<S>, HullError> {
         if step >= self.len() {
             return Err(HullError::StepOutOfRange { step, len: self.len() });
         }
@@ -172,7 +187,7 @@ impl Construction {
             },
             None => None,
         };
-        let make = |surface: Surface, lineage: Arc<Lineage>, version: Version| Snapshot {
+        let make = |surface: S, lineage: Arc<Lineage>, version: S::Version| Snapshot {
             surface: Arc::new(surface),
             lineage,
             version,
@@ -180,17 +195,17 @@ impl Construction {
             frame: self.frame.clone(),
             record: record.clone(),
         };
-        let kept = if step == self.start { Some(self.base) } else { self.kept.get(step) };
+        let kept = if step == self.start { Some(self.base.clone()) } else { self.kept.get(step) };
         match kept {
             Some(v) => Ok(make(self.surface.fork(), Arc::clone(&self.lineage), v)),
             None if step == self.len() - 1 => {
                 // the working version, not kept: its nodes are still written in place, so the
                 // copy reads it as a store of its own
-                Ok(make(self.surface.fork(), Lineage::child(&self.lineage), self.ver))
+                Ok(make(self.surface.fork(), Lineage::child(&self.lineage), self.ver.clone()))
             }
             None => {
                 let (s, v) =
-                    replay(&self.surface, &self.records, &self.kept, self.start, self.base, &self.frame, step)?;
+                    replay(&self.surface, &self.records, &self.kept, self.start, &self.base, &self.frame, step)?;
                 Ok(make(s, Lineage::child(&self.lineage), v))
             }
         }

@@ -3,22 +3,22 @@
 #[allow(clippy::wildcard_imports)]
 use super::*;
 
-impl Construction {
+impl<S: FaceStore> Construction<S> {
     #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
         lineage: Arc<Lineage>,
-        parent: Option<(History, usize)>,
+        parent: Option<(History<S>, usize)>,
         edit_summary: String,
         frame: Frame,
         start: usize,
-        surface: Surface,
-        base: Version,
+        surface: S,
+        base: S::Version,
         next_face: u32,
         seed: u64,
         retention: Retention,
         stats: HullStats,
         initial_discarded: u64,
-        nonempty: Option<Vec<([u32; 3], u32, u32)>>,
+        nonempty: Option<Vec<([u32; 3], S::Face)>>,
     ) -> Self {
         let mut c = Construction {
             lineage,
@@ -26,7 +26,7 @@ impl Construction {
             edit_summary,
             frame,
             start,
-            base,
+            base: base.clone(),
             base_is_parents: false,
             base_next_face: next_face,
             seed,
@@ -35,7 +35,7 @@ impl Construction {
             stats,
             initial_discarded,
             surface,
-            ver: base,
+            ver: base.clone(),
             next_face,
             rng: SplitMix64::new(seed),
             nonempty: FaceIndex::default(),
@@ -51,18 +51,20 @@ impl Construction {
         // the faces that have points, in map order (the order the random choices index)
         match nonempty {
             Some(faces) => {
-                for (f, id, run) in faces {
-                    c.nonempty.insert(id, f, run);
+                for (f, g) in faces {
+                    c.nonempty.insert(S::face_id(&g), f, g);
                 }
             }
             None => {
                 let mut faces = Vec::new();
-                c.surface.store.for_each_triangle(&c.ver, &mut |f, id| faces.push((f, id)));
-                for (f, id) in faces {
-                    let run = c.surface.face_run(id);
-                    if run != NIL {
-                        c.nonempty.insert(id, f, run);
+                let s = &c.surface;
+                s.for_each_face(&c.ver, &mut |f, g| {
+                    if !s.points(g).is_empty() {
+                        faces.push((f, g.clone()));
                     }
+                });
+                for (f, g) in faces {
+                    c.nonempty.insert(S::face_id(&g), f, g);
                 }
             }
         }
@@ -70,14 +72,14 @@ impl Construction {
     }
 
     /// A random face that has points, and a random point of it.
-    pub(super) fn pick(&mut self) -> Option<(u32, [u32; 3], u32)> {
-        let &(id, f, run) = self.nonempty.random(&mut self.rng)?;
-        let pts = self.surface.points.get(run);
+    pub(super) fn pick(&mut self) -> Option<(u32, [u32; 3], S::Face)> {
+        let (_, f, g) = self.nonempty.random(&mut self.rng)?;
+        let pts = self.surface.points(g);
         let q = match self.light {
             Light::Random => pts[self.rng.below(pts.len())],
-            Light::Furthest => self.frame.furthest_above(f, pts),
+            Light::Furthest => self.frame.furthest_above(*f, pts),
         };
-        Some((q, f, id))
+        Some((q, *f, g.clone()))
     }
 
     /// Bytes this build holds: its arenas (shared chunks counted in full), step records and
@@ -155,7 +157,7 @@ impl Construction {
                 if !self.records.is_empty() && self.kept.get(last).is_none() {
                     // the final version is always kept
                     self.surface.freeze();
-                    self.kept.last = Some((last, self.ver));
+                    self.kept.last = Some((last, self.ver.clone()));
                 }
                 break;
             };
@@ -174,13 +176,12 @@ impl Construction {
                 &mut self.rec_buf,
             )?;
             self.next_face += rec.horizon;
-            for k in 0..self.scratch.removed_with_points.len() {
-                let id = self.scratch.removed_with_points[k];
+            let tent = &mut self.scratch.tent;
+            for &id in &tent.removed_with_points {
                 self.nonempty.remove(id);
             }
-            for k in 0..self.scratch.added_with_points.len() {
-                let (f, id, run) = self.scratch.added_with_points[k];
-                self.nonempty.insert(id, f, run);
+            for (f, g) in tent.added_with_points.drain(..) {
+                self.nonempty.insert(S::face_id(&g), f, g);
             }
             let st = &mut self.stats;
             st.steps += 1;
@@ -188,10 +189,9 @@ impl Construction {
             st.points_discarded += work.points_discarded;
             st.point_moves += work.point_moves;
             st.faces_created += u64::from(rec.horizon);
-            // operations on the lean record, and its key comparisons: trie nodes visited and list
-            // entries compared (the reference engine counts the paper's search trees')
-            let ops = self.scratch.dict_ops;
-            let keys = self.scratch.key_comparisons;
+            // the store's own counts: the lean record's operations and trie nodes visited, or the
+            // paper's complex's dictionary operations and key comparisons on its backend
+            let (ops, keys) = S::counted(&self.scratch.store);
             st.dict_ops += ops;
             st.key_comparisons += keys;
             self.records.push(rec);
@@ -199,7 +199,7 @@ impl Construction {
             let keep = self.retention.keeps(step);
             if keep {
                 self.surface.freeze();
-                self.kept.versions.push(self.ver);
+                self.kept.versions.push(self.ver.clone());
             }
             self.cumulative.plane_side_tests += kernel::counts().0 - t0;
             self.cumulative.dict_ops += ops;
@@ -231,7 +231,7 @@ impl Construction {
     /// Points still pending (not yet on the hull or discarded).
     #[must_use]
     pub fn pending_count(&self) -> usize {
-        self.nonempty.entries.iter().map(|&(_, _, run)| self.surface.points.get(run).len()).sum()
+        self.nonempty.entries.iter().map(|(_, _, g)| self.surface.points(g).len()).sum()
     }
 
     /// What step `step` did, in input indices, for a step this construction has made.
@@ -251,7 +251,7 @@ impl Construction {
     #[must_use]
     pub fn base_faces(&self) -> Vec<[u32; 3]> {
         let mut out = Vec::new();
-        self.surface.store.for_each_triangle(&self.base, &mut |f, _| out.push(canon(self.frame.perm.face(f))));
+        self.surface.for_each_face(&self.base, &mut |f, _| out.push(canon(self.frame.perm.face(f))));
         out
     }
 
@@ -272,7 +272,7 @@ impl Construction {
     /// The history it was forked from and the step, or `None` for a first build: what
     /// [`History::parent`] will be.
     #[must_use]
-    pub fn parent(&self) -> Option<(&History, usize)> {
+    pub fn parent(&self) -> Option<(&History<S>, usize)> {
         self.parent.as_ref().map(|(h, s)| (h, *s))
     }
 
@@ -286,7 +286,7 @@ impl Construction {
     ///
     /// # Errors
     /// As [`advance`](Self::advance).
-    pub fn finish(mut self) -> Result<History, HullError> {
+    pub fn finish(mut self) -> Result<History<S>, HullError> {
         if !self.done {
             self.advance(usize::MAX)?;
         }
@@ -298,16 +298,16 @@ impl Construction {
     /// its last snapshot has the points still pending ([`Snapshot::is_complete`] is false until
     /// the build is done).
     #[must_use]
-    pub fn finish_here(mut self) -> History {
+    pub fn finish_here(mut self) -> History<S> {
         let last = self.start + self.records.len();
         if !self.records.is_empty() && self.kept.get(last).is_none() {
             self.surface.freeze();
-            self.kept.last = Some((last, self.ver));
+            self.kept.last = Some((last, self.ver.clone()));
         }
         self.into_history()
     }
 
-    pub(super) fn into_history(mut self) -> History {
+    pub(super) fn into_history(mut self) -> History<S> {
         self.surface.freeze();
         self.records.shrink_to_fit();
         self.rec_buf.shrink_to_fit();

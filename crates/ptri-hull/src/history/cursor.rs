@@ -4,6 +4,7 @@
 
 #[allow(clippy::wildcard_imports)]
 use super::*;
+use ptri_complex::lean::NIL;
 
 /// What to write to go from the version shown before to the one asked for.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -1,24 +1,25 @@
-//! The full version history of a build on the fast engine: every step an immutable snapshot,
-//! futures forked from any step, unions, and futures built in parallel.
+//! The full version history of a build, on any [`FaceStore`]: every step an immutable snapshot,
+//! futures forked from any step, unions, and futures built in parallel. Written once for both
+//! stores: `History` (= `History<Lean>`, the fast engine) and `History<ComplexStore<B>>` (the
+//! paper's complex on backend `B`, [`crate::reference`]).
 //!
-//! Representation: one [`Surface`] per history (the lean record of `ptri_complex::lean`), frozen
-//! and shared once the build is done; each kept version is a 16-byte root into it. A fork shares
-//! its parent's arenas chunk by chunk and writes its own; dropping a history drops what only it
-//! holds. Steps are kept as lean records (a shared `u32` buffer), expanded on demand.
+//! Representation: one store per history, frozen and shared once the build is done; each kept
+//! version is a root into it (16 bytes on the lean store; a whole persistent complex sharing its
+//! nodes on the complex store). A fork shares its parent's arenas chunk by chunk and writes its
+//! own; dropping a history drops what only it holds. Steps are kept as lean records (a shared
+//! `u32` buffer), expanded on demand.
 
 use crate::build::{Degenerate, StepRecord, initial_simplex, tetrahedron, validate};
 use crate::dist::SplitMix64;
-use crate::engine::{self, LeanRecord, Scratch, Surface};
+use crate::engine::{self, ChangedFaces, FaceStore, LeanRecord, Put, Scratch, lean::Lean};
 use crate::kernel::{self, Center};
-use crate::reference::{
+use crate::options::{
     BuildOptions, Clock, Diff, Edit, EditPlan, FaceIndex, Frame, HullStats, Light, NEXT_FUTURE_ID, PointState,
     Retention, StepCounters, canon, edited_lists, internal_order, locate_all, map_record, named_points, plan_edit,
     scaled_input,
 };
 use crate::{HullComplex, HullError, Point};
 use ptri_complex::backend::Trie;
-use ptri_complex::lean::{NIL, Version};
-use ptri_complex::{Simplex, Vertex};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -36,16 +37,15 @@ pub(crate) use changes::{Changes, Lineage};
 pub use cursor::{Cursor, Patch};
 
 /// The versions a history keeps: every `every`-th step's (dense, from `first`), and the last one.
-#[derive(Default)]
-struct Kept {
+struct Kept<V> {
     every: usize,
     first: usize,
-    versions: Vec<Version>,
-    last: Option<(usize, Version)>,
+    versions: Vec<V>,
+    last: Option<(usize, V)>,
 }
 
-impl Kept {
-    fn new(retention: Retention, start: usize) -> Kept {
+impl<V: Clone> Kept<V> {
+    fn new(retention: Retention, start: usize) -> Kept<V> {
         let every = match retention {
             Retention::None => 0,
             Retention::Every(k) => k.get(),
@@ -55,46 +55,46 @@ impl Kept {
     }
 
     /// The version kept at `step`, if any.
-    fn get(&self, step: usize) -> Option<Version> {
-        if let Some((s, v)) = self.last
-            && s == step
+    fn get(&self, step: usize) -> Option<V> {
+        if let Some((s, v)) = &self.last
+            && *s == step
         {
-            return Some(v);
+            return Some(v.clone());
         }
         if self.every == 0 || step < self.first || !step.is_multiple_of(self.every) {
             return None;
         }
-        self.versions.get((step - self.first) / self.every).copied()
+        self.versions.get((step - self.first) / self.every).cloned()
     }
 
     /// The nearest kept version before `step` (not the last one), with its step.
-    fn before(&self, step: usize) -> Option<(usize, Version)> {
+    fn before(&self, step: usize) -> Option<(usize, V)> {
         if self.every == 0 || step <= self.first {
             return None;
         }
         let j = (step - 1) / self.every * self.every;
-        self.versions.get((j - self.first) / self.every).map(|&v| (j, v))
+        self.versions.get((j - self.first) / self.every).map(|v| (j, v.clone()))
     }
 }
 
-struct Inner {
+struct Inner<S: FaceStore> {
     id: u32,
     /// Which arenas its versions live in (what [`Snapshot::changes_to`] needs).
     lineage: Arc<Lineage>,
-    parent: Option<(History, usize)>,
+    parent: Option<(History<S>, usize)>,
     edit_summary: String,
     frame: Frame,
     start: usize,
-    base: Version,
+    base: S::Version,
     /// The fork changed no face at its start: version `start` is the parent's, shared.
     base_is_parents: bool,
     /// Built to the end: its last version has no pending point.
     complete: bool,
     base_next_face: u32,
-    surface: Arc<Surface>,
+    surface: Arc<S>,
     records: Vec<LeanRecord>,
     rec_buf: Vec<u32>,
-    kept: Kept,
+    kept: Kept<S::Version>,
     retention: Retention,
     light: Light,
     seed: u64,
@@ -112,11 +112,11 @@ struct Inner {
 /// | [`snapshot(k)`](History::snapshot) | O(1) for a kept version; else O(k mod K) replayed steps |
 /// | [`record(k)`](History::record) | O(fork depth + size of the step) |
 /// | [`fork(k, edit)`](History::fork) | O(n) set-up plus the build of the new future |
-pub struct History {
-    inner: Arc<Inner>,
+pub struct History<S: FaceStore = Lean> {
+    inner: Arc<Inner<S>>,
 }
 
-impl Clone for History {
+impl<S: FaceStore> Clone for History<S> {
     fn clone(&self) -> Self {
         History { inner: Arc::clone(&self.inner) }
     }
@@ -124,21 +124,38 @@ impl Clone for History {
 
 /// One version of a hull: its faces (with their pending points) at one step. Immutable and cheap
 /// to clone.
-#[derive(Clone)]
-pub struct Snapshot {
-    surface: Arc<Surface>,
+pub struct Snapshot<S: FaceStore = Lean> {
+    surface: Arc<S>,
     lineage: Arc<Lineage>,
-    version: Version,
+    version: S::Version,
     step: usize,
     frame: Frame,
     record: Option<Arc<StepRecord>>,
 }
 
-impl Snapshot {
+impl<S: FaceStore> Clone for Snapshot<S> {
+    fn clone(&self) -> Self {
+        Snapshot {
+            surface: Arc::clone(&self.surface),
+            lineage: Arc::clone(&self.lineage),
+            version: self.version.clone(),
+            step: self.step,
+            frame: self.frame.clone(),
+            record: self.record.clone(),
+        }
+    }
+}
+
+impl<S: FaceStore> Snapshot<S> {
     /// The step number of this version.
     #[must_use]
     pub fn step(&self) -> usize {
         self.step
+    }
+    /// The stored version itself (a root into the store, or the whole complex).
+    #[must_use]
+    pub fn version(&self) -> &S::Version {
+        &self.version
     }
     /// The input points of its history (indexed by input index).
     #[must_use]
@@ -176,43 +193,35 @@ impl Snapshot {
     /// Whether `other` is the very same stored version (the same arenas and root): what a fork's
     /// shared past gives, without a copy.
     #[must_use]
-    pub fn shares_storage_with(&self, other: &Snapshot) -> bool {
-        Arc::ptr_eq(&self.surface, &other.surface) && self.version == other.version
+    pub fn shares_storage_with(&self, other: &Snapshot<S>) -> bool {
+        Arc::ptr_eq(&self.surface, &other.surface) && S::same_version(&self.version, &other.version)
     }
     /// The triangle on the oriented edge `(a, b)` (internal ids): its third vertex and face id.
     #[must_use]
     pub fn find_edge(&self, a: u32, b: u32) -> Option<(u32, u32)> {
-        self.surface.store.find_edge(&self.version, a, b)
+        self.surface.find_edge(&self.version, a, b).map(|(w, f)| (w, S::face_id(&f)))
     }
     /// Calls `f(face, face id)` for every face (internal ids, smallest first), in map order.
     pub fn for_each_face(&self, f: &mut dyn FnMut([u32; 3], u32)) {
-        self.surface.store.for_each_triangle(&self.version, f);
+        self.surface.for_each_face(&self.version, &mut |t, g| f(t, S::face_id(g)));
     }
-    /// The pending points of face id `id` (internal numbering).
-    #[must_use]
-    pub fn face_points(&self, id: u32) -> &[u32] {
-        self.surface.face_points(id)
+    /// Calls `f(face, its pending points)` for every face (internal ids), in map order.
+    pub fn for_each_face_points(&self, f: &mut dyn FnMut([u32; 3], &[u32])) {
+        let s = &*self.surface;
+        s.for_each_face(&self.version, &mut |t, g| f(t, s.points(g)));
     }
     /// This version as the paper's generic complex (internal ids, each face's data its id and
-    /// pending points), for the complex's own API and for the verifier. O(n log n).
+    /// pending points), for the complex's own API and for the verifier: borrowed on the complex
+    /// store, made in O(n log n) on the lean one.
     #[must_use]
-    pub fn to_complex(&self) -> HullComplex<Trie> {
-        let mut c = HullComplex::<Trie>::empty();
-        self.for_each_face(&mut |f, id| {
-            let pts = self.face_points(id);
-            let data = crate::FaceData { id, points: (!pts.is_empty()).then(|| Arc::from(pts)) };
-            let t = Simplex::triangle(Vertex::from_id(f[0]), Vertex::from_id(f[1]), Vertex::from_id(f[2]));
-            if let Ok(t) = t {
-                let _ = c.add_mut(&t, data);
-            }
-        });
-        c
+    pub fn as_complex(&self) -> std::borrow::Cow<'_, HullComplex<S::Backend>> {
+        self.surface.as_complex(&self.version)
     }
     /// The faces, counter-clockwise from outside, each once (smallest index first), sorted.
     #[must_use]
     pub fn faces(&self) -> Vec<[u32; 3]> {
         let perm = &self.frame.perm;
-        let mut out = Vec::with_capacity(self.version.triangles());
+        let mut out = Vec::with_capacity(S::face_count(&self.version));
         self.for_each_face(&mut |f, _| out.push(canon(perm.face(f))));
         out.sort_unstable();
         out
@@ -220,20 +229,20 @@ impl Snapshot {
     /// The number of faces.
     #[must_use]
     pub fn face_count(&self) -> usize {
-        self.version.triangles()
+        S::face_count(&self.version)
     }
     /// The hull's vertices (input indices), ascending.
     #[must_use]
     pub fn vertices(&self) -> Vec<u32> {
         let mut v: Vec<u32> =
-            self.surface.store.vertex_ids(&self.version).into_iter().map(|v| self.frame.perm.input(v)).collect();
+            self.surface.vertex_ids(&self.version).into_iter().map(|v| self.frame.perm.input(v)).collect();
         v.sort_unstable();
         v
     }
     /// The number of hull vertices.
     #[must_use]
     pub fn vertex_count(&self) -> usize {
-        self.version.vertices()
+        S::vertex_count(&self.version)
     }
     /// Every pending point with the face it waits on (input indices), sorted.
     #[must_use]
@@ -244,7 +253,7 @@ impl Snapshot {
     #[must_use]
     pub fn internal_pending(&self) -> Vec<(u32, [u32; 3])> {
         let mut out = Vec::new();
-        self.for_each_face(&mut |f, id| out.extend(self.face_points(id).iter().map(|&q| (q, f))));
+        self.for_each_face_points(&mut |f, pts| out.extend(pts.iter().map(|&q| (q, f))));
         out
     }
     /// The state of every input point, indexed by input index.
@@ -255,35 +264,48 @@ impl Snapshot {
     /// The state of every point in the internal numbering.
     #[must_use]
     pub fn internal_states(&self) -> Vec<PointState> {
-        self.frame.internal_states(self.surface.store.vertex_ids(&self.version), self.internal_pending())
+        self.frame.internal_states(self.surface.vertex_ids(&self.version), self.internal_pending())
     }
     /// Whether this is the final hull (no pending points).
     #[must_use]
     pub fn is_complete(&self) -> bool {
         let mut done = true;
-        self.for_each_face(&mut |_, id| done &= self.surface.face_run(id) == NIL);
+        self.for_each_face_points(&mut |_, pts| done &= pts.is_empty());
         done
+    }
+}
+
+impl Snapshot<Lean> {
+    /// The pending points of face id `id` (internal numbering).
+    #[must_use]
+    pub fn face_points(&self, id: u32) -> &[u32] {
+        self.surface.face_points(id)
+    }
+    /// This version as the paper's generic complex on the trie (see
+    /// [`as_complex`](Snapshot::as_complex)). O(n log n).
+    #[must_use]
+    pub fn to_complex(&self) -> HullComplex<Trie> {
+        self.as_complex().into_owned()
     }
 }
 
 /// Version `step` (after `start`, not kept) replayed from the nearest kept version before it on a
 /// fork of `surface`: the fork and the version.
-fn replay(
-    surface: &Surface,
+fn replay<S: FaceStore>(
+    surface: &S,
     records: &[LeanRecord],
-    kept: &Kept,
+    kept: &Kept<S::Version>,
     start: usize,
-    base: Version,
+    base: &S::Version,
     frame: &Frame,
     step: usize,
-) -> Result<(Surface, Version), HullError> {
-    let (from, mut ver) = kept.before(step).unwrap_or((start, base));
+) -> Result<(S, S::Version), HullError> {
+    let (from, mut ver) = kept.before(step).unwrap_or_else(|| (start, base.clone()));
     let mut surface = surface.fork();
-    let mut scratch = Scratch::default();
+    let mut scratch = Scratch::<S>::default();
     let mut buf = Vec::new();
     for r in &records[from - start..step - start] {
         let (_, id0) = surface
-            .store
             .find_edge(&ver, r.first_face[0], r.first_face[1])
             .ok_or_else(|| HullError::Internal(format!("face {:?} of a replayed step", r.first_face)))?;
         buf.clear();
@@ -306,9 +328,9 @@ fn replay(
 }
 
 /// A built hull: a 3D polytope with its history, or the lower-dimensional result.
-pub enum Hull {
+pub enum Hull<S: FaceStore = Lean> {
     /// At least four affinely independent points: a closed triangulated surface.
-    Polytope(History),
+    Polytope(History<S>),
     /// Fewer than four distinct points, or all collinear or coplanar.
     Degenerate(Degenerate),
 }
@@ -321,16 +343,24 @@ pub enum Hull {
 /// an exact power of two, and tests whose products would under- or overflow are decided in big
 /// integers); [`HullError::TooManyPoints`].
 pub fn build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Hull, HullError> {
-    Ok(match start_build(points, opts)? {
+    build_on::<Lean>(points, opts)
+}
+
+/// [`build`] on store `S` (the complex on a backend of its own, say: [`crate::reference`]).
+///
+/// # Errors
+/// As [`build`].
+pub fn build_on<S: FaceStore>(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Hull<S>, HullError> {
+    Ok(match start_build_on::<S>(points, opts)? {
         Started::Construction(c) => Hull::Polytope(c.finish()?),
         Started::Degenerate(d) => Hull::Degenerate(d),
     })
 }
 
 /// A build that has been set up: a [`Construction`] to advance, or the lower-dimensional result.
-pub enum Started {
+pub enum Started<S: FaceStore = Lean> {
     /// Four affinely independent points: steps to take.
-    Construction(Box<Construction>),
+    Construction(Box<Construction<S>>),
     /// Fewer than four distinct points, or all collinear or coplanar.
     Degenerate(Degenerate),
 }
@@ -340,6 +370,17 @@ pub enum Started {
 /// # Errors
 /// As [`build`].
 pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Started, HullError> {
+    start_build_on::<Lean>(points, opts)
+}
+
+/// [`start_build`] on store `S`.
+///
+/// # Errors
+/// As [`build`].
+pub fn start_build_on<S: FaceStore>(
+    points: impl Into<Arc<[Point]>>,
+    opts: &BuildOptions,
+) -> Result<Started<S>, HullError> {
     let input_points: Arc<[Point]> = points.into();
     validate(&input_points)?;
     let (k, scaled) = scaled_input(&input_points);
@@ -352,18 +393,21 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
     let before = kernel::counts();
     let (faces, center) = tetrahedron(&points, t);
     let (lists, discarded) = engine::assign_initial(&points, &faces, &center, &t);
-    let mut surface = Surface::default();
-    let mut ver = Version::empty();
+    let mut surface = S::default();
+    let mut ver = S::empty_version();
+    let mut scratch = S::Scratch::default();
+    S::begin_count(&mut scratch);
     for (k, (f, l)) in faces.iter().zip(lists).enumerate() {
-        surface.store.add_triangle(&mut ver, *f, k as u32);
-        surface.set_face(k as u32, &l);
+        surface.put_face(&mut ver, (*f, k as u32, &l), Put::New, &mut scratch)?;
     }
     surface.freeze();
+    let (dict_ops, key_comparisons) = S::counted(&scratch);
     let after = kernel::counts();
     let mut init = HullStats {
         plane_side_tests: after.0 - before.0,
         flops: after.1 - before.1,
-        dict_ops: 12,
+        dict_ops,
+        key_comparisons,
         points_discarded: discarded,
         faces_created: 4,
         ..HullStats::default()
@@ -392,13 +436,13 @@ pub fn start_build(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Resu
 
 /// A build in progress: [`advance`](Construction::advance) it some steps at a time, then
 /// [`finish`](Construction::finish) it into a [`History`].
-pub struct Construction {
+pub struct Construction<S: FaceStore = Lean> {
     lineage: Arc<Lineage>,
-    parent: Option<(History, usize)>,
+    parent: Option<(History<S>, usize)>,
     edit_summary: String,
     frame: Frame,
     start: usize,
-    base: Version,
+    base: S::Version,
     base_is_parents: bool,
     base_next_face: u32,
     seed: u64,
@@ -406,16 +450,16 @@ pub struct Construction {
     light: Light,
     stats: HullStats,
     initial_discarded: u64,
-    surface: Surface,
-    ver: Version,
+    surface: S,
+    ver: S::Version,
     next_face: u32,
     rng: SplitMix64,
-    /// Faces that have points, with their points runs.
-    nonempty: FaceIndex<u32>,
-    scratch: Scratch,
+    /// Faces that have points, with their handles.
+    nonempty: FaceIndex<S::Face>,
+    scratch: Scratch<S>,
     records: Vec<LeanRecord>,
     rec_buf: Vec<u32>,
-    kept: Kept,
+    kept: Kept<S::Version>,
     per_step: Vec<StepCounters>,
     cumulative: StepCounters,
     done: bool,
@@ -423,7 +467,7 @@ pub struct Construction {
     max_bytes: Option<u64>,
 }
 
-impl History {
+impl<S: FaceStore> History<S> {
     /// The number of versions (steps + 1).
     #[must_use]
     pub fn len(&self) -> usize {
@@ -444,7 +488,7 @@ impl History {
 
     /// The future this one was forked from, and the fork step.
     #[must_use]
-    pub fn parent(&self) -> Option<(&History, usize)> {
+    pub fn parent(&self) -> Option<(&History<S>, usize)> {
         self.inner.parent.as_ref().map(|(h, s)| (h, *s))
     }
 
@@ -535,7 +579,7 @@ impl History {
         Ok((inner.records[step - inner.start - 1], &inner.rec_buf))
     }
 
-    fn internal_record(&self, step: usize) -> Result<StepRecord, HullError> {
+    pub(crate) fn internal_record(&self, step: usize) -> Result<StepRecord, HullError> {
         let (r, buf) = self.lean_record(step)?;
         Ok(r.expand(buf))
     }
@@ -544,7 +588,7 @@ impl History {
     ///
     /// # Errors
     /// [`HullError::StepOutOfRange`] beyond the history.
-    pub fn snapshot(&self, step: usize) -> Result<Snapshot, HullError> {
+    pub fn snapshot(&self, step: usize) -> Result<Snapshot<S>, HullError> {
         self.check(step)?;
         let inner = &self.inner;
         if step < inner.start || (step == inner.start && inner.base_is_parents) {
@@ -552,7 +596,7 @@ impl History {
             return p.snapshot(step);
         }
         let record = if step == 0 { None } else { Some(Arc::new(self.internal_record(step)?)) };
-        let make = |surface: Arc<Surface>, lineage: Arc<Lineage>, version: Version| Snapshot {
+        let make = |surface: Arc<S>, lineage: Arc<Lineage>, version: S::Version| Snapshot {
             surface,
             lineage,
             version,
@@ -561,24 +605,24 @@ impl History {
             record: record.clone(),
         };
         if step == inner.start {
-            return Ok(make(Arc::clone(&inner.surface), Arc::clone(&inner.lineage), inner.base));
+            return Ok(make(Arc::clone(&inner.surface), Arc::clone(&inner.lineage), inner.base.clone()));
         }
         if let Some(v) = inner.kept.get(step) {
             return Ok(make(Arc::clone(&inner.surface), Arc::clone(&inner.lineage), v));
         }
         // replayed on a fork of the arenas: nodes of its own, so a lineage of its own
         let (surface, ver) =
-            replay(&inner.surface, &inner.records, &inner.kept, inner.start, inner.base, &inner.frame, step)?;
+            replay(&*inner.surface, &inner.records, &inner.kept, inner.start, &inner.base, &inner.frame, step)?;
         Ok(make(Arc::new(surface), Lineage::child(&inner.lineage), ver))
     }
 
     /// The final hull.
     #[must_use]
-    pub fn last(&self) -> Snapshot {
+    pub fn last(&self) -> Snapshot<S> {
         self.snapshot(self.len() - 1).unwrap_or_else(|_| Snapshot {
             surface: Arc::clone(&self.inner.surface),
             lineage: Arc::clone(&self.inner.lineage),
-            version: self.inner.base,
+            version: self.inner.base.clone(),
             step: self.inner.start,
             frame: self.inner.frame.clone(),
             record: None,
@@ -593,8 +637,8 @@ impl History {
         self.check(a)?;
         self.check(b)?;
         let (sa, sb) = (self.snapshot(a)?, self.snapshot(b)?);
-        match sa.changes_to(&sb) {
-            Some(c) => Ok(c.diff(&self.inner.frame.perm)),
+        match sa.changed_faces(&sb) {
+            Some(d) => Ok(changes::input_diff(&d.removed, &d.added, &self.inner.frame.perm)),
             None => Diff::between(a, b, |s| self.record(s)),
         }
     }

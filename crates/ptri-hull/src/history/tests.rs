@@ -1,8 +1,9 @@
 //! Net changes read off the store against the step records, and the cursor against snapshots.
 
 use super::*;
+use crate::Diff;
 use crate::Distribution;
-use crate::reference::Diff;
+use ptri_complex::lean::NIL;
 use std::num::NonZeroUsize;
 
 fn history(pts: Vec<Point>, retention: Retention) -> History {
@@ -268,7 +269,7 @@ fn a_late_fork_finds_the_faces_with_points_from_the_records_as_a_scan_would() {
         c.surface.store.for_each_triangle(&c.ver, &mut |f, id| {
             let run = c.surface.face_run(id);
             if run != NIL {
-                scan.push((id, f, run));
+                scan.push((id, f, id));
             }
         });
         assert_eq!(c.nonempty.entries, scan, "fork at {step}");

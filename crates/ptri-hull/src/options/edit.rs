@@ -2,7 +2,8 @@
 
 use super::*;
 #[allow(clippy::wildcard_imports)]
-use crate::kernel::Center;
+use crate::build::validate;
+use crate::kernel::{Center, orient};
 
 /// The faces through which the rays from `c` through the points `qs` leave a closed hull, one per
 /// point: walks across the faces (each step across an edge the ray is beyond, chosen at random

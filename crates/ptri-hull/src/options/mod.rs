@@ -1,32 +1,18 @@
-//! The reference engine: the bulldozer on the paper's generic complex ([`Complex`] over any
-//! vertex-map backend: red-black tree, B+tree, trie, ephemeral), every step an immutable snapshot,
-//! futures forked from any step, unions, and futures built in parallel.
-//!
-//! This is the engine `ptri experiments` counts (its dictionary operations and key comparisons are
-//! those of the complex the paper defines, on the backend chosen) and the one the fast engine
-//! ([`crate::History`]) is checked against: the same seed gives the same steps, faces and pending
-//! lists in both. The option and record types here are shared by both engines.
-//!
-//! [`Complex`]: ptri_complex::Complex
+//! What a build is asked and what it reports, on any store: its options ([`BuildOptions`],
+//! [`Light`], [`Retention`]), its counters ([`HullStats`], [`StepCounters`]), a point's state,
+//! an edit at a fork ([`Edit`], planned in `edit`), the change between versions ([`Diff`]), and
+//! a future's point sets in the two numberings ([`Frame`], [`Perm`]).
 
-use crate::build::{
-    Degenerate, FaceData, HullComplex, Scratch, StepRecord, apply_step, initial_simplex, tetrahedron, tri, validate,
-};
+use crate::build::StepRecord;
 use crate::dist::SplitMix64;
 use crate::kernel::Center;
-use crate::kernel::{self, orient};
 use crate::{HullError, Point};
-use ptri_complex::backend::{Backend, Trie};
-use ptri_complex::{OptionError, Vertex, counters};
-#[cfg(feature = "parallel")]
-use rayon::prelude::*;
+use ptri_complex::OptionError;
 use std::collections::HashMap;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::atomic::AtomicU32;
 
-mod construction;
 mod edit;
-mod history;
 pub(crate) use edit::{edited_lists, locate_all, named_points, plan_edit};
 
 pub(crate) use ptri_geom::clock::Clock;
@@ -235,26 +221,6 @@ impl Frame {
     }
 }
 
-struct Inner<B: Backend> {
-    id: u32,
-    parent: Option<(History<B>, usize)>,
-    edit_summary: String,
-    frame: Frame,
-    /// The version at step `start` (0 for a root history, the fork step for a future).
-    start: usize,
-    base: HullComplex<B>,
-    base_next_face: u32,
-    records: Vec<Arc<StepRecord>>,
-    kept: Vec<Option<HullComplex<B>>>,
-    retention: Retention,
-    seed: u64,
-    light: Light,
-    stats: HullStats,
-    /// Counters after each own step, cumulative from `start` (for charts).
-    per_step: Vec<StepCounters>,
-    initial_discarded: u64,
-}
-
 /// Cumulative counters after a step.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub struct StepCounters {
@@ -264,45 +230,6 @@ pub struct StepCounters {
     pub key_comparisons: u64,
     /// Dictionary operations so far.
     pub dict_ops: u64,
-}
-
-/// The history of a hull build: versions 0 (the first tetrahedron) to `len() - 1` (the hull).
-///
-/// Cheap to clone (an `Arc`), `Send + Sync`. Forks share the versions before their fork step.
-///
-/// | operation | cost |
-/// |---|---|
-/// | [`snapshot(k)`](History::snapshot) | O(1) for a kept version; else O(k mod K) replayed steps |
-/// | [`record(k)`](History::record) | O(fork depth) |
-/// | [`fork(k, edit)`](History::fork) | O(n) set-up plus the build of the new future |
-pub struct History<B: Backend = Trie> {
-    inner: Arc<Inner<B>>,
-}
-
-impl<B: Backend> Clone for History<B> {
-    fn clone(&self) -> Self {
-        History { inner: Arc::clone(&self.inner) }
-    }
-}
-
-/// One version of a hull: its faces (with their pending points) at one step. Immutable and cheap
-/// to clone.
-pub struct Snapshot<B: Backend = Trie> {
-    complex: HullComplex<B>,
-    step: usize,
-    frame: Frame,
-    record: Option<Arc<StepRecord>>,
-}
-
-impl<B: Backend> Clone for Snapshot<B> {
-    fn clone(&self) -> Self {
-        Snapshot {
-            complex: self.complex.clone(),
-            step: self.step,
-            frame: self.frame.clone(),
-            record: self.record.clone(),
-        }
-    }
 }
 
 /// The state of an input point in a snapshot.
@@ -326,110 +253,6 @@ impl PointState {
             PointState::Discarded => "discarded",
             PointState::Removed => "removed",
         }
-    }
-}
-
-impl<B: Backend> Snapshot<B> {
-    /// The step number of this version.
-    #[must_use]
-    pub fn step(&self) -> usize {
-        self.step
-    }
-    /// The complex (faces with their pending points). Its vertex ids and point lists use the
-    /// build's internal numbering; [`faces`](Self::faces), [`vertices`](Self::vertices) and the
-    /// other accessors give input indices.
-    #[must_use]
-    pub fn complex(&self) -> &HullComplex<B> {
-        &self.complex
-    }
-    /// The input points of its history (indexed by input index).
-    #[must_use]
-    #[allow(clippy::misnamed_getters)] // `frame.points` is the internal order
-    pub fn points(&self) -> &Arc<[Point]> {
-        &self.frame.input_points
-    }
-    /// The points in the internal numbering of [`complex`](Self::complex).
-    #[must_use]
-    pub fn internal_points(&self) -> &Arc<[Point]> {
-        &self.frame.points
-    }
-    /// The input index of internal vertex id `v`.
-    #[must_use]
-    pub fn input_index(&self, v: u32) -> u32 {
-        self.frame.perm.input(v)
-    }
-    /// The center (strictly inside every version), in internal coordinates (those of
-    /// `internal_points`: the input scaled by a power of two where it lies beyond 2^±100).
-    #[must_use]
-    pub fn center(&self) -> Center {
-        self.frame.center
-    }
-    /// What the step that made this version did (`None` for version 0), in input indices.
-    #[must_use]
-    pub fn record(&self) -> Option<StepRecord> {
-        self.record.as_deref().map(|r| map_record(r, &self.frame.perm))
-    }
-    /// The faces, counter-clockwise from outside, each once (smallest index first), sorted.
-    #[must_use]
-    pub fn faces(&self) -> Vec<[u32; 3]> {
-        let mut f: Vec<[u32; 3]> = self
-            .complex
-            .simplices(2)
-            .unwrap_or_default()
-            .iter()
-            .map(|s| {
-                let v = s.vertices();
-                canon(self.frame.perm.face([v[0].id(), v[1].id(), v[2].id()]))
-            })
-            .collect();
-        f.sort_unstable();
-        f
-    }
-    /// The number of faces.
-    #[must_use]
-    pub fn face_count(&self) -> usize {
-        self.complex.len()
-    }
-    /// The hull's vertices (input indices), ascending.
-    #[must_use]
-    pub fn vertices(&self) -> Vec<u32> {
-        let mut v: Vec<u32> = self.complex.vertices().into_iter().map(|v| self.frame.perm.input(v.id())).collect();
-        v.sort_unstable();
-        v
-    }
-    /// The number of hull vertices.
-    #[must_use]
-    pub fn vertex_count(&self) -> usize {
-        self.complex.vertex_count()
-    }
-    /// Every pending point with the face it waits on (input indices), sorted.
-    #[must_use]
-    pub fn pending(&self) -> Vec<(u32, [u32; 3])> {
-        self.frame.input_pending(self.internal_pending())
-    }
-    pub(crate) fn internal_pending(&self) -> Vec<(u32, [u32; 3])> {
-        let mut out = Vec::new();
-        for (s, d) in self.complex.triangles_with_data() {
-            let v = s.vertices();
-            let f = [v[0].id(), v[1].id(), v[2].id()];
-            out.extend(d.points().iter().map(|&q| (q, f)));
-        }
-        out
-    }
-    /// The state of every input point, indexed by input index.
-    #[must_use]
-    pub fn point_states(&self) -> Vec<PointState> {
-        self.frame.input_states(self.internal_states())
-    }
-    /// The state of every point in the internal numbering.
-    #[must_use]
-    pub fn internal_states(&self) -> Vec<PointState> {
-        self.frame.internal_states(self.complex.vertices().into_iter().map(|v| v.id()), self.internal_pending())
-    }
-    /// Whether this is the final hull (no pending points).
-    #[must_use]
-    pub fn is_complete(&self) -> bool {
-        self.complex.triangles_with_data().iter().all(|(_, d)| d.points.is_none())
     }
 }
 
@@ -465,106 +288,6 @@ impl Edit {
         }
         if parts.is_empty() { "no change".to_string() } else { parts.join(", ") }
     }
-}
-
-/// A built hull: a 3D polytope with its history, or the lower-dimensional result.
-pub enum Hull<B: Backend = Trie> {
-    /// At least four affinely independent points: a closed triangulated surface.
-    Polytope(History<B>),
-    /// Fewer than four distinct points, or all collinear or coplanar.
-    Degenerate(Degenerate),
-}
-
-/// Builds the hull of `points` with the bulldozer algorithm.
-///
-/// # Errors
-/// [`HullError::NonFinite`] naming the first point with a NaN or infinite coordinate (every
-/// finite coordinate is accepted and every test on it is exact: sets beyond 2^±100 are scaled by
-/// an exact power of two, and tests whose products would under- or overflow are decided in big
-/// integers); [`HullError::TooManyPoints`].
-pub fn build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Hull<B>, HullError> {
-    Ok(match start_build(points, opts)? {
-        Started::Construction(c) => Hull::Polytope(c.finish()?),
-        Started::Degenerate(d) => Hull::Degenerate(d),
-    })
-}
-
-/// A build that has been set up: a [`Construction`] to advance, or the lower-dimensional result.
-pub enum Started<B: Backend = Trie> {
-    /// Four affinely independent points: steps to take.
-    Construction(Box<Construction<B>>),
-    /// Fewer than four distinct points, or all collinear or coplanar.
-    Degenerate(Degenerate),
-}
-
-/// Like [`build`], but returns the construction before its first step, to be advanced a few steps
-/// at a time (a viewer can show the steps made so far).
-///
-/// # Errors
-/// As [`build`].
-pub fn start_build<B: Backend>(points: impl Into<Arc<[Point]>>, opts: &BuildOptions) -> Result<Started<B>, HullError> {
-    let input_points: Arc<[Point]> = points.into();
-    validate(&input_points)?;
-    let (k, scaled) = scaled_input(&input_points);
-    let t = match initial_simplex(&scaled) {
-        Ok(t) => t,
-        Err(d) => return Ok(Started::Degenerate(d)),
-    };
-    let started = Clock::now();
-    let (points, t, perm) = internal_order(&scaled, t);
-    let before = kernel::counts();
-    let (made, cmp) = counters::measure(|| -> Result<_, HullError> {
-        let (faces, center) = tetrahedron(&points, t);
-        // the first assignment, written once for both engines (its filtered tests charged as the
-        // exact ones they stand for)
-        let (lists, discarded) = crate::engine::assign_initial(&points, &faces, &center, &t);
-        let mut c: HullComplex<B> = HullComplex::empty();
-        for (k, (f, l)) in faces.iter().zip(lists).enumerate() {
-            let data = FaceData { id: k as u32, points: (!l.is_empty()).then(|| Arc::from(l)) };
-            c.add_mut(&tri(*f), data).map_err(|e| HullError::Internal(e.to_string()))?;
-        }
-        Ok((c, center, discarded))
-    });
-    let (complex, center, discarded) = made?;
-    let after = kernel::counts();
-    let mut init = HullStats {
-        plane_side_tests: after.0 - before.0,
-        flops: after.1 - before.1,
-        dict_ops: cmp.dict_ops,
-        key_comparisons: cmp.key_comparisons,
-        points_discarded: discarded,
-        faces_created: 4,
-        ..HullStats::default()
-    };
-    init.build_ms = started.ms();
-    let ext = crate::kernel::extent(points.iter().chain([&center.at]));
-    let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext, scale: k };
-    let mut c =
-        Construction::new(None, String::from("root"), frame, 0, complex, 4, opts.seed, opts.retention, init, discarded);
-    c.light = opts.light;
-    Ok(Started::Construction(Box::new(c)))
-}
-
-/// A build in progress: [`advance`](Construction::advance) it some steps at a time (a viewer shows
-/// the steps made so far), then [`finish`](Construction::finish) it into a [`History`].
-pub struct Construction<B: Backend = Trie> {
-    parent: Option<(History<B>, usize)>,
-    edit_summary: String,
-    frame: Frame,
-    start: usize,
-    base: HullComplex<B>,
-    base_next_face: u32,
-    seed: u64,
-    light: Light,
-    retention: Retention,
-    stats: HullStats,
-    initial_discarded: u64,
-    builder: Builder<B>,
-    records: Vec<Arc<StepRecord>>,
-    kept: Vec<Option<HullComplex<B>>>,
-    per_step: Vec<StepCounters>,
-    cumulative: StepCounters,
-    done: bool,
 }
 
 /// The faces that have points, for picking one at random: entries `(face id, face, data)` in a
@@ -613,53 +336,6 @@ impl<D> FaceIndex<D> {
     }
 }
 
-/// The forward build: the working complex and the index of faces that have points.
-struct Builder<B: Backend> {
-    complex: HullComplex<B>,
-    next_face: u32,
-    rng: SplitMix64,
-    nonempty: FaceIndex<FaceData>,
-    scratch: Scratch,
-}
-
-impl<B: Backend> Builder<B> {
-    fn new(complex: HullComplex<B>, next_face: u32, seed: u64) -> Self {
-        let mut b = Builder {
-            complex,
-            next_face,
-            rng: SplitMix64::new(seed),
-            nonempty: FaceIndex::default(),
-            scratch: Scratch::default(),
-        };
-        let faces: Vec<([u32; 3], FaceData)> = b
-            .complex
-            .triangles_with_data()
-            .into_iter()
-            .filter(|(_, d)| d.points.is_some())
-            .map(|(s, d)| {
-                let v = s.vertices();
-                ([v[0].id(), v[1].id(), v[2].id()], d.clone())
-            })
-            .collect();
-        for (f, d) in faces {
-            b.nonempty.insert(d.id, f, d);
-        }
-        b
-    }
-
-    /// A random face that has points, and a point of it by `light` (and the face's data): the
-    /// fast engine's rule, so both engines take the same steps.
-    fn pick(&mut self, light: Light, frame: &Frame) -> Option<(u32, [u32; 3], FaceData)> {
-        let (_, f, d) = self.nonempty.random(&mut self.rng)?;
-        let pts = d.points();
-        let q = match light {
-            Light::Random => pts[self.rng.below(pts.len())],
-            Light::Furthest => frame.furthest_above(*f, pts),
-        };
-        Some((q, *f, d.clone()))
-    }
-}
-
 /// Faces added and removed between two versions.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Diff {
@@ -704,25 +380,6 @@ impl Diff {
 pub fn canon(f: [u32; 3]) -> [u32; 3] {
     let i = (0..3).min_by_key(|&i| f[i]).unwrap_or(0);
     [f[i], f[(i + 1) % 3], f[(i + 2) % 3]]
-}
-
-fn face_points<B: Backend>(c: &HullComplex<B>, f: [u32; 3]) -> Vec<u32> {
-    c.data(&tri(f)).map(|d| d.points().to_vec()).unwrap_or_default()
-}
-
-/// The face through which the ray from `c` through `q` leaves the hull: a walk across the faces
-/// (each step towards the ray's side), falling back to a scan of all faces.
-/// The faces of `complex` in map order.
-fn triangles<B: Backend>(complex: &HullComplex<B>) -> Result<Vec<[u32; 3]>, HullError> {
-    Ok(complex
-        .simplices(2)
-        .map_err(|e| HullError::Internal(e.to_string()))?
-        .iter()
-        .map(|t| {
-            let v = t.vertices();
-            [v[0].id(), v[1].id(), v[2].id()]
-        })
-        .collect())
 }
 
 /// An edit of the pending points, checked and laid out: the future's points in both numberings,
