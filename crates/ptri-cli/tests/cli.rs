@@ -201,7 +201,7 @@ fn bad_input_exits_2_with_one_line_naming_where() {
             None,
             "out of memory budget: the build stopped after",
         ),
-        (&["hull", "--max-bytes", "100", "--backend", "rbtree"], Some("0 0 0\n"), "only the lean engine"),
+        (&["hull", "--max-bytes", "100", "--backend", "rbtree"], Some("0 0 0\n"), "only the lean store"),
         (
             &["terrain", "--synthetic", "300", "--max-error", "0.01", "--max-bytes", "2000000"],
             None,

@@ -27,7 +27,7 @@ pub mod verify;
 pub use export::MeshFormat;
 pub use fast::{OverBudget, Terrain, TerrainBuild};
 pub use grid::{Grid, GridError, PngEncoding, read_asc, read_dem, read_png};
-pub use tin::{Insert, Level, Limits, Mesh, Method, TinStats, TriInfo};
+pub use tin::{Insert, Level, Limits, Mesh, Method, Summary, TinStats, TriInfo};
 
 /// The reference build: greedy insertion with every triangle change made on the paper's
 /// persistent complex (`Complex<TriInfo, B>`), the operations Figure 9 counts. Same meshes as

@@ -252,12 +252,6 @@ impl TerrainBuild {
     /// All versions made, as a [`Terrain`].
     #[must_use]
     pub fn finish(mut self) -> Terrain {
-        let mut best = Vec::with_capacity(self.figures.len());
-        let mut m = f64::INFINITY;
-        for l in &self.figures {
-            m = m.min(l.max_error);
-            best.push(m);
-        }
         let base = self.points + 1 - self.made;
         self.flush();
         let mut rec = std::mem::replace(&mut self.sink, Sink::Gone).join();
@@ -266,17 +260,15 @@ impl TerrainBuild {
         self.stats.key_comparisons = rec.keys.last().copied().unwrap_or(0);
         self.figures.shrink_to_fit();
         self.inserted.shrink_to_fit();
+        let summary = Summary::new(self.geo, base, self.figures.iter().map(|l| l.max_error), self.stats, self.ms);
         Terrain {
-            geo: self.geo,
+            summary,
             store: rec.store,
             versions: rec.versions,
             keys: rec.keys,
             figures: self.figures,
             inserted: self.inserted,
             base,
-            best,
-            stats: self.stats,
-            build_ms: self.ms,
             ids: self.ids,
             rules: self.rules,
         }

@@ -18,7 +18,9 @@
 //!   its live triangles' sums: it does not drift over a million additions and subtractions.
 
 use crate::grid::Grid;
-use crate::tin::{FLOPS_SAMPLE, Geo, Insert, Level, Limits, Mesh, Method, TinStats, TriInfo, clock, pow2_scale, since};
+use crate::tin::{
+    FLOPS_SAMPLE, Geo, Insert, Level, Limits, Mesh, Method, Summary, TinStats, TriInfo, clock, pow2_scale, since,
+};
 use ptri_complex::lean::{NIL, ReplaceScratch, Store, Version};
 use std::sync::Arc;
 
@@ -156,7 +158,7 @@ impl std::error::Error for OverBudget {}
 /// Every resolution of a terrain, version `k` with the corners plus `k` inserted samples, each a
 /// complete immutable complex in the lean record.
 pub struct Terrain {
-    pub(crate) geo: Arc<Geo>,
+    summary: Summary,
     store: Store,
     versions: Vec<Version>,
     /// The record's key comparisons up to each version.
@@ -166,9 +168,6 @@ pub struct Terrain {
     inserted: Vec<u32>,
     /// Points of version 0.
     base: usize,
-    best: Vec<f64>,
-    stats: TinStats,
-    build_ms: f64,
     ids: Ids,
     rules: Rules,
 }
@@ -178,6 +177,13 @@ pub struct Terrain {
 struct Rules {
     method: Method,
     insert: Insert,
+}
+
+impl std::ops::Deref for Terrain {
+    type Target = Summary;
+    fn deref(&self) -> &Summary {
+        &self.summary
+    }
 }
 
 impl Terrain {
@@ -214,18 +220,6 @@ impl Terrain {
         self.rules.insert
     }
 
-    /// The number of versions.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.versions.len()
-    }
-
-    /// Always false: version 0 exists.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.versions.is_empty()
-    }
-
     /// The figures of version `k` (clamped to the last).
     #[must_use]
     pub fn level(&self, k: usize) -> Level {
@@ -239,37 +233,6 @@ impl Terrain {
         (0..self.versions.len()).map(|k| self.level(k)).collect()
     }
 
-    /// The version with `points` points (the finest if there are fewer): O(1).
-    #[must_use]
-    pub fn at_points(&self, points: usize) -> usize {
-        points.saturating_sub(self.base).min(self.versions.len() - 1)
-    }
-
-    /// The coarsest version whose max error is at most `e` (the finest if none is): O(log n).
-    #[must_use]
-    pub fn at_error(&self, e: f64) -> usize {
-        let k = self.best.partition_point(|&m| m > e);
-        k.min(self.versions.len() - 1)
-    }
-
-    /// The grid.
-    #[must_use]
-    pub fn grid(&self) -> &Arc<Grid> {
-        &self.geo.grid
-    }
-
-    /// The counters of the build.
-    #[must_use]
-    pub fn stats(&self) -> TinStats {
-        self.stats
-    }
-
-    /// Wall time of the build in milliseconds.
-    #[must_use]
-    pub fn build_ms(&self) -> f64 {
-        self.build_ms
-    }
-
     /// Bytes held by the record of all versions (arenas, version roots and figures).
     #[must_use]
     pub fn bytes(&self) -> usize {
@@ -278,7 +241,7 @@ impl Terrain {
             + self.figures.capacity() * std::mem::size_of::<Figures>()
             + self.keys.capacity() * 8
             + self.inserted.capacity() * 4
-            + self.best.capacity() * 8
+            + self.summary.bytes()
     }
 
     /// Bytes of the record's trie nodes and association lists, apart.

@@ -23,6 +23,8 @@ pub(crate) fn since(t: ptri_geom::clock::Clock) -> f64 {
 pub(crate) use crate::kernel::FLOPS_SAMPLE;
 
 mod geo;
+mod summary;
+pub use summary::Summary;
 
 /// A triangle's data: its worst sample (the next to insert) and its squared error sum.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -153,13 +155,16 @@ fn verts(s: &Simplex) -> [u32; 3] {
 
 /// Every resolution of a terrain: version `k` has the corners plus `k` inserted samples.
 pub struct Terrain<B: Backend = Trie> {
-    pub(crate) geo: Arc<Geo>,
+    summary: Summary,
     versions: Vec<Complex<TriInfo, B>>,
     levels: Vec<Level>,
-    /// Running minimum of the max error, for "coarsest within an error".
-    best: Vec<f64>,
-    stats: TinStats,
-    build_ms: f64,
+}
+
+impl<B: Backend> std::ops::Deref for Terrain<B> {
+    type Target = Summary;
+    fn deref(&self) -> &Summary {
+        &self.summary
+    }
 }
 
 impl<B: Backend> Terrain<B> {
@@ -193,18 +198,6 @@ impl<B: Backend> Terrain<B> {
         Ok(b.finish())
     }
 
-    /// The number of versions.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.versions.len()
-    }
-
-    /// Always false: version 0 exists (possibly with no triangles, for a 1 × N grid).
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.versions.is_empty()
-    }
-
     /// The figures of version `k` (clamped to the last).
     #[must_use]
     pub fn level(&self, k: usize) -> Level {
@@ -217,42 +210,10 @@ impl<B: Backend> Terrain<B> {
         &self.levels
     }
 
-    /// The version with `points` points (the finest if there are fewer): O(1).
-    #[must_use]
-    pub fn at_points(&self, points: usize) -> usize {
-        let base = self.levels[0].points;
-        points.saturating_sub(base).min(self.levels.len() - 1)
-    }
-
-    /// The coarsest version whose max error is at most `e` (the finest if none is): O(log n).
-    #[must_use]
-    pub fn at_error(&self, e: f64) -> usize {
-        let k = self.best.partition_point(|&m| m > e);
-        k.min(self.levels.len() - 1)
-    }
-
     /// The complex of version `k`.
     #[must_use]
     pub fn complex(&self, k: usize) -> &Complex<TriInfo, B> {
         &self.versions[k.min(self.versions.len() - 1)]
-    }
-
-    /// The grid.
-    #[must_use]
-    pub fn grid(&self) -> &Arc<Grid> {
-        &self.geo.grid
-    }
-
-    /// The counters of the build.
-    #[must_use]
-    pub fn stats(&self) -> TinStats {
-        self.stats
-    }
-
-    /// Wall time of the build in milliseconds.
-    #[must_use]
-    pub fn build_ms(&self) -> f64 {
-        self.build_ms
     }
 
     /// The mesh of version `k`.
@@ -619,12 +580,7 @@ impl<B: Backend> TerrainBuild<B> {
     #[must_use]
     pub fn finish(self) -> Terrain<B> {
         let b = self.b;
-        let mut best = Vec::with_capacity(b.levels.len());
-        let mut m = f64::INFINITY;
-        for l in &b.levels {
-            m = m.min(l.max_error);
-            best.push(m);
-        }
-        Terrain { geo: b.geo, versions: b.versions, levels: b.levels, best, stats: b.stats, build_ms: self.ms }
+        let summary = Summary::new(b.geo, b.levels[0].points, b.levels.iter().map(|l| l.max_error), b.stats, self.ms);
+        Terrain { summary, versions: b.versions, levels: b.levels }
     }
 }
