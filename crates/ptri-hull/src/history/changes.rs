@@ -174,14 +174,14 @@ impl<S: FaceStore> Construction<S> {
         if step >= self.len() {
             return Err(HullError::StepOutOfRange { step, len: self.len() });
         }
-        if step < self.start || (step == self.start && self.base_is_parents) {
-            let (p, _) = self.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
+        if step < self.o.start || (step == self.o.start && self.o.base_is_parents) {
+            let (p, _) = self.o.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
             return p.snapshot(step);
         }
-        let record = match step.checked_sub(self.start + 1) {
+        let record = match step.checked_sub(self.o.start + 1) {
             Some(i) => Some(Arc::new(self.records[i].expand(&self.rec_buf))),
             // the fork step's own version: what the parent's step did (none for version 0)
-            None if step > 0 => match &self.parent {
+            None if step > 0 => match &self.o.parent {
                 Some((p, _)) => Some(Arc::new(p.internal_record(step)?)),
                 None => None,
             },
@@ -192,21 +192,21 @@ impl<S: FaceStore> Construction<S> {
             lineage,
             version,
             step,
-            frame: self.frame.clone(),
+            frame: self.o.frame.clone(),
             record: record.clone(),
         };
-        let kept = if step == self.start { Some(self.base.clone()) } else { self.kept.get(step) };
+        let kept = if step == self.o.start { Some(self.o.base.clone()) } else { self.kept.get(step) };
         match kept {
-            Some(v) => Ok(make(self.surface.fork(), Arc::clone(&self.lineage), v)),
+            Some(v) => Ok(make(self.surface.fork(), Arc::clone(&self.o.lineage), v)),
             None if step == self.len() - 1 => {
                 // the working version, not kept: its nodes are still written in place, so the
                 // copy reads it as a store of its own
-                Ok(make(self.surface.fork(), Lineage::child(&self.lineage), self.ver.clone()))
+                Ok(make(self.surface.fork(), Lineage::child(&self.o.lineage), self.ver.clone()))
             }
             None => {
                 let (s, v) =
-                    replay(&self.surface, &self.records, &self.kept, self.start, &self.base, &self.frame, step)?;
-                Ok(make(s, Lineage::child(&self.lineage), v))
+                    replay(&self.surface, &self.records, &self.kept, self.o.start, &self.o.base, &self.o.frame, step)?;
+                Ok(make(s, Lineage::child(&self.o.lineage), v))
             }
         }
     }

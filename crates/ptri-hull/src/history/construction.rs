@@ -21,19 +21,21 @@ impl<S: FaceStore> Construction<S> {
         nonempty: Option<Vec<([u32; 3], S::Face)>>,
     ) -> Self {
         let mut c = Construction {
-            lineage,
-            parent,
-            edit_summary,
-            frame,
-            start,
-            base: base.clone(),
-            base_is_parents: false,
-            base_next_face: next_face,
-            seed,
-            retention,
-            light: Light::Random,
+            o: Origin {
+                lineage,
+                parent,
+                edit_summary,
+                frame,
+                start,
+                base: base.clone(),
+                base_is_parents: false,
+                base_next_face: next_face,
+                seed,
+                retention,
+                light: Light::Random,
+                initial_discarded,
+            },
             stats,
-            initial_discarded,
             surface,
             ver: base.clone(),
             next_face,
@@ -75,9 +77,9 @@ impl<S: FaceStore> Construction<S> {
     pub(super) fn pick(&mut self) -> Option<(u32, [u32; 3], S::Face)> {
         let (_, f, g) = self.nonempty.random(&mut self.rng)?;
         let pts = self.surface.points(g);
-        let q = match self.light {
+        let q = match self.o.light {
             Light::Random => pts[self.rng.below(pts.len())],
-            Light::Furthest => self.frame.furthest_above(*f, pts),
+            Light::Furthest => self.o.frame.furthest_above(*f, pts),
         };
         Some((q, *f, g.clone()))
     }
@@ -132,8 +134,8 @@ impl<S: FaceStore> Construction<S> {
     }
 
     pub(super) fn advance_inner(&mut self, max_steps: usize) -> Result<usize, HullError> {
-        let points = Arc::clone(&self.frame.points);
-        let center = self.frame.center;
+        let points = Arc::clone(&self.o.frame.points);
+        let center = self.o.frame.center;
         if cfg!(not(target_arch = "wasm32")) && self.records.capacity() == 0 && max_steps > 1 {
             // a build takes at most one step per point: room for all of them up front costs only
             // address space natively (pages are touched as steps fill them), and saves copying
@@ -153,7 +155,7 @@ impl<S: FaceStore> Construction<S> {
             }
             let Some((p, f0, id0)) = self.pick() else {
                 self.done = true;
-                let last = self.start + self.records.len();
+                let last = self.o.start + self.records.len();
                 if !self.records.is_empty() && self.kept.get(last).is_none() {
                     // the final version is always kept
                     self.surface.freeze();
@@ -167,7 +169,7 @@ impl<S: FaceStore> Construction<S> {
                 &mut self.ver,
                 &points,
                 &center,
-                &self.frame.ext,
+                &self.o.frame.ext,
                 p,
                 f0,
                 id0,
@@ -195,8 +197,8 @@ impl<S: FaceStore> Construction<S> {
             st.dict_ops += ops;
             st.key_comparisons += keys;
             self.records.push(rec);
-            let step = self.start + self.records.len();
-            let keep = self.retention.keeps(step);
+            let step = self.o.start + self.records.len();
+            let keep = self.o.retention.keeps(step);
             if keep {
                 self.surface.freeze();
                 self.kept.versions.push(self.ver.clone());
@@ -219,7 +221,7 @@ impl<S: FaceStore> Construction<S> {
     /// The number of versions made so far (steps + 1, counting the shared past of a fork).
     #[must_use]
     pub fn len(&self) -> usize {
-        self.start + self.records.len() + 1
+        self.o.start + self.records.len() + 1
     }
 
     /// Always false: there is at least the first version.
@@ -237,8 +239,8 @@ impl<S: FaceStore> Construction<S> {
     /// What step `step` did, in input indices, for a step this construction has made.
     #[must_use]
     pub fn record(&self, step: usize) -> Option<StepRecord> {
-        let i = step.checked_sub(self.start + 1)?;
-        self.records.get(i).map(|r| map_record(&r.expand(&self.rec_buf), &self.frame.perm))
+        let i = step.checked_sub(self.o.start + 1)?;
+        self.records.get(i).map(|r| map_record(&r.expand(&self.rec_buf), &self.o.frame.perm))
     }
 
     /// The counters so far.
@@ -251,7 +253,7 @@ impl<S: FaceStore> Construction<S> {
     #[must_use]
     pub fn base_faces(&self) -> Vec<[u32; 3]> {
         let mut out = Vec::new();
-        self.surface.for_each_face(&self.base, &mut |f, _| out.push(canon(self.frame.perm.face(f))));
+        self.surface.for_each_face(&self.o.base, &mut |f, _| out.push(canon(self.o.frame.perm.face(f))));
         out
     }
 
@@ -260,20 +262,20 @@ impl<S: FaceStore> Construction<S> {
     #[must_use]
     #[allow(clippy::misnamed_getters)]
     pub fn points(&self) -> &Arc<[Point]> {
-        &self.frame.input_points
+        &self.o.frame.input_points
     }
 
     /// What the fork changed ("root" for a first build): what [`History::edit_summary`] will be.
     #[must_use]
     pub fn edit_summary(&self) -> &str {
-        &self.edit_summary
+        &self.o.edit_summary
     }
 
     /// The history it was forked from and the step, or `None` for a first build: what
     /// [`History::parent`] will be.
     #[must_use]
     pub fn parent(&self) -> Option<(&History<S>, usize)> {
-        self.parent.as_ref().map(|(h, s)| (h, *s))
+        self.o.parent.as_ref().map(|(h, s)| (h, *s))
     }
 
     /// Bytes held by this construction's arenas so far (shared chunks counted in full).
@@ -299,7 +301,7 @@ impl<S: FaceStore> Construction<S> {
     /// the build is done).
     #[must_use]
     pub fn finish_here(mut self) -> History<S> {
-        let last = self.start + self.records.len();
+        let last = self.o.start + self.records.len();
         if !self.records.is_empty() && self.kept.get(last).is_none() {
             self.surface.freeze();
             self.kept.last = Some((last, self.ver.clone()));
@@ -316,25 +318,14 @@ impl<S: FaceStore> Construction<S> {
         History {
             inner: Arc::new(Inner {
                 id: NEXT_FUTURE_ID.fetch_add(1, Ordering::Relaxed),
-                lineage: self.lineage,
-                parent: self.parent,
-                edit_summary: self.edit_summary,
-                frame: self.frame,
-                start: self.start,
-                base: self.base,
-                base_is_parents: self.base_is_parents,
+                o: self.o,
                 complete: self.done,
-                base_next_face: self.base_next_face,
                 surface: Arc::new(self.surface),
                 records: self.records,
                 rec_buf: self.rec_buf,
                 kept: self.kept,
-                retention: self.retention,
-                light: self.light,
-                seed: self.seed,
                 stats: self.stats,
                 per_step: self.per_step,
-                initial_discarded: self.initial_discarded,
             }),
         }
     }

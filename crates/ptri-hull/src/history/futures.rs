@@ -103,7 +103,7 @@ impl<S: FaceStore> History<S> {
             points_discarded: discarded,
             ..HullStats::default()
         };
-        let seed = edit.reseed.unwrap_or_else(|| self.inner.seed ^ (step as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+        let seed = edit.reseed.unwrap_or_else(|| self.inner.o.seed ^ (step as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
         let mut c = Construction::new(
             Lineage::child(&snap.lineage),
             Some((self.clone(), step)),
@@ -114,13 +114,13 @@ impl<S: FaceStore> History<S> {
             ver.clone(),
             next_face,
             seed,
-            self.inner.retention,
+            self.inner.o.retention,
             stats,
             0,
             nonempty,
         );
-        c.light = self.inner.light;
-        c.base_is_parents = S::same_version(&ver, &snap.version)
+        c.o.light = self.inner.o.light;
+        c.o.base_is_parents = S::same_version(&ver, &snap.version)
             && edit.add_points.is_empty()
             && edit.remove_points.is_empty()
             && edit.move_points.is_empty();
@@ -183,21 +183,21 @@ impl<S: FaceStore> History<S> {
 
     fn next_face_after(&self, step: usize) -> Result<u32, HullError> {
         let inner = &self.inner;
-        if step < inner.start {
-            let (p, _) = inner.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
+        if step < inner.o.start {
+            let (p, _) = inner.o.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
             return p.next_face_after(step).map(|x| x.max(self.max_face_id_bound()));
         }
-        if step == inner.start {
-            return Ok(inner.base_next_face.max(self.max_face_id_bound()));
+        if step == inner.o.start {
+            return Ok(inner.o.base_next_face.max(self.max_face_id_bound()));
         }
-        let r = &inner.records[step - inner.start - 1];
+        let r = &inner.records[step - inner.o.start - 1];
         Ok((r.first_face_id + r.horizon).max(self.max_face_id_bound()))
     }
 
     fn max_face_id_bound(&self) -> u32 {
         let inner = &self.inner;
-        let own = inner.records.last().map_or(inner.base_next_face, |r| r.first_face_id + r.horizon);
-        own.max(inner.base_next_face)
+        let own = inner.records.last().map_or(inner.o.base_next_face, |r| r.first_face_id + r.horizon);
+        own.max(inner.o.base_next_face)
     }
 
     /// The hull of the union of the points of two snapshots, built from the first.

@@ -77,30 +77,36 @@ impl<V: Clone> Kept<V> {
     }
 }
 
-struct Inner<S: FaceStore> {
-    id: u32,
+/// What a future is before its first own step, the same in its construction and its history.
+struct Origin<S: FaceStore> {
     /// Which arenas its versions live in (what [`Snapshot::changes_to`] needs).
     lineage: Arc<Lineage>,
     parent: Option<(History<S>, usize)>,
     edit_summary: String,
     frame: Frame,
+    /// The version at step `start` (0 for a root history, the fork step for a future).
     start: usize,
     base: S::Version,
     /// The fork changed no face at its start: version `start` is the parent's, shared.
     base_is_parents: bool,
+    base_next_face: u32,
+    seed: u64,
+    retention: Retention,
+    light: Light,
+    initial_discarded: u64,
+}
+
+struct Inner<S: FaceStore> {
+    id: u32,
+    o: Origin<S>,
     /// Built to the end: its last version has no pending point.
     complete: bool,
-    base_next_face: u32,
     surface: Arc<S>,
     records: Vec<LeanRecord>,
     rec_buf: Vec<u32>,
     kept: Kept<S::Version>,
-    retention: Retention,
-    light: Light,
-    seed: u64,
     stats: HullStats,
     per_step: Vec<StepCounters>,
-    initial_discarded: u64,
 }
 
 /// The history of a hull build: versions 0 (the first tetrahedron) to `len() - 1` (the hull).
@@ -430,26 +436,15 @@ pub fn start_build_on<S: FaceStore>(
         discarded,
         None,
     );
-    c.light = opts.light;
+    c.o.light = opts.light;
     Ok(Started::Construction(Box::new(c)))
 }
 
 /// A build in progress: [`advance`](Construction::advance) it some steps at a time, then
 /// [`finish`](Construction::finish) it into a [`History`].
 pub struct Construction<S: FaceStore = Lean> {
-    lineage: Arc<Lineage>,
-    parent: Option<(History<S>, usize)>,
-    edit_summary: String,
-    frame: Frame,
-    start: usize,
-    base: S::Version,
-    base_is_parents: bool,
-    base_next_face: u32,
-    seed: u64,
-    retention: Retention,
-    light: Light,
+    o: Origin<S>,
     stats: HullStats,
-    initial_discarded: u64,
     surface: S,
     ver: S::Version,
     next_face: u32,
@@ -471,7 +466,7 @@ impl<S: FaceStore> History<S> {
     /// The number of versions (steps + 1).
     #[must_use]
     pub fn len(&self) -> usize {
-        self.inner.start + self.inner.records.len() + 1
+        self.inner.o.start + self.inner.records.len() + 1
     }
 
     /// Always false: a history has at least its first version.
@@ -489,26 +484,26 @@ impl<S: FaceStore> History<S> {
     /// The future this one was forked from, and the fork step.
     #[must_use]
     pub fn parent(&self) -> Option<(&History<S>, usize)> {
-        self.inner.parent.as_ref().map(|(h, s)| (h, *s))
+        self.inner.o.parent.as_ref().map(|(h, s)| (h, *s))
     }
 
     /// What the fork changed ("root" for a first build).
     #[must_use]
     pub fn edit_summary(&self) -> &str {
-        &self.inner.edit_summary
+        &self.inner.o.edit_summary
     }
 
     /// The input points of this future (the parent's, edited), indexed by input index.
     #[must_use]
     #[allow(clippy::misnamed_getters)]
     pub fn points(&self) -> &Arc<[Point]> {
-        &self.inner.frame.input_points
+        &self.inner.o.frame.input_points
     }
 
     /// The center point, in input coordinates.
     #[must_use]
     pub fn center(&self) -> Point {
-        kernel::scale_point(&self.inner.frame.center.approx(), -self.inner.frame.scale)
+        kernel::scale_point(&self.inner.o.frame.center.approx(), -self.inner.o.frame.scale)
     }
 
     /// The counters of this future's own build.
@@ -520,25 +515,25 @@ impl<S: FaceStore> History<S> {
     /// The seed this future's random choices use.
     #[must_use]
     pub fn seed(&self) -> u64 {
-        self.inner.seed
+        self.inner.o.seed
     }
 
     /// The retention policy.
     #[must_use]
     pub fn retention(&self) -> Retention {
-        self.inner.retention
+        self.inner.o.retention
     }
 
     /// The light-source rule (its forks use the same).
     #[must_use]
     pub fn light(&self) -> Light {
-        self.inner.light
+        self.inner.o.light
     }
 
     /// Points discarded when assigning points to the first tetrahedron (root histories).
     #[must_use]
     pub fn initial_discarded(&self) -> u64 {
-        self.inner.initial_discarded
+        self.inner.o.initial_discarded
     }
 
     /// Cumulative counters after each of this future's own steps.
@@ -563,7 +558,7 @@ impl<S: FaceStore> History<S> {
     /// [`HullError::StepOutOfRange`] for step 0 or beyond the history.
     pub fn record(&self, step: usize) -> Result<StepRecord, HullError> {
         let r = self.internal_record(step)?;
-        Ok(map_record(&r, &self.inner.frame.perm))
+        Ok(map_record(&r, &self.inner.o.frame.perm))
     }
 
     fn lean_record(&self, step: usize) -> Result<(LeanRecord, &[u32]), HullError> {
@@ -572,11 +567,11 @@ impl<S: FaceStore> History<S> {
             return Err(HullError::StepOutOfRange { step, len: self.len() });
         }
         let inner = &self.inner;
-        if step <= inner.start {
-            let (p, _) = inner.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
+        if step <= inner.o.start {
+            let (p, _) = inner.o.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
             return p.lean_record(step);
         }
-        Ok((inner.records[step - inner.start - 1], &inner.rec_buf))
+        Ok((inner.records[step - inner.o.start - 1], &inner.rec_buf))
     }
 
     pub(crate) fn internal_record(&self, step: usize) -> Result<StepRecord, HullError> {
@@ -591,8 +586,8 @@ impl<S: FaceStore> History<S> {
     pub fn snapshot(&self, step: usize) -> Result<Snapshot<S>, HullError> {
         self.check(step)?;
         let inner = &self.inner;
-        if step < inner.start || (step == inner.start && inner.base_is_parents) {
-            let (p, _) = inner.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
+        if step < inner.o.start || (step == inner.o.start && inner.o.base_is_parents) {
+            let (p, _) = inner.o.parent.as_ref().ok_or_else(|| HullError::Internal("no parent".into()))?;
             return p.snapshot(step);
         }
         let record = if step == 0 { None } else { Some(Arc::new(self.internal_record(step)?)) };
@@ -601,19 +596,19 @@ impl<S: FaceStore> History<S> {
             lineage,
             version,
             step,
-            frame: inner.frame.clone(),
+            frame: inner.o.frame.clone(),
             record: record.clone(),
         };
-        if step == inner.start {
-            return Ok(make(Arc::clone(&inner.surface), Arc::clone(&inner.lineage), inner.base.clone()));
+        if step == inner.o.start {
+            return Ok(make(Arc::clone(&inner.surface), Arc::clone(&inner.o.lineage), inner.o.base.clone()));
         }
         if let Some(v) = inner.kept.get(step) {
-            return Ok(make(Arc::clone(&inner.surface), Arc::clone(&inner.lineage), v));
+            return Ok(make(Arc::clone(&inner.surface), Arc::clone(&inner.o.lineage), v));
         }
         // replayed on a fork of the arenas: nodes of its own, so a lineage of its own
         let (surface, ver) =
-            replay(&*inner.surface, &inner.records, &inner.kept, inner.start, &inner.base, &inner.frame, step)?;
-        Ok(make(Arc::new(surface), Lineage::child(&inner.lineage), ver))
+            replay(&*inner.surface, &inner.records, &inner.kept, inner.o.start, &inner.o.base, &inner.o.frame, step)?;
+        Ok(make(Arc::new(surface), Lineage::child(&inner.o.lineage), ver))
     }
 
     /// The final hull.
@@ -621,10 +616,10 @@ impl<S: FaceStore> History<S> {
     pub fn last(&self) -> Snapshot<S> {
         self.snapshot(self.len() - 1).unwrap_or_else(|_| Snapshot {
             surface: Arc::clone(&self.inner.surface),
-            lineage: Arc::clone(&self.inner.lineage),
-            version: self.inner.base.clone(),
-            step: self.inner.start,
-            frame: self.inner.frame.clone(),
+            lineage: Arc::clone(&self.inner.o.lineage),
+            version: self.inner.o.base.clone(),
+            step: self.inner.o.start,
+            frame: self.inner.o.frame.clone(),
             record: None,
         })
     }
@@ -638,7 +633,7 @@ impl<S: FaceStore> History<S> {
         self.check(b)?;
         let (sa, sb) = (self.snapshot(a)?, self.snapshot(b)?);
         match sa.changed_faces(&sb) {
-            Some(d) => Ok(changes::input_diff(&d.removed, &d.added, &self.inner.frame.perm)),
+            Some(d) => Ok(changes::input_diff(&d.removed, &d.added, &self.inner.o.frame.perm)),
             None => Diff::between(a, b, |s| self.record(s)),
         }
     }
