@@ -147,34 +147,8 @@ impl TerrainBuild {
     }
 
     pub(super) fn advance_inner(&mut self, max: usize) -> Result<bool, OverBudget> {
-        for i in 0..max {
-            if !limits_allow(&self.w, self.points, self.w.tv.len(), self.limits) {
-                self.more = false;
-                break;
-            }
-            let Some(top) = self.w.heap.top() else {
-                self.more = false;
-                break;
-            };
-            if self.max_bytes.is_some()
-                && (i == 0 || self.made.is_multiple_of(64))
-                && let Some(e) = self.over_budget()
-            {
-                return Err(e);
-            }
-            let mut p = self.w.info[top as usize].cand;
-            if self.rules.insert == Insert::Circumcenter {
-                // the build's own vertices (a resumed build copied its prefix's)
-                let t = self.w.tv[top as usize];
-                if let Some(c) = Arc::get_mut(&mut self.geo).and_then(|g| g.circumcenter_vertex(t, &mut self.stats)) {
-                    p = c;
-                }
-            }
-            self.insert(p, top);
-            self.inserted.push(p);
-            self.points += 1;
-            self.snapshot();
-        }
+        let (limits, insert) = (self.limits, self.rules.insert);
+        self.more = greedy_steps(self, &limits, insert, max)?;
         Ok(self.more)
     }
 
@@ -477,5 +451,33 @@ impl TerrainBuild {
         work.sort_unstable();
         rec.sort_unstable();
         all_there && work == rec
+    }
+}
+
+impl Greedy for TerrainBuild {
+    /// A triangle slot of the working triangulation.
+    type At = u32;
+    type Stop = OverBudget;
+    fn figures(&mut self) -> (f64, usize, usize) {
+        (max_error(&self.w), self.points, self.w.tv.len())
+    }
+    fn worst(&mut self) -> Option<(u32, u32)> {
+        self.w.heap.top().map(|t| (self.w.info[t as usize].cand, t))
+    }
+    fn stop_before(&self, i: usize) -> Option<OverBudget> {
+        if self.max_bytes.is_some() && (i == 0 || self.made.is_multiple_of(64)) { self.over_budget() } else { None }
+    }
+    fn circumcenter(&mut self, t: u32) -> Option<u32> {
+        // the build's own vertices (a resumed build copied its prefix's)
+        let t = self.w.tv[t as usize];
+        Arc::get_mut(&mut self.geo).and_then(|g| g.circumcenter_vertex(t, &mut self.stats))
+    }
+    fn insert_at(&mut self, p: u32, t: u32) {
+        self.insert(p, t);
+    }
+    fn commit(&mut self, p: u32) {
+        self.inserted.push(p);
+        self.points += 1;
+        self.snapshot();
     }
 }

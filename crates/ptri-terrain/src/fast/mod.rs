@@ -19,7 +19,8 @@
 
 use crate::grid::Grid;
 use crate::tin::{
-    FLOPS_SAMPLE, Geo, Insert, Level, Limits, Mesh, Method, Summary, TinStats, TriInfo, clock, pow2_scale, since,
+    FLOPS_SAMPLE, Geo, Greedy, Insert, Level, Limits, Mesh, Method, Summary, TinStats, TriInfo, clock, greedy_steps,
+    pow2_scale, since,
 };
 use ptri_complex::lean::{NIL, ReplaceScratch, Store, Version};
 use std::sync::Arc;
@@ -361,7 +362,7 @@ impl Terrain {
         let mut runs = vec![NIL; vertices];
         store.for_each_run(&ver, &mut |x, r| runs[ids.sample(x) as usize] = r);
         let points = self.base + k;
-        let more = k + 1 == self.versions.len() || limits_allow(&w, points, ver.triangles(), limits);
+        let more = k + 1 == self.versions.len() || limits.allow(max_error(&w), points, ver.triangles());
         let rec = Recorder::new(store, ver, self.versions[..=k].to_vec(), self.keys[..=k].to_vec(), ids, runs);
         let held = Arc::clone(&rec.held);
         TerrainBuild {
@@ -454,11 +455,6 @@ fn max_error(w: &Work) -> f64 {
         Some(s) => w.info[s as usize].err,
         None => w.info.iter().filter(|i| i.cand != NONE).map(|i| i.err).fold(0.0, f64::max),
     }
-}
-
-fn limits_allow(w: &Work, points: usize, triangles: usize, limits: Limits) -> bool {
-    let err = max_error(w);
-    !(err <= limits.max_error || points >= limits.max_points || triangles + 2 > limits.max_triangles)
 }
 
 /// Versions a batch collects before it goes to the record thread.

@@ -23,6 +23,8 @@ pub(crate) fn since(t: ptri_geom::clock::Clock) -> f64 {
 pub(crate) use crate::kernel::FLOPS_SAMPLE;
 
 mod geo;
+mod greedy;
+pub(crate) use greedy::{Greedy, steps as greedy_steps};
 mod summary;
 pub use summary::Summary;
 
@@ -295,6 +297,30 @@ impl std::str::FromStr for Insert {
     }
 }
 
+impl<B: Backend> Greedy for Builder<B> {
+    type At = [u32; 3];
+    type Stop = std::convert::Infallible;
+    fn figures(&mut self) -> (f64, usize, usize) {
+        (self.max_error(), self.points, self.complex.len())
+    }
+    fn worst(&mut self) -> Option<(u32, [u32; 3])> {
+        self.heap.pop().map(|top| (top.cand, top.tri))
+    }
+    fn circumcenter(&mut self, t: [u32; 3]) -> Option<u32> {
+        Arc::get_mut(&mut self.geo).and_then(|g| g.circumcenter_vertex(t, &mut self.stats))
+    }
+    fn insert_at(&mut self, p: u32, t: [u32; 3]) {
+        match self.method {
+            Method::Flip => self.insert(p, t),
+            Method::Lift => self.insert_lifted(p, t),
+        }
+    }
+    fn commit(&mut self, _: u32) {
+        self.points += 1;
+        self.snapshot();
+    }
+}
+
 struct Builder<B: Backend> {
     insert: Insert,
     method: Method,
@@ -390,28 +416,8 @@ impl<B: Backend> Builder<B> {
 
     /// Up to `max` insertions; false once a limit is reached.
     fn steps(&mut self, limits: Limits, max: usize) -> bool {
-        for _ in 0..max {
-            let err = self.max_error();
-            if err <= limits.max_error
-                || self.points >= limits.max_points
-                || self.complex.len() + 2 > limits.max_triangles
-            {
-                return false;
-            }
-            let Some(top) = self.heap.pop() else { return false };
-            match (self.method, self.insert) {
-                (Method::Flip, _) => self.insert(top.cand, top.tri),
-                (Method::Lift, Insert::Sample) => self.insert_lifted(top.cand, top.tri),
-                (Method::Lift, Insert::Circumcenter) => {
-                    let c = Arc::get_mut(&mut self.geo).and_then(|g| g.circumcenter_vertex(top.tri, &mut self.stats));
-                    let p = c.unwrap_or(top.cand);
-                    self.insert_lifted(p, top.tri);
-                }
-            }
-            self.points += 1;
-            self.snapshot();
-        }
-        true
+        let insert = self.insert;
+        greedy_steps(self, &limits, insert, max).unwrap_or_else(|never: std::convert::Infallible| match never {})
     }
 
     /// Inserts sample `p`, which lies in (or on the boundary of) triangle `t`, then restores the
