@@ -27,7 +27,7 @@ const MUTATIONS = [
   ['terrain error halved', "each terrain version's max error is its true one", 'crates/ptri-terrain/src/fast/mod.rs', '        Some(s) => w.info[s as usize].err,', '        Some(s) => w.info[s as usize].err * 0.5,', cargo('-p ptri-terrain --test terrain jacksboro')],
   ['OBJ faces turned', 'the hull files read back as the hull (vertices exact, faces oriented)', 'crates/ptri-hull/src/export.rs', 'writeln!(s, "f {} {} {}", a + 1, b + 1, c + 1)', 'writeln!(s, "f {} {} {}", a + 1, c + 1, b + 1)', cargo('-p ptri-cli --test cli every_hull_format')],
   ['replay one step short', 'retention policies: a version not kept is replayed exactly', 'crates/ptri-hull/src/history/mod.rs', '    for r in &records[from - start..step - start] {', '    for r in &records[from - start..step - start - 1] {', cargo('-p ptri-hull --test history sparse_retention')],
-  ['polygon called a segment', 'lower-dimensional inputs give a typed result (coplanar points: a polygon, dimension 2)', 'crates/ptri-hull/src/build.rs', '            Degenerate::Polygon { .. } => 2,', '            Degenerate::Polygon { .. } => 1,', cargo('-p ptri-cli --test cli formats_and_lower')],
+  ['polygon called a segment', 'lower-dimensional inputs give a typed result (coplanar points: a polygon, dimension 2)', 'crates/ptri-hull/src/setup.rs', '            Degenerate::Polygon { .. } => 2,', '            Degenerate::Polygon { .. } => 1,', cargo('-p ptri-cli --test cli formats_and_lower')],
   // the builder's incircle never "inside": no edge is ever flipped. Held by the Rust tests (which
   // share the builder's predicate, but compare with spade too) and by the independent checker,
   // through the wasm build.

@@ -162,6 +162,27 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
     Ok(())
 }
 
+/// What the CLI reports of a build's last version, whichever build made it: its level and mesh
+/// (made only when written), the summary's counters and time, the bytes retained (`held`) and in
+/// the record, and what `--verify`'s `check` finds.
+fn last_version(
+    a: &TerrainArgs,
+    s: &ptri_terrain::Summary,
+    (level, mesh): (ptri_terrain::Level, impl FnOnce() -> ptri_terrain::Mesh),
+    (held, record): (i64, (usize, usize)),
+    check: impl FnOnce() -> Option<String>,
+) -> Built {
+    Built {
+        level,
+        mesh: a.out.as_ref().map(|_| mesh()),
+        counters: s.stats(),
+        ms: s.build_ms(),
+        retained: (held, s.len()),
+        record,
+        violation: a.verify.then(check).flatten(),
+    }
+}
+
 /// The build on `backend`, its last version's level and (when written) mesh.
 fn build(
     a: &TerrainArgs,
@@ -184,18 +205,8 @@ fn build(
             let (t, held) = crate::alloc::retained(a.stats, build);
             let t = t?;
             let k = t.len() - 1;
-            Ok(Built {
-                level: t.level(k),
-                mesh: a.out.as_ref().map(|_| t.mesh(k)),
-                counters: t.stats(),
-                ms: t.build_ms(),
-                retained: (held, t.len()),
-                record: t.record_bytes(),
-                violation: a
-                    .verify
-                    .then(|| ptri_terrain::verify::check_version(&t, k).err().map(String::from))
-                    .flatten(),
-            })
+            let check = || ptri_terrain::verify::check_version(&t, k).err().map(String::from);
+            Ok(last_version(a, &t, (t.level(k), || t.mesh(k)), (held, t.record_bytes()), check))
         }
         "reference" => {
             let (t, held) = crate::alloc::retained(a.stats, || {
@@ -203,18 +214,8 @@ fn build(
             });
             let t = t.map_err(|e| UserError(e.named("--method")))?;
             let k = t.len() - 1;
-            Ok(Built {
-                level: t.level(k),
-                mesh: a.out.as_ref().map(|_| t.mesh(k)),
-                counters: t.stats(),
-                ms: t.build_ms(),
-                retained: (held, t.len()),
-                record: (0, 0),
-                violation: a
-                    .verify
-                    .then(|| ptri_terrain::verify::check_reference_version(&t, k).err().map(String::from))
-                    .flatten(),
-            })
+            let check = || ptri_terrain::verify::check_reference_version(&t, k).err().map(String::from);
+            Ok(last_version(a, &t, (t.level(k), || t.mesh(k)), (held, (0, 0)), check))
         }
         "spade" => {
             if a.out.is_some() {

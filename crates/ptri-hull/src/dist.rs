@@ -163,6 +163,22 @@ impl fmt::Display for Distribution {
     }
 }
 
+/// The integer lattice `{0, …, k-1}³` in x-major order: the 8 corners extreme, every other point
+/// on a face, an edge or inside, many of them coplanar and cocircular — a degenerate family for
+/// tests and benchmarks of exactness.
+#[must_use]
+pub fn lattice(k: u32) -> Vec<Point> {
+    let mut v = Vec::with_capacity((k as usize).pow(3));
+    for x in 0..k {
+        for y in 0..k {
+            for z in 0..k {
+                v.push([f64::from(x), f64::from(y), f64::from(z)]);
+            }
+        }
+    }
+    v
+}
+
 #[cfg(test)]
 mod test {
     use super::*;

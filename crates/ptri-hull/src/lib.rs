@@ -28,7 +28,6 @@
 
 #![forbid(unsafe_code)]
 
-mod build;
 pub mod dist;
 mod engine;
 mod error;
@@ -38,10 +37,10 @@ pub mod input;
 pub mod kernel;
 mod options;
 pub mod reference;
+mod setup;
 pub mod trace;
 pub mod verify;
 
-pub use build::{Degenerate, FaceData, HullComplex, StepRecord, WorkCounts};
 pub use dist::Distribution;
 pub use engine::complex::ComplexStore;
 pub use engine::lean::{Lean, LeanScratch};
@@ -54,3 +53,4 @@ pub use history::{
 };
 pub use kernel::Point;
 pub use options::{BuildOptions, Diff, Edit, HullStats, Light, PointState, Retention, StepCounters, canon};
+pub use setup::{Degenerate, FaceData, HullComplex, StepRecord, WorkCounts};

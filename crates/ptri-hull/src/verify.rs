@@ -13,9 +13,9 @@
 //!
 //! [`check_brute`] adds the quadratic test "every point on or below every face".
 
-use crate::build::HullComplex;
 use crate::kernel::Center;
 use crate::kernel::{orient, orient2};
+use crate::setup::HullComplex;
 use crate::{FaceStore, Point, PointState, Snapshot};
 use ptri_complex::Vertex;
 use ptri_complex::backend::Backend;

@@ -2,6 +2,7 @@
 //! against qconvex's extreme points where qconvex is installed.
 
 use ptri_complex::backend::{BTree, Backend, Ephemeral, RbTree, Trie};
+use ptri_hull::dist::lattice;
 use ptri_hull::verify::{check_brute, check_snapshot};
 use ptri_hull::{BuildOptions, Degenerate, Distribution, History, Hull, HullError, Point, Retention, build};
 use ptri_hull::{Edit, reference};
@@ -88,18 +89,6 @@ fn larger_builds_match_qconvex() {
     }
 }
 
-fn grid(k: i32) -> Vec<Point> {
-    let mut v = Vec::new();
-    for x in 0..k {
-        for y in 0..k {
-            for z in 0..k {
-                v.push([f64::from(x), f64::from(y), f64::from(z)]);
-            }
-        }
-    }
-    v
-}
-
 /// Points on the faces and edges of a cube, plus its corners, interior points and duplicates.
 fn cube_with_surface_points(m: i32) -> Vec<Point> {
     let mut v = Vec::new();
@@ -119,7 +108,7 @@ fn cube_with_surface_points(m: i32) -> Vec<Point> {
 
 fn degenerate_families() -> Vec<(&'static str, Vec<Point>)> {
     let mut fam =
-        vec![("grid 5x5x5", grid(5)), ("grid 8x8x8", grid(8)), ("cube surface 6", cube_with_surface_points(6))];
+        vec![("grid 5x5x5", lattice(5)), ("grid 8x8x8", lattice(8)), ("cube surface 6", cube_with_surface_points(6))];
     // points on a few planes (a triangular prism's sides) and on its edges
     let mut planes = Vec::new();
     // (dyadic coordinates, so that the points are exactly on the planes: qconvex is not exact)

@@ -11,8 +11,8 @@
 
 use super::store::{Across, FaceStore, Put};
 use super::{Lit, Tent};
-use crate::build::{FaceData, tri};
 use crate::kernel::Exact;
+use crate::setup::{FaceData, tri};
 use crate::{HullComplex, HullError};
 use ptri_complex::backend::Backend;
 use ptri_complex::counters::{self, Counts};

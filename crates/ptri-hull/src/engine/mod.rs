@@ -21,8 +21,8 @@
 //! vertex its list built once and written as one run) and [`complex::ComplexStore`] (the paper's
 //! complex on any backend, exact kernel, one `replace` per step).
 
-use crate::build::{StepRecord, WorkCounts};
 use crate::kernel::{self, Center, Kernel, Plane, orient};
+use crate::setup::{StepRecord, WorkCounts};
 use crate::{HullError, Point};
 
 pub mod complex;

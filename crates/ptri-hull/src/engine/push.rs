@@ -2,11 +2,11 @@
 //! the planes each face tests against made once per face.
 
 use super::{FaceStore, Lit, NONE, Scratch};
-use crate::build::WorkCounts;
 use crate::kernel::{self, Center, Kernel, orient, push_side_with};
+use crate::setup::WorkCounts;
 use crate::{HullError, Point};
 
-/// How a lit face sends a point on (see `crate::build`), with its planes computed once. One lives
+/// How a lit face sends a point on (see `docs/bulldozer.md`), with its planes computed once. One lives
 /// on the stack per lit face: its size is no cost, a box would be an allocation per face.
 #[allow(clippy::large_enum_variant)]
 enum Chooser<K: Kernel> {

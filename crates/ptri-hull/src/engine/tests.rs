@@ -1,25 +1,13 @@
 use crate::kernel::filter_check;
 use crate::{BuildOptions, Distribution, Hull, Point, Retention, build};
 
-fn grid(k: i32) -> Vec<Point> {
-    let mut v = Vec::new();
-    for x in 0..k {
-        for y in 0..k {
-            for z in 0..k {
-                v.push([f64::from(x), f64::from(y), f64::from(z)]);
-            }
-        }
-    }
-    v
-}
-
 /// Every answer the plane filter gives is checked against exact `orient3d` (in test builds
 /// `Plane::side` asserts it on every call): over the five distributions, scaled inputs and
 /// degenerate families (grids, cube surfaces, duplicates, cocircular and nearly flat sets).
 #[test]
 fn the_plane_filter_agrees_with_exact_orient_on_every_call() {
     let mut inputs: Vec<Vec<Point>> = Distribution::ALL.iter().map(|d| d.points(3000, 7)).collect();
-    inputs.push(grid(7));
+    inputs.push(crate::dist::lattice(7));
     let mut cube = Vec::new();
     for i in 0..=6 {
         for j in 0..=6 {

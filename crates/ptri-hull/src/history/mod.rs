@@ -9,7 +9,6 @@
 //! own; dropping a history drops what only it holds. Steps are kept as lean records (a shared
 //! `u32` buffer), expanded on demand.
 
-use crate::build::{Degenerate, StepRecord, initial_simplex, tetrahedron, validate};
 use crate::dist::SplitMix64;
 use crate::engine::{self, ChangedFaces, FaceStore, LeanRecord, Put, Scratch, lean::Lean};
 use crate::kernel::{self, Center};
@@ -18,6 +17,7 @@ use crate::options::{
     Retention, StepCounters, canon, edited_lists, internal_order, locate_all, map_record, named_points, plan_edit,
     scaled_input,
 };
+use crate::setup::{Degenerate, StepRecord, initial_simplex, tetrahedron, validate};
 use crate::{HullComplex, HullError, Point};
 use ptri_complex::backend::Trie;
 #[cfg(feature = "parallel")]

@@ -1,9 +1,9 @@
 //! A fork's edit planned on a version: the edited point set, scaled as a fresh build, and its lists.
 
 use super::*;
-#[allow(clippy::wildcard_imports)]
-use crate::build::validate;
 use crate::kernel::{Center, orient};
+#[allow(clippy::wildcard_imports)]
+use crate::setup::validate;
 
 /// The faces through which the rays from `c` through the points `qs` leave a closed hull, one per
 /// point: walks across the faces (each step across an edge the ray is beyond, chosen at random

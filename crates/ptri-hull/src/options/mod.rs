@@ -3,9 +3,9 @@
 //! an edit at a fork ([`Edit`], planned in `edit`), the change between versions ([`Diff`]), and
 //! a future's point sets in the two numberings ([`Frame`], [`Perm`]).
 
-use crate::build::StepRecord;
 use crate::dist::SplitMix64;
 use crate::kernel::Center;
+use crate::setup::StepRecord;
 use crate::{HullError, Point};
 use ptri_complex::OptionError;
 use std::collections::HashMap;
