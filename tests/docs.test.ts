@@ -33,3 +33,20 @@ describe('docs/ARCHITECTURE.md', () => {
     });
   }
 });
+
+describe('the pages explain what they offer', () => {
+  it("names every insertion rule of the terrain page's 'each step' choice in its 'What am I looking at?'", () => {
+    const html = readFileSync(new URL('../web/terrain.html', import.meta.url), 'utf8');
+    const help = html.match(/<summary>What am I looking at\?<\/summary>([\s\S]*?)<\/details>/);
+    expect(help, 'no help on the terrain page').not.toBeNull();
+    const select = html.match(/<select id="t-rule"[^>]*>([\s\S]*?)<\/select>/);
+    expect(select, 'no rule choice on the terrain page').not.toBeNull();
+    const labels = [...select![1].matchAll(/<option value="([^"]+)">([^<]+)<\/option>/g)].map((m) => m[2]);
+    expect(labels.length).toBeGreaterThanOrEqual(3);
+    for (const label of labels) {
+      // the rule's own word: what follows "worst sample, ", before any parenthesis
+      const word = label.replace(/^worst sample, /, '').replace(/\(.*\)/, '').trim().split(/\s+/)[0];
+      expect(help![1].toLowerCase(), `the help does not explain "${label}"`).toContain(word.toLowerCase());
+    }
+  });
+});
