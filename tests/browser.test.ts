@@ -588,6 +588,27 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
     await page.context().close();
   }, 180_000);
 
+  it('a Build clicked while a build runs wins: the page ends on the newest build, not the one it superseded', async () => {
+    const g = decodeDem(readFileSync(`${root}crates/ptri-terrain/tests/data/jacksboro.asc`));
+    const small = buildTerrain(g.heights, g.width, g.height, { maxError: 20, maxPoints: 1500, insert: 'circumcenter' });
+    // the first build is a long one (every sample to max error 0.5), the second a short one
+    const { page, problems } = await open('terrain.html?dem=jacksboro.asc&err=0.5&max=200000');
+    await page.waitForFunction(() => /building… \d/.test(document.querySelector('#t-status')!.textContent!), undefined, { timeout: 60_000 });
+    await page.fill('[data-testid="t-max-error"]', '20');
+    await page.fill('[data-testid="t-max-points"]', '1500');
+    await page.selectOption('[data-testid="t-rule"]', 'circumcenter');
+    await page.click('[data-testid="terrain-build"]');
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    // long enough for the first build to have ended, had it gone on
+    await page.waitForTimeout(4000);
+    expect(Number(await page.getAttribute('[data-testid="lod"]', 'max'))).toBe(small.length - 1);
+    expect(await page.textContent('#t-build')).toContain(`${small.circumcenters.toLocaleString('en-US')} circumcenters`);
+    expect(await page.textContent('#t-status')).toBe('ready');
+    expect(problems).toEqual([]);
+    small.free();
+    await page.context().close();
+  }, 180_000);
+
   it('says in words what is wrong with a fake PNG, and keeps its terrain', async () => {
     const { page, problems } = await open('terrain.html?dem=jacksboro.asc&err=20&max=2000');
     await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });

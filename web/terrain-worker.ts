@@ -56,6 +56,9 @@ function mesh(k: number, exaggerate: number) {
   return { version: m.version, points: m.points, triangles: m.triangles, maxError: m.maxError, rmse: m.rmse, positions: pos, normals: nor, colors: col, indices: ix };
 }
 
+/** Builds asked for so far: a build that is no longer the newest gives up. */
+let generation = 0;
+
 async function handle(m: { type: string; [k: string]: unknown }): Promise<void> {
   if (m.type === 'init') {
     const proxy = new ElementProxy();
@@ -88,6 +91,8 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
       zhi = Math.max(zhi, z);
     }
     if (!Number.isFinite(zlo)) throw new Error(`${m.name ?? 'the DEM'}: every sample is NODATA: there is no terrain to build`);
+    // the newest good Build wins: an older build still under way stops at its next yield, unposted
+    const gen = ++generation;
     const t0 = performance.now();
     const rule = { method: m.method as 'flip' | 'lift', insert: m.insert as 'sample' | 'circumcenter' };
     const b = startTerrain(g.heights, g.width, g.height, { maxError: m.maxError as number, maxPoints: m.maxPoints as number, ...rule });
@@ -111,6 +116,10 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
       const f = Math.log(first / Math.max(l.maxError, 1e-12)) / Math.log(first / Math.max(m.maxError as number, 1e-12));
       post({ type: 'progress', points: l.points, maxError: l.maxError, fraction: Math.min(Math.max(f, 0), 1) });
       await new Promise((r) => setTimeout(r, 0));
+      if (gen !== generation) {
+        b.free();
+        return;
+      }
     }
     t = b.finish();
     const levels = t.levels;
