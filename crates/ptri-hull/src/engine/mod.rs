@@ -452,7 +452,7 @@ fn reference_order(
 
 /// Assigns each point to the face of the tetrahedron its ray from `c` leaves through, keeping it
 /// only when strictly above that face; returns the point lists per face and the discard count.
-/// Both engines' first step: the planes of the tetrahedron computed once, each filtered test
+/// The first step on every store: the planes of the tetrahedron computed once, each filtered test
 /// charged as the exact test it stands for (the same counts as the paper's exact tests).
 pub(crate) fn assign_initial(
     pts: &[Point],

@@ -1,4 +1,4 @@
-//! A build in progress (the fast engine): advancing it, its budget, finishing it into a History.
+//! A build in progress on any store: advancing it, its budget, finishing it into a History.
 
 #[allow(clippy::wildcard_imports)]
 use super::*;

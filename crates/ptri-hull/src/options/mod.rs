@@ -26,7 +26,7 @@ pub struct BuildOptions {
     pub seed: u64,
     /// Which versions to keep.
     pub retention: Retention,
-    /// Which point of the random face is the light source (both engines, the same rule).
+    /// Which point of the random face is the light source (every store, the same rule).
     pub light: Light,
 }
 
@@ -164,7 +164,7 @@ pub(crate) struct Frame {
 }
 
 impl Frame {
-    /// The point of `pts` furthest above face `f` (the furthest light, both engines' rule: the
+    /// The point of `pts` furthest above face `f` (the furthest light, every store's rule: the
     /// plane's height in floating point, a choice and never a decision; ties by list order).
     pub(crate) fn furthest_above(&self, f: [u32; 3], pts: &[u32]) -> u32 {
         let at = |i: u32| &self.points[i as usize];
@@ -291,7 +291,7 @@ impl Edit {
 }
 
 /// The faces that have points, for picking one at random: entries `(face id, face, data)` in a
-/// vector, and each id's slot in it, so a face leaves in O(1) (by swap-remove). Both engines pick
+/// vector, and each id's slot in it, so a face leaves in O(1) (by swap-remove). Every store picks
 /// from it in the same order.
 pub(crate) struct FaceIndex<D> {
     pub(crate) entries: Vec<(u32, [u32; 3], D)>,
