@@ -41,5 +41,15 @@ for dem in jacksboro.asc bay.png fuji.png; do
     b=$("$B" terrain --input $D/$dem --max-error 2 --stats 2>&1 >/dev/null | python3 -c "import json,sys; print(json.load(sys.stdin)['$k'])")
     [ "$a" = "$b" ] && ok=$((ok+1)) || { bad=$((bad+1)); echo "DIFFERS: terrain $dem stats $k: $a vs $b"; }
   done
+  # the paper's complex store: its counted operations, each rule (one run each, every counter)
+  for rule in "--method flip" "--method lift" "--insert circumcenter"; do
+    "$A" terrain --input $D/$dem --max-points 3000 --backend reference $rule --stats 2>/tmp/sa.json >/dev/null
+    "$B" terrain --input $D/$dem --max-points 3000 --backend reference $rule --stats 2>/tmp/sb.json >/dev/null
+    for k in dict_ops key_comparisons flops incircle_tests orient_tests flips circumcenters rmse max_error; do
+      a=$(python3 -c "import json; print(json.load(open('/tmp/sa.json'))['$k'])")
+      b=$(python3 -c "import json; print(json.load(open('/tmp/sb.json'))['$k'])")
+      [ "$a" = "$b" ] && ok=$((ok+1)) || { bad=$((bad+1)); echo "DIFFERS: terrain reference $dem $rule $k: $a vs $b"; }
+    done
+  done
 done
 echo "same: $ok, differ: $bad"

@@ -183,6 +183,30 @@ fn last_version(
     }
 }
 
+/// The build on the store `S` (the persistent backend's lean store, the reference's complex).
+fn build_on<S: ptri_terrain::build::Store>(
+    a: &TerrainArgs,
+    grid: &Arc<Grid>,
+    limits: Limits,
+    method: ptri_terrain::Method,
+    insert: ptri_terrain::Insert,
+) -> Result<Built, UserError> {
+    let build = || {
+        let mut b = TerrainBuild::<S>::start_on(Arc::clone(grid), limits, Some(method), insert)
+            .map_err(|e| UserError(e.named("--method")))?;
+        b.set_max_bytes(a.max_bytes);
+        match b.run() {
+            (t, None) => Ok(t),
+            (_, Some(e)) => Err(UserError(e.to_string())),
+        }
+    };
+    let (t, held) = crate::alloc::retained(a.stats, build);
+    let t = t?;
+    let k = t.len() - 1;
+    let check = || ptri_terrain::verify::check_version(&t, k).err().map(String::from);
+    Ok(last_version(a, &t, (t.level(k), || t.mesh(k)), (held, t.record_bytes()), check))
+}
+
 /// The build on `backend`, its last version's level and (when written) mesh.
 fn build(
     a: &TerrainArgs,
@@ -193,30 +217,8 @@ fn build(
     insert: ptri_terrain::Insert,
 ) -> Result<Built, UserError> {
     match backend {
-        "persistent" => {
-            let build = || {
-                let mut b = TerrainBuild::with_rules(Arc::clone(grid), limits, Some(method), insert)?;
-                b.set_max_bytes(a.max_bytes);
-                match b.run() {
-                    (t, None) => Ok(t),
-                    (_, Some(e)) => Err(UserError(e.to_string())),
-                }
-            };
-            let (t, held) = crate::alloc::retained(a.stats, build);
-            let t = t?;
-            let k = t.len() - 1;
-            let check = || ptri_terrain::verify::check_version(&t, k).err().map(String::from);
-            Ok(last_version(a, &t, (t.level(k), || t.mesh(k)), (held, t.record_bytes()), check))
-        }
-        "reference" => {
-            let (t, held) = crate::alloc::retained(a.stats, || {
-                ptri_terrain::reference::Terrain::<Trie>::build_rules(Arc::clone(grid), limits, method, insert)
-            });
-            let t = t.map_err(|e| UserError(e.named("--method")))?;
-            let k = t.len() - 1;
-            let check = || ptri_terrain::verify::check_reference_version(&t, k).err().map(String::from);
-            Ok(last_version(a, &t, (t.level(k), || t.mesh(k)), (held, (0, 0)), check))
-        }
+        "persistent" => build_on::<ptri_terrain::Lean>(a, grid, limits, method, insert),
+        "reference" => build_on::<ptri_terrain::ComplexStore<Trie>>(a, grid, limits, method, insert),
         "spade" => {
             if a.out.is_some() {
                 return Err(UserError("--out: the spade baseline writes no mesh; use --backend persistent".into()));

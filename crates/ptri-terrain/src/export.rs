@@ -1,7 +1,7 @@
 //! Mesh output: OBJ, binary STL, PLY and glTF 2.0 binary (`.glb`), with optional skirts (walls
 //! down from the boundary), a solid base (for printing) and z exaggeration.
 
-use crate::tin::Mesh;
+use crate::model::Mesh;
 use ptri_complex::OptionError;
 
 /// A mesh file format. Adding one is a variant, its row in [`MeshFormat::ALL`] and its writer's

@@ -7,7 +7,8 @@
 //!
 //! ## Features
 //! - Readers: ESRI ASCII grids, 8/16-bit grayscale PNG, Mapbox Terrain-RGB, Terrarium ([`grid`]).
-//! - [`Terrain`]: the greedy insertion into a Delaunay triangulation kept by exact flips (`robust`
+//! - [`Terrain`]: the greedy insertion (written once over where its triangles live: the lean
+//!   store [`Lean`] by default, the paper's complex [`ComplexStore`]) into a Delaunay triangulation kept by exact flips (`robust`
 //!   `orient2d` and `incircle`), with per-version point count, triangle count, max error and RMSE;
 //!   `at_points` in O(1) and `at_error` in O(log n).
 //! - [`spade_baseline`]: the same algorithm on spade's ephemeral `DelaunayTriangulation`.
@@ -16,22 +17,30 @@
 
 #![deny(unsafe_code)]
 
+pub mod build;
+mod complex;
 pub mod export;
-mod fast;
 pub mod grid;
 pub mod kernel;
+mod model;
 pub mod spade_baseline;
-mod tin;
 pub mod verify;
 
+pub use build::lean::{Lean, LeanVersions};
+pub use build::{OverBudget, Terrain, TerrainBuild};
+pub use complex::{ComplexStore, ComplexVersions, Face};
 pub use export::MeshFormat;
-pub use fast::{OverBudget, Terrain, TerrainBuild};
 pub use grid::{Grid, GridError, PngEncoding, read_asc, read_dem, read_png};
-pub use tin::{Insert, Level, Limits, Mesh, Method, Summary, TinStats, TriInfo};
+pub use model::{Insert, Level, Limits, Mesh, Method, Summary, TinStats, TriInfo};
 
-/// The reference build: greedy insertion with every triangle change made on the paper's
-/// persistent complex (`Complex<TriInfo, B>`), the operations Figure 9 counts. Same meshes as
-/// [`Terrain`], slower.
+/// The build on the paper's persistent complex: the one [`Terrain`] and [`TerrainBuild`] on the
+/// store [`ComplexStore`], every triangle change made on `Complex<TriInfo, B>`, the operations
+/// Figure 9 counts. Same meshes as the default (lean) store, slower.
 pub mod reference {
-    pub use crate::tin::{Insert, Method, Terrain, TerrainBuild};
+    pub use crate::{Insert, Method};
+    use ptri_complex::backend::Trie;
+    /// [`crate::Terrain`] on the paper's complex.
+    pub type Terrain<B = Trie> = crate::Terrain<crate::ComplexStore<B>>;
+    /// [`crate::TerrainBuild`] on the paper's complex.
+    pub type TerrainBuild<B = Trie> = crate::TerrainBuild<crate::ComplexStore<B>>;
 }

@@ -2,7 +2,7 @@
 //! the tests and the baseline for what persistence costs.
 
 use crate::grid::Grid;
-use crate::tin::{Geo, Limits, TinStats};
+use crate::model::{Geo, Limits, TinStats};
 use spade::handles::FixedVertexHandle;
 use spade::{DelaunayTriangulation, Point2, PositionInTriangulation, Triangulation};
 use std::collections::{BinaryHeap, HashMap};
@@ -119,7 +119,7 @@ impl Greedy {
 /// Greedy insertion with spade until `limits`.
 #[must_use]
 pub fn build(grid: Arc<Grid>, limits: Limits) -> SpadeResult {
-    let started = crate::tin::clock();
+    let started = crate::model::clock();
     let geo = Geo::new(grid);
     let (w, h) = (geo.grid.width as i64, geo.grid.height as i64);
     if w < 2 || h < 2 {
@@ -160,5 +160,5 @@ pub fn build(grid: Arc<Grid>, limits: Limits) -> SpadeResult {
     let mut out: Vec<[u32; 3]> = g.dt.inner_faces().map(|f| sorted(g.samples(f))).collect();
     out.sort_unstable();
     let stats = g.stats;
-    SpadeResult { points, triangles: out.len(), max_error, faces: out, stats, build_ms: crate::tin::since(started) }
+    SpadeResult { points, triangles: out.len(), max_error, faces: out, stats, build_ms: crate::model::since(started) }
 }

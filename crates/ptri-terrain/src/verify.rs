@@ -1,9 +1,8 @@
 //! Exact checks of a terrain version: a triangulation of the grid rectangle that is Delaunay
 //! (`incircle` exact), and every sample within the version's max error.
 
-use crate::tin::{Geo, Level, Terrain, TinStats};
-use ptri_complex::Vertex;
-use ptri_complex::backend::Backend;
+use crate::build::{Store, Terrain};
+use crate::model::{Geo, Level, TinStats};
 
 /// The first invariant a terrain version breaks, by name (as rpds's `InvariantViolation`), so a
 /// test can say which one; its `Display` is the line the CLI and the package print.
@@ -107,7 +106,8 @@ impl From<Violation> for String {
 ///
 /// # Errors
 /// The first [`Violation`].
-pub fn check_version(t: &crate::Terrain, k: usize) -> Result<(), Violation> {
+pub fn check_version<S: Store>(t: &Terrain<S>, k: usize) -> Result<(), Violation> {
+    t.check_consistent(k).map_err(Violation::Inconsistent)?;
     let tris: Vec<[u32; 3]> = t.triangles(k);
     // the record's lists hold each triangle under its three rotations: find it from each vertex
     for tr in &tris {
@@ -119,32 +119,6 @@ pub fn check_version(t: &crate::Terrain, k: usize) -> Result<(), Violation> {
         }
     }
     check_parts(&t.geo, &tris, &|a, b| t.find_edge(k, a, b), &t.vertices(k), t.level(k))
-}
-
-/// [`check_version`] for the reference build.
-///
-/// # Errors
-/// The first [`Violation`].
-pub fn check_reference_version<B: Backend>(t: &Terrain<B>, k: usize) -> Result<(), Violation> {
-    let c = t.complex(k);
-    c.check_consistent().map_err(Violation::Inconsistent)?;
-    let tris: Vec<[u32; 3]> = c
-        .simplices(2)
-        .map_err(|e| Violation::Inconsistent(e.to_string()))?
-        .iter()
-        .map(|s| {
-            let v = s.vertices();
-            [v[0].id(), v[1].id(), v[2].id()]
-        })
-        .collect();
-    let vertices: Vec<u32> = c.vertices().iter().map(|v| v.id()).collect();
-    check_parts(
-        &t.geo,
-        &tris,
-        &|a, b| c.find_edge(Vertex::from_id(a), Vertex::from_id(b)).map(|(q, _)| q.id()),
-        &vertices,
-        t.level(k),
-    )
 }
 
 fn check_parts(

@@ -2,9 +2,10 @@
 //! the persistent and spade backends agreeing, real and synthetic grids, and bad files.
 
 use ptri_complex::backend::Trie;
-use ptri_terrain::verify::{check_reference_version, check_version};
+use ptri_terrain::verify::check_version;
 use ptri_terrain::{
-    Grid, GridError, Limits, PngEncoding, Terrain, TerrainBuild, read_asc, read_png, reference, spade_baseline,
+    Grid, GridError, Insert, Limits, Method, PngEncoding, Terrain, TerrainBuild, read_asc, read_png, reference,
+    spade_baseline,
 };
 use std::sync::Arc;
 
@@ -206,11 +207,12 @@ fn spade_triangulates_each_versions_points_into_the_same_mesh_up_to_cocircular_t
     }
 }
 
-/// The fast core takes the reference build's insertions and flips: the same mesh at every
-/// version, the same points, triangles and max errors, RMSEs equal to rounding (the reference's
-/// running sum drifts; the fast one's does not), the same orient and incircle tests and flips.
+/// The one build on its two stores, the lean one and the paper's complex, takes the same
+/// insertions and flips: the same mesh at every version, the same points, triangles and max
+/// errors, RMSEs equal to rounding (the complex store's running sum drifts; the lean one's does
+/// not), the same orient and incircle tests and flips.
 #[test]
-fn the_fast_core_makes_the_reference_builds_meshes() {
+fn the_lean_store_makes_the_complex_stores_meshes() {
     let jacksboro = Arc::new(read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap());
     let bay = Arc::new(read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap());
     let holes = synthetic(50, 40, |x, y| {
@@ -221,7 +223,7 @@ fn the_fast_core_makes_the_reference_builds_meshes() {
     {
         let limits = Limits { max_error: e, ..Limits::default() };
         let f = Terrain::build(Arc::clone(&g), limits);
-        let r = reference::Terrain::<Trie>::build(Arc::clone(&g), limits);
+        let r = reference::Terrain::<Trie>::build_on(Arc::clone(&g), limits, None, Insert::Sample).unwrap();
         assert_eq!(f.len(), r.len(), "{name}: versions");
         for k in (0..f.len()).step_by((f.len() / 40).max(1)).chain([f.len() - 1]) {
             let (a, b) = (f.level(k), r.level(k));
@@ -255,7 +257,7 @@ fn the_fast_core_makes_the_reference_builds_meshes() {
         assert_eq!(a.key_comparisons, last, "{name}");
         assert!(a.samples_scanned < b.samples_scanned, "{name}: deferred scans scan fewer samples");
         check_version(&f, f.len() - 1).unwrap();
-        check_reference_version(&r, r.len() / 2).unwrap();
+        check_version(&r, r.len() / 2).unwrap();
     }
 }
 
@@ -524,10 +526,12 @@ fn the_papers_method_lifted_hull_steps_gives_delaunay_versions_with_true_errors_
     ] {
         let g = Arc::new(grid);
         let limits = Limits { max_points: 3000, ..Limits::default() };
-        let lift = reference::Terrain::<Trie>::build_with(Arc::clone(&g), limits, reference::Method::Lift);
-        let flip = reference::Terrain::<Trie>::build_with(Arc::clone(&g), limits, reference::Method::Flip);
+        let lift =
+            reference::Terrain::<Trie>::build_on(Arc::clone(&g), limits, Some(Method::Lift), Insert::Sample).unwrap();
+        let flip =
+            reference::Terrain::<Trie>::build_on(Arc::clone(&g), limits, Some(Method::Flip), Insert::Sample).unwrap();
         for k in (0..lift.len()).step_by(211).chain([lift.len() - 1]) {
-            check_reference_version(&lift, k).unwrap_or_else(|e| panic!("{name}, lift, version {k}: {e}"));
+            check_version(&lift, k).unwrap_or_else(|e| panic!("{name}, lift, version {k}: {e}"));
         }
         assert_eq!(lift.len(), flip.len(), "{name}");
         // the same meshes up to cocircular ties (a grid has many): the same errors where no tie
@@ -556,15 +560,10 @@ fn footnote_6_circumcenter_insertion_gives_delaunay_versions_with_true_errors_on
     ] {
         let g = Arc::new(grid);
         let limits = Limits { max_points: 3000, ..Limits::default() };
-        let t = reference::Terrain::<Trie>::build_rules(
-            Arc::clone(&g),
-            limits,
-            reference::Method::Lift,
-            reference::Insert::Circumcenter,
-        )
-        .unwrap();
+        let t = reference::Terrain::<Trie>::build_on(Arc::clone(&g), limits, Some(Method::Lift), Insert::Circumcenter)
+            .unwrap();
         for k in (0..t.len()).step_by(307).chain([t.len() - 1]) {
-            check_reference_version(&t, k).unwrap_or_else(|e| panic!("{name}, circumcenter, version {k}: {e}"));
+            check_version(&t, k).unwrap_or_else(|e| panic!("{name}, circumcenter, version {k}: {e}"));
         }
         assert_eq!(t.level(t.len() - 1).points, 3000, "{name}");
         // most steps insert a circumcenter (the others, off the grid or by NODATA, the worst sample)
@@ -580,7 +579,8 @@ fn footnote_6_circumcenter_insertion_gives_delaunay_versions_with_true_errors_on
             assert!(x.fract() != 0.0 || y.fract() != 0.0, "{name}: vertex {i} at a sample");
             assert!(z >= lo && z <= hi, "{name}: height {z} outside [{lo}, {hi}]");
         }
-        let s = reference::Terrain::<Trie>::build_with(Arc::clone(&g), limits, reference::Method::Lift);
+        let s =
+            reference::Terrain::<Trie>::build_on(Arc::clone(&g), limits, Some(Method::Lift), Insert::Sample).unwrap();
         // a different mesh: the steps insert other samples
         assert_ne!(t.mesh(t.len() - 1).samples, s.mesh(s.len() - 1).samples, "{name}");
     }
@@ -605,7 +605,7 @@ fn the_default_build_lifts_and_inserts_circumcenters_as_the_reference_does() {
         let limits = Limits { max_points: points, ..Limits::default() };
         for insert in [Insert::Sample, Insert::Circumcenter] {
             let f = Terrain::build_rules(Arc::clone(&g), limits, Some(Method::Lift), insert).unwrap();
-            let r = reference::Terrain::<Trie>::build_rules(Arc::clone(&g), limits, Method::Lift, insert).unwrap();
+            let r = reference::Terrain::<Trie>::build_on(Arc::clone(&g), limits, Some(Method::Lift), insert).unwrap();
             assert_eq!((f.method(), f.insert()), (Method::Lift, insert));
             assert_eq!(f.len(), r.len(), "{name} {insert:?}: versions");
             for k in 0..f.len() {

@@ -303,28 +303,19 @@ fn figure9(out: &Path, data: &str) -> Result<(String, String, Vec<(String, Strin
         eprintln!("figure 9: {name}");
         let limits = ptri_terrain::Limits { max_error: 0.5, max_points: 300_000, ..Default::default() };
         let grid = std::sync::Arc::new(grid);
-        let t = ptri_terrain::reference::Terrain::<ptri_complex::backend::Trie>::build(
-            std::sync::Arc::clone(&grid),
-            limits,
-        );
-        // the fast core makes the same versions; its flops are fewer (each new triangle scanned
-        // once, after the flips), and it makes no key comparisons (its record is a trie)
+        use ptri_terrain::reference::{Insert, Method, Terrain};
+        let on_complex = |method, insert| {
+            Terrain::<ptri_complex::backend::Trie>::build_on(std::sync::Arc::clone(&grid), limits, Some(method), insert)
+                .map_err(|e| UserError(e.to_string()))
+        };
+        let t = on_complex(Method::Flip, Insert::Sample)?;
+        // the lean store makes the same versions; its flops are fewer (each new triangle scanned
+        // once, after the flips), and its key comparisons are its record's (a trie)
         let fast = ptri_terrain::Terrain::build(std::sync::Arc::clone(&grid), limits);
         // the paper's Delaunay step (a hull step on the lifted samples), and footnote 6's
         // circumcenter insertion on it
-        use ptri_terrain::reference::{Insert, Method};
-        let lift = ptri_terrain::reference::Terrain::<ptri_complex::backend::Trie>::build_with(
-            std::sync::Arc::clone(&grid),
-            limits,
-            Method::Lift,
-        );
-        let circ = ptri_terrain::reference::Terrain::<ptri_complex::backend::Trie>::build_rules(
-            std::sync::Arc::clone(&grid),
-            limits,
-            Method::Lift,
-            Insert::Circumcenter,
-        )
-        .map_err(|e| UserError(e.to_string()))?;
+        let lift = on_complex(Method::Lift, Insert::Sample)?;
+        let circ = on_complex(Method::Lift, Insert::Circumcenter)?;
         if name != "bay.png" && fast.len() > 1000 {
             let k = fast.at_points(1000);
             let file = format!("fig{}.svg", 7 + tins.len());

@@ -5,14 +5,14 @@ use super::*;
 
 /// `orient2d` of three samples, exactly in integers ([`crate::kernel::orient_uv`]).
 #[inline]
-pub(super) fn orient_grid(geo: &Geo, a: u32, b: u32, c: u32, st: &mut TinStats) -> i64 {
+pub(crate) fn orient_grid(geo: &Geo, a: u32, b: u32, c: u32, st: &mut TinStats) -> i64 {
     crate::kernel::orient_uv(geo.uv(a), geo.uv(b), geo.uv(c), st)
 }
 
 /// `incircle` of four samples, exactly: in integers below sides of 2^24
 /// ([`crate::kernel::incircle_uv`]), by the adaptive predicate beyond.
 #[inline]
-pub(super) fn incircle_grid(geo: &Geo, a: u32, b: u32, c: u32, d: u32, st: &mut TinStats) -> i32 {
+pub(crate) fn incircle_grid(geo: &Geo, a: u32, b: u32, c: u32, d: u32, st: &mut TinStats) -> i32 {
     let side = geo.grid.width.max(geo.grid.height);
     if side >= 1 << 24 {
         return geo.incircle(a, b, c, d, st).partial_cmp(&0.0).map_or(0, |o| o as i32);
@@ -87,7 +87,7 @@ impl Edges {
     }
 }
 
-pub(super) fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
+pub(crate) fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
     // the same samples, order, ownership and arithmetic as `Geo::scan`, a row span at a time
     let p = t.map(|i| geo.uv(i));
     let (w, h) = (geo.grid.width as i64, geo.grid.height as i64);
@@ -134,4 +134,109 @@ pub(super) fn scan_rows(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
     st.samples_scanned += scanned;
     st.flops += FLOPS_SAMPLE * scanned;
     info
+}
+
+/// A triangle's scan: by row spans on the grid, exactly as [`Geo::scan`] (a test checks it), which
+/// scans a triangle with a vertex off the grid.
+#[inline]
+pub(crate) fn scan(geo: &Geo, t: [u32; 3], st: &mut TinStats) -> TriInfo {
+    if geo.extra.is_empty() || !t.iter().any(|&i| geo.is_extra(i)) {
+        scan_rows(geo, t, st)
+    } else {
+        geo.scan_off_grid(t, st)
+    }
+}
+
+impl Geo {
+    /// The sign of `orient2d(a, b, c)`, exactly: in integers on the grid, by the adaptive
+    /// predicate once the build has vertices off it.
+    #[inline]
+    pub(crate) fn orient_sign(&self, a: u32, b: u32, c: u32, st: &mut TinStats) -> i64 {
+        if self.extra.is_empty() {
+            orient_grid(self, a, b, c, st)
+        } else {
+            self.orient(a, b, c, st).partial_cmp(&0.0).map_or(0, |o| o as i64)
+        }
+    }
+    /// The sign of `incircle(a, b, c, d)` (positive: `d` strictly inside), exactly, as
+    /// [`Geo::orient_sign`].
+    #[inline]
+    pub(crate) fn incircle_sign(&self, a: u32, b: u32, c: u32, d: u32, st: &mut TinStats) -> i32 {
+        if self.extra.is_empty() {
+            incircle_grid(self, a, b, c, d, st)
+        } else {
+            self.incircle(a, b, c, d, st).partial_cmp(&0.0).map_or(0, |o| o as i32)
+        }
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+    use crate::grid::Grid;
+
+    #[test]
+    fn row_spans_scan_what_the_reference_scan_does() {
+        let (w, h) = (23usize, 17usize);
+        let heights: Vec<f64> =
+            (0..w * h).map(|i| if i % 37 == 5 { f64::NAN } else { ((i * 7919) % 101) as f64 * 0.37 }).collect();
+        let geo = Geo::new(Arc::new(Grid::new(w, h, heights).unwrap()));
+        let mut rng = 12345u64;
+        let mut next = |m: u64| {
+            rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (rng >> 33) % m
+        };
+        let mut tested = 0;
+        for _ in 0..20000 {
+            let t: [u32; 3] = std::array::from_fn(|_| next((w * h) as u64) as u32);
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                continue;
+            }
+            let (mut s1, mut s2) = (TinStats::default(), TinStats::default());
+            let a = geo.scan(t, &mut s1);
+            let b = scan_rows(&geo, t, &mut s2);
+            assert_eq!(
+                (a.cand, a.err.to_bits(), a.sse.to_bits(), a.count),
+                (b.cand, b.err.to_bits(), b.sse.to_bits(), b.count),
+                "{t:?}"
+            );
+            assert_eq!(s1.samples_scanned, s2.samples_scanned, "{t:?}");
+            tested += usize::from(a.count > 0);
+        }
+        assert!(tested > 1000);
+    }
+
+    #[test]
+    fn grid_predicates_agree_with_robust() {
+        let (w, h) = (300usize, 200usize);
+        let geo = Geo::new(Arc::new(Grid::new(w, h, vec![0.0; w * h]).unwrap()));
+        let mut rng = 99u64;
+        let mut next = |m: u64| {
+            rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (rng >> 33) % m
+        };
+        let mut st = TinStats::default();
+        let (mut zeros, mut cocircular) = (0, 0);
+        for _ in 0..200_000 {
+            // small neighbourhoods, so that collinear and cocircular cases are frequent
+            let base = next((w * h) as u64) as i64;
+            let q = |r: u64| {
+                (base + (r % 7) as i64 - 3 + ((r / 7 % 7) as i64 - 3) * w as i64).clamp(0, (w * h - 1) as i64) as u32
+            };
+            let (a, b, c, d) = (q(next(49)), q(next(49)), q(next(49)), q(next(49)));
+            let o = geo.orient(a, b, c, &mut st);
+            assert_eq!(orient_grid(&geo, a, b, c, &mut st), o.partial_cmp(&0.0).unwrap() as i64);
+            zeros += usize::from(o == 0.0);
+            if o > 0.0 {
+                let r = geo.incircle(a, b, c, d, &mut st);
+                assert_eq!(
+                    incircle_grid(&geo, a, b, c, d, &mut st),
+                    r.partial_cmp(&0.0).unwrap() as i32,
+                    "{a} {b} {c} {d}"
+                );
+                cocircular += usize::from(r == 0.0);
+            }
+        }
+        assert!(zeros > 1000 && cocircular > 100, "{zeros} collinear, {cocircular} cocircular");
+    }
 }

@@ -5,11 +5,11 @@ use super::*;
 
 /// The record side of a build: the lean store, the working version and every version made.
 pub(super) struct Recorder {
-    pub(super) store: Store,
+    pub(super) store: LeanRecord,
     pub(super) ver: Version,
     pub(super) versions: Vec<Version>,
     /// The record's key comparisons up to each version (trie nodes visited, list entries
-    /// compared: [`Store::replace_cached`]'s count), cumulative.
+    /// compared: [`LeanRecord::replace_cached`]'s count), cumulative.
     pub(super) keys: Vec<u64>,
     pub(super) ids: Ids,
     /// Each sample's list run in the working version (`NIL`: not a vertex).
@@ -36,7 +36,7 @@ impl Recorder {
     /// A recorder going on from `ver` (the last of `versions`), its table of runs `runs`, with
     /// what it holds now published as the build's start.
     pub(super) fn new(
-        store: Store,
+        store: LeanRecord,
         ver: Version,
         versions: Vec<Version>,
         keys: Vec<u64>,
