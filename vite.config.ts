@@ -1,5 +1,6 @@
 import { defineConfig } from 'vite';
 import { facadeSource } from './vite.facade';
+import { sharedPages } from './vite.pages';
 import { fileURLToPath } from 'node:url';
 
 
@@ -8,7 +9,7 @@ const page = (p: string) => fileURLToPath(new URL(`./web/${p}`, import.meta.url)
 // The web app: Vite root is web/, static assets come from public/.
 export default defineConfig({
   root: 'web',
-  plugins: [facadeSource],
+  plugins: [facadeSource, sharedPages],
   publicDir: '../public',
   server: { port: 5173, strictPort: true },
   preview: { port: 4173, strictPort: true },

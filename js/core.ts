@@ -210,6 +210,11 @@ export function named<S extends Owned, T>(s: S, read: (s: S) => T): Readonly<T> 
   return out;
 }
 
+/** The fields `keys` of a wasm struct, copied into a frozen plain object; the struct is freed. */
+export function fieldsOf<S extends Owned, K extends keyof S>(s: S, keys: readonly K[]): Readonly<Pick<S, K>> {
+  return named(s, (s) => Object.fromEntries(keys.map((k) => [k, s[k]])) as Pick<S, K>);
+}
+
 /**
  * A list of names the package states as a type, checked against the core's own list once the
  * module is loaded (a name the core adds or drops fails every test at `init`).

@@ -1,6 +1,6 @@
 // The persistent Delaunay triangulation: every insertion a version, forks, the exact check.
 import type { WasmDelaunay, WasmDelaunaySnapshot } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type PointFamily, Handle, checkBytes, checkCount, checkStep, checkWord, floats, indexArray, live, named, needInit, onlyKeys, wasm, withBudget } from './core.js';
+import { type BudgetStop, type PointFamily, Handle, checkBytes, checkCount, checkStep, checkWord, fieldsOf, floats, indexArray, live, needInit, onlyKeys, wasm, withBudget } from './core.js';
 
 /** An immutable version of a Delaunay triangulation. */
 export class DelaunaySnapshot {
@@ -36,6 +36,10 @@ export interface DelaunayStats {
   readonly duplicates: number;
   readonly buildMs: number;
 }
+
+const DELAUNAY_STATS = [
+  'orientTests', 'incircleTests', 'walkSteps', 'facesRemoved', 'facesAdded', 'duplicates', 'buildMs',
+] as const satisfies readonly (keyof DelaunayStats)[];
 
 /** A Delaunay fork's edit: points added (xy interleaved) and pending points removed. */
 export interface DelaunayEdit {
@@ -84,15 +88,7 @@ export class DelaunayHistory extends Handle {
   }
   /** Counters of the build. */
   get stats(): DelaunayStats {
-    return named(live<WasmDelaunay>(this).stats(), (s) => ({
-      orientTests: s.orientTests,
-      incircleTests: s.incircleTests,
-      walkSteps: s.walkSteps,
-      facesRemoved: s.facesRemoved,
-      facesAdded: s.facesAdded,
-      duplicates: s.duplicates,
-      buildMs: s.buildMs,
-    }));
+    return fieldsOf(live<WasmDelaunay>(this).stats(), DELAUNAY_STATS);
   }
   /** Points skipped as equal to an inserted point: [point, inserted point] pairs, flat. */
   get duplicates(): Uint32Array {

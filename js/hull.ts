@@ -1,26 +1,7 @@
 // The hull: the bulldozer's histories, their snapshots and futures, builds in progress, and a
 // viewer's copy of a shown version.
-import type { WasmConstruction, WasmEdit, WasmHistory, WasmRecords, WasmSnapshot, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
-import {
-  type BudgetStop,
-  type DistributionName,
-  type HullFormatName,
-  Handle,
-  budgetError,
-  checkBytes,
-  checkCount,
-  checkStep,
-  checkWord,
-  floats,
-  indexArray,
-  live,
-  named,
-  needInit,
-  onlyKeys,
-  take,
-  wasm,
-  withBudget,
-} from './core.js';
+import type { WasmConstruction, WasmEdit, WasmHistory, WasmRecords, WasmSnapshot, WasmStepChange, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
+import { type BudgetStop, type DistributionName, type HullFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, fieldsOf, checkWord, floats, indexArray, live, named, needInit, onlyKeys, take, wasm, withBudget } from './core.js';
 
 /** Point states in `Snapshot.states`. */
 export const PointState = Object.freeze({ PENDING: 0, ON_HULL: 1, DISCARDED: 2, REMOVED: 3 } as const);
@@ -71,8 +52,7 @@ export class Snapshot {
     this.indices = inner.indices();
     this.states = inner.states();
     this.pendingFaces = inner.pendingFaces();
-    const light = inner.light;
-    this.step = Object.freeze({ light: light < 0 ? null : light, removed: inner.removed(), added: inner.added(), horizon: inner.horizon() });
+    this.step = stepRecord(inner.change());
     inner.free();
     Object.freeze(this);
   }
@@ -125,6 +105,10 @@ export interface HullStats {
   readonly buildMs: number;
 }
 
+const HULL_STATS = [
+  'steps', 'planeSideTests', 'flops', 'dictOps', 'keyComparisons', 'facesVisited', 'pointsDiscarded', 'pointMoves', 'facesCreated', 'buildMs',
+] as const satisfies readonly (keyof HullStats)[];
+
 /** Faces added and removed between two versions. */
 export interface Diff {
   readonly added: Uint32Array;
@@ -161,18 +145,16 @@ export interface StepSummary {
 }
 
 /** What the step that made a version did. */
-export interface StepInfo {
+export interface StepInfo extends StepRecord {
   /** The version's face count. */
   readonly faceCount: number;
-  /** The light source (null for version 0). */
-  readonly light: number | null;
-  /** The lit faces it removed, three indices each. */
-  readonly removed: Uint32Array;
-  /** The tent faces it added. */
-  readonly added: Uint32Array;
-  /** The horizon, two indices per edge. */
-  readonly horizon: Uint32Array;
+  /** Lit faces, horizon edges, tent faces, points reassigned, discarded, vertices buried (null for version 0). */
   readonly summary: StepSummary | null;
+}
+
+/** A wasm step change as a StepRecord (the change freed). */
+function stepRecord(c: WasmStepChange): StepRecord {
+  return named(c, (c) => ({ light: c.light ?? null, removed: c.removed(), added: c.added(), horizon: c.horizon() }));
 }
 
 /** The core's records as step changes, by their named columns. */
@@ -188,14 +170,13 @@ function records(r: WasmRecords): Records {
   return { first, steps };
 }
 
-/** A wasm step info as { light, removed, added, horizon, summary, faceCount }. */
+/** A wasm step info as { faceCount, light, removed, added, horizon, summary }. */
 function stepInfo(w: WasmStepInfo): StepInfo {
-  const light = w.light;
   const m = w.summary();
   const summary = m
     ? named(m, (m) => ({ lit: m.lit, horizon: m.horizon, tent: m.tent, reassigned: m.reassigned, discarded: m.discarded, buried: m.buried }))
     : null;
-  const r = Object.freeze({ faceCount: w.faceCount, light: light < 0 ? null : light, removed: w.removed(), added: w.added(), horizon: w.horizon(), summary });
+  const r = Object.freeze({ faceCount: w.faceCount, ...stepRecord(w.change()), summary });
   w.free();
   return r;
 }
@@ -256,18 +237,7 @@ export class History extends Future {
   }
   /** Counters of the build. */
   get stats(): HullStats {
-    return named(live<WasmHistory>(this).stats(), (s) => ({
-      steps: s.steps,
-      planeSideTests: s.planeSideTests,
-      flops: s.flops,
-      dictOps: s.dictOps,
-      keyComparisons: s.keyComparisons,
-      facesVisited: s.facesVisited,
-      pointsDiscarded: s.pointsDiscarded,
-      pointMoves: s.pointMoves,
-      facesCreated: s.facesCreated,
-      buildMs: s.buildMs,
-    }));
+    return fieldsOf(live<WasmHistory>(this).stats(), HULL_STATS);
   }
   /** Version `step`. */
   snapshot(step: number): Snapshot {

@@ -1,23 +1,6 @@
 // The terrain: every resolution of a greedy-insertion TIN, builds in progress, DEM decoding.
 import type { WasmLevel, WasmTerrain, WasmTerrainBuild, WasmTerrainOptions } from '../dist/wasm/ptri_wasm.js';
-import {
-  type BudgetStop,
-  type MeshFormatName,
-  Handle,
-  budgetError,
-  checkBytes,
-  checkCount,
-  checkStep,
-  checkWord,
-  floats,
-  live,
-  named,
-  needInit,
-  onlyKeys,
-  take,
-  wasm,
-  withBudget,
-} from './core.js';
+import { type BudgetStop, type MeshFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, checkWord, floats, live, named, needInit, onlyKeys, take, wasm, withBudget } from './core.js';
 
 /** One resolution's mesh. */
 export interface TerrainMesh {

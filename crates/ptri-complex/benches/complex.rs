@@ -16,20 +16,11 @@ use std::time::Instant;
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
-/// splitmix64
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn shuffle<T>(&mut self, v: &mut [T]) {
-        for i in (1..v.len()).rev() {
-            v.swap(i, (self.next() % (i as u64 + 1)) as usize);
-        }
+/// A seeded shuffle (ptri's generator).
+fn shuffle<T>(seed: u64, v: &mut [T]) {
+    let mut rng = ptri_geom::SplitMix64::new(seed);
+    for i in (1..v.len()).rev() {
+        v.swap(i, rng.below(i + 1));
     }
 }
 
@@ -155,7 +146,7 @@ fn main() {
     println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for &n in &sizes {
         let mut tris = torus(n);
-        Rng(42).shuffle(&mut tris);
+        shuffle(42, &mut tris);
         let rows = [
             run::<RbTree>(&tris, keep_all_limit),
             run::<BTree>(&tris, keep_all_limit),

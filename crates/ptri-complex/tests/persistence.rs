@@ -11,20 +11,8 @@ fn v(i: u32) -> Vertex {
     Vertex::from_id(i)
 }
 
-/// A small deterministic generator (splitmix64), so runs are reproducible.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
+/// ptri's seeded generator, so runs are reproducible.
+type Rng = ptri_geom::SplitMix64;
 
 fn octahedron<B: Backend>(ids: &[u32; 6]) -> Complex<u64, B> {
     let t = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
@@ -46,7 +34,7 @@ fn edit<B: Backend>(c: &Complex<u64, B>, rng: &mut Rng, next: &mut u32) -> Compl
     let tris = c.simplices(2).unwrap();
     let t = tris[rng.below(tris.len())];
     let [a, b, d] = [t.vertices()[0], t.vertices()[1], t.vertices()[2]];
-    let tag = rng.next();
+    let tag = rng.next_u64();
     if rng.below(3) == 0 {
         // flip edge (a, b) if the result stays a simplicial complex
         let (e, _) = c.find_edge(b, a).unwrap();
@@ -73,7 +61,7 @@ fn closed_surface<B: Backend>(c: &Complex<u64, B>) {
 }
 
 fn every_version_survives<B: Backend>(steps: usize) {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let mut next = 6;
     let mut versions = vec![octahedron::<B>(&[0, 1, 2, 3, 4, 5])];
     let mut snaps = vec![snapshot(&versions[0])];
@@ -94,7 +82,7 @@ fn every_version_survives<B: Backend>(steps: usize) {
 }
 
 fn threads_extend_shared_versions<B: Backend>() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let mut next = 6;
     let mut base = octahedron::<B>(&[0, 1, 2, 3, 4, 5]);
     for _ in 0..500 {
@@ -106,7 +94,7 @@ fn threads_extend_shared_versions<B: Backend>() {
         .map(|k| {
             let base = Arc::clone(&base);
             std::thread::spawn(move || {
-                let mut rng = Rng(100 + k);
+                let mut rng = Rng::new(100 + k);
                 let mut next = 1_000_000 * (k as u32 + 1);
                 let mut c = (*base).clone();
                 let mut mid = Vec::new();

@@ -19,6 +19,15 @@ fn check_many(t: &Terrain, every: usize) {
     }
 }
 
+/// The three bundled DEMs, by file name.
+fn dems() -> [(&'static str, Arc<Grid>); 3] {
+    [
+        ("jacksboro.asc", Arc::new(read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap())),
+        ("bay.png", Arc::new(read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap())),
+        ("fuji.png", Arc::new(read_png(&data("fuji.png"), PngEncoding::TerrainRgb).unwrap())),
+    ]
+}
+
 fn synthetic(w: usize, h: usize, f: impl Fn(usize, usize) -> f64) -> Arc<Grid> {
     let v = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| f(x, y)).collect();
     Arc::new(Grid::new(w, h, v).unwrap())
@@ -519,12 +528,7 @@ fn heights_of_every_magnitude_at_once_keep_exact_figures() {
 
 #[test]
 fn the_papers_method_lifted_hull_steps_gives_delaunay_versions_with_true_errors_on_every_dem() {
-    for (name, grid) in [
-        ("jacksboro.asc", read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap()),
-        ("bay.png", read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap()),
-        ("fuji.png", read_png(&data("fuji.png"), PngEncoding::TerrainRgb).unwrap()),
-    ] {
-        let g = Arc::new(grid);
+    for (name, g) in dems() {
         let limits = Limits { max_points: 3000, ..Limits::default() };
         let lift =
             reference::Terrain::<Trie>::build_on(Arc::clone(&g), limits, Some(Method::Lift), Insert::Sample).unwrap();
@@ -553,12 +557,7 @@ fn the_papers_method_lifted_hull_steps_gives_delaunay_versions_with_true_errors_
 
 #[test]
 fn footnote_6_circumcenter_insertion_gives_delaunay_versions_with_true_errors_on_every_dem() {
-    for (name, grid) in [
-        ("jacksboro.asc", read_asc(&String::from_utf8(data("jacksboro.asc")).unwrap()).unwrap()),
-        ("bay.png", read_png(&data("bay.png"), PngEncoding::TerrainRgb).unwrap()),
-        ("fuji.png", read_png(&data("fuji.png"), PngEncoding::TerrainRgb).unwrap()),
-    ] {
-        let g = Arc::new(grid);
+    for (name, g) in dems() {
         let limits = Limits { max_points: 3000, ..Limits::default() };
         let t = reference::Terrain::<Trie>::build_on(Arc::clone(&g), limits, Some(Method::Lift), Insert::Circumcenter)
             .unwrap();

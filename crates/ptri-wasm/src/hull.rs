@@ -3,6 +3,7 @@
 
 use crate::errors::Failure;
 use crate::shapes::{WasmDiff, WasmHullStats, WasmRecords, WasmStepCounters};
+use crate::view::WasmStepChange;
 use ptri_hull::{BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Started, start_build};
 use wasm_bindgen::prelude::*;
 
@@ -63,10 +64,7 @@ pub struct WasmSnapshot {
     face_count: u32,
     vertex_count: u32,
     step: u32,
-    light: i64,
-    removed: Vec<u32>,
-    added: Vec<u32>,
-    horizon: Vec<u32>,
+    change: WasmStepChange,
     states: Vec<u8>,
     pending_face: Vec<u32>,
     dimension: i32,
@@ -214,10 +212,7 @@ impl WasmHistory {
                     face_count: 0,
                     vertex_count: self.degenerate_vertices().len() as u32,
                     step: 0,
-                    light: -1,
-                    removed: Vec::new(),
-                    added: Vec::new(),
-                    horizon: Vec::new(),
+                    change: WasmStepChange::default(),
                     states: {
                         let mut s = vec![2u8; *n];
                         for v in self.degenerate_vertices() {
@@ -231,7 +226,6 @@ impl WasmHistory {
             }
         };
         let s = h.snapshot(step as usize).map_err(err)?;
-        let r = s.record();
         let mut states = Vec::with_capacity(s.points().len());
         let mut pending_face = Vec::new();
         for st in s.point_states() {
@@ -250,10 +244,7 @@ impl WasmHistory {
             face_count: s.face_count() as u32,
             vertex_count: s.vertex_count() as u32,
             step,
-            light: r.as_ref().map_or(-1, |r| i64::from(r.light)),
-            removed: r.as_ref().map(|r| flat3(&r.removed)).unwrap_or_default(),
-            added: r.as_ref().map(|r| flat3(&r.added)).unwrap_or_default(),
-            horizon: r.as_ref().map(|r| r.horizon.iter().flatten().copied().collect()).unwrap_or_default(),
+            change: WasmStepChange::of(&s),
             states,
             pending_face,
             dimension: 3,
@@ -355,22 +346,9 @@ impl WasmSnapshot {
     pub fn dimension(&self) -> i32 {
         self.dimension
     }
-    /// The light source of the step that made this version, or -1 for version 0.
-    #[wasm_bindgen(getter)]
-    pub fn light(&self) -> f64 {
-        self.light as f64
-    }
-    /// Faces the step removed (three indices each).
-    pub fn removed(&self) -> Vec<u32> {
-        self.removed.clone()
-    }
-    /// Faces the step added.
-    pub fn added(&self) -> Vec<u32> {
-        self.added.clone()
-    }
-    /// The horizon as a cycle of edges (two indices each).
-    pub fn horizon(&self) -> Vec<u32> {
-        self.horizon.clone()
+    /// What the step that made this version changed.
+    pub fn change(&self) -> WasmStepChange {
+        self.change.clone()
     }
     /// Per input point: 0 pending, 1 on the hull, 2 discarded, 3 removed by an edit.
     pub fn states(&self) -> Vec<u8> {

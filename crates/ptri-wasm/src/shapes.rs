@@ -4,121 +4,88 @@
 
 use wasm_bindgen::prelude::*;
 
-/// The counters of a hull build (`ptri_hull::HullStats`).
-#[wasm_bindgen]
-#[derive(Clone, Copy, Default)]
-pub struct WasmHullStats {
-    /// Steps taken.
-    #[wasm_bindgen(readonly)]
-    pub steps: f64,
-    /// Exact plane-side tests.
-    #[wasm_bindgen(readonly, js_name = planeSideTests)]
-    pub plane_side_tests: f64,
-    /// Floating-point operations.
-    #[wasm_bindgen(readonly)]
-    pub flops: f64,
-    /// Dictionary operations.
-    #[wasm_bindgen(readonly, js_name = dictOps)]
-    pub dict_ops: f64,
-    /// Key comparisons.
-    #[wasm_bindgen(readonly, js_name = keyComparisons)]
-    pub key_comparisons: f64,
-    /// Lit faces visited.
-    #[wasm_bindgen(readonly, js_name = facesVisited)]
-    pub faces_visited: f64,
-    /// Points discarded as inside.
-    #[wasm_bindgen(readonly, js_name = pointsDiscarded)]
-    pub points_discarded: f64,
-    /// Pending points moved across a lit face.
-    #[wasm_bindgen(readonly, js_name = pointMoves)]
-    pub point_moves: f64,
-    /// Faces created.
-    #[wasm_bindgen(readonly, js_name = facesCreated)]
-    pub faces_created: f64,
-    /// Build time in milliseconds.
-    #[wasm_bindgen(readonly, js_name = buildMs)]
-    pub build_ms: f64,
+/// Declares a wasm struct of read-only numbers copied from the core struct's fields of the same
+/// names (each as `$t`, JavaScript's name after `=`), and its `From` the core struct: one list of
+/// names per shape, so the struct cannot drift from its conversion.
+macro_rules! numbers_of {
+    (
+        $(#[$doc:meta])* $name:ident from $core:ty, each $t:ty {
+            $($(#[$fdoc:meta])* $field:ident = $js:ident),* $(,)?
+        }
+    ) => {
+        $(#[$doc])*
+        #[wasm_bindgen]
+        #[derive(Clone, Copy, Default)]
+        pub struct $name {
+            $($(#[$fdoc])* #[wasm_bindgen(readonly, js_name = $js)] pub $field: $t,)*
+        }
+
+        impl From<$core> for $name {
+            #[allow(clippy::cast_possible_truncation, clippy::cast_precision_loss, clippy::unnecessary_cast)]
+            fn from(s: $core) -> Self {
+                $name { $($field: s.$field as $t,)* }
+            }
+        }
+    };
 }
 
-impl From<ptri_hull::HullStats> for WasmHullStats {
-    fn from(s: ptri_hull::HullStats) -> Self {
-        WasmHullStats {
-            steps: s.steps as f64,
-            plane_side_tests: s.plane_side_tests as f64,
-            flops: s.flops as f64,
-            dict_ops: s.dict_ops as f64,
-            key_comparisons: s.key_comparisons as f64,
-            faces_visited: s.faces_visited as f64,
-            points_discarded: s.points_discarded as f64,
-            point_moves: s.point_moves as f64,
-            faces_created: s.faces_created as f64,
-            build_ms: s.build_ms,
-        }
+numbers_of! {
+    /// The counters of a hull build (`ptri_hull::HullStats`).
+    WasmHullStats from ptri_hull::HullStats, each f64 {
+        /// Steps taken.
+        steps = steps,
+        /// Exact plane-side tests.
+        plane_side_tests = planeSideTests,
+        /// Floating-point operations.
+        flops = flops,
+        /// Dictionary operations.
+        dict_ops = dictOps,
+        /// Key comparisons.
+        key_comparisons = keyComparisons,
+        /// Lit faces visited.
+        faces_visited = facesVisited,
+        /// Points discarded as inside.
+        points_discarded = pointsDiscarded,
+        /// Pending points moved across a lit face.
+        point_moves = pointMoves,
+        /// Faces created.
+        faces_created = facesCreated,
+        /// Build time in milliseconds.
+        build_ms = buildMs,
     }
 }
 
-/// The counters of a Delaunay build (`ptri_delaunay::DelaunayStats`).
-#[wasm_bindgen]
-#[derive(Clone, Copy, Default)]
-pub struct WasmDelaunayStats {
-    /// `orient2d` tests.
-    #[wasm_bindgen(readonly, js_name = orientTests)]
-    pub orient_tests: f64,
-    /// `incircle` tests.
-    #[wasm_bindgen(readonly, js_name = incircleTests)]
-    pub incircle_tests: f64,
-    /// Triangles crossed by the walks.
-    #[wasm_bindgen(readonly, js_name = walkSteps)]
-    pub walk_steps: f64,
-    /// Faces replaced.
-    #[wasm_bindgen(readonly, js_name = facesRemoved)]
-    pub faces_removed: f64,
-    /// Faces made.
-    #[wasm_bindgen(readonly, js_name = facesAdded)]
-    pub faces_added: f64,
-    /// Points skipped as duplicates.
-    #[wasm_bindgen(readonly)]
-    pub duplicates: f64,
-    /// Build time in milliseconds.
-    #[wasm_bindgen(readonly, js_name = buildMs)]
-    pub build_ms: f64,
-}
-
-impl From<ptri_delaunay::DelaunayStats> for WasmDelaunayStats {
-    fn from(s: ptri_delaunay::DelaunayStats) -> Self {
-        WasmDelaunayStats {
-            orient_tests: s.orient_tests as f64,
-            incircle_tests: s.incircle_tests as f64,
-            walk_steps: s.walk_steps as f64,
-            faces_removed: s.faces_removed as f64,
-            faces_added: s.faces_added as f64,
-            duplicates: s.duplicates as f64,
-            build_ms: s.build_ms,
-        }
+numbers_of! {
+    /// The counters of a Delaunay build (`ptri_delaunay::DelaunayStats`).
+    WasmDelaunayStats from ptri_delaunay::DelaunayStats, each f64 {
+        /// `orient2d` tests.
+        orient_tests = orientTests,
+        /// `incircle` tests.
+        incircle_tests = incircleTests,
+        /// Triangles crossed by the walks.
+        walk_steps = walkSteps,
+        /// Faces replaced.
+        faces_removed = facesRemoved,
+        /// Faces made.
+        faces_added = facesAdded,
+        /// Points skipped as duplicates.
+        duplicates = duplicates,
+        /// Build time in milliseconds.
+        build_ms = buildMs,
     }
 }
 
-/// One terrain resolution's figures (`ptri_terrain::Level`).
-#[wasm_bindgen]
-#[derive(Clone, Copy)]
-pub struct WasmLevel {
-    /// Points.
-    #[wasm_bindgen(readonly)]
-    pub points: f64,
-    /// Triangles.
-    #[wasm_bindgen(readonly)]
-    pub triangles: f64,
-    /// Largest sample error.
-    #[wasm_bindgen(readonly, js_name = maxError)]
-    pub max_error: f64,
-    /// Root-mean-square error.
-    #[wasm_bindgen(readonly)]
-    pub rmse: f64,
-}
-
-impl From<ptri_terrain::Level> for WasmLevel {
-    fn from(l: ptri_terrain::Level) -> Self {
-        WasmLevel { points: l.points as f64, triangles: l.triangles as f64, max_error: l.max_error, rmse: l.rmse }
+numbers_of! {
+    /// One terrain resolution's figures (`ptri_terrain::Level`).
+    WasmLevel from ptri_terrain::Level, each f64 {
+        /// Points.
+        points = points,
+        /// Triangles.
+        triangles = triangles,
+        /// Largest sample error.
+        max_error = maxError,
+        /// Root-mean-square error.
+        rmse = rmse,
     }
 }
 
@@ -257,40 +224,21 @@ impl WasmStepCounters {
     }
 }
 
-/// What one hull step did, in numbers (`ptri_hull::StepSummary`).
-#[wasm_bindgen]
-#[derive(Clone, Copy)]
-pub struct WasmStepSummary {
-    /// Lit faces.
-    #[wasm_bindgen(readonly)]
-    pub lit: u32,
-    /// Horizon edges.
-    #[wasm_bindgen(readonly)]
-    pub horizon: u32,
-    /// Tent faces.
-    #[wasm_bindgen(readonly)]
-    pub tent: u32,
-    /// Points moved onto the tent.
-    #[wasm_bindgen(readonly)]
-    pub reassigned: u32,
-    /// Points found inside.
-    #[wasm_bindgen(readonly)]
-    pub discarded: u32,
-    /// Vertices buried.
-    #[wasm_bindgen(readonly)]
-    pub buried: u32,
-}
-
-impl From<&ptri_hull::StepSummary> for WasmStepSummary {
-    fn from(m: &ptri_hull::StepSummary) -> Self {
-        WasmStepSummary {
-            lit: m.lit as u32,
-            horizon: m.horizon as u32,
-            tent: m.tent as u32,
-            reassigned: m.reassigned as u32,
-            discarded: m.discarded as u32,
-            buried: m.buried as u32,
-        }
+numbers_of! {
+    /// What one hull step did, in numbers (`ptri_hull::StepSummary`).
+    WasmStepSummary from &ptri_hull::StepSummary, each u32 {
+        /// Lit faces.
+        lit = lit,
+        /// Horizon edges.
+        horizon = horizon,
+        /// Tent faces.
+        tent = tent,
+        /// Points moved onto the tent.
+        reassigned = reassigned,
+        /// Points found inside.
+        discarded = discarded,
+        /// Vertices buried.
+        buried = buried,
     }
 }
 

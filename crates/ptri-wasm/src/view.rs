@@ -140,53 +140,36 @@ impl WasmView {
     }
 }
 
-/// What the step that made a version did: its record and its numbers.
+/// What the step that made a version changed: its light source, the lit faces it removed, the
+/// tent it added, its horizon (nothing for version 0). One type for a snapshot's step and a
+/// step's info.
 #[wasm_bindgen]
-pub struct WasmStepInfo {
-    light: i64,
+#[derive(Clone, Default)]
+pub struct WasmStepChange {
+    light: Option<u32>,
     removed: Vec<u32>,
     added: Vec<u32>,
     horizon: Vec<u32>,
-    summary: Option<WasmStepSummary>,
-    face_count: u32,
 }
 
-impl WasmStepInfo {
-    fn of(s: &Snapshot) -> WasmStepInfo {
+impl WasmStepChange {
+    pub(crate) fn of(s: &Snapshot) -> WasmStepChange {
         let flat = |v: &[[u32; 3]]| v.iter().flatten().copied().collect::<Vec<u32>>();
-        let face_count = s.face_count() as u32;
-        match (s.record(), s.step_summary()) {
-            (Some(r), Some(m)) => WasmStepInfo {
-                light: i64::from(r.light),
-                removed: flat(&r.removed),
-                added: flat(&r.added),
-                horizon: r.horizon.iter().flatten().copied().collect(),
-                summary: Some(WasmStepSummary::from(&m)),
-                face_count,
-            },
-            _ => WasmStepInfo {
-                light: -1,
-                removed: Vec::new(),
-                added: Vec::new(),
-                horizon: Vec::new(),
-                summary: None,
-                face_count,
-            },
-        }
+        s.record().map_or_else(WasmStepChange::default, |r| WasmStepChange {
+            light: Some(r.light),
+            removed: flat(&r.removed),
+            added: flat(&r.added),
+            horizon: r.horizon.iter().flatten().copied().collect(),
+        })
     }
 }
 
 #[wasm_bindgen]
-impl WasmStepInfo {
-    /// The version's face count.
-    #[wasm_bindgen(getter, js_name = faceCount)]
-    pub fn face_count(&self) -> u32 {
-        self.face_count
-    }
-    /// The light source (-1 for version 0).
+impl WasmStepChange {
+    /// The light source (`undefined` for version 0).
     #[wasm_bindgen(getter)]
-    pub fn light(&self) -> f64 {
-        self.light as f64
+    pub fn light(&self) -> Option<u32> {
+        self.light
     }
     /// The lit faces it removed, three indices each.
     pub fn removed(&self) -> Vec<u32> {
@@ -199,6 +182,34 @@ impl WasmStepInfo {
     /// The horizon, two indices per edge.
     pub fn horizon(&self) -> Vec<u32> {
         self.horizon.clone()
+    }
+}
+
+/// What the step that made a version did: its change and its numbers.
+#[wasm_bindgen]
+pub struct WasmStepInfo {
+    change: WasmStepChange,
+    summary: Option<WasmStepSummary>,
+    face_count: u32,
+}
+
+impl WasmStepInfo {
+    fn of(s: &Snapshot) -> WasmStepInfo {
+        let summary = s.step_summary().map(|m| WasmStepSummary::from(&m));
+        WasmStepInfo { change: WasmStepChange::of(s), summary, face_count: s.face_count() as u32 }
+    }
+}
+
+#[wasm_bindgen]
+impl WasmStepInfo {
+    /// The version's face count.
+    #[wasm_bindgen(getter, js_name = faceCount)]
+    pub fn face_count(&self) -> u32 {
+        self.face_count
+    }
+    /// What the step changed.
+    pub fn change(&self) -> WasmStepChange {
+        self.change.clone()
     }
     /// Lit faces, horizon edges, tent faces, points reassigned, discarded, vertices buried
     /// (empty for version 0).

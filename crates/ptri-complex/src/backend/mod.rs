@@ -18,6 +18,7 @@
 
 mod btree;
 mod ephemeral;
+mod ordered;
 mod rbtree;
 mod trie;
 
