@@ -2,8 +2,7 @@
 //! JavaScript facade (`js/index.js`) turns them into the package's API.
 
 use crate::errors::Failure;
-use crate::shapes::{WasmDiff, WasmHullStats, WasmRecords, WasmStepCounters};
-use crate::view::WasmStepChange;
+use crate::shapes::{WasmDiff, WasmHullStats, WasmRecords, WasmStepChange, WasmStepCounters};
 use ptri_hull::{BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Started, start_build};
 use wasm_bindgen::prelude::*;
 

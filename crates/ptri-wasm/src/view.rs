@@ -3,7 +3,7 @@
 
 use crate::errors::Failure;
 use crate::hull::{WasmConstruction, WasmHistory};
-use crate::shapes::WasmStepSummary;
+use crate::shapes::{WasmStepChange, WasmStepSummary};
 use ptri_hull::{Cursor, Patch, PointState, Snapshot};
 use wasm_bindgen::prelude::*;
 
@@ -137,51 +137,6 @@ impl WasmView {
     /// Forgets the shown version (the next show lays everything out).
     pub fn reset(&mut self) {
         self.cursor.reset();
-    }
-}
-
-/// What the step that made a version changed: its light source, the lit faces it removed, the
-/// tent it added, its horizon (nothing for version 0). One type for a snapshot's step and a
-/// step's info.
-#[wasm_bindgen]
-#[derive(Clone, Default)]
-pub struct WasmStepChange {
-    light: Option<u32>,
-    removed: Vec<u32>,
-    added: Vec<u32>,
-    horizon: Vec<u32>,
-}
-
-impl WasmStepChange {
-    pub(crate) fn of(s: &Snapshot) -> WasmStepChange {
-        let flat = |v: &[[u32; 3]]| v.iter().flatten().copied().collect::<Vec<u32>>();
-        s.record().map_or_else(WasmStepChange::default, |r| WasmStepChange {
-            light: Some(r.light),
-            removed: flat(&r.removed),
-            added: flat(&r.added),
-            horizon: r.horizon.iter().flatten().copied().collect(),
-        })
-    }
-}
-
-#[wasm_bindgen]
-impl WasmStepChange {
-    /// The light source (`undefined` for version 0).
-    #[wasm_bindgen(getter)]
-    pub fn light(&self) -> Option<u32> {
-        self.light
-    }
-    /// The lit faces it removed, three indices each.
-    pub fn removed(&self) -> Vec<u32> {
-        self.removed.clone()
-    }
-    /// The tent faces it added.
-    pub fn added(&self) -> Vec<u32> {
-        self.added.clone()
-    }
-    /// The horizon, two indices per edge.
-    pub fn horizon(&self) -> Vec<u32> {
-        self.horizon.clone()
     }
 }
 
