@@ -443,9 +443,11 @@ export interface BuildOptions {
   history?: 'full' | 'none' | `every:${number}`;
   /**
    * The light source of each step: 'random' (a random point of a random face: the paper's rule,
-   * the default) or 'furthest' (that face's point furthest above it: qhull's rule, fewer tests).
+   * the default), 'furthest' (that face's point furthest above it: qhull's rule, fewer tests) or
+   * 'priority' (the pending point of lowest priority, a hash of the seed and its index: an order
+   * that does not depend on the state).
    */
-  light?: 'random' | 'furthest';
+  light?: 'random' | 'furthest' | 'priority';
   /**
    * The most bytes the build may hold (default: no limit beyond what is left of WebAssembly's
    * 4 GiB). Past it the build stops with a `BudgetError`, a RangeError carrying the history of the
@@ -469,14 +471,14 @@ function hullArgs(pts: unknown, options: unknown): [Float64Array, number, string
   const { seed = 1, history = 'full', light = 'random', maxBytes = Infinity } = options as BuildOptions;
   // the words and numbers are checked once, in the core (its TypeError or RangeError comes back)
   checkWord(history, 'history', "'full', 'none' or 'every:K'");
-  checkWord(light, 'light', "'random' or 'furthest'");
+  checkWord(light, 'light', "'random', 'furthest' or 'priority'");
   checkBytes(maxBytes);
   return [xyz, seed, history, light, maxBytes];
 }
 
 /**
  * Builds the convex hull of `pts` (Float64Array, xyz interleaved) with the bulldozer algorithm.
- * Options: { seed = 1, history = 'full' | 'none' | 'every:K', light = 'random' | 'furthest',
+ * Options: { seed = 1, history = 'full' | 'none' | 'every:K', light = 'random' | 'furthest' | 'priority',
  * maxBytes = Infinity }. A build that would hold more than `maxBytes` (or than what is left of
  * WebAssembly's 4 GiB) stops with a RangeError saying how far it got; its `history` property is
  * the History of the steps that fit. The module and every other history stay usable.

@@ -65,6 +65,23 @@ describe('buildHull', () => {
     for (const h of [random, furthest, f]) h.free();
   });
 
+  it('takes the pending point of lowest priority when asked: the same hull, the same steps as the native build', () => {
+    const pts = points('on-sphere', 5000, 7);
+    const random = buildHull(pts, { seed: 7, history: 'none' });
+    const byPriority = buildHull(pts, { seed: 7, history: 'every:50', light: 'priority' });
+    const faces = (h: History) => canon(h.snapshot(h.length - 1).indices);
+    expect(faces(byPriority)).toEqual(faces(random));
+    expect(byPriority.verify(byPriority.length - 1)).toBe(true);
+    // the CLI's build with the same points, seed and rule takes the same steps
+    const r = spawnSync(cli(), ['hull', '--dist', 'on-sphere', '-n', '5000', '--seed', '7', '--light', 'priority', '--format', 'none', '--stats'], { encoding: 'utf8' });
+    expect(r.status).toBe(0);
+    const n = JSON.parse(r.stderr);
+    const pick = (s: { steps: number; planeSideTests: number; pointMoves: number }) => [s.steps, s.planeSideTests, s.pointMoves];
+    expect(pick(byPriority.stats)).toEqual([n.steps, n.plane_side_tests, n.point_moves]);
+    expect(pick(byPriority.stats)).not.toEqual(pick(random.stats));
+    for (const h of [random, byPriority]) h.free();
+  });
+
   it('agrees with the native CLI (same seed, same triangles, the same steps taken)', () => {
     // the CLI's --seed seeds the points and the build: the same here
     const pts = points('bord-heavy', 3000, 5);

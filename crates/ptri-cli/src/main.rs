@@ -136,10 +136,15 @@ struct HullArgs {
     /// Versions kept: full, none, or every:K.
     #[arg(long, default_value = "full")]
     history: String,
-    /// Light source of each step: `random` (a random point of a random face, the paper's rule)
-    /// or `furthest` (that face's point furthest above it, qhull's rule; every engine).
+    /// Light source of each step: `random` (a random point of a random face, the paper's rule),
+    /// `furthest` (that face's point furthest above it, qhull's rule) or `priority` (the pending
+    /// point of lowest priority, a hash of the seed and its index: the random-order incremental
+    /// hull, whose order does not depend on the state); every engine.
     #[arg(long, default_value = "random")]
     light: String,
+    /// Write version K instead of the last (0 = the first tetrahedron); `--verify` checks it.
+    #[arg(long)]
+    step: Option<usize>,
     /// Memory budget of the build in bytes (the lean engine): past it the build stops with an
     /// error saying how far it got and how much more it would need.
     #[arg(long)]
@@ -238,7 +243,7 @@ fn read_input(path: &str) -> Result<Vec<Point>, UserError> {
 
 /// The result of a build, backend-independent.
 pub(crate) struct Built {
-    /// What `--verify` found wrong with the last version (`None`: nothing, or not asked).
+    /// What `--verify` found wrong with the written version (`None`: nothing, or not asked).
     pub check: Option<String>,
     pub hull_vertices: usize,
     pub faces: Vec<[u32; 3]>,
@@ -262,12 +267,14 @@ fn degenerate_built(d: Degenerate, retained: i64) -> Built {
 }
 
 /// A build on store `S` (the lean store, or the paper's complex on a backend), within a memory
-/// budget (bytes the build may hold) if given: one function for every store, one result.
+/// budget (bytes the build may hold) if given: one function for every store, one result, of
+/// version `step` (`None`: the last).
 pub(crate) fn build_on<S: FaceStore>(
     pts: Vec<Point>,
     opts: &BuildOptions,
     count: bool,
     max_bytes: Option<u64>,
+    step: Option<usize>,
 ) -> Result<Built, HullError> {
     let pts: std::sync::Arc<[Point]> = pts.into();
     let run = || -> Result<Hull<S>, HullError> {
@@ -282,7 +289,10 @@ pub(crate) fn build_on<S: FaceStore>(
     let (hull, retained) = alloc::retained(count, run);
     Ok(match hull? {
         Hull::Polytope(h) => {
-            let last = h.last();
+            let last = match step {
+                Some(k) => h.snapshot(k)?,
+                None => h.last(),
+            };
             Built {
                 check: check_last(&last),
                 hull_vertices: last.vertex_count(),
@@ -293,7 +303,10 @@ pub(crate) fn build_on<S: FaceStore>(
                 retained_bytes: retained,
             }
         }
-        Hull::Degenerate(d) => degenerate_built(d, retained),
+        Hull::Degenerate(d) => match step {
+            Some(k) if k > 0 => return Err(HullError::StepOutOfRange { step: k, len: 1 }),
+            _ => degenerate_built(d, retained),
+        },
     })
 }
 
@@ -304,7 +317,7 @@ pub(crate) fn build_named(
     opts: &BuildOptions,
     count: bool,
 ) -> Result<Built, UserError> {
-    build_named_budget(backend, pts, opts, count, None)
+    build_named_budget(backend, pts, opts, count, None, None)
 }
 
 fn build_named_budget(
@@ -313,13 +326,14 @@ fn build_named_budget(
     opts: &BuildOptions,
     count: bool,
     max_bytes: Option<u64>,
+    step: Option<usize>,
 ) -> Result<Built, UserError> {
     let r = match backend {
-        "lean" => build_on::<Lean>(pts, opts, count, max_bytes),
-        "trie" => build_on::<ComplexStore<Trie>>(pts, opts, count, max_bytes),
-        "rbtree" => build_on::<ComplexStore<RbTree>>(pts, opts, count, max_bytes),
-        "btree" => build_on::<ComplexStore<BTree>>(pts, opts, count, max_bytes),
-        "ephemeral" => build_on::<ComplexStore<Ephemeral>>(pts, opts, count, max_bytes),
+        "lean" => build_on::<Lean>(pts, opts, count, max_bytes, step),
+        "trie" => build_on::<ComplexStore<Trie>>(pts, opts, count, max_bytes, step),
+        "rbtree" => build_on::<ComplexStore<RbTree>>(pts, opts, count, max_bytes, step),
+        "btree" => build_on::<ComplexStore<BTree>>(pts, opts, count, max_bytes, step),
+        "ephemeral" => build_on::<ComplexStore<Ephemeral>>(pts, opts, count, max_bytes, step),
         _ => {
             return Err(UserError(format!(
                 "--backend '{backend}': expected one of lean, {}",
@@ -347,9 +361,10 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
         // the complex's versions own their nodes: the store cannot count what a build holds
         return Err(UserError(format!("--max-bytes: only the lean store has it (not --backend {})", a.backend)));
     }
-    let b = build_named_budget(&a.backend, pts, &opts, a.stats, a.max_bytes)?;
+    let b = build_named_budget(&a.backend, pts, &opts, a.stats, a.max_bytes, a.step)?;
     if let Some(e) = &b.check {
-        return Err(UserError(format!("--verify: the last version: {e}")));
+        let which = a.step.map_or_else(|| "the last version".to_string(), |k| format!("version {k}"));
+        return Err(UserError(format!("--verify: {which}: {e}")));
     }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let w = |e: std::io::Error| UserError(format!("writing output: {e}"));

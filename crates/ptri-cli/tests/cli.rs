@@ -652,3 +652,29 @@ fn every_finite_coordinate_is_exact_from_the_command_line() {
     assert!(j["points"].as_u64().unwrap() > 4, "{j}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `ptri hull --step K` writes version K (as `ptri delaunay --step K` does): the first
+/// tetrahedron at 0, the same file whatever is kept (a version not kept is replayed) and on every
+/// store, each light rule its own steps; `--verify` checks it; a step past the last is refused.
+#[test]
+fn hull_step_writes_that_version() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["hull", "--dist", "in-ball", "-n", "3000", "--seed", "4", "--format", "off", "--verify"];
+        args.extend_from_slice(extra);
+        let o = ptri(&args, None);
+        assert!(o.status.success(), "{extra:?}: {}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let faces = |off: &str| off.lines().nth(1).and_then(|l| l.split_whitespace().nth(1)).unwrap().to_string();
+    assert_eq!(faces(&run(&["--step", "0"])), "4");
+    let k = run(&["--step", "40"]);
+    assert_eq!(run(&["--step", "40", "--history", "none"]), k);
+    assert_eq!(run(&["--step", "40", "--history", "every:7"]), k);
+    assert_eq!(run(&["--step", "40", "--backend", "rbtree"]), k);
+    assert_ne!(run(&["--step", "41"]), k);
+    assert_ne!(run(&["--step", "40", "--light", "priority"]), k);
+    assert_ne!(run(&[]), k, "the last version is another");
+    let far = ptri(&["hull", "--dist", "in-ball", "-n", "3000", "--step", "100000", "--format", "none"], None);
+    assert_eq!(far.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&far.stderr).contains("step 100000 is out of range"));
+}

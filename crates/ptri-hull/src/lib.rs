@@ -52,5 +52,5 @@ pub use history::{
     start_build_on,
 };
 pub use kernel::Point;
-pub use options::{BuildOptions, Diff, Edit, HullStats, Light, PointState, Retention, StepCounters, canon};
+pub use options::{BuildOptions, Diff, Edit, HullStats, Light, PointState, Retention, StepCounters, canon, priority};
 pub use setup::{Degenerate, FaceData, HullComplex, StepRecord, WorkCounts};

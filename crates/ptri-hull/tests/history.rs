@@ -245,3 +245,47 @@ fn the_furthest_light_source_gives_the_same_exact_hull() {
         assert_eq!(f.last().faces(), random.last().faces());
     }
 }
+
+/// `Light::Priority`: each step's light source is the pending point of lowest priority (a hash
+/// of the seed and its input index), whatever the state; the same exact hull as the paper's
+/// rule; the same steps again from the same seed, other steps from another; a fork goes on by
+/// the same rule.
+#[test]
+fn the_priority_light_takes_the_pending_point_of_lowest_priority() {
+    let opts = |seed| BuildOptions { seed, retention: Retention::FULL, light: ptri_hull::Light::Priority };
+    let lights = |h: &History| (1..h.len()).map(|k| h.record(k).unwrap().light).collect::<Vec<u32>>();
+    for d in Distribution::ALL {
+        let pts = d.points(2000, 5);
+        let random = polytope(pts.clone(), 3, Retention::every(8).unwrap());
+        let Hull::Polytope(h) = build(pts.clone(), &opts(3)).unwrap() else { panic!() };
+        assert_eq!(h.light(), ptri_hull::Light::Priority);
+        assert_eq!(h.last().faces(), random.last().faces(), "{d}");
+        for k in 1..h.len() {
+            let light = h.record(k).unwrap().light;
+            let before = h.snapshot(k - 1).unwrap();
+            let key = |q: u32| (ptri_hull::priority(3, q), q);
+            let lowest = before.pending().iter().map(|&(q, _)| key(q)).min().unwrap();
+            assert_eq!(key(light), lowest, "{d} step {k}: light {light}");
+            if k % 97 == 0 || k + 1 == h.len() {
+                check_snapshot(&h.snapshot(k).unwrap()).unwrap_or_else(|e| panic!("{d} step {k}: {e}"));
+            }
+        }
+        let Hull::Polytope(again) = build(pts.clone(), &opts(3)).unwrap() else { panic!() };
+        assert_eq!(lights(&again), lights(&h), "{d}: reproducible");
+        let Hull::Polytope(other) = build(pts, &opts(4)).unwrap() else { panic!() };
+        assert_ne!(lights(&other), lights(&h), "{d}: another seed, another order");
+        // a fork that drops a pending point goes on by priority (its own seed's), skipping it
+        let k = h.len() / 3;
+        let pending = h.snapshot(k).unwrap().pending();
+        if let Some(&(q, _)) = pending.first() {
+            let f = h.fork(k, &Edit { remove_points: vec![q], ..Edit::default() }).unwrap();
+            for j in k + 1..(k + 40).min(f.len()) {
+                let before = f.snapshot(j - 1).unwrap();
+                let lowest =
+                    before.pending().iter().map(|&(p, _)| (ptri_hull::priority(f.seed(), p), p)).min().unwrap();
+                assert_eq!(f.record(j).unwrap().light, lowest.1, "{d} fork step {j}");
+                assert!(before.pending().iter().all(|&(p, _)| p != q), "{d}: the dropped point is gone");
+            }
+        }
+    }
+}

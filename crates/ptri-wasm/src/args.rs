@@ -31,7 +31,7 @@ pub fn seed_of(seed: f64) -> Result<u64, Failure> {
 /// The points and options of a hull build.
 ///
 /// # Errors
-/// A bad length, seed, history (`full`, `none`, `every:K`) or light (`random`, `furthest`).
+/// A bad length, seed, history (`full`, `none`, `every:K`) or light (`random`, `furthest`, `priority`).
 pub fn hull_input(
     xyz: &[f64],
     seed: f64,

@@ -73,15 +73,35 @@ impl<S: FaceStore> Construction<S> {
         c
     }
 
-    /// A random face that has points, and a random point of it.
+    /// The light source and its face: a random face that has points and a random point of it
+    /// (or its furthest), or the pending point of lowest priority.
     pub(super) fn pick(&mut self) -> Option<(u32, [u32; 3], S::Face)> {
+        if self.o.light == Light::Priority {
+            if self.nonempty.ranked.is_none() {
+                // ranked on the first pick, by then the build's rule is known
+                self.nonempty.ranked = Some(Ranked::new(self.o.seed, &self.o.frame.perm));
+                let ids: Vec<u32> = self.nonempty.entries.iter().map(|e| e.0).collect();
+                for id in ids {
+                    self.rank_face(id);
+                }
+            }
+            let (q, (_, f, g)) = self.nonempty.lowest()?;
+            return Some((q, *f, g.clone()));
+        }
         let (_, f, g) = self.nonempty.random(&mut self.rng)?;
         let pts = self.surface.points(g);
         let q = match self.o.light {
-            Light::Random => pts[self.rng.below(pts.len())],
             Light::Furthest => self.o.frame.furthest_above(*f, pts),
+            _ => pts[self.rng.below(pts.len())],
         };
         Some((q, *f, g.clone()))
+    }
+
+    /// Ranks face `id` (which has points) by its point of lowest priority.
+    fn rank_face(&mut self, id: u32) {
+        let Some((_, _, g)) = self.nonempty.get(id) else { return };
+        let g = g.clone();
+        self.nonempty.rank(id, self.surface.points(&g));
     }
 
     /// Bytes this build holds: its arenas (shared chunks counted in full), step records and
@@ -182,9 +202,16 @@ impl<S: FaceStore> Construction<S> {
             for &id in &tent.removed_with_points {
                 self.nonempty.remove(id);
             }
-            for (f, g) in tent.added_with_points.drain(..) {
-                self.nonempty.insert(S::face_id(&g), f, g);
+            let ranked = self.nonempty.ranked.is_some();
+            let mut added = std::mem::take(&mut tent.added_with_points);
+            for (f, g) in added.drain(..) {
+                let id = S::face_id(&g);
+                self.nonempty.insert(id, f, g);
+                if ranked {
+                    self.rank_face(id);
+                }
             }
+            self.scratch.tent.added_with_points = added;
             let st = &mut self.stats;
             st.steps += 1;
             st.faces_visited += work.faces_visited;

@@ -13,7 +13,7 @@ use crate::dist::SplitMix64;
 use crate::engine::{self, ChangedFaces, FaceStore, LeanRecord, Put, Scratch, lean::Lean};
 use crate::kernel::{self, Center};
 use crate::options::{
-    BuildOptions, Clock, Diff, Edit, EditPlan, FaceIndex, Frame, HullStats, Light, NEXT_FUTURE_ID, PointState,
+    BuildOptions, Clock, Diff, Edit, EditPlan, FaceIndex, Frame, HullStats, Light, NEXT_FUTURE_ID, PointState, Ranked,
     Retention, StepCounters, canon, edited_lists, internal_order, locate_all, map_record, named_points, plan_edit,
     scaled_input,
 };

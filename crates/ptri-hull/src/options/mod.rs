@@ -46,6 +46,18 @@ pub enum Light {
     /// Its point furthest above its plane (qhull's rule; ties by list order): fewer point moves
     /// and discards in practice, but not the paper's analysis.
     Furthest,
+    /// Not a face's point but the pending point of lowest priority, each point's priority a hash
+    /// of (seed, input index) ([`priority`]): the random-order incremental hull (its order does
+    /// not depend on the state, which the SPAA 2020 parallel bound covers; rounds of steps can
+    /// then commit exactly the serial build's steps).
+    Priority,
+}
+
+/// The priority of input point `i` in a build seeded `seed` ([`Light::Priority`]: lowest first,
+/// ties by index): the `i + 1`-th output of the seeded generator, computed without its state.
+#[must_use]
+pub fn priority(seed: u64, i: u32) -> u64 {
+    SplitMix64::new(seed.wrapping_add(u64::from(i).wrapping_mul(0x9e37_79b9_7f4a_7c15))).next_u64()
 }
 
 impl std::str::FromStr for Light {
@@ -54,7 +66,8 @@ impl std::str::FromStr for Light {
         match s {
             "random" => Ok(Light::Random),
             "furthest" => Ok(Light::Furthest),
-            _ => Err(OptionError::word("light", s, "'random' or 'furthest'")),
+            "priority" => Ok(Light::Priority),
+            _ => Err(OptionError::word("light", s, "'random', 'furthest' or 'priority'")),
         }
     }
 }
@@ -293,16 +306,38 @@ impl Edit {
 /// The faces that have points, for picking one at random: entries `(face id, face, data)` in a
 /// vector, and each id's slot in it, so a face leaves in O(1) (by swap-remove). Every store picks
 /// from it in the same order.
+/// An entry of [`FaceIndex`]: a face's id, vertices and data.
+pub(crate) type Indexed<D> = (u32, [u32; 3], D);
+
 pub(crate) struct FaceIndex<D> {
-    pub(crate) entries: Vec<(u32, [u32; 3], D)>,
+    pub(crate) entries: Vec<Indexed<D>>,
     slot: Vec<u32>,
+    /// With [`Light::Priority`]: per face that has points, its lowest (priority, point), lowest
+    /// first; an entry whose face has left is dropped when it comes up (a face's points do not
+    /// change while it lives, and ids are not reused).
+    pub(crate) ranked: Option<Ranked>,
+}
+
+/// The faces that have points ranked by their lowest point ([`Light::Priority`]).
+pub(crate) struct Ranked {
+    heap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, u32)>>,
+    /// Each internal point's priority.
+    prio: Vec<u64>,
+}
+
+impl Ranked {
+    /// The ranking of points numbered by `perm` in a build seeded `seed`.
+    pub(crate) fn new(seed: u64, perm: &Perm) -> Ranked {
+        let prio = perm.to_input.iter().map(|&i| priority(seed, i)).collect();
+        Ranked { heap: std::collections::BinaryHeap::new(), prio }
+    }
 }
 
 const NO_SLOT: u32 = u32::MAX;
 
 impl<D> Default for FaceIndex<D> {
     fn default() -> Self {
-        FaceIndex { entries: Vec::new(), slot: Vec::new() }
+        FaceIndex { entries: Vec::new(), slot: Vec::new(), ranked: None }
     }
 }
 
@@ -328,6 +363,33 @@ impl<D> FaceIndex<D> {
             self.slot[moved as usize] = s;
         }
         self.slot[id as usize] = NO_SLOT;
+    }
+
+    /// The entry of face `id`.
+    pub(crate) fn get(&self, id: u32) -> Option<&Indexed<D>> {
+        self.slot.get(id as usize).and_then(|&s| self.entries.get(s as usize))
+    }
+
+    /// Ranks face `id`, whose points are `pts`, by its lowest point (for [`Light::Priority`]).
+    pub(crate) fn rank(&mut self, id: u32, pts: &[u32]) {
+        if let Some(r) = &mut self.ranked
+            && let Some(lowest) = pts.iter().map(|&q| (r.prio[q as usize], q)).min()
+        {
+            r.heap.push(std::cmp::Reverse((lowest.0, lowest.1, id)));
+        }
+    }
+
+    /// The pending point of lowest priority and its face's entry ([`Light::Priority`]).
+    pub(crate) fn lowest(&mut self) -> Option<(u32, &Indexed<D>)> {
+        let h = &mut self.ranked.as_mut()?.heap;
+        while let Some(&std::cmp::Reverse((_, q, id))) = h.peek() {
+            if self.slot.get(id as usize).is_some_and(|&s| s != NO_SLOT) {
+                let s = self.slot[id as usize] as usize;
+                return Some((q, &self.entries[s]));
+            }
+            h.pop();
+        }
+        None
     }
 
     /// A uniformly random entry.
