@@ -145,6 +145,10 @@ struct HullArgs {
     /// Write version K instead of the last (0 = the first tetrahedron); `--verify` checks it.
     #[arg(long)]
     step: Option<usize>,
+    /// Threads planning rounds of steps with `--light priority` (default: every core); the
+    /// versions are the one-thread build's, step for step. Other lights take one step at a time.
+    #[arg(long)]
+    threads: Option<usize>,
     /// Memory budget of the build in bytes (the lean engine): past it the build stops with an
     /// error saying how far it got and how much more it would need.
     #[arg(long)]
@@ -153,6 +157,11 @@ struct HullArgs {
     /// or below the face its ray from the center leaves through); exit status 2 if it is not.
     #[arg(long)]
     verify: bool,
+}
+
+/// The cores this process may use.
+pub(crate) fn all_cores() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
 }
 
 /// `ptri hull --verify`: set once by the command, read by the builds (one command per process).
@@ -266,30 +275,51 @@ fn degenerate_built(d: Degenerate, retained: i64) -> Built {
     }
 }
 
-/// A build on store `S` (the lean store, or the paper's complex on a backend), within a memory
-/// budget (bytes the build may hold) if given: one function for every store, one result, of
-/// version `step` (`None`: the last).
-pub(crate) fn build_on<S: FaceStore>(
-    pts: Vec<Point>,
-    opts: &BuildOptions,
-    count: bool,
-    max_bytes: Option<u64>,
-    step: Option<usize>,
-) -> Result<Built, HullError> {
+/// How a build runs, beside its options: whether its memory is counted, its memory budget (bytes
+/// the build may hold), the version written (`None`: the last) and the threads planning rounds of
+/// steps (with `--light priority`; 1: one step at a time).
+#[derive(Clone, Copy)]
+pub(crate) struct Run {
+    pub count: bool,
+    pub max_bytes: Option<u64>,
+    pub step: Option<usize>,
+    pub threads: usize,
+}
+
+impl Run {
+    pub fn counted(count: bool) -> Run {
+        Run { count, max_bytes: None, step: None, threads: 1 }
+    }
+}
+
+/// A build on store `S` (the lean store, or the paper's complex on a backend): one function for
+/// every store, one result. With several threads it runs on a pool of that many.
+pub(crate) fn build_on<S: FaceStore>(pts: Vec<Point>, opts: &BuildOptions, r: Run) -> Result<Built, HullError> {
     let pts: std::sync::Arc<[Point]> = pts.into();
     let run = || -> Result<Hull<S>, HullError> {
         Ok(match ptri_hull::start_build_on::<S>(std::sync::Arc::clone(&pts), opts)? {
             Started::Construction(mut c) => {
-                c.set_max_bytes(max_bytes);
+                c.set_max_bytes(r.max_bytes);
+                c.set_threads(r.threads);
                 Hull::Polytope(c.finish()?)
             }
             Started::Degenerate(d) => Hull::Degenerate(d),
         })
     };
-    let (hull, retained) = alloc::retained(count, run);
+    let pooled = || {
+        if r.threads > 1 {
+            match rayon::ThreadPoolBuilder::new().num_threads(r.threads).build() {
+                Ok(pool) => pool.install(run),
+                Err(e) => Err(HullError::Internal(format!("a pool of {} threads: {e}", r.threads))),
+            }
+        } else {
+            run()
+        }
+    };
+    let (hull, retained) = alloc::retained(r.count, pooled);
     Ok(match hull? {
         Hull::Polytope(h) => {
-            let last = match step {
+            let last = match r.step {
                 Some(k) => h.snapshot(k)?,
                 None => h.last(),
             };
@@ -303,7 +333,7 @@ pub(crate) fn build_on<S: FaceStore>(
                 retained_bytes: retained,
             }
         }
-        Hull::Degenerate(d) => match step {
+        Hull::Degenerate(d) => match r.step {
             Some(k) if k > 0 => return Err(HullError::StepOutOfRange { step: k, len: 1 }),
             _ => degenerate_built(d, retained),
         },
@@ -317,23 +347,16 @@ pub(crate) fn build_named(
     opts: &BuildOptions,
     count: bool,
 ) -> Result<Built, UserError> {
-    build_named_budget(backend, pts, opts, count, None, None)
+    build_named_run(backend, pts, opts, Run::counted(count))
 }
 
-fn build_named_budget(
-    backend: &str,
-    pts: Vec<Point>,
-    opts: &BuildOptions,
-    count: bool,
-    max_bytes: Option<u64>,
-    step: Option<usize>,
-) -> Result<Built, UserError> {
+pub(crate) fn build_named_run(backend: &str, pts: Vec<Point>, opts: &BuildOptions, r: Run) -> Result<Built, UserError> {
     let r = match backend {
-        "lean" => build_on::<Lean>(pts, opts, count, max_bytes, step),
-        "trie" => build_on::<ComplexStore<Trie>>(pts, opts, count, max_bytes, step),
-        "rbtree" => build_on::<ComplexStore<RbTree>>(pts, opts, count, max_bytes, step),
-        "btree" => build_on::<ComplexStore<BTree>>(pts, opts, count, max_bytes, step),
-        "ephemeral" => build_on::<ComplexStore<Ephemeral>>(pts, opts, count, max_bytes, step),
+        "lean" => build_on::<Lean>(pts, opts, r),
+        "trie" => build_on::<ComplexStore<Trie>>(pts, opts, r),
+        "rbtree" => build_on::<ComplexStore<RbTree>>(pts, opts, r),
+        "btree" => build_on::<ComplexStore<BTree>>(pts, opts, r),
+        "ephemeral" => build_on::<ComplexStore<Ephemeral>>(pts, opts, r),
         _ => {
             return Err(UserError(format!(
                 "--backend '{backend}': expected one of lean, {}",
@@ -361,7 +384,21 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
         // the complex's versions own their nodes: the store cannot count what a build holds
         return Err(UserError(format!("--max-bytes: only the lean store has it (not --backend {})", a.backend)));
     }
-    let b = build_named_budget(&a.backend, pts, &opts, a.stats, a.max_bytes, a.step)?;
+    let threads = match a.threads {
+        Some(0) => return Err(UserError("--threads 0: expected at least 1".into())),
+        Some(t) if t > 1 && light != ptri_hull::Light::Priority => {
+            return Err(UserError(format!(
+                "--threads {t}: only --light priority plans rounds of steps in parallel (its order does not \
+                 depend on the state); --light {} takes one step at a time",
+                a.light
+            )));
+        }
+        Some(t) => t,
+        None if light == ptri_hull::Light::Priority => all_cores(),
+        None => 1,
+    };
+    let run = Run { count: a.stats, max_bytes: a.max_bytes, step: a.step, threads };
+    let b = build_named_run(&a.backend, pts, &opts, run)?;
     if let Some(e) = &b.check {
         let which = a.step.map_or_else(|| "the last version".to_string(), |k| format!("version {k}"));
         return Err(UserError(format!("--verify: {which}: {e}")));
@@ -406,6 +443,7 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
             "point_moves": s.point_moves,
             "faces_created": s.faces_created,
             "retained_bytes": b.retained_bytes,
+            "threads": threads,
             "hull_ms": s.build_ms,
         });
         eprintln!("{j}");

@@ -54,6 +54,14 @@ pub fn read() -> Counts {
 }
 
 /// Sets this thread's counts back to zero.
+/// Sets this thread's counts (a thread that did work for another gives it back its counts).
+pub fn set(c: Counts) {
+    if ENABLED {
+        COUNTS.with(|x| x.set(c));
+    }
+}
+
+/// Resets this thread's counts to zero.
 pub fn reset() {
     if ENABLED {
         COUNTS.with(|c| c.set(Counts::default()));

@@ -35,6 +35,13 @@ pub fn counts() -> (u64, u64) {
     (TESTS.with(Cell::get), FLOPS.with(Cell::get))
 }
 
+/// Sets this thread's counts (a worker thread restores them after a step planned for another:
+/// the caller charges the planned step's own counts where it commits it).
+pub(crate) fn set_counts(c: (u64, u64)) {
+    TESTS.with(|t| t.set(c.0));
+    FLOPS.with(|f| f.set(c.1));
+}
+
 #[inline(always)]
 fn charge(tests: u64, flops: u64) {
     TESTS.with(|c| c.set(c.get() + tests));

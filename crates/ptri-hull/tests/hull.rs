@@ -443,3 +443,83 @@ fn a_build_past_its_memory_budget_stops_with_its_steps_kept() {
     let rest = c.finish().unwrap();
     assert_eq!(rest.last().faces(), full.last().faces());
 }
+
+/// Rounds of steps planned on several threads commit exactly the serial priority build's steps:
+/// at every step the same light source, the same removed and added faces, the same per-step
+/// counters, the same faces at the versions kept and the same totals, on the five distributions
+/// and the degenerate families, on the lean store and the paper's complex.
+#[test]
+fn rounds_on_threads_take_the_serial_priority_builds_steps() {
+    use ptri_hull::{ComplexStore, FaceStore, Lean, Light, Started, start_build_on};
+    fn run<S: FaceStore>(pts: &[Point], threads: usize) -> Option<History<S>> {
+        let opts = BuildOptions { seed: 9, retention: Retention::every(5).unwrap(), light: Light::Priority };
+        match start_build_on::<S>(pts.to_vec(), &opts).unwrap() {
+            Started::Construction(mut c) => {
+                c.set_threads(threads);
+                Some(c.finish().unwrap())
+            }
+            Started::Degenerate(_) => None,
+        }
+    }
+    fn same<S: FaceStore>(name: &str, pts: &[Point]) {
+        let Some(serial) = run::<S>(pts, 1) else { return };
+        for threads in [2, 4] {
+            let par = run::<S>(pts, threads).unwrap();
+            assert_eq!(par.len(), serial.len(), "{name} {threads} threads: steps");
+            for k in 1..serial.len() {
+                let (a, b) = (serial.record(k).unwrap(), par.record(k).unwrap());
+                assert_eq!(
+                    (a.light, &a.removed, &a.added),
+                    (b.light, &b.removed, &b.added),
+                    "{name} {threads}: step {k}"
+                );
+            }
+            let (ca, cb) = (serial.step_counters(), par.step_counters());
+            assert_eq!(ca.len(), cb.len(), "{name} {threads}: per-step counters");
+            if let Some(k) = (0..ca.len()).find(|&k| ca[k] != cb[k]) {
+                panic!("{name} {threads}: counters after step {k}: {:?} serial, {:?} in rounds", ca[k], cb[k]);
+            }
+            for k in (0..serial.len()).step_by(5).chain([serial.len() - 1]) {
+                assert_eq!(
+                    serial.snapshot(k).unwrap().faces(),
+                    par.snapshot(k).unwrap().faces(),
+                    "{name}: version {k}"
+                );
+            }
+            let (a, b) = (serial.stats(), par.stats());
+            assert_eq!(
+                (
+                    a.steps,
+                    a.plane_side_tests,
+                    a.flops,
+                    a.dict_ops,
+                    a.key_comparisons,
+                    a.point_moves,
+                    a.points_discarded
+                ),
+                (
+                    b.steps,
+                    b.plane_side_tests,
+                    b.flops,
+                    b.dict_ops,
+                    b.key_comparisons,
+                    b.point_moves,
+                    b.points_discarded
+                ),
+                "{name} {threads}: totals"
+            );
+            check_snapshot(&par.last()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+    }
+    for d in Distribution::ALL {
+        let pts = d.points(6000, 3);
+        same::<Lean>(&d.to_string(), &pts);
+    }
+    for (name, pts) in degenerate_families() {
+        same::<Lean>(name, &pts);
+    }
+    same::<ComplexStore<ptri_complex::backend::RbTree>>(
+        "in-ball on the complex",
+        &Distribution::InBall.points(3000, 4),
+    );
+}

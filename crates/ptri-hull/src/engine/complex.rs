@@ -42,6 +42,8 @@ impl<B: Backend> Clone for ComplexStore<B> {
 #[derive(Default)]
 pub struct ComplexScratch {
     from: Counts,
+    /// Counts carried from the thread that planned the step ([`FaceStore::detach_count`]).
+    carried: Counts,
 }
 
 fn internal(e: impl std::fmt::Display) -> HullError {
@@ -136,6 +138,15 @@ impl<B: Backend> FaceStore for ComplexStore<B> {
 
     fn begin_count(sc: &mut ComplexScratch) {
         sc.from = counters::read();
+    }
+
+    fn detach_count(sc: &mut ComplexScratch) {
+        sc.carried = counters::read() - sc.from;
+        counters::set(sc.from);
+    }
+
+    fn attach_count(sc: &mut ComplexScratch) {
+        sc.from = counters::read() - sc.carried;
     }
 
     fn counted(sc: &ComplexScratch) -> (u64, u64) {

@@ -18,6 +18,7 @@ use ptri_complex::backend::Trie;
 use ptri_complex::lean::{NIL, Pool, RunPool, Store, Version};
 use ptri_complex::{Simplex, Vertex};
 use std::borrow::Cow;
+use std::collections::HashSet;
 use std::sync::Arc;
 
 /// The lean store: the complex, the face table (face id → its pending points) and the point
@@ -96,6 +97,8 @@ pub struct LeanScratch {
     dict_ops: u64,
     /// Its key comparisons: trie nodes visited by its lookups and writes, list entries compared.
     key_comparisons: u64,
+    /// The version's depth where the lists were read.
+    depth: u64,
 }
 
 /// Appends vertex `x`'s op `(second, third, data)` to its chain.
@@ -166,6 +169,7 @@ impl FaceStore for Lean {
                     None => {
                         let r = self.store.run(ver, b);
                         sc.key_comparisons += ver.depth();
+                        sc.depth = ver.depth();
                         sc.runs.insert(b, r);
                         r
                     }
@@ -203,7 +207,7 @@ impl FaceStore for Lean {
         out: &mut Tent<u32>,
         sc: &mut LeanScratch,
     ) -> Result<(), HullError> {
-        let LeanScratch { verts, runs, touched, spans, ops, list, dict_ops, key_comparisons } = sc;
+        let LeanScratch { verts, runs, touched, spans, ops, list, dict_ops, key_comparisons, .. } = sc;
         verts.clear(3 * lit.len() + 1);
         touched.clear();
         ops.clear();
@@ -258,6 +262,11 @@ impl FaceStore for Lean {
         sc.dict_ops = 0;
         sc.key_comparisons = 0;
         sc.runs.clear(16);
+    }
+
+    /// The same depth, and no list the plan read rewritten since.
+    fn counts_the_same(&self, ver: &Version, sc: &LeanScratch, changed: &HashSet<u32>) -> bool {
+        sc.depth == ver.depth() && sc.runs.keys().all(|v| !changed.contains(&v))
     }
 
     fn counted(sc: &LeanScratch) -> (u64, u64) {

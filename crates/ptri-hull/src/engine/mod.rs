@@ -24,6 +24,7 @@
 use crate::kernel::{self, Center, Kernel, Plane, orient};
 use crate::setup::{StepRecord, WorkCounts};
 use crate::{HullError, Point};
+use std::collections::HashSet;
 
 pub mod complex;
 pub mod lean;
@@ -90,6 +91,11 @@ impl SmallMap {
             }
             i = (i + 1) & mask;
         }
+    }
+
+    /// The keys held.
+    pub fn keys(&self) -> impl Iterator<Item = u32> + '_ {
+        self.slots.iter().filter(|s| s.2 == self.epoch).map(|s| s.0)
     }
 
     fn grow(&mut self) {
@@ -167,12 +173,18 @@ impl<F> Tent<F> {
 
 /// Buffers reused from step to step.
 pub(crate) struct Scratch<S: FaceStore> {
-    lit: Vec<Lit<S::Face>>,
+    pub(crate) lit: Vec<Lit<S::Face>>,
     faces: SmallMap,
     starts: SmallMap,
     order: Vec<usize>,
     indeg: Vec<u8>,
     horizon: Vec<(usize, usize)>,
+    /// The faces across the horizon (ids): what a step reads beside its lit faces, so that steps
+    /// planned together can tell whether they touch.
+    pub(crate) across: Vec<u32>,
+    /// The lookups of the faces across lit faces' edges, in order (a step planned on an earlier
+    /// version counts them again on the version it is committed to).
+    probes: Vec<([u32; 3], [bool; 3])>,
     pub tent: Tent<S::Face>,
     /// The store's own buffers and counters.
     pub store: S::Scratch,
@@ -187,6 +199,8 @@ impl<S: FaceStore> Default for Scratch<S> {
             order: Vec::new(),
             indeg: Vec::new(),
             horizon: Vec::new(),
+            across: Vec::new(),
+            probes: Vec::new(),
             tent: Tent::default(),
             store: S::Scratch::default(),
         }
@@ -245,6 +259,40 @@ pub(crate) fn step<S: FaceStore>(
     scratch: &mut Scratch<S>,
     rec_buf: &mut Vec<u32>,
 ) -> Result<(LeanRecord, WorkCounts), HullError> {
+    let plan = plan::<S>(s, ver, pts, c, ext, p, f0, face0, scratch)?;
+    let record = commit::<S>(s, ver, &plan, first_face_id, scratch, rec_buf)?;
+    Ok((record, plan.work))
+}
+
+/// What a step will do, found on a version without changing it (phases 1 to 4): its light source
+/// and first face, its lit faces and horizon (in the scratch), its work.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Planned {
+    pub p: u32,
+    pub f0: [u32; 3],
+    /// Lit faces (`scratch.lit[..n]`).
+    pub n: usize,
+    /// Horizon edges (`scratch.horizon`).
+    pub h: usize,
+    pub work: WorkCounts,
+    pub discarded: u32,
+}
+
+/// Phases 1 to 4 of a step on version `ver`, which they only read: the lit faces, their arcs, the
+/// points pushed, the horizon. Its buffers are the scratch's, so steps planned on other threads
+/// (each with its own scratch) can be committed one after the other.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn plan<S: FaceStore>(
+    s: &S,
+    ver: &S::Version,
+    pts: &[Point],
+    c: &Center,
+    ext: &Point,
+    p: u32,
+    f0: [u32; 3],
+    face0: S::Face,
+    scratch: &mut Scratch<S>,
+) -> Result<Planned, HullError> {
     S::begin_count(&mut scratch.store);
     scratch.tent.removed_with_points.clear();
     scratch.tent.added_with_points.clear();
@@ -252,7 +300,40 @@ pub(crate) fn step<S: FaceStore>(
     orient_arcs::<S::Kernel, S::Face>(&mut scratch.lit[..n], &mut scratch.indeg, pts, c, p);
     let (work, discarded) = push::push_points::<S>(s, pts, c, ext, p, n, scratch)?;
     let h = horizon_cycle(n, scratch);
+    Ok(Planned { p, f0, n, h, work, discarded })
+}
 
+/// A step planned on an earlier version, to be committed to `ver`: its lookups counted again as
+/// the serial build counts them there (the same faces are found: the plan's lit faces and the
+/// faces across its horizon are untouched since), unless the store says they count the same.
+pub(crate) fn recount<S: FaceStore>(
+    s: &S,
+    ver: &S::Version,
+    scratch: &mut Scratch<S>,
+    changed: &HashSet<u32>,
+) -> Result<(), HullError> {
+    if s.counts_the_same(ver, &scratch.store, changed) {
+        S::attach_count(&mut scratch.store);
+        return Ok(());
+    }
+    S::begin_count(&mut scratch.store);
+    for &(v, probe) in &scratch.probes {
+        s.find_across(ver, v, probe, &mut scratch.store)?;
+    }
+    Ok(())
+}
+
+/// Phase 5 of a planned step: its record, and the lit faces replaced by the tent (faces numbered
+/// from `first_face_id`).
+pub(crate) fn commit<S: FaceStore>(
+    s: &mut S,
+    ver: &mut S::Version,
+    plan: &Planned,
+    first_face_id: u32,
+    scratch: &mut Scratch<S>,
+    rec_buf: &mut Vec<u32>,
+) -> Result<LeanRecord, HullError> {
+    let Planned { p, f0, n, h, discarded, .. } = *plan;
     // the record: horizon starts, then the removed faces
     let off = rec_buf.len() as u32;
     let lit = &scratch.lit[..n];
@@ -260,12 +341,9 @@ pub(crate) fn step<S: FaceStore>(
     for f in lit {
         rec_buf.extend_from_slice(&f.v);
     }
-
     let Scratch { lit, horizon, tent, store, .. } = scratch;
     s.raise_tent(ver, &lit[..n], horizon, p, first_face_id, tent, store)?;
-    let record =
-        LeanRecord { light: p, first_face: f0, first_face_id, discarded, off, horizon: h as u32, removed: n as u32 };
-    Ok((record, work))
+    Ok(LeanRecord { light: p, first_face: f0, first_face_id, discarded, off, horizon: h as u32, removed: n as u32 })
 }
 
 /// Appends lit face `v` (handle `face`) to `lit[..n]`, reusing the slot's buffers.
@@ -302,8 +380,10 @@ fn lit_faces<S: FaceStore>(
 ) -> Result<usize, HullError> {
     let pp = &pts[p as usize];
     let at = |i: u32| &pts[i as usize];
-    let Scratch { lit, faces, store, .. } = scratch;
+    let Scratch { lit, faces, store, across, probes, .. } = scratch;
     faces.clear(16);
+    across.clear();
+    probes.clear();
     let mut n = 0usize;
 
     faces.insert(S::face_id(&face0), 0);
@@ -313,6 +393,7 @@ fn lit_faces<S: FaceStore>(
     while i < n {
         let v = lit[i].v;
         let probe = [0, 1, 2].map(|k| lit[i].nbr[k] == NONE);
+        probes.push((v, probe));
         let found = s.find_across(ver, v, probe, store)?;
         let side: [Option<i32>; 3] = std::array::from_fn(|k| match &found[k] {
             Some((w, _)) => S::Kernel::side_once(at(v[(k + 1) % 3]), at(v[k]), at(*w), pp),
@@ -341,6 +422,7 @@ fn lit_faces<S: FaceStore>(
                         lit[j as usize].nbr[0] = i as u32;
                     } else {
                         faces.insert(gid, UNLIT);
+                        across.push(gid);
                     }
                 }
             }

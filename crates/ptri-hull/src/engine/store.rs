@@ -14,6 +14,7 @@ use crate::kernel::Kernel;
 use crate::{HullComplex, HullError};
 use ptri_complex::backend::Backend;
 use std::borrow::Cow;
+use std::collections::HashSet;
 
 /// The faces that differ between two versions (internal ids; a face whose data changed is in
 /// both lists).
@@ -106,6 +107,17 @@ pub trait FaceStore: Default + Send + Sync + Sized + 'static {
     ) -> Result<(), HullError>;
     /// Starts counting a step's (or a set-up's) dictionary work.
     fn begin_count(scratch: &mut Self::Scratch);
+    /// A step planned on one thread and committed on another: its counts so far carried in the
+    /// scratch, off the planning thread ([`attach_count`](Self::attach_count) on the other).
+    fn detach_count(_scratch: &mut Self::Scratch) {}
+    /// Goes on counting, on this thread, a step whose count was detached.
+    fn attach_count(_scratch: &mut Self::Scratch) {}
+    /// Whether the lookups a step planned (counted in `scratch`) count the same on `ver`, where
+    /// the lists of the vertices `changed` since were rewritten (the plan's own buffers stay
+    /// valid where they do). No by default: they are counted again.
+    fn counts_the_same(&self, _ver: &Self::Version, _scratch: &Self::Scratch, _changed: &HashSet<u32>) -> bool {
+        false
+    }
     /// The dictionary operations and key comparisons since [`begin_count`](Self::begin_count).
     fn counted(scratch: &Self::Scratch) -> (u64, u64);
 

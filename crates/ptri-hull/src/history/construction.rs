@@ -2,6 +2,8 @@
 
 #[allow(clippy::wildcard_imports)]
 use super::*;
+use crate::engine::Tent;
+use crate::setup::WorkCounts;
 
 impl<S: FaceStore> Construction<S> {
     #[allow(clippy::too_many_arguments)]
@@ -49,6 +51,8 @@ impl<S: FaceStore> Construction<S> {
             cumulative: StepCounters::default(),
             done: false,
             max_bytes: None,
+            threads: 1,
+            round: rounds::Round::default(),
         };
         // the faces that have points, in map order (the order the random choices index)
         match nonempty {
@@ -78,12 +82,7 @@ impl<S: FaceStore> Construction<S> {
     pub(super) fn pick(&mut self) -> Option<(u32, [u32; 3], S::Face)> {
         if self.o.light == Light::Priority {
             if self.nonempty.ranked.is_none() {
-                // ranked on the first pick, by then the build's rule is known
-                self.nonempty.ranked = Some(Ranked::new(self.o.seed, &self.o.frame.perm));
-                let ids: Vec<u32> = self.nonempty.entries.iter().map(|e| e.0).collect();
-                for id in ids {
-                    self.rank_face(id);
-                }
+                self.rank_all();
             }
             let (q, (_, f, g)) = self.nonempty.lowest()?;
             return Some((q, *f, g.clone()));
@@ -95,6 +94,15 @@ impl<S: FaceStore> Construction<S> {
             _ => pts[self.rng.below(pts.len())],
         };
         Some((q, *f, g.clone()))
+    }
+
+    /// Ranks every face that has points (on the first pick: by then the build's rule is known).
+    pub(super) fn rank_all(&mut self) {
+        self.nonempty.ranked = Some(Ranked::new(self.o.seed, &self.o.frame.perm));
+        let ids: Vec<u32> = self.nonempty.entries.iter().map(|e| e.0).collect();
+        for id in ids {
+            self.rank_face(id);
+        }
     }
 
     /// Ranks face `id` (which has points) by its point of lowest priority.
@@ -155,7 +163,6 @@ impl<S: FaceStore> Construction<S> {
 
     pub(super) fn advance_inner(&mut self, max_steps: usize) -> Result<usize, HullError> {
         let points = Arc::clone(&self.o.frame.points);
-        let center = self.o.frame.center;
         if cfg!(not(target_arch = "wasm32")) && self.records.capacity() == 0 && max_steps > 1 {
             // a build takes at most one step per point: room for all of them up front costs only
             // address space natively (pages are touched as steps fill them), and saves copying
@@ -165,6 +172,10 @@ impl<S: FaceStore> Construction<S> {
             self.per_step.reserve(most);
             self.rec_buf.reserve(most * 20);
         }
+        if self.threads > 1 && self.o.light == Light::Priority {
+            return self.advance_rounds(max_steps);
+        }
+        let center = self.o.frame.center;
         let mut taken = 0;
         while taken < max_steps {
             if self.max_bytes.is_some()
@@ -174,13 +185,7 @@ impl<S: FaceStore> Construction<S> {
                 return Err(e);
             }
             let Some((p, f0, id0)) = self.pick() else {
-                self.done = true;
-                let last = self.o.start + self.records.len();
-                if !self.records.is_empty() && self.kept.get(last).is_none() {
-                    // the final version is always kept
-                    self.surface.freeze();
-                    self.kept.last = Some((last, self.ver.clone()));
-                }
+                self.finish_steps();
                 break;
             };
             let t0 = kernel::counts().0;
@@ -197,46 +202,69 @@ impl<S: FaceStore> Construction<S> {
                 &mut self.scratch,
                 &mut self.rec_buf,
             )?;
-            self.next_face += rec.horizon;
-            let tent = &mut self.scratch.tent;
-            for &id in &tent.removed_with_points {
-                self.nonempty.remove(id);
-            }
-            let ranked = self.nonempty.ranked.is_some();
-            let mut added = std::mem::take(&mut tent.added_with_points);
-            for (f, g) in added.drain(..) {
-                let id = S::face_id(&g);
-                self.nonempty.insert(id, f, g);
-                if ranked {
-                    self.rank_face(id);
-                }
-            }
-            self.scratch.tent.added_with_points = added;
-            let st = &mut self.stats;
-            st.steps += 1;
-            st.faces_visited += work.faces_visited;
-            st.points_discarded += work.points_discarded;
-            st.point_moves += work.point_moves;
-            st.faces_created += u64::from(rec.horizon);
-            // the store's own counts: the lean record's operations and trie nodes visited, or the
-            // paper's complex's dictionary operations and key comparisons on its backend
-            let (ops, keys) = S::counted(&self.scratch.store);
-            st.dict_ops += ops;
-            st.key_comparisons += keys;
-            self.records.push(rec);
-            let step = self.o.start + self.records.len();
-            let keep = self.o.retention.keeps(step);
-            if keep {
-                self.surface.freeze();
-                self.kept.versions.push(self.ver.clone());
-            }
-            self.cumulative.plane_side_tests += kernel::counts().0 - t0;
-            self.cumulative.dict_ops += ops;
-            self.cumulative.key_comparisons += keys;
-            self.per_step.push(self.cumulative);
+            let t1 = kernel::counts().0 - t0;
+            let counted = S::counted(&self.scratch.store);
+            let mut tent = std::mem::take(&mut self.scratch.tent);
+            self.after_step(rec, work, &mut tent, counted, t1);
+            self.scratch.tent = tent;
             taken += 1;
         }
         Ok(taken)
+    }
+
+    /// A step's bookkeeping once it is made: the faces that have points, the counters, the
+    /// record, the version kept. `tests`: its plane-side tests.
+    pub(super) fn after_step(
+        &mut self,
+        rec: LeanRecord,
+        work: WorkCounts,
+        tent: &mut Tent<S::Face>,
+        (ops, keys): (u64, u64),
+        tests: u64,
+    ) {
+        self.next_face += rec.horizon;
+        for &id in &tent.removed_with_points {
+            self.nonempty.remove(id);
+        }
+        let ranked = self.nonempty.ranked.is_some();
+        for (f, g) in tent.added_with_points.drain(..) {
+            let id = S::face_id(&g);
+            self.nonempty.insert(id, f, g);
+            if ranked {
+                self.rank_face(id);
+            }
+        }
+        let st = &mut self.stats;
+        st.steps += 1;
+        st.faces_visited += work.faces_visited;
+        st.points_discarded += work.points_discarded;
+        st.point_moves += work.point_moves;
+        st.faces_created += u64::from(rec.horizon);
+        // the store's own counts: the lean record's operations and trie nodes visited, or the
+        // paper's complex's dictionary operations and key comparisons on its backend
+        st.dict_ops += ops;
+        st.key_comparisons += keys;
+        self.records.push(rec);
+        let step = self.o.start + self.records.len();
+        if self.o.retention.keeps(step) {
+            self.surface.freeze();
+            self.kept.versions.push(self.ver.clone());
+        }
+        self.cumulative.plane_side_tests += tests;
+        self.cumulative.dict_ops += ops;
+        self.cumulative.key_comparisons += keys;
+        self.per_step.push(self.cumulative);
+    }
+
+    /// The last version kept, once every point has been considered.
+    pub(super) fn finish_steps(&mut self) {
+        self.done = true;
+        let last = self.o.start + self.records.len();
+        if !self.records.is_empty() && self.kept.get(last).is_none() {
+            // the final version is always kept
+            self.surface.freeze();
+            self.kept.last = Some((last, self.ver.clone()));
+        }
     }
 
     /// Whether every point has been considered.

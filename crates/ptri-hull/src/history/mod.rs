@@ -29,6 +29,7 @@ mod changes;
 mod construction;
 mod cursor;
 mod futures;
+mod rounds;
 #[cfg(test)]
 mod tests;
 
@@ -460,6 +461,10 @@ pub struct Construction<S: FaceStore = Lean> {
     done: bool,
     /// Bytes this build may hold ([`set_max_bytes`](Self::set_max_bytes)).
     max_bytes: Option<u64>,
+    /// Threads that plan rounds of steps ([`set_threads`](Self::set_threads)); 1: one step at a time.
+    threads: usize,
+    /// Steps a round plans, and a scratch for each.
+    round: rounds::Round<S>,
 }
 
 impl<S: FaceStore> History<S> {

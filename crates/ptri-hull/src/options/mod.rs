@@ -392,6 +392,27 @@ impl<D> FaceIndex<D> {
         None
     }
 
+    /// The ranking's lowest entry whose face is still here: `(priority, point, face id)`.
+    pub(crate) fn peek_lowest(&mut self) -> Option<(u64, u32, u32)> {
+        self.lowest()?;
+        self.ranked.as_ref()?.heap.peek().map(|std::cmp::Reverse(e)| *e)
+    }
+
+    /// [`lowest`](Self::lowest), taken off the ranking: `(priority, point, face id)`.
+    pub(crate) fn pop_lowest(&mut self) -> Option<(u64, u32, u32)> {
+        self.lowest()?;
+        let h = &mut self.ranked.as_mut()?.heap;
+        h.pop().map(|std::cmp::Reverse(e)| e)
+    }
+
+    /// Puts back an entry [`pop_lowest`](Self::pop_lowest) took (dropped later if its face has
+    /// left).
+    pub(crate) fn put_back(&mut self, e: (u64, u32, u32)) {
+        if let Some(r) = &mut self.ranked {
+            r.heap.push(std::cmp::Reverse(e));
+        }
+    }
+
     /// A uniformly random entry.
     pub(crate) fn random(&self, rng: &mut SplitMix64) -> Option<&(u32, [u32; 3], D)> {
         if self.entries.is_empty() { None } else { self.entries.get(rng.below(self.entries.len())) }
