@@ -1,7 +1,7 @@
 //! `ptri bench hull`: build times per backend, with and without history, against qconvex on the
 //! same points in the same run.
 
-use crate::{UserError, build_named, dist};
+use crate::{Run, UserError, build_named, build_named_run, dist};
 use clap::Args;
 use ptri_hull::{BuildOptions, Distribution, Point, Retention};
 use std::process::{Command, Stdio};
@@ -26,6 +26,11 @@ pub struct BenchHullArgs {
     /// Also time the lean engine with `--light furthest` (no history).
     #[arg(long)]
     pub furthest: bool,
+    /// Also time the lean engine with `--light priority` on each of these thread counts (comma
+    /// separated), keeping no version and every one: rounds of steps planned in parallel, the
+    /// same versions as one thread.
+    #[arg(long, value_delimiter = ',')]
+    pub threads: Vec<usize>,
 }
 
 /// qconvex's own "CPU seconds to compute hull (after input)", in ms, or None when not installed.
@@ -102,11 +107,25 @@ pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
         header += " lean none, furthest |";
         rule += "---:|";
     }
+    for t in &a.threads {
+        header += &format!(" priority none, {t} thr | priority full, {t} thr |");
+        rule += "---:|---:|";
+    }
     header += &format!(" qconvex Qt | {first} none / qconvex | {first} full / qconvex |");
     rule += "---:|---:|---:|";
     if a.furthest {
         header += " furthest / qconvex |";
         rule += "---:|";
+    }
+    for t in &a.threads {
+        header += &format!(" priority none {t} thr / qconvex | priority full {t} thr / qconvex |");
+        rule += "---:|---:|";
+    }
+    if let (Some(t0), true) = (a.threads.first(), a.threads.len() > 1) {
+        for t in &a.threads[1..] {
+            header += &format!(" none: speed-up, {t} thr vs {t0} | full: speed-up, {t} thr vs {t0} |");
+            rule += "---:|---:|";
+        }
     }
     println!("{header}\n{rule}");
     for d in dists {
@@ -114,7 +133,20 @@ pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
         let mut best: Vec<(f64, f64, f64)> = vec![(f64::NAN, f64::NAN, f64::NAN); a.backends.len()];
         let mut q = f64::NAN;
         let mut far = f64::NAN;
+        let mut prio: Vec<(f64, f64)> = vec![(f64::NAN, f64::NAN); a.threads.len()];
         for _ in 0..rounds {
+            for (k, &t) in a.threads.iter().enumerate() {
+                for (full, retention) in [(false, Retention::None), (true, Retention::FULL)] {
+                    let o = BuildOptions { seed: a.seed, retention, light: ptri_hull::Light::Priority };
+                    let run = Run { threads: t.max(1), ..Run::counted(false) };
+                    let ms = build_named_run("lean", pts.clone(), &o, run)?.stats.build_ms;
+                    if full {
+                        prio[k].1 = min(prio[k].1, ms);
+                    } else {
+                        prio[k].0 = min(prio[k].0, ms);
+                    }
+                }
+            }
             if a.furthest {
                 let o = BuildOptions { seed: a.seed, retention: Retention::None, light: ptri_hull::Light::Furthest };
                 far = min(far, build_named("lean", pts.clone(), &o, false)?.stats.build_ms);
@@ -133,9 +165,21 @@ pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
         if a.furthest {
             row += &format!(" {} |", fmt(far));
         }
+        for &(none, full) in &prio {
+            row += &format!(" {} | {} |", fmt(none), fmt(full));
+        }
         row += &format!(" {} | {} | {} |", fmt(q), ratio(n0, q), ratio(f0, q));
         if a.furthest {
             row += &format!(" {} |", ratio(far, q));
+        }
+        for &(none, full) in &prio {
+            row += &format!(" {} | {} |", ratio(none, q), ratio(full, q));
+        }
+        if let Some(&(n1, f1)) = prio.first() {
+            for &(none, full) in prio.iter().skip(1) {
+                // a speed-up: the first count's time over this one's
+                row += &format!(" {} | {} |", ratio(n1, none), ratio(f1, full));
+            }
         }
         println!("{row}");
     }

@@ -145,8 +145,9 @@ struct HullArgs {
     /// Write version K instead of the last (0 = the first tetrahedron); `--verify` checks it.
     #[arg(long)]
     step: Option<usize>,
-    /// Threads planning rounds of steps with `--light priority` (default: every core); the
-    /// versions are the one-thread build's, step for step. Other lights take one step at a time.
+    /// Threads planning rounds of steps with `--light priority` (default 1: one step at a time);
+    /// the versions are the one-thread build's, step for step. On two cores the rounds are not yet
+    /// faster than one thread (docs/benchmarks.md). Other lights take one step at a time.
     #[arg(long)]
     threads: Option<usize>,
     /// Memory budget of the build in bytes (the lean engine): past it the build stops with an
@@ -157,11 +158,6 @@ struct HullArgs {
     /// or below the face its ray from the center leaves through); exit status 2 if it is not.
     #[arg(long)]
     verify: bool,
-}
-
-/// The cores this process may use.
-pub(crate) fn all_cores() -> usize {
-    std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
 }
 
 /// `ptri hull --verify`: set once by the command, read by the builds (one command per process).
@@ -394,7 +390,6 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
             )));
         }
         Some(t) => t,
-        None if light == ptri_hull::Light::Priority => all_cores(),
         None => 1,
     };
     let run = Run { count: a.stats, max_bytes: a.max_bytes, step: a.step, threads };

@@ -42,6 +42,11 @@ pub(crate) fn set_counts(c: (u64, u64)) {
     FLOPS.with(|f| f.set(c.1));
 }
 
+/// Adds counts made for this thread on another.
+pub(crate) fn add_counts(c: (u64, u64)) {
+    charge(c.0, c.1);
+}
+
 #[inline(always)]
 fn charge(tests: u64, flops: u64) {
     TESTS.with(|c| c.set(c.get() + tests));

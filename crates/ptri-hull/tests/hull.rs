@@ -522,4 +522,17 @@ fn rounds_on_threads_take_the_serial_priority_builds_steps() {
         "in-ball on the complex",
         &Distribution::InBall.points(3000, 4),
     );
+    // a few steps at a time (rounds cut short by the steps asked for, their candidates put back)
+    let pts = Distribution::OnSphere.points(3000, 5);
+    let serial = run::<Lean>(&pts, 1).unwrap();
+    let opts = BuildOptions { seed: 9, retention: Retention::every(5).unwrap(), light: Light::Priority };
+    let Started::Construction(mut c) = start_build_on::<Lean>(pts.clone(), &opts).unwrap() else { panic!("3D") };
+    c.set_threads(2);
+    while c.advance(37).unwrap() > 0 {}
+    let par = c.finish().unwrap();
+    assert_eq!(par.len(), serial.len());
+    for k in 1..serial.len() {
+        assert_eq!(serial.record(k).unwrap().light, par.record(k).unwrap().light, "37 at a time: step {k}");
+    }
+    assert_eq!(serial.step_counters(), par.step_counters(), "37 at a time: counters");
 }

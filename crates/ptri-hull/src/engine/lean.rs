@@ -18,7 +18,6 @@ use ptri_complex::backend::Trie;
 use ptri_complex::lean::{NIL, Pool, RunPool, Store, Version};
 use ptri_complex::{Simplex, Vertex};
 use std::borrow::Cow;
-use std::collections::HashSet;
 use std::sync::Arc;
 
 /// The lean store: the complex, the face table (face id → its pending points) and the point
@@ -99,6 +98,8 @@ pub struct LeanScratch {
     key_comparisons: u64,
     /// The version's depth where the lists were read.
     depth: u64,
+    /// Each lookup in a list: (list's vertex, entry's second vertex, its place).
+    probed: Vec<(u32, u32, u32)>,
 }
 
 /// Appends vertex `x`'s op `(second, third, data)` to its chain.
@@ -187,6 +188,7 @@ impl FaceStore for Lean {
                     .position(|e| e[0] == a)
                     .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
                 sc.key_comparisons += at_entry as u64 + 1;
+                sc.probed.push((b, a, at_entry as u32));
                 found[k] = Some((list[3 * at_entry + 1], list[3 * at_entry + 2]));
             }
         }
@@ -262,11 +264,26 @@ impl FaceStore for Lean {
         sc.dict_ops = 0;
         sc.key_comparisons = 0;
         sc.runs.clear(16);
+        sc.probed.clear();
     }
 
-    /// The same depth, and no list the plan read rewritten since.
-    fn counts_the_same(&self, ver: &Version, sc: &LeanScratch, changed: &HashSet<u32>) -> bool {
-        sc.depth == ver.depth() && sc.runs.keys().all(|v| !changed.contains(&v))
+    /// At the same depth, each lookup in a list rewritten since is made again on `ver` (its
+    /// entry's new place counted instead of its old one), and the list's new run kept.
+    fn recount_changed(&self, ver: &Version, sc: &mut LeanScratch, changed: &super::Stamps) -> bool {
+        if sc.depth != ver.depth() {
+            return false;
+        }
+        for &(b, a, at) in &sc.probed {
+            if changed.contains(b) {
+                let r = self.store.run(ver, b);
+                sc.runs.insert(b, r);
+                let Some(now) = self.store.lists.get(r).chunks_exact(3).position(|e| e[0] == a) else {
+                    return false;
+                };
+                sc.key_comparisons = sc.key_comparisons - u64::from(at) + now as u64;
+            }
+        }
+        true
     }
 
     fn counted(sc: &LeanScratch) -> (u64, u64) {

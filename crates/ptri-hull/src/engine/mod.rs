@@ -24,7 +24,6 @@
 use crate::kernel::{self, Center, Kernel, Plane, orient};
 use crate::setup::{StepRecord, WorkCounts};
 use crate::{HullError, Point};
-use std::collections::HashSet;
 
 pub mod complex;
 pub mod lean;
@@ -93,11 +92,6 @@ impl SmallMap {
         }
     }
 
-    /// The keys held.
-    pub fn keys(&self) -> impl Iterator<Item = u32> + '_ {
-        self.slots.iter().filter(|s| s.2 == self.epoch).map(|s| s.0)
-    }
-
     fn grow(&mut self) {
         let old = std::mem::take(&mut self.slots);
         let epoch = self.epoch;
@@ -109,6 +103,46 @@ impl SmallMap {
                 self.insert(k, v);
             }
         }
+    }
+}
+
+/// Marks on small integers (face ids, vertices), each stamped with the round that made it: "marked
+/// since round `r`" in O(1), with no clearing.
+#[derive(Default)]
+pub struct Stamps {
+    stamp: Vec<u32>,
+    epoch: u32,
+    since: u32,
+}
+
+impl Stamps {
+    /// Round `epoch` (counting from 1) begins: its marks are stamped `epoch`, and
+    /// [`contains`](Self::contains) asks for marks made in round `since` or after.
+    pub fn begin(&mut self, epoch: u32, since: u32) {
+        self.epoch = epoch;
+        self.since = since.max(1);
+    }
+
+    /// The first round [`contains`](Self::contains) looks at.
+    #[must_use]
+    pub fn since(&self) -> u32 {
+        self.since
+    }
+
+    #[inline]
+    pub fn insert(&mut self, k: u32) {
+        let i = k as usize;
+        if i >= self.stamp.len() {
+            self.stamp.resize((i + 1).max(self.stamp.len() * 2), 0);
+        }
+        self.stamp[i] = self.epoch;
+    }
+
+    /// Whether `k` was marked in round `since` or after.
+    #[inline]
+    #[must_use]
+    pub fn contains(&self, k: u32) -> bool {
+        self.stamp.get(k as usize).is_some_and(|&e| e >= self.since)
     }
 }
 
@@ -305,15 +339,15 @@ pub(crate) fn plan<S: FaceStore>(
 
 /// A step planned on an earlier version, to be committed to `ver`: its lookups counted again as
 /// the serial build counts them there (the same faces are found: the plan's lit faces and the
-/// faces across its horizon are untouched since), unless the store says they count the same.
+/// faces across its horizon are untouched since), by the store where it can.
 pub(crate) fn recount<S: FaceStore>(
     s: &S,
     ver: &S::Version,
     scratch: &mut Scratch<S>,
-    changed: &HashSet<u32>,
+    changed: &Stamps,
 ) -> Result<(), HullError> {
-    if s.counts_the_same(ver, &scratch.store, changed) {
-        S::attach_count(&mut scratch.store);
+    S::attach_count(&mut scratch.store);
+    if s.recount_changed(ver, &mut scratch.store, changed) {
         return Ok(());
     }
     S::begin_count(&mut scratch.store);

@@ -14,7 +14,6 @@ use crate::kernel::Kernel;
 use crate::{HullComplex, HullError};
 use ptri_complex::backend::Backend;
 use std::borrow::Cow;
-use std::collections::HashSet;
 
 /// The faces that differ between two versions (internal ids; a face whose data changed is in
 /// both lists).
@@ -112,10 +111,11 @@ pub trait FaceStore: Default + Send + Sync + Sized + 'static {
     fn detach_count(_scratch: &mut Self::Scratch) {}
     /// Goes on counting, on this thread, a step whose count was detached.
     fn attach_count(_scratch: &mut Self::Scratch) {}
-    /// Whether the lookups a step planned (counted in `scratch`) count the same on `ver`, where
-    /// the lists of the vertices `changed` since were rewritten (the plan's own buffers stay
-    /// valid where they do). No by default: they are counted again.
-    fn counts_the_same(&self, _ver: &Self::Version, _scratch: &Self::Scratch, _changed: &HashSet<u32>) -> bool {
+    /// Brings the counts and buffers of a step planned on an earlier version (in `scratch`) to
+    /// `ver`, where the lists of the vertices `changed` since were rewritten, if the store can;
+    /// false: its lookups are counted again ([`find_across`](Self::find_across) once more). No
+    /// by default.
+    fn recount_changed(&self, _ver: &Self::Version, _scratch: &mut Self::Scratch, _changed: &super::Stamps) -> bool {
         false
     }
     /// The dictionary operations and key comparisons since [`begin_count`](Self::begin_count).

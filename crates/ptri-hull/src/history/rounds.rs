@@ -18,12 +18,14 @@
 
 #[allow(clippy::wildcard_imports)]
 use super::*;
-use std::collections::HashSet;
+use crate::engine::Stamps;
 
 /// The buffers of a round: a scratch per planned step, how many steps the next round plans, and
 /// what the round's steps changed.
 pub(super) struct Round<S: FaceStore> {
     scratch: Vec<Scratch<S>>,
+    /// The buffers of the round planned while this one is taken.
+    spare: Vec<Scratch<S>>,
     k: usize,
     marks: Marks,
     /// Steps planned in rounds, steps made on the spot (planned again or not candidates).
@@ -33,13 +35,12 @@ pub(super) struct Round<S: FaceStore> {
 
 impl<S: FaceStore> Default for Round<S> {
     fn default() -> Self {
-        Round { scratch: Vec::new(), k: 2, marks: Marks::default(), planned: 0, on_the_spot: 0 }
+        Round { scratch: Vec::new(), spare: Vec::new(), k: 2, marks: Marks::default(), planned: 0, on_the_spot: 0 }
     }
 }
 
-thread_local! { static DBGT: std::cell::Cell<(f64,f64)> = const { std::cell::Cell::new((0.0,0.0)) }; }
 /// The most steps a round plans.
-const MOST: usize = 4096;
+const MOST: usize = 512;
 
 /// A candidate: (priority, point, face id).
 type Cand = (u64, u32, u32);
@@ -52,94 +53,121 @@ impl<S: FaceStore> Construction<S> {
         self.threads = threads.max(1);
     }
 
-    /// [`advance`](Self::advance) by rounds of steps planned in parallel.
+    /// [`advance`](Self::advance) by rounds of steps planned in parallel. While one round's
+    /// steps are taken (on this thread), the next round is planned on a fork of the version the
+    /// round began on (on the others): its plans are checked against both rounds' steps.
     pub(super) fn advance_rounds(&mut self, max_steps: usize) -> Result<usize, HullError> {
-        let points = Arc::clone(&self.o.frame.points);
-        let (center, ext) = (self.o.frame.center, self.o.frame.ext);
         if self.nonempty.ranked.is_none() {
             self.rank_all();
         }
         let mut taken = 0;
-        while taken < max_steps {
-            let k = self.round.k.min(max_steps - taken);
-            let mut cands = Vec::with_capacity(k);
-            while cands.len() < k {
-                let Some(c) = self.nonempty.pop_lowest() else { break };
-                cands.push(c);
+        let mut ready: Option<RoundPlan<S>> = None;
+        let result = loop {
+            if taken >= max_steps {
+                break Ok(());
             }
-            if cands.is_empty() {
-                self.finish_steps();
-                break;
-            }
-            let jobs: Vec<(u32, [u32; 3], S::Face)> = cands
-                .iter()
-                .map(|&(_, q, id)| {
-                    let (_, f, g) = self.nonempty.get(id).expect("a ranked face has points");
-                    (q, *f, g.clone())
-                })
-                .collect();
-            while self.round.scratch.len() < jobs.len() {
-                self.round.scratch.push(Scratch::default());
-            }
-            let (s, ver) = (&self.surface, &self.ver);
-            let slots = &mut self.round.scratch[..jobs.len()];
-            let plan_one = |(q, f, g): &(u32, [u32; 3], S::Face), sc: &mut Scratch<S>| {
-                // the plan's own counts, taken off the thread that made it
-                let before = kernel::counts();
-                let r = engine::plan::<S>(s, ver, &points, &center, &ext, *q, *f, g.clone(), sc);
-                S::detach_count(&mut sc.store);
-                let after = kernel::counts();
-                kernel::set_counts(before);
-                r.map(|p| (p, (after.0 - before.0, after.1 - before.1)))
+            let now = match ready.take() {
+                Some(r) => r,
+                None => {
+                    let (cands, jobs) = self.pop_candidates(self.round.k.min(max_steps - taken));
+                    if cands.is_empty() {
+                        self.finish_steps();
+                        break Ok(());
+                    }
+                    let mut slots = std::mem::take(&mut self.round.scratch);
+                    let plans = Planner::of(self).plan(&self.surface, &self.ver, &jobs, &mut slots);
+                    // planned on the version its own steps begin from
+                    RoundPlan { cands, plans, slots, since: self.round.marks.epoch + 1 }
+                }
             };
-            let t_plan = std::time::Instant::now();
-            #[cfg(feature = "parallel")]
-            let plans: Vec<_> = if jobs.len() > 1 {
-                jobs.par_iter().zip(slots.par_iter_mut()).map(|(j, sc)| plan_one(j, sc)).collect()
+            let room = max_steps - taken;
+            let next_k = self.round.k.min(room.saturating_sub(now.cands.len()));
+            // the next round's candidates lie above this round's: an entry below them (a point of a
+            // face raised by the last round) stays in the ranking, where this round's steps find it
+            let floor = now.cands.last().map_or((0, 0), |c| (c.0, c.1));
+            let aside = self.pop_below(floor);
+            let (next, jobs) = self.pop_candidates(next_k);
+            for c in aside {
+                self.nonempty.put_back(c);
+            }
+            let since = self.round.marks.epoch + 1;
+            let (r, next) = if next.is_empty() {
+                (self.take_round(now, room), None)
             } else {
-                jobs.iter().zip(slots.iter_mut()).map(|(j, sc)| plan_one(j, sc)).collect()
+                let fork = self.surface.fork();
+                let ver = self.ver.clone();
+                let mut slots = std::mem::take(&mut self.round.spare);
+                let planner = Planner::of(self);
+                // this round's steps are taken on whichever thread the pool gives them: their
+                // plane-side tests are counted there and carried back here
+                let ((r, counts), plans) = join(
+                    || {
+                        let before = kernel::counts();
+                        let r = self.take_round(now, room);
+                        let after = kernel::counts();
+                        kernel::set_counts(before);
+                        (r, (after.0 - before.0, after.1 - before.1))
+                    },
+                    || planner.plan(&fork, &ver, &jobs, &mut slots),
+                );
+                kernel::add_counts(counts);
+                (r, Some(RoundPlan { cands: next, plans, slots, since }))
             };
-            // without the thread pool the rounds are planned one step after another (the same
-            // steps: a check of the rounds' bookkeeping, not a speed-up)
-            #[cfg(not(feature = "parallel"))]
-            let plans: Vec<_> = jobs.iter().zip(slots.iter_mut()).map(|(j, sc)| plan_one(j, sc)).collect();
-            let t_take = std::time::Instant::now();
-            DBGT.with(|d| d.set((d.get().0 + (t_take - t_plan).as_secs_f64(), d.get().1)));
-            let spot0 = self.round.on_the_spot;
-            let r = self.take_round(&cands, plans, max_steps - taken);
-            let spot = (self.round.on_the_spot - spot0) as usize;
-            self.round.planned += cands.len() as u64;
-            DBGT.with(|d| d.set((d.get().0, d.get().1 + t_take.elapsed().as_secs_f64())));
-            let (done, stop) = r?;
-            taken += done;
-            // longer rounds while few steps are made on the spot, shorter when many are
-            self.round.k = if spot * 8 <= cands.len() { (k * 2).min(MOST) } else { (k / 2).max(2) };
-            if let Some(e) = stop {
-                return Err(e);
+            match r {
+                Ok((done, None)) => {
+                    taken += done;
+                    ready = next;
+                }
+                Ok((done, Some(e))) => {
+                    taken += done;
+                    ready = next;
+                    break Err(e);
+                }
+                Err(e) => break Err(e),
             }
+        };
+        // a round planned and not taken: its candidates go back to the ranking
+        if let Some(r) = ready {
+            for &c in &r.cands {
+                self.nonempty.put_back(c);
+            }
+            self.round.spare = r.slots;
         }
-        if std::env::var_os("PTRI_ROUNDS_DEBUG").is_some() {
-            eprintln!(
-                "rounds: planned {} on the spot {} k {} times {:?}",
-                self.round.planned,
-                self.round.on_the_spot,
-                self.round.k,
-                DBGT.with(|d| d.get())
-            );
+        result.map(|()| taken)
+    }
+
+    /// The entries of the ranking below `(priority, point)`, off it.
+    fn pop_below(&mut self, floor: (u64, u32)) -> Vec<Cand> {
+        let mut below = Vec::new();
+        while let Some(e) = self.nonempty.peek_lowest()
+            && (e.0, e.1) < floor
+        {
+            below.extend(self.nonempty.pop_lowest());
         }
-        Ok(taken)
+        below
+    }
+
+    /// The next `k` candidates by priority, off the ranking, and their steps to plan.
+    fn pop_candidates(&mut self, k: usize) -> (Vec<Cand>, Vec<Job<S>>) {
+        let mut cands = Vec::with_capacity(k);
+        let mut jobs = Vec::with_capacity(k);
+        while cands.len() < k {
+            let Some(c) = self.nonempty.pop_lowest() else { break };
+            let (_, f, g) = self.nonempty.get(c.2).expect("a ranked face has points");
+            jobs.push((c.1, *f, g.clone()));
+            cands.push(c);
+        }
+        (cands, jobs)
     }
 
     /// Takes the serial build's next steps from a round's plans (at most `room`); returns how
     /// many, and the memory budget's error if it stopped them. Candidates not reached go back.
-    #[allow(clippy::type_complexity)]
-    fn take_round(
-        &mut self,
-        cands: &[Cand],
-        plans: Vec<Result<(engine::Planned, (u64, u64)), HullError>>,
-        room: usize,
-    ) -> Result<(usize, Option<HullError>), HullError> {
-        self.round.marks.clear();
+    fn take_round(&mut self, round: RoundPlan<S>, room: usize) -> Result<(usize, Option<HullError>), HullError> {
+        let RoundPlan { cands, plans, slots, since } = round;
+        let cands = &cands[..];
+        self.round.scratch = slots;
+        self.round.marks.begin(since);
+        let spot0 = self.round.on_the_spot;
         let mut done = 0;
         let mut stop = None;
         let mut plans = plans.into_iter().enumerate();
@@ -173,8 +201,8 @@ impl<S: FaceStore> Construction<S> {
             let sc = &self.round.scratch[i];
             let holds = sc.lit[..plan.n].iter().all(|l| {
                 let id = S::face_id(l.face());
-                !self.round.marks.removed.contains(&id) && !self.round.marks.bordered.contains(&id)
-            }) && sc.across.iter().all(|id| !self.round.marks.removed.contains(id));
+                !self.round.marks.removed.contains(id) && !self.round.marks.bordered.contains(id)
+            }) && sc.across.iter().all(|&id| !self.round.marks.removed.contains(id));
             if holds {
                 self.commit_planned(i, &plan, counts)?;
             } else {
@@ -187,6 +215,13 @@ impl<S: FaceStore> Construction<S> {
         for (i, _) in next.into_iter().chain(plans) {
             self.nonempty.put_back(cands[i]);
         }
+        // longer rounds while few steps are made on the spot, shorter when many are
+        let spot = (self.round.on_the_spot - spot0) as usize;
+        self.round.planned += cands.len() as u64;
+        let k = self.round.k;
+        self.round.k = if spot * 8 <= cands.len() { (k * 2).min(MOST) } else { (k / 2).max(2) };
+        // this round's buffers serve the one after next
+        self.round.spare = std::mem::take(&mut self.round.scratch);
         Ok((done, stop))
     }
 
@@ -204,7 +239,7 @@ impl<S: FaceStore> Construction<S> {
         (tests, flops): (u64, u64),
     ) -> Result<(), HullError> {
         let sc = &mut self.round.scratch[i];
-        if self.round.marks.removed.is_empty() {
+        if self.round.marks.none() {
             S::attach_count(&mut sc.store);
         } else {
             engine::recount(&self.surface, &self.ver, sc, &self.round.marks.changed)?;
@@ -252,30 +287,118 @@ impl<S: FaceStore> Construction<S> {
     }
 }
 
-/// What the round's steps changed.
+/// What the steps of the rounds changed, each mark stamped with its round: a plan made before
+/// round `since` began holds where nothing it read was marked since.
 #[derive(Default)]
 struct Marks {
     /// Faces removed (their lit faces) and bordered (across their horizons).
-    removed: HashSet<u32>,
-    bordered: HashSet<u32>,
+    removed: Stamps,
+    bordered: Stamps,
     /// Vertices whose lists were rewritten.
-    changed: HashSet<u32>,
+    changed: Stamps,
+    /// The round being taken.
+    epoch: u32,
+    /// The round of the last mark.
+    last: u32,
 }
 
 impl Marks {
-    fn clear(&mut self) {
-        self.removed.clear();
-        self.bordered.clear();
-        self.changed.clear();
+    /// A round begins, taking plans made before round `since` began.
+    fn begin(&mut self, since: u32) {
+        self.epoch += 1;
+        for s in [&mut self.removed, &mut self.bordered, &mut self.changed] {
+            s.begin(self.epoch, since);
+        }
+    }
+
+    /// Nothing marked since the plans were made.
+    fn none(&self) -> bool {
+        self.last < self.removed.since()
     }
 
     /// A committed step: its lit faces removed, the faces across its horizon bordered, the lists
     /// of its lit faces' vertices rewritten.
     fn mark<S: FaceStore>(&mut self, sc: &Scratch<S>, n: usize) {
+        self.last = self.epoch;
         for l in &sc.lit[..n] {
             self.removed.insert(S::face_id(l.face()));
-            self.changed.extend(l.vertices());
+            for v in l.vertices() {
+                self.changed.insert(v);
+            }
         }
-        self.bordered.extend(sc.across.iter().copied());
+        for &id in &sc.across {
+            self.bordered.insert(id);
+        }
     }
+}
+
+/// A round's result: each candidate's plan and the counts it made (plane-side tests, flops).
+type PlanResult = Result<(engine::Planned, (u64, u64)), HullError>;
+
+/// A round planned: its candidates, their plans (in `slots`), and the first round whose steps it
+/// must be checked against.
+pub(super) struct RoundPlan<S: FaceStore> {
+    cands: Vec<Cand>,
+    plans: Vec<PlanResult>,
+    slots: Vec<Scratch<S>>,
+    since: u32,
+}
+
+/// What planning needs of a construction, apart from it (so that a round is planned while
+/// another is taken).
+struct Planner {
+    points: Arc<[Point]>,
+    center: Center,
+    ext: Point,
+}
+
+/// A step to plan: its light source, first face and that face's handle.
+type Job<S> = (u32, [u32; 3], <S as FaceStore>::Face);
+
+impl Planner {
+    fn of<S: FaceStore>(c: &Construction<S>) -> Planner {
+        Planner { points: Arc::clone(&c.o.frame.points), center: c.o.frame.center, ext: c.o.frame.ext }
+    }
+
+    /// Plans `cands` on version `ver` of `surface`, in parallel where it can.
+    fn plan<S: FaceStore>(
+        &self,
+        surface: &S,
+        ver: &S::Version,
+        cands: &[Job<S>],
+        slots: &mut Vec<Scratch<S>>,
+    ) -> Vec<PlanResult> {
+        while slots.len() < cands.len() {
+            slots.push(Scratch::default());
+        }
+        let slots = &mut slots[..cands.len()];
+        let plan_one = |(q, f, g): &Job<S>, sc: &mut Scratch<S>| -> PlanResult {
+            // the plan's own counts, taken off the thread that made it
+            let before = kernel::counts();
+            let r = engine::plan::<S>(surface, ver, &self.points, &self.center, &self.ext, *q, *f, g.clone(), sc);
+            S::detach_count(&mut sc.store);
+            let after = kernel::counts();
+            kernel::set_counts(before);
+            r.map(|p| (p, (after.0 - before.0, after.1 - before.1)))
+        };
+        #[cfg(feature = "parallel")]
+        let plans = if cands.len() > 1 {
+            cands.par_iter().zip(slots.par_iter_mut()).map(|(c, sc)| plan_one(c, sc)).collect()
+        } else {
+            cands.iter().zip(slots.iter_mut()).map(|(c, sc)| plan_one(c, sc)).collect()
+        };
+        // without the thread pool the rounds are planned one step after another (the same
+        // steps: a check of the rounds' bookkeeping, not a speed-up)
+        #[cfg(not(feature = "parallel"))]
+        let plans = cands.iter().zip(slots.iter_mut()).map(|(c, sc)| plan_one(c, sc)).collect();
+        plans
+    }
+}
+
+/// Both, at once where the thread pool can.
+fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    #[cfg(feature = "parallel")]
+    return rayon::join(a, b);
+    #[cfg(not(feature = "parallel"))]
+    return (a(), b());
 }

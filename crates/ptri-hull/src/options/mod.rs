@@ -320,7 +320,7 @@ pub(crate) struct FaceIndex<D> {
 
 /// The faces that have points ranked by their lowest point ([`Light::Priority`]).
 pub(crate) struct Ranked {
-    heap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, u32)>>,
+    heap: Monotone,
     /// Each internal point's priority.
     prio: Vec<u64>,
 }
@@ -328,8 +328,56 @@ pub(crate) struct Ranked {
 impl Ranked {
     /// The ranking of points numbered by `perm` in a build seeded `seed`.
     pub(crate) fn new(seed: u64, perm: &Perm) -> Ranked {
-        let prio = perm.to_input.iter().map(|&i| priority(seed, i)).collect();
-        Ranked { heap: std::collections::BinaryHeap::new(), prio }
+        let prio: Vec<u64> = perm.to_input.iter().map(|&i| priority(seed, i)).collect();
+        Ranked { heap: Monotone::new(prio.len()), prio }
+    }
+}
+
+/// A priority queue of `(priority, point, face id)` whose least entry never goes down while it
+/// is used (a step's new faces hold only points above its own priority, and entries put back
+/// are at least the least one taken since): buckets by the priority's top bits, a bucket
+/// sorted when the least entry reaches it. The priorities are uniform hashes, so the buckets
+/// stay small; against `BinaryHeap` it saves the sift through a heap of every face with points.
+struct Monotone {
+    buckets: Vec<Vec<(u64, u32, u32)>>,
+    shift: u32,
+    /// No entry lies in a bucket below `cur`; buckets up to `sorted` are sorted, greatest first.
+    cur: usize,
+    sorted: usize,
+}
+
+impl Monotone {
+    fn new(points: usize) -> Monotone {
+        let bits = (points / 4).max(2).next_power_of_two().trailing_zeros().clamp(1, 20);
+        Monotone { buckets: vec![Vec::new(); 1 << bits], shift: 64 - bits, cur: 0, sorted: 0 }
+    }
+
+    fn push(&mut self, e: (u64, u32, u32)) {
+        let b = (e.0 >> self.shift) as usize;
+        let v = &mut self.buckets[b];
+        if b <= self.sorted {
+            let at = v.partition_point(|x| *x > e);
+            v.insert(at, e);
+        } else {
+            v.push(e);
+        }
+        self.cur = self.cur.min(b);
+    }
+
+    fn peek(&mut self) -> Option<&(u64, u32, u32)> {
+        while self.buckets.get(self.cur)?.is_empty() {
+            self.cur += 1;
+        }
+        if self.cur > self.sorted {
+            self.buckets[self.cur].sort_unstable_by(|a, b| b.cmp(a));
+            self.sorted = self.cur;
+        }
+        self.buckets[self.cur].last()
+    }
+
+    fn pop(&mut self) -> Option<(u64, u32, u32)> {
+        self.peek()?;
+        self.buckets[self.cur].pop()
     }
 }
 
@@ -375,14 +423,14 @@ impl<D> FaceIndex<D> {
         if let Some(r) = &mut self.ranked
             && let Some(lowest) = pts.iter().map(|&q| (r.prio[q as usize], q)).min()
         {
-            r.heap.push(std::cmp::Reverse((lowest.0, lowest.1, id)));
+            r.heap.push((lowest.0, lowest.1, id));
         }
     }
 
     /// The pending point of lowest priority and its face's entry ([`Light::Priority`]).
     pub(crate) fn lowest(&mut self) -> Option<(u32, &Indexed<D>)> {
         let h = &mut self.ranked.as_mut()?.heap;
-        while let Some(&std::cmp::Reverse((_, q, id))) = h.peek() {
+        while let Some(&(_, q, id)) = h.peek() {
             if self.slot.get(id as usize).is_some_and(|&s| s != NO_SLOT) {
                 let s = self.slot[id as usize] as usize;
                 return Some((q, &self.entries[s]));
@@ -395,21 +443,21 @@ impl<D> FaceIndex<D> {
     /// The ranking's lowest entry whose face is still here: `(priority, point, face id)`.
     pub(crate) fn peek_lowest(&mut self) -> Option<(u64, u32, u32)> {
         self.lowest()?;
-        self.ranked.as_ref()?.heap.peek().map(|std::cmp::Reverse(e)| *e)
+        self.ranked.as_mut()?.heap.peek().copied()
     }
 
     /// [`lowest`](Self::lowest), taken off the ranking: `(priority, point, face id)`.
     pub(crate) fn pop_lowest(&mut self) -> Option<(u64, u32, u32)> {
         self.lowest()?;
         let h = &mut self.ranked.as_mut()?.heap;
-        h.pop().map(|std::cmp::Reverse(e)| e)
+        h.pop()
     }
 
     /// Puts back an entry [`pop_lowest`](Self::pop_lowest) took (dropped later if its face has
     /// left).
     pub(crate) fn put_back(&mut self, e: (u64, u32, u32)) {
         if let Some(r) = &mut self.ranked {
-            r.heap.push(std::cmp::Reverse(e));
+            r.heap.push(e);
         }
     }
 
