@@ -452,7 +452,10 @@ fn a_build_past_its_memory_budget_stops_with_its_steps_kept() {
 fn rounds_on_threads_take_the_serial_priority_builds_steps() {
     use ptri_hull::{ComplexStore, FaceStore, Lean, Light, Started, start_build_on};
     fn run<S: FaceStore>(pts: &[Point], threads: usize) -> Option<History<S>> {
-        let opts = BuildOptions { seed: 9, retention: Retention::every(5).unwrap(), light: Light::Priority };
+        // two threads keep every version (the next round planned while one is taken), four every
+        // fifth (rounds one after another)
+        let retention = if threads == 2 { Retention::FULL } else { Retention::every(5).unwrap() };
+        let opts = BuildOptions { seed: 9, retention, light: Light::Priority };
         match start_build_on::<S>(pts.to_vec(), &opts).unwrap() {
             Started::Construction(mut c) => {
                 c.set_threads(threads);

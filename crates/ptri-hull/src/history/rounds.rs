@@ -53,9 +53,10 @@ impl<S: FaceStore> Construction<S> {
         self.threads = threads.max(1);
     }
 
-    /// [`advance`](Self::advance) by rounds of steps planned in parallel. While one round's
-    /// steps are taken (on this thread), the next round is planned on a fork of the version the
-    /// round began on (on the others): its plans are checked against both rounds' steps.
+    /// [`advance`](Self::advance) by rounds of steps planned in parallel. With every version kept,
+    /// while one round's steps are taken (on this thread) the next round is planned on a fork of
+    /// the version the round began on (on the others): its plans are checked against both
+    /// rounds' steps.
     pub(super) fn advance_rounds(&mut self, max_steps: usize) -> Result<usize, HullError> {
         if self.nonempty.ranked.is_none() {
             self.rank_all();
@@ -81,7 +82,14 @@ impl<S: FaceStore> Construction<S> {
                 }
             };
             let room = max_steps - taken;
-            let next_k = self.round.k.min(room.saturating_sub(now.cands.len()));
+            // the next round is planned on a fork while this one is taken only where every
+            // version is kept: elsewhere the store rewrites the nodes of versions not kept in
+            // place, and each write to a chunk the fork shares would copy the chunk
+            let next_k = if self.o.retention == Retention::FULL {
+                self.round.k.min(room.saturating_sub(now.cands.len()))
+            } else {
+                0
+            };
             // the next round's candidates lie above this round's: an entry below them (a point of a
             // face raised by the last round) stays in the ranking, where this round's steps find it
             let floor = now.cands.last().map_or((0, 0), |c| (c.0, c.1));
