@@ -279,23 +279,34 @@ impl LeanRecord {
 /// Runs one step on version `ver` of `s` (changed in place): light source `p` on face `f0`
 /// (handle `face0`), new faces numbered from `first_face_id`. Appends the record's variable part
 /// to `rec_buf`.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn step<S: FaceStore>(
     s: &mut S,
     ver: &mut S::Version,
-    pts: &[Point],
-    c: &Center,
-    ext: &Point,
-    p: u32,
-    f0: [u32; 3],
-    face0: S::Face,
+    space: Space<'_>,
+    source: Source<S::Face>,
     first_face_id: u32,
     scratch: &mut Scratch<S>,
     rec_buf: &mut Vec<u32>,
 ) -> Result<(LeanRecord, WorkCounts), HullError> {
-    let plan = plan::<S>(s, ver, pts, c, ext, p, f0, face0, scratch)?;
+    let plan = plan::<S>(s, ver, space, source, scratch)?;
     let record = commit::<S>(s, ver, &plan, first_face_id, scratch, rec_buf)?;
     Ok((record, plan.work))
+}
+
+/// Where a step's points live: the input, the center, the extent of the coordinates.
+#[derive(Clone, Copy)]
+pub(crate) struct Space<'a> {
+    pub pts: &'a [Point],
+    pub c: &'a Center,
+    pub ext: &'a Point,
+}
+
+/// A step's light source `p` and the face its ray from the center leaves through: `f0`, handle
+/// `face0`.
+pub(crate) struct Source<F> {
+    pub p: u32,
+    pub f0: [u32; 3],
+    pub face0: F,
 }
 
 /// What a step will do, found on a version without changing it (phases 1 to 4): its light source
@@ -315,16 +326,11 @@ pub(crate) struct Planned {
 /// Phases 1 to 4 of a step on version `ver`, which they only read: the lit faces, their arcs, the
 /// points pushed, the horizon. Its buffers are the scratch's, so steps planned on other threads
 /// (each with its own scratch) can be committed one after the other.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn plan<S: FaceStore>(
     s: &S,
     ver: &S::Version,
-    pts: &[Point],
-    c: &Center,
-    ext: &Point,
-    p: u32,
-    f0: [u32; 3],
-    face0: S::Face,
+    Space { pts, c, ext }: Space<'_>,
+    Source { p, f0, face0 }: Source<S::Face>,
     scratch: &mut Scratch<S>,
 ) -> Result<Planned, HullError> {
     S::begin_count(&mut scratch.store);

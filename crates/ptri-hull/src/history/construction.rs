@@ -189,15 +189,13 @@ impl<S: FaceStore> Construction<S> {
                 break;
             };
             let t0 = kernel::counts().0;
+            let space = engine::Space { pts: &points, c: &center, ext: &self.o.frame.ext };
+            let source = engine::Source { p, f0, face0: id0 };
             let (rec, work) = engine::step(
                 &mut self.surface,
                 &mut self.ver,
-                &points,
-                &center,
-                &self.o.frame.ext,
-                p,
-                f0,
-                id0,
+                space,
+                source,
                 self.next_face,
                 &mut self.scratch,
                 &mut self.rec_buf,

@@ -316,19 +316,9 @@ fn replay<S: FaceStore>(
             .find_edge(&ver, r.first_face[0], r.first_face[1])
             .ok_or_else(|| HullError::Internal(format!("face {:?} of a replayed step", r.first_face)))?;
         buf.clear();
-        engine::step(
-            &mut surface,
-            &mut ver,
-            &frame.points,
-            &frame.center,
-            &frame.ext,
-            r.light,
-            r.first_face,
-            id0,
-            r.first_face_id,
-            &mut scratch,
-            &mut buf,
-        )?;
+        let space = engine::Space { pts: &frame.points, c: &frame.center, ext: &frame.ext };
+        let source = engine::Source { p: r.light, f0: r.first_face, face0: id0 };
+        engine::step(&mut surface, &mut ver, space, source, r.first_face_id, &mut scratch, &mut buf)?;
     }
     surface.freeze();
     Ok((surface, ver))

@@ -272,17 +272,8 @@ impl<S: FaceStore> Construction<S> {
         let points = Arc::clone(&self.o.frame.points);
         let t0 = kernel::counts().0;
         let sc = &mut self.scratch;
-        let plan = engine::plan::<S>(
-            &self.surface,
-            &self.ver,
-            &points,
-            &self.o.frame.center,
-            &self.o.frame.ext,
-            q,
-            f0,
-            g,
-            sc,
-        )?;
+        let space = engine::Space { pts: &points, c: &self.o.frame.center, ext: &self.o.frame.ext };
+        let plan = engine::plan::<S>(&self.surface, &self.ver, space, engine::Source { p: q, f0, face0: g }, sc)?;
         let rec = engine::commit::<S>(&mut self.surface, &mut self.ver, &plan, self.next_face, sc, &mut self.rec_buf)?;
         let tests = kernel::counts().0 - t0;
         self.round.marks.mark(sc, plan.n);
@@ -383,7 +374,9 @@ impl Planner {
         let plan_one = |(q, f, g): &Job<S>, sc: &mut Scratch<S>| -> PlanResult {
             // the plan's own counts, taken off the thread that made it
             let before = kernel::counts();
-            let r = engine::plan::<S>(surface, ver, &self.points, &self.center, &self.ext, *q, *f, g.clone(), sc);
+            let space = engine::Space { pts: &self.points, c: &self.center, ext: &self.ext };
+            let source = engine::Source { p: *q, f0: *f, face0: g.clone() };
+            let r = engine::plan::<S>(surface, ver, space, source, sc);
             S::detach_count(&mut sc.store);
             let after = kernel::counts();
             kernel::set_counts(before);
