@@ -105,6 +105,17 @@ async function pixels(page: Page, rgb: [number, number, number], testid = 'view'
   return n;
 }
 
+/** [`pixels`] once `ok` holds of them, or when `ms` have passed (a loaded machine draws late). */
+async function pixelsOnce(page: Page, rgb: [number, number, number], ok: (n: number) => boolean, ms = 15_000): Promise<number> {
+  const end = Date.now() + ms;
+  let n = await pixels(page, rgb);
+  while (!ok(n) && Date.now() < end) {
+    await page.waitForTimeout(200);
+    n = await pixels(page, rgb);
+  }
+  return n;
+}
+
 describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
   it('opens on a small build, landing on an early step in two halves with its lit faces on screen', async () => {
     const { page, problems } = await open();
@@ -119,12 +130,15 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     await page.waitForTimeout(400);
     await page.screenshot({ path: `${shots}/hull-opened.png` });
     // the lit faces are drawn (red), and after the step the tent (green) replaces them
-    const [redLit, greenLit] = [await pixels(page, [255, 77, 77]), await pixels(page, [68, 221, 102])];
+    const red: [number, number, number] = [255, 77, 77];
+    const green: [number, number, number] = [68, 221, 102];
+    const redLit = await pixelsOnce(page, red, (n) => n > 2000);
+    const greenLit = await pixels(page, green);
     await page.keyboard.press('ArrowRight');
     await page.waitForFunction(() => (window as unknown as { ptriView: View }).ptriView.shown()?.phase === 'tent');
-    await page.waitForTimeout(300);
     expect(await page.textContent('[data-testid="caption"]')).toMatch(/^Step \d+, after: the \d+ lit faces? (is|are) replaced by a tent/);
-    const [redTent, greenTent] = [await pixels(page, [255, 77, 77]), await pixels(page, [68, 221, 102])];
+    const redTent = await pixelsOnce(page, red, (n) => redLit - n > 2000);
+    const greenTent = await pixelsOnce(page, green, (n) => n - greenLit > 1000);
     expect(redLit - redTent, `red ${redLit} -> ${redTent}`).toBeGreaterThan(2000);
     expect(greenTent - greenLit, `green ${greenLit} -> ${greenTent}`).toBeGreaterThan(1000);
     expect(problems).toEqual([]);
