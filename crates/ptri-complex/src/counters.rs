@@ -53,7 +53,6 @@ pub fn read() -> Counts {
     if ENABLED { COUNTS.with(Cell::get) } else { Counts::default() }
 }
 
-/// Sets this thread's counts back to zero.
 /// Sets this thread's counts (a thread that did work for another gives it back its counts).
 pub fn set(c: Counts) {
     if ENABLED {

@@ -35,11 +35,15 @@ pub fn counts() -> (u64, u64) {
     (TESTS.with(Cell::get), FLOPS.with(Cell::get))
 }
 
-/// Sets this thread's counts (a worker thread restores them after a step planned for another:
-/// the caller charges the planned step's own counts where it commits it).
-pub(crate) fn set_counts(c: (u64, u64)) {
-    TESTS.with(|t| t.set(c.0));
-    FLOPS.with(|f| f.set(c.1));
+/// Runs `f`, and gives back its plane-side tests and flops apart: this thread's counts are left
+/// as they were (work done for a step committed on another thread, which charges them there).
+pub(crate) fn counted_apart<R>(f: impl FnOnce() -> R) -> (R, (u64, u64)) {
+    let before = counts();
+    let r = f();
+    let after = counts();
+    TESTS.with(|t| t.set(before.0));
+    FLOPS.with(|t| t.set(before.1));
+    (r, (after.0 - before.0, after.1 - before.1))
 }
 
 /// Adds counts made for this thread on another.

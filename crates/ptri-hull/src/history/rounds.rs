@@ -28,14 +28,13 @@ pub(super) struct Round<S: FaceStore> {
     spare: Vec<Scratch<S>>,
     k: usize,
     marks: Marks,
-    /// Steps planned in rounds, steps made on the spot (planned again or not candidates).
-    pub(super) planned: u64,
+    /// Steps made on the spot (planned again, or not candidates).
     pub(super) on_the_spot: u64,
 }
 
 impl<S: FaceStore> Default for Round<S> {
     fn default() -> Self {
-        Round { scratch: Vec::new(), spare: Vec::new(), k: 2, marks: Marks::default(), planned: 0, on_the_spot: 0 }
+        Round { scratch: Vec::new(), spare: Vec::new(), k: 2, marks: Marks::default(), on_the_spot: 0 }
     }
 }
 
@@ -109,13 +108,7 @@ impl<S: FaceStore> Construction<S> {
                 // this round's steps are taken on whichever thread the pool gives them: their
                 // plane-side tests are counted there and carried back here
                 let ((r, counts), plans) = join(
-                    || {
-                        let before = kernel::counts();
-                        let r = self.take_round(now, room);
-                        let after = kernel::counts();
-                        kernel::set_counts(before);
-                        (r, (after.0 - before.0, after.1 - before.1))
-                    },
+                    || kernel::counted_apart(|| self.take_round(now, room)),
                     || planner.plan(&fork, &ver, &jobs, &mut slots),
                 );
                 kernel::add_counts(counts);
@@ -225,7 +218,6 @@ impl<S: FaceStore> Construction<S> {
         }
         // longer rounds while few steps are made on the spot, shorter when many are
         let spot = (self.round.on_the_spot - spot0) as usize;
-        self.round.planned += cands.len() as u64;
         let k = self.round.k;
         self.round.k = if spot * 8 <= cands.len() { (k * 2).min(MOST) } else { (k / 2).max(2) };
         // this round's buffers serve the one after next
@@ -373,14 +365,13 @@ impl Planner {
         let slots = &mut slots[..cands.len()];
         let plan_one = |(q, f, g): &Job<S>, sc: &mut Scratch<S>| -> PlanResult {
             // the plan's own counts, taken off the thread that made it
-            let before = kernel::counts();
-            let space = engine::Space { pts: &self.points, c: &self.center, ext: &self.ext };
-            let source = engine::Source { p: *q, f0: *f, face0: g.clone() };
-            let r = engine::plan::<S>(surface, ver, space, source, sc);
+            let (r, counts) = kernel::counted_apart(|| {
+                let space = engine::Space { pts: &self.points, c: &self.center, ext: &self.ext };
+                let source = engine::Source { p: *q, f0: *f, face0: g.clone() };
+                engine::plan::<S>(surface, ver, space, source, sc)
+            });
             S::detach_count(&mut sc.store);
-            let after = kernel::counts();
-            kernel::set_counts(before);
-            r.map(|p| (p, (after.0 - before.0, after.1 - before.1)))
+            r.map(|p| (p, counts))
         };
         #[cfg(feature = "parallel")]
         let plans = if cands.len() > 1 {
