@@ -1,15 +1,38 @@
 // What the package's modules share: loading the module, the argument checks (every bad argument a
 // TypeError or RangeError naming it), the handles that own a WebAssembly object, and the budget stop.
-import initWasm, * as wasm from '../dist/wasm/ptri_wasm.js';
+import initWasm, * as single from '../dist/wasm/ptri_wasm.js';
 
-export { wasm };
+/** The module's bindings: the single-threaded build's, or the threaded one's after `initThreads`. */
+export type WasmModule = typeof single;
+// a live binding: every facade module reads it at each call, so `useModule` switches them all
+export let wasm: WasmModule = single;
 
 let ready: Promise<void> | null = null;
 let exports: { memory: WebAssembly.Memory } | null = null;
 
+/** @internal Which build is loaded (the threads' set-up claims it before anything is built). */
+export function loaded(): 'none' | 'single' | 'threaded' {
+  return ready === null ? 'none' : wasm === single ? 'single' : 'threaded';
+}
+
+/** @internal Makes `m` (initialised over `memory`) the module every call goes to; checks its names. */
+export function useModule(m: WasmModule, memory: WebAssembly.Memory, done: Promise<void>): void {
+  wasm = m;
+  exports = { memory };
+  ready = done;
+  checkNames();
+}
+
+function checkNames(): void {
+  sameNames(DISTRIBUTIONS, wasm.distributionNames(), 'distributions');
+  sameNames(POINT_FAMILIES, wasm.pointFamilyNames(), 'point families');
+  sameNames(HULL_FORMATS, wasm.hullFormatNames(), 'hull formats');
+  sameNames(MESH_FORMATS, wasm.meshFormatNames(), 'mesh formats');
+}
+
 // read through globalThis: the facade compiles without Node's types (a browser-only user has none)
 const nodeProcess = (globalThis as { process?: { versions?: { node?: string } } }).process;
-const isNode = !!nodeProcess?.versions?.node && typeof window === 'undefined';
+export const isNode = !!nodeProcess?.versions?.node && typeof window === 'undefined';
 
 export type DistributionName = 'on-sphere' | 'eq-heavy' | 'pol-heavy' | 'in-ball' | 'bord-heavy';
 /** The five distributions of the paper's experiments (the core's `Distribution::ALL`). */
@@ -44,10 +67,7 @@ export function init(source?: InitSource): Promise<void> {
       input = await readFile(new URL('../dist/wasm/ptri_wasm_bg.wasm', import.meta.url));
     }
     exports = await initWasm(input === undefined ? undefined : { module_or_path: input });
-    sameNames(DISTRIBUTIONS, wasm.distributionNames(), 'distributions');
-    sameNames(POINT_FAMILIES, wasm.pointFamilyNames(), 'point families');
-    sameNames(HULL_FORMATS, wasm.hullFormatNames(), 'hull formats');
-    sameNames(MESH_FORMATS, wasm.meshFormatNames(), 'mesh formats');
+    checkNames();
   })();
   return ready;
 }

@@ -20,3 +20,4 @@ export {
 export * from './hull.js';
 export * from './terrain.js';
 export * from './delaunay.js';
+export { initThreads, threadCount, type Threads, type ThreadsOptions } from './threads.js';

@@ -4,6 +4,8 @@
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 CRATES="$ROOT/crates"
 PTRI_CACHE_DIR="${PTRI_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/ptri}"
+# the pinned nightly of the threaded wasm build (dist/wasm-mt: -Z build-std needs a nightly and rust-src)
+PTRI_NIGHTLY="${PTRI_NIGHTLY:-nightly-2026-11-11}"
 
 say() { printf '\033[1m[ptri]\033[0m %s\n' "$*" >&2; }
 die() {

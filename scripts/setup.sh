@@ -4,6 +4,7 @@
 #   npm dependencies            -> node_modules (npm ci)
 #   wasm32 Rust toolchain       -> rustup target, or Debian's rustc-web + build-std (scripts/build-wasm.sh)
 #   wasm-bindgen-cli (pinned)   -> $PTRI_CACHE_DIR, outside the clone, so CI reuses it
+#   the threaded build's nightly -> rustup toolchain $PTRI_NIGHTLY with rust-src (or Debian's rustc-web)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 cd "$ROOT"
@@ -32,6 +33,16 @@ if [ ! -x "$WBG_ROOT/bin/wasm-bindgen" ]; then
   cargo install wasm-bindgen-cli --version "$WBG_VERSION" --root "$WBG_ROOT" --quiet ||
     die "could not build wasm-bindgen-cli $WBG_VERSION." "Check that crates.io is reachable, or install it yourself:" \
       "cargo install wasm-bindgen-cli --version $WBG_VERSION --root $WBG_ROOT"
+fi
+
+# --- the threaded wasm build's toolchain: a pinned nightly with rust-src, else Debian's rustc-web -----
+if command -v rustup >/dev/null 2>&1 && ! rustup run "$PTRI_NIGHTLY" rustc --version >/dev/null 2>&1; then
+  say "installing $PTRI_NIGHTLY with rust-src for the threaded wasm build (once per machine)"
+  timeout 300 rustup toolchain install "$PTRI_NIGHTLY" --profile minimal -c rust-src -t wasm32-unknown-unknown >/dev/null 2>&1 ||
+    say "could not install $PTRI_NIGHTLY: the threaded build will try Debian's rustc-web"
+fi
+if ! { command -v rustup >/dev/null 2>&1 && rustup run "$PTRI_NIGHTLY" rustc --version >/dev/null 2>&1; } && [ ! -d /usr/lib/rustlib/src/rust/library ]; then
+  apt_install rustc-web cargo-web rust-web-src lld-22 || say "no toolchain for the threaded wasm build: install $PTRI_NIGHTLY (rustup) or rustc-web"
 fi
 
 # --- qconvex (Debian qhull-bin): the peer the hull tests and benchmarks compare against -------------

@@ -31,6 +31,9 @@ beforeAll(() => {
   const paths = files.map((f) => f.path);
   expect(paths).toContain('dist/wasm/ptri_wasm_bg.wasm');
   expect(paths).toContain('js/index.d.ts');
+  // the threaded build and its pool's worker
+  expect(paths).toContain('dist/wasm-mt/ptri_wasm_bg.wasm');
+  expect(paths).toContain('js/thread-worker.js');
   expect(paths.some((p) => p.startsWith('crates/') || p.startsWith('tests/'))).toBe(false);
   app = join(dir, 'app');
   execFileSync('mkdir', ['-p', app]);
@@ -72,6 +75,19 @@ describe('the packed package', () => {
     );
     const n = Number(execFileSync('node', ['main.mjs'], { cwd: app, encoding: 'utf8' }).trim());
     expect(n).toBeGreaterThan(100);
+  });
+
+  it('loads the threaded build with a pool of two worker threads (initThreads)', () => {
+    writeFileSync(
+      join(app, 'threads.mjs'),
+      `import { initThreads, threadCount, points, buildHull } from 'ptri';
+       const t = await initThreads({ threads: 2 });
+       const h = buildHull(points('in-ball', 5000, 2));
+       console.log(t.threaded, t.threads, threadCount(), h.snapshot(h.length - 1).faceCount);`,
+    );
+    const [threaded, n, count, faces] = execFileSync('node', ['threads.mjs'], { cwd: app, encoding: 'utf8' }).trim().split(' ');
+    expect([threaded, n, count]).toEqual(['true', '2', '2']);
+    expect(Number(faces)).toBeGreaterThan(100);
   });
 
   it('has types that a TypeScript user can check against', () => {

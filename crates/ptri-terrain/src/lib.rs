@@ -27,6 +27,8 @@ pub mod spade_baseline;
 pub mod verify;
 
 pub use build::lean::{Lean, LeanVersions};
+#[cfg(feature = "pool")]
+pub use build::lean::{Spawner, set_record_spawner};
 pub use build::{OverBudget, Terrain, TerrainBuild};
 pub use complex::{ComplexStore, ComplexVersions, Face};
 pub use export::MeshFormat;

@@ -3,8 +3,9 @@
 //!
 //! Why: each `memory.grow` costs about 0.3 ms in V8, and the standard library's allocator grows the
 //! memory 64 KiB at a time, so a build that needs 500 MB spent seconds growing it. Growing by
-//! `max(request, min(size / 2, 256 MiB), 16 MiB)` makes that a few dozen calls. Single-threaded
-//! (wasm32 without atomics), so the allocator state needs no lock.
+//! `max(request, min(size / 2, 256 MiB), 16 MiB)` makes that a few dozen calls. The single-threaded
+//! build needs no lock; the threaded one (`+atomics`) takes a spin lock around each call (a wait
+//! would trap on a browser's main thread, and a call holds it for well under a microsecond).
 #![allow(unsafe_code)]
 
 use std::sync::atomic::{AtomicI64, Ordering};
@@ -64,30 +65,49 @@ mod imp {
 
     static mut DL: Dlmalloc<Grow> = Dlmalloc::new_with_allocator(Grow);
 
+    /// Held while a call is in dlmalloc (threaded build only).
+    #[cfg(target_feature = "atomics")]
+    static HELD: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(false);
+
+    /// Runs `f` on the allocator, alone.
+    #[inline]
+    fn with<T>(f: impl FnOnce(&mut Dlmalloc<Grow>) -> T) -> T {
+        #[cfg(target_feature = "atomics")]
+        while HELD.compare_exchange_weak(false, true, Ordering::Acquire, Ordering::Relaxed).is_err() {
+            core::hint::spin_loop();
+        }
+        // SAFETY: without atomics wasm32 has one thread; with them HELD is held: either way no
+        // other call is in the allocator now.
+        let r = f(unsafe { &mut *core::ptr::addr_of_mut!(DL) });
+        #[cfg(target_feature = "atomics")]
+        HELD.store(false, Ordering::Release);
+        r
+    }
+
     pub struct Global;
 
-    // SAFETY: wasm32 here has no threads, so the one allocator is never entered twice at once; every
-    // call is forwarded to dlmalloc with the caller's layout.
+    // SAFETY: the one allocator is never entered twice at once (`with`); every call is forwarded to
+    // dlmalloc with the caller's layout.
     unsafe impl GlobalAlloc for Global {
         unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
             NET.fetch_add(layout.size() as i64, Ordering::Relaxed);
-            // SAFETY: single-threaded; see above.
-            unsafe { (*core::ptr::addr_of_mut!(DL)).malloc(layout.size(), layout.align()) }
+            // SAFETY: dlmalloc's contract, with the caller's layout.
+            with(|dl| unsafe { dl.malloc(layout.size(), layout.align()) })
         }
         unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
             NET.fetch_add(layout.size() as i64, Ordering::Relaxed);
-            // SAFETY: single-threaded; see above.
-            unsafe { (*core::ptr::addr_of_mut!(DL)).calloc(layout.size(), layout.align()) }
+            // SAFETY: as above.
+            with(|dl| unsafe { dl.calloc(layout.size(), layout.align()) })
         }
         unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
             NET.fetch_sub(layout.size() as i64, Ordering::Relaxed);
-            // SAFETY: single-threaded; ptr came from this allocator with this layout.
-            unsafe { (*core::ptr::addr_of_mut!(DL)).free(ptr, layout.size(), layout.align()) }
+            // SAFETY: ptr came from this allocator with this layout.
+            with(|dl| unsafe { dl.free(ptr, layout.size(), layout.align()) })
         }
         unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
             NET.fetch_add(new_size as i64 - layout.size() as i64, Ordering::Relaxed);
-            // SAFETY: single-threaded; ptr came from this allocator with this layout.
-            unsafe { (*core::ptr::addr_of_mut!(DL)).realloc(ptr, layout.size(), layout.align(), new_size) }
+            // SAFETY: ptr came from this allocator with this layout.
+            with(|dl| unsafe { dl.realloc(ptr, layout.size(), layout.align(), new_size) })
         }
     }
 }

@@ -15,6 +15,8 @@ pub mod errors;
 mod hull;
 mod shapes;
 mod terrain;
+#[cfg(feature = "threads")]
+mod threads;
 mod view;
 pub use terrain::{WasmGrid, WasmMesh, WasmTerrain, WasmTerrainBuild, build_terrain, decode_dem, start_terrain};
 pub use view::{WasmPatch, WasmStepInfo, WasmView};

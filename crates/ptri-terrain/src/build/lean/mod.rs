@@ -29,6 +29,8 @@ mod resume;
 mod tin;
 use heap::*;
 use record::*;
+#[cfg(feature = "pool")]
+pub use record::{Spawner, set_record_spawner};
 
 /// 2^-90: below this fraction of its peak a pair-of-doubles sum may have lost digits.
 const FADED: f64 = 1.0 / (1u128 << 90) as f64;

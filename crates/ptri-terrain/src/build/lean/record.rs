@@ -114,9 +114,10 @@ impl Batch {
     }
 }
 
-/// Where versions go: committed in line (WASM, one core), or by a second thread that commits
-/// batches while this one goes on inserting (natively: versions are immutable once made, so the
-/// two sides share nothing but the batches).
+/// Where versions go: committed in line (one core), or by a second thread that commits batches
+/// while this one goes on inserting (versions are immutable once made, so the two sides share
+/// nothing but the batches). Natively the thread is the standard library's; where it cannot start
+/// one (WebAssembly), a pool the host set up runs it ([`set_record_spawner`]).
 pub(super) enum Sink {
     Inline(Box<Recorder>),
     #[cfg(not(target_arch = "wasm32"))]
@@ -124,6 +125,9 @@ pub(super) enum Sink {
         tx: std::sync::mpsc::SyncSender<Batch>,
         done: std::thread::JoinHandle<Option<Recorder>>,
     },
+    /// On a thread of the host's pool: the recorder comes back through `back`.
+    #[cfg(feature = "pool")]
+    Pooled(pool::Side),
     /// Only while switching.
     Gone,
 }
@@ -134,15 +138,9 @@ impl Sink {
         if std::thread::available_parallelism().map_or(1, usize::from) > 1 {
             let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(8);
             let (give, take) = std::sync::mpsc::channel::<Recorder>();
-            let spawned = std::thread::Builder::new().name("ptri-terrain-record".into()).spawn(move || {
-                let mut r = take.recv().ok();
-                while let Ok(b) = rx.recv() {
-                    if let Some(r) = r.as_mut() {
-                        b.apply(r);
-                    }
-                }
-                r
-            });
+            let spawned = std::thread::Builder::new()
+                .name("ptri-terrain-record".into())
+                .spawn(move || record_batches(&take, &rx));
             // the recorder goes to the thread only once it runs: if none could start, it stays
             if let Ok(done) = spawned {
                 if let Err(back) = give.send(r) {
@@ -150,7 +148,14 @@ impl Sink {
                 }
                 return Sink::Thread { tx, done };
             }
+            return Sink::Inline(Box::new(r));
         }
+        #[cfg(feature = "pool")]
+        match pool::start(Box::new(r)) {
+            Ok(side) => Sink::Pooled(side),
+            Err(r) => Sink::Inline(r),
+        }
+        #[cfg(not(feature = "pool"))]
         Sink::Inline(Box::new(r))
     }
 
@@ -164,6 +169,8 @@ impl Sink {
                     drop(e);
                 }
             }
+            #[cfg(feature = "pool")]
+            Sink::Pooled(side) => side.send(b),
             Sink::Gone => {}
         }
     }
@@ -181,7 +188,157 @@ impl Sink {
                     Err(e) => std::panic::resume_unwind(e),
                 }
             }
+            #[cfg(feature = "pool")]
+            Sink::Pooled(side) => side.join().unwrap_or_else(|| unreachable_recorder()),
             Sink::Gone => unreachable_recorder(),
+        }
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+/// The record thread's loop: the recorder, then batches until the build hangs up; the recorder back.
+fn record_batches(
+    take: &std::sync::mpsc::Receiver<Recorder>,
+    rx: &std::sync::mpsc::Receiver<Batch>,
+) -> Option<Recorder> {
+    let mut r = take.recv().ok();
+    while let Ok(b) = rx.recv() {
+        if let Some(r) = r.as_mut() {
+            b.apply(r);
+        }
+    }
+    r
+}
+
+#[cfg(feature = "pool")]
+pub use pool::{Spawner, set_record_spawner};
+
+/// The record on a thread of a pool the host set up (WebAssembly's workers). Its queues wait on a
+/// mutex and condition variables: the standard library's channels park the thread, and a parked
+/// pool thread of the threaded wasm build was never woken (measured: `recv` on a worker slept
+/// through the sends; condition variables wake).
+#[cfg(feature = "pool")]
+mod pool {
+    use super::{Batch, Recorder};
+    use std::collections::VecDeque;
+    use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock};
+
+    /// Runs a job on another thread of a pool; false if it cannot (then the build records in line).
+    pub type Spawner = fn(Box<dyn FnOnce() + Send + 'static>) -> bool;
+
+    static SPAWNER: OnceLock<Spawner> = OnceLock::new();
+
+    /// Where `std::thread` cannot start the record thread (WebAssembly, whose threads are the
+    /// host's workers), builds hand their record to `spawn` instead: the WebAssembly binding sets
+    /// it once its worker pool runs. Returns false if one was set before (the first stays).
+    pub fn set_record_spawner(spawn: Spawner) -> bool {
+        SPAWNER.set(spawn).is_ok()
+    }
+
+    /// A queue of at most `cap` items; closed, it takes no more and gives what it holds.
+    struct Queue<T> {
+        held: Mutex<(VecDeque<T>, bool)>,
+        filled: Condvar,
+        emptied: Condvar,
+        cap: usize,
+    }
+
+    impl<T> Queue<T> {
+        fn new(cap: usize) -> Arc<Queue<T>> {
+            Arc::new(Queue {
+                held: Mutex::new((VecDeque::new(), false)),
+                filled: Condvar::new(),
+                emptied: Condvar::new(),
+                cap,
+            })
+        }
+        fn lock(&self) -> MutexGuard<'_, (VecDeque<T>, bool)> {
+            // a poisoned lock only means the other side panicked: its items are still whole
+            self.held.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+        }
+        fn push(&self, t: T) -> Result<(), T> {
+            let mut g = self.lock();
+            while g.0.len() >= self.cap && !g.1 {
+                g = self.emptied.wait(g).unwrap_or_else(std::sync::PoisonError::into_inner);
+            }
+            if g.1 {
+                return Err(t);
+            }
+            g.0.push_back(t);
+            self.filled.notify_one();
+            Ok(())
+        }
+        fn pop(&self) -> Option<T> {
+            let mut g = self.lock();
+            loop {
+                if let Some(t) = g.0.pop_front() {
+                    self.emptied.notify_one();
+                    return Some(t);
+                }
+                if g.1 {
+                    return None;
+                }
+                g = self.filled.wait(g).unwrap_or_else(std::sync::PoisonError::into_inner);
+            }
+        }
+        fn close(&self) {
+            self.lock().1 = true;
+            self.filled.notify_all();
+            self.emptied.notify_all();
+        }
+    }
+
+    /// The build's side of a record running on the pool.
+    pub(in crate::build::lean) struct Side {
+        batches: Arc<Queue<Batch>>,
+        back: Arc<Queue<Option<Box<Recorder>>>>,
+    }
+
+    /// The record of `r` on the pool, or `r` back if there is no pool or it refused the job.
+    pub(super) fn start(r: Box<Recorder>) -> Result<Side, Box<Recorder>> {
+        let Some(spawn) = SPAWNER.get() else { return Err(r) };
+        let batches = Queue::<Batch>::new(8);
+        let give = Queue::<Box<Recorder>>::new(1);
+        let back = Queue::<Option<Box<Recorder>>>::new(1);
+        give.push(r)?;
+        let (b, g, k) = (Arc::clone(&batches), Arc::clone(&give), Arc::clone(&back));
+        let job = Box::new(move || {
+            let mut r = g.pop();
+            while let Some(batch) = b.pop() {
+                if let Some(r) = r.as_mut() {
+                    batch.apply(r);
+                }
+            }
+            // nobody waits for it if the build was dropped: nothing to say then
+            let _ = k.push(r);
+        });
+        if spawn(job) {
+            return Ok(Side { batches, back });
+        }
+        // refused: the job was dropped with its queues' ends, and the recorder is still queued
+        give.close();
+        match give.pop() {
+            Some(r) => Err(r),
+            None => super::unreachable_recorder(),
+        }
+    }
+
+    impl Side {
+        pub(super) fn send(&self, b: Batch) {
+            // closed only by join or drop, after the last send
+            let _ = self.batches.push(b);
+        }
+        /// Every batch committed: the recorder back.
+        pub(super) fn join(self) -> Option<Recorder> {
+            self.batches.close();
+            self.back.pop().flatten().map(|r| *r)
+        }
+    }
+
+    impl Drop for Side {
+        fn drop(&mut self) {
+            // a build dropped unjoined: the record job ends once it has taken what is queued
+            self.batches.close();
         }
     }
 }
