@@ -6,9 +6,29 @@
 // and a 4097 x 4097 fractal grid (diamond-square, seeded) to 0.1% of its range or 1,000,000
 // points. Env: PTRI_TILES (comma-separated subset of bay.png,fuji.png,jacksboro.asc,fractal),
 // PTRI_ROUNDS (best of N interleaved rounds, default 1), PTRI_REFERENCE=1 (also time the reference
-// build on the paper's complex, slow).
+// build on the paper's complex, slow), PTRI_THREADS (the threaded build's pool, default 2).
+//
+// The threaded WASM column runs in a worker thread of this process that loaded the threaded build
+// (initThreads: its pool's threads record the versions while the worker inserts), timed there
+// around the same buildTerrain call, interleaved with the others in each round.
 import Delatin from 'delatin';
-import { buildTerrain, decodeDem, init, wasmMemoryBytes } from '../js/index.js';
+import { Worker, isMainThread, parentPort, workerData } from 'node:worker_threads';
+import { buildTerrain, decodeDem, init, initThreads, wasmMemoryBytes } from '../js/index.js';
+
+if (!isMainThread) {
+  const t = await initThreads({ threads: workerData.threads });
+  parentPort.postMessage({ ready: t });
+  parentPort.on('message', ({ h, width, height, e, maxPoints }) => {
+    const t0 = performance.now();
+    const wt = buildTerrain(h, width, height, { maxError: e, maxPoints });
+    const ms = performance.now() - t0;
+    const lv = wt.levels;
+    const points = lv[lv.length - 1].points;
+    wt.free();
+    parentPort.postMessage({ ms, points });
+  });
+  await new Promise(() => {});
+}
 import { PNG } from 'pngjs';
 import { execFileSync } from 'node:child_process';
 import { readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
@@ -23,6 +43,24 @@ const tiles = (process.env.PTRI_TILES ?? 'bay.png,fuji.png,jacksboro.asc,fractal
 const rounds = Number(process.env.PTRI_ROUNDS ?? 1);
 const withReference = process.env.PTRI_REFERENCE === '1';
 const tmp = mkdtempSync(join(tmpdir(), 'ptri-bench-'));
+const threads = Number(process.env.PTRI_THREADS ?? 2);
+
+// the threaded build, in a worker of its own (a thread loads one build)
+const mt = new Worker(new URL(import.meta.url), { workerData: { threads } });
+const mtLoaded = await new Promise((resolve, reject) => {
+  mt.once('message', (m) => resolve(m.ready));
+  mt.once('error', reject);
+});
+if (!mtLoaded.threaded) throw new Error(`bench:terrain: the threaded build did not load: ${mtLoaded.reason}`);
+let pending = null;
+mt.on('message', (m) => pending?.resolve(m));
+mt.on('error', (e) => pending?.reject(e));
+function buildThreaded(job) {
+  return new Promise((resolve, reject) => {
+    pending = { resolve, reject };
+    mt.postMessage(job);
+  });
+}
 
 function file(name) {
   for (const d of [dataDir, fixtures]) {
@@ -117,16 +155,16 @@ for (const t of tiles) {
   }
 }
 
-console.log(`ptri terrain vs delatin 0.2 (Node ${process.version}): ms per build (after input), best of ${rounds} interleaved round(s)`);
+console.log(`ptri terrain vs delatin 0.2 (Node ${process.version}): ms per build (after input), best of ${rounds} interleaved round(s); wasm: the single-threaded build (one thread inserts and records); wasm mt: the threaded build, ${mtLoaded.threads} pool thread(s) recording while the caller inserts`);
 console.log();
 const refHead = withReference ? ' native reference ms |' : '';
 const refRule = withReference ? '---:|' : '';
-console.log(`| grid | max error | delatin ms | delatin points | ptri wasm ms | wasm points | ptri native ms | native points | native B/version | native peak MB |${refHead} wasm / delatin | native / delatin | points vs delatin |`);
-console.log(`|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|${refRule}---:|---:|---:|`);
+console.log(`| grid | max error | delatin ms | delatin points | ptri wasm ms | wasm points | ptri wasm mt ms | ptri native ms | native points | native B/version | native peak MB |${refHead} wasm / delatin | wasm mt / delatin | native / delatin | points vs delatin |`);
+console.log(`|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|${refRule}---:|---:|---:|---:|`);
 for (const c of cases) {
   const { width, height, h } = c.grid;
   for (const e of c.errors) {
-    let best = { d: Infinity, w: Infinity, n: Infinity, r: Infinity };
+    let best = { d: Infinity, w: Infinity, m: Infinity, n: Infinity, r: Infinity };
     let dpts = 0, wpts = 0, p = null, r = null;
     for (let round = 0; round < rounds; round++) {
       const t0 = performance.now();
@@ -144,6 +182,9 @@ for (const c of cases) {
       const lv = wt.levels;
       wpts = lv[lv.length - 1].points;
       wt.free();
+      const m = await buildThreaded({ h, width, height, e, maxPoints: c.maxPoints ?? Infinity });
+      best.m = Math.min(best.m, m.ms);
+      if (m.points !== wpts) throw new Error(`bench:terrain: the threaded build gave ${m.points} points, the single-threaded ${wpts}`);
       p = ptri(c.path, e, 'persistent', c.maxPoints);
       best.n = Math.min(best.n, p.build_ms);
       if (withReference && !c.maxPoints) {
@@ -153,9 +194,10 @@ for (const c of cases) {
     }
     const refCell = withReference ? ` ${r ? best.r.toFixed(0) : 'n/a'} |` : '';
     console.log(
-      `| ${c.name} | ${+e.toFixed(3)} | ${best.d.toFixed(0)} | ${dpts} | ${best.w.toFixed(0)} | ${wpts} | ${best.n.toFixed(0)} | ${p.points} | ${p.bytes_per_version.toFixed(0)} | ${p.peak_mb.toFixed(0)} |${refCell} ${(best.w / best.d).toFixed(2)} | ${(best.n / best.d).toFixed(2)} | ${(((p.points - dpts) / dpts) * 100).toFixed(1)}% |`,
+      `| ${c.name} | ${+e.toFixed(3)} | ${best.d.toFixed(0)} | ${dpts} | ${best.w.toFixed(0)} | ${wpts} | ${best.m.toFixed(0)} | ${best.n.toFixed(0)} | ${p.points} | ${p.bytes_per_version.toFixed(0)} | ${p.peak_mb.toFixed(0)} |${refCell} ${(best.w / best.d).toFixed(2)} | ${(best.m / best.d).toFixed(2)} | ${(best.n / best.d).toFixed(2)} | ${(((p.points - dpts) / dpts) * 100).toFixed(1)}% |`,
     );
   }
 }
 console.log();
 console.log(`WASM memory after the run: ${(wasmMemoryBytes() / 1048576).toFixed(0)} MB. B/version: bytes the native build retains per version (allocator count, grid excluded). Peak MB: the CLI process's peak resident memory (input included).`);
+await mt.terminate();
