@@ -8,6 +8,9 @@
 // PTRI_ROUNDS (best of N interleaved rounds, default 1), PTRI_REFERENCE=1 (also time the reference
 // build on the paper's complex, slow), PTRI_THREADS (the threaded build's pool, default 2).
 //
+// hmm (C++, through pydelatin) is the native peer where `python3 -c 'import pydelatin'` works
+// (`pip install pydelatin`); else its column says n/a and why.
+//
 // The threaded WASM column runs in a worker thread of this process that loaded the threaded build
 // (initThreads: its pool's threads record the versions while the worker inserts), timed there
 // around the same buildTerrain call, interleaved with the others in each round.
@@ -52,6 +55,19 @@ const mtLoaded = await new Promise((resolve, reject) => {
   mt.once('error', reject);
 });
 if (!mtLoaded.threaded) throw new Error(`bench:terrain: the threaded build did not load: ${mtLoaded.reason}`);
+// hmm through pydelatin, when installed
+const hmmScript = new URL('./hmm.py', import.meta.url).pathname;
+let hmmWhy = '';
+try {
+  execFileSync('python3', ['-c', 'import pydelatin, numpy'], { stdio: 'ignore' });
+} catch {
+  hmmWhy = 'pydelatin is not installed (pip install pydelatin)';
+}
+function hmm(path, width, height, e, maxPoints) {
+  const out = execFileSync('python3', [hmmScript, path, String(width), String(height), String(e), ...(maxPoints ? [String(maxPoints)] : [])], { encoding: 'utf8' });
+  return JSON.parse(out.trim().split('\n').pop());
+}
+
 let pending = null;
 mt.on('message', (m) => pending?.resolve(m));
 mt.on('error', (e) => pending?.reject(e));
@@ -159,13 +175,15 @@ console.log(`ptri terrain vs delatin 0.2 (Node ${process.version}): ms per build
 console.log();
 const refHead = withReference ? ' native reference ms |' : '';
 const refRule = withReference ? '---:|' : '';
-console.log(`| grid | max error | delatin ms | delatin points | ptri wasm ms | wasm points | ptri wasm mt ms | ptri native ms | native points | native B/version | native peak MB |${refHead} wasm / delatin | wasm mt / delatin | native / delatin | points vs delatin |`);
-console.log(`|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|${refRule}---:|---:|---:|---:|`);
+console.log(`| grid | max error | delatin ms | delatin points | ptri wasm ms | wasm points | ptri wasm mt ms | ptri native ms | native points | hmm ms | hmm points | native B/version | native peak MB |${refHead} wasm / delatin | wasm mt / delatin | native / delatin | native / hmm | points vs delatin |`);
+console.log(`|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|${refRule}---:|---:|---:|---:|---:|`);
 for (const c of cases) {
   const { width, height, h } = c.grid;
   for (const e of c.errors) {
-    let best = { d: Infinity, w: Infinity, m: Infinity, n: Infinity, r: Infinity };
-    let dpts = 0, wpts = 0, p = null, r = null;
+    let best = { d: Infinity, w: Infinity, m: Infinity, n: Infinity, r: Infinity, k: Infinity };
+    let dpts = 0, wpts = 0, p = null, r = null, kpts = NaN;
+    const raw = join(tmp, 'heights.f64');
+    if (!hmmWhy) writeFileSync(raw, new Uint8Array(h.buffer, h.byteOffset, h.byteLength));
     for (let round = 0; round < rounds; round++) {
       const t0 = performance.now();
       const tin = new Delatin(h, width, height);
@@ -185,6 +203,11 @@ for (const c of cases) {
       const m = await buildThreaded({ h, width, height, e, maxPoints: c.maxPoints ?? Infinity });
       best.m = Math.min(best.m, m.ms);
       if (m.points !== wpts) throw new Error(`bench:terrain: the threaded build gave ${m.points} points, the single-threaded ${wpts}`);
+      if (!hmmWhy) {
+        const k = hmm(raw, width, height, e, c.maxPoints);
+        best.k = Math.min(best.k, k.ms);
+        kpts = k.points;
+      }
       p = ptri(c.path, e, 'persistent', c.maxPoints);
       best.n = Math.min(best.n, p.build_ms);
       if (withReference && !c.maxPoints) {
@@ -194,10 +217,11 @@ for (const c of cases) {
     }
     const refCell = withReference ? ` ${r ? best.r.toFixed(0) : 'n/a'} |` : '';
     console.log(
-      `| ${c.name} | ${+e.toFixed(3)} | ${best.d.toFixed(0)} | ${dpts} | ${best.w.toFixed(0)} | ${wpts} | ${best.m.toFixed(0)} | ${best.n.toFixed(0)} | ${p.points} | ${p.bytes_per_version.toFixed(0)} | ${p.peak_mb.toFixed(0)} |${refCell} ${(best.w / best.d).toFixed(2)} | ${(best.m / best.d).toFixed(2)} | ${(best.n / best.d).toFixed(2)} | ${(((p.points - dpts) / dpts) * 100).toFixed(1)}% |`,
+      `| ${c.name} | ${+e.toFixed(3)} | ${best.d.toFixed(0)} | ${dpts} | ${best.w.toFixed(0)} | ${wpts} | ${best.m.toFixed(0)} | ${best.n.toFixed(0)} | ${p.points} | ${hmmWhy ? 'n/a' : best.k.toFixed(0)} | ${hmmWhy ? 'n/a' : kpts} | ${p.bytes_per_version.toFixed(0)} | ${p.peak_mb.toFixed(0)} |${refCell} ${(best.w / best.d).toFixed(2)} | ${(best.m / best.d).toFixed(2)} | ${(best.n / best.d).toFixed(2)} | ${hmmWhy ? 'n/a' : (best.n / best.k).toFixed(2)} | ${(((p.points - dpts) / dpts) * 100).toFixed(1)}% |`,
     );
   }
 }
 console.log();
+if (hmmWhy) console.log(`hmm: n/a, ${hmmWhy}.`);
 console.log(`WASM memory after the run: ${(wasmMemoryBytes() / 1048576).toFixed(0)} MB. B/version: bytes the native build retains per version (allocator count, grid excluded). Peak MB: the CLI process's peak resident memory (input included).`);
 await mt.terminate();

@@ -544,6 +544,9 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
     await page.setInputFiles('[data-testid="dem-file"]', { name: 'my-dem.asc', mimeType: 'text/plain', buffer: bytes });
     await page.waitForFunction((n) => document.body.dataset.state === 'ready' && Number(document.querySelector('[data-testid="lod"]')!.getAttribute('max')) === n, lib.length - 1, { timeout: 120_000 });
     expect(await page.textContent('[data-testid="error"]')).toBe('');
+    // the dev server sends COOP/COEP: the worker runs the threaded build, its pool recording, and says so
+    expect(Number(await page.evaluate(() => document.body.dataset.threads))).toBeGreaterThan(0);
+    expect(await page.textContent('#t-build')).toMatch(/recorded on a pool of \d+ threads? while the worker inserts/);
     // the link says it is a file of one's own, not the bundled DEM
     await page.waitForFunction(() => new URLSearchParams(location.search).get('file') === 'my-dem.asc', undefined, { timeout: 10_000 });
     expect(page.url()).not.toMatch(/dem=jacksboro/);
@@ -779,6 +782,9 @@ describe.skipIf(!have && allowSkip)('the static site (vite build) on a plain HTT
     await page.goto(`${base}terrain.html?dem=jacksboro.asc&err=4&max=50000`);
     await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
     expect(Number(await page.getAttribute('[data-testid="lod"]', 'max'))).toBe(tin.length - 1);
+    // a plain host sends no COOP/COEP: one thread, and the build line says why on hover
+    expect(await page.evaluate(() => document.body.dataset.threads)).toBe('0');
+    expect(await page.getAttribute('#t-build', 'title')).toMatch(/single-threaded WebAssembly build: the page is not cross-origin isolated/);
     await page.waitForFunction(() => document.body.dataset.shown !== undefined);
     const k = Number(await page.evaluate(() => document.body.dataset.shown));
     expect(Number(await page.textContent('[data-testid="tri-count"]'))).toBe(tin.version(k).triangles);

@@ -16,8 +16,11 @@ const TYPES: Record<string, string> = {
   '.asc': 'text/plain',
 };
 
-/** Serves the files under `dir` on a free port of 127.0.0.1 (index.html for a folder). */
-export async function serveDir(dir: string): Promise<{ url: string; close: () => Promise<void> }> {
+/** COOP and COEP: what makes a page cross-origin isolated (shared memory, the threaded build). */
+export const ISOLATION = { 'cross-origin-opener-policy': 'same-origin', 'cross-origin-embedder-policy': 'require-corp' };
+
+/** Serves the files under `dir` on a free port of 127.0.0.1 (index.html for a folder), with `headers` on each. */
+export async function serveDir(dir: string, headers: Record<string, string> = {}): Promise<{ url: string; close: () => Promise<void> }> {
   const server = createServer((req, res) => {
     const path = normalize(decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname));
     let file = join(dir, path);
@@ -26,7 +29,7 @@ export async function serveDir(dir: string): Promise<{ url: string; close: () =>
       res.writeHead(404).end('not found');
       return;
     }
-    res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' }).end(readFileSync(file));
+    res.writeHead(200, { ...headers, 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' }).end(readFileSync(file));
   });
   await new Promise<void>((r) => server.listen(0, '127.0.0.1', r));
   return {

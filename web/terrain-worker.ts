@@ -2,7 +2,7 @@
 // persistent complex), and makes each asked-for version into buffers ready to draw (positions in
 // view units, normals, colours by height), so the page only hands them to three.js.
 import { post, serve, words } from './serve';
-import { decodeDem, init, startTerrain, type TerrainHistory } from '../js/index.js';
+import { decodeDem, init, initThreads, startTerrain, type TerrainHistory, type Threads } from '../js/index.js';
 import { ElementProxy } from './offscreen';
 import { TerrainScene } from './terrain-scene';
 
@@ -59,6 +59,19 @@ function mesh(k: number, exaggerate: number) {
 /** Builds asked for so far: a build that is no longer the newest gives up. */
 let generation = 0;
 
+// the threaded build where the page is cross-origin isolated (its pool records the versions while
+// this worker inserts), else the single-threaded one: said with each build
+let loading: Promise<Threads> | null = null;
+function load(): Promise<Threads> {
+  if (!loading) {
+    const cores = (self.navigator as Navigator | undefined)?.hardwareConcurrency ?? 2;
+    loading = self.crossOriginIsolated
+      ? initThreads({ threads: Math.max(1, Math.min(4, cores - 1)) })
+      : init().then(() => ({ threads: 0, threaded: false, reason: 'the page is not cross-origin isolated (no COOP/COEP headers), so it has no shared memory' }));
+  }
+  return loading;
+}
+
 async function handle(m: { type: string; [k: string]: unknown }): Promise<void> {
   if (m.type === 'init') {
     const proxy = new ElementProxy();
@@ -74,7 +87,7 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
   }
   if (m.type === 'event') return view?.proxy.deliver(m.event as Record<string, unknown>);
   if (m.type === 'look') return view?.scene.setLook(m.look as string);
-  await init();
+  const threads = await load();
   if (m.type === 'build') {
     let g;
     try {
@@ -125,7 +138,7 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
     const levels = t.levels;
     const flat = new Float64Array(4 * levels.length);
     levels.forEach((l, i) => flat.set([l.points, l.triangles, l.maxError, l.rmse], 4 * i));
-    const how = { method: t.method, insert: t.insert, circumcenters: t.circumcenters };
+    const how = { method: t.method, insert: t.insert, circumcenters: t.circumcenters, threads: threads.threads, oneThreadWhy: threads.reason };
     post({ type: 'built', width: g.width, height: g.height, levels: flat, ms: performance.now() - t0, warning, ...how }, [flat.buffer]);
   } else if (m.type === 'mesh') {
     if (!t) throw new Error('no terrain built yet');

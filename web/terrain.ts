@@ -136,7 +136,10 @@ worker.onmessage = (ev: MessageEvent) => {
     lod.max = String(levels.length - 1);
     builtRule = m.insert === 'circumcenter' ? 'circumcenter' : m.method === 'lift' ? 'lift' : 'flip';
     const centers = builtRule === 'circumcenter' ? `, ${m.circumcenters.toLocaleString('en-US')} circumcenters` : '';
-    $('t-build').textContent = `${levels.length.toLocaleString('en-US')} versions${centers}, ${(m.ms / 1000).toFixed(2)} s`;
+    const on = m.threads > 0 ? `recorded on a pool of ${m.threads} thread${m.threads === 1 ? '' : 's'} while the worker inserts` : 'one thread';
+    $('t-build').textContent = `${levels.length.toLocaleString('en-US')} versions${centers}, ${(m.ms / 1000).toFixed(2)} s, ${on}`;
+    $('t-build').title = m.threads > 0 ? 'the threaded WebAssembly build (the page is cross-origin isolated)' : `the single-threaded WebAssembly build: ${m.oneThreadWhy}`;
+    document.body.dataset.threads = String(m.threads);
     $('t-status').textContent = 'ready';
     if (m.warning) say(errorBox, `${m.warning} (the ${levels.length} versions that fit stay scrubbable)`);
     let k = levels.length - 1;
