@@ -13,6 +13,7 @@ export const PAGES: ReadonlyArray<readonly [file: string, label: string]> = [
 
 const HEAD = `<meta charset="utf-8" />
     <meta name="viewport" content="width=device-width, initial-scale=1" />
+    <script src="/coi.js"></script>
     <link rel="icon" href="/favicon.svg" type="image/svg+xml" />
     <link rel="stylesheet" href="./style.css" />`;
 

@@ -91,8 +91,7 @@ async function start(asked: number | undefined): Promise<Threads> {
   const { memory } = mt.initSync({ module });
   mt.threadsPrepare(n);
   const start = { glue, module, memory, stack: STACK };
-  const workerUrl = new URL('./thread-worker.js', import.meta.url);
-  await Promise.all(Array.from({ length: n }, () => (isNode ? nodeWorker(workerUrl, start) : webWorker(workerUrl, start))));
+  await Promise.all(Array.from({ length: n }, () => (isNode ? nodeWorker(new URL('./thread-worker.js', import.meta.url), start) : webWorker(start))));
   // every worker waits for its thread now: rayon starts them and returns once all run
   mt.threadsBuild();
   useModule(mt as unknown as WasmModule, memory, Promise.resolve());
@@ -132,8 +131,9 @@ async function nodeWorker(url: URL, workerData: unknown): Promise<void> {
   });
 }
 
-function webWorker(url: URL, start: unknown): Promise<void> {
-  const w = new Worker(url, { type: 'module' });
+function webWorker(start: unknown): Promise<void> {
+  // written out as bundlers look for it (Vite, webpack): the worker is bundled as a worker of its own
+  const w = new Worker(new URL('./thread-worker.js', import.meta.url), { type: 'module' });
   w.postMessage(start);
   return new Promise<void>((resolve, reject) => {
     w.onmessage = (e: MessageEvent<Said>) => settle(resolve, reject)(e.data);

@@ -758,6 +758,21 @@ describe.skipIf(!have && allowSkip)('the static site (vite build) on a plain HTT
   }, 180_000);
   afterAll(() => site?.close());
 
+  it('without service workers the shim cannot isolate the page: the terrain runs on one thread and says why', async () => {
+    const ctx = await browser.newContext({ serviceWorkers: 'block' });
+    const page = await ctx.newPage();
+    const problems: string[] = [];
+    page.on('pageerror', (e) => problems.push(String(e)));
+    await page.goto(`${base}terrain.html?dem=jacksboro.asc&err=20&max=2000`);
+    await page.waitForFunction(() => document.body.dataset.state === 'ready' && document.body.dataset.threads !== undefined, undefined, { timeout: 120_000 });
+    expect(await page.evaluate(() => window.crossOriginIsolated)).toBe(false);
+    expect(await page.evaluate(() => document.body.dataset.threads)).toBe('0');
+    expect(await page.textContent('#t-build')).toMatch(/, one thread$/);
+    expect(await page.getAttribute('#t-build', 'title')).toMatch(/single-threaded WebAssembly build: the page is not cross-origin isolated/);
+    expect(problems).toEqual([]);
+    await ctx.close();
+  }, 180_000);
+
   it('serves the three pages: each loads its wasm in its worker, builds, shows the library version and exports', async () => {
     const ctx = await browser.newContext({ acceptDownloads: true, viewport: { width: 1400, height: 850 } });
     const page = await ctx.newPage();
@@ -767,7 +782,9 @@ describe.skipIf(!have && allowSkip)('the static site (vite build) on a plain HTT
     // the hull page: a build, a far step, an export
     const lib = buildHull(points('in-ball', 3000, 4), { seed: 4 });
     await page.goto(`${base}?dist=in-ball&n=3000&seed=4`);
-    await page.waitForFunction(() => document.body.dataset.wasm === 'ready' && document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    // the host sends no COOP/COEP: the service-worker shim (public/coi.js) adds them and reloads
+    // the first visit once, isolated
+    await page.waitForFunction(() => window.crossOriginIsolated && document.body.dataset.wasm === 'ready' && document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
     await settled(page);
     await scrubTo(page, 57);
     await showsVersion(page, lib, 57);
@@ -782,9 +799,9 @@ describe.skipIf(!have && allowSkip)('the static site (vite build) on a plain HTT
     await page.goto(`${base}terrain.html?dem=jacksboro.asc&err=4&max=50000`);
     await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
     expect(Number(await page.getAttribute('[data-testid="lod"]', 'max'))).toBe(tin.length - 1);
-    // a plain host sends no COOP/COEP: one thread, and the build line says why on hover
-    expect(await page.evaluate(() => document.body.dataset.threads)).toBe('0');
-    expect(await page.getAttribute('#t-build', 'title')).toMatch(/single-threaded WebAssembly build: the page is not cross-origin isolated/);
+    // isolated by the shim: the terrain's worker runs the threaded build and says so
+    expect(Number(await page.evaluate(() => document.body.dataset.threads))).toBeGreaterThan(0);
+    expect(await page.textContent('#t-build')).toMatch(/recorded on a pool of \d+ threads? while the worker inserts/);
     await page.waitForFunction(() => document.body.dataset.shown !== undefined);
     const k = Number(await page.evaluate(() => document.body.dataset.shown));
     expect(Number(await page.textContent('[data-testid="tri-count"]'))).toBe(tin.version(k).triangles);

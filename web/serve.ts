@@ -10,9 +10,12 @@ export const words = (e: unknown) =>
     ? `the library stopped on an internal error (a bug, please report it; reload the page to go on): ${e.message}`
     : (e instanceof Error ? e.message : String(e)).replace(/^ptri: /, '');
 
-/** Loads the library (posting `ready`), then handles each message; `fail` makes a failure's reply. */
-export function serve<M extends { type: string }>(handle: (m: M) => Promise<void> | void, fail: (m: M, message: string) => unknown): void {
-  init().then(
+/**
+ * Loads the library with `load` (by default the single-threaded build; the terrain's worker asks
+ * for threads), posting `ready`, then handles each message; `fail` makes a failure's reply.
+ */
+export function serve<M extends { type: string }>(handle: (m: M) => Promise<void> | void, fail: (m: M, message: string) => unknown, load: () => Promise<unknown> = init): void {
+  load().then(
     () => post({ type: 'ready' }),
     (e: unknown) => post({ type: 'error', during: 'build', message: `the WebAssembly module did not load: ${words(e)}` }),
   );

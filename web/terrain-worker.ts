@@ -157,4 +157,4 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
   }
 }
 
-serve<{ type: string; [k: string]: unknown }>(handle, (m, message) => ({ type: 'error', during: m.type, seq: m.seq, message }));
+serve<{ type: string; [k: string]: unknown }>(handle, (m, message) => ({ type: 'error', during: m.type, seq: m.seq, message }), load);

@@ -73,6 +73,11 @@ pub struct TerrainArgs {
     /// with an error saying how far it got.
     #[arg(long)]
     pub max_bytes: Option<u64>,
+    /// Threads of the persistent build: 1 inserts and records on one thread; 2 (the default where
+    /// the machine has two cores) records the versions on a second thread while the first
+    /// inserts. The versions are the same either way; more than 2 do no more yet.
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 fn synthetic(n: usize) -> Result<Grid, UserError> {
@@ -135,6 +140,18 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
     // the pair is checked in the core (the package would say the same)
     let method = insert.method(asked).map_err(|e| UserError(e.named("--method")))?;
     let backend = a.backend.as_deref().unwrap_or("persistent");
+    match a.threads {
+        Some(0) => return Err(UserError("--threads 0: expected at least 1".into())),
+        Some(t) if backend != "persistent" => {
+            return Err(UserError(format!(
+                "--threads {t}: only the persistent backend records on a second thread (not --backend {backend})"
+            )));
+        }
+        Some(t) => {
+            ptri_terrain::record_apart(t > 1);
+        }
+        None => {}
+    }
     if method == ptri_terrain::Method::Lift && backend == "spade" {
         return Err(UserError(
             "--method lift / --insert circumcenter: the spade baseline inserts by its own flips (use --backend \

@@ -213,6 +213,12 @@ fn bad_input_exits_2_with_one_line_naming_where() {
             "only the persistent backend",
         ),
         (&["hull"], Some("1e400 0 0\n0 1 0\n0 0 1\n1 1 1\n"), "line 1"),
+        (&["terrain", "--synthetic", "30", "--threads", "0"], None, "--threads 0: expected at least 1"),
+        (
+            &["terrain", "--synthetic", "30", "--threads", "2", "--backend", "spade"],
+            None,
+            "only the persistent backend records",
+        ),
     ];
     for (args, stdin, want) in cases {
         let o = ptri(args, *stdin);
@@ -222,6 +228,30 @@ fn bad_input_exits_2_with_one_line_naming_where() {
         assert!(e.contains(want), "{args:?}: '{e}' should mention '{want}'");
         assert!(!e.contains("panicked"));
     }
+}
+
+#[test]
+fn terrain_threads_1_and_2_write_the_same_versions() {
+    // one thread records in line, two record apart: every version the same, so the same file for
+    // each version written
+    let asc = concat!(env!("CARGO_MANIFEST_DIR"), "/../ptri-terrain/tests/data/jacksboro.asc");
+    let dir = std::env::temp_dir().join(format!("ptri-terrain-threads-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for points in ["50", "3000", "20000"] {
+        let mut files = Vec::new();
+        for t in ["1", "2"] {
+            let out = dir.join(format!("t{t}-{points}.obj"));
+            let o = ptri(
+                &["terrain", "--input", asc, "--max-points", points, "--threads", t, "--out", out.to_str().unwrap()],
+                None,
+            );
+            assert!(o.status.success(), "{}", err(&o));
+            files.push(std::fs::read(&out).unwrap());
+        }
+        assert!(files[0].len() > 100);
+        assert!(files[0] == files[1], "--threads 1 and 2 differ at {points} points");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

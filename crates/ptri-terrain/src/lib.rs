@@ -26,7 +26,7 @@ mod model;
 pub mod spade_baseline;
 pub mod verify;
 
-pub use build::lean::{Lean, LeanVersions};
+pub use build::lean::{Lean, LeanVersions, record_apart};
 #[cfg(feature = "pool")]
 pub use build::lean::{Spawner, set_record_spawner};
 pub use build::{OverBudget, Terrain, TerrainBuild};

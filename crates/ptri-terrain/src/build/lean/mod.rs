@@ -28,6 +28,7 @@ mod record;
 mod resume;
 mod tin;
 use heap::*;
+pub use record::record_apart;
 use record::*;
 #[cfg(feature = "pool")]
 pub use record::{Spawner, set_record_spawner};

@@ -132,8 +132,22 @@ pub(super) enum Sink {
     Gone,
 }
 
+/// Whether builds may record on a thread apart (the default); see [`record_apart`].
+static APART: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+
+/// Whether the builds started from now on record their versions on a second thread while the
+/// first inserts (`true`, the default, where the machine has two cores or a pool is set) or in
+/// line on the one thread (`false`: one core's work, as `ptri terrain --threads 1` asks). The
+/// versions are the same either way. Returns the setting it replaced.
+pub fn record_apart(apart: bool) -> bool {
+    APART.swap(apart, std::sync::atomic::Ordering::Relaxed)
+}
+
 impl Sink {
     pub(super) fn new(r: Recorder) -> Sink {
+        if !APART.load(std::sync::atomic::Ordering::Relaxed) {
+            return Sink::Inline(Box::new(r));
+        }
         #[cfg(not(target_arch = "wasm32"))]
         if std::thread::available_parallelism().map_or(1, usize::from) > 1 {
             let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(8);
