@@ -13,6 +13,10 @@ say "cargo clippy -D warnings"
 cargo clippy "${M[@]}" --workspace --all-targets --quiet -- -D warnings
 say "cargo test (workspace)"
 cargo test "${M[@]}" --workspace --quiet
+say "the record on a host's pool (ptri-terrain --features pool; ptri-wasm --features threads linted)"
+cargo clippy "${M[@]}" -p ptri-terrain --features pool --all-targets --quiet -- -D warnings
+cargo clippy "${M[@]}" -p ptri-wasm --features threads --quiet -- -D warnings
+cargo test "${M[@]}" -p ptri-terrain --features pool --test pool --quiet
 say "benches compile"
 cargo bench "${M[@]}" --workspace --no-run --quiet
 say "ptri-complex without its counters feature (cargo test --no-default-features)"

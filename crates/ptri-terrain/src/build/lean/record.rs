@@ -148,6 +148,12 @@ impl Sink {
         if !APART.load(std::sync::atomic::Ordering::Relaxed) {
             return Sink::Inline(Box::new(r));
         }
+        // a pool the host set up comes first (the threaded WebAssembly build's; a test's natively)
+        #[cfg(feature = "pool")]
+        let r = match pool::start(Box::new(r)) {
+            Ok(side) => return Sink::Pooled(side),
+            Err(r) => *r,
+        };
         #[cfg(not(target_arch = "wasm32"))]
         if std::thread::available_parallelism().map_or(1, usize::from) > 1 {
             let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(8);
@@ -162,14 +168,7 @@ impl Sink {
                 }
                 return Sink::Thread { tx, done };
             }
-            return Sink::Inline(Box::new(r));
         }
-        #[cfg(feature = "pool")]
-        match pool::start(Box::new(r)) {
-            Ok(side) => Sink::Pooled(side),
-            Err(r) => Sink::Inline(r),
-        }
-        #[cfg(not(feature = "pool"))]
         Sink::Inline(Box::new(r))
     }
 
@@ -300,12 +299,47 @@ mod pool {
             self.filled.notify_all();
             self.emptied.notify_all();
         }
+        /// Queues `t` if there is room now; never waits.
+        fn try_push(&self, t: T) -> Result<(), T> {
+            let mut g = self.lock();
+            if g.1 || g.0.len() >= self.cap {
+                return Err(t);
+            }
+            g.0.push_back(t);
+            self.filled.notify_one();
+            Ok(())
+        }
+        /// Closes the queue and gives its first item, if it holds one; never waits.
+        fn close_taking(&self) -> Option<T> {
+            let mut g = self.lock();
+            g.1 = true;
+            let t = g.0.pop_front();
+            self.filled.notify_all();
+            self.emptied.notify_all();
+            t
+        }
+        /// Closes the queue and gives every item it holds; never waits.
+        fn close_draining(&self) -> Vec<T> {
+            let mut g = self.lock();
+            g.1 = true;
+            let all = g.0.drain(..).collect();
+            self.filled.notify_all();
+            self.emptied.notify_all();
+            all
+        }
     }
 
-    /// The build's side of a record running on the pool.
+    /// The build's side of a record running on the pool. A job waits in the pool's queue until a
+    /// thread is free, and the pool's threads may all be busy with records of other builds that
+    /// wait on this very thread (the caller's next slice of another build): so the build never
+    /// waits for a job that has not started. Where the queue of batches is full, or at the end,
+    /// and the job has not yet taken the recorder, the build takes it back and records in line.
     pub(in crate::build::lean) struct Side {
         batches: Arc<Queue<Batch>>,
+        give: Arc<Queue<Box<Recorder>>>,
         back: Arc<Queue<Option<Box<Recorder>>>>,
+        /// The recorder, taken back from a job that had not started.
+        inline: Option<Box<Recorder>>,
     }
 
     /// The record of `r` on the pool, or `r` back if there is no pool or it refused the job.
@@ -317,33 +351,58 @@ mod pool {
         give.push(r)?;
         let (b, g, k) = (Arc::clone(&batches), Arc::clone(&give), Arc::clone(&back));
         let job = Box::new(move || {
-            let mut r = g.pop();
+            // none: the build took its recorder back before this job started (it records in line)
+            let Some(mut r) = g.pop() else {
+                let _ = k.push(None);
+                return;
+            };
             while let Some(batch) = b.pop() {
-                if let Some(r) = r.as_mut() {
-                    batch.apply(r);
-                }
+                batch.apply(&mut r);
             }
             // nobody waits for it if the build was dropped: nothing to say then
-            let _ = k.push(r);
+            let _ = k.push(Some(r));
         });
         if spawn(job) {
-            return Ok(Side { batches, back });
+            return Ok(Side { batches, give, back, inline: None });
         }
         // refused: the job was dropped with its queues' ends, and the recorder is still queued
-        give.close();
-        match give.pop() {
+        match give.close_taking() {
             Some(r) => Err(r),
             None => super::unreachable_recorder(),
         }
     }
 
     impl Side {
-        pub(super) fn send(&self, b: Batch) {
-            // closed only by join or drop, after the last send
-            let _ = self.batches.push(b);
+        pub(super) fn send(&mut self, b: Batch) {
+            if let Some(r) = self.inline.as_mut() {
+                return b.apply(r);
+            }
+            if let Err(b) = self.batches.try_push(b) {
+                match self.take_back() {
+                    Some(r) => b.apply(r),
+                    // the job runs: it empties the queue (closed only by join or drop, after the last send)
+                    None => {
+                        let _ = self.batches.push(b);
+                    }
+                }
+            }
+        }
+        /// The recorder, if the job has not started: the batches it would have applied applied here.
+        fn take_back(&mut self) -> Option<&mut Recorder> {
+            if self.inline.is_none() {
+                let mut r = self.give.close_taking()?;
+                for b in self.batches.close_draining() {
+                    b.apply(&mut r);
+                }
+                self.inline = Some(r);
+            }
+            self.inline.as_deref_mut()
         }
         /// Every batch committed: the recorder back.
-        pub(super) fn join(self) -> Option<Recorder> {
+        pub(super) fn join(mut self) -> Option<Recorder> {
+            if self.take_back().is_some() {
+                return self.inline.take().map(|r| *r);
+            }
             self.batches.close();
             self.back.pop().flatten().map(|r| *r)
         }
@@ -353,6 +412,7 @@ mod pool {
         fn drop(&mut self) {
             // a build dropped unjoined: the record job ends once it has taken what is queued
             self.batches.close();
+            self.give.close();
         }
     }
 }
