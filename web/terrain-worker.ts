@@ -66,7 +66,8 @@ function load(): Promise<Threads> {
   if (!loading) {
     const cores = (self.navigator as Navigator | undefined)?.hardwareConcurrency ?? 2;
     loading = self.crossOriginIsolated
-      ? initThreads({ threads: Math.max(1, Math.min(4, cores - 1)) })
+      ? // the record takes one thread (a superseded build's, until it stops, a second)
+        initThreads({ threads: Math.max(1, Math.min(2, cores - 1)) })
       : init().then(() => ({ threads: 0, threaded: false, reason: 'the page is not cross-origin isolated (no COOP/COEP headers), so it has no shared memory' }));
   }
   return loading;
