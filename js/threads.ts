@@ -91,7 +91,12 @@ async function start(asked: number | undefined): Promise<Threads> {
   const { memory } = mt.initSync({ module });
   mt.threadsPrepare(n);
   const start = { glue, module, memory, stack: STACK };
-  await Promise.all(Array.from({ length: n }, () => (isNode ? nodeWorker(new URL('./thread-worker.js', import.meta.url), start) : webWorker(start))));
+  try {
+    await Promise.all(Array.from({ length: n }, () => (isNode ? nodeWorker(new URL('./thread-worker.js', import.meta.url), start) : webWorker(start))));
+  } catch (e) {
+    // nothing runs on the threaded build yet: the single-threaded one serves instead
+    return single(`${e instanceof Error ? e.message : String(e)}; running on one thread`);
+  }
   // every worker waits for its thread now: rayon starts them and returns once all run
   mt.threadsBuild();
   useModule(mt as unknown as WasmModule, memory, Promise.resolve());
