@@ -29,13 +29,12 @@ async function run(d: Start, say: Say): Promise<void> {
 }
 
 const nodeProcess = (globalThis as { process?: { versions?: { node?: string } } }).process;
+// no top-level await: bundlers' default worker format (Vite's iife) has none
 if (nodeProcess?.versions?.node) {
   const wt = 'node:worker_threads';
-  const { workerData, parentPort } = (await import(/* @vite-ignore */ wt)) as {
-    workerData: Start;
-    parentPort: { postMessage(m: unknown): void };
-  };
-  void run(workerData, (m) => parentPort.postMessage(m));
+  void (import(/* @vite-ignore */ wt) as Promise<{ workerData: Start; parentPort: { postMessage(m: unknown): void } }>).then(({ workerData, parentPort }) =>
+    run(workerData, (m) => parentPort.postMessage(m)),
+  );
 } else {
   const scope = globalThis as unknown as { onmessage: ((e: MessageEvent<Start>) => void) | null; postMessage(m: unknown): void };
   scope.onmessage = (e) => {

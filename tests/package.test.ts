@@ -8,7 +8,8 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { serveDir } from './serve-static';
+import { buildHull, init, points } from '../js/index.js';
+import { ISOLATION, serveDir } from './serve-static';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 const CHROMIUM = process.env.PTRI_CHROMIUM ?? '/usr/bin/chromium';
@@ -108,13 +109,22 @@ describe('the packed package', () => {
     execFileSync(tsc, ['-p', '.'], { cwd: app, encoding: 'utf8' });
   });
 
-  it('bundles with Vite, the wasm file emitted as an asset, and the bundle runs in Chromium from a plain HTTP server', async () => {
+  it('bundles with Vite, the wasm file emitted as an asset, and the bundle runs in Chromium from a plain HTTP server, its worker on the threaded build where the server sends COOP/COEP', async () => {
     writeFileSync(join(app, 'index.html'), '<!doctype html><link rel="icon" href="data:,"><script type="module" src="./web.js"></script>');
     writeFileSync(
       join(app, 'web.js'),
       `import { init, points, buildHull } from 'ptri';
        await init();
-       document.body.textContent = String(buildHull(points('on-sphere', 1000, 1)).length);`,
+       const n = String(buildHull(points('on-sphere', 1000, 1)).length);
+       // threads in a worker (Vite's default worker format, iife): the threaded build where the page is isolated
+       const w = new Worker(new URL('./threads-worker.js', import.meta.url), { type: 'module' });
+       w.onmessage = (e) => { document.body.textContent = n + ' ' + e.data; };
+       w.onerror = (e) => { document.body.textContent = n + ' worker error ' + e.message; };`,
+    );
+    writeFileSync(
+      join(app, 'threads-worker.js'),
+      `import { initThreads, points, buildHull } from 'ptri';
+       initThreads({ threads: 2 }).then((t) => postMessage(t.threaded + ' ' + t.threads + ' ' + buildHull(points('in-ball', 2000, 3)).length), (e) => postMessage('error ' + e.message));`,
     );
     const vite = join(root, 'node_modules', '.bin', 'vite');
     execFileSync(vite, ['build', '--logLevel', 'error'], { cwd: app, encoding: 'utf8' });
@@ -123,22 +133,29 @@ describe('the packed package', () => {
     expect(assets.some((f) => f.endsWith('.js'))).toBe(true);
     expect(existsSync(join(app, 'dist', 'index.html'))).toBe(true);
     if (!existsSync(CHROMIUM) && process.env.PTRI_ALLOW_SKIP === '1') return;
-    // and run where it is meant to: a browser, from a plain static server
-    const site = await serveDir(join(app, 'dist'));
-    const browser = await chromium.launch({ executablePath: CHROMIUM, args: ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run'] });
-    try {
-      const page = await browser.newPage();
-      const problems: string[] = [];
-      page.on('pageerror', (e) => problems.push(String(e)));
-      page.on('console', (m) => m.type() === 'error' && problems.push(m.text()));
-      await page.goto(site.url);
-      // the hull of 1,000 points on a sphere: 997 versions (996 steps after the first tetrahedron)
-      await page.waitForFunction(() => document.body.textContent !== '', undefined, { timeout: 60_000 });
-      expect(await page.textContent('body')).toBe('997');
-      expect(problems, problems.join('\n')).toEqual([]);
-    } finally {
-      await browser.close();
-      await site.close();
+    // and run where it is meant to: a browser, from a plain static server (with COOP/COEP, then without)
+    await init();
+    const lib = buildHull(points('in-ball', 2000, 3));
+    const hull = lib.length;
+    lib.free();
+    for (const [headers, threads] of [[ISOLATION, 'true 2'], [{}, 'false 0']] as const) {
+      const site = await serveDir(join(app, 'dist'), headers);
+      const browser = await chromium.launch({ executablePath: CHROMIUM, args: ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run'] });
+      try {
+        const page = await browser.newPage();
+        const problems: string[] = [];
+        page.on('pageerror', (e) => problems.push(String(e)));
+        page.on('console', (m) => m.type() === 'error' && problems.push(m.text()));
+        await page.goto(site.url);
+        // the hull of 1,000 points on a sphere: 997 versions (996 steps after the first tetrahedron);
+        // then the worker's: threaded or not, and its hull the library's
+        await page.waitForFunction(() => document.body.textContent!.split(' ').length >= 2, undefined, { timeout: 60_000 });
+        expect(await page.textContent('body')).toBe(`997 ${threads} ${hull}`);
+        expect(problems, problems.join('\n')).toEqual([]);
+      } finally {
+        await browser.close();
+        await site.close();
+      }
     }
   }, 120_000);
 });
