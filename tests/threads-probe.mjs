@@ -55,24 +55,17 @@ function terrain(file, maxError, every) {
   return out;
 }
 
-function hull() {
-  const hs = buildHull(points('in-ball', 20000, 3));
+// every `every`-th version's triangles (and the last one's) of a hull or Delaunay history, hashed
+function history(hs, every, triangles) {
   const h = hash();
-  for (let k = 0; k < hs.length; k += 7) add(h, hs.snapshot(k).indices);
-  add(h, hs.snapshot(hs.length - 1).indices);
+  for (let k = 0; k < hs.length; k += every) add(h, triangles(hs.snapshot(k)));
+  add(h, triangles(hs.snapshot(hs.length - 1)));
   const out = { versions: hs.length, sha: h.digest('hex') };
   hs.free();
   return out;
 }
-
-function delaunay() {
-  const d = buildDelaunay(delaunayPoints('uniform', 5000, 2));
-  const h = hash();
-  for (let k = 0; k < d.length; k += 11) add(h, d.snapshot(k).triangles);
-  const out = { versions: d.length, sha: h.digest('hex') };
-  d.free();
-  return out;
-}
+const hull = () => history(buildHull(points('in-ball', 20000, 3)), 7, (s) => s.indices);
+const delaunay = () => history(buildDelaunay(delaunayPoints('uniform', 5000, 2)), 11, (s) => s.triangles);
 
 const built = { bay: terrain('bay.png', 1, 1), jacksboro: terrain('jacksboro.asc', 5, 997), hull: hull(), delaunay: delaunay() };
 // terrain records handed to the pool (the threaded build's own count), after the builds

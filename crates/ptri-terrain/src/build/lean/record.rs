@@ -116,18 +116,13 @@ impl Batch {
 
 /// Where versions go: committed in line (one core), or by a second thread that commits batches
 /// while this one goes on inserting (versions are immutable once made, so the two sides share
-/// nothing but the batches). Natively the thread is the standard library's; where it cannot start
-/// one (WebAssembly), a pool the host set up runs it ([`set_record_spawner`]).
+/// nothing but the batches). The thread is the standard library's natively, or one of a pool the
+/// host set up ([`set_record_spawner`]; WebAssembly cannot start one itself); the same queues
+/// either way ([`apart`]).
 pub(super) enum Sink {
     Inline(Box<Recorder>),
-    #[cfg(not(target_arch = "wasm32"))]
-    Thread {
-        tx: std::sync::mpsc::SyncSender<Batch>,
-        done: std::thread::JoinHandle<Option<Recorder>>,
-    },
-    /// On a thread of the host's pool: the recorder comes back through `back`.
-    #[cfg(feature = "pool")]
-    Pooled(pool::Side),
+    /// On a thread apart: the recorder comes back when it is joined.
+    Apart(apart::Side),
     /// Only while switching.
     Gone,
 }
@@ -148,104 +143,73 @@ impl Sink {
         if !APART.load(std::sync::atomic::Ordering::Relaxed) {
             return Sink::Inline(Box::new(r));
         }
-        // a pool the host set up comes first (the threaded WebAssembly build's; a test's natively)
-        #[cfg(feature = "pool")]
-        let r = match pool::start(Box::new(r)) {
-            Ok(side) => return Sink::Pooled(side),
-            Err(r) => *r,
-        };
-        #[cfg(not(target_arch = "wasm32"))]
-        if std::thread::available_parallelism().map_or(1, usize::from) > 1 {
-            let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(8);
-            let (give, take) = std::sync::mpsc::channel::<Recorder>();
-            let spawned = std::thread::Builder::new()
-                .name("ptri-terrain-record".into())
-                .spawn(move || record_batches(&take, &rx));
-            // the recorder goes to the thread only once it runs: if none could start, it stays
-            if let Ok(done) = spawned {
-                if let Err(back) = give.send(r) {
-                    return Sink::Inline(Box::new(back.0));
-                }
-                return Sink::Thread { tx, done };
-            }
+        match apart::start(Box::new(r)) {
+            Ok(side) => Sink::Apart(side),
+            Err(r) => Sink::Inline(r),
         }
-        Sink::Inline(Box::new(r))
     }
 
     pub(super) fn send(&mut self, b: Batch) {
         match self {
             Sink::Inline(r) => b.apply(r),
-            #[cfg(not(target_arch = "wasm32"))]
-            Sink::Thread { tx, .. } => {
-                if let Err(e) = tx.send(b) {
-                    // the record thread is gone (it panicked): say so where it is joined
-                    drop(e);
-                }
-            }
-            #[cfg(feature = "pool")]
-            Sink::Pooled(side) => side.send(b),
+            Sink::Apart(side) => side.send(b),
             Sink::Gone => {}
         }
     }
 
-    /// Every version committed: the recorder back (the thread, if any, joined).
+    /// Every version committed: the recorder back (the thread, if any, done with it).
     pub(super) fn join(self) -> Recorder {
         match self {
             Sink::Inline(r) => *r,
-            #[cfg(not(target_arch = "wasm32"))]
-            Sink::Thread { tx, done } => {
-                drop(tx);
-                match done.join() {
-                    Ok(Some(r)) => r,
-                    Ok(None) => unreachable_recorder(),
-                    Err(e) => std::panic::resume_unwind(e),
-                }
-            }
-            #[cfg(feature = "pool")]
-            Sink::Pooled(side) => side.join().unwrap_or_else(|| unreachable_recorder()),
+            Sink::Apart(side) => side.join().unwrap_or_else(|| unreachable_recorder()),
             Sink::Gone => unreachable_recorder(),
         }
     }
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-/// The record thread's loop: the recorder, then batches until the build hangs up; the recorder back.
-fn record_batches(
-    take: &std::sync::mpsc::Receiver<Recorder>,
-    rx: &std::sync::mpsc::Receiver<Batch>,
-) -> Option<Recorder> {
-    let mut r = take.recv().ok();
-    while let Ok(b) = rx.recv() {
-        if let Some(r) = r.as_mut() {
-            b.apply(r);
-        }
-    }
-    r
-}
-
 #[cfg(feature = "pool")]
-pub use pool::{Spawner, set_record_spawner};
+pub use apart::{Spawner, set_record_spawner};
 
-/// The record on a thread of a pool the host set up (WebAssembly's workers). Its queues wait on a
-/// mutex and condition variables: the standard library's channels park the thread, and a parked
-/// pool thread of the threaded wasm build was never woken (measured: `recv` on a worker slept
-/// through the sends; condition variables wake).
-#[cfg(feature = "pool")]
-mod pool {
+/// The record on a thread apart: a standard thread natively, or a thread of a pool the host set up
+/// (WebAssembly's workers). Its queues wait on a mutex and condition variables: the standard
+/// library's channels park the thread, and a parked pool thread of the threaded wasm build was
+/// never woken (measured: `recv` on a worker slept through the sends; condition variables wake).
+mod apart {
     use super::{Batch, Recorder};
     use std::collections::VecDeque;
-    use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock};
+    use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 
-    /// Runs a job on another thread of a pool; false if it cannot (then the build records in line).
+    /// Runs a job on another thread; false if it cannot (then the build records in line).
     pub type Spawner = fn(Box<dyn FnOnce() + Send + 'static>) -> bool;
 
-    static SPAWNER: OnceLock<Spawner> = OnceLock::new();
+    #[cfg(feature = "pool")]
+    static SPAWNER: std::sync::OnceLock<Spawner> = std::sync::OnceLock::new();
 
     /// Where `std::thread` cannot start the record thread (WebAssembly, whose threads are the
     /// host's workers), builds hand their record to `spawn` instead: the WebAssembly binding sets
-    /// it once its worker pool runs. Returns false if one was set before (the first stays).
+    /// it once its worker pool runs (a host's pool comes before standard threads). Returns false
+    /// if one was set before (the first stays).
+    #[cfg(feature = "pool")]
     pub fn set_record_spawner(spawn: Spawner) -> bool {
         SPAWNER.set(spawn).is_ok()
+    }
+
+    /// The host's pool if it set one; else, where there are two cores, a standard thread.
+    fn spawner() -> Option<Spawner> {
+        #[cfg(feature = "pool")]
+        if let Some(s) = SPAWNER.get() {
+            return Some(*s);
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        if std::thread::available_parallelism().map_or(1, usize::from) > 1 {
+            return Some(std_thread);
+        }
+        None
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn std_thread(job: Box<dyn FnOnce() + Send + 'static>) -> bool {
+        std::thread::Builder::new().name("ptri-terrain-record".into()).spawn(job).is_ok()
     }
 
     /// A queue of at most `cap` items; closed, it takes no more and gives what it holds.
@@ -269,12 +233,13 @@ mod pool {
             // a poisoned lock only means the other side panicked: its items are still whole
             self.held.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
         }
-        fn push(&self, t: T) -> Result<(), T> {
+        /// Queues `t`, waiting for room if `wait` (else giving it back when full); closed, gives it back.
+        fn push(&self, t: T, wait: bool) -> Result<(), T> {
             let mut g = self.lock();
-            while g.0.len() >= self.cap && !g.1 {
+            while wait && g.0.len() >= self.cap && !g.1 {
                 g = self.emptied.wait(g).unwrap_or_else(std::sync::PoisonError::into_inner);
             }
-            if g.1 {
+            if g.1 || g.0.len() >= self.cap {
                 return Err(t);
             }
             g.0.push_back(t);
@@ -294,44 +259,23 @@ mod pool {
                 g = self.filled.wait(g).unwrap_or_else(std::sync::PoisonError::into_inner);
             }
         }
+        /// Closes the queue (waking every waiter) and gives what `f` takes of the items; never waits.
+        fn close_with<R>(&self, f: impl FnOnce(&mut VecDeque<T>) -> R) -> R {
+            let mut g = self.lock();
+            g.1 = true;
+            let r = f(&mut g.0);
+            self.filled.notify_all();
+            self.emptied.notify_all();
+            r
+        }
         fn close(&self) {
-            self.lock().1 = true;
-            self.filled.notify_all();
-            self.emptied.notify_all();
-        }
-        /// Queues `t` if there is room now; never waits.
-        fn try_push(&self, t: T) -> Result<(), T> {
-            let mut g = self.lock();
-            if g.1 || g.0.len() >= self.cap {
-                return Err(t);
-            }
-            g.0.push_back(t);
-            self.filled.notify_one();
-            Ok(())
-        }
-        /// Closes the queue and gives its first item, if it holds one; never waits.
-        fn close_taking(&self) -> Option<T> {
-            let mut g = self.lock();
-            g.1 = true;
-            let t = g.0.pop_front();
-            self.filled.notify_all();
-            self.emptied.notify_all();
-            t
-        }
-        /// Closes the queue and gives every item it holds; never waits.
-        fn close_draining(&self) -> Vec<T> {
-            let mut g = self.lock();
-            g.1 = true;
-            let all = g.0.drain(..).collect();
-            self.filled.notify_all();
-            self.emptied.notify_all();
-            all
+            self.close_with(|_| ());
         }
     }
 
-    /// The build's side of a record running on the pool. A job waits in the pool's queue until a
-    /// thread is free, and the pool's threads may all be busy with records of other builds that
-    /// wait on this very thread (the caller's next slice of another build): so the build never
+    /// The build's side of a record on a thread apart. A pool's job waits in the pool's queue
+    /// until a thread is free, and the pool's threads may all be busy with records of other builds
+    /// that wait on this very thread (the caller's next slice of another build): so the build never
     /// waits for a job that has not started. Where the queue of batches is full, or at the end,
     /// and the job has not yet taken the recorder, the build takes it back and records in line.
     pub(in crate::build::lean) struct Side {
@@ -342,31 +286,38 @@ mod pool {
         inline: Option<Box<Recorder>>,
     }
 
-    /// The record of `r` on the pool, or `r` back if there is no pool or it refused the job.
+    /// Closes the job's queues when it ends, panicking or not: the build then never waits on it.
+    struct Ends(Arc<Queue<Batch>>, Arc<Queue<Option<Box<Recorder>>>>);
+
+    impl Drop for Ends {
+        fn drop(&mut self) {
+            self.0.close();
+            self.1.close();
+        }
+    }
+
+    /// The record of `r` on a thread apart, or `r` back if there is none or it refused the job.
     pub(super) fn start(r: Box<Recorder>) -> Result<Side, Box<Recorder>> {
-        let Some(spawn) = SPAWNER.get() else { return Err(r) };
+        let Some(spawn) = spawner() else { return Err(r) };
         let batches = Queue::<Batch>::new(8);
         let give = Queue::<Box<Recorder>>::new(1);
         let back = Queue::<Option<Box<Recorder>>>::new(1);
-        give.push(r)?;
-        let (b, g, k) = (Arc::clone(&batches), Arc::clone(&give), Arc::clone(&back));
+        give.push(r, false)?;
+        let (g, ends) = (Arc::clone(&give), Ends(Arc::clone(&batches), Arc::clone(&back)));
         let job = Box::new(move || {
             // none: the build took its recorder back before this job started (it records in line)
-            let Some(mut r) = g.pop() else {
-                let _ = k.push(None);
-                return;
-            };
-            while let Some(batch) = b.pop() {
+            let Some(mut r) = g.pop() else { return };
+            while let Some(batch) = ends.0.pop() {
                 batch.apply(&mut r);
             }
             // nobody waits for it if the build was dropped: nothing to say then
-            let _ = k.push(Some(r));
+            let _ = ends.1.push(Some(r), false);
         });
         if spawn(job) {
             return Ok(Side { batches, give, back, inline: None });
         }
         // refused: the job was dropped with its queues' ends, and the recorder is still queued
-        match give.close_taking() {
+        match give.close_with(VecDeque::pop_front) {
             Some(r) => Err(r),
             None => super::unreachable_recorder(),
         }
@@ -377,12 +328,13 @@ mod pool {
             if let Some(r) = self.inline.as_mut() {
                 return b.apply(r);
             }
-            if let Err(b) = self.batches.try_push(b) {
+            if let Err(b) = self.batches.push(b, false) {
                 match self.take_back() {
                     Some(r) => b.apply(r),
-                    // the job runs: it empties the queue (closed only by join or drop, after the last send)
+                    // the job runs: it empties the queue (closed only by join, drop or the job's
+                    // end, after which the batch has nowhere to go: join says the record was lost)
                     None => {
-                        let _ = self.batches.push(b);
+                        let _ = self.batches.push(b, true);
                     }
                 }
             }
@@ -390,15 +342,15 @@ mod pool {
         /// The recorder, if the job has not started: the batches it would have applied applied here.
         fn take_back(&mut self) -> Option<&mut Recorder> {
             if self.inline.is_none() {
-                let mut r = self.give.close_taking()?;
-                for b in self.batches.close_draining() {
+                let mut r = self.give.close_with(VecDeque::pop_front)?;
+                for b in self.batches.close_with(std::mem::take) {
                     b.apply(&mut r);
                 }
                 self.inline = Some(r);
             }
             self.inline.as_deref_mut()
         }
-        /// Every batch committed: the recorder back.
+        /// Every batch committed: the recorder back (none if the job panicked).
         pub(super) fn join(mut self) -> Option<Recorder> {
             if self.take_back().is_some() {
                 return self.inline.take().map(|r| *r);
@@ -419,7 +371,7 @@ mod pool {
 
 #[cold]
 pub(super) fn unreachable_recorder() -> ! {
-    // the recorder is sent before the thread's handle is kept, and kept by the thread until it
-    // returns it: a bug if reached
-    panic!("ptri-terrain: internal error: the record of a build was lost")
+    // the recorder is queued before the job starts, and kept by the job until it returns it (or
+    // taken back before it starts): reached only if the record's thread panicked, a bug
+    panic!("ptri-terrain: internal error: the record of a build was lost (its thread panicked)")
 }
