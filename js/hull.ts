@@ -1,7 +1,7 @@
 // The hull: the bulldozer's histories, their snapshots and futures, builds in progress, and a
 // viewer's copy of a shown version.
 import type { WasmConstruction, WasmEdit, WasmHistory, WasmRecords, WasmSnapshot, WasmStepChange, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type DistributionName, type HullFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, fieldsOf, checkWord, floats, indexArray, live, named, needInit, onlyKeys, take, wasm, withBudget } from './core.js';
+import { type BudgetStop, type DistributionName, type HullFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, fieldsOf, checkWord, floats, indexArray, kind, live, named, needInit, onlyKeys, take, wasm, withBudget } from './core.js';
 
 /** Point states in `Snapshot.states`. */
 export const PointState = Object.freeze({ PENDING: 0, ON_HULL: 1, DISCARDED: 2, REMOVED: 3 } as const);
@@ -272,6 +272,15 @@ export class History extends Future {
     checkStep(step, this.#length);
     return withEdit(edit, (e) => hullWithBudget(inner.fork(step, e)));
   }
+  /**
+   * Every version of this history (and of the futures it was forked from) as a history file:
+   * `loadHistory(bytes)` gives it back in another page, another process or natively (`ptri open`),
+   * running no step. The file holds the input points exactly (doubles) and the store's arenas.
+   * @throws {Error} for a lower-dimensional result (no history to save).
+   */
+  save(): Uint8Array {
+    return live<WasmHistory>(this).save();
+  }
   /** The hull of the union of version `step` of this history and version `otherStep` of `other`. */
   union(step: number, other: History, otherStep: number = other.length - 1): History {
     const inner = live<WasmHistory>(this);
@@ -486,6 +495,20 @@ function hullArgs(pts: unknown, options: unknown): [Float64Array, number, string
  */
 export function buildHull(pts: Float64Array | number[], options: BuildOptions = {}): History {
   return hullWithBudget(wasm.wasmBuildHull(...hullArgs(pts, options)));
+}
+
+/**
+ * Reads a history file (`History.save()`, `ptri hull --save F`): every version as it was saved,
+ * O(1) to reach, its forks and unions as on the built one. Nothing is recomputed.
+ * @throws {TypeError} if `bytes` is not a Uint8Array or ArrayBuffer.
+ * @throws {Error} naming what is wrong with the file (truncated, not a history file, another
+ * format version or kind, damaged bytes); no history is changed.
+ */
+export function loadHistory(bytes: Uint8Array | ArrayBuffer): History {
+  needInit();
+  const b = bytes instanceof ArrayBuffer ? new Uint8Array(bytes) : bytes;
+  if (!(b instanceof Uint8Array)) throw new TypeError(`loadHistory: bytes must be a Uint8Array or ArrayBuffer, not ${kind(bytes)}`);
+  return new History(wasm.wasmLoadHistory(b));
 }
 
 /** Sets up a hull build without taking a step: advance it yourself (e.g. in a worker, streaming steps). */

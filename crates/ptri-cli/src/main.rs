@@ -49,6 +49,29 @@ enum Cmd {
     /// The Delaunay triangulation of 2D points (the lower hull of their lifting), every insertion
     /// a version.
     Delaunay(delaunay::DelaunayArgs),
+    /// Write any version of a saved hull history (`ptri hull --save F`), recomputing nothing.
+    Open(OpenArgs),
+}
+
+#[derive(Args)]
+struct OpenArgs {
+    /// The history file.
+    file: String,
+    /// Write version K (0 = the first tetrahedron; default: the last).
+    #[arg(long)]
+    step: Option<usize>,
+    /// Which future of the file (as saved: 0 is the first).
+    #[arg(long, default_value_t = 0)]
+    future: usize,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "qhull-i")]
+    format: Format,
+    /// Check the version written exactly; exit status 2 if it is not a hull of its points.
+    #[arg(long)]
+    verify: bool,
+    /// Print one JSON object on stderr: the file's versions, bytes and the time to read it.
+    #[arg(long)]
+    stats: bool,
 }
 
 #[derive(Subcommand)]
@@ -158,6 +181,10 @@ struct HullArgs {
     /// or below the face its ray from the center leaves through); exit status 2 if it is not.
     #[arg(long)]
     verify: bool,
+    /// Save the whole history to this file (the lean engine): `ptri open F --step K` writes any
+    /// version of it without building again.
+    #[arg(long)]
+    save: Option<String>,
 }
 
 /// `ptri hull --verify`: set once by the command, read by the builds (one command per process).
@@ -210,6 +237,7 @@ fn main() -> ExitCode {
         Cmd::Experiments(a) => experiments::run(&a),
         Cmd::Terrain(a) => terrain::run(&a),
         Cmd::Delaunay(a) => delaunay::run(&a),
+        Cmd::Open(a) => cmd_open(&a),
         Cmd::Bench { what: BenchCmd::Delaunay(a) } => delaunay::bench(&a),
     };
     match r {
@@ -256,6 +284,8 @@ pub(crate) struct Built {
     pub stats: ptri_hull::HullStats,
     pub versions: usize,
     pub retained_bytes: i64,
+    /// The history as a file, when asked for (the lean store).
+    pub saved: Option<Vec<u8>>,
 }
 
 fn degenerate_built(d: Degenerate, retained: i64) -> Built {
@@ -268,6 +298,7 @@ fn degenerate_built(d: Degenerate, retained: i64) -> Built {
         stats: Default::default(),
         versions: 1,
         retained_bytes: retained,
+        saved: None,
     }
 }
 
@@ -280,11 +311,13 @@ pub(crate) struct Run {
     pub max_bytes: Option<u64>,
     pub step: Option<usize>,
     pub threads: usize,
+    /// Save the history as a file.
+    pub save: bool,
 }
 
 impl Run {
     pub fn counted(count: bool) -> Run {
-        Run { count, max_bytes: None, step: None, threads: 1 }
+        Run { count, max_bytes: None, step: None, threads: 1, save: false }
     }
 }
 
@@ -327,6 +360,12 @@ pub(crate) fn build_on<S: FaceStore>(pts: Vec<Point>, opts: &BuildOptions, r: Ru
                 stats: h.stats(),
                 versions: h.len(),
                 retained_bytes: retained,
+                saved: if r.save {
+                    let lean = (&h as &dyn std::any::Any).downcast_ref::<ptri_hull::History<Lean>>();
+                    Some(lean.ok_or_else(|| HullError::Internal("only the lean store saves".into()))?.save())
+                } else {
+                    None
+                },
             }
         }
         Hull::Degenerate(d) => match r.step {
@@ -392,8 +431,17 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
         Some(t) => t,
         None => 1,
     };
-    let run = Run { count: a.stats, max_bytes: a.max_bytes, step: a.step, threads };
+    if a.save.is_some() && a.backend != "lean" {
+        return Err(UserError(format!("--save: only the lean store saves its history (not --backend {})", a.backend)));
+    }
+    let run = Run { count: a.stats, max_bytes: a.max_bytes, step: a.step, threads, save: a.save.is_some() };
     let b = build_named_run(&a.backend, pts, &opts, run)?;
+    if let Some(path) = &a.save {
+        let bytes = b.saved.as_deref().ok_or_else(|| {
+            UserError("--save: the points are lower-dimensional: there is no history of a 3D hull to save".into())
+        })?;
+        std::fs::write(path, bytes).map_err(|e| UserError(format!("--save {path}: {e}")))?;
+    }
     if let Some(e) = &b.check {
         let which = a.step.map_or_else(|| "the last version".to_string(), |k| format!("version {k}"));
         return Err(UserError(format!("--verify: {which}: {e}")));
@@ -440,6 +488,55 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
             "retained_bytes": b.retained_bytes,
             "threads": threads,
             "hull_ms": s.build_ms,
+        });
+        eprintln!("{j}");
+    }
+    Ok(())
+}
+
+fn cmd_open(a: &OpenArgs) -> Result<(), UserError> {
+    let bytes = std::fs::read(&a.file).map_err(|e| UserError(format!("{}: {e}", a.file)))?;
+    let t0 = std::time::Instant::now();
+    let all = ptri_hull::History::load_all(&bytes).map_err(|e| UserError(format!("{}: {e}", a.file)))?;
+    let load_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let h = all.get(a.future).ok_or_else(|| {
+        UserError(format!("--future {}: the file holds futures 0 to {}", a.future, all.len().saturating_sub(1)))
+    })?;
+    let snap = match a.step {
+        Some(k) => h.snapshot(k)?,
+        None => h.last(),
+    };
+    if a.verify
+        && let Err(e) = ptri_hull::verify::check_snapshot(&snap)
+    {
+        return Err(UserError(format!("--verify: version {}: {}", snap.step(), String::from(e))));
+    }
+    let faces = snap.faces();
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
+    match a.format {
+        Format::None => {}
+        Format::File(f) => {
+            let text =
+                ptri_hull::export::write(f, snap.points(), &faces).map_err(|e| UserError(format!("internal: {e}")))?;
+            out.write_all(text.as_bytes()).map_err(w)?;
+        }
+        Format::Json => {
+            let vertices: std::collections::BTreeSet<_> = faces.iter().flatten().collect();
+            let j = serde_json::json!({ "dimension": 3, "vertices": vertices, "faces": faces });
+            writeln!(out, "{j}").map_err(w)?;
+        }
+    }
+    out.flush().map_err(w)?;
+    if a.stats {
+        let j = serde_json::json!({
+            "file_bytes": bytes.len(),
+            "futures": all.len(),
+            "versions": h.len(),
+            "step": snap.step(),
+            "faces": faces.len(),
+            "load_ms": load_ms,
+            "bytes_per_version": bytes.len() as f64 / h.len() as f64,
         });
         eprintln!("{j}");
     }

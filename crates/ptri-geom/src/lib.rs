@@ -11,6 +11,7 @@
 //! - [`SplitMix64`]: the seeded generator behind every random choice.
 //! - [`clock`]: a wall clock where the platform has one (0 in WASM, where JavaScript times).
 //! - [`Retention`]: which versions a history keeps, and its one grammar.
+//! - [`file`]: the container of saved histories (header, checksum, checked reads).
 //! - [`OptionError`]: the one error of every option of every crate.
 
 #![forbid(unsafe_code)]
@@ -18,6 +19,7 @@
 pub mod clock;
 pub mod coords;
 pub mod exact;
+pub mod file;
 pub mod morton;
 mod options;
 pub mod pow2;

@@ -57,6 +57,9 @@ pub enum HullError {
         /// About how many more bytes the points still pending would take at this rate.
         need: u64,
     },
+    /// A saved history that cannot be read ([`History::load`](crate::History::load)): what is
+    /// wrong with the file.
+    File(ptri_geom::file::FileError),
     /// An internal inconsistency: a bug. The message says where.
     Internal(String),
 }
@@ -88,6 +91,7 @@ impl fmt::Display for HullError {
             HullError::OverBudget { steps, held, limit, need } => {
                 f.write_str(&ptri_geom::budget_message(*steps, *held, *limit, *need))
             }
+            HullError::File(e) => e.fmt(f),
             HullError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }
     }
@@ -101,5 +105,11 @@ impl From<ptri_geom::CoordError> for HullError {
             ptri_geom::CoordError::TooMany(n) => HullError::TooManyPoints(n),
             ptri_geom::CoordError::NonFinite { index, axis } => HullError::NonFinite { index, axis },
         }
+    }
+}
+
+impl From<ptri_geom::file::FileError> for HullError {
+    fn from(e: ptri_geom::file::FileError) -> HullError {
+        HullError::File(e)
     }
 }

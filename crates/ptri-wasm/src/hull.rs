@@ -87,6 +87,17 @@ pub fn build_hull(xyz: &[f64], seed: f64, history: &str, light: &str, max_bytes:
     }
 }
 
+/// Reads a history file written by `save` (or `ptri hull --save`): every version, no step run.
+///
+/// # Errors
+/// What is wrong with the file: truncated, not a history file, another version or kind, damaged.
+#[wasm_bindgen(js_name = wasmLoadHistory)]
+pub fn load_history(bytes: &[u8]) -> Result<WasmHistory, Failure> {
+    let before = crate::alloc::net();
+    let h = History::load(bytes).map_err(err)?;
+    Ok(WasmHistory { kind: Kind::Polytope(h), retained: crate::alloc::net() - before, budget_error: None })
+}
+
 fn flat3(v: &[[u32; 3]]) -> Vec<u32> {
     v.iter().flatten().copied().collect()
 }
@@ -291,6 +302,20 @@ impl WasmHistory {
         let before = crate::alloc::net();
         let c = h.fork_start(step as usize, &edit.edit).map_err(err)?;
         finish_within(c, before, wasm_room())
+    }
+
+    /// The whole history (with the futures it was forked from) as a history file: `loadHistory`
+    /// reads it back, here or natively (`ptri open`), every version as it is.
+    ///
+    /// # Errors
+    /// A lower-dimensional result (no history of a 3D hull to save).
+    pub fn save(&self) -> Result<Vec<u8>, Failure> {
+        match &self.kind {
+            Kind::Polytope(h) => Ok(h.save()),
+            Kind::Degenerate(..) => {
+                Err(Failure::error("save: the points are lower-dimensional: there is no history of a 3D hull to save"))
+            }
+        }
     }
 
     /// The hull of the union of version `step` of this history and version `other_step` of `other`.

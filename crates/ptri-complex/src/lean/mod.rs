@@ -23,6 +23,7 @@
 use std::sync::Arc;
 
 mod diff;
+mod file;
 
 /// The empty slot / no value.
 pub const NIL: u32 = u32::MAX;
@@ -701,6 +702,7 @@ impl Store {
 }
 
 mod replace;
+pub use file::Seen;
 pub use replace::ReplaceScratch;
 
 #[cfg(test)]

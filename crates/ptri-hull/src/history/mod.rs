@@ -28,6 +28,7 @@ use std::sync::atomic::Ordering;
 mod changes;
 mod construction;
 mod cursor;
+mod file;
 mod futures;
 mod rounds;
 #[cfg(test)]

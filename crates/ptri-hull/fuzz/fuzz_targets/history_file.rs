@@ -1,0 +1,33 @@
+//! The history-file loader on any bytes: a `FileError`, or histories whose kept versions read
+//! without a panic. Past the checksum too (`load_all_unchecked`), so the mutations reach the
+//! body's own checks. Seeds: saved histories (scripts/fuzz.sh writes them).
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+use ptri_hull::{History, HullError, Retention};
+
+fuzz_target!(|data: &[u8]| {
+    match History::load_all(data) {
+        Ok(_) | Err(HullError::File(_)) => {}
+        Err(e) => panic!("not a file error: {e}"),
+    }
+    let Ok(all) = History::load_all_unchecked(data) else { return };
+    for h in all {
+        // the kept versions only: a replay of a deliberately changed file runs the geometry on
+        // whatever it says
+        let kept = |k: usize| match h.retention() {
+            Retention::None => k == 0 || k + 1 == h.len(),
+            Retention::Every(e) => k.is_multiple_of(e.get()) || k + 1 == h.len(),
+        };
+        let mut h = Some(h.clone());
+        while let Some(f) = h {
+            for k in (0..f.len()).filter(|&k| kept(k)) {
+                if let Ok(s) = f.snapshot(k) {
+                    let _ = (s.faces(), s.pending(), s.point_states(), s.vertices());
+                }
+                let _ = f.record(k);
+            }
+            let _ = (f.stats(), f.step_counters().len(), f.points().len(), f.center());
+            h = f.parent().map(|(p, _)| p.clone());
+        }
+    }
+});

@@ -1,0 +1,121 @@
+// Histories as files in the package: save() and loadHistory() give every version back, forks
+// included; files cross between WASM and the native CLI both ways; bad files are named errors.
+import { execFileSync, spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { DISTRIBUTIONS, History, buildHull, init, loadHistory, points } from '../js/index.js';
+import { cli } from './support';
+
+beforeAll(async () => {
+  await init();
+});
+
+/** What a user reads of version k. */
+function version(h: History, k: number) {
+  const s = h.snapshot(k);
+  return { indices: Array.from(s.indices), states: Array.from(s.states), pending: Array.from(s.pendingFaces), step: s.step };
+}
+
+function sameHistory(a: History, b: History) {
+  expect(b.length).toBe(a.length);
+  expect(b.points).toEqual(a.points);
+  expect(b.editSummary).toBe(a.editSummary);
+  // every counter (the build time differs between a native build and a WASM one, which JS times)
+  expect({ ...b.stats, buildMs: 0 }).toEqual({ ...a.stats, buildMs: 0 });
+  for (let k = 0; k < a.length; k++) {
+    expect(version(b, k)).toEqual(version(a, k));
+  }
+}
+
+describe('history files', () => {
+  it('give every version of the five distributions back', () => {
+    for (const d of DISTRIBUTIONS) {
+      const h = buildHull(points(d, 400, 2), { seed: 3 });
+      const bytes = h.save();
+      expect(bytes).toBeInstanceOf(Uint8Array);
+      expect(new TextDecoder().decode(bytes.subarray(0, 8))).toBe('PTRIHIST');
+      const back = loadHistory(bytes);
+      sameHistory(h, back);
+      expect(back.stats.buildMs).toBe(h.stats.buildMs);
+      expect(back.verify(back.length - 1)).toBe(true);
+      // an ArrayBuffer reads the same; the loaded history saves the very same bytes
+      const again = loadHistory(bytes.slice().buffer);
+      expect(again.save()).toEqual(bytes);
+      for (const x of [h, back, again]) x.free();
+    }
+  });
+
+  it('keep a fork with its past, and fork again as the built one does', () => {
+    const h = buildHull(points('on-sphere', 800, 1), { seed: 1 });
+    const f = h.fork(200, { reseed: 7 });
+    const back = loadHistory(f.save());
+    sameHistory(f, back);
+    expect(back.parent?.step).toBe(200);
+    const g1 = f.fork(300, { reseed: 9 });
+    const g2 = back.fork(300, { reseed: 9 });
+    expect(version(g2, g2.length - 1)).toEqual(version(g1, g1.length - 1));
+    for (const x of [h, f, back, g1, g2]) x.free();
+  });
+
+  it('cross between the package and the native CLI, both ways', () => {
+    const dir = mkdtempSync(join(tmpdir(), 'ptri-hist-'));
+    // native → WASM
+    const file = join(dir, 'native.ptri');
+    execFileSync(cli(), ['hull', '--dist', 'bord-heavy', '-n', '600', '--seed', '4', '--format', 'none', '--save', file]);
+    const fromNative = loadHistory(new Uint8Array(readFileSync(file)));
+    const built = buildHull(points('bord-heavy', 600, 4), { seed: 4 });
+    sameHistory(built, fromNative);
+    // WASM → native: version K written by `ptri open` is `ptri hull --step K`'s
+    const mine = join(dir, 'wasm.ptri');
+    writeFileSync(mine, built.save());
+    const k = 150;
+    const opened = execFileSync(cli(), ['open', mine, '--step', String(k), '--format', 'off', '--verify'], { encoding: 'utf8' });
+    const fresh = execFileSync(cli(), ['hull', '--dist', 'bord-heavy', '-n', '600', '--seed', '4', '--step', String(k), '--format', 'off'], { encoding: 'utf8' });
+    expect(opened).toBe(fresh);
+    fromNative.free();
+    built.free();
+  });
+
+  it('refuse bad files with a message naming what is wrong', () => {
+    const h = buildHull(points('in-ball', 200, 5));
+    const bytes = h.save();
+    const bad = (b: Uint8Array) => {
+      try {
+        loadHistory(b);
+      } catch (e) {
+        expect(e).toBeInstanceOf(Error);
+        return (e as Error).message;
+      }
+      throw new Error('a bad file loaded');
+    };
+    expect(bad(bytes.subarray(0, bytes.length - 10))).toMatch(/^truncated history file: \d+ bytes, it should have \d+/);
+    expect(bad(new TextEncoder().encode('OFF\n4 4 0\n'))).toMatch(/not a ptri history file/);
+    const version = bytes.slice();
+    version[8] = 7;
+    expect(bad(version)).toBe('history file format version 7: this ptri reads version 1');
+    const kind = bytes.slice();
+    kind[12] = 3;
+    expect(bad(kind)).toBe('a Delaunay history file, not a hull history');
+    const flipped = bytes.slice();
+    flipped[Math.floor(bytes.length / 2)] ^= 1;
+    expect(bad(flipped)).toMatch(/^damaged history file: checksum/);
+    expect(() => loadHistory('PTRIHIST' as unknown as Uint8Array)).toThrow(TypeError);
+    // the saved history is untouched, and the module goes on
+    expect(h.save()).toEqual(bytes);
+    expect(h.verify(h.length - 1)).toBe(true);
+    h.free();
+  });
+
+  it('the native CLI names a bad file too', () => {
+    const dir = mkdtempSync(join(tmpdir(), 'ptri-hist-'));
+    const file = join(dir, 'cut.ptri');
+    const h = buildHull(points('in-ball', 100, 1));
+    writeFileSync(file, h.save().subarray(0, 50));
+    const r = spawnSync(cli(), ['open', file], { encoding: 'utf8' });
+    expect(r.status).toBe(2);
+    expect(r.stderr).toMatch(/cut\.ptri: truncated history file: 50 bytes/);
+    h.free();
+  });
+});
