@@ -227,6 +227,10 @@ export class History extends Future {
   get id(): number {
     return live<WasmHistory>(this).id;
   }
+  /** The seed of this future's random choices (a fork's is derived from its parent's, or its reseed). */
+  get seed(): number {
+    return live<WasmHistory>(this).seed;
+  }
   /** The lower-dimensional hull's vertex indices (empty for a polytope). */
   get degenerateVertices(): Uint32Array {
     return live<WasmHistory>(this).degenerateVertices();
@@ -509,6 +513,44 @@ export function loadHistory(bytes: Uint8Array | ArrayBuffer): History {
   const b = bytes instanceof ArrayBuffer ? new Uint8Array(bytes) : bytes;
   if (!(b instanceof Uint8Array)) throw new TypeError(`loadHistory: bytes must be a Uint8Array or ArrayBuffer, not ${kind(bytes)}`);
   return new History(wasm.wasmLoadHistory(b));
+}
+
+/**
+ * Several histories of one family (a root and the futures forked from it) as one history file:
+ * what they share is written once. `loadHistories(bytes)` gives them back in this order.
+ * @throws {TypeError} unless `histories` is an array of History objects.
+ */
+export function saveHistories(histories: readonly History[]): Uint8Array {
+  needInit();
+  if (!Array.isArray(histories) || !histories.every((h) => h instanceof History)) {
+    throw new TypeError('saveHistories: histories must be an array of History objects');
+  }
+  const set = new wasm.WasmSaveSet();
+  try {
+    for (const h of histories) set.add(live<WasmHistory>(h));
+    return set.save();
+  } finally {
+    set.free();
+  }
+}
+
+/**
+ * Every history of a file written by `saveHistories` (or `History.save`), in its order; each one's
+ * `parent` names the loaded future it was forked from by id.
+ * @throws As `loadHistory`.
+ */
+export function loadHistories(bytes: Uint8Array | ArrayBuffer): History[] {
+  needInit();
+  const b = bytes instanceof ArrayBuffer ? new Uint8Array(bytes) : bytes;
+  if (!(b instanceof Uint8Array)) throw new TypeError(`loadHistories: bytes must be a Uint8Array or ArrayBuffer, not ${kind(bytes)}`);
+  const all = wasm.wasmLoadHistories(b);
+  try {
+    const out: History[] = [];
+    for (let i = 0; i < all.count; i++) out.push(new History(all.take(i)));
+    return out;
+  } finally {
+    all.free();
+  }
 }
 
 /** Sets up a hull build without taking a step: advance it yourself (e.g. in a worker, streaming steps). */

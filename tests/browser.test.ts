@@ -3,7 +3,7 @@
 // split, export, files, bad input, a phone — checked against the library run in Node, and a random
 // sequence of the hull page's controls that must leave no error and a page that agrees with itself;
 // and the production build served by a plain HTTP server. Screenshots go to test-results/.
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { chromium, type Browser, type BrowserContextOptions, type Page } from 'playwright-core';
@@ -11,7 +11,7 @@ import { PNG } from 'pngjs';
 import { build, createServer, type ViteDevServer } from 'vite';
 import { canon } from './faces';
 import { serveDir } from './serve-static';
-import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, exportHull, init, points, type History } from '../js/index.js';
+import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, exportHull, init, loadHistories, points, type History } from '../js/index.js';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 const shots = `${root}test-results`;
@@ -188,6 +188,80 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     lib.free();
     await page.context().close();
   }, 120_000);
+
+  it('saves a 200K history with a fork and reopens it in a fresh page, from the file input and from a link, scrubbing at once', async () => {
+    const n = 200_000;
+    const lib = buildHull(points('on-sphere', n, 1), { seed: 1 });
+    const { page, problems } = await open(`?dist=on-sphere&n=${n}&seed=1`);
+    const t0 = Date.now();
+    await settled(page, 240_000);
+    const buildMs = Date.now() - t0;
+    // the same far jumps on the built history, for the figure beside the opened one's
+    const tb = Date.now();
+    for (const k of [lib.length - 1, 3, 150_000, 4321, 99_999]) await scrubTo(page, k);
+    const builtJumps = Date.now() - tb;
+    await scrubTo(page, 5000);
+    await page.fill('[data-testid="fork-n"]', '300');
+    await page.click('[data-testid="fork"]');
+    await page.waitForFunction(() => document.querySelectorAll('[data-testid="futures"] li').length === 2, undefined, { timeout: 60_000 });
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="save-history"]')]);
+    const chunks: Buffer[] = [];
+    for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
+    const bytes = Buffer.concat(chunks);
+    expect(dl.suggestedFilename()).toMatch(/\.ptrih$/);
+    expect(await page.textContent('[data-testid="history-status"]')).toMatch(/^saved 2 futures/);
+    // the file, read by the library in Node: the page's two futures, the root the library's build
+    const [root, fork] = loadHistories(new Uint8Array(bytes));
+    expect(root.length).toBe(lib.length);
+    expect(fork.parent).toEqual({ id: root.id, step: 5000 });
+    for (const k of [0, 777, 5000, lib.length - 1]) expect(canon(root.snapshot(k).indices)).toEqual(canon(lib.snapshot(k).indices));
+    await page.context().close();
+    const file = `${shots}/explorer-${n}.ptrih`;
+    writeFileSync(file, bytes);
+    // a fresh page opens it from the file input: every version there, nothing rebuilt
+    for (const how of ['file input', 'link'] as const) {
+      const fresh = how === 'file input' ? await open('?dist=in-ball&n=500&seed=2') : await open(`?history=/@fs${file}&step=4321`);
+      if (how === 'file input') {
+        await settled(fresh.page);
+        await fresh.page.setInputFiles('[data-testid="file-input"]', file);
+      }
+      const t1 = Date.now();
+      await fresh.page.waitForFunction(() => document.body.dataset.opened !== undefined, undefined, { timeout: 120_000 });
+      await settled(fresh.page);
+      const openMs = Date.now() - t1;
+      expect(await fresh.page.textContent('[data-testid="history-status"]')).toMatch(/^opened .*: 2 futures, \d+ versions, read in \d+ ms$/);
+      expect(await fresh.page.$$eval('[data-testid="futures"] li', (li) => li.length)).toBe(2);
+      const max = Number(await fresh.page.getAttribute('[data-testid="timeline"]', 'max'));
+      expect(max).toBe(lib.length - 1);
+      // a link lands on its step; the file input on the last version
+      expect(Number(await fresh.page.textContent('[data-testid="step"]'))).toBe(how === 'link' ? 4321 : max);
+      const each: number[] = [];
+      for (const k of [max, 3, 150_000, 4321, 99_999]) {
+        const tj = Date.now();
+        await scrubTo(fresh.page, k);
+        each.push(Date.now() - tj);
+        await showsVersion(fresh.page, lib, k);
+      }
+      const status = await fresh.page.textContent('[data-testid="history-status"]');
+      console.log(`explorer, ${n} points: built in ${buildMs} ms; opened (${how}) in ${openMs} ms (${status}); five far jumps shown in ${each.reduce((a, b) => a + b)} ms (${each.join(', ')}; on the built history: ${builtJumps} ms)`);
+      if (how === 'link') expect(new URL(fresh.page.url()).searchParams.get('history')).toBe(`/@fs${file}`);
+      expect(await view(fresh.page, (v) => v.check())).toEqual([]);
+      expect(fresh.problems).toEqual([]);
+      await fresh.page.context().close();
+    }
+    // a damaged file is named, and the futures shown stay
+    const bad = await open('?dist=in-ball&n=500&seed=2');
+    await settled(bad.page);
+    const damaged = Buffer.from(bytes.subarray(0, 4096));
+    await bad.page.setInputFiles('[data-testid="file-input"]', { name: 'cut.ptrih', mimeType: 'application/octet-stream', buffer: damaged });
+    await bad.page.waitForFunction(() => (document.querySelector('[data-testid="error"]')?.textContent ?? '') !== '', undefined, { timeout: 30_000 });
+    expect(await bad.page.textContent('[data-testid="error"]')).toMatch(/^cut\.ptrih: truncated history file: 4096 bytes/);
+    expect(Number(await bad.page.getAttribute('[data-testid="timeline"]', 'max'))).toBeGreaterThan(0);
+    expect(problems).toEqual([]);
+    await bad.page.context().close();
+    for (const h of [lib, root, fork]) h.free();
+  }, 600_000);
 
   it('refuses a bad n with a styled message and keeps every control working', async () => {
     const { page, problems } = await open('?dist=on-sphere&n=2000&seed=1');

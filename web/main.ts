@@ -7,7 +7,7 @@ import type { Edit, HullFormatName } from '../js/index.js';
 import type { Phase, Reply, Request } from './protocol';
 import { renderHost, type RenderReply, type RenderRequest } from './render';
 import { canOffscreen } from './offscreen';
-import { $, download, drawChart, fromBase64, say, toBase64, writeParams } from './ui';
+import { $, download, drawChart, fromBase64, say, toBase64, words, writeParams } from './ui';
 
 import type { ForkSpec, Future, ViewState, Wish } from './explorer-types';
 import { randomPoints } from './fork-points';
@@ -60,7 +60,7 @@ let lastHalf = 0;
 let specQueue: ForkSpec[] = [];
 let nextSpec: ForkSpec | null = null;
 /** The input of the shown root: a distribution (as built, not as the fields say now), or a file. */
-let source: { file: string | null; dist?: string; n?: number; seed?: number } = { file: null };
+let source: { file: string | null; dist?: string; n?: number; seed?: number; history?: string } = { file: null };
 let forkClick: { at: number; local: number | null } | null = null;
 // edits of the pending points at the shown step, applied by "Fork here"
 const marked = new Set<number>();
@@ -320,6 +320,21 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
       download(m.name, m.text);
       document.body.dataset.exported = m.name;
       break;
+    case 'saved':
+      download(m.name, m.bytes);
+      historyStatus.textContent = `saved ${m.futures === 1 ? 'the history' : `${m.futures} futures`} (${(m.bytes.byteLength / 1048576).toFixed(1)} MB)`;
+      document.body.dataset.saved = m.name;
+      break;
+    case 'opened': {
+      const root = [...futures.values()].find((g) => g.parent === null);
+      historyStatus.textContent = `opened ${m.name}: ${m.futures === 1 ? 'one future' : `${m.futures} futures`}, ${m.versions} versions, read in ${Math.round(m.ms)} ms`;
+      document.body.dataset.opened = m.name;
+      const l = openLanding;
+      openLanding = { kind: 'last' };
+      if (root) go(root.local, l.kind === 'step' ? Math.min(l.step, root.length - 1) : root.length - 1, l.kind === 'step' ? l.phase : 'tent');
+      renderFutures();
+      break;
+    }
     case 'error':
       if (m.during === 'show') {
         const vs = views[m.view ?? 0];
@@ -543,9 +558,31 @@ window.addEventListener('keydown', (e) => {
   }
 });
 
+/** Where an opened history lands: its root's last version, or a link's step. */
+let openLanding: { kind: 'last' } | { kind: 'step'; step: number; phase: Phase } = { kind: 'last' };
+const historyStatus = $('history-status');
+const MAGIC = 'PTRIHIST';
+
+/** A history file's bytes to the worker: its futures replace the ones shown (a refused file leaves them). */
+function openHistory(bytes: ArrayBuffer, name: string, from: typeof source): void {
+  showError('');
+  specQueue = [];
+  landing = { kind: 'last' };
+  pendingSource = from;
+  historyStatus.textContent = `reading ${name}…`;
+  send({ type: 'open', bytes, name }, [bytes]);
+}
+
+$('save-history').onclick = () => {
+  historyStatus.textContent = 'saving…';
+  send({ type: 'save' });
+};
+
 async function loadFile(file: File): Promise<void> {
   let text: string;
   try {
+    const head = new TextDecoder().decode(await file.slice(0, MAGIC.length).arrayBuffer());
+    if (head === MAGIC) return openHistory(await file.arrayBuffer(), file.name, { file: null });
     text = await file.text();
   } catch (e) {
     return showError(`${file.name}: could not be read (${e instanceof Error ? e.message : String(e)})`);
@@ -716,7 +753,9 @@ function writeUrl(): void {
   const specs = chain.map((g) => g.spec);
   const forks = specs.length && specs.every((x) => x !== null) ? JSON.stringify(specs) : undefined;
   const common = { step: cur.step, half: cur.phase === 'lit' ? 'lit' : undefined, forks: forks && forks.length < 8000 ? forks : undefined };
-  if (source.file) {
+  if (source.history) {
+    writeParams({ history: source.history, step: cur.step, half: common.half });
+  } else if (source.file) {
     const small = root?.input && root.input.length / 3 <= LINK_POINTS;
     const hash = small ? `pts=${toBase64(new Uint8Array(root!.input!.buffer, root!.input!.byteOffset, root!.input!.byteLength))}` : '';
     writeParams({ file: source.file, seed: source.seed, ...common }, hash);
@@ -738,6 +777,28 @@ function readUrl(): void {
   }
   if (Number.isInteger(step)) landing = { kind: 'step', step, phase };
   if (p.has('seed')) $<HTMLInputElement>('seed').value = p.get('seed')!;
+  if (p.has('history')) {
+    // a served history file: every version read, nothing rebuilt
+    const url = p.get('history')!;
+    openLanding = landing.kind === 'step' ? landing : { kind: 'last' };
+    document.body.dataset.state = 'building';
+    historyStatus.textContent = `fetching ${url}…`;
+    fetch(url)
+      .then((r) => (r.ok ? r.arrayBuffer() : Promise.reject(new Error(`HTTP ${r.status} ${r.statusText}`))))
+      .then((b) => {
+        const head = new TextDecoder().decode(new Uint8Array(b, 0, Math.min(MAGIC.length, b.byteLength)));
+        if (head !== MAGIC) throw new Error('not a ptri history file (a .ptrih saved by this page or ptri hull --save)');
+        const keep = openLanding;
+        openHistory(b, url, { file: null, history: url });
+        openLanding = keep;
+      })
+      .catch((e: unknown) => {
+        historyStatus.textContent = '';
+        showError(`the link's history ${url} could not be opened: ${words(e)}`);
+        document.body.dataset.state = 'error';
+      });
+    return;
+  }
   if (p.has('file')) {
     const name = p.get('file')!;
     const m = /(?:^|&)pts=([A-Za-z0-9_-]+)/.exec(location.hash.slice(1));

@@ -35,7 +35,11 @@ export type Request =
   | { type: 'fork'; local: number; step: number; edit: Edit }
   | { type: 'show'; view: number; local: number; step: number; phase: Phase; seq: number }
   | { type: 'export'; local: number; step: number; format: HullFormatName }
-  | { type: 'forget'; view: number };
+  | { type: 'forget'; view: number }
+  /** Every future as one history file. */
+  | { type: 'save' }
+  /** A history file's futures in place of the ones held (a refused file leaves them). */
+  | { type: 'open'; bytes: ArrayBuffer; name: string };
 
 export type Reply =
   | { type: 'ready' }
@@ -78,4 +82,6 @@ export type Reply =
       pending: number;
     }
   | { type: 'file'; name: string; text: string }
-  | { type: 'error'; message: string; during: 'build' | 'fork' | 'show' | 'export'; view?: number; seq?: number };
+  | { type: 'saved'; name: string; bytes: Uint8Array<ArrayBuffer>; futures: number }
+  | { type: 'opened'; name: string; futures: number; versions: number; ms: number; seed: number }
+  | { type: 'error'; message: string; during: 'build' | 'fork' | 'show' | 'export' | 'save' | 'open'; view?: number; seq?: number };

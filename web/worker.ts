@@ -2,7 +2,7 @@
 // keeps every history, and answers each view's "show step k" with the patch from the version that
 // view shows (the library's HullView: what differs, read off the persistent record). Colours of the
 // points are made here, so the page only copies bytes.
-import { History, HullView, exportHull, init, parsePoints, points, startHull, type Construction, type DistributionName } from '../js/index.js';
+import { History, HullView, exportHull, init, loadHistories, parsePoints, points, saveHistories, startHull, type Construction, type DistributionName } from '../js/index.js';
 import type { Patch, Phase, Reply, Request, StepView } from './protocol';
 import { post as send, serve, words } from './serve';
 
@@ -139,6 +139,11 @@ async function run(e: Entry, c: Construction, parent: number | null): Promise<vo
   const h = warning === undefined ? c.finish() : c.finishHere();
   e.history = h;
   e.build = null;
+  finished(e, h, buildMs, warning);
+}
+
+/** A future's history is done (built, or read from a file): its figures for the page. */
+function finished(e: Entry, h: History, buildMs: number, warning?: string): void {
   const counters = h.stepCounters;
   post(
     {
@@ -262,6 +267,61 @@ function show(m: Extract<Request, { type: 'show' }>): void {
   post({ type: 'shown', view: m.view, seq: m.seq, local: m.local, step, phase, patch, info, pending: shownPending[m.view] }, transfer);
 }
 
+function save(): void {
+  const held = [...futures.values()].filter((e) => e.history).map((e) => e.history!);
+  if (held.length === 0 || held.length < futures.size) throw new Error('a future is still being built: save when every future is done');
+  const bytes = saveHistories(held) as Uint8Array<ArrayBuffer>;
+  const root = held[0];
+  post({ type: 'saved', name: `hull-${root.points.length / 3}-points-${held.length}-futures.ptrih`, bytes, futures: held.length }, [bytes.buffer]);
+}
+
+function open(m: Extract<Request, { type: 'open' }>): void {
+  const t0 = performance.now();
+  // read (and checked) before the old futures go: a refused file leaves them as they were
+  let loaded: History[];
+  try {
+    loaded = loadHistories(new Uint8Array(m.bytes));
+  } catch (e) {
+    throw new Error(`${m.name}: ${message(e)}`);
+  }
+  const ms = performance.now() - t0;
+  dropAll();
+  generation++;
+  // the file's first future is the root; a future whose parent is not in the file is its own
+  // root only if it comes first (the page shows one tree)
+  const byId = new Map<number, number>();
+  let versions = 0;
+  let kept = 0;
+  for (const h of loaded) {
+    const parent = h.parent ? byId.get(h.parent.id) : undefined;
+    if (kept > 0 && parent === undefined) {
+      h.free();
+      continue;
+    }
+    const e: Entry = { local: nextLocal++, history: h, build: null, dropped: false };
+    futures.set(e.local, e);
+    byId.set(h.id, e.local);
+    const pts = h.points;
+    const root = parent === undefined;
+    post(
+      {
+        type: 'started',
+        local: e.local,
+        parent: parent ?? null,
+        forkStep: root ? 0 : h.parent!.step,
+        summary: h.editSummary,
+        positions: Float32Array.from(pts),
+        input: root ? pts : null,
+      },
+      root ? [pts.buffer] : [],
+    );
+    finished(e, h, h.stats.buildMs);
+    versions += h.length;
+    kept++;
+  }
+  post({ type: 'opened', name: m.name, futures: kept, versions, ms, seed: loaded[0]?.seed ?? 1 });
+}
+
 function exportVersion(m: Extract<Request, { type: 'export' }>): void {
   const e = futures.get(m.local);
   if (!e?.history) throw new Error('this future is still being built: export it when it is done');
@@ -282,6 +342,10 @@ async function handle(m: Request): Promise<void> {
       return show(m);
     case 'export':
       return exportVersion(m);
+    case 'save':
+      return save();
+    case 'open':
+      return open(m);
     case 'forget':
       views[m.view]?.reset();
       shownStates[m.view] = null;

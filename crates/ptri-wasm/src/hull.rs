@@ -98,6 +98,77 @@ pub fn load_history(bytes: &[u8]) -> Result<WasmHistory, Failure> {
     Ok(WasmHistory { kind: Kind::Polytope(h), retained: crate::alloc::net() - before, budget_error: None })
 }
 
+/// Histories gathered to be saved as one file (a fork tree: what they share written once).
+#[wasm_bindgen]
+#[derive(Default)]
+pub struct WasmSaveSet {
+    list: Vec<History>,
+}
+
+#[wasm_bindgen]
+impl WasmSaveSet {
+    /// An empty set.
+    #[wasm_bindgen(constructor)]
+    #[must_use]
+    pub fn new() -> WasmSaveSet {
+        WasmSaveSet::default()
+    }
+    /// Adds a history (a handle: the history stays the caller's).
+    ///
+    /// # Errors
+    /// A lower-dimensional result.
+    pub fn add(&mut self, h: &WasmHistory) -> Result<(), Failure> {
+        self.list.push(h.polytope()?.clone());
+        Ok(())
+    }
+    /// The file of every history added, in order.
+    #[must_use]
+    pub fn save(&self) -> Vec<u8> {
+        History::save_all(&self.list)
+    }
+}
+
+/// The histories of a file, taken one by one.
+#[wasm_bindgen]
+pub struct WasmLoaded {
+    list: Vec<Option<History>>,
+    retained: i64,
+}
+
+#[wasm_bindgen]
+impl WasmLoaded {
+    /// How many histories the file names.
+    #[wasm_bindgen(getter)]
+    #[must_use]
+    pub fn count(&self) -> u32 {
+        self.list.len() as u32
+    }
+    /// History `i` (once).
+    ///
+    /// # Errors
+    /// Beyond the count, or taken already.
+    pub fn take(&mut self, i: u32) -> Result<WasmHistory, Failure> {
+        let h = self
+            .list
+            .get_mut(i as usize)
+            .and_then(Option::take)
+            .ok_or_else(|| Failure::range(format!("history {i} is not there to take")))?;
+        let retained = if i == 0 { self.retained } else { 0 };
+        Ok(WasmHistory { kind: Kind::Polytope(h), retained, budget_error: None })
+    }
+}
+
+/// Reads every history of a file written by `saveHistories` (or `save`).
+///
+/// # Errors
+/// As [`load_history`].
+#[wasm_bindgen(js_name = wasmLoadHistories)]
+pub fn load_histories(bytes: &[u8]) -> Result<WasmLoaded, Failure> {
+    let before = crate::alloc::net();
+    let list = History::load_all(bytes).map_err(err)?.into_iter().map(Some).collect();
+    Ok(WasmLoaded { list, retained: crate::alloc::net() - before })
+}
+
 fn flat3(v: &[[u32; 3]]) -> Vec<u32> {
     v.iter().flatten().copied().collect()
 }
@@ -302,6 +373,16 @@ impl WasmHistory {
         let before = crate::alloc::net();
         let c = h.fork_start(step as usize, &edit.edit).map_err(err)?;
         finish_within(c, before, wasm_room())
+    }
+
+    /// The seed of this future's random choices (exact below 2^53).
+    #[wasm_bindgen(getter)]
+    #[must_use]
+    pub fn seed(&self) -> f64 {
+        match &self.kind {
+            Kind::Polytope(h) => h.seed() as f64,
+            Kind::Degenerate(..) => 0.0,
+        }
     }
 
     /// The whole history (with the futures it was forked from) as a history file: `loadHistory`

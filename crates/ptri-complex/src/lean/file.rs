@@ -38,9 +38,12 @@ impl<const BITS: u32> Pool<u32, BITS> {
             }
             chunks.push(c);
         }
+        // chunk `c` holds the slots from `c * CHUNK`; only the first may be short (a run that
+        // did not fit in its rest started the next chunk)
         let cap = match chunks.len() {
             0 => 0,
-            k => chunks[0].len() as u64 + (k as u64 - 1) * u64::from(Self::CHUNK),
+            1 => chunks[0].len() as u64,
+            k => k as u64 * u64::from(Self::CHUNK),
         };
         if u64::from(len) > cap || (len == 0) != chunks.is_empty() {
             return Err(malformed(format!("{what}: {len} slots in {cap}")));
@@ -190,11 +193,17 @@ impl Store {
         if !p.holds(x, 1) {
             return Err(malformed(format!("trie node {x} is outside the arena")));
         }
+        // a node is checked once, for the one place in the trie it has: its level and the key
+        // prefix above it (whose low bits are clear: the level goes there)
+        let tag = base | (level + 1);
         let mark = &mut seen.0[x as usize];
-        if *mark & (1 << level) != 0 {
+        if *mark == tag {
             return Ok(());
         }
-        *mark |= 1 << level;
+        if *mark != 0 {
+            return Err(malformed(format!("trie node {x} is reached along two paths")));
+        }
+        *mark = tag;
         let bm = p.get(x);
         if bm > FULL || !p.holds(x, ones(bm) + 1) {
             return Err(malformed(format!("trie node {x} (bitmap {bm:#x}) is outside the arena")));
@@ -236,8 +245,9 @@ impl Store {
     }
 }
 
-/// The trie nodes [`Store::check_version`] has checked (a bit per level), and the lists.
-pub struct Seen(Vec<u8>, Vec<u64>);
+/// The trie nodes [`Store::check_version`] has checked (each with its place: key prefix and
+/// level), and the lists (a bit each).
+pub struct Seen(Vec<u32>, Vec<u64>);
 
 impl Store {
     /// No node checked yet.
@@ -277,6 +287,20 @@ mod tests {
         }
         s.freeze();
         (s, v)
+    }
+
+    #[test]
+    fn a_pool_whose_first_chunk_stayed_short_comes_back() {
+        let mut runs = RunPool::default();
+        let small = runs.put(&[7; 3000]);
+        // does not fit in the first chunk's rest: the next chunk starts, the first stays short
+        let big = runs.put(&[9; 15000]);
+        let mut w = Writer::new(Kind::Hull, 0);
+        runs.write(&mut w);
+        let file = w.finish();
+        let back = RunPool::read(&mut Reader::open(&file, Kind::Hull).unwrap(), "runs").unwrap();
+        assert_eq!(back.checked(small).unwrap(), &[7; 3000][..]);
+        assert_eq!(back.checked(big).unwrap(), &[9; 15000][..]);
     }
 
     #[test]

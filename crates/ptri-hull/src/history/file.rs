@@ -327,10 +327,11 @@ fn read_one(r: &mut Reader<'_>, earlier: &[History<Lean>]) -> Result<History<Lea
     if n > u32::MAX as usize - 1 || ni > u32::MAX as usize - 1 {
         return Err(malformed("more points than 32-bit indices name").into());
     }
-    if perm.to_input.len() != n
-        || perm.to_internal.len() != ni
-        || perm.to_input.iter().any(|&i| i as usize >= ni)
-        || perm.to_internal.iter().any(|&i| i as usize >= n)
+    // internal and input numbering: one permutation and its inverse
+    if n != ni
+        || perm.to_input.len() != n
+        || perm.to_internal.len() != n
+        || perm.to_input.iter().enumerate().any(|(i, &j)| perm.to_internal.get(j as usize) != Some(&(i as u32)))
     {
         return Err(malformed(format!("a point order that does not fit {n} points ({ni} input points)")).into());
     }
