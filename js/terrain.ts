@@ -1,6 +1,6 @@
 // The terrain: every resolution of a greedy-insertion TIN, builds in progress, DEM decoding.
 import type { WasmLevel, WasmTerrain, WasmTerrainBuild, WasmTerrainOptions } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type MeshFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, checkWord, floats, live, named, needInit, onlyKeys, take, wasm, withBudget } from './core.js';
+import { type BudgetStop, type MeshFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, checkWord, floats, kind, live, named, needInit, onlyKeys, take, wasm, withBudget } from './core.js';
 
 /** One resolution's mesh. */
 export interface TerrainMesh {
@@ -117,6 +117,26 @@ export class TerrainHistory extends Handle {
     checkStep(k, this.length, 'version');
     return this.#mesh(k);
   }
+  /**
+   * Every version as a history file: the grid exactly, the record's arenas and each version's
+   * root. `loadTerrain(bytes)` gives it back (here, in another page, or natively: `ptri open`).
+   */
+  save(): Uint8Array {
+    return live<WasmTerrain>(this).save();
+  }
+}
+
+/**
+ * Reads a terrain history file (`TerrainHistory.save()`, `ptri terrain --save F`): every version
+ * as it was saved, nothing rebuilt.
+ * @throws {TypeError} if `bytes` is not a Uint8Array or ArrayBuffer.
+ * @throws {Error} naming what is wrong with the file.
+ */
+export function loadTerrain(bytes: Uint8Array | ArrayBuffer): TerrainHistory {
+  needInit();
+  const b = bytes instanceof ArrayBuffer ? new Uint8Array(bytes) : bytes;
+  if (!(b instanceof Uint8Array)) throw new TypeError(`loadTerrain: bytes must be a Uint8Array or ArrayBuffer, not ${kind(b)}`);
+  return new TerrainHistory(wasm.wasmLoadTerrain(b));
 }
 
 /** A terrain build's input, checked (the grid's shape here, the options in the core), handed to `build` with the options freed after. */

@@ -27,6 +27,9 @@ case "${2:-hull}" in
         "$CRATES/target/release/ptri" hull --dist "$d" -n 40 --history "$h" --format none --save "$seeds/$d-${h/:/-}.ptri"
       done
     done
+    for m in "--method flip" "--method lift --insert circumcenter"; do
+      "$CRATES/target/release/ptri" terrain --synthetic 9 $m --save "$seeds/terrain-${m//[ -]/}.ptri"
+    done
     cd "$CRATES/ptri-hull/fuzz"; target=history_file ;;
   *) echo "fuzz.sh: unknown target '$2' (hull, terrain, points, args or history)" >&2; exit 2 ;;
 esac

@@ -4,8 +4,9 @@ import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { DISTRIBUTIONS, History, buildHull, init, loadHistory, points } from '../js/index.js';
+import { DISTRIBUTIONS, History, buildHull, buildTerrain, decodeDem, init, loadHistory, loadTerrain, points } from '../js/index.js';
 import { cli } from './support';
 
 beforeAll(async () => {
@@ -117,5 +118,35 @@ describe('history files', () => {
     expect(r.status).toBe(2);
     expect(r.stderr).toMatch(/cut\.ptri: truncated history file: 50 bytes/);
     h.free();
+  });
+});
+
+describe('terrain history files', () => {
+  it('give every version of a DEM back, and cross to the native CLI and back', () => {
+    const text = readFileSync(new URL('../crates/ptri-terrain/tests/data/jacksboro.asc', import.meta.url));
+    const g = decodeDem(new Uint8Array(text));
+    const t = buildTerrain(g.heights, g.width, g.height, { maxError: 10 });
+    const bytes = t.save();
+    const back = loadTerrain(bytes);
+    expect(back.length).toBe(t.length);
+    expect(back.levels).toEqual(t.levels);
+    for (const k of [0, 1, Math.floor(t.length / 2), t.length - 1]) expect(back.version(k)).toEqual(t.version(k));
+    back.verify(back.length - 1);
+    // WASM → native: the last mesh ptri open writes is the package's export of it
+    const dir = mkdtempSync(join(tmpdir(), 'ptri-hist-'));
+    const file = join(dir, 'jacksboro.ptrih');
+    writeFileSync(file, bytes);
+    execFileSync(cli(), ['open', file, '--out', join(dir, 'last.obj'), '--verify']);
+    expect(readFileSync(join(dir, 'last.obj'))).toEqual(Buffer.from(t.export(t.length - 1, 'obj')));
+    // native → WASM
+    const native = join(dir, 'native.ptrih');
+    execFileSync(cli(), ['terrain', '--input', fileURLToPath(new URL('../crates/ptri-terrain/tests/data/jacksboro.asc', import.meta.url)), '--max-error', '10', '--save', native]);
+    const fromNative = loadTerrain(new Uint8Array(readFileSync(native)));
+    expect(fromNative.levels).toEqual(t.levels);
+    // a hull file is not a terrain file
+    const h = buildHull(points('in-ball', 100, 1));
+    expect(() => loadTerrain(h.save())).toThrow('a hull history file, not a terrain history');
+    expect(() => loadHistory(bytes)).toThrow('a terrain history file, not a hull history');
+    for (const x of [t, back, fromNative, h]) x.free();
   });
 });

@@ -49,7 +49,8 @@ enum Cmd {
     /// The Delaunay triangulation of 2D points (the lower hull of their lifting), every insertion
     /// a version.
     Delaunay(delaunay::DelaunayArgs),
-    /// Write any version of a saved hull history (`ptri hull --save F`), recomputing nothing.
+    /// Write any version of a saved history (`ptri hull --save F`, `ptri terrain --save F`),
+    /// recomputing nothing.
     Open(OpenArgs),
 }
 
@@ -63,10 +64,14 @@ struct OpenArgs {
     /// Which future of the file (as saved: 0 is the first).
     #[arg(long, default_value_t = 0)]
     future: usize,
-    /// Output format.
+    /// Output format (a hull history; written on standard output).
     #[arg(long, value_enum, default_value = "qhull-i")]
     format: Format,
-    /// Check the version written exactly; exit status 2 if it is not a hull of its points.
+    /// A terrain history: write the version as this mesh (.obj, .stl, .ply or .glb).
+    #[arg(long)]
+    out: Option<String>,
+    /// Check the version written exactly; exit status 2 if it is not a hull of its points (or
+    /// not a Delaunay triangulation within its reported error, for a terrain).
     #[arg(long)]
     verify: bool,
     /// Print one JSON object on stderr: the file's versions, bytes and the time to read it.
@@ -496,6 +501,13 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
 
 fn cmd_open(a: &OpenArgs) -> Result<(), UserError> {
     let bytes = std::fs::read(&a.file).map_err(|e| UserError(format!("{}: {e}", a.file)))?;
+    // the kind word of the header: a terrain history goes to the terrain's reader
+    if bytes.len() >= 16 && bytes[..8] == ptri_geom::file::MAGIC && bytes[12..16] == 2u32.to_le_bytes() {
+        return terrain::open(&bytes, &a.file, a.step, a.out.as_deref(), a.verify, a.stats);
+    }
+    if a.out.is_some() {
+        return Err(UserError("--out: a hull history is written on standard output (--format)".into()));
+    }
     let t0 = std::time::Instant::now();
     let all = ptri_hull::History::load_all(&bytes).map_err(|e| UserError(format!("{}: {e}", a.file)))?;
     let load_ms = t0.elapsed().as_secs_f64() * 1e3;

@@ -78,6 +78,10 @@ pub struct TerrainArgs {
     /// inserts. The versions are the same either way; more than 2 do no more yet.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Save every version to this history file (the persistent backend): `ptri open F --step K
+    /// --out mesh.obj` writes any of them without building again.
+    #[arg(long)]
+    pub save: Option<String>,
 }
 
 fn synthetic(n: usize) -> Result<Grid, UserError> {
@@ -124,6 +128,8 @@ struct Built {
     record: (usize, usize),
     /// What `--verify` found wrong with the last version.
     violation: Option<String>,
+    /// The history as a file (`--save`).
+    saved: Option<Vec<u8>>,
 }
 
 pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
@@ -165,7 +171,15 @@ pub fn run(a: &TerrainArgs) -> Result<(), UserError> {
     if a.verify && backend == "spade" {
         return Err(UserError("--verify: the spade baseline keeps no versions to check".into()));
     }
+    if a.save.is_some() && backend != "persistent" {
+        return Err(UserError(format!(
+            "--save: only the persistent backend saves its versions (not --backend {backend})"
+        )));
+    }
     let built = build(a, &grid, limits, backend, method, insert)?;
+    if let (Some(path), Some(bytes)) = (&a.save, &built.saved) {
+        std::fs::write(path, bytes).map_err(|e| UserError(format!("--save {path}: {e}")))?;
+    }
     if let Some(e) = &built.violation {
         return Err(UserError(format!("--verify: the last version: {e}")));
     }
@@ -197,11 +211,12 @@ fn last_version(
         retained: (held, s.len()),
         record,
         violation: a.verify.then(check).flatten(),
+        saved: None,
     }
 }
 
 /// The build on the store `S` (the persistent backend's lean store, the reference's complex).
-fn build_on<S: ptri_terrain::build::Store>(
+fn build_on<S: ptri_terrain::build::Store + 'static>(
     a: &TerrainArgs,
     grid: &Arc<Grid>,
     limits: Limits,
@@ -221,7 +236,12 @@ fn build_on<S: ptri_terrain::build::Store>(
     let t = t?;
     let k = t.len() - 1;
     let check = || ptri_terrain::verify::check_version(&t, k).err().map(String::from);
-    Ok(last_version(a, &t, (t.level(k), || t.mesh(k)), (held, t.record_bytes()), check))
+    let mut built = last_version(a, &t, (t.level(k), || t.mesh(k)), (held, t.record_bytes()), check);
+    if a.save.is_some() {
+        let lean = (&t as &dyn std::any::Any).downcast_ref::<ptri_terrain::Terrain>();
+        built.saved = Some(lean.ok_or_else(|| UserError("--save: only the persistent backend saves".into()))?.save());
+    }
+    Ok(built)
 }
 
 /// The build on `backend`, its last version's level and (when written) mesh.
@@ -257,6 +277,7 @@ fn build(
                 retained: (0, 0),
                 record: (0, 0),
                 violation: None,
+                saved: None,
             })
         }
         o => Err(UserError(format!("--backend '{o}': expected persistent, reference or spade"))),
@@ -292,4 +313,47 @@ fn print_stats(a: &TerrainArgs, grid: &Grid, b: &Built, backend: &str, method: p
         "bytes_per_version": if retained.1 > 0 { retained.0 as f64 / retained.1 as f64 } else { 0.0 },
     });
     eprintln!("{j}");
+}
+
+/// `ptri open` of a terrain history: version `step` (default: the last) as a mesh (`out`), its
+/// figures on stderr with `stats`.
+pub(crate) fn open(
+    bytes: &[u8],
+    name: &str,
+    step: Option<usize>,
+    out: Option<&str>,
+    verify: bool,
+    stats: bool,
+) -> Result<(), UserError> {
+    let t0 = std::time::Instant::now();
+    let t = ptri_terrain::Terrain::load(bytes).map_err(|e| UserError(format!("{name}: {e}")))?;
+    let load_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let k = step.unwrap_or(t.len() - 1);
+    if k >= t.len() {
+        return Err(UserError(format!("--step {k}: this terrain has versions 0 to {}", t.len() - 1)));
+    }
+    if verify && let Err(e) = ptri_terrain::verify::check_version(&t, k) {
+        return Err(UserError(format!("--verify: version {k}: {}", String::from(e))));
+    }
+    if let Some(out) = out {
+        let format = MeshFormat::of_path(out).map_err(|e| UserError(e.named("--out")))?;
+        std::fs::write(out, format.write(&t.mesh(k), &ExportOptions::default()))
+            .map_err(|e| UserError(format!("{out}: {e}")))?;
+    }
+    if stats {
+        let l = t.level(k);
+        let j = serde_json::json!({
+            "kind": "terrain",
+            "file_bytes": bytes.len(),
+            "versions": t.len(),
+            "step": k,
+            "points": l.points,
+            "triangles": l.triangles,
+            "max_error": l.max_error,
+            "load_ms": load_ms,
+            "bytes_per_version": bytes.len() as f64 / t.len() as f64,
+        });
+        eprintln!("{j}");
+    }
+    Ok(())
 }

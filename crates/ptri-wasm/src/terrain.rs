@@ -169,6 +169,11 @@ impl WasmTerrain {
     pub fn length(&self) -> u32 {
         self.t.len() as u32
     }
+    /// Every version as a history file (`loadTerrain` reads it back, here or natively).
+    #[must_use]
+    pub fn save(&self) -> Vec<u8> {
+        self.t.save()
+    }
     /// The Delaunay step of the build: `flip` or `lift`.
     #[wasm_bindgen(getter)]
     pub fn method(&self) -> String {
@@ -272,4 +277,14 @@ pub fn decode_dem(bytes: &[u8], encoding: &str) -> Result<WasmGrid, Failure> {
     let encoding: Option<PngEncoding> = if encoding.is_empty() { None } else { Some(encoding.parse()?) };
     let g = read_dem(bytes, encoding).map_err(|x| Failure::error(x.to_string()))?;
     Ok(WasmGrid { width: g.width as u32, height: g.height as u32, cell_size: g.cell_size, heights: g.heights })
+}
+
+/// Reads a terrain history file (`save`, `ptri terrain --save`): every version, nothing rebuilt.
+///
+/// # Errors
+/// What is wrong with the file: truncated, not a history file, another version or kind, damaged.
+#[wasm_bindgen(js_name = wasmLoadTerrain)]
+pub fn load_terrain(bytes: &[u8]) -> Result<WasmTerrain, Failure> {
+    let t = Terrain::load(bytes).map_err(|e| Failure::error(e.to_string()))?;
+    Ok(WasmTerrain { t, budget_error: None })
 }

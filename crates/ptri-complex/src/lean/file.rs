@@ -150,8 +150,8 @@ impl Store {
     }
 
     /// Checks that version `v` can be read through this store: every node and list it reaches
-    /// lies in the arenas, its vertices are below `vertices`, each list's data passes `data_ok`,
-    /// its counts are at most what it holds. `seen` ([`Store::seen`]) holds the nodes already
+    /// lies in the arenas, its vertices (trie keys and list entries) pass `vertex_ok`, each
+    /// list's data passes `data_ok`, its counts are at most what `vertices` vertices hold. `seen` ([`Store::seen`]) holds the nodes already
     /// checked at each level (the versions of one history share most nodes): O(new nodes and
     /// lists).
     ///
@@ -161,7 +161,8 @@ impl Store {
         &self,
         v: &Version,
         vertices: u32,
-        data_ok: &dyn Fn(u32) -> bool,
+        vertex_ok: &impl Fn(u32) -> bool,
+        data_ok: &impl Fn(u32) -> bool,
         seen: &mut Seen,
     ) -> Result<(), FileError> {
         if v.root == NIL {
@@ -177,7 +178,7 @@ impl Store {
         if v.vertices > vertices || u64::from(v.triangles) > 2 * u64::from(vertices) {
             return Err(malformed(format!("a version of {} vertices and {} triangles", v.vertices, v.triangles)));
         }
-        self.check_node(v.root, v.height, 0, vertices, data_ok, seen)
+        self.check_node(v.root, v.height, 0, vertex_ok, data_ok, seen)
     }
 
     fn check_node(
@@ -185,8 +186,8 @@ impl Store {
         x: u32,
         level: u32,
         base: u32,
-        vertices: u32,
-        data_ok: &dyn Fn(u32) -> bool,
+        vertex_ok: &impl Fn(u32) -> bool,
+        data_ok: &impl Fn(u32) -> bool,
         seen: &mut Seen,
     ) -> Result<(), FileError> {
         let p = &self.nodes.pool;
@@ -217,8 +218,8 @@ impl Store {
             at += 1;
             let k = u64::from(base) | (u64::from(i) << (W * level));
             if level == 0 {
-                if k >= u64::from(vertices) {
-                    return Err(malformed(format!("vertex {k} of {vertices}")));
+                if k > u64::from(u32::MAX) || !vertex_ok(k as u32) {
+                    return Err(malformed(format!("vertex {k} is not one of the history's")));
                 }
                 if c & super::BIG == 0 && c != NIL && c < self.lists.pool.len() {
                     // a list is checked once, however many copied leaves hold it
@@ -233,12 +234,12 @@ impl Store {
                     return Err(malformed(format!("vertex {k}'s list of {} words", list.len())));
                 }
                 for e in list.chunks_exact(self.stride) {
-                    if e[0] >= vertices || e[1] >= vertices || (self.stride == 3 && !data_ok(e[2])) {
+                    if !vertex_ok(e[0]) || !vertex_ok(e[1]) || (self.stride == 3 && !data_ok(e[2])) {
                         return Err(malformed(format!("vertex {k}'s list entry {e:?}")));
                     }
                 }
             } else {
-                self.check_node(c, level - 1, k as u32, vertices, data_ok, seen)?;
+                self.check_node(c, level - 1, k as u32, vertex_ok, data_ok, seen)?;
             }
         }
         Ok(())
@@ -325,16 +326,17 @@ mod tests {
         assert_eq!(tri(&b, &v2), tri(&f, &v2));
         assert_eq!(tri(&b, &v), tri(&s, &v));
         let ok = |d: u32| d <= 700;
-        a.check_version(&v, 6, &ok, &mut a.seen()).unwrap();
-        b.check_version(&v2, 6, &ok, &mut b.seen()).unwrap();
+        let six = |x: u32| x < 6;
+        a.check_version(&v, 6, &six, &ok, &mut a.seen()).unwrap();
+        b.check_version(&v2, 6, &six, &ok, &mut b.seen()).unwrap();
         // too few vertices, a bad datum, a root outside the arena: named
-        assert!(a.check_version(&v, 5, &ok, &mut a.seen()).is_err());
-        assert!(a.check_version(&v, 6, &|d| d < 700, &mut a.seen()).is_err());
+        assert!(a.check_version(&v, 6, &|x| x < 5, &ok, &mut a.seen()).is_err());
+        assert!(a.check_version(&v, 6, &six, &|d| d < 700, &mut a.seen()).is_err());
         let mut words = v.to_words();
         words[0] = 1 << 20;
-        assert!(a.check_version(&Version::from_words(words), 6, &ok, &mut a.seen()).is_err());
+        assert!(a.check_version(&Version::from_words(words), 6, &six, &ok, &mut a.seen()).is_err());
         words = v.to_words();
         words[1] = 9;
-        assert!(a.check_version(&Version::from_words(words), 6, &ok, &mut a.seen()).is_err());
+        assert!(a.check_version(&Version::from_words(words), 6, &six, &ok, &mut a.seen()).is_err());
     }
 }

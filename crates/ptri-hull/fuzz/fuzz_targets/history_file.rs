@@ -1,11 +1,17 @@
-//! The history-file loader on any bytes: a `FileError`, or histories whose kept versions read
-//! without a panic. Past the checksum too (`load_all_unchecked`), so the mutations reach the
+//! The history-file loaders (hull and terrain) on any bytes: a `FileError`, or histories whose
+//! kept versions read without a panic. Past the checksum too (`load_all_unchecked`), so the mutations reach the
 //! body's own checks. Seeds: saved histories (scripts/fuzz.sh writes them).
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use ptri_hull::{History, HullError, Retention};
 
 fuzz_target!(|data: &[u8]| {
+    let _ = ptri_terrain::Terrain::load(data);
+    if let Ok(t) = ptri_terrain::Terrain::load_unchecked(data) {
+        for k in [0, t.len() / 2, t.len() - 1] {
+            let _ = (t.triangles(k), t.vertices(k), t.level(k), t.inserted(k), t.mesh(k));
+        }
+    }
     match History::load_all(data) {
         Ok(_) | Err(HullError::File(_)) => {}
         Err(e) => panic!("not a file error: {e}"),

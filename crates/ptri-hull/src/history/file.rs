@@ -452,7 +452,7 @@ fn read_one(r: &mut Reader<'_>, earlier: &[History<Lean>]) -> Result<History<Lea
     let data_ok = |d: u32| d < ids;
     let mut seen = surface.store.seen();
     for v in std::iter::once(&base).chain(&kept.versions).chain(kept.last.as_ref().map(|(_, v)| v)) {
-        surface.store.check_version(v, n as u32, &data_ok, &mut seen)?;
+        surface.store.check_version(v, n as u32, &|x| (x as usize) < n, &data_ok, &mut seen)?;
     }
     let mut c = [0u64; 9];
     for x in &mut c {

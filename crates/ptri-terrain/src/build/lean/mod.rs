@@ -23,6 +23,7 @@ use crate::model::{Geo, Insert, Limits, NONE, TriInfo, clock, pow2_scale, scan, 
 use ptri_complex::lean::{NIL, ReplaceScratch, Store as LeanRecord, Version};
 use std::sync::Arc;
 
+mod file;
 mod heap;
 mod record;
 mod resume;
