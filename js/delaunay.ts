@@ -1,6 +1,6 @@
 // The persistent Delaunay triangulation: every insertion a version, forks, the exact check.
 import type { WasmDelaunay, WasmDelaunaySnapshot } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type PointFamily, Handle, checkBytes, checkCount, checkStep, checkWord, fieldsOf, floats, indexArray, live, needInit, onlyKeys, wasm, withBudget } from './core.js';
+import { type BudgetStop, type PointFamily, Handle, checkBytes, checkCount, checkStep, checkWord, fieldsOf, floats, indexArray, kind, live, needInit, onlyKeys, wasm, withBudget } from './core.js';
 
 /** An immutable version of a Delaunay triangulation. */
 export class DelaunaySnapshot {
@@ -122,6 +122,14 @@ export class DelaunayHistory extends Handle {
     return true;
   }
   /**
+   * Every version (with the futures it was forked from) as a history file: `loadDelaunay(bytes)`
+   * gives it back here, in another process or natively (`ptri open`).
+   * @throws {Error} for a set with no triangle.
+   */
+  save(): Uint8Array {
+    return live<WasmDelaunay>(this).save();
+  }
+  /**
    * A new future from version `step`: { addPoints (xy interleaved), removePoints (pending indices) }.
    * The added points go in after the pending ones. This history is unchanged. Options:
    * { maxBytes } for the fork's own versions (default: the budget this history was built with);
@@ -169,6 +177,19 @@ export function buildDelaunay(pts: Float64Array | number[], options: DelaunayOpt
   if (onProgress !== undefined && typeof onProgress !== 'function') throw new TypeError(`onProgress must be a function (inserted, total), got ${typeof onProgress}`);
   checkBytes(maxBytes);
   return delaunayWithBudget(wasm.wasmBuildDelaunay(xy, history, onProgress, maxBytes), maxBytes);
+}
+
+/**
+ * Reads a Delaunay history file (`DelaunayHistory.save()`, `ptri delaunay --save F`): every
+ * version as it was saved, nothing rebuilt.
+ * @throws {TypeError} if `bytes` is not a Uint8Array or ArrayBuffer.
+ * @throws {Error} naming what is wrong with the file.
+ */
+export function loadDelaunay(bytes: Uint8Array | ArrayBuffer): DelaunayHistory {
+  needInit();
+  const b = bytes instanceof ArrayBuffer ? new Uint8Array(bytes) : bytes;
+  if (!(b instanceof Uint8Array)) throw new TypeError(`loadDelaunay: bytes must be a Uint8Array or ArrayBuffer, not ${kind(b)}`);
+  return new DelaunayHistory(wasm.wasmLoadDelaunay(b));
 }
 
 /** A Delaunay history that remembers its budget (for its forks), or the RangeError of a stopped build. */

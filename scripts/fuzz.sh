@@ -30,6 +30,9 @@ case "${2:-hull}" in
     for m in "--method flip" "--method lift --insert circumcenter"; do
       "$CRATES/target/release/ptri" terrain --synthetic 9 $m --save "$seeds/terrain-${m//[ -]/}.ptri"
     done
+    for d in uniform grid; do
+      "$CRATES/target/release/ptri" delaunay --dist "$d" -n 40 --format none --save "$seeds/delaunay-$d.ptri"
+    done
     cd "$CRATES/ptri-hull/fuzz"; target=history_file ;;
   *) echo "fuzz.sh: unknown target '$2' (hull, terrain, points, args or history)" >&2; exit 2 ;;
 esac

@@ -6,7 +6,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { DISTRIBUTIONS, History, buildHull, buildTerrain, decodeDem, init, loadHistory, loadTerrain, points } from '../js/index.js';
+import { DISTRIBUTIONS, History, buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, init, loadDelaunay, loadHistory, loadTerrain, points } from '../js/index.js';
 import { cli } from './support';
 
 beforeAll(async () => {
@@ -148,5 +148,31 @@ describe('terrain history files', () => {
     expect(() => loadTerrain(h.save())).toThrow('a hull history file, not a terrain history');
     expect(() => loadHistory(bytes)).toThrow('a terrain history file, not a hull history');
     for (const x of [t, back, fromNative, h]) x.free();
+  });
+});
+
+describe('Delaunay history files', () => {
+  it('give every version back, with a fork, and cross to the native CLI and back', () => {
+    const d = buildDelaunay(delaunayPoints('gaussian', 1500, 2));
+    const f = d.fork(400, { addPoints: Float64Array.of(0.1, 0.2, 5, 5) });
+    const back = loadDelaunay(f.save());
+    expect(back.length).toBe(f.length);
+    expect(back.parent?.step).toBe(400);
+    for (const k of [0, 399, 400, 401, 1000, f.length - 1]) expect(back.snapshot(k).triangles).toEqual(f.snapshot(k).triangles);
+    // WASM → native: version K written by ptri open is the package's
+    const dir = mkdtempSync(join(tmpdir(), 'ptri-hist-'));
+    const file = join(dir, 'd.ptrih');
+    writeFileSync(file, d.save());
+    const json = JSON.parse(execFileSync(cli(), ['open', file, '--step', '777', '--format', 'json', '--verify'], { encoding: 'utf8' }));
+    expect(json.triangles.flat()).toEqual(Array.from(d.snapshot(777).triangles));
+    // native → WASM
+    const native = join(dir, 'native.ptrih');
+    execFileSync(cli(), ['delaunay', '--dist', 'uniform', '-n', '800', '--save', native, '--format', 'none']);
+    const fromNative = loadDelaunay(new Uint8Array(readFileSync(native)));
+    const mine = buildDelaunay(delaunayPoints('uniform', 800, 1));
+    expect(fromNative.length).toBe(mine.length);
+    expect(fromNative.snapshot(500).triangles).toEqual(mine.snapshot(500).triangles);
+    expect(() => loadDelaunay(buildHull(points('in-ball', 50, 1)).save())).toThrow('a hull history file, not a Delaunay history');
+    for (const x of [d, f, back, fromNative, mine]) x.free();
   });
 });

@@ -52,6 +52,10 @@ pub struct DelaunayArgs {
     /// saying how far it got (like `ptri hull --max-bytes`).
     #[arg(long)]
     pub max_bytes: Option<u64>,
+    /// Save every version to this history file: `ptri open F --step K` writes any of them
+    /// without building again.
+    #[arg(long)]
+    pub save: Option<String>,
 }
 
 /// Reads `x y` lines; a first line `2` and a count line (qhull/rbox) are allowed. Errors name the
@@ -101,6 +105,11 @@ pub fn run(a: &DelaunayArgs) -> Result<(), UserError> {
     let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
     let d = match built {
         Built::Degenerate(g) => {
+            if a.save.is_some() {
+                return Err(UserError(
+                    "--save: the points have no triangle (all on a line): there is no history to save".into(),
+                ));
+            }
             if a.format == Format2::Json {
                 writeln!(out, "{}", serde_json::json!({ "dimension": g.dim, "vertices": g.vertices, "triangles": [] }))
                     .map_err(w)?;
@@ -118,6 +127,9 @@ pub fn run(a: &DelaunayArgs) -> Result<(), UserError> {
         }
         Built::Planar(d) => d,
     };
+    if let Some(path) = &a.save {
+        std::fs::write(path, d.save()).map_err(|e| UserError(format!("--save {path}: {e}")))?;
+    }
     let snap = match a.step {
         Some(k) => d.snapshot(k)?,
         None => d.last(),
@@ -268,6 +280,56 @@ pub fn bench(a: &BenchDelaunayArgs) -> Result<(), UserError> {
                 bytes / versions.max(1)
             );
         }
+    }
+    Ok(())
+}
+
+/// `ptri open` of a Delaunay history: version `step` (default: the last) as `format` (`tri`,
+/// `off`, `json`, `none`) on standard output.
+pub(crate) fn open(
+    bytes: &[u8],
+    name: &str,
+    step: Option<usize>,
+    format: &str,
+    verify_it: bool,
+    stats: bool,
+) -> Result<(), UserError> {
+    let t0 = std::time::Instant::now();
+    let d = delaunay::Delaunay::load(bytes).map_err(|e| UserError(format!("{name}: {e}")))?;
+    let load_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let snap = match step {
+        Some(k) => d.snapshot(k)?,
+        None => d.last(),
+    };
+    let pts = d.points();
+    let tris = snap.triangles();
+    if verify_it {
+        verify(pts, &snap, &tris, snap.step() + 1 == d.len())?;
+    }
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let w = |e: std::io::Error| UserError(format!("writing output: {e}"));
+    match format {
+        "none" => {}
+        "off" => out.write_all(delaunay::io::write(TriFormat::Off, pts, &tris).as_bytes()).map_err(w)?,
+        "json" => {
+            let j = serde_json::json!({ "dimension": 2, "step": snap.step(), "versions": d.len(), "triangles": tris, "hull": snap.hull() });
+            writeln!(out, "{j}").map_err(w)?;
+        }
+        // the Delaunay's own text format, as `ptri delaunay` writes it by default
+        _ => out.write_all(delaunay::io::write(TriFormat::Tri, pts, &tris).as_bytes()).map_err(w)?,
+    }
+    out.flush().map_err(w)?;
+    if stats {
+        let j = serde_json::json!({
+            "kind": "delaunay",
+            "file_bytes": bytes.len(),
+            "versions": d.len(),
+            "step": snap.step(),
+            "triangles": tris.len(),
+            "load_ms": load_ms,
+            "bytes_per_version": bytes.len() as f64 / d.len() as f64,
+        });
+        eprintln!("{j}");
     }
     Ok(())
 }

@@ -49,8 +49,8 @@ enum Cmd {
     /// The Delaunay triangulation of 2D points (the lower hull of their lifting), every insertion
     /// a version.
     Delaunay(delaunay::DelaunayArgs),
-    /// Write any version of a saved history (`ptri hull --save F`, `ptri terrain --save F`),
-    /// recomputing nothing.
+    /// Write any version of a saved history (`ptri hull --save F`, `ptri terrain --save F`,
+    /// `ptri delaunay --save F`), recomputing nothing.
     Open(OpenArgs),
 }
 
@@ -504,6 +504,16 @@ fn cmd_open(a: &OpenArgs) -> Result<(), UserError> {
     // the kind word of the header: a terrain history goes to the terrain's reader
     if bytes.len() >= 16 && bytes[..8] == ptri_geom::file::MAGIC && bytes[12..16] == 2u32.to_le_bytes() {
         return terrain::open(&bytes, &a.file, a.step, a.out.as_deref(), a.verify, a.stats);
+    }
+    if bytes.len() >= 16 && bytes[..8] == ptri_geom::file::MAGIC && bytes[12..16] == 3u32.to_le_bytes() {
+        // a Delaunay history: its own formats (tri by default, off, json, none)
+        let format = match a.format {
+            Format::File(f) if f.name() == "off" => "off",
+            Format::Json => "json",
+            Format::None => "none",
+            _ => "tri",
+        };
+        return delaunay::open(&bytes, &a.file, a.step, format, a.verify, a.stats);
     }
     if a.out.is_some() {
         return Err(UserError("--out: a hull history is written on standard output (--format)".into()));

@@ -44,6 +44,8 @@ pub enum DelaunayError {
         /// About how many more bytes the points still pending would take at this rate.
         need: u64,
     },
+    /// A saved history that cannot be read ([`Delaunay::load`](crate::Delaunay::load)).
+    File(ptri_geom::file::FileError),
     /// An internal inconsistency: a bug. The message says where.
     Internal(String),
 }
@@ -66,6 +68,7 @@ impl fmt::Display for DelaunayError {
             DelaunayError::OverBudget { steps, held, limit, need } => {
                 f.write_str(&ptri_geom::budget_message(*steps, *held, *limit, *need))
             }
+            DelaunayError::File(e) => e.fmt(f),
             DelaunayError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }
     }
@@ -79,5 +82,11 @@ impl From<ptri_geom::CoordError> for DelaunayError {
             ptri_geom::CoordError::TooMany(n) => DelaunayError::TooManyPoints(n),
             ptri_geom::CoordError::NonFinite { index, axis } => DelaunayError::NonFinite { index, axis },
         }
+    }
+}
+
+impl From<ptri_geom::file::FileError> for DelaunayError {
+    fn from(e: ptri_geom::file::FileError) -> DelaunayError {
+        DelaunayError::File(e)
     }
 }

@@ -606,6 +606,7 @@ fn run(
 }
 
 mod family;
+mod file;
 mod history;
 pub mod io;
 mod verify;

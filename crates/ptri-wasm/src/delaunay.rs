@@ -88,8 +88,27 @@ impl WasmDelaunay {
     }
 }
 
+/// Reads a Delaunay history file (`save`, `ptri delaunay --save`): every version, no insertion run.
+///
+/// # Errors
+/// What is wrong with the file.
+#[wasm_bindgen(js_name = wasmLoadDelaunay)]
+pub fn load_delaunay(bytes: &[u8]) -> Result<WasmDelaunay, Failure> {
+    let before = crate::alloc::net();
+    let d = Delaunay::load(bytes).map_err(err)?;
+    Ok(WasmDelaunay { kind: Kind::Planar(d), retained: crate::alloc::net() - before, budget_error: None })
+}
+
 #[wasm_bindgen]
 impl WasmDelaunay {
+    /// Every version (with the futures it was forked from) as a history file.
+    ///
+    /// # Errors
+    /// A set with no triangle (nothing to save).
+    pub fn save(&self) -> Result<Vec<u8>, Failure> {
+        Ok(self.planar()?.save())
+    }
+
     /// Number of versions (0 = the first triangle, one more per inserted point; 1 if degenerate).
     #[wasm_bindgen(getter)]
     pub fn length(&self) -> u32 {

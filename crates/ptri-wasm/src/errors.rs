@@ -93,7 +93,7 @@ impl From<ptri_delaunay::DelaunayError> for Failure {
     fn from(e: ptri_delaunay::DelaunayError) -> Failure {
         use ptri_delaunay::DelaunayError as E;
         let class = match e {
-            E::Internal(_) => Class::Error,
+            E::Internal(_) | E::File(_) => Class::Error,
             E::OverBudget { .. } => Class::Budget,
             _ => Class::Range,
         };

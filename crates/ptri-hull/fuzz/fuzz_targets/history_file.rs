@@ -1,4 +1,4 @@
-//! The history-file loaders (hull and terrain) on any bytes: a `FileError`, or histories whose
+//! The history-file loaders (hull, terrain, Delaunay) on any bytes: a `FileError`, or histories whose
 //! kept versions read without a panic. Past the checksum too (`load_all_unchecked`), so the mutations reach the
 //! body's own checks. Seeds: saved histories (scripts/fuzz.sh writes them).
 #![no_main]
@@ -10,6 +10,20 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(t) = ptri_terrain::Terrain::load_unchecked(data) {
         for k in [0, t.len() / 2, t.len() - 1] {
             let _ = (t.triangles(k), t.vertices(k), t.level(k), t.inserted(k), t.mesh(k));
+        }
+    }
+    let _ = ptri_delaunay::Delaunay::load_all(data);
+    if let Ok(all) = ptri_delaunay::Delaunay::load_all_unchecked(data) {
+        for d in all {
+            // kept versions only (every version of a full history): a replay runs the geometry
+            if d.retention() == Retention::FULL {
+                for k in [0, d.len() / 2, d.len() - 1] {
+                    if let Ok(s) = d.snapshot(k) {
+                        let _ = (s.triangles(), s.hull(), s.vertices());
+                    }
+                    let _ = d.pending(k);
+                }
+            }
         }
     }
     match History::load_all(data) {
