@@ -439,10 +439,15 @@ fn read_one(r: &mut Reader<'_>, earlier: &[History<Lean>]) -> Result<History<Lea
         Retention::Every(k) => k.get(),
     };
     let kept = Kept::<Version>::new(retention, start);
+    // exactly the versions the build kept: every `every`-th step's from `first`, and the last
+    // step's where it is not one of them (so a kept step never replays)
+    let count = if every > 0 && first < len { (len - 1 - first) / every + 1 } else { 0 };
+    let last_kept = every > 0 && len - 1 >= first && (len - 1).is_multiple_of(every);
     if every != expect_every
         || first != kept.first
-        || (every > 0 && versions.len() > (len - 1).saturating_sub(first) / every + 1)
-        || last.as_ref().is_some_and(|(s, _)| *s >= len)
+        || versions.len() != count
+        || last.as_ref().is_some_and(|(s, _)| *s != len - 1 || last_kept || records.is_empty())
+        || (last.is_none() && !last_kept && !records.is_empty())
     {
         return Err(malformed("the kept versions do not fit the history's steps").into());
     }
