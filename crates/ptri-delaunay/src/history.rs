@@ -287,7 +287,7 @@ impl Snapshot {
     pub fn triangle_count(&self) -> usize {
         // every ghost face is one hull edge; the ghost vertex's list has one entry per ghost face
         let ghosts = self.store().list(&self.version, GHOST).len() / self.store().stride();
-        self.version.triangles() - ghosts
+        self.version.triangles().saturating_sub(ghosts)
     }
 
     /// The vertices (input indices), ascending.
@@ -303,7 +303,9 @@ impl Snapshot {
         let ghost = s.list(&self.version, GHOST);
         // ghost face (GHOST, x, y) is hull edge y -> x (its list entry: (x, y)); walk the cycle
         let mut next = std::collections::HashMap::with_capacity(ghost.len() / 2);
-        for e in ghost.chunks_exact(s.stride()) {
+        // (a ghost entry names real vertices; one that names the ghost, as only a changed file
+        // could, is no hull edge)
+        for e in ghost.chunks_exact(s.stride()).filter(|e| e[0] != GHOST && e[1] != GHOST) {
             next.insert(e[1], e[0]);
         }
         let Some(&start) = next.keys().min() else { return Vec::new() };

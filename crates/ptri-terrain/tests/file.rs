@@ -85,7 +85,7 @@ fn bad_terrain_files_are_named() {
             Ok(t) => {
                 loaded += 1;
                 for k in [0, t.len() / 2, t.len() - 1] {
-                    let _ = (t.triangles(k), t.vertices(k), t.level(k), t.inserted(k));
+                    let _ = (t.triangles(k), t.vertices(k), t.level(k), t.inserted(k), t.mesh(k));
                 }
             }
         }
