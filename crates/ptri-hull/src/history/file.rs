@@ -442,7 +442,7 @@ fn read_one(r: &mut Reader<'_>, earlier: &[History<Lean>]) -> Result<History<Lea
     // exactly the versions the build kept: every `every`-th step's from `first`, and the last
     // step's where it is not one of them (so a kept step never replays)
     let count = if every > 0 && first < len { (len - 1 - first) / every + 1 } else { 0 };
-    let last_kept = every > 0 && len - 1 >= first && (len - 1).is_multiple_of(every);
+    let last_kept = every > 0 && len > first && (len - 1).is_multiple_of(every);
     if every != expect_every
         || first != kept.first
         || versions.len() != count
