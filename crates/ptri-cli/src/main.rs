@@ -502,10 +502,11 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
 fn cmd_open(a: &OpenArgs) -> Result<(), UserError> {
     let bytes = std::fs::read(&a.file).map_err(|e| UserError(format!("{}: {e}", a.file)))?;
     // the kind word of the header: a terrain history goes to the terrain's reader
-    if bytes.len() >= 16 && bytes[..8] == ptri_geom::file::MAGIC && bytes[12..16] == 2u32.to_le_bytes() {
+    let kind = ptri_geom::file::kind_of(&bytes);
+    if kind == Some(ptri_geom::file::Kind::Terrain) {
         return terrain::open(&bytes, &a.file, a.step, a.out.as_deref(), a.verify, a.stats);
     }
-    if bytes.len() >= 16 && bytes[..8] == ptri_geom::file::MAGIC && bytes[12..16] == 3u32.to_le_bytes() {
+    if kind == Some(ptri_geom::file::Kind::Delaunay) {
         // a Delaunay history: its own formats (tri by default, off, json, none)
         let format = match a.format {
             Format::File(f) if f.name() == "off" => "off",

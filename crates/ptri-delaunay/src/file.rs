@@ -21,16 +21,6 @@ fn read_points(r: &mut Reader<'_>, what: &str) -> Result<Arc<[Point]>, FileError
     Ok(v.chunks_exact(2).map(|c| [c[0], c[1]]).collect())
 }
 
-fn write_version(w: &mut Writer, v: &Version) {
-    for x in v.to_words() {
-        w.u32(x);
-    }
-}
-
-fn read_version(r: &mut Reader<'_>) -> Result<Version, FileError> {
-    Ok(Version::from_words([r.u32("a version")?, r.u32("a version")?, r.u32("a version")?, r.u32("a version")?]))
-}
-
 impl Delaunay {
     /// This history (with the futures it was forked from) as a file; [`load`](Delaunay::load)
     /// gives it back, version for version.
@@ -72,7 +62,7 @@ impl Delaunay {
                 }
             }
             w.len(i.start);
-            write_version(&mut w, &i.base);
+            i.base.write(&mut w);
             write_points(&mut w, &i.points);
             write_points(&mut w, &i.internal);
             w.u32s(&i.first);
@@ -84,7 +74,7 @@ impl Delaunay {
                 match &s.version {
                     Some(v) => {
                         w.u32(1);
-                        write_version(&mut w, v);
+                        v.write(&mut w);
                     }
                     None => w.u32(0),
                 }
@@ -96,10 +86,7 @@ impl Delaunay {
             }
             w.u32s(&i.dropped);
             i.store.write(&mut w);
-            w.u64(match i.retention {
-                Retention::None => 0,
-                Retention::Every(k) => k.get() as u64,
-            });
+            w.retention(i.retention);
             let st = &i.stats;
             for x in
                 [st.orient_tests, st.incircle_tests, st.walk_steps, st.faces_removed, st.faces_added, st.duplicates]
@@ -185,7 +172,7 @@ fn read_one(r: &mut Reader<'_>, earlier: &[Delaunay]) -> Result<Delaunay, Delaun
     if start != parent.as_ref().map_or(0, |(_, s)| *s) {
         return Err(malformed("a future that does not start at its fork step").into());
     }
-    let base = read_version(r)?;
+    let base = Version::read(r)?;
     let points = read_points(r, "the points")?;
     let internal = read_points(r, "the scaled points")?;
     let n = points.len();
@@ -201,7 +188,7 @@ fn read_one(r: &mut Reader<'_>, earlier: &[Delaunay]) -> Result<Delaunay, Delaun
         let (p, pos) = (r.u32("a step")?, r.u32("a step")?);
         let version = match r.u32("a flag")? {
             0 => None,
-            _ => Some(read_version(r)?),
+            _ => Some(Version::read(r)?),
         };
         steps.push(Step { point: p, pos, version });
     }
@@ -212,16 +199,8 @@ fn read_one(r: &mut Reader<'_>, earlier: &[Delaunay]) -> Result<Delaunay, Delaun
     }
     let dropped = r.u32s("the dropped points")?;
     let store = Store::read(r)?;
-    let retention = match r.u64("the retention")? {
-        0 => Retention::None,
-        k => Retention::Every(
-            usize::try_from(k).ok().and_then(std::num::NonZeroUsize::new).ok_or_else(|| malformed("retention"))?,
-        ),
-    };
-    let mut c = [0u64; 6];
-    for x in &mut c {
-        *x = r.u64("a counter")?;
-    }
+    let retention = r.retention()?;
+    let c: [u64; 6] = r.u64_array("the counters")?;
     let stats = DelaunayStats {
         orient_tests: c[0],
         incircle_tests: c[1],

@@ -119,6 +119,16 @@ impl fmt::Display for FileError {
 
 impl std::error::Error for FileError {}
 
+/// The kind a history file's header names (`None`: not a history file, or a kind unknown here),
+/// without reading further.
+#[must_use]
+pub fn kind_of(bytes: &[u8]) -> Option<Kind> {
+    if bytes.len() < 16 || bytes[..8] != MAGIC {
+        return None;
+    }
+    Kind::of(u32::from_le_bytes([bytes[12], bytes[13], bytes[14], bytes[15]]))
+}
+
 /// The CRC-32 (IEEE 802.3, reflected, as zlib and PNG) of `bytes`.
 #[must_use]
 pub fn crc32(bytes: &[u8]) -> u32 {
@@ -189,6 +199,13 @@ impl Writer {
         for x in v {
             self.buf.extend_from_slice(&x.to_bits().to_le_bytes());
         }
+    }
+    /// A history's retention: 0 for none, `K` for every `K`-th version.
+    pub fn retention(&mut self, r: crate::Retention) {
+        self.u64(match r {
+            crate::Retention::None => 0,
+            crate::Retention::Every(k) => k.get() as u64,
+        });
     }
     /// A shared array: in full the first time this allocation is written, its number after.
     pub fn shared_u32s(&mut self, v: &Arc<[u32]>) {
@@ -342,6 +359,29 @@ impl<'a> Reader<'a> {
             return Err(FileError::Malformed(format!("{what}: {n} items run past the end of the body")));
         }
         Ok(n)
+    }
+    /// `N` `u64`s (a struct's counters, say).
+    ///
+    /// # Errors
+    /// Past the end.
+    pub fn u64_array<const N: usize>(&mut self, what: &str) -> Result<[u64; N], FileError> {
+        let mut out = [0u64; N];
+        for x in &mut out {
+            *x = self.u64(what)?;
+        }
+        Ok(out)
+    }
+    /// A history's retention ([`Writer::retention`]).
+    ///
+    /// # Errors
+    /// Past the end, or a step count beyond `usize`.
+    pub fn retention(&mut self) -> Result<crate::Retention, FileError> {
+        Ok(match self.u64("the retention")? {
+            0 => crate::Retention::None,
+            k => crate::Retention::Every(
+                usize::try_from(k).ok().and_then(std::num::NonZeroUsize::new).ok_or_else(|| malformed("retention"))?,
+            ),
+        })
     }
     /// A string.
     ///

@@ -270,6 +270,20 @@ impl Version {
     pub fn from_words(w: [u32; 4]) -> Version {
         Version { root: w[0], height: w[1], triangles: w[2], vertices: w[3] }
     }
+    /// Writes the version's four words.
+    pub fn write(&self, w: &mut Writer) {
+        for x in self.to_words() {
+            w.u32(x);
+        }
+    }
+    /// Reads a version written by [`write`](Self::write) (check it with
+    /// [`Store::check_version`] before reading it).
+    ///
+    /// # Errors
+    /// Past the end.
+    pub fn read(r: &mut Reader<'_>) -> Result<Version, FileError> {
+        Ok(Version::from_words([r.u32("a version")?, r.u32("a version")?, r.u32("a version")?, r.u32("a version")?]))
+    }
 }
 
 #[cfg(test)]

@@ -145,16 +145,6 @@ fn read_point(r: &mut Reader<'_>, what: &str) -> Result<Point, FileError> {
     if p.iter().all(|x| x.is_finite()) { Ok(p) } else { Err(malformed(format!("{what} is not finite"))) }
 }
 
-fn write_version(w: &mut Writer, v: &Version) {
-    for x in v.to_words() {
-        w.u32(x);
-    }
-}
-
-fn read_version(r: &mut Reader<'_>) -> Result<Version, FileError> {
-    Ok(Version::from_words([r.u32("a version")?, r.u32("a version")?, r.u32("a version")?, r.u32("a version")?]))
-}
-
 /// Where a history's frame arrays come from: written here (0), or the same as history `j`'s
 /// (`j + 1`), as a fork that keeps its parent's points shares them.
 fn same_as<T: ?Sized>(earlier: &[History<Lean>], get: impl Fn(&Frame) -> &Arc<T>, mine: &Arc<T>) -> u32 {
@@ -208,7 +198,7 @@ fn write_one(w: &mut Writer, h: &History<Lean>, parent: Option<(usize, usize)>, 
     w.i32(f.scale);
     // the origin
     w.len(o.start);
-    write_version(w, &o.base);
+    o.base.write(w);
     w.u32(u32::from(o.base_is_parents));
     w.u32(o.base_next_face);
     w.u64(o.seed);
@@ -244,13 +234,13 @@ fn write_one(w: &mut Writer, h: &History<Lean>, parent: Option<(usize, usize)>, 
     w.u64(kept.first as u64);
     w.len(kept.versions.len());
     for v in &kept.versions {
-        write_version(w, v);
+        v.write(w);
     }
     match &kept.last {
         Some((s, v)) => {
             w.u32(1);
             w.len(*s);
-            write_version(w, v);
+            v.write(w);
         }
         None => w.u32(0),
     }
@@ -355,7 +345,7 @@ fn read_one(r: &mut Reader<'_>, earlier: &[History<Lean>]) -> Result<History<Lea
     if start != parent.as_ref().map_or(0, |(_, s)| *s) {
         return Err(malformed(format!("a history starting at step {start}, not at its fork step")).into());
     }
-    let base = read_version(r)?;
+    let base = Version::read(r)?;
     let base_is_parents = r.u32("a flag")? == 1;
     let base_next_face = r.u32("a face id")?;
     let seed = r.u64("the seed")?;
@@ -427,11 +417,11 @@ fn read_one(r: &mut Reader<'_>, earlier: &[History<Lean>]) -> Result<History<Lea
     let nkept = r.len(16, "the kept versions")?;
     let mut versions = Vec::with_capacity(nkept);
     for _ in 0..nkept {
-        versions.push(read_version(r)?);
+        versions.push(Version::read(r)?);
     }
     let last = match r.u32("a flag")? {
         0 => None,
-        _ => Some((r.u32("a step")? as usize, read_version(r)?)),
+        _ => Some((r.u32("a step")? as usize, Version::read(r)?)),
     };
     let len = start + records.len() + 1;
     let expect_every = match retention {

@@ -61,9 +61,7 @@ impl Terrain {
         r.store.write(&mut w);
         w.len(r.versions.len());
         for v in &r.versions {
-            for x in v.to_words() {
-                w.u32(x);
-            }
+            v.write(&mut w);
         }
         w.len(r.keys.len());
         for &k in &r.keys {
@@ -123,10 +121,7 @@ fn read(mut r: Reader<'_>) -> Result<Terrain, FileError> {
         return Err(malformed("circumcenters inserted by flips"));
     }
     let base = usize::try_from(r.u64("the base")?).map_err(|_| malformed("the base"))?;
-    let mut c = [0u64; 8];
-    for x in &mut c {
-        *x = r.u64("a counter")?;
-    }
+    let c: [u64; 8] = r.u64_array("the counters")?;
     let stats = TinStats {
         orient_tests: c[0],
         incircle_tests: c[1],
@@ -148,8 +143,7 @@ fn read(mut r: Reader<'_>) -> Result<Terrain, FileError> {
     let nv = r.len(16, "the versions")?;
     let mut versions = Vec::with_capacity(nv);
     for _ in 0..nv {
-        let w = [r.u32("a version")?, r.u32("a version")?, r.u32("a version")?, r.u32("a version")?];
-        versions.push(Version::from_words(w));
+        versions.push(Version::read(&mut r)?);
     }
     let nk = r.len(8, "the key counts")?;
     let mut keys = Vec::with_capacity(nk);
