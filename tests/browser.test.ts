@@ -232,6 +232,7 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
       const openMs = Date.now() - t1;
       expect(await fresh.page.textContent('[data-testid="history-status"]')).toMatch(/^opened .*: 2 futures, \d+ versions, read in \d+ ms$/);
       expect(await fresh.page.$$eval('[data-testid="futures"] li', (li) => li.length)).toBe(2);
+      expect(await fresh.page.textContent('[data-testid="build-info"]')).toMatch(/versions, .* MiB, read from a saved history$/);
       const max = Number(await fresh.page.getAttribute('[data-testid="timeline"]', 'max'));
       expect(max).toBe(lib.length - 1);
       // a link lands on its step; the file input on the last version
@@ -257,6 +258,7 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     await bad.page.setInputFiles('[data-testid="file-input"]', { name: 'cut.ptrih', mimeType: 'application/octet-stream', buffer: damaged });
     await bad.page.waitForFunction(() => (document.querySelector('[data-testid="error"]')?.textContent ?? '') !== '', undefined, { timeout: 30_000 });
     expect(await bad.page.textContent('[data-testid="error"]')).toMatch(/^cut\.ptrih: truncated history file: 4096 bytes/);
+    expect(await bad.page.textContent('[data-testid="history-status"]')).toBe('');
     expect(Number(await bad.page.getAttribute('[data-testid="timeline"]', 'max'))).toBeGreaterThan(0);
     expect(problems).toEqual([]);
     await bad.page.context().close();

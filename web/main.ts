@@ -199,7 +199,7 @@ function updatePanels(): void {
   $('tests').textContent = t === null ? '–' : fmtInt(t);
   $('dict').textContent = d === null ? '–' : fmtInt(d);
   $('build-info').textContent = f.done
-    ? `#${f.id}: ${fmtInt(f.length)} versions, ${(f.memoryBytes / 2 ** 20).toFixed(1)} MiB, built in ${(f.buildMs / 1000).toFixed(2)} s`
+    ? `#${f.id}: ${fmtInt(f.length)} versions, ${(f.memoryBytes / 2 ** 20).toFixed(1)} MiB, ${Number.isNaN(f.buildMs) ? 'read from a saved history' : `built in ${(f.buildMs / 1000).toFixed(2)} s`}`
     : `building… ${fmtInt(f.total - f.pending)} of ${fmtInt(f.total)} points considered`;
   $('caption').textContent = caption(s, main.info);
   drawCounters();
@@ -345,6 +345,8 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
         break;
       }
       showError(m.message);
+      // a refused file: its "reading…" goes (the futures shown stay)
+      if (m.during === 'open' || m.during === 'save') historyStatus.textContent = '';
       document.body.dataset.state = 'error';
       $<HTMLProgressElement>('progress').hidden = true;
       specQueue = [];

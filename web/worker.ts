@@ -315,7 +315,8 @@ function open(m: Extract<Request, { type: 'open' }>): void {
       },
       root ? [pts.buffer] : [],
     );
-    finished(e, h, h.stats.buildMs);
+    // no build here (and a WASM build's own clock reads 0): the page says it was read
+    finished(e, h, Number.NaN);
     versions += h.length;
     kept++;
   }
