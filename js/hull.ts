@@ -285,6 +285,18 @@ export class History extends Future {
   save(): Uint8Array {
     return live<WasmHistory>(this).save();
   }
+  /**
+   * This history as a compact history file: the input points exactly, the build's options and one
+   * bit per plane-side test (~50 bytes a version, where `save()` takes ~1.4 KB). `loadHistory(bytes)`
+   * reads it by replaying the build's dictionary work on those bits — the same history, version for
+   * version, with no predicate evaluated, in about the time of the build's store work rather than
+   * the time of reading. Saving runs the build's tests once more.
+   * @throws {Error} for a lower-dimensional result, a future (forked from another history: save it
+   * with `save()`), or a build whose light source is the furthest point.
+   */
+  saveCompact(): Uint8Array {
+    return live<WasmHistory>(this).saveCompact();
+  }
   /** The hull of the union of version `step` of this history and version `otherStep` of `other`. */
   union(step: number, other: History, otherStep: number = other.length - 1): History {
     const inner = live<WasmHistory>(this);
@@ -503,7 +515,9 @@ export function buildHull(pts: Float64Array | number[], options: BuildOptions = 
 
 /**
  * Reads a history file (`History.save()`, `ptri hull --save F`): every version as it was saved,
- * O(1) to reach, its forks and unions as on the built one. Nothing is recomputed.
+ * O(1) to reach, its forks and unions as on the built one. Nothing is recomputed. A compact file
+ * (`History.saveCompact()`, `ptri hull --save F --compact`) is replayed: the build's store work on
+ * its recorded signs, no predicate.
  * @throws {TypeError} if `bytes` is not a Uint8Array or ArrayBuffer.
  * @throws {Error} naming what is wrong with the file (truncated, not a history file, another
  * format version or kind, damaged bytes); no history is changed.

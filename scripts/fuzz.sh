@@ -25,6 +25,7 @@ case "${2:-hull}" in
     for h in full every:3 none; do
       for d in in-ball on-sphere bord-heavy; do
         "$CRATES/target/release/ptri" hull --dist "$d" -n 40 --history "$h" --format none --save "$seeds/$d-${h/:/-}.ptri"
+        "$CRATES/target/release/ptri" hull --dist "$d" -n 40 --history "$h" --format none --save "$seeds/$d-${h/:/-}-compact.ptri" --compact
       done
     done
     for m in "--method flip" "--method lift --insert circumcenter"; do

@@ -79,6 +79,39 @@ describe('history files', () => {
     built.free();
   });
 
+  it('compact files replay every version, here and natively, both ways, with no predicate', () => {
+    const dir = mkdtempSync(join(tmpdir(), 'ptri-compact-'));
+    for (const [d, seed] of [['on-sphere', 2], ['pol-heavy', 5]] as const) {
+      const h = buildHull(points(d, 700, seed), { seed });
+      const compact = h.saveCompact();
+      const full = h.save();
+      expect(compact.length * 4).toBeLessThan(full.length);
+      const back = loadHistory(compact);
+      sameHistory(h, back);
+      // the replayed store is the built one, word for word
+      expect(back.save()).toEqual(full);
+      // WASM → native: `ptri open` of the compact file writes version K as a fresh build does
+      const mine = join(dir, `${d}.ptrih`);
+      writeFileSync(mine, compact);
+      const k = 333;
+      const opened = execFileSync(cli(), ['open', mine, '--step', String(k), '--format', 'off'], { encoding: 'utf8' });
+      const fresh = execFileSync(cli(), ['hull', '--dist', d, '-n', '700', '--seed', String(seed), '--step', String(k), '--format', 'off'], { encoding: 'utf8' });
+      expect(opened).toBe(fresh);
+      // native → WASM
+      const native = join(dir, `${d}-native.ptrih`);
+      execFileSync(cli(), ['hull', '--dist', d, '-n', '700', '--seed', String(seed), '--format', 'none', '--save', native, '--compact']);
+      const fromNative = loadHistory(new Uint8Array(readFileSync(native)));
+      sameHistory(h, fromNative);
+      for (const x of [h, back, fromNative]) x.free();
+    }
+    // a future is not a compact file's: the message says to save it in full
+    const root = buildHull(points('in-ball', 300, 1));
+    const fork = root.fork(50, { reseed: 2 });
+    expect(() => fork.saveCompact()).toThrow(/future .*save it in full/);
+    root.free();
+    fork.free();
+  });
+
   it('refuse bad files with a message naming what is wrong', () => {
     const h = buildHull(points('in-ball', 200, 5));
     const bytes = h.save();

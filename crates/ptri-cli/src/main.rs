@@ -190,6 +190,11 @@ struct HullArgs {
     /// version of it without building again.
     #[arg(long)]
     save: Option<String>,
+    /// With --save: the compact file (the input, the options and one bit per plane-side test,
+    /// ~50 bytes a version; opening it replays the build's dictionary work, no predicate) in
+    /// place of the full one (the store itself, ~1.4 KB a version; opening it only reads).
+    #[arg(long, requires = "save")]
+    compact: bool,
 }
 
 /// `ptri hull --verify`: set once by the command, read by the builds (one command per process).
@@ -318,11 +323,13 @@ pub(crate) struct Run {
     pub threads: usize,
     /// Save the history as a file.
     pub save: bool,
+    /// The compact file, not the full one.
+    pub compact: bool,
 }
 
 impl Run {
     pub fn counted(count: bool) -> Run {
-        Run { count, max_bytes: None, step: None, threads: 1, save: false }
+        Run { count, max_bytes: None, step: None, threads: 1, save: false, compact: false }
     }
 }
 
@@ -367,7 +374,8 @@ pub(crate) fn build_on<S: FaceStore>(pts: Vec<Point>, opts: &BuildOptions, r: Ru
                 retained_bytes: retained,
                 saved: if r.save {
                     let lean = (&h as &dyn std::any::Any).downcast_ref::<ptri_hull::History<Lean>>();
-                    Some(lean.ok_or_else(|| HullError::Internal("only the lean store saves".into()))?.save())
+                    let lean = lean.ok_or_else(|| HullError::Internal("only the lean store saves".into()))?;
+                    Some(if r.compact { lean.save_compact()? } else { lean.save() })
                 } else {
                     None
                 },
@@ -439,7 +447,14 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
     if a.save.is_some() && a.backend != "lean" {
         return Err(UserError(format!("--save: only the lean store saves its history (not --backend {})", a.backend)));
     }
-    let run = Run { count: a.stats, max_bytes: a.max_bytes, step: a.step, threads, save: a.save.is_some() };
+    let run = Run {
+        count: a.stats,
+        max_bytes: a.max_bytes,
+        step: a.step,
+        threads,
+        save: a.save.is_some(),
+        compact: a.compact,
+    };
     let b = build_named_run(&a.backend, pts, &opts, run)?;
     if let Some(path) = &a.save {
         let bytes = b.saved.as_deref().ok_or_else(|| {

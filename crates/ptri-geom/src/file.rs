@@ -200,6 +200,11 @@ impl Writer {
             self.buf.extend_from_slice(&x.to_bits().to_le_bytes());
         }
     }
+    /// An array of bytes, counted (a packed stream: [`Varints`], bits).
+    pub fn bytes(&mut self, v: &[u8]) {
+        self.len(v.len());
+        self.buf.extend_from_slice(v);
+    }
     /// A history's retention: 0 for none, `K` for every `K`-th version.
     pub fn retention(&mut self, r: crate::Retention) {
         self.u64(match r {
@@ -371,6 +376,14 @@ impl<'a> Reader<'a> {
         }
         Ok(out)
     }
+    /// An array of bytes ([`Writer::bytes`]), borrowed from the file.
+    ///
+    /// # Errors
+    /// Past the end.
+    pub fn bytes(&mut self, what: &str) -> Result<&'a [u8], FileError> {
+        let n = self.len(1, what)?;
+        self.take(n, what)
+    }
     /// A history's retention ([`Writer::retention`]).
     ///
     /// # Errors
@@ -441,6 +454,50 @@ impl<'a> Reader<'a> {
         } else {
             Err(FileError::Malformed(format!("{} bytes after the last value", self.body.len() - self.at)))
         }
+    }
+}
+
+/// Appends `v` as a LEB128 varint (7 bits a byte, low first): small counts in one byte.
+pub fn put_varint(out: &mut Vec<u8>, mut v: u64) {
+    while v >= 0x80 {
+        out.push((v as u8) | 0x80);
+        v >>= 7;
+    }
+    out.push(v as u8);
+}
+
+/// Reads the varints of [`put_varint`] from a byte array, every read checked.
+pub struct Varints<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Varints<'a> {
+    /// A reader at the start of `bytes`.
+    #[must_use]
+    pub fn new(bytes: &'a [u8]) -> Varints<'a> {
+        Varints { bytes, at: 0 }
+    }
+    /// The next varint.
+    ///
+    /// # Errors
+    /// Past the end, or more than 64 bits.
+    pub fn next(&mut self, what: &str) -> Result<u64, FileError> {
+        let mut v = 0u64;
+        for shift in (0..64).step_by(7) {
+            let b = *self.bytes.get(self.at).ok_or_else(|| malformed(format!("{what} runs past its stream")))?;
+            self.at += 1;
+            v |= u64::from(b & 0x7f) << shift;
+            if b < 0x80 {
+                return Ok(v);
+            }
+        }
+        Err(malformed(format!("{what}: a varint of more than 64 bits")))
+    }
+    /// Whether every byte was read.
+    #[must_use]
+    pub fn is_done(&self) -> bool {
+        self.at == self.bytes.len()
     }
 }
 

@@ -60,6 +60,9 @@ pub enum HullError {
     /// A saved history that cannot be read ([`History::load`](crate::History::load)): what is
     /// wrong with the file.
     File(ptri_geom::file::FileError),
+    /// A history the compact file variant cannot hold ([`History::save_compact`](crate::History::save_compact)):
+    /// why; the full variant ([`History::save`](crate::History::save)) holds every history.
+    NoCompact(String),
     /// An internal inconsistency: a bug. The message says where.
     Internal(String),
 }
@@ -92,6 +95,9 @@ impl fmt::Display for HullError {
                 f.write_str(&ptri_geom::budget_message(*steps, *held, *limit, *need))
             }
             HullError::File(e) => e.fmt(f),
+            HullError::NoCompact(why) => {
+                write!(f, "this history cannot be saved compactly: {why}; save it in full (save())")
+            }
             HullError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }
     }

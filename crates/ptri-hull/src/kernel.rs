@@ -429,6 +429,10 @@ pub trait Kernel: Send + Sync + 'static {
     fn side_once(a: &Point, b: &Point, c: &Point, q: &Point) -> Option<i32>;
     /// [`orient_perturbed`] (the DAG's arcs).
     fn orient_perturbed(c: &Center, u: &Point, v: &Point, x: &Point) -> i32;
+    /// Told the sign an exact test gave where [`side`](Self::side) could not tell (the
+    /// recording kernel of a compact history file keeps it; the others ignore it).
+    #[inline(always)]
+    fn note(_sign: i32) {}
 }
 
 /// The filtered kernel: [`Plane`]'s static filter, then the exact predicates.
@@ -494,6 +498,10 @@ pub(crate) fn push_side_with<K: Kernel>(
             *filtered += 1;
             s
         }
-        None => push_side(c, p, w, q),
+        None => {
+            let s = push_side(c, p, w, q);
+            K::note(s);
+            s
+        }
     }
 }

@@ -215,3 +215,104 @@ fn changed_bodies_are_refused_or_read_safely() {
     }
     assert!(refused > 0 && loaded > 0, "refused {refused}, loaded {loaded}");
 }
+
+/// The compact variant: the input, the options and one sign per plane-side test; read back by
+/// replaying the build's dictionary work on those signs, it is the same history, word for word.
+#[test]
+fn compact_files_replay_every_version_word_for_word() {
+    for (i, d) in Distribution::ALL.iter().enumerate() {
+        for (retention, light) in [
+            (Retention::FULL, Light::Random),
+            ("every:7".parse().unwrap(), Light::Random),
+            (Retention::None, Light::Priority),
+        ] {
+            let h = polytope(d.points(600, i as u64 + 1), 3, retention, light);
+            let compact = h.save_compact().unwrap();
+            let back = History::load(&compact).unwrap();
+            let what = format!("compact {d:?} {retention:?}");
+            same_history(&h, &back, &what);
+            // the very store: its full file is the saved history's, byte for byte
+            let full = h.save();
+            assert_eq!(back.save(), full, "{what}: the full file of the replayed history");
+            assert!(compact.len() * 4 < full.len(), "{what}: compact {} bytes, full {}", compact.len(), full.len());
+            assert_eq!(back.save_compact().unwrap(), compact, "{what}: saved compactly again");
+        }
+    }
+}
+
+#[test]
+fn compact_files_of_hard_inputs_and_partial_builds_replay() {
+    let mut lattice = Vec::new();
+    for i in 0..6 {
+        for j in 0..6 {
+            for k in 0..6 {
+                lattice.push([f64::from(i), f64::from(j), f64::from(k)]);
+            }
+        }
+    }
+    let mut dup = Distribution::OnSphere.points(300, 4);
+    dup.extend_from_within(..);
+    let huge: Vec<Point> = Distribution::InBall.points(500, 2).into_iter().map(|p| p.map(|x| x * 1e200)).collect();
+    for (name, pts) in [("lattice", lattice), ("duplicates", dup), ("1e200", huge)] {
+        let h = polytope(pts, 1, Retention::FULL, Light::Random);
+        let back = History::load(&h.save_compact().unwrap()).unwrap();
+        same_history(&h, &back, name);
+        assert_eq!(back.save(), h.save(), "{name}");
+    }
+    // a build stopped part way (its last version has points pending)
+    let pts = Distribution::EqHeavy.points(800, 6);
+    let ptri_hull::Started::Construction(mut c) =
+        ptri_hull::start_build(pts, &BuildOptions { seed: 4, ..BuildOptions::default() }).unwrap()
+    else {
+        panic!("degenerate")
+    };
+    c.advance(150).unwrap();
+    let part = c.finish_here();
+    assert!(!part.last().is_complete());
+    let back = History::load(&part.save_compact().unwrap()).unwrap();
+    same_history(&part, &back, "a partial build");
+    assert!(!back.last().is_complete());
+}
+
+#[test]
+fn what_the_compact_file_cannot_hold_is_named_and_bad_compact_files_are_refused() {
+    let pts = Distribution::OnSphere.points(500, 2);
+    let root = polytope(pts.clone(), 1, Retention::FULL, Light::Random);
+    let fork = root.fork(100, &Edit { reseed: Some(9), ..Edit::default() }).unwrap();
+    let e = fork.save_compact().unwrap_err();
+    assert!(matches!(e, HullError::NoCompact(_)) && e.to_string().contains("future"), "{e}");
+    let furthest = polytope(pts, 1, Retention::FULL, Light::Furthest);
+    let e = furthest.save_compact().unwrap_err();
+    assert!(e.to_string().contains("furthest"), "{e}");
+    // truncated, flipped: named as for the full file
+    let file = root.save_compact().unwrap();
+    for cut in [31, file.len() / 2, file.len() - 1] {
+        assert!(matches!(file_error(&file[..cut]), FileError::Truncated { .. }), "cut at {cut}");
+    }
+    let mut f = file.clone();
+    f[file.len() / 2] ^= 1;
+    assert!(matches!(file_error(&f), FileError::Checksum { .. }));
+    // past the checksum: a changed sign, a lost sign, a changed count, every one refused with
+    // its message or replayed into some history that reads without a panic
+    let mut rng = ptri_geom::SplitMix64::new(5);
+    let (mut refused, mut loaded) = (0, 0);
+    for _ in 0..std::env::var("PTRI_FLIPS").map_or(300, |v| v.parse().unwrap()) {
+        let mut f = file.clone();
+        let i = 28 + rng.below(f.len() - 32);
+        f[i] ^= 1 << rng.below(8);
+        match History::load_all_unchecked(&f) {
+            Err(HullError::File(e)) => {
+                assert!(!e.to_string().is_empty());
+                refused += 1;
+            }
+            Err(e) => panic!("not a file error: {e}"),
+            Ok(all) => {
+                for h in all {
+                    let _ = h.last().faces();
+                }
+                loaded += 1;
+            }
+        }
+    }
+    assert!(refused > 0, "{refused} refused, {loaded} loaded");
+}

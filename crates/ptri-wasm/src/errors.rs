@@ -81,7 +81,9 @@ impl std::fmt::Display for Failure {
 impl From<HullError> for Failure {
     fn from(e: HullError) -> Failure {
         let class = match e {
-            HullError::Internal(_) | HullError::NotPolytope | HullError::File(_) => Class::Error,
+            HullError::Internal(_) | HullError::NotPolytope | HullError::File(_) | HullError::NoCompact(_) => {
+                Class::Error
+            }
             HullError::OverBudget { .. } => Class::Budget,
             _ => Class::Range,
         };

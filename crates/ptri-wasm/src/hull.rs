@@ -399,6 +399,22 @@ impl WasmHistory {
         }
     }
 
+    /// This history as a compact file (the input, the options and one bit per plane-side test,
+    /// ~50 bytes a version): `loadHistory` replays it, evaluating no predicate.
+    ///
+    /// # Errors
+    /// A lower-dimensional result, a future (it has a parent), a build whose light source is
+    /// the furthest point.
+    #[wasm_bindgen(js_name = saveCompact)]
+    pub fn save_compact(&self) -> Result<Vec<u8>, Failure> {
+        match &self.kind {
+            Kind::Polytope(h) => Ok(h.save_compact()?),
+            Kind::Degenerate(..) => Err(Failure::error(
+                "saveCompact: the points are lower-dimensional: there is no history of a 3D hull to save",
+            )),
+        }
+    }
+
     /// The hull of the union of version `step` of this history and version `other_step` of `other`.
     ///
     /// # Errors

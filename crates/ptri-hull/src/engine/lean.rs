@@ -12,7 +12,7 @@
 
 use super::store::{Across, ChangedFaces, FaceStore, Put};
 use super::{Lit, NONE, SmallMap, Tent};
-use crate::kernel::Filtered;
+use crate::kernel::{Filtered, Kernel};
 use crate::{HullComplex, HullError};
 use ptri_complex::backend::Trie;
 use ptri_complex::lean::{NIL, Pool, RunPool, Store, Version};
@@ -21,15 +21,23 @@ use std::borrow::Cow;
 use std::sync::Arc;
 
 /// The lean store: the complex, the face table (face id → its pending points) and the point
-/// lists. Shared with forks chunk by chunk.
+/// lists. Shared with forks chunk by chunk. `K` is the kernel its steps decide planes with: the
+/// filtered kernel, or (inside the crate) the recording and replaying kernels of a compact
+/// history file, which store exactly what this one stores.
 #[derive(Clone, Debug, Default)]
-pub struct Lean {
+pub struct Lean<K: Kernel = Filtered> {
     pub(crate) store: Store,
     pub(crate) faces: Pool<u32, 12>,
     pub(crate) points: RunPool,
+    pub(crate) kernel: std::marker::PhantomData<K>,
 }
 
-impl Lean {
+impl<K: Kernel> Lean<K> {
+    /// The same arenas under another kernel (nothing is copied).
+    pub(crate) fn with_kernel<L: Kernel>(self) -> Lean<L> {
+        Lean { store: self.store, faces: self.faces, points: self.points, kernel: std::marker::PhantomData }
+    }
+
     /// The run of face `id`'s points.
     #[inline]
     pub(crate) fn face_run(&self, id: u32) -> u32 {
@@ -126,10 +134,10 @@ fn add_op(
     }
 }
 
-impl FaceStore for Lean {
+impl<K: Kernel + Default + Clone + std::fmt::Debug> FaceStore for Lean<K> {
     type Version = Version;
     type Face = u32;
-    type Kernel = Filtered;
+    type Kernel = K;
     type Backend = Trie;
     type Scratch = LeanScratch;
 
@@ -352,8 +360,13 @@ impl FaceStore for Lean {
         self.store.node_slots() as usize
     }
 
-    fn fork(&self) -> Lean {
-        Lean { store: self.store.fork(), faces: self.faces.clone(), points: self.points.fork() }
+    fn fork(&self) -> Lean<K> {
+        Lean {
+            store: self.store.fork(),
+            faces: self.faces.clone(),
+            points: self.points.fork(),
+            kernel: std::marker::PhantomData,
+        }
     }
 
     fn freeze(&mut self) {
@@ -371,8 +384,8 @@ impl FaceStore for Lean {
 /// then the writes.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn rewrite_lists(
-    s: &mut Lean,
+fn rewrite_lists<K: Kernel>(
+    s: &mut Lean<K>,
     ver: &mut Version,
     runs: &SmallMap,
     touched: &[Touched],

@@ -105,7 +105,9 @@ impl<K: Kernel, F> Push<'_, K, F> {
                     None => {
                         let v = self.lit[self.i].v;
                         let at = |x: u32| &self.pts[x as usize];
-                        orient(at(v[k]), at(v[(k + 1) % 3]), at(self.p), qq) > 0
+                        let o = orient(at(v[k]), at(v[(k + 1) % 3]), at(self.p), qq);
+                        K::note(o);
+                        o > 0
                     }
                 };
                 if above {

@@ -100,8 +100,15 @@ impl History<Lean> {
 }
 
 fn read_file(mut r: Reader<'_>) -> Result<Vec<History<Lean>>, HullError> {
+    if r.variant == super::compact::COMPACT {
+        return super::compact::read_compact(r);
+    }
     if r.variant != STORE {
-        return Err(malformed(format!("variant {} (this ptri reads 0, the store itself)", r.variant)).into());
+        return Err(malformed(format!(
+            "variant {} (this ptri reads 0, the store itself, and 1, the compact file)",
+            r.variant
+        ))
+        .into());
     }
     let n = r.len(64, "the histories")?;
     let mut all: Vec<History<Lean>> = Vec::with_capacity(n);
@@ -123,7 +130,7 @@ fn write_points(w: &mut Writer, p: &[Point]) {
     w.f64s(p.as_flattened());
 }
 
-fn read_points(r: &mut Reader<'_>, what: &str) -> Result<Arc<[Point]>, FileError> {
+pub(super) fn read_points(r: &mut Reader<'_>, what: &str) -> Result<Arc<[Point]>, FileError> {
     let v = r.f64s(what)?;
     if !v.len().is_multiple_of(3) {
         return Err(malformed(format!("{what}: {} coordinates", v.len())));
@@ -140,7 +147,7 @@ fn write_point(w: &mut Writer, p: &Point) {
     }
 }
 
-fn read_point(r: &mut Reader<'_>, what: &str) -> Result<Point, FileError> {
+pub(super) fn read_point(r: &mut Reader<'_>, what: &str) -> Result<Point, FileError> {
     let p = [r.f64(what)?, r.f64(what)?, r.f64(what)?];
     if p.iter().all(|x| x.is_finite()) { Ok(p) } else { Err(malformed(format!("{what} is not finite"))) }
 }
@@ -378,7 +385,7 @@ fn read_one(r: &mut Reader<'_>, earlier: &[History<Lean>]) -> Result<History<Lea
             return Err(malformed(format!("face {id}'s points")).into());
         }
     }
-    let surface = Lean { store, faces, points: pts };
+    let surface = Lean { store, faces, points: pts, kernel: std::marker::PhantomData };
     let nrec = r.len(36, "the steps")?;
     let mut records = Vec::with_capacity(nrec);
     for _ in 0..nrec {

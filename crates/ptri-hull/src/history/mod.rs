@@ -26,11 +26,13 @@ use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
 mod changes;
+mod compact;
 mod construction;
 mod cursor;
 mod file;
 mod futures;
 mod rounds;
+mod tape;
 #[cfg(test)]
 mod tests;
 
@@ -379,33 +381,40 @@ pub fn start_build_on<S: FaceStore>(
     points: impl Into<Arc<[Point]>>,
     opts: &BuildOptions,
 ) -> Result<Started<S>, HullError> {
-    let input_points: Arc<[Point]> = points.into();
+    Ok(match set_up(points.into())? {
+        Ok(s) => Started::Construction(Box::new(s.construction(opts.seed, opts.retention, opts.light)?)),
+        Err(d) => Started::Degenerate(d),
+    })
+}
+
+/// What a build starts from, before its first step: the frame, the first tetrahedron's faces (as
+/// the store is given them) with their point lists, and the counters of the set-up.
+pub(crate) struct SetUp {
+    pub(crate) frame: Frame,
+    pub(crate) faces: [[u32; 3]; 4],
+    pub(crate) lists: [Vec<u32>; 4],
+    pub(crate) discarded: u64,
+    pub(crate) init: HullStats,
+}
+
+/// The set-up of a build of `input_points` (the geometry before the first step), or the
+/// lower-dimensional result.
+pub(crate) fn set_up(input_points: Arc<[Point]>) -> Result<Result<SetUp, Degenerate>, HullError> {
     validate(&input_points)?;
     let (k, scaled) = scaled_input(&input_points);
     let t = match initial_simplex(&scaled) {
         Ok(t) => t,
-        Err(d) => return Ok(Started::Degenerate(d)),
+        Err(d) => return Ok(Err(d)),
     };
     let started = Clock::now();
     let (points, t, perm) = internal_order(&scaled, t);
     let before = kernel::counts();
     let (faces, center) = tetrahedron(&points, t);
     let (lists, discarded) = engine::assign_initial(&points, &faces, &center, &t);
-    let mut surface = S::default();
-    let mut ver = S::empty_version();
-    let mut scratch = S::Scratch::default();
-    S::begin_count(&mut scratch);
-    for (k, (f, l)) in faces.iter().zip(lists).enumerate() {
-        surface.put_face(&mut ver, (*f, k as u32, &l), Put::New, &mut scratch)?;
-    }
-    surface.freeze();
-    let (dict_ops, key_comparisons) = S::counted(&scratch);
     let after = kernel::counts();
     let mut init = HullStats {
         plane_side_tests: after.0 - before.0,
         flops: after.1 - before.1,
-        dict_ops,
-        key_comparisons,
         points_discarded: discarded,
         faces_created: 4,
         ..HullStats::default()
@@ -413,23 +422,49 @@ pub fn start_build_on<S: FaceStore>(
     init.build_ms = started.ms();
     let ext = kernel::extent(points.iter().chain([&center.at]));
     let frame = Frame { points, input_points, perm, removed: Arc::from([]), center, ext, scale: k };
-    let mut c = Construction::new(
-        Lineage::root(),
-        None,
-        String::from("root"),
-        frame,
-        0,
-        surface,
-        ver,
-        4,
-        opts.seed,
-        opts.retention,
-        init,
-        discarded,
-        None,
-    );
-    c.o.light = opts.light;
-    Ok(Started::Construction(Box::new(c)))
+    Ok(Ok(SetUp { frame, faces, lists, discarded, init }))
+}
+
+impl SetUp {
+    /// The construction of the build this set-up starts, on store `S`.
+    pub(crate) fn construction<S: FaceStore>(
+        self,
+        seed: u64,
+        retention: Retention,
+        light: Light,
+    ) -> Result<Construction<S>, HullError> {
+        let started = Clock::now();
+        let SetUp { frame, faces, lists, discarded, mut init } = self;
+        let mut surface = S::default();
+        let mut ver = S::empty_version();
+        let mut scratch = S::Scratch::default();
+        S::begin_count(&mut scratch);
+        for (k, (f, l)) in faces.iter().zip(lists).enumerate() {
+            surface.put_face(&mut ver, (*f, k as u32, &l), Put::New, &mut scratch)?;
+        }
+        surface.freeze();
+        let (dict_ops, key_comparisons) = S::counted(&scratch);
+        init.dict_ops = dict_ops;
+        init.key_comparisons = key_comparisons;
+        init.build_ms += started.ms();
+        let mut c = Construction::new(
+            Lineage::root(),
+            None,
+            String::from("root"),
+            frame,
+            0,
+            surface,
+            ver,
+            4,
+            seed,
+            retention,
+            init,
+            discarded,
+            None,
+        );
+        c.o.light = light;
+        Ok(c)
+    }
 }
 
 /// A build in progress: [`advance`](Construction::advance) it some steps at a time, then
