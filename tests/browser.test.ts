@@ -189,7 +189,7 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     await page.context().close();
   }, 120_000);
 
-  it('saves a 200K history with a fork and reopens it in a fresh page, from the file input and from a link, scrubbing at once', async () => {
+  it('saves a 200K history with a fork (and its root compactly) and reopens it in a fresh page, from the file input and from a link, scrubbing at once', async () => {
     const n = 200_000;
     const lib = buildHull(points('on-sphere', n, 1), { seed: 1 });
     const { page, problems } = await open(`?dist=on-sphere&n=${n}&seed=1`);
@@ -200,6 +200,15 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     const tb = Date.now();
     for (const k of [lib.length - 1, 3, 150_000, 4321, 99_999]) await scrubTo(page, k);
     const builtJumps = Date.now() - tb;
+    // the root alone, compactly: its points, options and one bit per plane-side test
+    const [cdl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="save-compact"]')]);
+    const cchunks: Buffer[] = [];
+    for await (const ch of (await cdl.createReadStream())!) cchunks.push(ch as Buffer);
+    const compactBytes = Buffer.concat(cchunks);
+    expect(cdl.suggestedFilename()).toMatch(/-compact\.ptrih$/);
+    expect(await page.textContent('[data-testid="history-status"]')).toMatch(/^saved the root build compactly \(\d+\.\d MB\)$/);
+    const compactFile = `${shots}/explorer-${n}-compact.ptrih`;
+    writeFileSync(compactFile, compactBytes);
     await scrubTo(page, 5000);
     await page.fill('[data-testid="fork-n"]', '300');
     await page.click('[data-testid="fork"]');
@@ -219,19 +228,23 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     await page.context().close();
     const file = `${shots}/explorer-${n}.ptrih`;
     writeFileSync(file, bytes);
+    // the compact file holds the root in a small part of the full file's bytes
+    expect(compactBytes.length * 20).toBeLessThan(bytes.length);
     // a fresh page opens it from the file input: every version there, nothing rebuilt
-    for (const how of ['file input', 'link'] as const) {
-      const fresh = how === 'file input' ? await open('?dist=in-ball&n=500&seed=2') : await open(`?history=/@fs${file}&step=4321`);
-      if (how === 'file input') {
+    for (const how of ['file input', 'link', 'compact file'] as const) {
+      const fresh = how === 'link' ? await open(`?history=/@fs${file}&step=4321`) : await open('?dist=in-ball&n=500&seed=2');
+      if (how !== 'link') {
         await settled(fresh.page);
-        await fresh.page.setInputFiles('[data-testid="file-input"]', file);
+        await fresh.page.setInputFiles('[data-testid="file-input"]', how === 'compact file' ? compactFile : file);
       }
       const t1 = Date.now();
       await fresh.page.waitForFunction(() => document.body.dataset.opened !== undefined, undefined, { timeout: 120_000 });
       await settled(fresh.page);
       const openMs = Date.now() - t1;
-      expect(await fresh.page.textContent('[data-testid="history-status"]')).toMatch(/^opened .*: 2 futures, \d+ versions, read in \d+ ms$/);
-      expect(await fresh.page.$$eval('[data-testid="futures"] li', (li) => li.length)).toBe(2);
+      expect(await fresh.page.textContent('[data-testid="history-status"]')).toMatch(
+        how === 'compact file' ? /^opened .*: one future, \d+ versions, replayed in \d+ ms$/ : /^opened .*: 2 futures, \d+ versions, read in \d+ ms$/,
+      );
+      expect(await fresh.page.$$eval('[data-testid="futures"] li', (li) => li.length)).toBe(how === 'compact file' ? 1 : 2);
       expect(await fresh.page.textContent('[data-testid="build-info"]')).toMatch(/versions, .* MiB, read from a saved history$/);
       const max = Number(await fresh.page.getAttribute('[data-testid="timeline"]', 'max'));
       expect(max).toBe(lib.length - 1);

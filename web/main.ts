@@ -322,12 +322,14 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
       break;
     case 'saved':
       download(m.name, m.bytes);
-      historyStatus.textContent = `saved ${m.futures === 1 ? 'the history' : `${m.futures} futures`} (${(m.bytes.byteLength / 1048576).toFixed(1)} MB)`;
+      historyStatus.textContent = m.compact
+        ? `saved the root build compactly (${(m.bytes.byteLength / 1048576).toFixed(1)} MB)${m.left > 0 ? `; its ${m.left === 1 ? 'future is' : `${m.left} futures are`} kept only by Save history` : ''}`
+        : `saved ${m.futures === 1 ? 'the history' : `${m.futures} futures`} (${(m.bytes.byteLength / 1048576).toFixed(1)} MB)`;
       document.body.dataset.saved = m.name;
       break;
     case 'opened': {
       const root = [...futures.values()].find((g) => g.parent === null);
-      historyStatus.textContent = `opened ${m.name}: ${m.futures === 1 ? 'one future' : `${m.futures} futures`}, ${m.versions} versions, read in ${Math.round(m.ms)} ms`;
+      historyStatus.textContent = `opened ${m.name}: ${m.futures === 1 ? 'one future' : `${m.futures} futures`}, ${m.versions} versions, ${m.compact ? 'replayed' : 'read'} in ${Math.round(m.ms)} ms`;
       document.body.dataset.opened = m.name;
       const l = openLanding;
       openLanding = { kind: 'last' };
@@ -578,6 +580,10 @@ function openHistory(bytes: ArrayBuffer, name: string, from: typeof source): voi
 $('save-history').onclick = () => {
   historyStatus.textContent = 'saving…';
   send({ type: 'save' });
+};
+$('save-compact').onclick = () => {
+  historyStatus.textContent = 'saving compactly (the build\'s tests run once more)…';
+  send({ type: 'save', compact: true });
 };
 
 async function loadFile(file: File): Promise<void> {

@@ -37,7 +37,7 @@ export type Request =
   | { type: 'export'; local: number; step: number; format: HullFormatName }
   | { type: 'forget'; view: number }
   /** Every future as one history file. */
-  | { type: 'save' }
+  | { type: 'save'; compact?: boolean }
   /** A history file's futures in place of the ones held (a refused file leaves them). */
   | { type: 'open'; bytes: ArrayBuffer; name: string };
 
@@ -82,6 +82,6 @@ export type Reply =
       pending: number;
     }
   | { type: 'file'; name: string; text: string }
-  | { type: 'saved'; name: string; bytes: Uint8Array<ArrayBuffer>; futures: number }
-  | { type: 'opened'; name: string; futures: number; versions: number; ms: number; seed: number }
+  | { type: 'saved'; name: string; bytes: Uint8Array<ArrayBuffer>; futures: number; compact: boolean; left: number }
+  | { type: 'opened'; name: string; futures: number; versions: number; ms: number; seed: number; compact: boolean }
   | { type: 'error'; message: string; during: 'build' | 'fork' | 'show' | 'export' | 'save' | 'open'; view?: number; seq?: number };

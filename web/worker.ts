@@ -267,16 +267,25 @@ function show(m: Extract<Request, { type: 'show' }>): void {
   post({ type: 'shown', view: m.view, seq: m.seq, local: m.local, step, phase, patch, info, pending: shownPending[m.view] }, transfer);
 }
 
-function save(): void {
+function save(compact: boolean): void {
   const held = [...futures.values()].filter((e) => e.history).map((e) => e.history!);
   if (held.length === 0 || held.length < futures.size) throw new Error('a future is still being built: save when every future is done');
-  const bytes = saveHistories(held) as Uint8Array<ArrayBuffer>;
   const root = held[0];
-  post({ type: 'saved', name: `hull-${root.points.length / 3}-points-${held.length}-futures.ptrih`, bytes, futures: held.length }, [bytes.buffer]);
+  if (compact) {
+    // the root build alone: its input, options and one bit per plane-side test (its futures are
+    // kept only by the full file)
+    const bytes = root.saveCompact() as Uint8Array<ArrayBuffer>;
+    post({ type: 'saved', name: `hull-${root.points.length / 3}-points-compact.ptrih`, bytes, futures: 1, compact: true, left: held.length - 1 }, [bytes.buffer]);
+    return;
+  }
+  const bytes = saveHistories(held) as Uint8Array<ArrayBuffer>;
+  post({ type: 'saved', name: `hull-${root.points.length / 3}-points-${held.length}-futures.ptrih`, bytes, futures: held.length, compact: false, left: 0 }, [bytes.buffer]);
 }
 
 function open(m: Extract<Request, { type: 'open' }>): void {
   const t0 = performance.now();
+  // the header's variant word: 1 is the compact file (replayed), 0 the store itself (read)
+  const compact = m.bytes.byteLength >= 20 && new DataView(m.bytes).getUint32(16, true) === 1;
   // read (and checked) before the old futures go: a refused file leaves them as they were
   let loaded: History[];
   try {
@@ -320,7 +329,7 @@ function open(m: Extract<Request, { type: 'open' }>): void {
     versions += h.length;
     kept++;
   }
-  post({ type: 'opened', name: m.name, futures: kept, versions, ms, seed: loaded[0]?.seed ?? 1 });
+  post({ type: 'opened', name: m.name, futures: kept, versions, ms, seed: loaded[0]?.seed ?? 1, compact });
 }
 
 function exportVersion(m: Extract<Request, { type: 'export' }>): void {
@@ -344,7 +353,7 @@ async function handle(m: Request): Promise<void> {
     case 'export':
       return exportVersion(m);
     case 'save':
-      return save();
+      return save(m.compact === true);
     case 'open':
       return open(m);
     case 'forget':

@@ -6,6 +6,7 @@ mod alloc;
 mod bench;
 mod delaunay;
 mod experiments;
+mod mapped;
 use ptri_hull::input;
 mod terrain;
 
@@ -50,7 +51,8 @@ enum Cmd {
     /// a version.
     Delaunay(delaunay::DelaunayArgs),
     /// Write any version of a saved history (`ptri hull --save F`, `ptri terrain --save F`,
-    /// `ptri delaunay --save F`), recomputing nothing.
+    /// `ptri delaunay --save F`), recomputing nothing (a compact hull file, `--save F
+    /// --compact`, is replayed: the build's store work, no predicate).
     Open(OpenArgs),
 }
 
@@ -515,7 +517,7 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
 }
 
 fn cmd_open(a: &OpenArgs) -> Result<(), UserError> {
-    let bytes = std::fs::read(&a.file).map_err(|e| UserError(format!("{}: {e}", a.file)))?;
+    let bytes = mapped::read(&a.file).map_err(|e| UserError(format!("{}: {e}", a.file)))?;
     // the kind word of the header: a terrain history goes to the terrain's reader
     let kind = ptri_geom::file::kind_of(&bytes);
     if kind == Some(ptri_geom::file::Kind::Terrain) {

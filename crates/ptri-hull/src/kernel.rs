@@ -429,6 +429,10 @@ pub trait Kernel: Send + Sync + 'static {
     fn side_once(a: &Point, b: &Point, c: &Point, q: &Point) -> Option<i32>;
     /// [`orient_perturbed`] (the DAG's arcs).
     fn orient_perturbed(c: &Center, u: &Point, v: &Point, x: &Point) -> i32;
+    /// Whether its signs are the geometry's (true but for the replay of a compact file, whose
+    /// signs a changed file could make up: there each step checks the shape it is about to
+    /// change, so that no sign can make the surface other than a sphere).
+    const GEOMETRIC: bool = true;
     /// Told the sign an exact test gave where [`side`](Self::side) could not tell (the
     /// recording kernel of a compact history file keeps it; the others ignore it).
     #[inline(always)]

@@ -14,8 +14,8 @@
 //!
 //! Five phases: the lit faces by a search from the light source's face ([`lit_faces`]), the DAG
 //! of arcs between them ([`orient_arcs`]), the points pushed outward in the DAG's order
-//! (`push::push_points`), the horizon as a cycle ([`horizon_cycle`]), and the lit faces replaced
-//! by the tent ([`FaceStore::raise_tent`]). Two stores implement the trait: [`lean::Lean`] (the
+//! (`push::push_points`), the horizon as a cycle ([`horizon_cycle`]; found before the push, as it
+//! reads only the lit faces), and the lit faces replaced by the tent ([`FaceStore::raise_tent`]). Two stores implement the trait: [`lean::Lean`] (the
 //! fast engine: the filtered kernel, each plane a step tests many points against made once; lit
 //! faces and touched vertices in small open-addressing tables sized to the step; per touched
 //! vertex its list built once and written as one run) and [`complex::ComplexStore`] (the paper's
@@ -338,9 +338,39 @@ pub(crate) fn plan<S: FaceStore>(
     scratch.tent.added_with_points.clear();
     let n = lit_faces::<S>(s, ver, pts, p, f0, face0, scratch)?;
     orient_arcs::<S::Kernel, S::Face>(&mut scratch.lit[..n], &mut scratch.indeg, pts, c, p);
-    let (work, discarded) = push::push_points::<S>(s, pts, c, ext, p, n, scratch)?;
     let h = horizon_cycle(n, scratch);
+    if !S::Kernel::GEOMETRIC {
+        disk(n, scratch)?;
+    }
+    let (work, discarded) = push::push_points::<S>(s, pts, c, ext, p, n, scratch)?;
     Ok(Planned { p, f0, n, h, work, discarded })
+}
+
+/// Checks that the lit faces are a disk bounded by the horizon, a simple cycle: what the
+/// geometry guarantees, checked where the signs are not the geometry's (a compact file's
+/// replay), so that the tent keeps the surface a sphere whatever they say.
+fn disk<S: FaceStore>(n: usize, scratch: &Scratch<S>) -> Result<(), HullError> {
+    let lit = &scratch.lit[..n];
+    let edges = &scratch.horizon;
+    let h = edges.len();
+    let start = |&(i, k): &(usize, usize)| lit[i].v[k];
+    let end = |&(i, k): &(usize, usize)| lit[i].v[(k + 1) % 3];
+    let mut starts: Vec<u32> = edges.iter().map(start).collect();
+    starts.sort_unstable();
+    let simple = h >= 3
+        && starts.windows(2).all(|w| w[0] != w[1])
+        && (0..h).all(|j| end(&edges[j]) == start(&edges[(j + 1) % h]));
+    let mut vs: Vec<u32> = lit.iter().flat_map(|f| f.v).collect();
+    vs.sort_unstable();
+    vs.dedup();
+    // a connected region (the search made it) with one simple boundary cycle and Euler
+    // characteristic 1: V - E + F, E = (3F + h) / 2
+    let twice_chi = 2 * vs.len() as i64 - (3 * n + h) as i64 + 2 * n as i64;
+    if simple && twice_chi == 2 {
+        Ok(())
+    } else {
+        Err(HullError::Internal(format!("a step whose {n} lit faces are not a disk under a simple horizon")))
+    }
 }
 
 /// A step planned on an earlier version, to be committed to `ver`: its lookups counted again as

@@ -243,6 +243,9 @@ pub(super) fn read_compact(mut r: Reader<'_>) -> Result<Vec<History<Lean>>, Hull
         *l = read_list(&mut r, n, "a point list of the first tetrahedron")?;
     }
     let discarded = r.u64("a count")?;
+    if discarded > n as u64 {
+        return Err(malformed(format!("{discarded} points discarded of {n}")).into());
+    }
     let seed = r.u64("the seed")?;
     let retention = r.retention()?;
     let light = match r.u32("the light")? {

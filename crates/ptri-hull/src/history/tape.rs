@@ -175,6 +175,7 @@ pub(crate) struct Replay;
 impl Kernel for Replay {
     type Plane = ();
     const NO_PLANE: () = ();
+    const GEOMETRIC: bool = false;
     #[inline]
     fn plane(_: &Point, _: &Point, _: &Point, _: &Point) {}
     #[inline]
