@@ -316,3 +316,17 @@ fn what_the_compact_file_cannot_hold_is_named_and_bad_compact_files_are_refused(
     }
     assert!(refused > 0, "{refused} refused, {loaded} loaded");
 }
+
+/// What the fuzzer found in the compact loader, kept: each is refused with a file error (a tape
+/// that made the surface non-manifold panicked in the push; a discard count overflowed).
+#[test]
+fn the_fuzzers_compact_findings_are_refused() {
+    for name in ["compact-non-manifold-tape", "compact-discard-count-overflow"] {
+        let bytes = std::fs::read(format!("{}/tests/fuzz-found/{name}.ptrih", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        match History::load_all_unchecked(&bytes) {
+            Err(HullError::File(e)) => assert!(!e.to_string().is_empty(), "{name}"),
+            Err(e) => panic!("{name}: not a file error: {e}"),
+            Ok(_) => panic!("{name}: loaded"),
+        }
+    }
+}
