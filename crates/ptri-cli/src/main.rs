@@ -577,6 +577,8 @@ fn cmd_open(a: &OpenArgs) -> Result<(), UserError> {
             "faces": faces.len(),
             "load_ms": load_ms,
             "bytes_per_version": bytes.len() as f64 / h.len() as f64,
+            // the header's variant word: the store itself (read) or the compact file (replayed)
+            "variant": if bytes.get(16..20) == Some(&1u32.to_le_bytes()[..]) { "compact" } else { "store" },
         });
         eprintln!("{j}");
     }

@@ -96,7 +96,7 @@ impl fmt::Display for HullError {
             }
             HullError::File(e) => e.fmt(f),
             HullError::NoCompact(why) => {
-                write!(f, "this history cannot be saved compactly: {why}; save it in full (save())")
+                write!(f, "this history cannot be saved compactly: {why}; save it in full")
             }
             HullError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }
