@@ -117,6 +117,19 @@ export class TerrainHistory extends Handle {
     checkStep(k, this.length, 'version');
     return this.#mesh(k);
   }
+  /** Samples per row of the grid it was built from (a loaded history's too). */
+  get width(): number {
+    return live<WasmTerrain>(this).width;
+  }
+  /** Rows of the grid it was built from. */
+  get height(): number {
+    return live<WasmTerrain>(this).height;
+  }
+  /** The lowest and highest sample of the grid, NODATA left out. */
+  heightRange(): [number, number] {
+    const r = live<WasmTerrain>(this).heightRange();
+    return [r[0], r[1]];
+  }
   /**
    * Every version as a history file: the grid exactly, the record's arenas and each version's
    * root. `loadTerrain(bytes)` gives it back (here, in another page, or natively: `ptri open`).

@@ -11,7 +11,7 @@ import { PNG } from 'pngjs';
 import { build, createServer, type ViteDevServer } from 'vite';
 import { canon } from './faces';
 import { serveDir } from './serve-static';
-import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, exportHull, init, loadHistories, points, type History } from '../js/index.js';
+import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, exportHull, init, loadHistories, loadTerrain, points, type History } from '../js/index.js';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 const shots = `${root}test-results`;
@@ -622,7 +622,7 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
     await page.context().close();
   }, 240_000);
 
-  it("loads a user's DEM file, changes its look and relief, and exports the shown level as the library does", async () => {
+  it("loads a user's DEM file, changes its look and relief, exports the shown level as the library does, and saves the history and reopens it in a fresh page", async () => {
     const bytes = readFileSync(`${root}crates/ptri-terrain/tests/data/jacksboro.asc`);
     const g = decodeDem(bytes);
     const lib = buildTerrain(g.heights, g.width, g.height, { maxError: 20, maxPoints: 200000 });
@@ -659,10 +659,45 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
       expect(Buffer.concat(chunks).equals(Buffer.from(lib.export(k, format, { exaggerate: 2 }))), format).toBe(true);
       expect(dl.suggestedFilename()).toBe(`terrain-${k}.${format}`);
     }
+    // the history saved, read by the library in Node, then opened in a fresh page: every
+    // resolution back, nothing rebuilt, the same level exported as the library does
+    const [sdl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="t-save"]')]);
+    const schunks: Buffer[] = [];
+    for await (const ch of (await sdl.createReadStream())!) schunks.push(ch as Buffer);
+    const saved = Buffer.concat(schunks);
+    expect(sdl.suggestedFilename()).toMatch(/^terrain-\d+x\d+-\d+-versions\.ptrih$/);
+    expect(await page.textContent('[data-testid="t-history-status"]')).toMatch(/^saved [\d,]+ versions \(\d+\.\d MB\)/);
+    const back = loadTerrain(new Uint8Array(saved));
+    expect(back.length).toBe(lib.length);
+    expect(back.version(k).triangles).toBe(lib.version(k).triangles);
+    back.free();
+    const fresh = await open('terrain.html?dem=jacksboro.asc&err=20&max=2000');
+    await fresh.page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
+    await fresh.page.setInputFiles('[data-testid="dem-file"]', { name: 'mine.ptrih', mimeType: 'application/octet-stream', buffer: saved });
+    await fresh.page.waitForFunction((n) => document.body.dataset.state === 'ready' && Number(document.querySelector('[data-testid="lod"]')!.getAttribute('max')) === n, lib.length - 1, { timeout: 120_000 });
+    expect(await fresh.page.textContent('#t-build')).toMatch(/versions, read from a saved history \(mine\.ptrih\) in \d+\.\d\d s$/);
+    await fresh.page.$eval('[data-testid="lod"]', (el, v) => {
+      (el as HTMLInputElement).value = String(v);
+      el.dispatchEvent(new Event('input'));
+    }, k);
+    await fresh.page.waitForFunction((v) => document.body.dataset.shown === String(v), k);
+    expect(Number(await fresh.page.textContent('[data-testid="tri-count"]'))).toBe(lib.version(k).triangles);
+    const [odl] = await Promise.all([fresh.page.waitForEvent('download'), fresh.page.click('[data-testid="t-export-obj"]')]);
+    const ochunks: Buffer[] = [];
+    for await (const ch of (await odl.createReadStream())!) ochunks.push(ch as Buffer);
+    const relief = Number(await fresh.page.inputValue('[data-testid="exaggerate"]'));
+    expect(Buffer.concat(ochunks).equals(Buffer.from(lib.export(k, 'obj', { exaggerate: relief })))).toBe(true);
+    // a damaged history is named, and the terrain shown stays
+    await fresh.page.setInputFiles('[data-testid="dem-file"]', { name: 'cut.ptrih', mimeType: 'application/octet-stream', buffer: saved.subarray(0, 4096) });
+    await fresh.page.waitForFunction(() => (document.querySelector('[data-testid="error"]')?.textContent ?? '') !== '', undefined, { timeout: 30_000 });
+    expect(await fresh.page.textContent('[data-testid="error"]')).toMatch(/^cut\.ptrih: truncated history file: 4096 bytes/);
+    expect(Number(await fresh.page.getAttribute('[data-testid="lod"]', 'max'))).toBe(lib.length - 1);
+    expect(fresh.problems).toEqual([]);
+    await fresh.page.context().close();
     expect(problems).toEqual([]);
     lib.free();
     await page.context().close();
-  }, 180_000);
+  }, 240_000);
 
   it("builds by the paper's rules from its select and its link: the lifted step, circumcenters off the grid, as the library", async () => {
     const g = decodeDem(readFileSync(`${root}crates/ptri-terrain/tests/data/jacksboro.asc`));

@@ -2,7 +2,7 @@
 // persistent complex), and makes each asked-for version into buffers ready to draw (positions in
 // view units, normals, colours by height), so the page only hands them to three.js.
 import { post, serve, words } from './serve';
-import { decodeDem, init, initThreads, startTerrain, type TerrainHistory, type Threads } from '../js/index.js';
+import { decodeDem, init, initThreads, loadTerrain, startTerrain, type TerrainHistory, type Threads } from '../js/index.js';
 import { ElementProxy } from './offscreen';
 import { TerrainScene } from './terrain-scene';
 
@@ -56,6 +56,12 @@ function mesh(k: number, exaggerate: number) {
   return { version: m.version, points: m.points, triangles: m.triangles, maxError: m.maxError, rmse: m.rmse, positions: pos, normals: nor, colors: col, indices: ix };
 }
 
+/** Whether `b` starts with a history file's magic word (`PTRIHIST`). */
+function isHistoryFile(b: Uint8Array): boolean {
+  const magic = 'PTRIHIST';
+  return b.length >= 8 && [...magic].every((ch, i) => b[i] === ch.charCodeAt(0));
+}
+
 /** Builds asked for so far: a build that is no longer the newest gives up. */
 let generation = 0;
 
@@ -89,7 +95,32 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
   if (m.type === 'event') return view?.proxy.deliver(m.event as Record<string, unknown>);
   if (m.type === 'look') return view?.scene.setLook(m.look as string);
   const threads = await load();
-  if (m.type === 'build') {
+  if (m.type === 'build' && isHistoryFile(m.bytes as Uint8Array)) {
+    // a saved terrain history: every version read back, nothing rebuilt
+    const t0 = performance.now();
+    let loaded: TerrainHistory;
+    try {
+      loaded = loadTerrain(m.bytes as Uint8Array);
+    } catch (e) {
+      throw new Error(`${m.name ?? 'the file'}: ${words(e)}`);
+    }
+    // read (and checked): now the old terrain goes, and any build under way stops
+    generation++;
+    t?.free();
+    t = loaded;
+    const [zlo, zhi] = t.heightRange();
+    grid = { width: t.width, height: t.height, zlo, zhi };
+    post({ type: 'decoded', width: t.width, height: t.height });
+    const levels = t.levels;
+    const flat = new Float64Array(4 * levels.length);
+    levels.forEach((l, i) => flat.set([l.points, l.triangles, l.maxError, l.rmse], 4 * i));
+    const how = { method: t.method, insert: t.insert, circumcenters: t.circumcenters, threads: threads.threads, oneThreadWhy: threads.reason };
+    post({ type: 'built', width: t.width, height: t.height, levels: flat, ms: performance.now() - t0, opened: m.name ?? 'the file', ...how }, [flat.buffer]);
+  } else if (m.type === 'save') {
+    if (!t) throw new Error('no terrain built yet');
+    const bytes = t.save();
+    post({ type: 'saved', name: `terrain-${t.width}x${t.height}-${t.length}-versions.ptrih`, bytes }, [bytes.buffer]);
+  } else if (m.type === 'build') {
     let g;
     try {
       g = decodeDem(m.bytes as Uint8Array);

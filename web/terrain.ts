@@ -137,7 +137,9 @@ worker.onmessage = (ev: MessageEvent) => {
     builtRule = m.insert === 'circumcenter' ? 'circumcenter' : m.method === 'lift' ? 'lift' : 'flip';
     const centers = builtRule === 'circumcenter' ? `, ${m.circumcenters.toLocaleString('en-US')} circumcenters` : '';
     const on = m.threads > 0 ? `recorded on a pool of ${m.threads} thread${m.threads === 1 ? '' : 's'} while the worker inserts` : 'one thread';
-    $('t-build').textContent = `${levels.length.toLocaleString('en-US')} versions${centers}, ${(m.ms / 1000).toFixed(2)} s, ${on}`;
+    $('t-build').textContent = m.opened
+      ? `${levels.length.toLocaleString('en-US')} versions${centers}, read from a saved history (${m.opened}) in ${(m.ms / 1000).toFixed(2)} s`
+      : `${levels.length.toLocaleString('en-US')} versions${centers}, ${(m.ms / 1000).toFixed(2)} s, ${on}`;
     $('t-build').title = m.threads > 0 ? 'the threaded WebAssembly build (the page is cross-origin isolated)' : `the single-threaded WebAssembly build: ${m.oneThreadWhy}`;
     document.body.dataset.threads = String(m.threads);
     $('t-status').textContent = 'ready';
@@ -157,6 +159,10 @@ worker.onmessage = (ev: MessageEvent) => {
     document.body.dataset.state = 'ready';
     document.body.dataset.shown = String(m.version);
     pump();
+  } else if (m.type === 'saved') {
+    download(m.name, m.bytes);
+    $('t-history-status').textContent = `saved ${levels.length.toLocaleString('en-US')} versions (${(m.bytes.byteLength / 1048576).toFixed(1)} MB): open it with the file input above`;
+    document.body.dataset.saved = m.name;
   } else if (m.type === 'file') {
     download(`terrain-${m.version}.${m.format}`, m.bytes);
     document.body.dataset.exported = `terrain-${m.version}.${m.format}`;
@@ -183,6 +189,10 @@ function drawErrors(k: number): void {
 }
 
 lod.oninput = () => show(Number(lod.value));
+$('t-save').onclick = () => {
+  $('t-history-status').textContent = 'saving…';
+  worker.postMessage({ type: 'save' });
+};
 $('terrain-build').onclick = () => void build();
 $<HTMLInputElement>('dem-file').onchange = async (e) => {
   const input = e.target as HTMLInputElement;

@@ -174,6 +174,28 @@ impl WasmTerrain {
     pub fn save(&self) -> Vec<u8> {
         self.t.save()
     }
+    /// Samples per row of the grid it was built from.
+    #[wasm_bindgen(getter)]
+    pub fn width(&self) -> u32 {
+        self.t.grid().width as u32
+    }
+    /// Rows of the grid it was built from.
+    #[wasm_bindgen(getter)]
+    pub fn height(&self) -> u32 {
+        self.t.grid().height as u32
+    }
+    /// The lowest and highest sample of the grid (NODATA left out): `[lo, hi]`.
+    #[wasm_bindgen(js_name = heightRange)]
+    pub fn height_range(&self) -> Vec<f64> {
+        let (lo, hi) = self
+            .t
+            .grid()
+            .heights
+            .iter()
+            .filter(|z| !z.is_nan())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &z| (lo.min(z), hi.max(z)));
+        vec![lo, hi]
+    }
     /// The Delaunay step of the build: `flip` or `lift`.
     #[wasm_bindgen(getter)]
     pub fn method(&self) -> String {
