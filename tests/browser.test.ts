@@ -11,7 +11,7 @@ import { PNG } from 'pngjs';
 import { build, createServer, type ViteDevServer } from 'vite';
 import { canon } from './faces';
 import { serveDir } from './serve-static';
-import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, exportHull, init, loadHistories, loadTerrain, points, type History } from '../js/index.js';
+import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, exportHull, init, loadDelaunay, loadHistories, loadTerrain, points, type History } from '../js/index.js';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 const shots = `${root}test-results`;
@@ -775,7 +775,7 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
 });
 
 describe.skipIf(!have && allowSkip)('the Delaunay view in Chromium', () => {
-  it('builds in its worker, scrubs to the library triangle counts, draws every edge, forks, verifies, zooms and pans', async () => {
+  it('builds in its worker, scrubs to the library triangle counts, draws every edge, forks, verifies, saves and reopens the fork, zooms and pans', async () => {
     const lib = buildDelaunay(delaunayPoints('degenerate', 3000, 1));
     const { page, problems } = await open('delaunay.html?family=degenerate&n=3000&seed=1');
     await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 60_000 });
@@ -800,6 +800,39 @@ describe.skipIf(!have && allowSkip)('the Delaunay view in Chromium', () => {
     await page.waitForFunction(() => document.body.dataset.state === 'ready');
     await page.click('[data-testid="d-verify"]');
     await page.waitForFunction(() => /: Delaunay/.test(document.querySelector('[data-testid="d-verified"]')!.textContent!));
+    // the fork saved (with the past it was forked from), read by the library in Node, and opened
+    // in a fresh page from the file input: every version there, nothing rebuilt
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="d-save"]')]);
+    const chunks: Buffer[] = [];
+    for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
+    const saved = Buffer.concat(chunks);
+    expect(dl.suggestedFilename()).toMatch(/^delaunay-\d+-points-\d+-versions\.ptrih$/);
+    expect(await page.textContent('[data-testid="d-history-status"]')).toMatch(/^saved fork of #0 at 42 \(\d+\.\d MB\)/);
+    const back = loadDelaunay(new Uint8Array(saved));
+    expect(back.parent?.step).toBe(42);
+    const fresh = await open('delaunay.html?family=uniform&n=500&seed=1');
+    await fresh.page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 60_000 });
+    await fresh.page.setInputFiles('[data-testid="d-file"]', { name: 'fork.ptrih', mimeType: 'application/octet-stream', buffer: saved });
+    await fresh.page.waitForFunction((n) => document.body.dataset.state === 'ready' && Number(document.querySelector('[data-testid="d-timeline"]')!.getAttribute('max')) === n, back.length - 1, { timeout: 60_000 });
+    expect(await fresh.page.textContent('[data-testid="future-0"]')).toContain('opened fork.ptrih');
+    for (const k of [back.length - 1, 10, 42]) {
+      await fresh.page.$eval('[data-testid="d-timeline"]', (el, v) => {
+        (el as HTMLInputElement).value = String(v);
+        el.dispatchEvent(new Event('input'));
+      }, k);
+      await fresh.page.waitForFunction((v) => document.body.dataset.shown === String(v), k);
+      expect(Number(await fresh.page.textContent('[data-testid="d-tris"]'))).toBe(back.snapshot(k).triangleCount);
+    }
+    // the shared past is the root's
+    expect(back.snapshot(10).triangleCount).toBe(lib.snapshot(10).triangleCount);
+    // a damaged file is named, and the triangulation shown stays
+    await fresh.page.setInputFiles('[data-testid="d-file"]', { name: 'cut.ptrih', mimeType: 'application/octet-stream', buffer: saved.subarray(0, 2000) });
+    await fresh.page.waitForFunction(() => (document.querySelector('[data-testid="error"]')?.textContent ?? '').startsWith('cut.ptrih'), undefined, { timeout: 30_000 });
+    expect(await fresh.page.textContent('[data-testid="error"]')).toMatch(/^cut\.ptrih: truncated history file: 2000 bytes/);
+    expect(Number(await fresh.page.getAttribute('[data-testid="d-timeline"]', 'max'))).toBe(back.length - 1);
+    expect(fresh.problems).toEqual([]);
+    await fresh.page.context().close();
+    back.free();
     // zoom (the wheel) and pan (a drag)
     const z0 = await page.evaluate(() => (window as unknown as { ptriView: { zoom: () => number } }).ptriView.zoom());
     const box = (await page.locator('[data-testid="d-view"]').boundingBox())!;

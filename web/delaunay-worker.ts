@@ -2,7 +2,7 @@
 // makes each asked-for version into index buffers over the points (edges, hull, the new point's
 // tent, the pending points), so the page only hands them to three.js.
 import { post, serve, words } from './serve';
-import { buildDelaunay, delaunayPoints, init, parsePoints2, type DelaunayHistory } from '../js/index.js';
+import { buildDelaunay, delaunayPoints, init, loadDelaunay, parsePoints2, type DelaunayHistory } from '../js/index.js';
 
 const futures: DelaunayHistory[] = [];
 
@@ -95,6 +95,30 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
       futures.push(d);
       const points = d.points;
       post({ type: 'built', future: 0, name: 'root', length: d.length, ms, memoryBytes: d.memoryBytes, points, duplicates: d.duplicates.length / 2 }, [points.buffer]);
+      return;
+    }
+    case 'open': {
+      // a saved history: every version read back, nothing rebuilt
+      const t0 = performance.now();
+      let d: DelaunayHistory;
+      try {
+        d = loadDelaunay(new Uint8Array(m.bytes as ArrayBuffer));
+      } catch (e) {
+        throw new Error(`${m.name}: ${words(e)}`);
+      }
+      // read (and checked): now the old futures go
+      for (const f of futures) f.free();
+      futures.length = 0;
+      futures.push(d);
+      const points = d.points;
+      post({ type: 'built', future: 0, name: `opened ${m.name}`, length: d.length, ms: performance.now() - t0, memoryBytes: d.memoryBytes, points, duplicates: 0, opened: true }, [points.buffer]);
+      return;
+    }
+    case 'save': {
+      const f = futures[m.future as number];
+      if (!f) throw new Error('no triangulation built yet');
+      const bytes = f.save();
+      post({ type: 'saved', name: `delaunay-${f.points.length / 2}-points-${f.length}-versions.ptrih`, bytes }, [bytes.buffer]);
       return;
     }
     case 'show': {

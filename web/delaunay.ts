@@ -3,7 +3,7 @@
 // version request is out at a time; moves meanwhile only update the wish.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { $, say, writeParams } from './ui';
+import { $, download, say, writeParams } from './ui';
 
 interface Future {
   name: string;
@@ -240,6 +240,11 @@ worker.onmessage = (ev: MessageEvent) => {
       draw(m as Version);
       pump();
       break;
+    case 'saved':
+      download(m.name, m.bytes);
+      $('d-history-status').textContent = `saved ${futures[current]?.name ?? 'the future'} (${(m.bytes.byteLength / 1048576).toFixed(1)} MB): open it with the file input above`;
+      document.body.dataset.saved = m.name;
+      break;
     case 'verified':
       $('d-verified').textContent = `version ${m.step}: Delaunay (exact incircle on every edge, one convex boundary, every inserted point a vertex), checked in ${m.ms.toFixed(0)} ms`;
       break;
@@ -276,6 +281,11 @@ function fork(): void {
 }
 
 timeline.oninput = () => want(current, Number(timeline.value));
+$('d-save').onclick = () => {
+  if (!futures[current]) return;
+  $('d-history-status').textContent = 'saving…';
+  worker.postMessage({ type: 'save', future: current });
+};
 $('d-build').onclick = () => build();
 $('d-fork').onclick = fork;
 $('d-fit').onclick = fit;
@@ -290,7 +300,17 @@ $<HTMLInputElement>('d-file').onchange = async (e) => {
   input.value = '';
   if (!file) return;
   try {
-    build(await file.text(), file.name);
+    const bytes = await file.arrayBuffer();
+    // a history saved here (its magic word), or a points file
+    if (new TextDecoder().decode(new Uint8Array(bytes, 0, Math.min(8, bytes.byteLength))) === 'PTRIHIST') {
+      showError('');
+      fileName = file.name;
+      document.body.dataset.state = 'building';
+      $('d-status').textContent = `reading ${file.name}…`;
+      worker.postMessage({ type: 'open', bytes, name: file.name }, [bytes]);
+      return;
+    }
+    build(new TextDecoder().decode(bytes), file.name);
   } catch (err) {
     showError(`${file.name}: could not be read (${err instanceof Error ? err.message : String(err)})`);
   }
