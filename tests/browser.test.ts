@@ -44,6 +44,14 @@ afterAll(async () => {
 });
 
 /** A fresh page (a context of its own) at `path`, collecting console errors and page errors. */
+/** What clicking `selector` on `page` downloads: its suggested name and its bytes. */
+async function downloaded(page: Page, selector: string): Promise<{ name: string; bytes: Buffer }> {
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
+  const chunks: Buffer[] = [];
+  for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
+  return { name: dl.suggestedFilename(), bytes: Buffer.concat(chunks) };
+}
+
 async function open(path = '', options: BrowserContextOptions = { viewport: { width: 1400, height: 850 } }): Promise<{ page: Page; problems: string[] }> {
   const ctx = await browser.newContext({ acceptDownloads: true, ...options });
   const page = await ctx.newPage();
@@ -176,12 +184,10 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     const { page, problems } = await open('?dist=in-ball&n=3000&seed=4');
     await settled(page);
     for (const format of ['obj', 'ply', 'stl'] as const) {
-      const [dl] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid="export-${format}"]`)]);
-      const chunks: Buffer[] = [];
-      for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
-      const text = Buffer.concat(chunks).toString('utf8');
+      const dl = await downloaded(page, `[data-testid="export-${format}"]`);
+      const text = dl.bytes.toString('utf8');
       expect(text).toBe(exportHull(lib.points, lib.snapshot(lib.length - 1).indices, format));
-      expect(dl.suggestedFilename()).toMatch(new RegExp(`step-${lib.length - 1}\\.${format}$`));
+      expect(dl.name).toMatch(new RegExp(`step-${lib.length - 1}\\.${format}$`));
     }
     expect(await page.textContent('[data-testid="error"]')).toBe('');
     expect(problems).toEqual([]);
@@ -201,11 +207,9 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     for (const k of [lib.length - 1, 3, 150_000, 4321, 99_999]) await scrubTo(page, k);
     const builtJumps = Date.now() - tb;
     // the root alone, compactly: its points, options and one bit per plane-side test
-    const [cdl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="save-compact"]')]);
-    const cchunks: Buffer[] = [];
-    for await (const ch of (await cdl.createReadStream())!) cchunks.push(ch as Buffer);
-    const compactBytes = Buffer.concat(cchunks);
-    expect(cdl.suggestedFilename()).toMatch(/-compact\.ptrih$/);
+    const cdl = await downloaded(page, '[data-testid="save-compact"]');
+    const compactBytes = cdl.bytes;
+    expect(cdl.name).toMatch(/-compact\.ptrih$/);
     expect(await page.textContent('[data-testid="history-status"]')).toMatch(/^saved the root build compactly \(\d+\.\d MB\)$/);
     const compactFile = `${shots}/explorer-${n}-compact.ptrih`;
     writeFileSync(compactFile, compactBytes);
@@ -214,11 +218,9 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     await page.click('[data-testid="fork"]');
     await page.waitForFunction(() => document.querySelectorAll('[data-testid="futures"] li').length === 2, undefined, { timeout: 60_000 });
     await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 120_000 });
-    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="save-history"]')]);
-    const chunks: Buffer[] = [];
-    for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
-    const bytes = Buffer.concat(chunks);
-    expect(dl.suggestedFilename()).toMatch(/\.ptrih$/);
+    const dl = await downloaded(page, '[data-testid="save-history"]');
+    const bytes = dl.bytes;
+    expect(dl.name).toMatch(/\.ptrih$/);
     expect(await page.textContent('[data-testid="history-status"]')).toMatch(/^saved 2 futures/);
     // the file, read by the library in Node: the page's two futures, the root the library's build
     const [root, fork] = loadHistories(new Uint8Array(bytes));
@@ -613,10 +615,8 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
     await page.screenshot({ path: `${shots}/terrain.png` });
     await page.waitForFunction(() => location.search.includes('points=') && location.search.includes('look=shaded'));
     // the export of the shown level is the library's file
-    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="t-export-obj"]')]);
-    const chunks: Buffer[] = [];
-    for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
-    expect(Buffer.concat(chunks).equals(Buffer.from(lib.export(3000, 'obj', { exaggerate: 3 })))).toBe(true);
+    const dl = await downloaded(page, '[data-testid="t-export-obj"]');
+    expect(dl.bytes.equals(Buffer.from(lib.export(3000, 'obj', { exaggerate: 3 })))).toBe(true);
     lib.free();
     expect(problems).toEqual([]);
     await page.context().close();
@@ -653,19 +653,15 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
     await page.waitForFunction((v) => document.body.dataset.shown === String(v), k);
     // the exports: the library's bytes for that level and relief
     for (const format of ['obj', 'stl', 'glb'] as const) {
-      const [dl] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid="t-export-${format}"]`)]);
-      const chunks: Buffer[] = [];
-      for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
-      expect(Buffer.concat(chunks).equals(Buffer.from(lib.export(k, format, { exaggerate: 2 }))), format).toBe(true);
-      expect(dl.suggestedFilename()).toBe(`terrain-${k}.${format}`);
+      const dl = await downloaded(page, `[data-testid="t-export-${format}"]`);
+      expect(dl.bytes.equals(Buffer.from(lib.export(k, format, { exaggerate: 2 }))), format).toBe(true);
+      expect(dl.name).toBe(`terrain-${k}.${format}`);
     }
     // the history saved, read by the library in Node, then opened in a fresh page: every
     // resolution back, nothing rebuilt, the same level exported as the library does
-    const [sdl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="t-save"]')]);
-    const schunks: Buffer[] = [];
-    for await (const ch of (await sdl.createReadStream())!) schunks.push(ch as Buffer);
-    const saved = Buffer.concat(schunks);
-    expect(sdl.suggestedFilename()).toMatch(/^terrain-\d+x\d+-\d+-versions\.ptrih$/);
+    const sdl = await downloaded(page, '[data-testid="t-save"]');
+    const saved = sdl.bytes;
+    expect(sdl.name).toMatch(/^terrain-\d+x\d+-\d+-versions\.ptrih$/);
     expect(await page.textContent('[data-testid="t-history-status"]')).toMatch(/^saved [\d,]+ versions \(\d+\.\d MB\)/);
     const back = loadTerrain(new Uint8Array(saved));
     expect(back.length).toBe(lib.length);
@@ -682,11 +678,9 @@ describe.skipIf(!have && allowSkip)('the terrain view in Chromium', () => {
     }, k);
     await fresh.page.waitForFunction((v) => document.body.dataset.shown === String(v), k);
     expect(Number(await fresh.page.textContent('[data-testid="tri-count"]'))).toBe(lib.version(k).triangles);
-    const [odl] = await Promise.all([fresh.page.waitForEvent('download'), fresh.page.click('[data-testid="t-export-obj"]')]);
-    const ochunks: Buffer[] = [];
-    for await (const ch of (await odl.createReadStream())!) ochunks.push(ch as Buffer);
+    const odl = await downloaded(fresh.page, '[data-testid="t-export-obj"]');
     const relief = Number(await fresh.page.inputValue('[data-testid="exaggerate"]'));
-    expect(Buffer.concat(ochunks).equals(Buffer.from(lib.export(k, 'obj', { exaggerate: relief })))).toBe(true);
+    expect(odl.bytes.equals(Buffer.from(lib.export(k, 'obj', { exaggerate: relief })))).toBe(true);
     // a damaged history is named, and the terrain shown stays
     await fresh.page.setInputFiles('[data-testid="dem-file"]', { name: 'cut.ptrih', mimeType: 'application/octet-stream', buffer: saved.subarray(0, 4096) });
     await fresh.page.waitForFunction(() => (document.querySelector('[data-testid="error"]')?.textContent ?? '') !== '', undefined, { timeout: 30_000 });
@@ -802,11 +796,9 @@ describe.skipIf(!have && allowSkip)('the Delaunay view in Chromium', () => {
     await page.waitForFunction(() => /: Delaunay/.test(document.querySelector('[data-testid="d-verified"]')!.textContent!));
     // the fork saved (with the past it was forked from), read by the library in Node, and opened
     // in a fresh page from the file input: every version there, nothing rebuilt
-    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="d-save"]')]);
-    const chunks: Buffer[] = [];
-    for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
-    const saved = Buffer.concat(chunks);
-    expect(dl.suggestedFilename()).toMatch(/^delaunay-\d+-points-\d+-versions\.ptrih$/);
+    const dl = await downloaded(page, '[data-testid="d-save"]');
+    const saved = dl.bytes;
+    expect(dl.name).toMatch(/^delaunay-\d+-points-\d+-versions\.ptrih$/);
     expect(await page.textContent('[data-testid="d-history-status"]')).toMatch(/^saved fork of #0 at 42 \(\d+\.\d MB\)/);
     const back = loadDelaunay(new Uint8Array(saved));
     expect(back.parent?.step).toBe(42);
@@ -945,10 +937,8 @@ describe.skipIf(!have && allowSkip)('the static site (vite build) on a plain HTT
     await settled(page);
     await scrubTo(page, 57);
     await showsVersion(page, lib, 57);
-    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="export-obj"]')]);
-    const chunks: Buffer[] = [];
-    for await (const ch of (await dl.createReadStream())!) chunks.push(ch as Buffer);
-    expect(Buffer.concat(chunks).toString('utf8')).toBe(exportHull(lib.points, lib.snapshot(57).indices, 'obj'));
+    const dl = await downloaded(page, '[data-testid="export-obj"]');
+    expect(dl.bytes.toString('utf8')).toBe(exportHull(lib.points, lib.snapshot(57).indices, 'obj'));
     lib.free();
     // the terrain page: the bundled DEM from the site's static files
     const g = decodeDem(readFileSync(`${root}public/jacksboro.asc`));

@@ -3,7 +3,7 @@
 // version request is out at a time; moves meanwhile only update the wish.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { $, download, say, writeParams } from './ui';
+import { $, download, isHistoryFile, say, writeParams } from './ui';
 
 interface Future {
   name: string;
@@ -302,7 +302,7 @@ $<HTMLInputElement>('d-file').onchange = async (e) => {
   try {
     const bytes = await file.arrayBuffer();
     // a history saved here (its magic word), or a points file
-    if (new TextDecoder().decode(new Uint8Array(bytes, 0, Math.min(8, bytes.byteLength))) === 'PTRIHIST') {
+    if (isHistoryFile(bytes)) {
       showError('');
       fileName = file.name;
       document.body.dataset.state = 'building';

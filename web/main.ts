@@ -7,7 +7,7 @@ import type { Edit, HullFormatName } from '../js/index.js';
 import type { Phase, Reply, Request } from './protocol';
 import { renderHost, type RenderReply, type RenderRequest } from './render';
 import { canOffscreen } from './offscreen';
-import { $, download, drawChart, fromBase64, say, toBase64, words, writeParams } from './ui';
+import { $, download, drawChart, fromBase64, isHistoryFile, say, toBase64, words, writeParams } from './ui';
 
 import type { ForkSpec, Future, ViewState, Wish } from './explorer-types';
 import { randomPoints } from './fork-points';
@@ -565,7 +565,6 @@ window.addEventListener('keydown', (e) => {
 /** Where an opened history lands: its root's last version, or a link's step. */
 let openLanding: { kind: 'last' } | { kind: 'step'; step: number; phase: Phase } = { kind: 'last' };
 const historyStatus = $('history-status');
-const MAGIC = 'PTRIHIST';
 
 /** A history file's bytes to the worker: its futures replace the ones shown (a refused file leaves them). */
 function openHistory(bytes: ArrayBuffer, name: string, from: typeof source): void {
@@ -589,8 +588,7 @@ $('save-compact').onclick = () => {
 async function loadFile(file: File): Promise<void> {
   let text: string;
   try {
-    const head = new TextDecoder().decode(await file.slice(0, MAGIC.length).arrayBuffer());
-    if (head === MAGIC) return openHistory(await file.arrayBuffer(), file.name, { file: null });
+    if (isHistoryFile(await file.slice(0, 8).arrayBuffer())) return openHistory(await file.arrayBuffer(), file.name, { file: null });
     text = await file.text();
   } catch (e) {
     return showError(`${file.name}: could not be read (${e instanceof Error ? e.message : String(e)})`);
@@ -794,8 +792,7 @@ function readUrl(): void {
     fetch(url)
       .then((r) => (r.ok ? r.arrayBuffer() : Promise.reject(new Error(`HTTP ${r.status} ${r.statusText}`))))
       .then((b) => {
-        const head = new TextDecoder().decode(new Uint8Array(b, 0, Math.min(MAGIC.length, b.byteLength)));
-        if (head !== MAGIC) throw new Error('not a ptri history file (a .ptrih saved by this page or ptri hull --save)');
+        if (!isHistoryFile(b)) throw new Error('not a ptri history file (a .ptrih saved by this page or ptri hull --save)');
         const keep = openLanding;
         openHistory(b, url, { file: null, history: url });
         openLanding = keep;

@@ -4,6 +4,7 @@
 import { post, serve, words } from './serve';
 import { decodeDem, init, initThreads, loadTerrain, startTerrain, type TerrainHistory, type Threads } from '../js/index.js';
 import { ElementProxy } from './offscreen';
+import { isHistoryFile } from './ui';
 import { TerrainScene } from './terrain-scene';
 
 let t: TerrainHistory | null = null;
@@ -54,12 +55,6 @@ function mesh(k: number, exaggerate: number) {
     nor[i + 2] /= l;
   }
   return { version: m.version, points: m.points, triangles: m.triangles, maxError: m.maxError, rmse: m.rmse, positions: pos, normals: nor, colors: col, indices: ix };
-}
-
-/** Whether `b` starts with a history file's magic word (`PTRIHIST`). */
-function isHistoryFile(b: Uint8Array): boolean {
-  const magic = 'PTRIHIST';
-  return b.length >= 8 && [...magic].every((ch, i) => b[i] === ch.charCodeAt(0));
 }
 
 /** Builds asked for so far: a build that is no longer the newest gives up. */

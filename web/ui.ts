@@ -185,3 +185,15 @@ export function download(name: string, data: BlobPart): void {
   a.remove();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
+
+/** Whether `bytes` begin with a ptri history file's magic word (`PTRIHIST`): a `.ptrih` from any page or `ptri … --save`. */
+export function isHistoryFile(bytes: ArrayBuffer | Uint8Array): boolean {
+  const b = bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes);
+  return b.length >= 8 && [...'PTRIHIST'].every((ch, i) => b[i] === ch.charCodeAt(0));
+}
+
+/** A history file's variant word (its header's fifth word): 0 the store itself (read), 1 the compact file (replayed). */
+export function historyVariant(bytes: ArrayBuffer | Uint8Array): number {
+  const b = bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes);
+  return b.length >= 20 ? new DataView(b.buffer, b.byteOffset, 20).getUint32(16, true) : -1;
+}

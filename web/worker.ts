@@ -5,6 +5,7 @@
 import { History, HullView, exportHull, init, loadHistories, parsePoints, points, saveHistories, startHull, type Construction, type DistributionName } from '../js/index.js';
 import type { Patch, Phase, Reply, Request, StepView } from './protocol';
 import { post as send, serve, words } from './serve';
+import { historyVariant } from './ui';
 
 interface Entry {
   local: number;
@@ -285,7 +286,7 @@ function save(compact: boolean): void {
 function open(m: Extract<Request, { type: 'open' }>): void {
   const t0 = performance.now();
   // the header's variant word: 1 is the compact file (replayed), 0 the store itself (read)
-  const compact = m.bytes.byteLength >= 20 && new DataView(m.bytes).getUint32(16, true) === 1;
+  const compact = historyVariant(m.bytes) === 1;
   // read (and checked) before the old futures go: a refused file leaves them as they were
   let loaded: History[];
   try {

@@ -64,8 +64,9 @@ fn every_version_of_the_five_distributions_comes_back() {
     }
 }
 
-#[test]
-fn the_degenerate_families_come_back() {
+/// The hard inputs: a lattice (coplanar and collinear runs), every point twice, and coordinates
+/// beyond 2^±100 (scaled by a power of two inside).
+fn hard_inputs() -> [(&'static str, Vec<Point>); 3] {
     let mut lattice = Vec::new();
     for i in 0..6 {
         for j in 0..6 {
@@ -76,9 +77,13 @@ fn the_degenerate_families_come_back() {
     }
     let mut dup = Distribution::OnSphere.points(300, 4);
     dup.extend_from_within(..);
-    // beyond 2^±100: scaled by a power of two inside
     let huge: Vec<Point> = Distribution::InBall.points(500, 2).into_iter().map(|p| p.map(|x| x * 1e200)).collect();
-    for (name, pts) in [("lattice", lattice), ("duplicates", dup), ("1e200", huge)] {
+    [("lattice", lattice), ("duplicates", dup), ("1e200", huge)]
+}
+
+#[test]
+fn the_degenerate_families_come_back() {
+    for (name, pts) in hard_inputs() {
         let h = polytope(pts, 1, Retention::FULL, Light::Random);
         let back = History::load(&h.save()).unwrap();
         same_history(&h, &back, name);
@@ -242,18 +247,7 @@ fn compact_files_replay_every_version_word_for_word() {
 
 #[test]
 fn compact_files_of_hard_inputs_and_partial_builds_replay() {
-    let mut lattice = Vec::new();
-    for i in 0..6 {
-        for j in 0..6 {
-            for k in 0..6 {
-                lattice.push([f64::from(i), f64::from(j), f64::from(k)]);
-            }
-        }
-    }
-    let mut dup = Distribution::OnSphere.points(300, 4);
-    dup.extend_from_within(..);
-    let huge: Vec<Point> = Distribution::InBall.points(500, 2).into_iter().map(|p| p.map(|x| x * 1e200)).collect();
-    for (name, pts) in [("lattice", lattice), ("duplicates", dup), ("1e200", huge)] {
+    for (name, pts) in hard_inputs() {
         let h = polytope(pts, 1, Retention::FULL, Light::Random);
         let back = History::load(&h.save_compact().unwrap()).unwrap();
         same_history(&h, &back, name);

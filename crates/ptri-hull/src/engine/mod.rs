@@ -15,10 +15,11 @@
 //! Five phases: the lit faces by a search from the light source's face ([`lit_faces`]), the DAG
 //! of arcs between them ([`orient_arcs`]), the points pushed outward in the DAG's order
 //! (`push::push_points`), the horizon as a cycle ([`horizon_cycle`]; found before the push, as it
-//! reads only the lit faces), and the lit faces replaced by the tent ([`FaceStore::raise_tent`]). Two stores implement the trait: [`lean::Lean`] (the
-//! fast engine: the filtered kernel, each plane a step tests many points against made once; lit
-//! faces and touched vertices in small open-addressing tables sized to the step; per touched
-//! vertex its list built once and written as one run) and [`complex::ComplexStore`] (the paper's
+//! reads only the lit faces), and the lit faces replaced by the tent ([`FaceStore::raise_tent`]).
+//! Two stores implement the trait: [`lean::Lean`] (the fast engine: the filtered kernel, each
+//! plane a step tests many points against made once; lit faces and touched vertices in small
+//! open-addressing tables sized to the step; per touched vertex its list built once and written
+//! as one run) and [`complex::ComplexStore`] (the paper's
 //! complex on any backend, exact kernel, one `replace` per step).
 
 use crate::kernel::{self, Center, Kernel, Plane, orient};

@@ -303,7 +303,11 @@ pub(super) fn read_compact(mut r: Reader<'_>) -> Result<Vec<History<Lean>>, Hull
         .construction::<Lean<Replay>>(seed, retention, light)
         .and_then(|mut c| c.advance(steps + usize::from(complete)).map(|taken| (taken, c)));
     let (read, overrun, left) = tape::replayed();
-    let (taken, mut c) = built.map_err(|e| malformed(format!("the steps do not replay: {e}")))?;
+    // (an inconsistency here is the file's, not a bug: its signs need not be geometry's)
+    let (taken, mut c) = built.map_err(|e| match e {
+        HullError::Internal(why) => malformed(format!("the steps do not replay: {why}")),
+        e => malformed(format!("the steps do not replay: {e}")),
+    })?;
     if taken != steps || c.done != complete {
         return Err(malformed(format!("the signs replay {taken} steps, not the file's {steps}")).into());
     }
@@ -329,36 +333,24 @@ pub(super) fn read_compact(mut r: Reader<'_>) -> Result<Vec<History<Lean>>, Hull
 fn with_filtered(h: History<Lean<Replay>>) -> Result<History<Lean>, HullError> {
     let lost = || HullError::Internal("a replayed history is shared".into());
     let inner = Arc::try_unwrap(h.inner).map_err(|_| lost())?;
-    let Inner { id, o, complete, surface, records, rec_buf, kept, stats, per_step } = inner;
-    let surface = Arc::try_unwrap(surface).map_err(|_| lost())?.with_kernel::<Filtered>();
-    let Origin {
-        lineage,
-        parent: _,
-        edit_summary,
-        frame,
-        start,
-        base,
-        base_is_parents,
-        base_next_face,
-        seed,
-        retention,
-        light,
-        initial_discarded,
-    } = o;
+    let surface = Arc::try_unwrap(inner.surface).map_err(|_| lost())?.with_kernel::<Filtered>();
+    // a root (the compact file holds no future): no parent to carry over
+    let o = inner.o;
     let o = Origin {
-        lineage,
+        lineage: o.lineage,
         parent: None,
-        edit_summary,
-        frame,
-        start,
-        base,
-        base_is_parents,
-        base_next_face,
-        seed,
-        retention,
-        light,
-        initial_discarded,
+        edit_summary: o.edit_summary,
+        frame: o.frame,
+        start: o.start,
+        base: o.base,
+        base_is_parents: o.base_is_parents,
+        base_next_face: o.base_next_face,
+        seed: o.seed,
+        retention: o.retention,
+        light: o.light,
+        initial_discarded: o.initial_discarded,
     };
+    let Inner { id, complete, records, rec_buf, kept, stats, per_step, .. } = inner;
     Ok(History {
         inner: Arc::new(Inner { id, o, complete, surface: Arc::new(surface), records, rec_buf, kept, stats, per_step }),
     })
