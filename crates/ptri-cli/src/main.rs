@@ -175,11 +175,15 @@ struct HullArgs {
     /// Write version K instead of the last (0 = the first tetrahedron); `--verify` checks it.
     #[arg(long)]
     step: Option<usize>,
-    /// Threads planning rounds of steps with `--light priority` (default 1: one step at a time);
-    /// the versions are the one-thread build's, step for step. On two cores the rounds are not yet
-    /// faster than one thread (docs/benchmarks.md). Other lights take one step at a time.
+    /// Threads of the build (default 1: one step at a time). 2: each step planned on this thread
+    /// (on a mirror of the surface) and made on the persistent store by a second thread, any light;
+    /// the versions are the one-thread build's, word for word (docs/benchmarks.md has the speed).
     #[arg(long)]
     threads: Option<usize>,
+    /// With `--threads` and `--light priority`: plan rounds of the next steps in parallel instead
+    /// (the same versions; on two cores slower than one thread, docs/benchmarks.md).
+    #[arg(long)]
+    rounds: bool,
     /// Memory budget of the build in bytes (the lean engine): past it the build stops with an
     /// error saying how far it got and how much more it would need.
     #[arg(long)]
@@ -323,6 +327,8 @@ pub(crate) struct Run {
     pub max_bytes: Option<u64>,
     pub step: Option<usize>,
     pub threads: usize,
+    /// With threads: rounds of steps planned in parallel rather than the store written apart.
+    pub rounds: bool,
     /// Save the history as a file.
     pub save: bool,
     /// The compact file, not the full one.
@@ -331,7 +337,7 @@ pub(crate) struct Run {
 
 impl Run {
     pub fn counted(count: bool) -> Run {
-        Run { count, max_bytes: None, step: None, threads: 1, save: false, compact: false }
+        Run { count, max_bytes: None, step: None, threads: 1, rounds: false, save: false, compact: false }
     }
 }
 
@@ -344,6 +350,7 @@ pub(crate) fn build_on<S: FaceStore>(pts: Vec<Point>, opts: &BuildOptions, r: Ru
             Started::Construction(mut c) => {
                 c.set_max_bytes(r.max_bytes);
                 c.set_threads(r.threads);
+                c.set_rounds(r.rounds);
                 Hull::Polytope(c.finish()?)
             }
             Started::Degenerate(d) => Hull::Degenerate(d),
@@ -436,11 +443,10 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
     }
     let threads = match a.threads {
         Some(0) => return Err(UserError("--threads 0: expected at least 1".into())),
-        Some(t) if t > 1 && light != ptri_hull::Light::Priority => {
+        Some(t) if t > 1 && a.rounds && light != ptri_hull::Light::Priority => {
             return Err(UserError(format!(
-                "--threads {t}: only --light priority plans rounds of steps in parallel (its order does not \
-                 depend on the state); --light {} takes one step at a time",
-                a.light
+                "--threads {t} --rounds: only --light priority plans rounds of steps in parallel (its order does \
+                 not depend on the state); without --rounds every light runs on two threads",
             )));
         }
         Some(t) => t,
@@ -454,6 +460,7 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
         max_bytes: a.max_bytes,
         step: a.step,
         threads,
+        rounds: a.rounds,
         save: a.save.is_some(),
         compact: a.compact,
     };

@@ -9,6 +9,7 @@
 //! - [`coords`]: the one check of a point set's coordinates (finite, how many, their range).
 //! - [`morton`]: Z-order bit spreading in two and three dimensions, and a point set's Morton order.
 //! - [`SplitMix64`]: the seeded generator behind every random choice.
+//! - [`apart`]: work handed batch by batch to a thread apart (a second core, or a host's pool).
 //! - [`clock`]: a wall clock where the platform has one (0 in WASM, where JavaScript times).
 //! - [`Retention`]: which versions a history keeps, and its one grammar.
 //! - [`file`]: the container of saved histories (header, checksum, checked reads).
@@ -16,6 +17,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod apart;
 pub mod clock;
 pub mod coords;
 pub mod exact;

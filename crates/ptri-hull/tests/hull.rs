@@ -459,6 +459,7 @@ fn rounds_on_threads_take_the_serial_priority_builds_steps() {
         match start_build_on::<S>(pts.to_vec(), &opts).unwrap() {
             Started::Construction(mut c) => {
                 c.set_threads(threads);
+                c.set_rounds(true);
                 Some(c.finish().unwrap())
             }
             Started::Degenerate(_) => None,
@@ -531,6 +532,7 @@ fn rounds_on_threads_take_the_serial_priority_builds_steps() {
     let opts = BuildOptions { seed: 9, retention: Retention::every(5).unwrap(), light: Light::Priority };
     let Started::Construction(mut c) = start_build_on::<Lean>(pts.clone(), &opts).unwrap() else { panic!("3D") };
     c.set_threads(2);
+    c.set_rounds(true);
     while c.advance(37).unwrap() > 0 {}
     let par = c.finish().unwrap();
     assert_eq!(par.len(), serial.len());
@@ -538,4 +540,58 @@ fn rounds_on_threads_take_the_serial_priority_builds_steps() {
         assert_eq!(serial.record(k).unwrap().light, par.record(k).unwrap().light, "37 at a time: step {k}");
     }
     assert_eq!(serial.step_counters(), par.step_counters(), "37 at a time: counters");
+}
+
+/// A history's full file with its build time (the one figure a schedule may change) zeroed and
+/// its checksum left off: the store, word for word.
+fn file_but_time(h: &History) -> Vec<u8> {
+    let mut f = h.save();
+    let t = h.stats().build_ms.to_bits().to_le_bytes();
+    let at = f.windows(8).rposition(|w| w == t).expect("the build time is in the file");
+    f[at..at + 8].fill(0);
+    f.truncate(f.len() - 4);
+    f
+}
+
+/// On two threads (each step planned on a mirror of the surface, made on the store by a thread
+/// apart) a build is the serial build, word for word: its full file (every version's trie and
+/// lists, the point lists, records, per-step counters, totals) equals the one-thread build's,
+/// for every light, on the five distributions and the degenerate families, keeping every
+/// version, every fifth or none, built in one go or a few steps at a time.
+#[test]
+fn the_store_written_apart_is_the_serial_builds_store() {
+    use ptri_hull::{Light, Started, start_build};
+    fn run(pts: &[Point], light: Light, retention: Retention, threads: usize, slice: usize) -> Option<History> {
+        let opts = BuildOptions { seed: 11, retention, light };
+        match start_build(pts.to_vec(), &opts).unwrap() {
+            Started::Construction(mut c) => {
+                c.set_threads(threads);
+                while c.advance(slice).unwrap() > 0 {}
+                Some(c.finish().unwrap())
+            }
+            Started::Degenerate(_) => None,
+        }
+    }
+    let mut sets: Vec<(String, Vec<Point>)> =
+        Distribution::ALL.iter().map(|d| (d.to_string(), d.points(3000, 7))).collect();
+    sets.extend(degenerate_families().into_iter().map(|(n, p)| (n.to_string(), p)));
+    let mut checked = 0;
+    for (name, pts) in &sets {
+        for light in [Light::Random, Light::Priority, Light::Furthest] {
+            for (retention, slice) in
+                [(Retention::FULL, usize::MAX), (Retention::every(5).unwrap(), 37), (Retention::None, 1000)]
+            {
+                let Some(serial) = run(pts, light, retention, 1, usize::MAX) else { continue };
+                let apart = run(pts, light, retention, 2, slice).unwrap();
+                assert_eq!(apart.stats().plane_side_tests, serial.stats().plane_side_tests, "{name} {light:?}: tests");
+                assert!(
+                    file_but_time(&apart) == file_but_time(&serial),
+                    "{name} {light:?} {retention:?}: the file of the build on two threads differs"
+                );
+                check_snapshot(&apart.last()).unwrap_or_else(|e| panic!("{name}: {e}"));
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 3 * 3 * 5, "only {checked} builds compared");
 }

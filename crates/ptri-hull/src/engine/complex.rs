@@ -9,7 +9,7 @@
 //!
 //! [`Complex`]: ptri_complex::Complex
 
-use super::store::{Across, FaceStore, Put};
+use super::store::{Across, FaceRead, FaceStore, Put};
 use super::{Lit, Tent};
 use crate::kernel::Exact;
 use crate::setup::{FaceData, tri};
@@ -50,16 +50,11 @@ fn internal(e: impl std::fmt::Display) -> HullError {
     HullError::Internal(e.to_string())
 }
 
-impl<B: Backend> FaceStore for ComplexStore<B> {
+impl<B: Backend> FaceRead for ComplexStore<B> {
     type Version = HullComplex<B>;
     type Face = FaceData;
     type Kernel = Exact;
-    type Backend = B;
     type Scratch = ComplexScratch;
-
-    fn empty_version() -> HullComplex<B> {
-        HullComplex::empty()
-    }
 
     fn face_id(face: &FaceData) -> u32 {
         face.id
@@ -67,10 +62,6 @@ impl<B: Backend> FaceStore for ComplexStore<B> {
 
     fn points<'a>(&'a self, face: &'a FaceData) -> &'a [u32] {
         face.points()
-    }
-
-    fn find_edge(&self, v: &HullComplex<B>, a: u32, b: u32) -> Option<(u32, FaceData)> {
-        v.find_edge(Vertex::from_id(a), Vertex::from_id(b)).map(|(w, d)| (w.id(), d.clone()))
     }
 
     fn find_across(
@@ -91,6 +82,22 @@ impl<B: Backend> FaceStore for ComplexStore<B> {
             }
         }
         Ok(found)
+    }
+
+    fn begin_count(sc: &mut ComplexScratch) {
+        sc.from = counters::read();
+    }
+}
+
+impl<B: Backend> FaceStore for ComplexStore<B> {
+    type Backend = B;
+
+    fn empty_version() -> HullComplex<B> {
+        HullComplex::empty()
+    }
+
+    fn find_edge(&self, v: &HullComplex<B>, a: u32, b: u32) -> Option<(u32, FaceData)> {
+        v.find_edge(Vertex::from_id(a), Vertex::from_id(b)).map(|(w, d)| (w.id(), d.clone()))
     }
 
     /// One complex operation: `replace` of the lit faces by the tent, in horizon order.
@@ -134,10 +141,6 @@ impl<B: Backend> FaceStore for ComplexStore<B> {
             Put::Renumber => ver.update_mut(&tri(f), data),
         }
         .map_err(internal)
-    }
-
-    fn begin_count(sc: &mut ComplexScratch) {
-        sc.from = counters::read();
     }
 
     fn detach_count(sc: &mut ComplexScratch) {

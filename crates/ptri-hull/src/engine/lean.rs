@@ -10,7 +10,7 @@
 //! counts its own work: edge lookups and list writes as dictionary operations, trie nodes
 //! visited and list entries compared as key comparisons (its trie has no search).
 
-use super::store::{Across, ChangedFaces, FaceStore, Put};
+use super::store::{Across, ChangedFaces, FaceRead, FaceStore, Put};
 use super::{Lit, NONE, SmallMap, Tent};
 use crate::kernel::{Filtered, Kernel};
 use crate::{HullComplex, HullError};
@@ -134,16 +134,11 @@ fn add_op(
     }
 }
 
-impl<K: Kernel + Default + Clone + std::fmt::Debug> FaceStore for Lean<K> {
+impl<K: Kernel + Default + Clone + std::fmt::Debug> FaceRead for Lean<K> {
     type Version = Version;
     type Face = u32;
     type Kernel = K;
-    type Backend = Trie;
     type Scratch = LeanScratch;
-
-    fn empty_version() -> Version {
-        Version::empty()
-    }
 
     #[inline(always)]
     fn face_id(face: &u32) -> u32 {
@@ -153,10 +148,6 @@ impl<K: Kernel + Default + Clone + std::fmt::Debug> FaceStore for Lean<K> {
     #[inline(always)]
     fn points<'a>(&'a self, face: &'a u32) -> &'a [u32] {
         self.face_points(*face)
-    }
-
-    fn find_edge(&self, v: &Version, a: u32, b: u32) -> Option<(u32, u32)> {
-        self.store.find_edge(v, a, b)
     }
 
     /// The three lookups are independent: their loads go out together (the lists, then the
@@ -201,6 +192,25 @@ impl<K: Kernel + Default + Clone + std::fmt::Debug> FaceStore for Lean<K> {
             }
         }
         Ok(found)
+    }
+
+    fn begin_count(sc: &mut LeanScratch) {
+        sc.dict_ops = 0;
+        sc.key_comparisons = 0;
+        sc.runs.clear(16);
+        sc.probed.clear();
+    }
+}
+
+impl<K: Kernel + Default + Clone + std::fmt::Debug> FaceStore for Lean<K> {
+    type Backend = Trie;
+
+    fn empty_version() -> Version {
+        Version::empty()
+    }
+
+    fn find_edge(&self, v: &Version, a: u32, b: u32) -> Option<(u32, u32)> {
+        self.store.find_edge(v, a, b)
     }
 
     /// Ops per vertex in the complex store's order: removals (lit order, rotations), then
@@ -266,13 +276,6 @@ impl<K: Kernel + Default + Clone + std::fmt::Debug> FaceStore for Lean<K> {
         }
         sc.dict_ops += if how == Put::New { 3 } else { 4 };
         Ok(())
-    }
-
-    fn begin_count(sc: &mut LeanScratch) {
-        sc.dict_ops = 0;
-        sc.key_comparisons = 0;
-        sc.runs.clear(16);
-        sc.probed.clear();
     }
 
     /// At the same depth, each lookup in a list rewritten since is made again on `ver` (its

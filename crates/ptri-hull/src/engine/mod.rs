@@ -28,8 +28,9 @@ use crate::{HullError, Point};
 
 pub mod complex;
 pub mod lean;
+pub(crate) mod mirror;
 pub mod store;
-pub use store::{ChangedFaces, FaceStore, Put};
+pub use store::{ChangedFaces, FaceRead, FaceStore, Put};
 
 /// A small open-addressing map `u32 → u32` cleared in O(1) per step by an epoch.
 #[derive(Default)]
@@ -207,7 +208,7 @@ impl<F> Tent<F> {
 }
 
 /// Buffers reused from step to step.
-pub(crate) struct Scratch<S: FaceStore> {
+pub(crate) struct Scratch<S: FaceRead> {
     pub(crate) lit: Vec<Lit<S::Face>>,
     faces: SmallMap,
     starts: SmallMap,
@@ -225,7 +226,7 @@ pub(crate) struct Scratch<S: FaceStore> {
     pub store: S::Scratch,
 }
 
-impl<S: FaceStore> Default for Scratch<S> {
+impl<S: FaceRead> Default for Scratch<S> {
     fn default() -> Self {
         Scratch {
             lit: Vec::new(),
@@ -327,7 +328,7 @@ pub(crate) struct Planned {
 /// Phases 1 to 4 of a step on version `ver`, which they only read: the lit faces, their arcs, the
 /// points pushed, the horizon. Its buffers are the scratch's, so steps planned on other threads
 /// (each with its own scratch) can be committed one after the other.
-pub(crate) fn plan<S: FaceStore>(
+pub(crate) fn plan<S: FaceRead>(
     s: &S,
     ver: &S::Version,
     Space { pts, c, ext }: Space<'_>,
@@ -350,7 +351,7 @@ pub(crate) fn plan<S: FaceStore>(
 /// Checks that the lit faces are a disk bounded by the horizon, a simple cycle: what the
 /// geometry guarantees, checked where the signs are not the geometry's (a compact file's
 /// replay), so that the tent keeps the surface a sphere whatever they say.
-fn disk<S: FaceStore>(n: usize, scratch: &Scratch<S>) -> Result<(), HullError> {
+fn disk<S: FaceRead>(n: usize, scratch: &Scratch<S>) -> Result<(), HullError> {
     let lit = &scratch.lit[..n];
     let edges = &scratch.horizon;
     let h = edges.len();
@@ -440,7 +441,7 @@ fn push_lit<F>(lit: &mut Vec<Lit<F>>, n: &mut usize, v: [u32; 3], face: F) {
 /// `scratch.lit[..n]` with each face and its lit neighbours; returns `n`. Per lit face the faces
 /// across its unvisited edges are looked up together, then tested.
 #[inline(always)]
-fn lit_faces<S: FaceStore>(
+fn lit_faces<S: FaceRead>(
     s: &S,
     ver: &S::Version,
     pts: &[Point],
@@ -538,7 +539,7 @@ fn orient_arcs<K: Kernel, F>(lit: &mut [Lit<F>], indeg: &mut Vec<u8>, pts: &[Poi
 /// Phase 4: the horizon as a cycle of (lit face, edge), each edge starting where the previous
 /// one ended. Returns its length.
 #[inline(always)]
-fn horizon_cycle<S: FaceStore>(n: usize, scratch: &mut Scratch<S>) -> usize {
+fn horizon_cycle<S: FaceRead>(n: usize, scratch: &mut Scratch<S>) -> usize {
     let Scratch { lit, horizon, starts, .. } = scratch;
     let lit = &lit[..n];
     horizon.clear();

@@ -1,7 +1,7 @@
 //! Phase 3 of the step: the lit faces in topological order, each pushing its points on, with
 //! the planes each face tests against made once per face.
 
-use super::{FaceStore, Lit, NONE, Scratch};
+use super::{FaceRead, Lit, NONE, Scratch};
 use crate::kernel::{self, Center, Kernel, orient, push_side_with};
 use crate::setup::WorkCounts;
 use crate::{HullError, Point};
@@ -125,7 +125,7 @@ impl<K: Kernel, F> Push<'_, K, F> {
 /// Kept out of line: measured against the step written as one function, OnSphere 1.5% faster and
 /// InBall 2% slower at 2M points (2026-12-16), where inlining it was 3% slower on InBall.
 #[inline(never)]
-pub(super) fn push_points<S: FaceStore>(
+pub(super) fn push_points<S: FaceRead>(
     s: &S,
     pts: &[Point],
     c: &Center,

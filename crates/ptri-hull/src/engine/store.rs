@@ -36,32 +36,24 @@ pub enum Put {
     Renumber,
 }
 
-/// What a step, a history and a fork need of the faces: the face across an edge, a face's
-/// pending points, the lit faces replaced by the tent, and the store's own counters.
-///
-/// A `Version` is a complete, immutable surface: cloning it is O(1) and it stays valid while
-/// the store (or a fork of it) lives; a store is shared by every version it holds.
-pub trait FaceStore: Default + Send + Sync + Sized + 'static {
+/// What a step reads of the faces while it plans: the faces across a lit face's edges and a
+/// face's pending points. A [`FaceStore`] is one; so is the working mirror of a build whose
+/// store is written on another thread (`engine::mirror`), which holds only the current surface.
+pub trait FaceRead: Send + Sync + 'static {
     /// One version of the surface.
     type Version: Clone + Send + Sync + 'static;
-    /// A face's handle as found by [`find_edge`](Self::find_edge): its id, and its points.
+    /// A face's handle as found by [`FaceStore::find_edge`]: its id, and its points.
     type Face: Clone + Send + Sync + 'static;
     /// The plane test of a step on this store.
     type Kernel: Kernel;
-    /// The backend of [`as_complex`](Self::as_complex).
-    type Backend: Backend;
     /// Buffers of the store's part of a step, reused from step to step, and its counters.
     type Scratch: Default + Send;
 
-    /// The empty surface.
-    fn empty_version() -> Self::Version;
     /// The id of a face.
     fn face_id(face: &Self::Face) -> u32;
     /// The pending points of a face (internal indices).
     fn points<'a>(&'a self, face: &'a Self::Face) -> &'a [u32];
-    /// The face on the oriented edge `(a, b)`: its third vertex and handle.
-    fn find_edge(&self, v: &Self::Version, a: u32, b: u32) -> Option<(u32, Self::Face)>;
-    /// [`find_edge`](Self::find_edge) on the edges `(v[k + 1], v[k])` of a face for which
+    /// [`FaceStore::find_edge`] on the edges `(v[k + 1], v[k])` of a face for which
     /// `probe[k]`, counted in `scratch` (the step's lookups, made together).
     ///
     /// # Errors
@@ -73,6 +65,23 @@ pub trait FaceStore: Default + Send + Sync + Sized + 'static {
         probe: [bool; 3],
         scratch: &mut Self::Scratch,
     ) -> Result<Across<Self::Face>, HullError>;
+    /// Starts counting a step's (or a set-up's) dictionary work.
+    fn begin_count(scratch: &mut Self::Scratch);
+}
+
+/// What a step, a history and a fork need of the faces: the face across an edge, a face's
+/// pending points, the lit faces replaced by the tent, and the store's own counters.
+///
+/// A `Version` is a complete, immutable surface: cloning it is O(1) and it stays valid while
+/// the store (or a fork of it) lives; a store is shared by every version it holds.
+pub trait FaceStore: FaceRead + Default + Sized {
+    /// The backend of [`as_complex`](Self::as_complex).
+    type Backend: Backend;
+
+    /// The empty surface.
+    fn empty_version() -> Self::Version;
+    /// The face on the oriented edge `(a, b)`: its third vertex and handle.
+    fn find_edge(&self, v: &Self::Version, a: u32, b: u32) -> Option<(u32, Self::Face)>;
     /// Replaces the lit faces `lit` by the tent over the horizon edges `horizon` (lit face,
     /// edge) with apex `p`, the `t`-th tent face getting id `first_id + t` and the points
     /// `lit[i].tent[k]`; notes in `out` the removed faces that had points and the added faces
@@ -104,8 +113,6 @@ pub trait FaceStore: Default + Send + Sync + Sized + 'static {
         how: Put,
         scratch: &mut Self::Scratch,
     ) -> Result<(), HullError>;
-    /// Starts counting a step's (or a set-up's) dictionary work.
-    fn begin_count(scratch: &mut Self::Scratch);
     /// A step planned on one thread and committed on another: its counts so far carried in the
     /// scratch, off the planning thread ([`attach_count`](Self::attach_count) on the other).
     fn detach_count(_scratch: &mut Self::Scratch) {}

@@ -53,6 +53,8 @@ impl<S: FaceStore> Construction<S> {
             max_bytes: None,
             threads: 1,
             round: rounds::Round::default(),
+            rounds: false,
+            mirrored: None,
         };
         // the faces that have points, in map order (the order the random choices index)
         match nonempty {
@@ -80,38 +82,14 @@ impl<S: FaceStore> Construction<S> {
     /// The light source and its face: a random face that has points and a random point of it
     /// (or its furthest), or the pending point of lowest priority.
     pub(super) fn pick(&mut self) -> Option<(u32, [u32; 3], S::Face)> {
-        if self.o.light == Light::Priority {
-            if self.nonempty.ranked.is_none() {
-                self.rank_all();
-            }
-            let (q, (_, f, g)) = self.nonempty.lowest()?;
-            return Some((q, *f, g.clone()));
-        }
-        let (_, f, g) = self.nonempty.random(&mut self.rng)?;
-        let pts = self.surface.points(g);
-        let q = match self.o.light {
-            Light::Furthest => self.o.frame.furthest_above(*f, pts),
-            _ => pts[self.rng.below(pts.len())],
-        };
-        Some((q, *f, g.clone()))
+        let Construction { o, nonempty, rng, surface, .. } = self;
+        pick_on(o, nonempty, rng, surface)
     }
 
     /// Ranks every face that has points (on the first pick: by then the build's rule is known).
     pub(super) fn rank_all(&mut self) {
-        self.nonempty.ranked = Some(Ranked::new(self.o.seed, &self.o.frame.perm));
-        let ids: Vec<u32> = self.nonempty.entries.iter().map(|e| e.0).collect();
-        for id in ids {
-            self.rank_face(id);
-        }
+        rank_all_on(&self.o, &mut self.nonempty, &self.surface);
     }
-
-    /// Ranks face `id` (which has points) by its point of lowest priority.
-    fn rank_face(&mut self, id: u32) {
-        let Some((_, _, g)) = self.nonempty.get(id) else { return };
-        let g = g.clone();
-        self.nonempty.rank(id, self.surface.points(&g));
-    }
-
     /// Bytes this build holds: its arenas (shared chunks counted in full), step records and
     /// per-step counters.
     #[must_use]
@@ -172,8 +150,17 @@ impl<S: FaceStore> Construction<S> {
             self.per_step.reserve(most);
             self.rec_buf.reserve(most * 20);
         }
-        if self.threads > 1 && self.o.light == Light::Priority {
-            return self.advance_rounds(max_steps);
+        if self.threads > 1 {
+            if !self.rounds
+                && self.max_bytes.is_none()
+                && ptri_geom::apart::available()
+                && let Some(c) = (self as &mut dyn std::any::Any).downcast_mut::<Construction<Lean>>()
+            {
+                return c.advance_apart(max_steps);
+            }
+            if self.o.light == Light::Priority {
+                return self.advance_rounds(max_steps);
+            }
         }
         let center = self.o.frame.center;
         let mut taken = 0;
@@ -220,38 +207,12 @@ impl<S: FaceStore> Construction<S> {
         (ops, keys): (u64, u64),
         tests: u64,
     ) {
-        self.next_face += rec.horizon;
-        for &id in &tent.removed_with_points {
-            self.nonempty.remove(id);
-        }
-        let ranked = self.nonempty.ranked.is_some();
-        for (f, g) in tent.added_with_points.drain(..) {
-            let id = S::face_id(&g);
-            self.nonempty.insert(id, f, g);
-            if ranked {
-                self.rank_face(id);
-            }
-        }
-        let st = &mut self.stats;
-        st.steps += 1;
-        st.faces_visited += work.faces_visited;
-        st.points_discarded += work.points_discarded;
-        st.point_moves += work.point_moves;
-        st.faces_created += u64::from(rec.horizon);
-        // the store's own counts: the lean record's operations and trie nodes visited, or the
-        // paper's complex's dictionary operations and key comparisons on its backend
-        st.dict_ops += ops;
-        st.key_comparisons += keys;
-        self.records.push(rec);
-        let step = self.o.start + self.records.len();
-        if self.o.retention.keeps(step) {
-            self.surface.freeze();
-            self.kept.versions.push(self.ver.clone());
-        }
-        self.cumulative.plane_side_tests += tests;
-        self.cumulative.dict_ops += ops;
-        self.cumulative.key_comparisons += keys;
-        self.per_step.push(self.cumulative);
+        let Construction { nonempty, stats, next_face, surface, .. } = self;
+        index_step(nonempty, stats, next_face, rec.horizon, work, tent, surface);
+        self.stats.dict_ops += ops;
+        self.stats.key_comparisons += keys;
+        let Construction { o, surface, ver, records, kept, per_step, cumulative, .. } = self;
+        keep_step(o.start, o.retention, surface, ver, records, kept, per_step, cumulative, rec, (ops, keys, tests));
     }
 
     /// The last version kept, once every point has been considered.
@@ -382,4 +343,102 @@ impl<S: FaceStore> Construction<S> {
             }),
         }
     }
+}
+
+/// The light source and its face (see [`Construction::pick`]), the faces' points read on `r`.
+pub(super) fn pick_on<S: FaceStore, R: FaceRead<Face = S::Face>>(
+    o: &Origin<S>,
+    nonempty: &mut FaceIndex<S::Face>,
+    rng: &mut SplitMix64,
+    r: &R,
+) -> Option<(u32, [u32; 3], S::Face)> {
+    if o.light == Light::Priority {
+        if nonempty.ranked.is_none() {
+            rank_all_on(o, nonempty, r);
+        }
+        let (q, (_, f, g)) = nonempty.lowest()?;
+        return Some((q, *f, g.clone()));
+    }
+    let (_, f, g) = nonempty.random(rng)?;
+    let pts = r.points(g);
+    let q = match o.light {
+        Light::Furthest => o.frame.furthest_above(*f, pts),
+        _ => pts[rng.below(pts.len())],
+    };
+    Some((q, *f, g.clone()))
+}
+
+/// Ranks every face that has points, their points read on `r`.
+fn rank_all_on<S: FaceStore, R: FaceRead<Face = S::Face>>(o: &Origin<S>, nonempty: &mut FaceIndex<S::Face>, r: &R) {
+    nonempty.ranked = Some(Ranked::new(o.seed, &o.frame.perm));
+    let ids: Vec<u32> = nonempty.entries.iter().map(|e| e.0).collect();
+    for id in ids {
+        rank_face_on(nonempty, id, r);
+    }
+}
+
+/// Ranks face `id` (which has points) by its point of lowest priority.
+fn rank_face_on<F: Clone, R: FaceRead<Face = F>>(nonempty: &mut FaceIndex<F>, id: u32, r: &R) {
+    let Some((_, _, g)) = nonempty.get(id) else { return };
+    let g = g.clone();
+    nonempty.rank(id, r.points(&g));
+}
+
+/// The part of a step's bookkeeping that reads the surface: the faces that have points (their
+/// points read on `r`) and the step's work; the next face id.
+pub(super) fn index_step<F: Clone, R: FaceRead<Face = F>>(
+    nonempty: &mut FaceIndex<F>,
+    st: &mut HullStats,
+    next_face: &mut u32,
+    horizon: u32,
+    work: WorkCounts,
+    tent: &mut Tent<F>,
+    r: &R,
+) {
+    *next_face += horizon;
+    for &id in &tent.removed_with_points {
+        nonempty.remove(id);
+    }
+    let ranked = nonempty.ranked.is_some();
+    for (f, g) in tent.added_with_points.drain(..) {
+        let id = R::face_id(&g);
+        nonempty.insert(id, f, g);
+        if ranked {
+            rank_face_on(nonempty, id, r);
+        }
+    }
+    st.steps += 1;
+    st.faces_visited += work.faces_visited;
+    st.points_discarded += work.points_discarded;
+    st.point_moves += work.point_moves;
+    st.faces_created += u64::from(horizon);
+}
+
+/// The part of a step's bookkeeping that keeps it: its record, its counters (the store's own
+/// counts — the lean record's operations and trie nodes visited, or the paper's complex's
+/// dictionary operations and key comparisons on its backend — and its plane-side tests), the
+/// version if the retention keeps it.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn keep_step<S: FaceStore>(
+    start: usize,
+    retention: Retention,
+    surface: &mut S,
+    ver: &S::Version,
+    records: &mut Vec<LeanRecord>,
+    kept: &mut Kept<S::Version>,
+    per_step: &mut Vec<StepCounters>,
+    cumulative: &mut StepCounters,
+    rec: LeanRecord,
+    (ops, keys, tests): (u64, u64, u64),
+) {
+    records.push(rec);
+    let step = start + records.len();
+    if retention.keeps(step) {
+        surface.freeze();
+        kept.versions.push(ver.clone());
+    }
+    cumulative.plane_side_tests += tests;
+    cumulative.dict_ops += ops;
+    cumulative.key_comparisons += keys;
+    per_step.push(*cumulative);
 }

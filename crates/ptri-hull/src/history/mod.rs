@@ -10,7 +10,7 @@
 //! `u32` buffer), expanded on demand.
 
 use crate::dist::SplitMix64;
-use crate::engine::{self, ChangedFaces, FaceStore, LeanRecord, Put, Scratch, lean::Lean};
+use crate::engine::{self, ChangedFaces, FaceRead, FaceStore, LeanRecord, Put, Scratch, lean::Lean};
 use crate::kernel::{self, Center};
 use crate::options::{
     BuildOptions, Clock, Diff, Edit, EditPlan, FaceIndex, Frame, HullStats, Light, NEXT_FUTURE_ID, PointState, Ranked,
@@ -25,6 +25,7 @@ use rayon::prelude::*;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
+mod apart;
 mod changes;
 mod compact;
 mod construction;
@@ -491,6 +492,11 @@ pub struct Construction<S: FaceStore = Lean> {
     threads: usize,
     /// Steps a round plans, and a scratch for each.
     round: rounds::Round<S>,
+    /// With threads: rounds of steps planned in parallel ([`set_rounds`](Self::set_rounds)) rather
+    /// than the store written on a thread apart.
+    rounds: bool,
+    /// The mirror of a build whose store is written on a thread apart (lean store only).
+    mirrored: Option<Box<apart::Mirrored>>,
 }
 
 impl<S: FaceStore> History<S> {

@@ -45,11 +45,23 @@ const MOST: usize = 512;
 type Cand = (u64, u32, u32);
 
 impl<S: FaceStore> Construction<S> {
-    /// Sets the threads that plan rounds of steps (with [`Light::Priority`]): the same steps and
-    /// versions as one thread. 1 (the default): one step at a time. The rounds run on the
-    /// current rayon pool (natively; without the `parallel` feature one plan after another).
+    /// Sets the threads of the build: the same steps and versions as one thread. 1 (the
+    /// default): one step at a time. More: on the lean store, each step planned on this thread
+    /// and made on the store by a thread apart (a second core natively, a thread of the host's
+    /// pool in WebAssembly; one thread where there is none, or with a memory budget); or, with
+    /// [`set_rounds`](Self::set_rounds) or on the paper's complex, rounds of steps planned on the
+    /// current rayon pool ([`Light::Priority`] only; natively; without the `parallel` feature
+    /// one plan after another).
     pub fn set_threads(&mut self, threads: usize) {
         self.threads = threads.max(1);
+    }
+
+    /// With more than one thread ([`set_threads`](Self::set_threads)): plan rounds of steps in
+    /// parallel ([`Light::Priority`] only) rather than write the lean store on a thread apart
+    /// while this one plans each step on a mirror of the surface (the default, any light). The
+    /// versions are the one-thread build's either way; on two cores the rounds are the slower.
+    pub fn set_rounds(&mut self, rounds: bool) {
+        self.rounds = rounds;
     }
 
     /// [`advance`](Self::advance) by rounds of steps planned in parallel. With every version kept,
@@ -344,7 +356,7 @@ struct Planner {
 }
 
 /// A step to plan: its light source, first face and that face's handle.
-type Job<S> = (u32, [u32; 3], <S as FaceStore>::Face);
+type Job<S> = (u32, [u32; 3], <S as FaceRead>::Face);
 
 impl Planner {
     fn of<S: FaceStore>(c: &Construction<S>) -> Planner {
