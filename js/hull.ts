@@ -479,6 +479,14 @@ export interface BuildOptions {
    * steps that fit.
    */
   maxBytes?: number;
+  /**
+   * Threads of the build (an integer from 1 to 64; default 1). 2 or more: each step is planned on
+   * this thread and made on the persistent store by a thread of the pool `initThreads` set up
+   * (the threaded build); the versions are the one-thread build's, word for word. On the
+   * single-threaded build, or with no pool, the build runs on one thread (`threadCount()` says
+   * which).
+   */
+  threads?: number;
 }
 
 /** Thrown by `buildHull` (and forks, unions) at the memory budget: the steps that fit are in `history`. */
@@ -488,23 +496,24 @@ function hullWithBudget(inner: WasmHistory): History {
   return withBudget(inner, (i) => new History(i), 'history');
 }
 
-/** The wasm arguments of a hull build, checked: points, seed, history, light, budget. */
-function hullArgs(pts: unknown, options: unknown): [Float64Array, number, string, string, number] {
+/** The wasm arguments of a hull build, checked: points, seed, history, light, budget, threads. */
+function hullArgs(pts: unknown, options: unknown): [Float64Array, number, string, string, number, number] {
   needInit();
   const xyz = floats(pts, 'points');
-  onlyKeys(options, ['seed', 'history', 'light', 'maxBytes'], 'hull options');
-  const { seed = 1, history = 'full', light = 'random', maxBytes = Infinity } = options as BuildOptions;
+  onlyKeys(options, ['seed', 'history', 'light', 'maxBytes', 'threads'], 'hull options');
+  const { seed = 1, history = 'full', light = 'random', maxBytes = Infinity, threads = 1 } = options as BuildOptions;
   // the words and numbers are checked once, in the core (its TypeError or RangeError comes back)
   checkWord(history, 'history', "'full', 'none' or 'every:K'");
   checkWord(light, 'light', "'random', 'furthest' or 'priority'");
   checkBytes(maxBytes);
-  return [xyz, seed, history, light, maxBytes];
+  if (typeof threads !== 'number') throw new TypeError(`threads must be a number, got ${typeof threads}`);
+  return [xyz, seed, history, light, maxBytes, threads];
 }
 
 /**
  * Builds the convex hull of `pts` (Float64Array, xyz interleaved) with the bulldozer algorithm.
  * Options: { seed = 1, history = 'full' | 'none' | 'every:K', light = 'random' | 'furthest' | 'priority',
- * maxBytes = Infinity }. A build that would hold more than `maxBytes` (or than what is left of
+ * maxBytes = Infinity, threads = 1 }. A build that would hold more than `maxBytes` (or than what is left of
  * WebAssembly's 4 GiB) stops with a RangeError saying how far it got; its `history` property is
  * the History of the steps that fit. The module and every other history stay usable.
  * @throws {BudgetError} at the memory budget.

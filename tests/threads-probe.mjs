@@ -65,9 +65,13 @@ function history(hs, every, triangles) {
   return out;
 }
 const hull = () => history(buildHull(points('in-ball', 20000, 3)), 7, (s) => s.indices);
+// a hull asking for two threads: on the threaded build its store is written on a pool thread while
+// this one plans each step (on the single-threaded build it runs on one thread); every version the same
+const hullApart = () => history(buildHull(points('on-sphere', 20000, 3), { threads: 2, light: 'priority' }), 7, (s) => s.indices);
+const hullOne = () => history(buildHull(points('on-sphere', 20000, 3), { threads: 1, light: 'priority' }), 7, (s) => s.indices);
 const delaunay = () => history(buildDelaunay(delaunayPoints('uniform', 5000, 2)), 11, (s) => s.triangles);
 
-const built = { bay: terrain('bay.png', 1, 1), jacksboro: terrain('jacksboro.asc', 5, 997), hull: hull(), delaunay: delaunay() };
-// terrain records handed to the pool (the threaded build's own count), after the builds
+const built = { bay: terrain('bay.png', 1, 1), jacksboro: terrain('jacksboro.asc', 5, 997), hull: hull(), hullApart: hullApart(), hullOne: hullOne(), delaunay: delaunay() };
+// terrain records and hull stores handed to the pool (the threaded build's own count), after the builds
 const jobs = core.wasm.threadsJobs ? core.wasm.threadsJobs() : 0;
 console.log(JSON.stringify({ loaded: { ...loaded, count: threadCount() }, jobs, ...built }));

@@ -26,9 +26,10 @@ pub struct BenchHullArgs {
     /// Also time the lean engine with `--light furthest` (no history).
     #[arg(long)]
     pub furthest: bool,
-    /// Also time the lean engine with `--light priority` on each of these thread counts (comma
-    /// separated), keeping no version and every one: rounds of steps planned in parallel, the
-    /// same versions as one thread.
+    /// Also time the lean engine (the paper's random light) on each of these thread counts (comma
+    /// separated), keeping no version and every one: on two threads each step is planned on a
+    /// mirror of the surface and made on the store by a second thread, the same versions as one
+    /// thread.
     #[arg(long, value_delimiter = ',')]
     pub threads: Vec<usize>,
 }
@@ -108,7 +109,7 @@ pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
         rule += "---:|";
     }
     for t in &a.threads {
-        header += &format!(" priority none, {t} thr | priority full, {t} thr |");
+        header += &format!(" none, {t} thr | full, {t} thr |");
         rule += "---:|---:|";
     }
     header += &format!(" qconvex Qt | {first} none / qconvex | {first} full / qconvex |");
@@ -118,7 +119,7 @@ pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
         rule += "---:|";
     }
     for t in &a.threads {
-        header += &format!(" priority none {t} thr / qconvex | priority full {t} thr / qconvex |");
+        header += &format!(" none {t} thr / qconvex | full {t} thr / qconvex |");
         rule += "---:|---:|";
     }
     if let (Some(t0), true) = (a.threads.first(), a.threads.len() > 1) {
@@ -137,7 +138,7 @@ pub fn bench_hull(a: &BenchHullArgs) -> Result<(), UserError> {
         for _ in 0..rounds {
             for (k, &t) in a.threads.iter().enumerate() {
                 for (full, retention) in [(false, Retention::None), (true, Retention::FULL)] {
-                    let o = BuildOptions { seed: a.seed, retention, light: ptri_hull::Light::Priority };
+                    let o = BuildOptions { seed: a.seed, retention, light: ptri_hull::Light::Random };
                     let run = Run { threads: t.max(1), ..Run::counted(false) };
                     let ms = build_named_run("lean", pts.clone(), &o, run)?.stats.build_ms;
                     if full {

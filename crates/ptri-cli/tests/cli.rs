@@ -704,13 +704,22 @@ fn hull_step_writes_that_version() {
     assert_ne!(run(&["--step", "41"]), k);
     assert_ne!(run(&["--step", "40", "--light", "priority"]), k);
     assert_ne!(run(&[]), k, "the last version is another");
-    // rounds of steps on two threads write the one-thread build's versions
+    // two threads (the store written apart; or rounds of steps) write the one-thread build's versions
     for step in ["40", "200"] {
         let one = run(&["--step", step, "--light", "priority", "--threads", "1"]);
         assert_eq!(run(&["--step", step, "--light", "priority", "--threads", "2"]), one, "step {step}");
-        assert_eq!(run(&["--step", step, "--light", "priority", "--threads", "3", "--history", "none"]), one);
+        assert_eq!(run(&["--step", step, "--light", "priority", "--threads", "2", "--rounds"]), one, "step {step}");
+        assert_eq!(
+            run(&["--step", step, "--light", "priority", "--threads", "3", "--rounds", "--history", "none"]),
+            one
+        );
+        assert_eq!(run(&["--step", step, "--threads", "2"]), run(&["--step", step]), "step {step}, random light");
+        assert_eq!(
+            run(&["--step", step, "--threads", "2", "--light", "furthest", "--history", "none"]),
+            run(&["--step", step, "--light", "furthest"])
+        );
     }
-    let bad = ptri(&["hull", "--dist", "in-ball", "-n", "300", "--threads", "2", "--format", "none"], None);
+    let bad = ptri(&["hull", "--dist", "in-ball", "-n", "300", "--threads", "2", "--rounds", "--format", "none"], None);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("only --light priority"));
     let zero = ptri(&["hull", "--dist", "in-ball", "-n", "300", "--threads", "0", "--format", "none"], None);

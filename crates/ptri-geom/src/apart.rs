@@ -66,7 +66,12 @@ struct Queue<T> {
 
 impl<T> Queue<T> {
     fn new(cap: usize) -> Arc<Queue<T>> {
-        Arc::new(Queue { held: Mutex::new((VecDeque::new(), false)), filled: Condvar::new(), emptied: Condvar::new(), cap })
+        Arc::new(Queue {
+            held: Mutex::new((VecDeque::new(), false)),
+            filled: Condvar::new(),
+            emptied: Condvar::new(),
+            cap,
+        })
     }
     fn lock(&self) -> MutexGuard<'_, (VecDeque<T>, bool)> {
         // a poisoned lock only means the other side panicked: its items are still whole

@@ -56,6 +56,16 @@ pub(crate) fn budget_of(max_bytes: f64) -> Result<Option<u64>, Failure> {
     })
 }
 
+/// A build's threads: an integer from 1 to 64 (2 or more: its store written on a thread of the
+/// threaded build's pool; one thread where there is none).
+fn threads_of(threads: f64) -> Result<usize, Failure> {
+    if threads.fract() == 0.0 && (1.0..=64.0).contains(&threads) {
+        Ok(threads as usize)
+    } else {
+        Err(Failure::range(format!("threads must be an integer from 1 to 64, got {threads}")))
+    }
+}
+
 /// One version of a hull.
 #[wasm_bindgen]
 pub struct WasmSnapshot {
@@ -74,13 +84,24 @@ pub struct WasmSnapshot {
 /// # Errors
 /// A wrong array length, a non-finite coordinate (naming the point), a bad seed or history policy.
 #[wasm_bindgen(js_name = wasmBuildHull)]
-pub fn build_hull(xyz: &[f64], seed: f64, history: &str, light: &str, max_bytes: f64) -> Result<WasmHistory, Failure> {
+pub fn build_hull(
+    xyz: &[f64],
+    seed: f64,
+    history: &str,
+    light: &str,
+    max_bytes: f64,
+    threads: f64,
+) -> Result<WasmHistory, Failure> {
     let (pts, opts) = hull_input(xyz, seed, history, light)?;
     let budget = budget_of(max_bytes)?;
+    let threads = threads_of(threads)?;
     let n = pts.len();
     let before = crate::alloc::net();
     match start_build(pts, &opts).map_err(err)? {
-        Started::Construction(c) => finish_within(*c, before, budget),
+        Started::Construction(mut c) => {
+            c.set_threads(threads);
+            finish_within(*c, before, budget)
+        }
         Started::Degenerate(d) => {
             Ok(WasmHistory { kind: Kind::Degenerate(d, n), retained: crate::alloc::net() - before, budget_error: None })
         }
@@ -503,14 +524,17 @@ pub fn start_hull(
     history: &str,
     light: &str,
     max_bytes: f64,
+    threads: f64,
 ) -> Result<WasmConstruction, Failure> {
     let (pts, opts) = hull_input(xyz, seed, history, light)?;
     let budget = budget_of(max_bytes)?;
+    let threads = threads_of(threads)?;
     let n = pts.len();
     let before = crate::alloc::net();
     Ok(match start_build(pts, &opts).map_err(err)? {
         Started::Construction(mut c) => {
             c.set_max_bytes(budget);
+            c.set_threads(threads);
             WasmConstruction { c: Some(*c), degenerate: None, before, sent: 0 }
         }
         Started::Degenerate(d) => WasmConstruction { c: None, degenerate: Some((d, n)), before, sent: 0 },

@@ -15,51 +15,117 @@
 //! horizon, the tent faces' points and the lookups its search made, as `u32` words.
 
 use super::store::{Across, FaceRead};
-use super::{Planned, Scratch, Tent, push_lit};
+use super::{NONE, Planned, Scratch, Tent, push_lit};
 use crate::HullError;
 use crate::kernel::Filtered;
 use crate::setup::WorkCounts;
 
-/// The current surface of a build: per vertex its list of `(second, third, face id)`, per face
-/// id its pending points.
+/// The current surface of a build: per face id its vertices and the faces across its edges,
+/// and its pending points (a run of one arena: no allocation per face; the runs of removed
+/// faces are reclaimed when they outweigh the live ones). A lit face's neighbours are one load
+/// away (its id is known), where a store of vertex lists reads a list per edge.
 #[derive(Default)]
 pub(crate) struct Mirror {
-    lists: Vec<Vec<[u32; 3]>>,
-    points: Vec<Vec<u32>>,
+    faces: Vec<Face>,
+    /// Per face id: where its points start in `arena`, and how many.
+    runs: Vec<(u32, u32)>,
+    arena: Vec<u32>,
+    /// Points in the runs of live faces.
+    live: usize,
+}
+
+/// A face of the mirror: its vertices (as the store's map lists them) and, across its edge
+/// `k = (v[k], v[k + 1])`, the third vertex and id of the face there.
+#[derive(Clone, Copy, Default)]
+struct Face {
+    v: [u32; 3],
+    across: [[u32; 2]; 3],
 }
 
 impl Mirror {
-    /// The surface of `faces` (each face once: its vertices, id and points), on `n` points.
-    pub(crate) fn new(n: usize, faces: &mut dyn FnMut(&mut dyn FnMut([u32; 3], u32, &[u32]))) -> Mirror {
-        let mut m = Mirror { lists: vec![Vec::new(); n], points: Vec::new() };
-        faces(&mut |[a, b, c], id, pts| {
-            m.add([a, b, c], id);
-            m.set_points(id, pts);
+    /// The mirror of version `ver` of the lean store `s`.
+    ///
+    /// # Errors
+    /// An edge with no face across it: [`HullError::Internal`].
+    pub(crate) fn of<K: crate::kernel::Kernel>(
+        s: &super::lean::Lean<K>,
+        ver: &ptri_complex::lean::Version,
+    ) -> Result<Mirror, HullError> {
+        let mut m = Mirror::default();
+        let mut missing = None;
+        s.store.for_each_triangle(ver, &mut |v, id| {
+            let across = [0, 1, 2].map(|k| match s.store.find_edge(ver, v[(k + 1) % 3], v[k]) {
+                Some((w, g)) => [w, g],
+                None => {
+                    missing = Some((v[(k + 1) % 3], v[k]));
+                    [NONE; 2]
+                }
+            });
+            m.put(id, Face { v, across });
+            m.set_points(id, s.face_points(id));
         });
-        m
-    }
-
-    fn list(&mut self, x: u32) -> &mut Vec<[u32; 3]> {
-        let x = x as usize;
-        if x >= self.lists.len() {
-            self.lists.resize(x + 1, Vec::new());
-        }
-        &mut self.lists[x]
-    }
-
-    fn add(&mut self, [a, b, c]: [u32; 3], id: u32) {
-        for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
-            self.list(x).push([y, z, id]);
+        match missing {
+            Some((a, b)) => Err(HullError::Internal(format!("edge ({a}, {b}) has no face"))),
+            None => Ok(m),
         }
     }
 
+    fn put(&mut self, id: u32, f: Face) {
+        let i = id as usize;
+        if i >= self.faces.len() {
+            self.faces.resize((i + 1).max(2 * self.faces.len()), Face::default());
+        }
+        self.faces[i] = f;
+    }
+
+    /// Face `id` and the rotation `r` taking its edge `k` of `v` to the stored edge `(k + r) % 3`.
+    #[inline(always)]
+    fn rotated(&self, id: u32, v: [u32; 3]) -> Result<(&Face, usize), HullError> {
+        let f =
+            self.faces.get(id as usize).ok_or_else(|| HullError::Internal(format!("face {id} is not in the hull")))?;
+        let r = f.v.iter().position(|&x| x == v[0]).filter(|&r| f.v[(r + 1) % 3] == v[1]);
+        r.map(|r| (f, r)).ok_or_else(|| HullError::Internal(format!("face {id} is not {v:?}")))
+    }
+
+    /// Gives face `id` (which has none) the points `pts`.
     fn set_points(&mut self, id: u32, pts: &[u32]) {
         let i = id as usize;
-        if i >= self.points.len() {
-            self.points.resize(i + 1, Vec::new());
+        if i >= self.runs.len() {
+            self.runs.resize((i + 1).max(2 * self.runs.len()), (0, 0));
         }
-        self.points[i].clear();
-        self.points[i].extend_from_slice(pts);
+        if !pts.is_empty() {
+            self.runs[i] = (self.arena.len() as u32, pts.len() as u32);
+            self.arena.extend_from_slice(pts);
+            self.live += pts.len();
+        }
+    }
+
+    /// Takes face `id`'s points away; whether it had any.
+    fn drop_points(&mut self, id: u32) -> bool {
+        match self.runs.get_mut(id as usize) {
+            Some(r) if r.1 > 0 => {
+                self.live -= r.1 as usize;
+                *r = (0, 0);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// Copies the live runs into a fresh arena once the removed ones outweigh them.
+    fn reclaim(&mut self) {
+        if self.arena.len() < 2 * self.live + (1 << 16) {
+            return;
+        }
+        let mut arena = Vec::with_capacity(2 * self.live + (1 << 16));
+        for r in &mut self.runs {
+            if r.1 > 0 {
+                let at = arena.len() as u32;
+                arena.extend_from_slice(&self.arena[r.0 as usize..(r.0 + r.1) as usize]);
+                r.0 = at;
+            }
+        }
+        self.arena = arena;
     }
 
     /// Replaces the planned step's lit faces by its tent (faces numbered from `first_id`), as
@@ -68,35 +134,44 @@ impl Mirror {
     ///
     /// # Errors
     /// A lit face not in the surface: [`HullError::Internal`].
-    pub(crate) fn raise(&mut self, sc: &Scratch<Mirror>, plan: &Planned, first_id: u32, out: &mut Tent<u32>) -> Result<(), HullError> {
+    pub(crate) fn raise(
+        &mut self,
+        sc: &Scratch<Mirror>,
+        plan: &Planned,
+        first_id: u32,
+        out: &mut Tent<u32>,
+    ) -> Result<(), HullError> {
         let lit = &sc.lit[..plan.n];
+        let (h, p) = (sc.horizon.len(), plan.p);
+        for t in 0..h {
+            let (i, k) = sc.horizon[t];
+            let (a, b) = (lit[i].v[k], lit[i].v[(k + 1) % 3]);
+            let (f, r) = self.rotated(lit[i].face, lit[i].v)?;
+            let [w, g] = f.across[(k + r) % 3];
+            let (ni, nk) = sc.horizon[(t + 1) % h];
+            let (pi, pk) = sc.horizon[(t + h - 1) % h];
+            let (next_b, prev_a) = (lit[ni].v[(nk + 1) % 3], lit[pi].v[pk]);
+            let id = first_id + t as u32;
+            let next = first_id + ((t + 1) % h) as u32;
+            let prev = first_id + ((t + h - 1) % h) as u32;
+            self.put(id, Face { v: [a, b, p], across: [[w, g], [next_b, next], [prev_a, prev]] });
+            // the face outside the horizon edge now borders the tent face
+            let (_, j) = self.rotated(g, [b, a, w])?;
+            self.faces[g as usize].across[j] = [p, id];
+            let tl = &lit[i].tent[k];
+            self.set_points(id, tl);
+        }
         for f in lit {
-            let [a, b, c] = f.v;
-            for (x, y, z) in [(a, b, c), (b, c, a), (c, a, b)] {
-                let l = self.list(x);
-                let at = l
-                    .iter()
-                    .position(|e| e[0] == y && e[1] == z)
-                    .ok_or_else(|| HullError::Internal(format!("face ({x}, {y}, {z}) is not in the hull")))?;
-                l.swap_remove(at);
-            }
-            if let Some(pts) = self.points.get_mut(f.face as usize)
-                && !pts.is_empty()
-            {
+            if self.drop_points(f.face) {
                 out.removed_with_points(f.face);
-                *pts = Vec::new();
             }
         }
         for (t, &(i, k)) in sc.horizon.iter().enumerate() {
-            let (a, b) = (lit[i].v[k], lit[i].v[(k + 1) % 3]);
-            let id = first_id + t as u32;
-            self.add([a, b, plan.p], id);
-            let tl = &lit[i].tent[k];
-            self.set_points(id, tl);
-            if !tl.is_empty() {
-                out.added_with_points([a, b, plan.p], id);
+            if !lit[i].tent[k].is_empty() {
+                out.added_with_points([lit[i].v[k], lit[i].v[(k + 1) % 3], p], first_id + t as u32);
             }
         }
+        self.reclaim();
         Ok(())
     }
 }
@@ -116,24 +191,36 @@ impl FaceRead for Mirror {
 
     #[inline(always)]
     fn points<'a>(&'a self, face: &'a u32) -> &'a [u32] {
-        self.points.get(*face as usize).map_or(&[], Vec::as_slice)
+        match self.runs.get(*face as usize) {
+            Some(&(at, len)) => &self.arena[at as usize..(at + len) as usize],
+            None => &[],
+        }
+    }
+
+    /// Without the face's id: its edges' faces found by a scan (not the build's path: see
+    /// [`find_across_face`](FaceRead::find_across_face)).
+    fn find_across(&self, (): &(), v: [u32; 3], probe: [bool; 3], (): &mut ()) -> Result<Across<u32>, HullError> {
+        let id = self
+            .faces
+            .iter()
+            .zip(0u32..)
+            .find(|(f, _)| (0..3).any(|r| f.v[r] == v[0] && f.v[(r + 1) % 3] == v[1] && f.v[(r + 2) % 3] == v[2]))
+            .map(|(_, id)| id)
+            .ok_or_else(|| HullError::Internal(format!("face {v:?} is not in the hull")))?;
+        self.find_across_face(&(), &id, v, probe, &mut ())
     }
 
     #[inline(always)]
-    fn find_across(&self, (): &(), v: [u32; 3], probe: [bool; 3], (): &mut ()) -> Result<Across<u32>, HullError> {
-        let mut found = [None; 3];
-        for k in 0..3 {
-            if probe[k] {
-                let (a, b) = (v[k], v[(k + 1) % 3]);
-                let e = self
-                    .lists
-                    .get(b as usize)
-                    .and_then(|l| l.iter().find(|e| e[0] == a))
-                    .ok_or_else(|| HullError::Internal(format!("edge ({b}, {a}) has no face")))?;
-                found[k] = Some((e[1], e[2]));
-            }
-        }
-        Ok(found)
+    fn find_across_face(
+        &self,
+        (): &(),
+        face: &u32,
+        v: [u32; 3],
+        probe: [bool; 3],
+        (): &mut (),
+    ) -> Result<Across<u32>, HullError> {
+        let (f, r) = self.rotated(*face, v)?;
+        Ok([0, 1, 2].map(|k| probe[k].then(|| (f.across[(k + r) % 3][0], f.across[(k + r) % 3][1]))))
     }
 
     fn begin_count((): &mut ()) {}
@@ -189,14 +276,7 @@ pub(crate) struct Decoded {
 pub(crate) fn decode<S: FaceRead<Face = u32>>(words: &[u32], at: &mut usize, sc: &mut Scratch<S>) -> Decoded {
     let w = &words[*at..];
     let (n, h, probes) = (w[5] as usize, w[6] as usize, w[10] as usize);
-    let plan = Planned {
-        p: w[0],
-        f0: [w[1], w[2], w[3]],
-        n,
-        h,
-        work: WorkCounts::default(),
-        discarded: w[7],
-    };
+    let plan = Planned { p: w[0], f0: [w[1], w[2], w[3]], n, h, work: WorkCounts::default(), discarded: w[7] };
     let (first_id, tests) = (w[4], u64::from(w[8]) | u64::from(w[9]) << 32);
     let mut o = HEAD;
     let mut m = 0;

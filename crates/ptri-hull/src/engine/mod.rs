@@ -466,7 +466,7 @@ fn lit_faces<S: FaceRead>(
         let v = lit[i].v;
         let probe = [0, 1, 2].map(|k| lit[i].nbr[k] == NONE);
         probes.push((v, probe));
-        let found = s.find_across(ver, v, probe, store)?;
+        let found = s.find_across_face(ver, &lit[i].face, v, probe, store)?;
         let side: [Option<i32>; 3] = std::array::from_fn(|k| match &found[k] {
             Some((w, _)) => S::Kernel::side_once(at(v[(k + 1) % 3]), at(v[k]), at(*w), pp),
             None => None,

@@ -65,6 +65,22 @@ pub trait FaceRead: Send + Sync + 'static {
         probe: [bool; 3],
         scratch: &mut Self::Scratch,
     ) -> Result<Across<Self::Face>, HullError>;
+    /// [`find_across`](Self::find_across) for the face `face` whose vertices are `v` (the step's
+    /// search knows it): a store that keeps each face's neighbours reads them there.
+    ///
+    /// # Errors
+    /// An edge with no face: [`HullError::Internal`].
+    #[inline(always)]
+    fn find_across_face(
+        &self,
+        ver: &Self::Version,
+        _face: &Self::Face,
+        v: [u32; 3],
+        probe: [bool; 3],
+        scratch: &mut Self::Scratch,
+    ) -> Result<Across<Self::Face>, HullError> {
+        self.find_across(ver, v, probe, scratch)
+    }
     /// Starts counting a step's (or a set-up's) dictionary work.
     fn begin_count(scratch: &mut Self::Scratch);
 }

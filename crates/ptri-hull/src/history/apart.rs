@@ -6,9 +6,9 @@
 //! the batches of planned steps. Any light: the picks read the faces that have points, which the
 //! mirror tells as the store does.
 
+use super::construction::{held_by, index_step, keep_step, pick_on};
 #[allow(clippy::wildcard_imports)]
 use super::*;
-use super::construction::{index_step, keep_step, pick_on};
 use crate::engine::mirror::{self, Mirror};
 use ptri_complex::lean::Version;
 use ptri_geom::apart;
@@ -38,6 +38,8 @@ struct Keeper {
     ops: u64,
     keys: u64,
     error: Option<HullError>,
+    /// The bytes it holds, as of its last batch (for the build's memory budget).
+    held: Arc<std::sync::atomic::AtomicU64>,
 }
 
 /// Planned steps, one after another ([`mirror::encode`]).
@@ -57,6 +59,8 @@ impl apart::Batch<Keeper> for Steps {
                 k.error = Some(e);
             }
         }
+        let held = held_by(&k.surface, &k.records, &k.rec_buf, &k.per_step);
+        k.held.store(held, std::sync::atomic::Ordering::Relaxed);
     }
 }
 
@@ -64,7 +68,14 @@ impl Keeper {
     /// The decoded step made on the store, and kept.
     fn make(&mut self, d: &mirror::Decoded) -> Result<(), HullError> {
         mirror::look_up(&self.surface, &self.ver, &mut self.scratch)?;
-        let rec = engine::commit(&mut self.surface, &mut self.ver, &d.plan, d.first_id, &mut self.scratch, &mut self.rec_buf)?;
+        let rec = engine::commit(
+            &mut self.surface,
+            &mut self.ver,
+            &d.plan,
+            d.first_id,
+            &mut self.scratch,
+            &mut self.rec_buf,
+        )?;
         let (ops, keys) = <Lean as FaceStore>::counted(&self.scratch.store);
         self.ops += ops;
         self.keys += keys;
@@ -86,15 +97,20 @@ impl Keeper {
 
 impl Construction<Lean> {
     /// [`advance`](Self::advance) on two threads: steps planned here on the mirror, made and
-    /// kept on the store by a thread apart (in line where there is none).
+    /// kept on the store by a thread apart (in line where there is none). A memory budget is
+    /// checked every 64 steps against what the store apart last said it holds (a few batches
+    /// behind: the build stops a few hundred steps later than on one thread, never with a step
+    /// half made).
     pub(super) fn advance_apart(&mut self, max_steps: usize) -> Result<usize, HullError> {
+        if let Some(e) = self.over_budget() {
+            return Err(e);
+        }
+        let held = Arc::new(std::sync::atomic::AtomicU64::new(self.held_bytes()));
         let steps_now = self.records.len();
         let mut m = match self.mirrored.take() {
             Some(m) if m.at == steps_now => m,
             _ => {
-                let (s, v) = (&self.surface, &self.ver);
-                let n = self.o.frame.points.len();
-                let mirror = Mirror::new(n, &mut |f| s.store.for_each_triangle(v, &mut |t, id| f(t, id, s.face_points(id))));
+                let mirror = Mirror::of(&self.surface, &self.ver)?;
                 Box::new(Mirrored { mirror, scratch: Scratch::default(), at: steps_now })
             }
         };
@@ -102,7 +118,7 @@ impl Construction<Lean> {
             start: self.o.start,
             retention: self.o.retention,
             surface: std::mem::take(&mut self.surface),
-            ver: self.ver.clone(),
+            ver: self.ver,
             scratch: std::mem::take(&mut self.scratch),
             records: std::mem::take(&mut self.records),
             rec_buf: std::mem::take(&mut self.rec_buf),
@@ -112,6 +128,7 @@ impl Construction<Lean> {
             ops: 0,
             keys: 0,
             error: None,
+            held: Arc::clone(&held),
         };
         let mut sink = apart::Sink::<Keeper, Steps>::new(keeper, true, 8);
         let points = Arc::clone(&self.o.frame.points);
@@ -119,8 +136,16 @@ impl Construction<Lean> {
         let mut words = Vec::new();
         let (mut taken, mut in_batch, mut ended) = (0, 0, false);
         let mut result = Ok(());
+        let mut over = false;
         let Mirrored { mirror, scratch, .. } = &mut *m;
         while taken < max_steps {
+            if self
+                .max_bytes
+                .is_some_and(|max| taken % 64 == 0 && held.load(std::sync::atomic::Ordering::Relaxed) > max)
+            {
+                over = true;
+                break;
+            }
             let Some((p, f0, id0)) = pick_on(&self.o, &mut self.nonempty, &mut self.rng, mirror) else {
                 ended = true;
                 break;
@@ -141,7 +166,15 @@ impl Construction<Lean> {
                 result = Err(e);
                 break;
             }
-            index_step(&mut self.nonempty, &mut self.stats, &mut self.next_face, plan.h as u32, plan.work, &mut tent, mirror);
+            index_step(
+                &mut self.nonempty,
+                &mut self.stats,
+                &mut self.next_face,
+                plan.h as u32,
+                plan.work,
+                &mut tent,
+                mirror,
+            );
             scratch.tent = tent;
             taken += 1;
             in_batch += 1;
@@ -170,10 +203,13 @@ impl Construction<Lean> {
         result?;
         if ended {
             self.finish_steps();
-        } else {
-            m.at = self.records.len();
-            self.mirrored = Some(m);
+            return Ok(taken);
         }
-        Ok(taken)
+        m.at = self.records.len();
+        self.mirrored = Some(m);
+        match self.over_budget() {
+            Some(e) if over => Err(e),
+            _ => Ok(taken),
+        }
     }
 }

@@ -94,14 +94,7 @@ impl<S: FaceStore> Construction<S> {
     /// per-step counters.
     #[must_use]
     pub fn held_bytes(&self) -> u64 {
-        // in WASM a vector's capacity is memory taken; natively the records are reserved up front
-        // as address space only, and their length is what is used
-        let wasm = cfg!(target_arch = "wasm32");
-        let n = |len: usize, cap: usize| if wasm { cap } else { len };
-        (self.surface.bytes()
-            + n(self.records.len(), self.records.capacity()) * std::mem::size_of::<LeanRecord>()
-            + n(self.rec_buf.len(), self.rec_buf.capacity()) * 4
-            + n(self.per_step.len(), self.per_step.capacity()) * std::mem::size_of::<StepCounters>()) as u64
+        held_by(&self.surface, &self.records, &self.rec_buf, &self.per_step)
     }
 
     /// Sets the memory budget: [`advance`](Self::advance) stops with
@@ -112,8 +105,12 @@ impl<S: FaceStore> Construction<S> {
     }
 
     pub(super) fn over_budget(&self) -> Option<HullError> {
+        self.over_budget_at(self.held_bytes())
+    }
+
+    /// [`HullError::OverBudget`] if `held` bytes are over the budget.
+    pub(super) fn over_budget_at(&self, held: u64) -> Option<HullError> {
         let limit = self.max_bytes?;
-        let held = self.held_bytes();
         if held <= limit {
             return None;
         }
@@ -152,7 +149,6 @@ impl<S: FaceStore> Construction<S> {
         }
         if self.threads > 1 {
             if !self.rounds
-                && self.max_bytes.is_none()
                 && ptri_geom::apart::available()
                 && let Some(c) = (self as &mut dyn std::any::Any).downcast_mut::<Construction<Lean>>()
             {
@@ -441,4 +437,22 @@ pub(super) fn keep_step<S: FaceStore>(
     cumulative.dict_ops += ops;
     cumulative.key_comparisons += keys;
     per_step.push(*cumulative);
+}
+
+/// Bytes a build holds: its store's arenas (shared chunks counted in full), step records and
+/// per-step counters.
+pub(super) fn held_by<S: FaceStore>(
+    surface: &S,
+    records: &Vec<LeanRecord>,
+    rec_buf: &Vec<u32>,
+    per_step: &Vec<StepCounters>,
+) -> u64 {
+    // in WASM a vector's capacity is memory taken; natively the records are reserved up front
+    // as address space only, and their length is what is used
+    let wasm = cfg!(target_arch = "wasm32");
+    let n = |len: usize, cap: usize| if wasm { cap } else { len };
+    (surface.bytes()
+        + n(records.len(), records.capacity()) * std::mem::size_of::<LeanRecord>()
+        + n(rec_buf.len(), rec_buf.capacity()) * 4
+        + n(per_step.len(), per_step.capacity()) * std::mem::size_of::<StepCounters>()) as u64
 }
