@@ -5,9 +5,13 @@ import { Vector3 } from 'three';
 import qh from 'quickhull3d';
 import { execFileSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
-import { buildHull, init, points } from '../js/index.js';
+import { buildHull, init, initThreads, points } from '../js/index.js';
 
-await init();
+// PTRI_BENCH_THREADS=2: the threaded build (a pool of that many workers), and a column of builds on
+// two threads (the store written on a pool thread while this one plans each step)
+const pool = Number(process.env.PTRI_BENCH_THREADS ?? 0);
+const loaded = pool > 0 ? await initThreads({ threads: pool }) : (await init(), null);
+const two = loaded?.threaded === true;
 const quickhull = qh.default ?? qh;
 const sizes = (process.env.PTRI_BENCH_SIZES ?? '100000,524288').split(',').map(Number);
 const dists = (process.env.PTRI_BENCH_DISTS ?? 'on-sphere,in-ball').split(',');
@@ -33,11 +37,13 @@ const ratio = (a, b) => (Number.isFinite(a) && Number.isFinite(b) && b > 0 ? (a 
 console.log(
   `ptri bench (Node ${process.version}): ms per build, best of ${process.env.PTRI_BENCH_ROUNDS ?? 3} interleaved rounds, same points for every library`,
 );
+if (loaded) console.log(`threads: ${JSON.stringify(loaded)}`);
 console.log();
 console.log(
-  '| distribution | n | ptri wasm, full history | ptri wasm, no history | ptri wasm, full, furthest light | native ptri, full history | three.js ConvexHull | quickhull3d | three / ptri full | quickhull3d / ptri full | three / ptri full furthest | ptri wasm / native |',
+  '| distribution | n | ptri wasm, full history | ptri wasm, no history | ptri wasm, full, furthest light | native ptri, full history | three.js ConvexHull | quickhull3d | three / ptri full | quickhull3d / ptri full | three / ptri full furthest | ptri wasm / native |' +
+    (two ? ' ptri wasm, full, 2 threads | three / ptri full 2 thr | 2 thr vs 1 |' : ''),
 );
-console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
+console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|' + (two ? '---:|---:|---:|' : ''));
 const rounds = Number(process.env.PTRI_BENCH_ROUNDS ?? 3);
 for (const dist of dists) {
   for (const n of sizes) {
@@ -47,7 +53,7 @@ for (const dist of dists) {
     const arr = [];
     for (let i = 0; i < n; i++) arr.push([pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]]);
     // best of `rounds` interleaved runs of each
-    let [full, none, three, qhm, nat, far] = [Infinity, Infinity, Infinity, Infinity, Infinity, Infinity];
+    let [full, none, three, qhm, nat, far, full2] = [Infinity, Infinity, Infinity, Infinity, Infinity, Infinity, Infinity];
     let faces = 0;
     let threeFaces = 0;
     let qhFaces = 0;
@@ -56,6 +62,11 @@ for (const dist of dists) {
       full = Math.min(full, tf);
       faces = h.snapshot(h.length - 1).faceCount;
       h.free();
+      if (two) {
+        const [t2, h2t] = time(() => buildHull(pts, { seed: 1, history: 'full', threads: 2 }));
+        full2 = Math.min(full2, t2);
+        h2t.free();
+      }
       const [tn, h2] = time(() => buildHull(pts, { seed: 1, history: 'none' }));
       none = Math.min(none, tn);
       h2.free();
@@ -71,7 +82,8 @@ for (const dist of dists) {
       nat = Math.min(nat, nativeFull(dist, n));
     }
     console.log(
-      `| ${dist} | ${n} | ${fmt(full)} | ${fmt(none)} | ${fmt(far)} | ${fmt(nat)} | ${fmt(three)} | ${fmt(qhm)} | ${ratio(three, full)} | ${ratio(qhm, full)} | ${ratio(three, far)} | ${ratio(full, nat)} |`,
+      `| ${dist} | ${n} | ${fmt(full)} | ${fmt(none)} | ${fmt(far)} | ${fmt(nat)} | ${fmt(three)} | ${fmt(qhm)} | ${ratio(three, full)} | ${ratio(qhm, full)} | ${ratio(three, far)} | ${ratio(full, nat)} |` +
+        (two ? ` ${fmt(full2)} | ${ratio(three, full2)} | ${ratio(full, full2)} |` : ''),
     );
     if (Math.abs(threeFaces - faces) > faces * 0.02 || Math.abs(qhFaces - faces) > faces * 0.02) {
       console.log(`  (face counts: ptri ${faces}, three.js ${threeFaces}, quickhull3d ${qhFaces})`);
