@@ -202,6 +202,9 @@ describe.skipIf(!have && allowSkip)('the hull explorer in Chromium', () => {
     const t0 = Date.now();
     await settled(page, 240_000);
     const buildMs = Date.now() - t0;
+    // the dev server isolates the page: the worker built on two threads, word for word the library's
+    expect(await page.evaluate(() => document.body.dataset.threads)).toBe('2');
+    expect(await page.textContent('[data-testid="build-info"]')).toMatch(/versions, .* MiB, built in [\d.]+ s on 2 threads$/);
     // the same far jumps on the built history, for the figure beside the opened one's
     const tb = Date.now();
     for (const k of [lib.length - 1, 3, 150_000, 4321, 99_999]) await scrubTo(page, k);
@@ -918,6 +921,12 @@ describe.skipIf(!have && allowSkip)('the static site (vite build) on a plain HTT
     expect(await page.evaluate(() => document.body.dataset.threads)).toBe('0');
     expect(await page.textContent('#t-build')).toMatch(/, one thread$/);
     expect(await page.getAttribute('#t-build', 'title')).toMatch(/single-threaded WebAssembly build: the page is not cross-origin isolated/);
+    // the hull page too: one thread, and why
+    await page.goto(`${base}?dist=in-ball&n=3000&seed=4`);
+    await settled(page);
+    await page.waitForFunction(() => document.body.dataset.threads === '1');
+    expect(await page.textContent('[data-testid="build-info"]')).toMatch(/built in [\d.]+ s on one thread$/);
+    expect(await page.getAttribute('[data-testid="build-info"]', 'title')).toMatch(/^one thread: the page is not cross-origin isolated/);
     expect(problems).toEqual([]);
     await ctx.close();
   }, 180_000);
@@ -937,6 +946,9 @@ describe.skipIf(!have && allowSkip)('the static site (vite build) on a plain HTT
     await settled(page);
     await scrubTo(page, 57);
     await showsVersion(page, lib, 57);
+    // isolated: built on two threads (the store on a pool thread), the library's versions
+    await page.waitForFunction(() => document.body.dataset.threads === '2');
+    expect(await page.textContent('[data-testid="build-info"]')).toMatch(/built in [\d.]+ s on 2 threads$/);
     const dl = await downloaded(page, '[data-testid="export-obj"]');
     expect(dl.bytes.toString('utf8')).toBe(exportHull(lib.points, lib.snapshot(57).indices, 'obj'));
     lib.free();

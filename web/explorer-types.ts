@@ -18,6 +18,9 @@ export interface Future {
   faces: number | null;
   memoryBytes: number;
   buildMs: number;
+  /** The threads it was built on (2: its store written on a pool thread), and why one. */
+  threads?: number;
+  oneThreadWhy?: string;
   warning?: string;
   tests: Float64Array | null;
   dict: Float64Array | null;

@@ -199,8 +199,14 @@ function updatePanels(): void {
   $('tests').textContent = t === null ? '–' : fmtInt(t);
   $('dict').textContent = d === null ? '–' : fmtInt(d);
   $('build-info').textContent = f.done
-    ? `#${f.id}: ${fmtInt(f.length)} versions, ${(f.memoryBytes / 2 ** 20).toFixed(1)} MiB, ${Number.isNaN(f.buildMs) ? 'read from a saved history' : `built in ${(f.buildMs / 1000).toFixed(2)} s`}`
+    ? `#${f.id}: ${fmtInt(f.length)} versions, ${(f.memoryBytes / 2 ** 20).toFixed(1)} MiB, ${Number.isNaN(f.buildMs) ? 'read from a saved history' : `built in ${(f.buildMs / 1000).toFixed(2)} s on ${f.threads === 2 ? '2 threads' : 'one thread'}`}`
     : `building… ${fmtInt(f.total - f.pending)} of ${fmtInt(f.total)} points considered`;
+  $('build-info').title = f.done && f.threads !== undefined
+    ? f.threads === 2
+      ? 'the threaded WebAssembly build: this worker plans each step while a pool thread writes the persistent store (the same versions as one thread)'
+      : `one thread: ${f.oneThreadWhy ?? ''}`
+    : '';
+  document.body.dataset.threads = f.done && f.threads !== undefined ? String(f.threads) : '';
   $('caption').textContent = caption(s, main.info);
   drawCounters();
 }
@@ -296,7 +302,7 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
     case 'done': {
       const f = futures.get(m.local);
       if (!f) break;
-      Object.assign(f, { done: true, id: m.id, length: m.length, faces: m.faces, memoryBytes: m.memoryBytes, buildMs: m.buildMs, warning: m.warning, tests: m.planeSideTests, dict: m.dictOps });
+      Object.assign(f, { done: true, id: m.id, length: m.length, faces: m.faces, memoryBytes: m.memoryBytes, buildMs: m.buildMs, threads: m.threads, oneThreadWhy: m.oneThreadWhy, warning: m.warning, tests: m.planeSideTests, dict: m.dictOps });
       $<HTMLProgressElement>('progress').hidden = true;
       if (m.warning) showError(`${m.warning} (the ${m.length} versions that fit stay scrubbable)`);
       if ([...futures.values()].every((g) => g.done)) document.body.dataset.state = 'ready';

@@ -63,6 +63,10 @@ export type Reply =
       stats: Record<string, number>;
       memoryBytes: number;
       buildMs: number;
+      /** The threads it was built on: 2 (its store written on a pool thread) or 1. */
+      threads: number;
+      /** Why one thread, where it was. */
+      oneThreadWhy: string;
       planeSideTests: Float64Array;
       dictOps: Float64Array;
       /** Why the build stopped before the end (its memory budget): the steps that fit are kept. */

@@ -11,8 +11,8 @@ export const words = (e: unknown) =>
     : (e instanceof Error ? e.message : String(e)).replace(/^ptri: /, '');
 
 /**
- * Loads the library with `load` (by default the single-threaded build; the terrain's worker asks
- * for threads), posting `ready`, then handles each message; `fail` makes a failure's reply.
+ * Loads the library with `load` (by default the single-threaded build; the hull's and the
+ * terrain's workers ask for threads), posting `ready`, then handles each message; `fail` makes a failure's reply.
  */
 export function serve<M extends { type: string }>(handle: (m: M) => Promise<void> | void, fail: (m: M, message: string) => unknown, load: () => Promise<unknown> = init): void {
   load().then(

@@ -2,7 +2,7 @@
 // keeps every history, and answers each view's "show step k" with the patch from the version that
 // view shows (the library's HullView: what differs, read off the persistent record). Colours of the
 // points are made here, so the page only copies bytes.
-import { History, HullView, exportHull, init, loadHistories, parsePoints, points, saveHistories, startHull, type Construction, type DistributionName } from '../js/index.js';
+import { History, HullView, exportHull, init, initThreads, loadHistories, parsePoints, points, saveHistories, startHull, type Construction, type DistributionName, type Threads } from '../js/index.js';
 import type { Patch, Phase, Reply, Request, StepView } from './protocol';
 import { post as send, serve, words } from './serve';
 import { historyVariant } from './ui';
@@ -13,6 +13,8 @@ interface Entry {
   build: Construction | null;
   /** A newer build replaced this one while it ran: stop and free it. */
   dropped: boolean;
+  /** Built on two threads (its store written on a pool thread). */
+  threaded?: boolean;
 }
 
 const futures = new Map<number, Entry>();
@@ -24,6 +26,18 @@ let nextLocal = 1;
 let generation = 0;
 
 const post = (r: Reply, transfer: Transferable[] = []) => send(r, transfer);
+
+// the threaded build where the page is cross-origin isolated (a pool thread writes each build's
+// persistent store while this worker plans its steps), else the single-threaded one: said with
+// each build
+let loading: Promise<Threads> | null = null;
+function load(): Promise<Threads> {
+  loading ??= self.crossOriginIsolated
+    ? initThreads({ threads: 1 })
+    : init().then(() => ({ threads: 0, threaded: false, reason: 'the page is not cross-origin isolated (no COOP/COEP headers), so it has no shared memory' }));
+  return loading;
+}
+let threads: Threads = { threads: 0, threaded: false, reason: 'not loaded yet' };
 const message = words;
 
 // a yield that lets queued messages in without the clamp of nested timers
@@ -156,6 +170,14 @@ function finished(e: Entry, h: History, buildMs: number, warning?: string): void
       stats: { ...h.stats },
       memoryBytes: h.memoryBytes,
       buildMs,
+      threads: threads.threaded && e.threaded ? 2 : 1,
+      oneThreadWhy: Number.isNaN(buildMs)
+        ? 'read from a saved history: nothing built'
+        : threads.threaded
+          ? e.threaded
+            ? ''
+            : 'a fork takes its steps on one thread'
+          : threads.reason,
       planeSideTests: counters.planeSideTests,
       dictOps: counters.dictOps,
       warning,
@@ -187,7 +209,7 @@ async function build(m: Extract<Request, { type: 'build' }>): Promise<void> {
   };
   const pts = named(() => (m.text !== undefined ? parsePoints(m.text) : (m.points ?? points(m.dist as DistributionName, m.n, m.seed))));
   if (m.text !== undefined && pts.length === 0) throw new Error(`${m.name ?? 'the file'}: no points in it (qhull/rbox files, or one "x y z" per line)`);
-  const c = named(() => startHull(pts, { seed: m.seed, history: 'full' }));
+  const c = named(() => startHull(pts, { seed: m.seed, history: 'full', threads: threads.threaded ? 2 : 1 }));
   if (c.done) {
     // a lower-dimensional input (a polytope's construction is never done before its first step)
     const h = c.finish();
@@ -198,7 +220,7 @@ async function build(m: Extract<Request, { type: 'build' }>): Promise<void> {
   }
   dropAll();
   generation++;
-  const e: Entry = { local: nextLocal++, history: null, build: c, dropped: false };
+  const e: Entry = { local: nextLocal++, history: null, build: c, dropped: false, threaded: threads.threaded };
   futures.set(e.local, e);
   await run(e, c, null);
 }
@@ -343,7 +365,7 @@ function exportVersion(m: Extract<Request, { type: 'export' }>): void {
 }
 
 async function handle(m: Request): Promise<void> {
-  await init();
+  threads = await load();
   switch (m.type) {
     case 'build':
       return build(m);
@@ -369,4 +391,4 @@ serve<Request>(handle, (m, message) => ({
   message,
   during: m.type === 'forget' ? 'show' : m.type,
   ...(m.type === 'show' ? { view: m.view, seq: m.seq } : {}),
-}));
+}), load);

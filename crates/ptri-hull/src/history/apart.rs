@@ -45,6 +45,9 @@ struct Keeper {
 /// Planned steps, one after another ([`mirror::encode`]).
 struct Steps {
     words: Vec<u32>,
+    /// Where the emptied buffer goes back, for a later batch (fresh pages cost the planning
+    /// thread their faults).
+    spare: Arc<std::sync::Mutex<Vec<Vec<u32>>>>,
 }
 
 /// The steps a batch carries at most.
@@ -61,6 +64,11 @@ impl apart::Batch<Keeper> for Steps {
         }
         let held = held_by(&k.surface, &k.records, &k.rec_buf, &k.per_step);
         k.held.store(held, std::sync::atomic::Ordering::Relaxed);
+        let mut words = self.words;
+        words.clear();
+        if let Ok(mut spare) = self.spare.lock() {
+            spare.push(words);
+        }
     }
 }
 
@@ -133,7 +141,11 @@ impl Construction<Lean> {
         let mut sink = apart::Sink::<Keeper, Steps>::new(keeper, true, 8);
         let points = Arc::clone(&self.o.frame.points);
         let center = self.o.frame.center;
-        let mut words = Vec::new();
+        let spare = Arc::new(std::sync::Mutex::new(Vec::new()));
+        let fresh = |spare: &std::sync::Mutex<Vec<Vec<u32>>>| {
+            spare.lock().ok().and_then(|mut s| s.pop()).unwrap_or_else(|| Vec::with_capacity(BATCH * 64))
+        };
+        let mut words = fresh(&spare);
         let (mut taken, mut in_batch, mut ended) = (0, 0, false);
         let mut result = Ok(());
         let mut over = false;
@@ -179,12 +191,13 @@ impl Construction<Lean> {
             taken += 1;
             in_batch += 1;
             if in_batch == BATCH {
-                sink.send(Steps { words: std::mem::replace(&mut words, Vec::with_capacity(BATCH * 64)) });
+                let full = std::mem::replace(&mut words, fresh(&spare));
+                sink.send(Steps { words: full, spare: Arc::clone(&spare) });
                 in_batch = 0;
             }
         }
         if !words.is_empty() {
-            sink.send(Steps { words });
+            sink.send(Steps { words, spare: Arc::clone(&spare) });
         }
         let k = sink.join();
         self.surface = k.surface;
