@@ -223,6 +223,13 @@ impl FaceRead for Mirror {
         Ok([0, 1, 2].map(|k| probe[k].then(|| (f.across[(k + r) % 3][0], f.across[(k + r) % 3][1]))))
     }
 
+    /// Loads the face's record now (its result unused), so that the search's later lookup finds it
+    /// in cache: the loads of a step's lit faces overlap instead of following one another.
+    #[inline(always)]
+    fn soon(&self, face: &u32) {
+        std::hint::black_box(self.faces.get(*face as usize).map(|f| f.v[0]));
+    }
+
     fn begin_count((): &mut ()) {}
 }
 

@@ -487,6 +487,7 @@ fn lit_faces<S: FaceRead>(
                         None => orient(at(b), at(a), at(w), pp),
                     };
                     if o >= 0 {
+                        s.soon(&g);
                         let j = n as u32;
                         faces.insert(gid, j);
                         push_lit(lit, &mut n, [b, a, w], g);

@@ -81,6 +81,10 @@ pub trait FaceRead: Send + Sync + 'static {
     ) -> Result<Across<Self::Face>, HullError> {
         self.find_across(ver, v, probe, scratch)
     }
+    /// A hint that `face`'s neighbours will be looked up soon (a store that keeps them per face
+    /// starts loading them). None by default.
+    #[inline(always)]
+    fn soon(&self, _face: &Self::Face) {}
     /// Starts counting a step's (or a set-up's) dictionary work.
     fn begin_count(scratch: &mut Self::Scratch);
 }
