@@ -309,6 +309,8 @@ worker.onmessage = (ev: MessageEvent<Reply>) => {
       const more = specQueue.length > 0;
       if (cur?.local === m.local && !more) land(f);
       else if (cur?.local === m.local) go(m.local, f.length - 1);
+      // the version shown may be the last already (no new 'shown' comes): its panel says done now
+      updatePanels();
       follow = false;
       renderFutures();
       if (more) forkWith(specQueue.shift()!);
