@@ -156,13 +156,20 @@ export interface DelaunayOptions {
   onProgress?: (inserted: number, total: number) => void;
   /** The most bytes the build may hold (default: what is left of WebAssembly's 4 GiB). */
   maxBytes?: number;
+  /**
+   * Threads of the build (an integer from 1 to 64; default 1). 2 or more: each insertion is
+   * planned on this thread and made on the persistent store by a thread of the pool `initThreads`
+   * set up (the threaded build); the versions are the one-thread build's, word for word. On the
+   * single-threaded build, or with no pool, it runs on one thread (`threadCount()` says which).
+   */
+  threads?: number;
 }
 
 /**
  * The Delaunay triangulation of 2D points (Float64Array, xy interleaved), every insertion a
  * version: the lower hull of the points lifted to a paraboloid, exact for every double.
  * Options: { history = 'full' | 'none' | 'every:K', onProgress(inserted, total), maxBytes =
- * Infinity }. A build that would hold more than `maxBytes` (or than what is left of WebAssembly's
+ * Infinity, threads = 1 }. A build that would hold more than `maxBytes` (or than what is left of WebAssembly's
  * 4 GiB) stops with a RangeError whose `history` is the versions that fit (the points not yet
  * inserted are pending in its last version); the module and every other history stay usable.
  * @throws {DelaunayBudgetError} at the memory budget.
@@ -171,12 +178,13 @@ export function buildDelaunay(pts: Float64Array | number[], options: DelaunayOpt
   needInit();
   const xy = floats(pts, 'points');
   if (xy.length % 2 !== 0) throw new RangeError(`points has ${xy.length} numbers; xy pairs need an even count`);
-  onlyKeys(options, ['history', 'onProgress', 'maxBytes'], 'Delaunay options');
-  const { history = 'full', onProgress, maxBytes = Infinity } = options as DelaunayOptions;
+  onlyKeys(options, ['history', 'onProgress', 'maxBytes', 'threads'], 'Delaunay options');
+  const { history = 'full', onProgress, maxBytes = Infinity, threads = 1 } = options as DelaunayOptions;
   checkWord(history, 'history', "'full', 'none' or 'every:K'");
   if (onProgress !== undefined && typeof onProgress !== 'function') throw new TypeError(`onProgress must be a function (inserted, total), got ${typeof onProgress}`);
   checkBytes(maxBytes);
-  return delaunayWithBudget(wasm.wasmBuildDelaunay(xy, history, onProgress, maxBytes), maxBytes);
+  if (typeof threads !== 'number') throw new TypeError(`threads must be a number, got ${typeof threads}`);
+  return delaunayWithBudget(wasm.wasmBuildDelaunay(xy, history, onProgress, maxBytes, threads), maxBytes);
 }
 
 /**

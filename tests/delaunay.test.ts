@@ -230,6 +230,15 @@ describe('buildDelaunay', () => {
     expect(() => buildDelaunay(new Float64Array([0, 0, 1, NaN, 2, 2]))).toThrow(/point 1.*y|y.*point 1|NaN|finite/i);
     expect(() => buildDelaunay('nope' as unknown as Float64Array)).toThrow(TypeError);
     expect(() => buildDelaunay(new Float64Array([0, 0, 1, 1, 2, 0]), { history: 'every:0' as 'full' })).toThrow(TypeError);
+    for (const t of [0, 65, 1.5, NaN]) expect(() => buildDelaunay(new Float64Array([0, 0, 1, 1, 2, 0]), { threads: t })).toThrowError(/threads must be an integer from 1 to 64/);
+    expect(() => buildDelaunay(new Float64Array([0, 0, 1, 1, 2, 0]), { threads: 'two' as unknown as number })).toThrowError(TypeError);
+    // on the single-threaded build two threads run as one: the same history
+    const xy = new Float64Array(Array.from({ length: 600 }, (_, i) => Math.sin(i * 12.9898) * 43758.5453 % 1));
+    const [one, two] = [buildDelaunay(xy, { threads: 1 }), buildDelaunay(xy, { threads: 2 })];
+    expect(two.length).toBe(one.length);
+    expect(Array.from(two.snapshot(two.length - 1).triangles)).toEqual(Array.from(one.snapshot(one.length - 1).triangles));
+    one.free();
+    two.free();
     const line = buildDelaunay(new Float64Array([0, 0, 2, 2, 1, 1, 3, 3]));
     expect(line.dimension).toBe(1);
     expect(Array.from(line.degenerateVertices)).toEqual([0, 2, 1, 3]);
@@ -244,7 +253,7 @@ describe('buildDelaunay', () => {
 
   it('refuses options it would not honour: an unknown key names itself', () => {
     const xy = new Float64Array([0, 0, 1, 0, 0, 1, 1, 1, 0.3, 0.6]);
-    expect(() => buildDelaunay(xy, { seed: 3 } as never)).toThrow(/Delaunay options: unknown option 'seed' \(it takes history, onProgress, maxBytes\)/);
+    expect(() => buildDelaunay(xy, { seed: 3 } as never)).toThrow(/Delaunay options: unknown option 'seed' \(it takes history, onProgress, maxBytes, threads\)/);
     expect(() => buildDelaunay(xy, { maxbytes: 10 } as never)).toThrow(TypeError);
     const d = buildDelaunay(xy);
     expect(() => d.fork(1, { reseed: 4 } as never)).toThrow(/Delaunay fork edit: unknown option 'reseed'/);

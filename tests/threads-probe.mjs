@@ -70,8 +70,15 @@ const hull = () => history(buildHull(points('in-ball', 20000, 3)), 7, (s) => s.i
 const hullApart = () => history(buildHull(points('on-sphere', 20000, 3), { threads: 2, light: 'priority' }), 7, (s) => s.indices);
 const hullOne = () => history(buildHull(points('on-sphere', 20000, 3), { threads: 1, light: 'priority' }), 7, (s) => s.indices);
 const delaunay = () => history(buildDelaunay(delaunayPoints('uniform', 5000, 2)), 11, (s) => s.triangles);
+// a Delaunay asking for two threads: each insertion planned here, made on the store by a pool
+// thread (on the single-threaded build, one thread); every version and counter the same
+function delaunayOn(threads) {
+  const d = buildDelaunay(delaunayPoints('gaussian', 20000, 4), { threads });
+  const { buildMs, ...counts } = d.stats;
+  return { ...history(d, 13, (s) => s.triangles), counts };
+}
 
-const built = { bay: terrain('bay.png', 1, 1), jacksboro: terrain('jacksboro.asc', 5, 997), hull: hull(), hullApart: hullApart(), hullOne: hullOne(), delaunay: delaunay() };
-// terrain records and hull stores handed to the pool (the threaded build's own count), after the builds
+const built = { bay: terrain('bay.png', 1, 1), jacksboro: terrain('jacksboro.asc', 5, 997), hull: hull(), hullApart: hullApart(), hullOne: hullOne(), delaunay: delaunay(), delaunayApart: delaunayOn(2), delaunayOne: delaunayOn(1) };
+// terrain records, hull and Delaunay stores handed to the pool (the threaded build's own count), after the builds
 const jobs = core.wasm.threadsJobs ? core.wasm.threadsJobs() : 0;
 console.log(JSON.stringify({ loaded: { ...loaded, count: threadCount() }, jobs, ...built }));

@@ -1,6 +1,6 @@
 // The threaded build in Node (initThreads: the threaded wasm over a worker_threads pool) gives what
 // the single-threaded build gives: every version of two terrains (whose record runs on a pool
-// thread), a hull history (and one whose store is written on a pool thread) and a Delaunay history, hashed. Each build loads in a process of its own
+// thread), a hull history and a Delaunay history (and one of each whose store is written on a pool thread), hashed. Each build loads in a process of its own
 // (tests/threads-probe.mjs), as a user's process loads one.
 import { execFileSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
@@ -25,8 +25,9 @@ describe('initThreads (Node)', () => {
   it.each([1, 2])('%i thread(s): the threaded build loads and every version equals the single-threaded build', (n) => {
     const t = run('threads', String(n));
     expect(t.loaded).toMatchObject({ threaded: true, threads: n, count: n, reason: '' });
-    // both terrains recorded on a pool thread, and the hull that asked for two threads its store
-    expect(t.jobs).toBe(3);
+    // both terrains recorded on a pool thread, and the hull and the Delaunay that asked for two
+    // threads their stores
+    expect(t.jobs).toBe(4);
     expect(single.jobs).toBe(0);
     for (const k of ['bay', 'jacksboro']) {
       expect(t[k].versions).toBeGreaterThan(100);
@@ -37,6 +38,10 @@ describe('initThreads (Node)', () => {
     expect(t.hullApart).toEqual(single.hullApart);
     expect(t.hullApart).toEqual(t.hullOne);
     expect(t.delaunay).toEqual(single.delaunay);
+    expect(t.delaunayApart.versions).toBeGreaterThan(19000);
+    expect(t.delaunayApart.counts.incircleTests).toBeGreaterThan(0);
+    expect(t.delaunayApart).toEqual(single.delaunayApart);
+    expect(t.delaunayApart).toEqual(t.delaunayOne);
     expect(single.loaded).toMatchObject({ threaded: false, count: 0 });
   }, 240_000);
 

@@ -56,6 +56,11 @@ pub struct DelaunayArgs {
     /// without building again.
     #[arg(long)]
     pub save: Option<String>,
+    /// Threads of the build (default 1). 2: each insertion planned on this thread (on a mirror
+    /// of the triangulation) and made on the persistent store by a second thread; the versions,
+    /// counters and saved file are the one-thread build's, word for word.
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
 }
 
 /// Reads `x y` lines; a first line `2` and a count line (qhull/rbox) are allowed. Errors name the
@@ -97,7 +102,10 @@ pub fn run(a: &DelaunayArgs) -> Result<(), UserError> {
     let retention = crate::parse_history(&a.history)?;
     let pts = read(a)?;
     let n = pts.len();
-    let (built, stopped) = delaunay::build_within(pts.clone(), retention, a.max_bytes, &mut |_, _| {})?;
+    if a.threads == 0 {
+        return Err(UserError("--threads 0: expected at least 1".into()));
+    }
+    let (built, stopped) = delaunay::build_on(pts.clone(), retention, a.max_bytes, a.threads, &mut |_, _| {})?;
     if let Some(e) = stopped {
         return Err(UserError(format!("--max-bytes: {e}")));
     }
@@ -197,6 +205,10 @@ pub struct BenchDelaunayArgs {
     /// Skip the exact check of each result (it takes about as long as a build).
     #[arg(long)]
     pub no_verify: bool,
+    /// Thread counts of the ptri builds (e.g. `1,2`: a column pair for each, and the ratio of
+    /// the last to the first).
+    #[arg(long, value_delimiter = ',', default_values_t = [1usize])]
+    pub threads: Vec<usize>,
 }
 
 fn spade_ms(pts: &[Point]) -> (f64, usize) {
@@ -230,40 +242,60 @@ pub fn bench(a: &BenchDelaunayArgs) -> Result<(), UserError> {
             .map(|f| f.parse().map_err(|e: ptri_complex::OptionError| UserError(e.named("--families"))))
             .collect::<Result<_, _>>()?
     };
-    println!(
-        "| family | n | triangles | ptri none ms | ptri full ms | spade bulk ms | spade insert (hierarchy) ms | none / bulk | full / bulk | full B/version | exact check |"
-    );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    let threads: Vec<usize> = a.threads.iter().map(|&t| t.max(1)).collect();
+    let mut head = String::from("| family | n | triangles |");
+    let mut rule = String::from("|---|---:|---:|");
+    for &t in &threads {
+        head += &format!(" ptri none ms {t} thr | ptri full ms {t} thr |");
+        rule += "---:|---:|";
+    }
+    head += " spade bulk ms | spade insert (hierarchy) ms | none / bulk | full / bulk |";
+    rule += "---:|---:|---:|---:|";
+    if threads.len() > 1 {
+        head += &format!(
+            " none {} vs {} thr | full {} vs {} thr |",
+            threads[threads.len() - 1],
+            threads[0],
+            threads[threads.len() - 1],
+            threads[0]
+        );
+        rule += "---:|---:|";
+    }
+    println!("{head} full B/version | exact check |");
+    println!("{rule}---:|---|");
     for f in fams {
         for &n in &a.n {
             let pts = f.points(n, a.seed);
-            let (mut none, mut full, mut bulk, mut ins) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::INFINITY);
+            let mut best = vec![(f64::INFINITY, f64::INFINITY); threads.len()];
+            let (mut bulk, mut ins) = (f64::INFINITY, f64::INFINITY);
             let mut tris = 0;
             let mut spade_tris = 0;
             let mut bytes = 0usize;
             let mut versions = 1usize;
             let mut check = String::from("skipped");
             for round in 0..a.rounds.max(1) {
-                let t = std::time::Instant::now();
-                let d = delaunay::build(pts.clone(), ptri_hull::Retention::None)?;
-                none = none.min(t.elapsed().as_secs_f64() * 1e3);
-                drop(d);
-                let t = std::time::Instant::now();
-                let d = delaunay::build(pts.clone(), ptri_hull::Retention::FULL)?;
-                full = full.min(t.elapsed().as_secs_f64() * 1e3);
-                if let Built::Planar(d) = &d {
-                    let last = d.last();
-                    tris = last.triangle_count();
-                    bytes = d.store_bytes();
-                    versions = d.len();
-                    if round == 0 && !a.no_verify {
-                        check = match delaunay::verify(&pts, &last.triangles()) {
-                            Ok(()) => "Delaunay".into(),
-                            Err(e) => format!("FAILED: {e}"),
-                        };
+                for (ti, &th) in threads.iter().enumerate() {
+                    let t = std::time::Instant::now();
+                    let d = delaunay::build_on(pts.clone(), ptri_hull::Retention::None, None, th, &mut |_, _| {})?;
+                    best[ti].0 = best[ti].0.min(t.elapsed().as_secs_f64() * 1e3);
+                    drop(d);
+                    let t = std::time::Instant::now();
+                    let (d, _) = delaunay::build_on(pts.clone(), ptri_hull::Retention::FULL, None, th, &mut |_, _| {})?;
+                    best[ti].1 = best[ti].1.min(t.elapsed().as_secs_f64() * 1e3);
+                    if let Built::Planar(d) = &d {
+                        let last = d.last();
+                        tris = last.triangle_count();
+                        bytes = d.store_bytes();
+                        versions = d.len();
+                        if round == 0 && ti == 0 && !a.no_verify {
+                            check = match delaunay::verify(&pts, &last.triangles()) {
+                                Ok(()) => "Delaunay".into(),
+                                Err(e) => format!("FAILED: {e}"),
+                            };
+                        }
                     }
+                    drop(d);
                 }
-                drop(d);
                 let (ms, t2) = spade_ms(&pts);
                 bulk = bulk.min(ms);
                 spade_tris = t2;
@@ -272,13 +304,18 @@ pub fn bench(a: &BenchDelaunayArgs) -> Result<(), UserError> {
             if spade_tris != tris {
                 check += &format!(" ({tris} triangles, spade {spade_tris})");
             }
-            println!(
-                "| {} | {n} | {tris} | {none:.0} | {full:.0} | {bulk:.0} | {ins:.0} | {:.2} | {:.2} | {} | {check} |",
-                f.name(),
-                none / bulk,
-                full / bulk,
-                bytes / versions.max(1)
-            );
+            let mut row = format!("| {} | {n} | {tris} |", f.name());
+            for (none, full) in &best {
+                row += &format!(" {none:.0} | {full:.0} |");
+            }
+            let (none, full) = best[0];
+            row += &format!(" {bulk:.0} | {ins:.0} | {:.2} | {:.2} |", none / bulk, full / bulk);
+            if let (Some(first), Some(last)) = (best.first(), best.last())
+                && best.len() > 1
+            {
+                row += &format!(" {:.2} | {:.2} |", first.0 / last.0, first.1 / last.1);
+            }
+            println!("{row} {} | {check} |", bytes / versions.max(1));
         }
     }
     Ok(())

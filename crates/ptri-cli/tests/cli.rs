@@ -686,6 +686,37 @@ fn every_finite_coordinate_is_exact_from_the_command_line() {
 /// `ptri hull --step K` writes version K (as `ptri delaunay --step K` does): the first
 /// tetrahedron at 0, the same file whatever is kept (a version not kept is replayed) and on every
 /// store, each light rule its own steps; `--verify` checks it; a step past the last is refused.
+/// `ptri delaunay --threads 2` (each insertion planned on a mirror, made on the store by a thread
+/// apart) writes the one-thread build's versions and saves the same history (but its build time).
+#[test]
+fn delaunay_on_two_threads_writes_the_one_thread_versions() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["delaunay", "--dist", "degenerate", "-n", "4000", "--seed", "3", "--verify"];
+        args.extend_from_slice(extra);
+        let o = ptri(&args, None);
+        assert!(o.status.success(), "{extra:?}: {}", String::from_utf8_lossy(&o.stderr));
+        (String::from_utf8(o.stdout).unwrap(), String::from_utf8(o.stderr).unwrap())
+    };
+    for step in ["0", "17", "900", "2735"] {
+        let one = run(&["--step", step, "--threads", "1"]).0;
+        assert_eq!(run(&["--step", step, "--threads", "2"]).0, one, "step {step}");
+        assert_eq!(run(&["--step", step, "--threads", "2", "--history", "every:7"]).0, one, "step {step}");
+    }
+    assert_ne!(run(&["--step", "900"]).0, run(&["--step", "901"]).0);
+    // every counter the same (the build time aside)
+    let counts = |e: &str| {
+        let mut j: serde_json::Value = serde_json::from_str(e.trim()).unwrap();
+        j.as_object_mut().unwrap().remove("build_ms");
+        j
+    };
+    let (a, b) = (run(&["--format", "none", "--stats"]).1, run(&["--format", "none", "--stats", "--threads", "2"]).1);
+    assert!(counts(&a)["incircle_tests"].as_u64().unwrap() > 0);
+    assert_eq!(counts(&a), counts(&b));
+    let zero = ptri(&["delaunay", "--dist", "uniform", "-n", "300", "--threads", "0", "--format", "none"], None);
+    assert_eq!(zero.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&zero.stderr).contains("--threads 0"));
+}
+
 #[test]
 fn hull_step_writes_that_version() {
     let run = |extra: &[&str]| {

@@ -44,6 +44,8 @@ pub enum DelaunayError {
         /// About how many more bytes the points still pending would take at this rate.
         need: u64,
     },
+    /// A build asked to run on no thread ([`build_on`](crate::build_on) with `threads == 0`).
+    NoThread,
     /// A saved history that cannot be read ([`Delaunay::load`](crate::Delaunay::load)).
     File(ptri_geom::file::FileError),
     /// An internal inconsistency: a bug. The message says where.
@@ -68,6 +70,7 @@ impl fmt::Display for DelaunayError {
             DelaunayError::OverBudget { steps, held, limit, need } => {
                 f.write_str(&ptri_geom::budget_message(*steps, *held, *limit, *need))
             }
+            DelaunayError::NoThread => f.write_str("threads 0: a build runs on at least one thread"),
             DelaunayError::File(e) => e.fmt(f),
             DelaunayError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }

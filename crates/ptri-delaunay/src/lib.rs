@@ -335,11 +335,12 @@ impl Builder<'_> {
     fn locate(&mut self, p: &Point) -> Result<[u32; 3], DelaunayError> {
         let r = self.run_of(self.last);
         let list = self.store.lists.get(r);
-        let mut t = None;
+        // the walk starts at the solid face (last, x, y) with the smallest x: a rule of the
+        // triangulation alone (not of the store's list order), so a mirror of it starts there too
+        let mut t: Option<[u32; 3]> = None;
         for e in list.chunks_exact(self.store.stride()) {
-            if e[0] != GHOST && e[1] != GHOST {
+            if e[0] != GHOST && e[1] != GHOST && t.is_none_or(|t| e[0] < t[1]) {
                 t = Some([self.last, e[0], e[1]]);
-                break;
             }
         }
         let mut t =
@@ -413,7 +414,9 @@ impl Builder<'_> {
         }
         self.stats.faces_removed += self.lit.len() as u64;
         self.stats.faces_added += self.tent.len() as u64;
-        // every vertex the change touches is read (the table must be complete for them)
+        // every vertex the change touches is read (the table must be complete for them); the
+        // new one is not a vertex yet
+        self.runs[pv as usize] = NIL;
         for t in &self.tent {
             for &x in &t.0 {
                 if self.runs[x as usize] == UNKNOWN {
@@ -468,6 +471,28 @@ pub fn build_within(
     max_bytes: Option<u64>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<(Built, Option<DelaunayError>), DelaunayError> {
+    build_on(points, retention, max_bytes, 1, progress)
+}
+
+/// [`build_within`] on `threads` threads: with two or more, each insertion is planned on this
+/// thread (the walk, the lit faces, the tent, on a mirror of the newest triangulation) and made
+/// on the persistent store by a second thread — where there is one (a second core, or the
+/// WebAssembly host's pool); else in line. Every version, counter and saved file is the
+/// one-thread build's, word for word (but the build time); a memory budget stops it a few
+/// insertions later than on one thread (it reads what the store apart last said it holds).
+///
+/// # Errors
+/// As [`build`]; [`DelaunayError::NoThread`] for `threads == 0`.
+pub fn build_on(
+    points: impl Into<Arc<[Point]>>,
+    retention: Retention,
+    max_bytes: Option<u64>,
+    threads: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<(Built, Option<DelaunayError>), DelaunayError> {
+    if threads == 0 {
+        return Err(DelaunayError::NoThread);
+    }
     let clock = ptri_geom::clock::Clock::now();
     let points: Arc<[Point]> = points.into();
     let scale = validate(&points)?;
@@ -515,7 +540,11 @@ pub fn build_within(
         retention,
         stats: DelaunayStats { orient_tests: n, ..DelaunayStats::default() },
     };
-    let (mut d, stopped) = run(inner, va, progress, max_bytes)?;
+    let (mut d, stopped) = if threads > 1 && ptri_geom::apart::available() {
+        apart::run(inner, va, progress, max_bytes)?
+    } else {
+        run(inner, va, progress, max_bytes)?
+    };
     d.stats.build_ms = clock.ms();
     Ok((Built::Planar(Delaunay { inner: Arc::new(d) }), stopped))
 }
@@ -605,6 +634,7 @@ fn run(
     Ok((inner, stopped))
 }
 
+mod apart;
 mod family;
 mod file;
 mod history;

@@ -50,25 +50,31 @@ pub struct WasmDelaunaySnapshot {
 /// Past `max_bytes` (or what is left of WebAssembly's 4 GiB) the build stops with the versions
 /// that fit, and [`budget_error`](WasmDelaunay::budget_error) says so.
 ///
+/// With `threads` of 2 or more (on the threaded build, its pool set up), each insertion is
+/// planned on the calling thread and made on the store by a pool thread: the same versions.
+///
 /// # Errors
-/// An odd length, a non-finite coordinate (naming the point), a bad history or budget.
+/// An odd length, a non-finite coordinate (naming the point), a bad history, budget or thread
+/// count.
 #[wasm_bindgen(js_name = wasmBuildDelaunay)]
 pub fn build_delaunay(
     xy: &[f64],
     history: &str,
     progress: Option<Progress>,
     max_bytes: f64,
+    threads: f64,
 ) -> Result<WasmDelaunay, Failure> {
     let pts = crate::args::flat_points2(xy, "points")?;
     let retention: ptri_hull::Retention = crate::args::retention_of(history)?;
     let budget = crate::hull::budget_of(max_bytes)?;
+    let threads = crate::hull::threads_of(threads)?;
     let before = crate::alloc::net();
     let mut report = |done: usize, total: usize| {
         if let Some(f) = &progress {
             f.report(&JsValue::NULL, done as f64, total as f64);
         }
     };
-    let (built, stopped) = delaunay::build_within(pts, retention, budget, &mut report).map_err(err)?;
+    let (built, stopped) = delaunay::build_on(pts, retention, budget, threads, &mut report).map_err(err)?;
     let kind = match built {
         Built::Planar(d) => Kind::Planar(d),
         Built::Degenerate(g) => Kind::Degenerate(g, xy.to_vec()),

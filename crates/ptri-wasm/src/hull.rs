@@ -58,7 +58,7 @@ pub(crate) fn budget_of(max_bytes: f64) -> Result<Option<u64>, Failure> {
 
 /// A build's threads: an integer from 1 to 64 (2 or more: its store written on a thread of the
 /// threaded build's pool; one thread where there is none).
-fn threads_of(threads: f64) -> Result<usize, Failure> {
+pub(crate) fn threads_of(threads: f64) -> Result<usize, Failure> {
     if threads.fract() == 0.0 && (1.0..=64.0).contains(&threads) {
         Ok(threads as usize)
     } else {
