@@ -10,7 +10,7 @@ use super::{
     BUDGET_EVERY, DelaunayError, DelaunayStats, GHOST, Inner, Point, Retention, Step, UNKNOWN, in_circle_of, orient_of,
     rot, strictly_between,
 };
-use ptri_complex::lean::{NIL, ReplaceScratch, Store, Version};
+use ptri_complex::lean::{ChunkSupply, NIL, ReplaceScratch, Store, Version};
 use ptri_geom::apart;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -329,6 +329,10 @@ struct Insertions {
 /// The insertions a batch carries at most.
 const BATCH: usize = 64;
 
+/// Chunks made ahead for the store apart (64 KiB each; a batch of insertions keeping every
+/// version takes about two).
+const SUPPLY_AHEAD: usize = 16;
+
 impl apart::Batch<Keeper> for Insertions {
     fn apply(self, k: &mut Keeper) {
         let w = &self.words;
@@ -408,6 +412,10 @@ pub(super) fn run(
     };
     let steps_bytes = (steps.capacity() * std::mem::size_of::<Step>()) as u64;
     let (grown, applied) = (Arc::new(AtomicU64::new(0)), Arc::new(AtomicU64::new(0)));
+    // the store's new chunks made on this thread (their filling and first-touch page faults were
+    // a quarter of the store's work), a few batches ahead
+    let supply = ChunkSupply::new(Store::CHUNK_WORDS);
+    store.set_supply(Some(Arc::clone(&supply)));
     let keeper = Keeper {
         start_bytes: store.bytes() as u64,
         store,
@@ -424,6 +432,8 @@ pub(super) fn run(
         applied: Arc::clone(&applied),
     };
     let mut sink = apart::Sink::<Keeper, Insertions>::new(keeper, true, 8);
+    let ahead = if sink.is_apart() { SUPPLY_AHEAD } else { 0 };
+    supply.top_up(ahead);
     let mut pl = Planner {
         pts: &pts,
         m,
@@ -478,6 +488,7 @@ pub(super) fn run(
                 if in_batch == BATCH {
                     let full = std::mem::replace(&mut words, fresh(&spare));
                     sink.send(Insertions { words: full, spare: Arc::clone(&spare) });
+                    supply.top_up(ahead);
                     in_batch = 0;
                 }
             }
@@ -491,6 +502,7 @@ pub(super) fn run(
         sink.send(Insertions { words, spare: Arc::clone(&spare) });
     }
     let mut k = sink.join();
+    k.store.set_supply(None);
     result?;
     let stopped = over.map(|(limit, per)| {
         let grown = (k.store.bytes() as u64).saturating_sub(k.start_bytes);

@@ -56,6 +56,10 @@ fn std_thread(job: Box<dyn FnOnce() + Send + 'static>) -> bool {
     std::thread::Builder::new().name("ptri-apart".into()).spawn(job).is_ok()
 }
 
+/// How long a build whose queue is full waits for a job that has not started before it takes
+/// the recorder back.
+const START_WAIT: std::time::Duration = std::time::Duration::from_millis(50);
+
 /// A queue of at most `cap` items; closed, it takes no more and gives what it holds.
 struct Queue<T> {
     held: Mutex<(VecDeque<T>, bool)>,
@@ -82,6 +86,23 @@ impl<T> Queue<T> {
         let mut g = self.lock();
         while wait && g.0.len() >= self.cap && !g.1 {
             g = self.emptied.wait(g).unwrap_or_else(std::sync::PoisonError::into_inner);
+        }
+        if g.1 || g.0.len() >= self.cap {
+            return Err(t);
+        }
+        g.0.push_back(t);
+        self.filled.notify_one();
+        Ok(())
+    }
+    /// Queues `t`, waiting about `within` at most for room (in ten waits: WebAssembly has no
+    /// clock to read, only waits that time out); closed or still full, gives it back.
+    fn push_within(&self, t: T, within: std::time::Duration) -> Result<(), T> {
+        let mut g = self.lock();
+        for _ in 0..10 {
+            if g.0.len() < self.cap || g.1 {
+                break;
+            }
+            g = self.emptied.wait_timeout(g, within / 10).unwrap_or_else(std::sync::PoisonError::into_inner).0;
         }
         if g.1 || g.0.len() >= self.cap {
             return Err(t);
@@ -173,7 +194,11 @@ impl<R: Send + 'static, B: Batch<R>> Side<R, B> {
         if let Some(r) = self.inline.as_mut() {
             return b.apply(r);
         }
-        if let Err(b) = self.batches.push(b, false) {
+        let Err(b) = self.batches.push(b, false) else { return };
+        // full: a job not started yet is most often starting (a thread's start or wake-up takes
+        // longer than a build takes to fill the queue); it gets a moment before the batches are
+        // taken back (measured: natively, a third of 100K-point builds took their store back)
+        if let Err(b) = self.batches.push_within(b, START_WAIT) {
             match self.take_back() {
                 Some(r) => b.apply(r),
                 // the job runs: it empties the queue (closed only by join, drop or the job's
@@ -236,7 +261,7 @@ impl<R: Send + 'static, B: Batch<R>> Sink<R, B> {
     /// Whether the batches go to a thread apart.
     #[must_use]
     pub fn is_apart(&self) -> bool {
-        matches!(self, Sink::Apart(_))
+        matches!(self, Sink::Apart(side) if side.inline.is_none())
     }
     /// Applies `b`, here or apart.
     pub fn send(&mut self, b: B) {

@@ -48,7 +48,7 @@ impl<const BITS: u32> Pool<u32, BITS> {
         if u64::from(len) > cap || (len == 0) != chunks.is_empty() {
             return Err(malformed(format!("{what}: {len} slots in {cap}")));
         }
-        Ok(Pool { chunks, len })
+        Ok(Pool { chunks, len, supply: None })
     }
 
     /// Whether `n` slots from `i` lie in one chunk, below the length.

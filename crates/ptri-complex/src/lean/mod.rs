@@ -33,11 +33,58 @@ pub const NIL: u32 = u32::MAX;
 pub struct Pool<T: Copy + Default, const BITS: u32> {
     chunks: Vec<Arc<[T]>>,
     len: u32,
+    /// Where full-size chunks come from, made ahead by another thread (none: made here).
+    supply: Option<Arc<ChunkSupply<T>>>,
 }
 
 impl<T: Copy + Default, const BITS: u32> Default for Pool<T, BITS> {
     fn default() -> Self {
-        Pool { chunks: Vec::new(), len: 0 }
+        Pool { chunks: Vec::new(), len: 0, supply: None }
+    }
+}
+
+/// Full-size chunks of default values made ahead, by a thread with time to spare, for the pools
+/// of a store written on another thread: a new chunk's allocation, its filling and its pages'
+/// first-touch faults then cost the thread that makes them, not the one writing the store (a
+/// quarter of a persistent Delaunay's store work, measured). A pool takes one only when it
+/// would make a chunk of that size; nothing a version holds depends on where a chunk came from.
+#[derive(Debug)]
+pub struct ChunkSupply<T> {
+    chunks: std::sync::Mutex<Vec<Arc<[T]>>>,
+    len: usize,
+    made: std::sync::atomic::AtomicUsize,
+}
+
+impl<T: Copy + Default> ChunkSupply<T> {
+    /// A supply of chunks of `len` values (the pools' chunk size: `1 << BITS`).
+    #[must_use]
+    pub fn new(len: usize) -> Arc<ChunkSupply<T>> {
+        Arc::new(ChunkSupply { chunks: std::sync::Mutex::new(Vec::new()), len, made: Default::default() })
+    }
+
+    /// A chunk made ahead, if one waits.
+    fn take(&self) -> Option<Arc<[T]>> {
+        self.chunks.lock().ok()?.pop()
+    }
+
+    /// Makes chunks until `keep` wait (each made outside the lock); the number made.
+    pub fn top_up(&self, keep: usize) -> usize {
+        let have = self.chunks.lock().map_or(keep, |c| c.len());
+        for _ in have..keep {
+            let chunk: Arc<[T]> = std::iter::repeat_n(T::default(), self.len).collect();
+            if let Ok(mut c) = self.chunks.lock() {
+                c.push(chunk);
+            }
+        }
+        let n = keep.saturating_sub(have);
+        self.made.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+        n
+    }
+
+    /// The chunks made so far.
+    #[must_use]
+    pub fn made(&self) -> usize {
+        self.made.load(std::sync::atomic::Ordering::Relaxed)
     }
 }
 
@@ -120,7 +167,12 @@ impl<T: Copy + Default, const BITS: u32> Pool<T, BITS> {
             // are made at full size, in one allocation
             let size =
                 if c == 0 { need.next_power_of_two().max(16).min(Self::CHUNK as usize) } else { Self::CHUNK as usize };
-            self.chunks.push(std::iter::repeat_n(T::default(), size).collect());
+            let made = if c == 0 { None } else { self.supply.as_ref().and_then(|s| s.take()) };
+            match made {
+                // made ahead: unshared and full of default values, as one made here would be
+                Some(chunk) if chunk.len() == size => self.chunks.push(chunk),
+                _ => self.chunks.push(std::iter::repeat_n(T::default(), size).collect()),
+            }
         } else if self.chunks[c].len() < need {
             let size = need.next_power_of_two().min(Self::CHUNK as usize);
             let old = &self.chunks[c];
@@ -507,7 +559,20 @@ impl Store {
         for f in &mut nodes.free {
             f.clear();
         }
-        Store { nodes, stride: self.stride, lists: self.lists.fork() }
+        nodes.pool.supply = None;
+        let mut lists = self.lists.fork();
+        lists.pool.supply = None;
+        Store { nodes, stride: self.stride, lists }
+    }
+
+    /// The chunk size of the store's arenas, in words (what a [`ChunkSupply`] for it makes).
+    pub const CHUNK_WORDS: usize = 1 << 14;
+
+    /// Takes the arenas' new full-size chunks from `supply` while it has some (`None`: makes
+    /// them here again). For a store written on one thread while another has time to spare.
+    pub fn set_supply(&mut self, supply: Option<Arc<ChunkSupply<u32>>>) {
+        self.nodes.pool.supply.clone_from(&supply);
+        self.lists.pool.supply = supply;
     }
 
     /// Bytes held by the arenas.

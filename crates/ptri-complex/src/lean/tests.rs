@@ -129,3 +129,37 @@ fn the_compressed_trie_matches_a_map_in_every_kept_version() {
         }
     }
 }
+
+/// A store whose chunks come from a supply made ahead holds what one that makes its own holds,
+/// word for word, and takes the chunks (a pool takes one only for a new full-size chunk).
+#[test]
+fn a_store_fed_by_a_chunk_supply_is_the_store_that_makes_its_own() {
+    let build = |supply: Option<Arc<ChunkSupply<u32>>>| {
+        let mut s = Store::without_data();
+        s.set_supply(supply.clone());
+        let mut v = Version::empty();
+        let mut kept = Vec::new();
+        // a fan of triangles about vertex 0, each version kept: new nodes and runs every time
+        for i in 1..6000u32 {
+            s.add_triangle(&mut v, [0, i, i + 1], 0);
+            if let Some(sp) = &supply {
+                sp.top_up(2);
+            }
+            s.freeze();
+            kept.push(v);
+        }
+        s.set_supply(None);
+        let mut w = ptri_geom::file::Writer::new(ptri_geom::file::Kind::Hull, 0);
+        s.write(&mut w);
+        let lists: Vec<Vec<u32>> = kept.iter().step_by(997).map(|v| s.list(v, 0).to_vec()).collect();
+        (w.finish(), lists, s.bytes())
+    };
+    let supply = ChunkSupply::new(Store::CHUNK_WORDS);
+    let fed = build(Some(Arc::clone(&supply)));
+    let own = build(None);
+    assert!(fed == own, "the store fed by a supply differs");
+    assert!(own.2 > 8 * Store::CHUNK_WORDS * 4, "too small to take chunks: {} bytes", own.2);
+    // the chunks it took were made again: more than the two kept waiting
+    assert!(supply.top_up(0) == 0 && supply.chunks.lock().unwrap().len() == 2);
+    assert!(supply.made() > 2, "no chunk was taken from the supply");
+}
