@@ -776,6 +776,10 @@ describe.skipIf(!have && allowSkip)('the Delaunay view in Chromium', () => {
     const lib = buildDelaunay(delaunayPoints('degenerate', 3000, 1));
     const { page, problems } = await open('delaunay.html?family=degenerate&n=3000&seed=1');
     await page.waitForFunction(() => document.body.dataset.state === 'ready', undefined, { timeout: 60_000 });
+    // the dev server isolates the page: built on two threads (the store on a pool thread), and
+    // every version checked below is the library's one-thread build's
+    expect(await page.evaluate(() => document.body.dataset.threads)).toBe('2');
+    expect(await page.textContent('[data-testid="d-build-ms"]')).toMatch(/^\d+ ms on 2 threads$/);
     expect(Number(await page.getAttribute('[data-testid="d-timeline"]', 'max'))).toBe(lib.length - 1);
     for (const k of [lib.length - 1, 0, 700, 42]) {
       await page.$eval('[data-testid="d-timeline"]', (el, v) => {

@@ -2,7 +2,17 @@
 // makes each asked-for version into index buffers over the points (edges, hull, the new point's
 // tent, the pending points), so the page only hands them to three.js.
 import { post, serve, words } from './serve';
-import { buildDelaunay, delaunayPoints, init, loadDelaunay, parsePoints2, type DelaunayHistory } from '../js/index.js';
+import { buildDelaunay, delaunayPoints, init, initThreads, loadDelaunay, parsePoints2, type DelaunayHistory, type Threads } from '../js/index.js';
+
+// the threaded build where the page is cross-origin isolated (a pool thread writes each build's
+// persistent store while this worker plans its insertions), else the single-threaded one
+let loading: Promise<Threads> | null = null;
+function load(): Promise<Threads> {
+  loading ??= self.crossOriginIsolated
+    ? initThreads({ threads: 1 })
+    : init().then(() => ({ threads: 0, threaded: false, reason: 'the page is not cross-origin isolated (no COOP/COEP headers), so it has no shared memory' }));
+  return loading;
+}
 
 const futures: DelaunayHistory[] = [];
 
@@ -62,7 +72,7 @@ function version(f: number, step: number) {
 }
 
 async function handle(m: { type: string; [k: string]: unknown }): Promise<void> {
-  await init();
+  const threads = await load();
   switch (m.type) {
     case 'build': {
       let pts: Float64Array;
@@ -74,7 +84,9 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
       const n = pts.length / 2;
       const t0 = performance.now();
       let last = 0;
+      const on = threads.threaded && threads.threads > 0 ? 2 : 1;
       const d = buildDelaunay(pts, {
+        threads: on,
         onProgress: (done, total) => {
           const now = performance.now();
           if (now - last > 60) {
@@ -94,7 +106,7 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
       futures.length = 0;
       futures.push(d);
       const points = d.points;
-      post({ type: 'built', future: 0, name: 'root', length: d.length, ms, memoryBytes: d.memoryBytes, points, duplicates: d.duplicates.length / 2 }, [points.buffer]);
+      post({ type: 'built', future: 0, name: 'root', length: d.length, ms, memoryBytes: d.memoryBytes, points, duplicates: d.duplicates.length / 2, threads: on, oneThreadWhy: threads.reason }, [points.buffer]);
       return;
     }
     case 'open': {
@@ -150,4 +162,4 @@ async function handle(m: { type: string; [k: string]: unknown }): Promise<void> 
   }
 }
 
-serve<{ type: string; [k: string]: unknown }>(handle, (m, message) => ({ type: 'error', during: m.type, seq: m.seq, message }));
+serve<{ type: string; [k: string]: unknown }>(handle, (m, message) => ({ type: 'error', during: m.type, seq: m.seq, message }), load);

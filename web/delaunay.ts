@@ -11,6 +11,9 @@ interface Future {
   ms: number;
   memoryBytes: number;
   points: Float64Array;
+  /** The threads it was built on (2: its store written on a pool thread; none for a fork or a file), and why one. */
+  threads?: number;
+  oneThreadWhy?: string;
 }
 
 const canvas = $<HTMLCanvasElement>('d-view');
@@ -182,7 +185,13 @@ function listFutures(): void {
 function select(i: number, step: number): void {
   current = i;
   const f = futures[i];
-  $('d-build-ms').textContent = `${f.ms.toFixed(0)} ms`;
+  $('d-build-ms').textContent = `${f.ms.toFixed(0)} ms${f.threads === undefined ? '' : f.threads === 2 ? ' on 2 threads' : ' on one thread'}`;
+  $('d-build-ms').title =
+    f.threads === 2
+      ? 'each insertion planned in the worker and made on the persistent store by a pool thread (the threaded WebAssembly build: the page is cross-origin isolated)'
+      : f.threads === 1
+        ? `the single-threaded WebAssembly build: ${f.oneThreadWhy ?? ''}`
+        : '';
   $('d-mem').textContent = `${(f.memoryBytes / 1e6).toFixed(1)} MB`;
   listFutures();
   want(i, step);
@@ -222,7 +231,8 @@ worker.onmessage = (ev: MessageEvent) => {
     case 'built': {
       $<HTMLProgressElement>('d-progress').hidden = true;
       $('d-status').textContent = 'ready';
-      const f: Future = { name: m.name, length: m.length, ms: m.ms, memoryBytes: m.memoryBytes, points: m.points };
+      const f: Future = { name: m.name, length: m.length, ms: m.ms, memoryBytes: m.memoryBytes, points: m.points, threads: m.threads, oneThreadWhy: m.oneThreadWhy };
+      if (m.future === 0) document.body.dataset.threads = m.threads === undefined ? '' : String(m.threads);
       if (m.future === 0) {
         futures.length = 0;
         shown = null;
