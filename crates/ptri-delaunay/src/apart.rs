@@ -10,7 +10,7 @@ use super::{
     BUDGET_EVERY, DelaunayError, DelaunayStats, GHOST, Inner, Point, Retention, Step, UNKNOWN, in_circle_of, orient_of,
     rot, strictly_between,
 };
-use ptri_complex::lean::{ChunkSupply, NIL, ReplaceScratch, Store, Version};
+use ptri_complex::lean::{ChunkSupply, ListOp, NIL, ReplaceScratch, Store, Version};
 use ptri_geom::apart;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -307,8 +307,6 @@ struct Keeper {
     v: Version,
     runs: Vec<u32>,
     scratch: ReplaceScratch,
-    lit: Vec<[u32; 3]>,
-    tent: Vec<([u32; 3], u32)>,
     steps: Vec<Step>,
     start: usize,
     retention: Retention,
@@ -319,8 +317,9 @@ struct Keeper {
     applied: Arc<AtomicU64>,
 }
 
-/// Planned insertions, one after another: `point, pos, lit count, tent count`, the lit faces'
-/// names, the tent faces.
+/// Planned insertions, one after another: `point, pos, lit count, tent count, op count`, then the
+/// store's list changes as [`ReplaceScratch::plan`] grouped them (`vertex, second, third,
+/// added`): the grouping is done on the planning thread.
 struct Insertions {
     words: Vec<u32>,
     spare: Arc<std::sync::Mutex<Vec<Vec<u32>>>>,
@@ -338,20 +337,19 @@ impl apart::Batch<Keeper> for Insertions {
         let w = &self.words;
         let mut at = 0;
         let mut pos = 0;
-        while at + 4 <= w.len() {
-            let (point, p, nl, nt) = (w[at], w[at + 1], w[at + 2] as usize, w[at + 3] as usize);
-            at += 4;
-            k.lit.clear();
-            k.tent.clear();
-            for l in w[at..at + 3 * nl].chunks_exact(3) {
-                k.lit.push([l[0], l[1], l[2]]);
-            }
-            at += 3 * nl;
-            for t in w[at..at + 3 * nt].chunks_exact(3) {
-                k.tent.push(([t[0], t[1], t[2]], 0));
-            }
-            at += 3 * nt;
-            k.make(point, p);
+        while at + 5 <= w.len() {
+            let (point, p, nl, nt, no) = (w[at], w[at + 1], w[at + 2] as usize, w[at + 3] as usize, w[at + 4] as usize);
+            at += 5;
+            let ops = &w[at..at + 4 * no];
+            at += 4 * no;
+            k.scratch.set_ops(ops.chunks_exact(4).map(|o| ListOp {
+                vertex: o[0],
+                second: o[1],
+                third: o[2],
+                data: 0,
+                added: o[3] != 0,
+            }));
+            k.make(point, p, nl, nt);
             pos = p;
         }
         k.grown.store((k.store.bytes() as u64).saturating_sub(k.start_bytes), Ordering::Relaxed);
@@ -366,19 +364,18 @@ impl apart::Batch<Keeper> for Insertions {
 
 impl Keeper {
     /// The serial build's change of the store for one insertion, and its step kept.
-    fn make(&mut self, point: u32, pos: u32) {
+    fn make(&mut self, point: u32, pos: u32, lit: usize, tent: usize) {
         // the new vertex is not one yet: no lookup finds that
         self.runs[point as usize + 1] = NIL;
-        for t in &self.tent {
-            for &x in &t.0 {
-                if self.runs[x as usize] == UNKNOWN {
-                    self.runs[x as usize] = self.store.run(&self.v, x);
-                }
+        for o in self.scratch.ops() {
+            let x = o.vertex as usize;
+            if self.runs[x] == UNKNOWN {
+                self.runs[x] = self.store.run(&self.v, o.vertex);
             }
         }
-        let n = self.v.triangles() + self.tent.len() - self.lit.len();
+        let n = self.v.triangles() + tent - lit;
         let runs = &mut self.runs;
-        self.store.replace_cached(&mut self.v, &self.lit, &self.tent, &mut self.scratch, Some((runs, &|x| x as usize)));
+        self.store.replace_planned(&mut self.v, lit, tent, &mut self.scratch, Some((runs, &|x| x as usize)));
         self.v.set_triangles(n);
         let step = self.start + self.steps.len() + 1;
         let keep = self.retention.keeps(step) || pos as usize + 1 == self.total;
@@ -422,8 +419,6 @@ pub(super) fn run(
         v: inner.base,
         runs: vec![UNKNOWN; pts.len() + 1],
         scratch: ReplaceScratch::default(),
-        lit: Vec::new(),
-        tent: Vec::new(),
         steps,
         start: inner.start,
         retention: inner.retention,
@@ -447,9 +442,10 @@ pub(super) fn run(
     };
     let spare = Arc::new(std::sync::Mutex::new(Vec::new()));
     let fresh = |spare: &std::sync::Mutex<Vec<Vec<u32>>>| {
-        spare.lock().ok().and_then(|mut s| s.pop()).unwrap_or_else(|| Vec::with_capacity(BATCH * 48))
+        spare.lock().ok().and_then(|mut s| s.pop()).unwrap_or_else(|| Vec::with_capacity(BATCH * 160))
     };
     let mut words = fresh(&spare);
+    let mut plan = ReplaceScratch::default();
     let mut in_batch = 0;
     let mut over = None;
     let mut result = Ok(());
@@ -477,12 +473,11 @@ pub(super) fn run(
             }
             Ok(None) => {
                 let o = &pl.out;
-                words.extend_from_slice(&[i, pos as u32, o.lit.len() as u32, o.tent.len() as u32]);
-                for l in &o.lit {
-                    words.extend_from_slice(l);
-                }
-                for t in &o.tent {
-                    words.extend_from_slice(&t.0);
+                plan.plan(&o.lit, &o.tent);
+                let ops = plan.ops();
+                words.extend_from_slice(&[i, pos as u32, o.lit.len() as u32, o.tent.len() as u32, ops.len() as u32]);
+                for op in ops {
+                    words.extend_from_slice(&[op.vertex, op.second, op.third, u32::from(op.added)]);
                 }
                 in_batch += 1;
                 if in_batch == BATCH {

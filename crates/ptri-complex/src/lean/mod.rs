@@ -768,7 +768,7 @@ impl Store {
 
 mod replace;
 pub use file::Seen;
-pub use replace::ReplaceScratch;
+pub use replace::{ListOp, ReplaceScratch};
 
 #[cfg(test)]
 mod tests;

@@ -6,13 +6,18 @@ use super::*;
 
 /// One rotation's change in a [`Store::replace`]: in `vertex`'s list, the entry `second → third`
 /// (with `data`) removed or added.
-#[derive(Clone, Copy, Debug)]
-struct ListOp {
-    vertex: u32,
-    second: u32,
-    third: u32,
-    data: u32,
-    added: bool,
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ListOp {
+    /// The vertex whose list changes.
+    pub vertex: u32,
+    /// The entry's second vertex.
+    pub second: u32,
+    /// Its third vertex.
+    pub third: u32,
+    /// Its data (ignored by a store without data).
+    pub data: u32,
+    /// Added (else removed).
+    pub added: bool,
 }
 
 /// One touched vertex of a [`Store::replace`]: its ops `ops[first..end]` and its old list's run.
@@ -62,33 +67,26 @@ impl Store {
         removed: &[[u32; 3]],
         added: &[([u32; 3], u32)],
         scratch: &mut ReplaceScratch,
+        cache: Option<(&mut [u32], &dyn Fn(u32) -> usize)>,
+    ) -> u64 {
+        scratch.plan(removed, added);
+        self.replace_planned(v, removed.len(), added.len(), scratch, cache)
+    }
+
+    /// [`replace_cached`](Store::replace_cached) of the change planned in `scratch`
+    /// ([`ReplaceScratch::plan`] here, or [`ReplaceScratch::set_ops`] with the ops another
+    /// thread planned): `removed` triangles go, `added` come.
+    #[allow(clippy::type_complexity)]
+    pub fn replace_planned(
+        &mut self,
+        v: &mut Version,
+        removed: usize,
+        added: usize,
+        scratch: &mut ReplaceScratch,
         mut cache: Option<(&mut [u32], &dyn Fn(u32) -> usize)>,
     ) -> u64 {
         let ReplaceScratch { ops, list, groups } = scratch;
         let mut keys = 0u64;
-        // every rotation's change, grouped by vertex by a stable sort (a vertex's entries keep
-        // their order): an insertion sort for the usual few
-        ops.clear();
-        let op = |vertex, second, third, data, added| ListOp { vertex, second, third, data, added };
-        for &[a, b, c] in removed {
-            ops.extend([op(a, b, c, 0, false), op(b, c, a, 0, false), op(c, a, b, 0, false)]);
-        }
-        for &([a, b, c], d) in added {
-            ops.extend([op(a, b, c, d, true), op(b, c, a, d, true), op(c, a, b, d, true)]);
-        }
-        if ops.len() <= 64 {
-            for i in 1..ops.len() {
-                let o = ops[i];
-                let mut j = i;
-                while j > 0 && ops[j - 1].vertex > o.vertex {
-                    ops[j] = ops[j - 1];
-                    j -= 1;
-                }
-                ops[j] = o;
-            }
-        } else {
-            ops.sort_by_key(|o| o.vertex);
-        }
         // each vertex's old list first, all of them before any is read: their loads (from all
         // over the arena) go out together
         groups.clear();
@@ -133,7 +131,48 @@ impl Store {
                 c[at(x)] = run;
             }
         }
-        v.triangles = v.triangles + added.len() as u32 - removed.len() as u32;
+        v.triangles = v.triangles + added as u32 - removed as u32;
         keys
+    }
+}
+
+impl ReplaceScratch {
+    /// Plans replacing `removed` by `added`: every rotation's change of a list, grouped by
+    /// vertex by a stable sort (a vertex's entries keep their order).
+    pub fn plan(&mut self, removed: &[[u32; 3]], added: &[([u32; 3], u32)]) {
+        let ops = &mut self.ops;
+        ops.clear();
+        let op = |vertex, second, third, data, added| ListOp { vertex, second, third, data, added };
+        for &[a, b, c] in removed {
+            ops.extend([op(a, b, c, 0, false), op(b, c, a, 0, false), op(c, a, b, 0, false)]);
+        }
+        for &([a, b, c], d) in added {
+            ops.extend([op(a, b, c, d, true), op(b, c, a, d, true), op(c, a, b, d, true)]);
+        }
+        if ops.len() <= 64 {
+            for i in 1..ops.len() {
+                let o = ops[i];
+                let mut j = i;
+                while j > 0 && ops[j - 1].vertex > o.vertex {
+                    ops[j] = ops[j - 1];
+                    j -= 1;
+                }
+                ops[j] = o;
+            }
+        } else {
+            ops.sort_by_key(|o| o.vertex);
+        }
+    }
+
+    /// The changes planned, grouped by vertex.
+    #[must_use]
+    pub fn ops(&self) -> &[ListOp] {
+        &self.ops
+    }
+
+    /// Sets the planned changes to `ops` (as [`plan`](Self::plan) made them, on another thread).
+    pub fn set_ops(&mut self, ops: impl IntoIterator<Item = ListOp>) {
+        self.ops.clear();
+        self.ops.extend(ops);
     }
 }
