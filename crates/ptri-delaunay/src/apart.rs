@@ -90,6 +90,17 @@ impl Mirror {
         Ok(m)
     }
 
+    /// Bytes it holds (for the build's memory budget).
+    fn bytes(&self) -> u64 {
+        let words = self.tri.capacity()
+            + self.adj.capacity()
+            + self.out.capacity()
+            + self.free.capacity()
+            + self.mark.capacity()
+            + self.first.capacity();
+        words as u64 * 4
+    }
+
     #[inline]
     fn vertex(&self, f: Face, k: u32) -> u32 {
         self.tri[f.edge(k) as usize]
@@ -427,8 +438,8 @@ pub(super) fn run(
         applied: Arc::clone(&applied),
     };
     let mut sink = apart::Sink::<Keeper, Insertions>::new(keeper, true, 8);
-    let ahead = if sink.is_apart() { SUPPLY_AHEAD } else { 0 };
-    supply.top_up(ahead);
+    let ahead_chunks = if sink.is_apart() { SUPPLY_AHEAD } else { 0 };
+    supply.top_up(ahead_chunks);
     let mut pl = Planner {
         pts: &pts,
         m,
@@ -457,7 +468,9 @@ pub(super) fn run(
             && pos % BUDGET_EVERY == 0
         {
             let (g, done) = (grown.load(Ordering::Relaxed), applied.load(Ordering::Relaxed));
-            let held = fixed + g + steps_bytes;
+            // beside the store: the mirror, and the chunks made ahead
+            let aside = pl.m.bytes() + (ahead_chunks * Store::CHUNK_WORDS * 4) as u64;
+            let held = fixed + g + steps_bytes + aside;
             let per = g.checked_div(done).unwrap_or(0);
             // the insertions planned but not yet applied cost what the applied ones did
             let ahead = (pos as u64).saturating_sub(done);
@@ -483,7 +496,7 @@ pub(super) fn run(
                 if in_batch == BATCH {
                     let full = std::mem::replace(&mut words, fresh(&spare));
                     sink.send(Insertions { words: full, spare: Arc::clone(&spare) });
-                    supply.top_up(ahead);
+                    supply.top_up(ahead_chunks);
                     in_batch = 0;
                 }
             }
@@ -501,7 +514,7 @@ pub(super) fn run(
     result?;
     let stopped = over.map(|(limit, per)| {
         let grown = (k.store.bytes() as u64).saturating_sub(k.start_bytes);
-        let held = fixed + grown + steps_bytes;
+        let held = fixed + grown + steps_bytes + pl.m.bytes();
         let done = k.steps.last().map_or(0, |s| s.pos as usize + 1);
         DelaunayError::OverBudget { steps: k.steps.len(), held, limit, need: per * (total - done) as u64 }
     });

@@ -65,7 +65,7 @@ fn forks_budgets_and_bad_thread_counts() {
     let edit = ptri_delaunay::Edit { add_points: vec![[0.5, 0.5], [0.25, 0.75]], remove_points: vec![3999] };
     let (a, b) = (one.fork(1000, &edit).unwrap(), two.fork(1000, &edit).unwrap());
     assert_eq!(a.last().triangles(), b.last().triangles());
-    for max in [1_000_000u64, 4_000_000] {
+    for max in [2_500_000u64, 4_500_000] {
         let (built, stopped) = build_on(pts.clone(), Retention::FULL, Some(max), 2, &mut |_, _| {}).unwrap();
         let Some(DelaunayError::OverBudget { steps, .. }) = stopped else { panic!("{max}: not stopped") };
         let Built::Planar(d) = built else { panic!("degenerate") };
