@@ -25,7 +25,7 @@ function time(f) {
 
 function nativeFull(dist, n) {
   if (!existsSync(native)) return NaN;
-  const r = execFileSync('sh', ['-c', `"${native}" hull --dist ${dist} -n ${n} --format none --stats --history full 2>&1 >/dev/null`], {
+  const r = execFileSync('sh', ['-c', `"${native}" hull --dist ${dist} -n ${n} --format none --stats --history full --threads 1 2>&1 >/dev/null`], {
     encoding: 'utf8',
   });
   return JSON.parse(r.trim()).hull_ms;

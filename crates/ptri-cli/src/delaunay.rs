@@ -56,11 +56,12 @@ pub struct DelaunayArgs {
     /// without building again.
     #[arg(long)]
     pub save: Option<String>,
-    /// Threads of the build (default 1). 2: each insertion planned on this thread (on a mirror
-    /// of the triangulation) and made on the persistent store by a second thread; the versions,
-    /// counters and saved file are the one-thread build's, word for word.
-    #[arg(long, default_value_t = 1)]
-    pub threads: usize,
+    /// Threads of the build: 1; 2 (the default where the machine has two cores), each insertion
+    /// planned on this thread (on a mirror of the triangulation) and made on the persistent store
+    /// by a second thread; the versions, counters and saved file are the one-thread build's, word
+    /// for word. More than 2 do no more yet.
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 /// Reads `x y` lines; a first line `2` and a count line (qhull/rbox) are allowed. Errors name the
@@ -102,10 +103,12 @@ pub fn run(a: &DelaunayArgs) -> Result<(), UserError> {
     let retention = crate::parse_history(&a.history)?;
     let pts = read(a)?;
     let n = pts.len();
-    if a.threads == 0 {
-        return Err(UserError("--threads 0: expected at least 1".into()));
-    }
-    let (built, stopped) = delaunay::build_on(pts.clone(), retention, a.max_bytes, a.threads, &mut |_, _| {})?;
+    let threads = match a.threads {
+        Some(0) => return Err(UserError("--threads 0: expected at least 1".into())),
+        Some(t) => t,
+        None => crate::default_threads(),
+    };
+    let (built, stopped) = delaunay::build_on(pts.clone(), retention, a.max_bytes, threads, &mut |_, _| {})?;
     if let Some(e) = stopped {
         return Err(UserError(format!("--max-bytes: {e}")));
     }

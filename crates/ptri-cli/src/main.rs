@@ -175,9 +175,10 @@ struct HullArgs {
     /// Write version K instead of the last (0 = the first tetrahedron); `--verify` checks it.
     #[arg(long)]
     step: Option<usize>,
-    /// Threads of the build (default 1: one step at a time). 2: each step planned on this thread
-    /// (on a mirror of the surface) and made on the persistent store by a second thread, any light;
-    /// the versions are the one-thread build's, word for word (docs/benchmarks.md has the speed).
+    /// Threads of the build: 1, one step at a time; 2 (the default where the machine has two
+    /// cores), each step planned on this thread (on a mirror of the surface) and made on the
+    /// persistent store by a second thread, any light; the versions are the one-thread build's,
+    /// word for word (docs/benchmarks.md has the speed). More than 2 do no more without --rounds.
     #[arg(long)]
     threads: Option<usize>,
     /// With `--threads` and `--light priority`: plan rounds of the next steps in parallel instead
@@ -450,6 +451,9 @@ fn cmd_hull(a: &HullArgs) -> Result<(), UserError> {
             )));
         }
         Some(t) => t,
+        // two threads where there are two cores (the store written apart), but not for the
+        // complex's backends, which build on one
+        None if a.backend == "lean" => default_threads(),
         None => 1,
     };
     if a.save.is_some() && a.backend != "lean" {
@@ -598,4 +602,10 @@ fn degenerate_json(d: &Degenerate) -> serde_json::Value {
         j["axes"] = serde_json::json!(axes);
     }
     j
+}
+
+/// The threads a build runs on when `--threads` is not given: 2 where the machine has two cores
+/// or more (one plans each step, one writes the persistent store), else 1.
+pub(crate) fn default_threads() -> usize {
+    if std::thread::available_parallelism().map_or(1, usize::from) > 1 { 2 } else { 1 }
 }
