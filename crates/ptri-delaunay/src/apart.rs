@@ -7,8 +7,7 @@
 //! insertions.
 
 use super::{
-    BUDGET_EVERY, DelaunayError, DelaunayStats, GHOST, Inner, Point, Retention, Step, UNKNOWN, in_circle_of, orient_of,
-    rot, strictly_between,
+    BUDGET_EVERY, DelaunayError, DelaunayStats, GHOST, Inner, Point, Retention, Step, UNKNOWN, orient_of, rot,
 };
 use ptri_complex::lean::{ChunkSupply, ListOp, NIL, ReplaceScratch, Store, Version};
 use ptri_geom::apart;
@@ -145,27 +144,9 @@ impl Planner<'_> {
         &self.pts[(v - 1) as usize]
     }
 
-    /// The serial build's `lit`: strictly inside a solid face's circumcircle, or outside (or on
-    /// the open segment of) a ghost face's hull edge.
+    /// The serial build's test ([`super::lit`]).
     fn lit(&mut self, t: [u32; 3], p: &Point) -> bool {
-        let mut k = 0;
-        while k < 3 && t[k] != GHOST {
-            k += 1;
-        }
-        if k == 3 {
-            let (a, b, c) = (self.at(t[0]), self.at(t[1]), self.at(t[2]));
-            let mut n = self.stats.incircle_tests;
-            let r = in_circle_of(self.fast, a, b, c, p, &mut n);
-            self.stats.incircle_tests = n;
-            return r;
-        }
-        let (u, v) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-        let (pu, pv) = (*self.at(u), *self.at(v));
-        match orient_of(self.fast, &pu, &pv, p, &mut self.stats.orient_tests) {
-            1 => true,
-            0 => strictly_between(&pu, &pv, p),
-            _ => false,
-        }
+        super::lit(self.pts, self.fast, t, p, &mut self.stats)
     }
 
     /// The serial build's walk, on the mirror: from the solid face `(last, x, y)` with the

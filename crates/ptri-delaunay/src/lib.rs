@@ -168,6 +168,28 @@ fn in_circle_of(fast: bool, a: &Point, b: &Point, c: &Point, d: &Point, n: &mut 
     }
 }
 
+/// Whether face `t` (vertex ids) is lit by `p`: strictly inside a solid face's circumcircle, or
+/// outside a ghost face's hull edge (or on its open segment); counted in `stats`. The one test of
+/// the serial build and of the mirror a build on two threads plans on.
+fn lit(pts: &[Point], fast: bool, t: [u32; 3], p: &Point, stats: &mut DelaunayStats) -> bool {
+    let at = |v: u32| &pts[(v - 1) as usize];
+    let mut k = 0;
+    while k < 3 && t[k] != GHOST {
+        k += 1;
+    }
+    if k == 3 {
+        return in_circle_of(fast, at(t[0]), at(t[1]), at(t[2]), p, &mut stats.incircle_tests);
+    }
+    // ghost (u, v, GHOST): the outside of hull edge u -> v is on its left
+    let (u, v) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+    let (pu, pv) = (at(u), at(v));
+    match orient_of(fast, pu, pv, p, &mut stats.orient_tests) {
+        1 => true,
+        0 => strictly_between(pu, pv, p),
+        _ => false,
+    }
+}
+
 /// Whether `p`, on the line of `a` and `b`, lies strictly between them (exact: coordinate
 /// comparisons along an axis where they differ).
 fn strictly_between(a: &Point, b: &Point, p: &Point) -> bool {
@@ -309,25 +331,7 @@ impl Builder<'_> {
     }
 
     fn lit(&mut self, t: [u32; 3], p: &Point) -> bool {
-        let mut k = 0;
-        while k < 3 && t[k] != GHOST {
-            k += 1;
-        }
-        if k == 3 {
-            let (a, b, c) = (self.at(t[0]), self.at(t[1]), self.at(t[2]));
-            let mut n = self.stats.incircle_tests;
-            let r = in_circle_of(self.fast, a, b, c, p, &mut n);
-            self.stats.incircle_tests = n;
-            return r;
-        }
-        // ghost (u, v, GHOST): the outside of hull edge u -> v is on its left
-        let (u, v) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-        let (pu, pv) = (*self.at(u), *self.at(v));
-        match orient_of(self.fast, &pu, &pv, p, &mut self.stats.orient_tests) {
-            1 => true,
-            0 => strictly_between(&pu, &pv, p),
-            _ => false,
-        }
+        lit(self.pts, self.fast, t, p, &mut self.stats)
     }
 
     /// The face where a walk from the last point's faces to `p` stops: a solid face whose closed
