@@ -1,18 +1,11 @@
 // The Delaunay page's worker: builds (reporting progress), forks and checks triangulations, and
 // makes each asked-for version into index buffers over the points (edges, hull, the new point's
 // tent, the pending points), so the page only hands them to three.js.
-import { post, serve, words } from './serve';
-import { buildDelaunay, delaunayPoints, init, initThreads, loadDelaunay, parsePoints2, type DelaunayHistory, type Threads } from '../js/index.js';
+import { loadWithPool, post, serve, words } from './serve';
+import { buildDelaunay, delaunayPoints, loadDelaunay, parsePoints2, type DelaunayHistory } from '../js/index.js';
 
-// the threaded build where the page is cross-origin isolated (a pool thread writes each build's
-// persistent store while this worker plans its insertions), else the single-threaded one
-let loading: Promise<Threads> | null = null;
-function load(): Promise<Threads> {
-  loading ??= self.crossOriginIsolated
-    ? initThreads({ threads: 1 })
-    : init().then(() => ({ threads: 0, threaded: false, reason: 'the page is not cross-origin isolated (no COOP/COEP headers), so it has no shared memory' }));
-  return loading;
-}
+// the threaded build where the page is isolated (said with each build), else the single-threaded one
+const load = loadWithPool;
 
 const futures: DelaunayHistory[] = [];
 

@@ -1,6 +1,6 @@
 // What the pages' workers share: the library loaded once and announced, each request handled with
 // its failure answered as an error the page shows (in words: a WebAssembly trap says it is a bug).
-import { init } from '../js/index.js';
+import { init, initThreads, type Threads } from '../js/index.js';
 
 export const post = (m: unknown, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(m, transfer);
 
@@ -25,4 +25,17 @@ export function serve<M extends { type: string }>(handle: (m: M) => Promise<void
       .then(() => handle(m))
       .catch((e: unknown) => post(fail(m, words(e))));
   };
+}
+
+let withPool: Promise<Threads> | null = null;
+/**
+ * The threaded build with a pool of one thread where the page is cross-origin isolated (that
+ * thread writes a build's persistent store while the worker plans each step), else the
+ * single-threaded one and why; loaded once.
+ */
+export function loadWithPool(): Promise<Threads> {
+  withPool ??= self.crossOriginIsolated
+    ? initThreads({ threads: 1 })
+    : init().then(() => ({ threads: 0, threaded: false, reason: 'the page is not cross-origin isolated (no COOP/COEP headers), so it has no shared memory' }));
+  return withPool;
 }

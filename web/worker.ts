@@ -2,9 +2,9 @@
 // keeps every history, and answers each view's "show step k" with the patch from the version that
 // view shows (the library's HullView: what differs, read off the persistent record). Colours of the
 // points are made here, so the page only copies bytes.
-import { History, HullView, exportHull, init, initThreads, loadHistories, parsePoints, points, saveHistories, startHull, type Construction, type DistributionName, type Threads } from '../js/index.js';
+import { History, HullView, exportHull, loadHistories, parsePoints, points, saveHistories, startHull, type Construction, type DistributionName, type Threads } from '../js/index.js';
 import type { Patch, Phase, Reply, Request, StepView } from './protocol';
-import { post as send, serve, words } from './serve';
+import { loadWithPool, post as send, serve, words } from './serve';
 import { historyVariant } from './ui';
 
 interface Entry {
@@ -27,16 +27,8 @@ let generation = 0;
 
 const post = (r: Reply, transfer: Transferable[] = []) => send(r, transfer);
 
-// the threaded build where the page is cross-origin isolated (a pool thread writes each build's
-// persistent store while this worker plans its steps), else the single-threaded one: said with
-// each build
-let loading: Promise<Threads> | null = null;
-function load(): Promise<Threads> {
-  loading ??= self.crossOriginIsolated
-    ? initThreads({ threads: 1 })
-    : init().then(() => ({ threads: 0, threaded: false, reason: 'the page is not cross-origin isolated (no COOP/COEP headers), so it has no shared memory' }));
-  return loading;
-}
+// the threaded build where the page is isolated (said with each build), else the single-threaded one
+const load = loadWithPool;
 let threads: Threads = { threads: 0, threaded: false, reason: 'not loaded yet' };
 const message = words;
 
