@@ -244,3 +244,53 @@ export function sameNames(ours: readonly string[], core: string[], what: string)
     throw new Error(`ptri: the package's ${what} (${ours.join(', ')}) are not the core's (${core.join(', ')})`);
   }
 }
+
+/** @internal The threaded build's job bindings (`jobs.rs`). */
+interface JobBindings {
+  threadsCount(): number;
+  wasmHullJob(...a: Parameters<WasmModule['wasmBuildHull']>): RawJob;
+  wasmDelaunayJob(xy: Float64Array, history: string, maxBytes: number, threads: number): RawJob;
+  wasmTerrainJob(...a: Parameters<WasmModule['wasmBuildTerrain']>): RawJob;
+}
+/** @internal A build running on a pool thread (the threaded build's `WasmJob`). */
+export type RawJob = Owned & { readonly done: boolean; readonly inserted: number; readonly total: number; takeHull(): unknown; takeDelaunay(): unknown; takeTerrain(): unknown };
+
+/** @internal The job bindings while the threaded build's pool runs; null on the single-threaded build. */
+export function jobs(): JobBindings | null {
+  const m = wasm as unknown as Partial<JobBindings>;
+  return m.wasmHullJob && m.threadsCount && m.threadsCount() > 0 ? (m as JobBindings) : null;
+}
+
+/** @internal The threads a parallel build asks for by default: 2 with a pool of two or more (its plan and its store), else 1. */
+export function parallelThreads(): number {
+  const j = jobs();
+  return j && j.threadsCount() >= 2 ? 2 : 1;
+}
+
+/**
+ * @internal Waits, without blocking this thread, for `job` to end, calling `progress(inserted,
+ * total)` when it moved; then takes what it built (its error is thrown) and frees the job.
+ * Polled: the first look after 1 ms, then every 8 ms at most.
+ */
+export async function settle<T>(job: RawJob, take: (j: RawJob) => T, progress?: (done: number, total: number) => void): Promise<T> {
+  try {
+    let wait = 1;
+    let seen = -1;
+    while (!job.done) {
+      await new Promise((r) => setTimeout(r, wait));
+      wait = Math.min(8, wait * 2);
+      if (progress && job.total > 0 && job.inserted !== seen) {
+        seen = job.inserted;
+        progress(seen, job.total);
+      }
+    }
+    return take(job);
+  } finally {
+    job.free();
+  }
+}
+
+/** @internal Resolves after the current task (where a parallel build runs on this thread instead). */
+export function nextTask(): Promise<void> {
+  return new Promise((r) => setTimeout(r, 0));
+}

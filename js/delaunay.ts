@@ -1,6 +1,6 @@
 // The persistent Delaunay triangulation: every insertion a version, forks, the exact check.
 import type { WasmDelaunay, WasmDelaunaySnapshot } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type PointFamily, Handle, checkBytes, checkCount, checkStep, checkWord, fieldsOf, floats, indexArray, kind, live, needInit, onlyKeys, wasm, withBudget } from './core.js';
+import { type BudgetStop, type PointFamily, Handle, checkBytes, checkCount, checkStep, checkWord, fieldsOf, floats, indexArray, jobs, kind, live, needInit, nextTask, onlyKeys, parallelThreads, settle, wasm, withBudget } from './core.js';
 
 /** An immutable version of a Delaunay triangulation. */
 export class DelaunaySnapshot {
@@ -175,16 +175,42 @@ export interface DelaunayOptions {
  * @throws {DelaunayBudgetError} at the memory budget.
  */
 export function buildDelaunay(pts: Float64Array | number[], options: DelaunayOptions = {}): DelaunayHistory {
+  const { xy, history, onProgress, maxBytes, threads } = delaunayArgs(pts, options, 1);
+  return delaunayWithBudget(wasm.wasmBuildDelaunay(xy, history, onProgress, maxBytes, threads), maxBytes);
+}
+
+/** A Delaunay build's arguments, checked (`threads` by default `threads`). */
+function delaunayArgs(pts: unknown, options: unknown, defaultThreads: number) {
   needInit();
   const xy = floats(pts, 'points');
   if (xy.length % 2 !== 0) throw new RangeError(`points has ${xy.length} numbers; xy pairs need an even count`);
   onlyKeys(options, ['history', 'onProgress', 'maxBytes', 'threads'], 'Delaunay options');
-  const { history = 'full', onProgress, maxBytes = Infinity, threads = 1 } = options as DelaunayOptions;
+  const { history = 'full', onProgress, maxBytes = Infinity, threads = defaultThreads } = options as DelaunayOptions;
   checkWord(history, 'history', "'full', 'none' or 'every:K'");
   if (onProgress !== undefined && typeof onProgress !== 'function') throw new TypeError(`onProgress must be a function (inserted, total), got ${typeof onProgress}`);
   checkBytes(maxBytes);
   if (typeof threads !== 'number') throw new TypeError(`threads must be a number, got ${typeof threads}`);
-  return delaunayWithBudget(wasm.wasmBuildDelaunay(xy, history, onProgress, maxBytes, threads), maxBytes);
+  return { xy, history, onProgress, maxBytes, threads };
+}
+
+/**
+ * Like `buildDelaunay`, but asynchronous: on the threaded build (after `initThreads`) the
+ * insertions are planned on a thread of the pool and made on the store by another (`threads`
+ * defaults to 2 there), and this thread stays free until the promise settles; `onProgress` is
+ * called here as the build moves. The history is the one `buildDelaunay` gives, version for
+ * version. On the single-threaded build it runs on this thread, after the current task. Bad
+ * arguments reject at once, with buildDelaunay's errors; at the budget it rejects with the
+ * `DelaunayBudgetError`.
+ */
+export async function buildDelaunayParallel(pts: Float64Array | number[], options: DelaunayOptions = {}): Promise<DelaunayHistory> {
+  const j = jobs();
+  const { xy, history, onProgress, maxBytes, threads } = delaunayArgs(pts, options, j ? parallelThreads() : 1);
+  if (!j) {
+    const now = xy.slice(); // the points as they are now
+    await nextTask();
+    return delaunayWithBudget(wasm.wasmBuildDelaunay(now, history, onProgress, maxBytes, threads), maxBytes);
+  }
+  return settle(j.wasmDelaunayJob(xy, history, maxBytes, threads), (job) => delaunayWithBudget(job.takeDelaunay() as WasmDelaunay, maxBytes), onProgress);
 }
 
 /**

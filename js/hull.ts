@@ -1,7 +1,7 @@
 // The hull: the bulldozer's histories, their snapshots and futures, builds in progress, and a
 // viewer's copy of a shown version.
 import type { WasmConstruction, WasmEdit, WasmHistory, WasmRecords, WasmSnapshot, WasmStepChange, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type DistributionName, type HullFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, fieldsOf, checkWord, floats, indexArray, kind, live, named, needInit, onlyKeys, take, wasm, withBudget } from './core.js';
+import { type BudgetStop, type DistributionName, type HullFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, fieldsOf, checkWord, floats, indexArray, jobs, kind, live, named, needInit, nextTask, onlyKeys, parallelThreads, settle, take, wasm, withBudget } from './core.js';
 
 /** Point states in `Snapshot.states`. */
 export const PointState = Object.freeze({ PENDING: 0, ON_HULL: 1, DISCARDED: 2, REMOVED: 3 } as const);
@@ -520,6 +520,26 @@ function hullArgs(pts: unknown, options: unknown): [Float64Array, number, string
  */
 export function buildHull(pts: Float64Array | number[], options: BuildOptions = {}): History {
   return hullWithBudget(wasm.wasmBuildHull(...hullArgs(pts, options)));
+}
+
+/**
+ * Like `buildHull`, but asynchronous: on the threaded build (after `initThreads`) the build runs
+ * on a thread of the pool, its store on another (`threads` defaults to 2 there), and this thread
+ * stays free until the promise settles: a page's worker answers its messages, a server its
+ * requests. The history is the one `buildHull` gives, version for version. On the
+ * single-threaded build it runs on this thread, after the current task. Bad arguments reject at
+ * once, with buildHull's errors; at the budget it rejects with the `BudgetError`.
+ */
+export async function buildHullParallel(pts: Float64Array | number[], options: BuildOptions = {}): Promise<History> {
+  const args = hullArgs(pts, options);
+  if ((options as BuildOptions).threads === undefined) args[5] = parallelThreads();
+  const j = jobs();
+  if (!j) {
+    args[0] = args[0].slice(); // the points as they are now
+    await nextTask();
+    return hullWithBudget(wasm.wasmBuildHull(...args));
+  }
+  return settle(j.wasmHullJob(...args), (job) => hullWithBudget(job.takeHull() as WasmHistory));
 }
 
 /**

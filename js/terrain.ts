@@ -1,6 +1,6 @@
 // The terrain: every resolution of a greedy-insertion TIN, builds in progress, DEM decoding.
 import type { WasmLevel, WasmTerrain, WasmTerrainBuild, WasmTerrainOptions } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type MeshFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, checkWord, floats, kind, live, named, needInit, onlyKeys, take, wasm, withBudget } from './core.js';
+import { type BudgetStop, type MeshFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, checkWord, floats, jobs, kind, live, named, needInit, nextTask, onlyKeys, settle, take, wasm, withBudget } from './core.js';
 
 /** One resolution's mesh. */
 export interface TerrainMesh {
@@ -194,6 +194,27 @@ function withTerrainInput<T>(
 export function buildTerrain(heights: Float64Array | number[], width: number, height: number, options: TerrainOptions = {}): TerrainHistory {
   const inner = withTerrainInput(heights, width, height, options, wasm.wasmBuildTerrain);
   return withBudget(inner, (i) => new TerrainHistory(i), 'terrain');
+}
+
+/**
+ * Like `buildTerrain`, but asynchronous: on the threaded build (after `initThreads`) the
+ * insertions run on a thread of the pool and its record on another, and this thread stays free
+ * until the promise settles. The terrain is the one `buildTerrain` gives, version for version. On
+ * the single-threaded build it runs on this thread, after the current task. Bad arguments reject
+ * at once, with buildTerrain's errors; at the budget it rejects with the `TerrainBudgetError`.
+ */
+export async function buildTerrainParallel(heights: Float64Array | number[], width: number, height: number, options: TerrainOptions = {}): Promise<TerrainHistory> {
+  const j = jobs();
+  const wrap = (inner: WasmTerrain) => withBudget(inner, (i) => new TerrainHistory(i), 'terrain');
+  if (!j) {
+    // the checks at once, the build (of the heights as they are now) after the current task
+    withTerrainInput(heights, width, height, options, () => null);
+    const h = floats(heights, 'heights').slice();
+    await nextTask();
+    return buildTerrain(h, width, height, options);
+  }
+  const job = withTerrainInput(heights, width, height, options, j.wasmTerrainJob);
+  return settle(job, (k) => wrap(k.takeTerrain() as WasmTerrain));
 }
 
 /** A terrain build in progress: advance it some insertions at a time, then finish it. */

@@ -1,7 +1,9 @@
 // The threaded build in Chromium, from a plain static server: with COOP/COEP a module worker's
 // initThreads loads it with two Web Workers and its terrain equals the single-threaded build's;
 // without them it falls back to the single-threaded build and says why; a page's main thread is
-// always refused threads (it may not wait) and says so.
+// always refused threads (it may not wait) and says so; buildTerrainParallel gives the same
+// terrain (on the pool, the worker's event loop free, when isolated), buildHullParallel resolves on
+// the page's main thread.
 import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser } from 'playwright-core';
@@ -16,8 +18,15 @@ let browser: Browser;
 
 type Probe = {
   isolated: boolean;
-  page: { threaded: boolean; threads: number; reason: string };
-  worker: { loaded: { threaded: boolean; threads: number; reason: string }; count: number; versions: number; digest: string; error?: string };
+  page: { threaded: boolean; threads: number; reason: string; hullVersions: number };
+  worker: {
+    loaded: { threaded: boolean; threads: number; reason: string };
+    count: number;
+    versions: number;
+    digest: string;
+    parallel: { versions: number; digest: string; ticks: number };
+    error?: string;
+  };
 };
 
 async function probe(headers: Record<string, string>): Promise<Probe> {
@@ -58,9 +67,15 @@ describe.skipIf(!have && allowSkip)('initThreads in Chromium', () => {
     expect(off.worker.count).toBe(0);
     expect(on.worker.versions).toBeGreaterThan(100);
     expect({ versions: on.worker.versions, digest: on.worker.digest }).toEqual({ versions: off.worker.versions, digest: off.worker.digest });
+    // buildTerrainParallel: the same terrain; isolated, it ran on the pool while the worker's 1 ms
+    // interval ticked; not isolated, on the worker's own thread (at most the tick after it)
+    for (const w of [on.worker, off.worker]) expect(w.parallel).toMatchObject({ versions: on.worker.versions, digest: on.worker.digest });
+    expect(on.worker.parallel.ticks).toBeGreaterThan(2);
+    expect(off.worker.parallel.ticks).toBeLessThanOrEqual(2);
     for (const p of [on.page, off.page]) {
       expect(p.threaded).toBe(false);
       expect(p.reason).toMatch(/main thread/);
+      expect(p.hullVersions).toBeGreaterThan(100);
     }
   }, 180_000);
 });

@@ -6,7 +6,7 @@
 import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import * as core from '../js/core.js';
-import { buildDelaunay, buildHull, buildTerrain, decodeDem, delaunayPoints, init, initThreads, points, threadCount } from '../js/index.js';
+import { buildDelaunay, buildDelaunayParallel, buildHull, buildHullParallel, buildTerrain, buildTerrainParallel, decodeDem, delaunayPoints, init, initThreads, points, threadCount } from '../js/index.js';
 
 const [mode = 'single', asked] = process.argv.slice(2);
 let loaded;
@@ -39,7 +39,10 @@ function terrain(file, maxError, every) {
   const d = decodeDem(readFileSync(new URL(file, data)));
   const t0 = performance.now();
   const t = buildTerrain(d.heights, d.width, d.height, { maxError });
-  const ms = performance.now() - t0;
+  return terrainOut(t, every, performance.now() - t0);
+}
+
+function terrainOut(t, every, ms) {
   const h = hash();
   // each version's figures, and the mesh of every `every`-th and the last: the record (on a pool
   // thread when threaded) wrote each of them
@@ -81,4 +84,66 @@ function delaunayOn(threads) {
 const built = { bay: terrain('bay.png', 1, 1), jacksboro: terrain('jacksboro.asc', 5, 997), hull: hull(), hullApart: hullApart(), hullOne: hullOne(), delaunay: delaunay(), delaunayApart: delaunayOn(2), delaunayOne: delaunayOn(1) };
 // terrain records, hull and Delaunay stores handed to the pool (the threaded build's own count), after the builds
 const jobs = core.wasm.threadsJobs ? core.wasm.threadsJobs() : 0;
-console.log(JSON.stringify({ loaded: { ...loaded, count: threadCount() }, jobs, ...built }));
+
+// The asynchronous builds: the same histories as the synchronous ones above; meanwhile this thread
+// runs a 1 ms interval (on the threaded build the build runs on the pool and the interval keeps
+// ticking; on the single-threaded one the build takes this thread) that reads another history.
+const other = buildHull(points('in-ball', 2000, 5));
+async function whileTicking(start) {
+  let ticks = 0;
+  let reads = 0;
+  let last = performance.now();
+  let gap = 0;
+  const t = setInterval(() => {
+    const now = performance.now();
+    gap = Math.max(gap, now - last);
+    last = now;
+    ticks++;
+    reads += other.snapshot(ticks % other.length).faceCount > 0 ? 1 : 0;
+  }, 1);
+  const t0 = performance.now();
+  try {
+    const r = await start();
+    const ms = performance.now() - t0;
+    gap = Math.max(gap, performance.now() - last);
+    return { r, time: { ticks, reads, gap, ms } };
+  } finally {
+    clearInterval(t);
+  }
+}
+const progress = [];
+const jacks = decodeDem(readFileSync(new URL('jacksboro.asc', data)));
+const hp = await whileTicking(() => buildHullParallel(points('on-sphere', 20000, 3), { light: 'priority' }));
+const dp = await whileTicking(() => buildDelaunayParallel(delaunayPoints('gaussian', 20000, 4), { onProgress: (a, b) => progress.push([a, b]) }));
+const tp = await whileTicking(() => buildTerrainParallel(jacks.heights, jacks.width, jacks.height, { maxError: 5 }));
+const big = await whileTicking(() => buildHullParallel(points('on-sphere', 100000, 9), { light: 'priority', history: 'every:64' }));
+const { buildMs, ...dpCounts } = dp.r.stats;
+big.r.free();
+const failures = {};
+for (const [name, f] of Object.entries({
+  length: () => buildHullParallel(new Float64Array(5)),
+  nan: () => buildDelaunayParallel([0, 0, 1, NaN, 2, 2]),
+  threads: () => buildDelaunayParallel([0, 0, 1, 0, 0, 1], { threads: 0 }),
+  option: () => buildHullParallel(points('on-sphere', 10, 1), { thread: 2 }),
+  grid: () => buildTerrainParallel(new Float64Array(5), 2, 2),
+})) {
+  failures[name] = await f().then(
+    () => 'resolved',
+    (e) => `${e.name}: ${e.message}`,
+  );
+}
+const budget = await buildHullParallel(points('on-sphere', 20000, 3), { maxBytes: 200_000 }).then(
+  () => null,
+  (e) => ({ budget: e.budget === true, name: e.name, versions: e.history?.length ?? 0 }),
+);
+const parallel = {
+  hull: history(hp.r, 7, (s) => s.indices),
+  delaunay: { ...history(dp.r, 13, (s) => s.triangles), counts: dpCounts },
+  terrain: (({ ms, ...t }) => t)(terrainOut(tp.r, 997, 0)),
+  times: { hull: hp.time, delaunay: dp.time, terrain: tp.time, big: big.time },
+  progress: { calls: progress.length, rising: progress.every((p, i) => i === 0 || p[0] >= progress[i - 1][0]), last: progress.at(-1) ?? null },
+  failures,
+  budget,
+  jobs: (core.wasm.threadsJobs ? core.wasm.threadsJobs() : 0) - jobs,
+};
+console.log(JSON.stringify({ loaded: { ...loaded, count: threadCount() }, jobs, ...built, parallel }));

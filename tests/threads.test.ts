@@ -1,6 +1,7 @@
 // The threaded build in Node (initThreads: the threaded wasm over a worker_threads pool) gives what
 // the single-threaded build gives: every version of two terrains (whose record runs on a pool
-// thread), a hull history and a Delaunay history (and one of each whose store is written on a pool thread), hashed. Each build loads in a process of its own
+// thread), a hull history and a Delaunay history (and one of each whose store is written on a pool thread), hashed; and the
+// asynchronous builds (buildHullParallel, ...), which run on the pool while the caller goes on. Each build loads in a process of its own
 // (tests/threads-probe.mjs), as a user's process loads one.
 import { execFileSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
@@ -10,9 +11,15 @@ import { beforeAll, describe, expect, it } from 'vitest';
 const probe = fileURLToPath(new URL('./threads-probe.mjs', import.meta.url));
 const mt = fileURLToPath(new URL('../dist/wasm-mt/ptri_wasm_bg.wasm', import.meta.url));
 
+const runs = new Map<string, Record<string, any>>();
+/** The probe's output for `args` (each run once: the synchronous and the asynchronous tests read the same). */
 function run(...args: string[]): Record<string, any> {
-  const out = execFileSync(process.execPath, [probe, ...args], { encoding: 'utf8', timeout: 240_000 });
-  return JSON.parse(out.trim().split('\n').pop() ?? '');
+  const key = args.join(' ');
+  if (!runs.has(key)) {
+    const out = execFileSync(process.execPath, [probe, ...args], { encoding: 'utf8', timeout: 240_000 });
+    runs.set(key, JSON.parse(out.trim().split('\n').pop() ?? ''));
+  }
+  return runs.get(key)!;
 }
 
 describe('initThreads (Node)', () => {
@@ -43,6 +50,40 @@ describe('initThreads (Node)', () => {
     expect(t.delaunayApart).toEqual(single.delaunayApart);
     expect(t.delaunayApart).toEqual(t.delaunayOne);
     expect(single.loaded).toMatchObject({ threaded: false, count: 0 });
+  }, 240_000);
+
+  it.each([1, 2])('%i thread(s): buildHullParallel, buildDelaunayParallel and buildTerrainParallel give the synchronous builds\' versions while this thread keeps running', (n) => {
+    const t = run('threads', String(n));
+    for (const p of [t.parallel, single.parallel]) {
+      // the same versions as the synchronous builds (every 7th / 13th / 997th, every counter)
+      expect(p.hull).toEqual(single.hullApart);
+      expect(p.delaunay).toEqual(single.delaunayApart);
+      expect(p.terrain).toEqual({ versions: single.jacksboro.versions, points: single.jacksboro.points, sha: single.jacksboro.sha });
+      expect(p.progress.calls).toBeGreaterThan(0);
+      expect(p.progress.rising).toBe(true);
+      expect(p.progress.last[0]).toBeLessThanOrEqual(p.progress.last[1]);
+      // bad arguments reject with the synchronous builds' errors
+      expect(p.failures.length).toMatch(/^RangeError: points: length 5 is not a multiple of 3/);
+      expect(p.failures.nan).toMatch(/^RangeError: point 1 has a non-finite y/);
+      expect(p.failures.threads).toMatch(/^RangeError: threads must be an integer from 1 to 64, got 0/);
+      expect(p.failures.option).toMatch(/^TypeError: hull options: unknown option 'thread'/);
+      expect(p.failures.grid).toMatch(/^RangeError: heights has 5 values; a 2 x 2 grid needs 4/);
+      expect(p.budget).toMatchObject({ budget: true, name: 'RangeError' });
+      expect(p.budget.versions).toBeGreaterThan(0);
+    }
+    // on the pool this thread kept running (its interval read another history all along); on the
+    // single-threaded build the build took it (one tick, after the build)
+    const big = t.parallel.times.big;
+    expect(big.ms).toBeGreaterThan(100);
+    expect(big.ticks).toBeGreaterThan(10);
+    expect(big.reads).toBe(big.ticks);
+    expect(big.gap).toBeLessThan(big.ms / 2);
+    expect(single.parallel.times.big.ticks).toBeLessThanOrEqual(2);
+    expect(single.parallel.times.big.gap).toBeGreaterThan(single.parallel.times.big.ms / 2);
+    // with two threads the hull's and the Delaunay's stores (three builds) and the terrain's record
+    // on a second pool thread; with one, the terrain's record only (it ran on one thread)
+    expect(t.parallel.jobs).toBe(n === 2 ? 5 : 1);
+    expect(single.parallel.jobs).toBe(0);
   }, 240_000);
 
   it.each(['0', '65', '1.5', 'two'])('threads %s is refused with a RangeError', (bad) => {

@@ -1,6 +1,13 @@
-// The probe's worker: initThreads, then a terrain of a seeded grid; what it loaded and a hash of
-// the last version's mesh back to the page.
-import { initThreads, threadCount, buildTerrain } from '/js/index.js';
+// The probe's worker: initThreads, then a terrain of a seeded grid, built synchronously and with
+// buildTerrainParallel (on the pool when threaded, while this worker's interval goes on ticking);
+// what it loaded and hashes of the last versions' meshes back to the page.
+import { initThreads, threadCount, buildTerrain, buildTerrainParallel } from '/js/index.js';
+
+async function digestOf(t) {
+  const m = t.version(t.length - 1);
+  const bytes = new Uint8Array([...new Uint8Array(m.positions.buffer), ...new Uint8Array(m.indices.buffer)]);
+  return Array.from(new Uint8Array(await crypto.subtle.digest('SHA-256', bytes)), (b) => b.toString(16).padStart(2, '0')).join('');
+}
 
 try {
   const loaded = await initThreads({ threads: 2 });
@@ -8,11 +15,15 @@ try {
   const z = new Float64Array(w * h);
   for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) z[y * w + x] = Math.round(400 * Math.sin(x / 9) * Math.cos(y / 13) + 3 * ((x * 7919 + y * 104729) % 17));
   const t = buildTerrain(z, w, h, { maxError: 1 });
-  const m = t.version(t.length - 1);
-  const bytes = new Uint8Array([...new Uint8Array(m.positions.buffer), ...new Uint8Array(m.indices.buffer)]);
-  const digest = Array.from(new Uint8Array(await crypto.subtle.digest('SHA-256', bytes)), (b) => b.toString(16).padStart(2, '0')).join('');
-  postMessage({ loaded, count: threadCount(), versions: t.length, digest });
+  const digest = await digestOf(t);
+  let ticks = 0;
+  const tick = setInterval(() => ticks++, 1);
+  const p = await buildTerrainParallel(z, w, h, { maxError: 1 });
+  clearInterval(tick);
+  const parallel = { versions: p.length, digest: await digestOf(p), ticks };
+  postMessage({ loaded, count: threadCount(), versions: t.length, digest, parallel });
   t.free();
+  p.free();
 } catch (e) {
   postMessage({ error: String(e?.stack ?? e) });
 }

@@ -64,23 +64,46 @@ pub fn build_delaunay(
     max_bytes: f64,
     threads: f64,
 ) -> Result<WasmDelaunay, Failure> {
-    let pts = crate::args::flat_points2(xy, "points")?;
-    let retention: ptri_hull::Retention = crate::args::retention_of(history)?;
-    let budget = crate::hull::budget_of(max_bytes)?;
-    let threads = crate::hull::threads_of(threads)?;
-    let before = crate::alloc::net();
-    let mut report = |done: usize, total: usize| {
+    let input = DelaunayInput::of(xy, history, max_bytes, threads)?;
+    input.build(&mut |done: usize, total: usize| {
         if let Some(f) = &progress {
             f.report(&JsValue::NULL, done as f64, total as f64);
         }
-    };
-    let (built, stopped) = delaunay::build_on(pts, retention, budget, threads, &mut report).map_err(err)?;
-    let kind = match built {
-        Built::Planar(d) => Kind::Planar(d),
-        Built::Degenerate(g) => Kind::Degenerate(g, xy.to_vec()),
-    };
-    let budget_error = stopped.map(|e| e.to_string());
-    Ok(WasmDelaunay { kind, retained: crate::alloc::net() - before, budget_error })
+    })
+}
+
+/// A Delaunay build's input, checked (here, or on a pool thread: `jobs`).
+pub(crate) struct DelaunayInput {
+    pts: std::sync::Arc<[[f64; 2]]>,
+    retention: ptri_hull::Retention,
+    budget: Option<u64>,
+    threads: usize,
+}
+
+impl DelaunayInput {
+    /// The checked arguments of `wasmBuildDelaunay`.
+    pub(crate) fn of(xy: &[f64], history: &str, max_bytes: f64, threads: f64) -> Result<DelaunayInput, Failure> {
+        Ok(DelaunayInput {
+            pts: crate::args::flat_points2(xy, "points")?.into(),
+            retention: crate::args::retention_of(history)?,
+            budget: crate::hull::budget_of(max_bytes)?,
+            threads: crate::hull::threads_of(threads)?,
+        })
+    }
+
+    /// The build, calling `report(inserted, total)` as it goes.
+    pub(crate) fn build(self, report: &mut dyn FnMut(usize, usize)) -> Result<WasmDelaunay, Failure> {
+        let before = crate::alloc::net();
+        let (built, stopped) =
+            delaunay::build_on(std::sync::Arc::clone(&self.pts), self.retention, self.budget, self.threads, report)
+                .map_err(err)?;
+        let kind = match built {
+            Built::Planar(d) => Kind::Planar(d),
+            Built::Degenerate(g) => Kind::Degenerate(g, self.pts.iter().flatten().copied().collect()),
+        };
+        let budget_error = stopped.map(|e| e.to_string());
+        Ok(WasmDelaunay { kind, retained: crate::alloc::net() - before, budget_error })
+    }
 }
 
 impl WasmDelaunay {

@@ -11,7 +11,12 @@ fn err(e: HullError) -> Failure {
 }
 
 /// The points and options of a build, checked.
-fn hull_input(xyz: &[f64], seed: f64, history: &str, light: &str) -> Result<(Vec<[f64; 3]>, BuildOptions), Failure> {
+pub(crate) fn hull_input(
+    xyz: &[f64],
+    seed: f64,
+    history: &str,
+    light: &str,
+) -> Result<(Vec<[f64; 3]>, BuildOptions), Failure> {
     crate::args::hull_input(xyz, seed, history, light)
 }
 
@@ -93,11 +98,19 @@ pub fn build_hull(
     threads: f64,
 ) -> Result<WasmHistory, Failure> {
     let (pts, opts) = hull_input(xyz, seed, history, light)?;
-    let budget = budget_of(max_bytes)?;
-    let threads = threads_of(threads)?;
+    build_checked(pts, &opts, budget_of(max_bytes)?, threads_of(threads)?)
+}
+
+/// The build of checked input (here, or on a pool thread: `jobs`).
+pub(crate) fn build_checked(
+    pts: Vec<[f64; 3]>,
+    opts: &BuildOptions,
+    budget: Option<u64>,
+    threads: usize,
+) -> Result<WasmHistory, Failure> {
     let n = pts.len();
     let before = crate::alloc::net();
-    match start_build(pts, &opts).map_err(err)? {
+    match start_build(pts, opts).map_err(err)? {
         Started::Construction(mut c) => {
             c.set_threads(threads);
             finish_within(*c, before, budget)

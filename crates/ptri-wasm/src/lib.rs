@@ -13,6 +13,8 @@ pub mod args;
 mod delaunay;
 pub mod errors;
 mod hull;
+#[cfg(feature = "threads")]
+mod jobs;
 mod shapes;
 mod terrain;
 #[cfg(feature = "threads")]

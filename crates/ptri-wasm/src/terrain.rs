@@ -86,11 +86,39 @@ impl WasmTerrainOptions {
 
 /// A build set up from its checked input.
 fn terrain_build(heights: &[f64], width: u32, height: u32, o: &WasmTerrainOptions) -> Result<TerrainBuild, Failure> {
-    let grid =
-        Grid::new(width as usize, height as usize, heights.to_vec()).map_err(|e| Failure::range(e.to_string()))?;
-    let mut b = TerrainBuild::with_rules(Arc::new(grid), o.limits, o.method, o.insert)?;
-    b.set_max_bytes(o.budget);
-    Ok(b)
+    TerrainInput::of(heights, width, height, o)?.start()
+}
+
+/// A terrain build's input, checked: the grid and the options. (Its build is set up where it
+/// runs: setting up starts its record's job, which must not wait on a pool for a build queued
+/// behind it.)
+pub(crate) struct TerrainInput {
+    grid: Grid,
+    limits: Limits,
+    budget: Option<u64>,
+    method: Option<Method>,
+    insert: Insert,
+}
+
+impl TerrainInput {
+    /// The grid of `heights` and the options.
+    pub(crate) fn of(
+        heights: &[f64],
+        width: u32,
+        height: u32,
+        o: &WasmTerrainOptions,
+    ) -> Result<TerrainInput, Failure> {
+        let grid =
+            Grid::new(width as usize, height as usize, heights.to_vec()).map_err(|e| Failure::range(e.to_string()))?;
+        Ok(TerrainInput { grid, limits: o.limits, budget: o.budget, method: o.method, insert: o.insert })
+    }
+
+    /// The build, set up on this thread.
+    pub(crate) fn start(self) -> Result<TerrainBuild, Failure> {
+        let mut b = TerrainBuild::with_rules(Arc::new(self.grid), self.limits, self.method, self.insert)?;
+        b.set_max_bytes(self.budget);
+        Ok(b)
+    }
 }
 
 /// Greedy insertion on a `width` × `height` grid of heights (row-major, NaN for NODATA).
@@ -104,10 +132,14 @@ pub fn build_terrain(
     height: u32,
     options: &WasmTerrainOptions,
 ) -> Result<WasmTerrain, Failure> {
-    let b = terrain_build(heights, width, height, options)?;
+    Ok(run_terrain(terrain_build(heights, width, height, options)?))
+}
+
+/// A terrain build run to its end (here, or on a pool thread: `jobs`).
+pub(crate) fn run_terrain(b: TerrainBuild) -> WasmTerrain {
     // at the budget, the versions that fit are kept: the error goes to the caller with them
     let (t, stopped) = b.run();
-    Ok(WasmTerrain { t, budget_error: stopped.map(|e| e.to_string()) })
+    WasmTerrain { t, budget_error: stopped.map(|e| e.to_string()) }
 }
 
 /// A terrain build in progress (advanced a chunk of insertions at a time, for progress reports).
