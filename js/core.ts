@@ -251,6 +251,8 @@ interface JobBindings {
   wasmHullJob(...a: Parameters<WasmModule['wasmBuildHull']>): RawJob;
   wasmDelaunayJob(xy: Float64Array, history: string, maxBytes: number, threads: number): RawJob;
   wasmTerrainJob(...a: Parameters<WasmModule['wasmBuildTerrain']>): RawJob;
+  wasmHullForkJob(history: single.WasmHistory, step: number, edit: single.WasmEdit, threads: number): RawJob;
+  wasmDelaunayForkJob(d: single.WasmDelaunay, step: number, add: Float64Array, remove: Uint32Array, maxBytes: number): RawJob;
 }
 /** @internal A build running on a pool thread (the threaded build's `WasmJob`). */
 export type RawJob = Owned & { readonly done: boolean; readonly inserted: number; readonly total: number; takeHull(): unknown; takeDelaunay(): unknown; takeTerrain(): unknown };

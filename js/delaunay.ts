@@ -137,6 +137,23 @@ export class DelaunayHistory extends Handle {
    * @throws {DelaunayBudgetError} past `maxBytes`.
    */
   fork(step: number, edit: DelaunayEdit = {}, options: { maxBytes?: number } = {}): DelaunayHistory {
+    const { inner, add, remove, maxBytes } = this.#forkArgs(step, edit, options);
+    return delaunayWithBudget(inner.fork(step, add, remove, maxBytes), maxBytes);
+  }
+  /**
+   * Like `fork`, but asynchronous: on the threaded build (after `initThreads`) the future is built
+   * on a pool thread while this thread goes on; the future is the one `fork` gives. On the
+   * single-threaded build it is built on this thread before the call returns. This history may be
+   * freed meanwhile.
+   */
+  async forkParallel(step: number, edit: DelaunayEdit = {}, options: { maxBytes?: number } = {}): Promise<DelaunayHistory> {
+    const { inner, add, remove, maxBytes } = this.#forkArgs(step, edit, options);
+    const j = jobs();
+    // here at once (this history may be freed once this returns)
+    if (!j) return delaunayWithBudget(inner.fork(step, add, remove, maxBytes), maxBytes);
+    return settle(j.wasmDelaunayForkJob(inner, step, add, remove, maxBytes), (k) => delaunayWithBudget(k.takeDelaunay() as WasmDelaunay, maxBytes));
+  }
+  #forkArgs(step: number, edit: DelaunayEdit, options: { maxBytes?: number }) {
     const inner = this.#planar();
     checkStep(step, this.#length);
     onlyKeys(edit, ['addPoints', 'removePoints'], 'Delaunay fork edit');
@@ -145,7 +162,7 @@ export class DelaunayHistory extends Handle {
     checkBytes(maxBytes);
     const add = edit.addPoints === undefined ? new Float64Array(0) : floats(edit.addPoints, 'addPoints');
     if (add.length % 2 !== 0) throw new RangeError(`addPoints has ${add.length} numbers; xy pairs need an even count`);
-    return delaunayWithBudget(inner.fork(step, add, indexArray(edit.removePoints, 'removePoints'), maxBytes), maxBytes);
+    return { inner, add, remove: indexArray(edit.removePoints, 'removePoints'), maxBytes };
   }
 }
 

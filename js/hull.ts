@@ -271,10 +271,27 @@ export class History extends Future {
    * { addPoints, removePoints, movePoints: { indices, positions }, reseed }. This history is unchanged.
    * @throws {BudgetError} at the memory budget (the fork's steps that fit in `history`).
    */
-  fork(step: number, edit: Edit = {}): History {
+  fork(step: number, edit: Edit = {}, options: ForkOptions = {}): History {
     const inner = live<WasmHistory>(this);
     checkStep(step, this.#length);
-    return withEdit(edit, (e) => hullWithBudget(inner.fork(step, e)));
+    const threads = forkThreads(options, 1);
+    return withEdit(edit, (e) => hullWithBudget(inner.fork(step, e, threads)));
+  }
+  /**
+   * Like `fork`, but asynchronous: on the threaded build (after `initThreads`) the future is built
+   * on a pool thread, its store on another (`threads` defaults to 2 there), and this thread goes
+   * on until the promise settles; the future is the one `fork` gives. On the single-threaded build
+   * it is built on this thread before the call returns. This history may be freed meanwhile.
+   */
+  async forkParallel(step: number, edit: Edit = {}, options: ForkOptions = {}): Promise<History> {
+    const inner = live<WasmHistory>(this);
+    checkStep(step, this.#length);
+    const j = jobs();
+    const threads = forkThreads(options, j ? parallelThreads() : 1);
+    // here at once (this history may be freed once this returns)
+    if (!j) return withEdit(edit, (e) => hullWithBudget(inner.fork(step, e, threads)));
+    const job = withEdit(edit, (e) => j.wasmHullForkJob(inner, step, e, threads));
+    return settle(job, (k) => hullWithBudget(k.takeHull() as WasmHistory));
   }
   /**
    * Every version of this history (and of the futures it was forked from) as a history file:
@@ -307,10 +324,11 @@ export class History extends Future {
     return hullWithBudget(inner.union(step, theirs, otherStep));
   }
   /** Like fork, but returns the future's Construction before its first step. */
-  forkStart(step: number, edit: Edit = {}): Construction {
+  forkStart(step: number, edit: Edit = {}, options: ForkOptions = {}): Construction {
     const inner = live<WasmHistory>(this);
     checkStep(step, this.#length);
-    return withEdit(edit, (e) => new Construction(inner.forkStart(step, e)));
+    const threads = forkThreads(options, 1);
+    return withEdit(edit, (e) => new Construction(inner.forkStart(step, e, threads)));
   }
   /** What step `step` did (version 0: light null, no faces, summary null). */
   stepInfo(step: number): StepInfo {
@@ -487,6 +505,19 @@ export interface BuildOptions {
    * which).
    */
   threads?: number;
+}
+
+/** How to build a fork. */
+export interface ForkOptions {
+  /** Threads of the fork's build (an integer from 1 to 64), as `BuildOptions.threads`. */
+  threads?: number;
+}
+
+function forkThreads(options: unknown, byDefault: number): number {
+  onlyKeys(options, ['threads'], 'fork options');
+  const { threads = byDefault } = options as ForkOptions;
+  if (typeof threads !== 'number') throw new TypeError(`threads must be a number, got ${typeof threads}`);
+  return threads;
 }
 
 /** Thrown by `buildHull` (and forks, unions) at the memory budget: the steps that fit are in `history`. */

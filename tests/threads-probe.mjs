@@ -136,7 +136,44 @@ const budget = await buildHullParallel(points('on-sphere', 20000, 3), { maxBytes
   () => null,
   (e) => ({ budget: e.budget === true, name: e.name, versions: e.history?.length ?? 0 }),
 );
+// forks: on one thread, on two (the store on a pool thread), and asynchronously with the parent
+// freed while the future builds; the same versions
+const baseHull = () => buildHull(points('on-sphere', 20000, 3), { light: 'priority' });
+let b = baseHull();
+const pendingAt = Array.from(b.snapshot(5000).states.entries()).filter(([, st]) => st === 0).map(([i]) => i);
+const hullEdit = { addPoints: points('in-ball', 3000, 8), removePoints: pendingAt.slice(0, 3) };
+const forkOne = history(b.fork(5000, hullEdit), 7, (s) => s.indices);
+const forkTwo = history(b.fork(5000, hullEdit, { threads: 2 }), 7, (s) => s.indices);
+let pending = b.forkParallel(5000, hullEdit);
+b.free();
+const forkAsync = history(await pending, 7, (s) => s.indices);
+const baseDelaunay = () => buildDelaunay(delaunayPoints('gaussian', 20000, 4));
+let d = baseDelaunay();
+const dEdit = { addPoints: delaunayPoints('uniform', 2000, 6), removePoints: Array.from(d.pending(8000).slice(100, 102)) };
+const dForkOne = history(d.fork(8000, dEdit), 13, (s) => s.triangles);
+pending = d.forkParallel(8000, dEdit);
+d.free();
+const dForkAsync = history(await pending, 13, (s) => s.triangles);
+const forkFailures = {};
+b = baseHull();
+d = baseDelaunay();
+for (const [name, f] of Object.entries({
+  step: () => b.forkParallel(b.length, {}),
+  threads: () => b.forkParallel(1, {}, { threads: 0 }),
+  option: () => b.forkParallel(1, {}, { thread: 2 }),
+  edit: () => b.forkParallel(1, { addPoints: [1, 2] }),
+  odd: () => d.forkParallel(1, { addPoints: [1, 2, 3] }),
+})) {
+  forkFailures[name] = await (async () => f())().then(
+    () => 'resolved',
+    (e) => `${e.name}: ${e.message}`,
+  );
+}
+b.free();
+d.free();
+const forks = { hull: { one: forkOne, two: forkTwo, async: forkAsync }, delaunay: { one: dForkOne, async: dForkAsync }, failures: forkFailures };
 const parallel = {
+  forks,
   hull: history(hp.r, 7, (s) => s.indices),
   delaunay: { ...history(dp.r, 13, (s) => s.triangles), counts: dpCounts },
   terrain: (({ ms, ...t }) => t)(terrainOut(tp.r, 997, 0)),

@@ -80,9 +80,27 @@ describe('initThreads (Node)', () => {
     expect(big.gap).toBeLessThan(big.ms / 2);
     expect(single.parallel.times.big.ticks).toBeLessThanOrEqual(2);
     expect(single.parallel.times.big.gap).toBeGreaterThan(single.parallel.times.big.ms / 2);
-    // with two threads the hull's and the Delaunay's stores (three builds) and the terrain's record
-    // on a second pool thread; with one, the terrain's record only (it ran on one thread)
-    expect(t.parallel.jobs).toBe(n === 2 ? 5 : 1);
+    // forks: on one thread, on two, and forkParallel with the parent freed while it built: the
+    // same future, here and on the single-threaded build
+    for (const p of [t.parallel, single.parallel]) {
+      expect(p.forks.hull.one.versions).toBeGreaterThan(19000);
+      expect(p.forks.hull.two).toEqual(p.forks.hull.one);
+      expect(p.forks.hull.async).toEqual(p.forks.hull.one);
+      expect(p.forks.delaunay.one.versions).toBeGreaterThan(21000);
+      expect(p.forks.delaunay.async).toEqual(p.forks.delaunay.one);
+      expect(p.forks.failures).toEqual({
+        step: 'RangeError: step 19997 is out of range: this history has steps 0 to 19996',
+        threads: 'RangeError: threads must be an integer from 1 to 64, got 0',
+        option: "TypeError: fork options: unknown option 'thread' (it takes threads)",
+        edit: 'RangeError: addPoints: length 2 is not a multiple of 3 (xyz interleaved)',
+        odd: 'RangeError: addPoints has 3 numbers; xy pairs need an even count',
+      });
+    }
+    expect(t.parallel.forks).toEqual(single.parallel.forks);
+    // with two threads the stores of the hulls (three builds, two forks) and the Delaunay, and the
+    // terrain's record, on a second pool thread; with one, the terrain's record and the fork that
+    // asked for two threads
+    expect(t.parallel.jobs).toBe(n === 2 ? 7 : 2);
     expect(single.parallel.jobs).toBe(0);
   }, 240_000);
 

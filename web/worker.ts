@@ -166,9 +166,7 @@ function finished(e: Entry, h: History, buildMs: number, warning?: string): void
       oneThreadWhy: Number.isNaN(buildMs)
         ? 'read from a saved history: nothing built'
         : threads.threaded
-          ? e.threaded
-            ? ''
-            : 'a fork takes its steps on one thread'
+          ? ''
           : threads.reason,
       planeSideTests: counters.planeSideTests,
       dictOps: counters.dictOps,
@@ -221,12 +219,12 @@ async function fork(m: Extract<Request, { type: 'fork' }>): Promise<void> {
   const parent = futures.get(m.local);
   if (!parent?.history) throw new Error('this future is still being built: fork it when it is done');
   const gen = generation;
-  const c = parent.history.forkStart(m.step, m.edit);
+  const c = parent.history.forkStart(m.step, m.edit, { threads: threads.threaded ? 2 : 1 });
   if (gen !== generation) {
     c.free();
     return;
   }
-  const e: Entry = { local: nextLocal++, history: null, build: c, dropped: false };
+  const e: Entry = { local: nextLocal++, history: null, build: c, dropped: false, threaded: threads.threaded };
   futures.set(e.local, e);
   await run(e, c, m.local);
 }

@@ -264,15 +264,35 @@ impl WasmDelaunay {
         remove_points: &[u32],
         max_bytes: f64,
     ) -> Result<WasmDelaunay, Failure> {
-        let d = self.planar()?;
-        let add = crate::args::flat_points2(add_points, "addPoints")?;
-        let budget = crate::hull::budget_of(max_bytes)?;
-        let before = crate::alloc::net();
-        let edit = Edit { add_points: add, remove_points: remove_points.to_vec() };
-        let (f, stopped) = d.fork_within(step as usize, &edit, budget).map_err(err)?;
-        let budget_error = stopped.map(|e| e.to_string());
-        Ok(WasmDelaunay { kind: Kind::Planar(f), retained: crate::alloc::net() - before, budget_error })
+        let (edit, budget) = fork_input(add_points, remove_points, max_bytes)?;
+        fork_checked(self.planar()?, step, &edit, budget)
     }
+}
+
+impl WasmDelaunay {
+    /// The history a fork starts from (a handle: cheap), for a fork on a pool thread.
+    pub(crate) fn planar_handle(&self) -> Result<Delaunay, Failure> {
+        self.planar().cloned()
+    }
+}
+
+/// A fork's edit and budget, checked.
+pub(crate) fn fork_input(
+    add_points: &[f64],
+    remove_points: &[u32],
+    max_bytes: f64,
+) -> Result<(Edit, Option<u64>), Failure> {
+    let add = crate::args::flat_points2(add_points, "addPoints")?;
+    let budget = crate::hull::budget_of(max_bytes)?;
+    Ok((Edit { add_points: add, remove_points: remove_points.to_vec() }, budget))
+}
+
+/// The future of `d` from version `step` with `edit` (here, or on a pool thread: `jobs`).
+pub(crate) fn fork_checked(d: &Delaunay, step: u32, edit: &Edit, budget: Option<u64>) -> Result<WasmDelaunay, Failure> {
+    let before = crate::alloc::net();
+    let (f, stopped) = d.fork_within(step as usize, edit, budget).map_err(err)?;
+    let budget_error = stopped.map(|e| e.to_string());
+    Ok(WasmDelaunay { kind: Kind::Planar(f), retained: crate::alloc::net() - before, budget_error })
 }
 
 #[wasm_bindgen]

@@ -402,11 +402,8 @@ impl WasmHistory {
     ///
     /// # Errors
     /// A step out of range, an edit of a point that is not pending, bad coordinates.
-    pub fn fork(&self, step: u32, edit: &WasmEdit) -> Result<WasmHistory, Failure> {
-        let h = self.polytope()?;
-        let before = crate::alloc::net();
-        let c = h.fork_start(step as usize, &edit.edit).map_err(err)?;
-        finish_within(c, before, wasm_room())
+    pub fn fork(&self, step: u32, edit: &WasmEdit, threads: f64) -> Result<WasmHistory, Failure> {
+        fork_checked(self.polytope()?, step, &edit.edit, threads_of(threads)?)
     }
 
     /// The seed of this future's random choices (exact below 2^53).
@@ -460,6 +457,15 @@ impl WasmHistory {
         let (c, _) = h.union_start(step as usize, &o).map_err(err)?;
         finish_within(c, before, wasm_room())
     }
+}
+
+/// The future of `h` from version `step` with `edit`, built on `threads` (here, or on a pool
+/// thread: `jobs`).
+pub(crate) fn fork_checked(h: &History, step: u32, edit: &Edit, threads: usize) -> Result<WasmHistory, Failure> {
+    let before = crate::alloc::net();
+    let mut c = h.fork_start(step as usize, edit).map_err(err)?;
+    c.set_threads(threads);
+    finish_within(c, before, wasm_room())
 }
 
 /// A construction (a build's, a fork's, a union's) built to the end within `budget` bytes: at
@@ -697,11 +703,13 @@ impl WasmHistory {
     /// # Errors
     /// As `fork`.
     #[wasm_bindgen(js_name = forkStart)]
-    pub fn fork_start(&self, step: u32, edit: &WasmEdit) -> Result<WasmConstruction, Failure> {
+    pub fn fork_start(&self, step: u32, edit: &WasmEdit, threads: f64) -> Result<WasmConstruction, Failure> {
         let h = self.polytope()?;
+        let threads = threads_of(threads)?;
         let before = crate::alloc::net();
         let mut c = h.fork_start(step as usize, &edit.edit).map_err(err)?;
         c.set_max_bytes(wasm_room());
+        c.set_threads(threads);
         Ok(WasmConstruction { c: Some(c), degenerate: None, before, sent: step as usize })
     }
 
@@ -733,7 +741,7 @@ impl WasmHistory {
 /// interleaved), pending points removed, pending points moved, and a new seed.
 #[wasm_bindgen]
 pub struct WasmEdit {
-    edit: Edit,
+    pub(crate) edit: Edit,
 }
 
 #[wasm_bindgen]

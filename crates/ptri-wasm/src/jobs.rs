@@ -13,7 +13,7 @@
 
 use crate::delaunay::{DelaunayInput, WasmDelaunay};
 use crate::errors::Failure;
-use crate::hull::WasmHistory;
+use crate::hull::{WasmEdit, WasmHistory};
 use crate::terrain::{WasmTerrain, WasmTerrainOptions};
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
@@ -105,6 +105,35 @@ pub fn terrain_job(heights: &[f64], width: u32, height: u32, options: &WasmTerra
     let input = crate::terrain::TerrainInput::of(heights, width, height, options)?;
     // set up on the pool thread: its record's job is queued behind this one, never before it
     start(move |_| Ok(Built::Terrain(Box::new(crate::terrain::run_terrain(input.start()?)))))
+}
+
+/// Starts the future of `history` from version `step` with `edit` (as `fork`) on a pool thread.
+///
+/// # Errors
+/// A lower-dimensional history, a bad thread count, at once; no pool.
+#[wasm_bindgen(js_name = wasmHullForkJob)]
+pub fn hull_fork_job(history: &WasmHistory, step: u32, edit: &WasmEdit, threads: f64) -> Result<WasmJob, Failure> {
+    let h = history.polytope()?.clone();
+    let edit = edit.edit.clone();
+    let threads = crate::hull::threads_of(threads)?;
+    start(move |_| crate::hull::fork_checked(&h, step, &edit, threads).map(Built::Hull))
+}
+
+/// Starts the future of `d` from version `step` (as `fork`) on a pool thread.
+///
+/// # Errors
+/// A history with no triangle, bad points or budget, at once; no pool.
+#[wasm_bindgen(js_name = wasmDelaunayForkJob)]
+pub fn delaunay_fork_job(
+    d: &WasmDelaunay,
+    step: u32,
+    add_points: &[f64],
+    remove_points: &[u32],
+    max_bytes: f64,
+) -> Result<WasmJob, Failure> {
+    let from = d.planar_handle()?;
+    let (edit, budget) = crate::delaunay::fork_input(add_points, remove_points, max_bytes)?;
+    start(move |_| crate::delaunay::fork_checked(&from, step, &edit, budget).map(Built::Delaunay))
 }
 
 #[wasm_bindgen]
