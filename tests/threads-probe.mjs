@@ -154,6 +154,12 @@ const dForkOne = history(d.fork(8000, dEdit), 13, (s) => s.triangles);
 pending = d.forkParallel(8000, dEdit);
 d.free();
 const dForkAsync = history(await pending, 13, (s) => s.triangles);
+// two futures of one version built at once (each a job on the pool; the paper's futures in parallel)
+b = baseHull();
+const reseeded = history(b.fork(5000, { reseed: 11 }), 7, (s) => s.indices);
+const [fa, fb] = await Promise.all([b.forkParallel(5000, hullEdit, { threads: 1 }), b.forkParallel(5000, { reseed: 11 }, { threads: 1 })]);
+b.free();
+const atOnce = { edited: history(fa, 7, (s) => s.indices), reseeded: history(fb, 7, (s) => s.indices), reseededInTurn: reseeded };
 const forkFailures = {};
 b = baseHull();
 d = baseDelaunay();
@@ -171,7 +177,7 @@ for (const [name, f] of Object.entries({
 }
 b.free();
 d.free();
-const forks = { hull: { one: forkOne, two: forkTwo, async: forkAsync }, delaunay: { one: dForkOne, async: dForkAsync }, failures: forkFailures };
+const forks = { hull: { one: forkOne, two: forkTwo, async: forkAsync }, atOnce, delaunay: { one: dForkOne, async: dForkAsync }, failures: forkFailures };
 const parallel = {
   forks,
   hull: history(hp.r, 7, (s) => s.indices),

@@ -80,12 +80,15 @@ describe('initThreads (Node)', () => {
     expect(big.gap).toBeLessThan(big.ms / 2);
     expect(single.parallel.times.big.ticks).toBeLessThanOrEqual(2);
     expect(single.parallel.times.big.gap).toBeGreaterThan(single.parallel.times.big.ms / 2);
-    // forks: on one thread, on two, and forkParallel with the parent freed while it built: the
-    // same future, here and on the single-threaded build
+    // forks: on one thread, on two, forkParallel with the parent freed while it built, and two
+    // futures of one version at once: the same futures, here and on the single-threaded build
     for (const p of [t.parallel, single.parallel]) {
       expect(p.forks.hull.one.versions).toBeGreaterThan(19000);
       expect(p.forks.hull.two).toEqual(p.forks.hull.one);
       expect(p.forks.hull.async).toEqual(p.forks.hull.one);
+      expect(p.forks.atOnce.edited).toEqual(p.forks.hull.one);
+      expect(p.forks.atOnce.reseeded).toEqual(p.forks.atOnce.reseededInTurn);
+      expect(p.forks.atOnce.reseeded).not.toEqual(p.forks.hull.one);
       expect(p.forks.delaunay.one.versions).toBeGreaterThan(21000);
       expect(p.forks.delaunay.async).toEqual(p.forks.delaunay.one);
       expect(p.forks.failures).toEqual({
