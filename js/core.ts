@@ -248,7 +248,7 @@ export function sameNames(ours: readonly string[], core: string[], what: string)
 /** @internal The threaded build's job bindings (`jobs.rs`). */
 interface JobBindings {
   threadsCount(): number;
-  wasmHullJob(...a: Parameters<WasmModule['wasmBuildHull']>): RawJob;
+  wasmHullJob(xyz: Float64Array, options: single.WasmBuildOptions): RawJob;
   wasmDelaunayJob(xy: Float64Array, history: string, maxBytes: number, threads: number): RawJob;
   wasmTerrainJob(...a: Parameters<WasmModule['wasmBuildTerrain']>): RawJob;
   wasmHullForkJob(history: single.WasmHistory, step: number, edit: single.WasmEdit, threads: number): RawJob;

@@ -1,6 +1,6 @@
 // The hull: the bulldozer's histories, their snapshots and futures, builds in progress, and a
 // viewer's copy of a shown version.
-import type { WasmConstruction, WasmEdit, WasmHistory, WasmRecords, WasmSnapshot, WasmStepChange, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
+import type { WasmBuildOptions, WasmConstruction, WasmEdit, WasmHistory, WasmRecords, WasmSnapshot, WasmStepChange, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
 import { type BudgetStop, type DistributionName, type HullFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, fieldsOf, checkWord, floats, indexArray, jobs, kind, live, named, needInit, nextTask, onlyKeys, parallelThreads, settle, take, wasm, withBudget } from './core.js';
 
 /** Point states in `Snapshot.states`. */
@@ -527,18 +527,25 @@ function hullWithBudget(inner: WasmHistory): History {
   return withBudget(inner, (i) => new History(i), 'history');
 }
 
-/** The wasm arguments of a hull build, checked: points, seed, history, light, budget, threads. */
-function hullArgs(pts: unknown, options: unknown): [Float64Array, number, string, string, number, number] {
+/**
+ * A hull build's input, checked (the JavaScript types here, the words and numbers once, in the
+ * core: its TypeError or RangeError comes back), handed to `build` with the options freed after.
+ */
+function withHullInput<T>(pts: unknown, options: unknown, defaultThreads: number, build: (xyz: Float64Array, o: WasmBuildOptions) => T): T {
   needInit();
   const xyz = floats(pts, 'points');
   onlyKeys(options, ['seed', 'history', 'light', 'maxBytes', 'threads'], 'hull options');
-  const { seed = 1, history = 'full', light = 'random', maxBytes = Infinity, threads = 1 } = options as BuildOptions;
-  // the words and numbers are checked once, in the core (its TypeError or RangeError comes back)
+  const { seed = 1, history = 'full', light = 'random', maxBytes = Infinity, threads = defaultThreads } = options as BuildOptions;
   checkWord(history, 'history', "'full', 'none' or 'every:K'");
   checkWord(light, 'light', "'random', 'furthest' or 'priority'");
   checkBytes(maxBytes);
   if (typeof threads !== 'number') throw new TypeError(`threads must be a number, got ${typeof threads}`);
-  return [xyz, seed, history, light, maxBytes, threads];
+  const o = new wasm.WasmBuildOptions(seed, history, light, maxBytes, threads);
+  try {
+    return build(xyz, o);
+  } finally {
+    o.free();
+  }
 }
 
 /**
@@ -550,7 +557,7 @@ function hullArgs(pts: unknown, options: unknown): [Float64Array, number, string
  * @throws {BudgetError} at the memory budget.
  */
 export function buildHull(pts: Float64Array | number[], options: BuildOptions = {}): History {
-  return hullWithBudget(wasm.wasmBuildHull(...hullArgs(pts, options)));
+  return hullWithBudget(withHullInput(pts, options, 1, wasm.wasmBuildHull));
 }
 
 /**
@@ -562,15 +569,14 @@ export function buildHull(pts: Float64Array | number[], options: BuildOptions = 
  * once, with buildHull's errors; at the budget it rejects with the `BudgetError`.
  */
 export async function buildHullParallel(pts: Float64Array | number[], options: BuildOptions = {}): Promise<History> {
-  const args = hullArgs(pts, options);
-  if ((options as BuildOptions).threads === undefined) args[5] = parallelThreads();
   const j = jobs();
   if (!j) {
-    args[0] = args[0].slice(); // the points as they are now
+    // the checks at once, the build (of the points as they are now) after the current task
+    const xyz = withHullInput(pts, options, 1, (xyz) => xyz.slice());
     await nextTask();
-    return hullWithBudget(wasm.wasmBuildHull(...args));
+    return buildHull(xyz, options);
   }
-  return settle(j.wasmHullJob(...args), (job) => hullWithBudget(job.takeHull() as WasmHistory));
+  return settle(withHullInput(pts, options, parallelThreads(), j.wasmHullJob), (job) => hullWithBudget(job.takeHull() as WasmHistory));
 }
 
 /**
@@ -629,7 +635,7 @@ export function loadHistories(bytes: Uint8Array | ArrayBuffer): History[] {
 
 /** Sets up a hull build without taking a step: advance it yourself (e.g. in a worker, streaming steps). */
 export function startHull(pts: Float64Array | number[], options: BuildOptions = {}): Construction {
-  return new Construction(wasm.wasmStartHull(...hullArgs(pts, options)));
+  return new Construction(withHullInput(pts, options, 1, wasm.wasmStartHull));
 }
 
 /** The hull of the union of two versions' point sets, as a new history built from `a`'s version `stepA`. */

@@ -38,9 +38,18 @@ pub fn hull_input(
     history: &str,
     light: &str,
 ) -> Result<(Vec<[f64; 3]>, BuildOptions), Failure> {
+    let opts = build_options(seed, history, light)?;
+    Ok((flat_points(xyz, "points")?, opts))
+}
+
+/// The options of a hull build.
+///
+/// # Errors
+/// A bad light (`random`, `furthest`, `priority`), history (`full`, `none`, `every:K`) or seed.
+pub fn build_options(seed: f64, history: &str, light: &str) -> Result<BuildOptions, Failure> {
     let light: Light = light.parse()?;
     let retention = retention_of(history)?;
-    Ok((flat_points(xyz, "points")?, BuildOptions { seed: seed_of(seed)?, retention, light }))
+    Ok(BuildOptions { seed: seed_of(seed)?, retention, light })
 }
 
 /// A fork's edit.

@@ -269,6 +269,7 @@ impl WasmDelaunay {
     }
 }
 
+#[cfg(feature = "threads")]
 impl WasmDelaunay {
     /// The history a fork starts from (a handle: cheap), for a fork on a pool thread.
     pub(crate) fn planar_handle(&self) -> Result<Delaunay, Failure> {

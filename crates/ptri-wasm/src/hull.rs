@@ -10,16 +10,6 @@ fn err(e: HullError) -> Failure {
     Failure::from(e)
 }
 
-/// The points and options of a build, checked.
-pub(crate) fn hull_input(
-    xyz: &[f64],
-    seed: f64,
-    history: &str,
-    light: &str,
-) -> Result<(Vec<[f64; 3]>, BuildOptions), Failure> {
-    crate::args::hull_input(xyz, seed, history, light)
-}
-
 enum Kind {
     Polytope(History),
     Degenerate(Degenerate, usize),
@@ -89,35 +79,95 @@ pub struct WasmSnapshot {
 /// # Errors
 /// A wrong array length, a non-finite coordinate (naming the point), a bad seed or history policy.
 #[wasm_bindgen(js_name = wasmBuildHull)]
-pub fn build_hull(
-    xyz: &[f64],
-    seed: f64,
-    history: &str,
-    light: &str,
-    max_bytes: f64,
-    threads: f64,
-) -> Result<WasmHistory, Failure> {
-    let (pts, opts) = hull_input(xyz, seed, history, light)?;
-    build_checked(pts, &opts, budget_of(max_bytes)?, threads_of(threads)?)
+pub fn build_hull(xyz: &[f64], options: &WasmBuildOptions) -> Result<WasmHistory, Failure> {
+    HullInput::of(xyz, options)?.build()
 }
 
-/// The build of checked input (here, or on a pool thread: `jobs`).
-pub(crate) fn build_checked(
-    pts: Vec<[f64; 3]>,
-    opts: &BuildOptions,
+/// How a hull is built, checked once where it is made: the seed, the history (`full`, `none`,
+/// `every:K`), the light, the budget (`Infinity` for none), the threads.
+#[wasm_bindgen]
+pub struct WasmBuildOptions {
+    opts: BuildOptions,
     budget: Option<u64>,
     threads: usize,
-) -> Result<WasmHistory, Failure> {
-    let n = pts.len();
-    let before = crate::alloc::net();
-    match start_build(pts, opts).map_err(err)? {
-        Started::Construction(mut c) => {
-            c.set_threads(threads);
-            finish_within(*c, before, budget)
+}
+
+#[wasm_bindgen]
+impl WasmBuildOptions {
+    /// The options.
+    ///
+    /// # Errors
+    /// A bad light, history, seed, budget or thread count.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        seed: f64,
+        history: &str,
+        light: &str,
+        max_bytes: f64,
+        threads: f64,
+    ) -> Result<WasmBuildOptions, Failure> {
+        Ok(WasmBuildOptions {
+            opts: crate::args::build_options(seed, history, light)?,
+            budget: budget_of(max_bytes)?,
+            threads: threads_of(threads)?,
+        })
+    }
+}
+
+/// A build set up: its construction, or the lower-dimensional result and its point count.
+type SetUp = Result<Construction, (Degenerate, usize)>;
+
+/// A hull build's arguments, checked once for each way to build (here, step by step, on a pool
+/// thread: `jobs`).
+pub(crate) struct HullInput {
+    pts: Vec<[f64; 3]>,
+    opts: BuildOptions,
+    budget: Option<u64>,
+    threads: usize,
+}
+
+impl HullInput {
+    /// The points and options of `wasmBuildHull`, checked.
+    pub(crate) fn of(xyz: &[f64], o: &WasmBuildOptions) -> Result<HullInput, Failure> {
+        let pts = crate::args::flat_points(xyz, "points")?;
+        Ok(HullInput { pts, opts: o.opts.clone(), budget: o.budget, threads: o.threads })
+    }
+
+    /// Set up, no step taken: the construction (its budget and threads set) or the
+    /// lower-dimensional result and its point count; the allocator's count before.
+    fn start(self) -> Result<(SetUp, i64), Failure> {
+        let n = self.pts.len();
+        let before = crate::alloc::net();
+        let c = match start_build(self.pts, &self.opts).map_err(err)? {
+            Started::Construction(mut c) => {
+                c.set_max_bytes(self.budget);
+                c.set_threads(self.threads);
+                Ok(*c)
+            }
+            Started::Degenerate(d) => Err((d, n)),
+        };
+        Ok((c, before))
+    }
+
+    /// Built to the end (or to the budget).
+    pub(crate) fn build(self) -> Result<WasmHistory, Failure> {
+        let budget = self.budget;
+        match self.start()? {
+            (Ok(c), before) => finish_within(c, before, budget),
+            (Err((d, n)), before) => Ok(WasmHistory {
+                kind: Kind::Degenerate(d, n),
+                retained: crate::alloc::net() - before,
+                budget_error: None,
+            }),
         }
-        Started::Degenerate(d) => {
-            Ok(WasmHistory { kind: Kind::Degenerate(d, n), retained: crate::alloc::net() - before, budget_error: None })
-        }
+    }
+
+    /// Set up, to be advanced step by step.
+    fn construction(self) -> Result<WasmConstruction, Failure> {
+        Ok(match self.start()? {
+            (Ok(c), before) => WasmConstruction { c: Some(c), degenerate: None, before, sent: 0 },
+            (Err(d), before) => WasmConstruction { c: None, degenerate: Some(d), before, sent: 0 },
+        })
     }
 }
 
@@ -537,27 +587,8 @@ pub struct WasmConstruction {
 /// # Errors
 /// As `wasmBuildHull`.
 #[wasm_bindgen(js_name = wasmStartHull)]
-pub fn start_hull(
-    xyz: &[f64],
-    seed: f64,
-    history: &str,
-    light: &str,
-    max_bytes: f64,
-    threads: f64,
-) -> Result<WasmConstruction, Failure> {
-    let (pts, opts) = hull_input(xyz, seed, history, light)?;
-    let budget = budget_of(max_bytes)?;
-    let threads = threads_of(threads)?;
-    let n = pts.len();
-    let before = crate::alloc::net();
-    Ok(match start_build(pts, &opts).map_err(err)? {
-        Started::Construction(mut c) => {
-            c.set_max_bytes(budget);
-            c.set_threads(threads);
-            WasmConstruction { c: Some(*c), degenerate: None, before, sent: 0 }
-        }
-        Started::Degenerate(d) => WasmConstruction { c: None, degenerate: Some((d, n)), before, sent: 0 },
-    })
+pub fn start_hull(xyz: &[f64], options: &WasmBuildOptions) -> Result<WasmConstruction, Failure> {
+    HullInput::of(xyz, options)?.construction()
 }
 
 impl WasmConstruction {

@@ -13,7 +13,7 @@
 
 use crate::delaunay::{DelaunayInput, WasmDelaunay};
 use crate::errors::Failure;
-use crate::hull::{WasmEdit, WasmHistory};
+use crate::hull::{WasmBuildOptions, WasmEdit, WasmHistory};
 use crate::terrain::{WasmTerrain, WasmTerrainOptions};
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
@@ -64,18 +64,9 @@ fn start(work: impl FnOnce(&Slot) -> Result<Built, Failure> + Send + 'static) ->
 /// # Errors
 /// As `wasmBuildHull`'s argument checks, at once; no pool.
 #[wasm_bindgen(js_name = wasmHullJob)]
-pub fn hull_job(
-    xyz: &[f64],
-    seed: f64,
-    history: &str,
-    light: &str,
-    max_bytes: f64,
-    threads: f64,
-) -> Result<WasmJob, Failure> {
-    let (pts, opts) = crate::hull::hull_input(xyz, seed, history, light)?;
-    let budget = crate::hull::budget_of(max_bytes)?;
-    let threads = crate::hull::threads_of(threads)?;
-    start(move |_| crate::hull::build_checked(pts, &opts, budget, threads).map(Built::Hull))
+pub fn hull_job(xyz: &[f64], options: &WasmBuildOptions) -> Result<WasmJob, Failure> {
+    let input = crate::hull::HullInput::of(xyz, options)?;
+    start(move |_| input.build().map(Built::Hull))
 }
 
 /// Starts a Delaunay build (the arguments of `wasmBuildDelaunay`, no callback: the caller reads
