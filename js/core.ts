@@ -255,7 +255,33 @@ interface JobBindings {
   wasmDelaunayForkJob(d: single.WasmDelaunay, step: number, add: Float64Array, remove: Uint32Array, maxBytes: number): RawJob;
 }
 /** @internal A build running on a pool thread (the threaded build's `WasmJob`). */
-export type RawJob = Owned & { readonly done: boolean; readonly inserted: number; readonly total: number; takeHull(): unknown; takeDelaunay(): unknown; takeTerrain(): unknown };
+export type RawJob = Owned & { readonly done: boolean; readonly inserted: number; readonly total: number; cancel(): void; takeHull(): unknown; takeDelaunay(): unknown; takeTerrain(): unknown };
+
+/**
+ * What an asynchronous build or fork also takes: `signal` stops it (the promise rejects with the
+ * signal's reason, an `AbortError` by default, and what it had built is freed), `onProgress(done,
+ * total)` is called on this thread as it moves (the points it has considered, of `total`).
+ */
+export interface JobOptions {
+  signal?: AbortSignal;
+  onProgress?: (done: number, total: number) => void;
+}
+
+/** @internal `options` without the job's own keys (checked), and those keys. */
+export function jobOptions<T extends object>(options: T & JobOptions): { rest: T; signal?: AbortSignal; onProgress?: JobOptions['onProgress'] } {
+  if (options === null || typeof options !== 'object') return { rest: options };
+  const { signal, onProgress, ...rest } = options;
+  if (signal !== undefined && !(typeof AbortSignal !== 'undefined' && signal instanceof AbortSignal)) {
+    throw new TypeError(`signal must be an AbortSignal, got ${signal === null ? 'null' : typeof signal}`);
+  }
+  if (onProgress !== undefined && typeof onProgress !== 'function') throw new TypeError(`onProgress must be a function (done, total), got ${typeof onProgress}`);
+  return { rest: rest as T, signal, onProgress };
+}
+
+/** @internal Rejects at once (with its reason) if `signal` is aborted already. */
+export function notAborted(signal?: AbortSignal): void {
+  if (signal?.aborted) throw signal.reason;
+}
 
 /** @internal The job bindings while the threaded build's pool runs; null on the single-threaded build. */
 export function jobs(): JobBindings | null {
@@ -271,23 +297,42 @@ export function parallelThreads(): number {
 
 /**
  * @internal Waits, without blocking this thread, for `job` to end, calling `progress(inserted,
- * total)` when it moved; then takes what it built (its error is thrown) and frees the job.
- * Polled: the first look after 1 ms, then every 8 ms at most.
+ * total)` when it moved (and once at the end); then takes what it built (its error is thrown)
+ * and frees the job. Polled: the first look after 1 ms, then every 8 ms at most. `signal`
+ * cancels the job and rejects with its reason at once.
  */
-export async function settle<T>(job: RawJob, take: (j: RawJob) => T, progress?: (done: number, total: number) => void): Promise<T> {
+export async function settle<T>(job: RawJob, take: (j: RawJob) => T, progress?: (done: number, total: number) => void, signal?: AbortSignal): Promise<T> {
+  let wake: (() => void) | null = null;
+  const stop = () => {
+    job.cancel();
+    wake?.();
+  };
+  signal?.addEventListener('abort', stop, { once: true });
   try {
     let wait = 1;
     let seen = -1;
     while (!job.done) {
-      await new Promise((r) => setTimeout(r, wait));
+      // aborted: its reason at once; the pool thread stops at its next look and drops what it
+      // built (freeing this handle leaves the result to the job, which frees it as it ends)
+      if (signal?.aborted) throw signal.reason;
+      await new Promise<void>((r) => {
+        wake = r;
+        setTimeout(r, wait);
+      });
+      wake = null;
       wait = Math.min(8, wait * 2);
-      if (progress && job.total > 0 && job.inserted !== seen) {
+      if (progress && !signal?.aborted && job.total > 0 && job.inserted !== seen) {
         seen = job.inserted;
         progress(seen, job.total);
       }
     }
-    return take(job);
+    if (signal?.aborted) throw signal.reason;
+    const out = take(job);
+    if (progress && job.total > 0 && seen !== job.total) progress(job.total, job.total);
+    return out;
   } finally {
+    signal?.removeEventListener('abort', stop);
+    job.cancel();
     job.free();
   }
 }

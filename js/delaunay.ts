@@ -1,6 +1,6 @@
 // The persistent Delaunay triangulation: every insertion a version, forks, the exact check.
 import type { WasmDelaunay, WasmDelaunaySnapshot } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type PointFamily, Handle, checkBytes, checkCount, checkStep, checkWord, fieldsOf, floats, indexArray, jobs, kind, live, needInit, nextTask, onlyKeys, parallelThreads, settle, wasm, withBudget } from './core.js';
+import { type BudgetStop, type PointFamily, Handle, checkBytes, checkCount, checkStep, checkWord, fieldsOf, floats, indexArray, jobOptions, jobs, kind, live, needInit, nextTask, notAborted, onlyKeys, parallelThreads, settle, wasm, withBudget } from './core.js';
 
 /** An immutable version of a Delaunay triangulation. */
 export class DelaunaySnapshot {
@@ -142,16 +142,21 @@ export class DelaunayHistory extends Handle {
   }
   /**
    * Like `fork`, but asynchronous: on the threaded build (after `initThreads`) the future is built
-   * on a pool thread while this thread goes on; the future is the one `fork` gives. On the
+   * on a pool thread while this thread goes on; the future is the one `fork` gives. `signal`
+   * rejects the promise at once with its reason (the future's build runs to its end on the pool
+   * and is then freed: a Delaunay fork has no looks between its insertions). On the
    * single-threaded build it is built on this thread before the call returns. This history may be
    * freed meanwhile.
    */
-  async forkParallel(step: number, edit: DelaunayEdit = {}, options: { maxBytes?: number } = {}): Promise<DelaunayHistory> {
-    const { inner, add, remove, maxBytes } = this.#forkArgs(step, edit, options);
+  async forkParallel(step: number, edit: DelaunayEdit = {}, options: { maxBytes?: number; signal?: AbortSignal } = {}): Promise<DelaunayHistory> {
+    const { rest, signal } = jobOptions(options);
+    if ((options as { onProgress?: unknown } | null)?.onProgress !== undefined) throw new TypeError('Delaunay fork options: onProgress is not one of its options (maxBytes, signal)');
+    const { inner, add, remove, maxBytes } = this.#forkArgs(step, edit, rest);
+    notAborted(signal);
     const j = jobs();
     // here at once (this history may be freed once this returns)
     if (!j) return delaunayWithBudget(inner.fork(step, add, remove, maxBytes), maxBytes);
-    return settle(j.wasmDelaunayForkJob(inner, step, add, remove, maxBytes), (k) => delaunayWithBudget(k.takeDelaunay() as WasmDelaunay, maxBytes));
+    return settle(j.wasmDelaunayForkJob(inner, step, add, remove, maxBytes), (k) => delaunayWithBudget(k.takeDelaunay() as WasmDelaunay, maxBytes), undefined, signal);
   }
   #forkArgs(step: number, edit: DelaunayEdit, options: { maxBytes?: number }) {
     const inner = this.#planar();
@@ -219,15 +224,19 @@ function delaunayArgs(pts: unknown, options: unknown, defaultThreads: number) {
  * arguments reject at once, with buildDelaunay's errors; at the budget it rejects with the
  * `DelaunayBudgetError`.
  */
-export async function buildDelaunayParallel(pts: Float64Array | number[], options: DelaunayOptions = {}): Promise<DelaunayHistory> {
+export async function buildDelaunayParallel(pts: Float64Array | number[], options: DelaunayOptions & { signal?: AbortSignal } = {}): Promise<DelaunayHistory> {
   const j = jobs();
-  const { xy, history, onProgress, maxBytes, threads } = delaunayArgs(pts, options, j ? parallelThreads() : 1);
+  const { rest, signal, onProgress: progress } = jobOptions(options);
+  const args = progress === undefined ? rest : { ...rest, onProgress: progress };
+  const { xy, history, onProgress, maxBytes, threads } = delaunayArgs(pts, args, j ? parallelThreads() : 1);
+  notAborted(signal);
   if (!j) {
     const now = xy.slice(); // the points as they are now
     await nextTask();
+    notAborted(signal);
     return delaunayWithBudget(wasm.wasmBuildDelaunay(now, history, onProgress, maxBytes, threads), maxBytes);
   }
-  return settle(j.wasmDelaunayJob(xy, history, maxBytes, threads), (job) => delaunayWithBudget(job.takeDelaunay() as WasmDelaunay, maxBytes), onProgress);
+  return settle(j.wasmDelaunayJob(xy, history, maxBytes, threads), (job) => delaunayWithBudget(job.takeDelaunay() as WasmDelaunay, maxBytes), onProgress, signal);
 }
 
 /**

@@ -1,7 +1,7 @@
 // The hull: the bulldozer's histories, their snapshots and futures, builds in progress, and a
 // viewer's copy of a shown version.
 import type { WasmBuildOptions, WasmConstruction, WasmEdit, WasmHistory, WasmRecords, WasmSnapshot, WasmStepChange, WasmStepInfo, WasmView } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type DistributionName, type HullFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, fieldsOf, checkWord, floats, indexArray, jobs, kind, live, named, needInit, nextTask, onlyKeys, parallelThreads, settle, take, wasm, withBudget } from './core.js';
+import { type BudgetStop, type DistributionName, type HullFormatName, type JobOptions, Handle, budgetError, checkBytes, checkCount, checkStep, fieldsOf, checkWord, floats, indexArray, jobOptions, jobs, kind, live, named, needInit, nextTask, notAborted, onlyKeys, parallelThreads, settle, take, wasm, withBudget } from './core.js';
 
 /** Point states in `Snapshot.states`. */
 export const PointState = Object.freeze({ PENDING: 0, ON_HULL: 1, DISCARDED: 2, REMOVED: 3 } as const);
@@ -280,18 +280,22 @@ export class History extends Future {
   /**
    * Like `fork`, but asynchronous: on the threaded build (after `initThreads`) the future is built
    * on a pool thread, its store on another (`threads` defaults to 2 there), and this thread goes
-   * on until the promise settles; the future is the one `fork` gives. On the single-threaded build
-   * it is built on this thread before the call returns. This history may be freed meanwhile.
+   * on until the promise settles; the future is the one `fork` gives. `signal` stops it and
+   * `onProgress(considered, points)` follows it (`JobOptions`). On the single-threaded build it
+   * is built on this thread before the call returns (a signal aborted by then rejects it). This
+   * history may be freed meanwhile.
    */
-  async forkParallel(step: number, edit: Edit = {}, options: ForkOptions = {}): Promise<History> {
+  async forkParallel(step: number, edit: Edit = {}, options: ForkOptions & JobOptions = {}): Promise<History> {
     const inner = live<WasmHistory>(this);
     checkStep(step, this.#length);
     const j = jobs();
-    const threads = forkThreads(options, j ? parallelThreads() : 1);
+    const { rest, signal, onProgress } = jobOptions(options);
+    const threads = forkThreads(rest, j ? parallelThreads() : 1);
+    notAborted(signal);
     // here at once (this history may be freed once this returns)
     if (!j) return withEdit(edit, (e) => hullWithBudget(inner.fork(step, e, threads)));
     const job = withEdit(edit, (e) => j.wasmHullForkJob(inner, step, e, threads));
-    return settle(job, (k) => hullWithBudget(k.takeHull() as WasmHistory));
+    return settle(job, (k) => hullWithBudget(k.takeHull() as WasmHistory), onProgress, signal);
   }
   /**
    * Every version of this history (and of the futures it was forked from) as a history file:
@@ -564,19 +568,31 @@ export function buildHull(pts: Float64Array | number[], options: BuildOptions = 
  * Like `buildHull`, but asynchronous: on the threaded build (after `initThreads`) the build runs
  * on a thread of the pool, its store on another (`threads` defaults to 2 there), and this thread
  * stays free until the promise settles: a page's worker answers its messages, a server its
- * requests. The history is the one `buildHull` gives, version for version. On the
- * single-threaded build it runs on this thread, after the current task. Bad arguments reject at
- * once, with buildHull's errors; at the budget it rejects with the `BudgetError`.
+ * requests. The history is the one `buildHull` gives, version for version. `signal` stops the
+ * build (the promise rejects with its reason, what was built is freed) and `onProgress(considered,
+ * points)` follows it, every 2,048 steps or more (`JobOptions`). On the single-threaded build it
+ * runs on this thread, after the current task (a signal aborted by then rejects it; once started
+ * it runs to its end). Bad arguments reject at once, with buildHull's errors; at the budget it
+ * rejects with the `BudgetError`.
  */
-export async function buildHullParallel(pts: Float64Array | number[], options: BuildOptions = {}): Promise<History> {
+export async function buildHullParallel(pts: Float64Array | number[], options: BuildOptions & JobOptions = {}): Promise<History> {
   const j = jobs();
+  const { rest, signal, onProgress } = jobOptions(options);
   if (!j) {
     // the checks at once, the build (of the points as they are now) after the current task
-    const xyz = withHullInput(pts, options, 1, (xyz) => xyz.slice());
+    const xyz = withHullInput(pts, rest, 1, (xyz) => xyz.slice());
+    notAborted(signal);
     await nextTask();
-    return buildHull(xyz, options);
+    notAborted(signal);
+    const h = buildHull(xyz, rest);
+    onProgress?.(xyz.length / 3, xyz.length / 3);
+    return h;
   }
-  return settle(withHullInput(pts, options, parallelThreads(), j.wasmHullJob), (job) => hullWithBudget(job.takeHull() as WasmHistory));
+  const job = withHullInput(pts, rest, parallelThreads(), (xyz, o) => {
+    notAborted(signal); // the arguments' errors first, then the signal's
+    return j.wasmHullJob(xyz, o);
+  });
+  return settle(job, (k) => hullWithBudget(k.takeHull() as WasmHistory), onProgress, signal);
 }
 
 /**

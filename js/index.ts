@@ -14,6 +14,7 @@ export {
   type DistributionName,
   type HullFormatName,
   type InitSource,
+  type JobOptions,
   type MeshFormatName,
   type PointFamily,
 } from './core.js';

@@ -1,6 +1,6 @@
 // The terrain: every resolution of a greedy-insertion TIN, builds in progress, DEM decoding.
 import type { WasmLevel, WasmTerrain, WasmTerrainBuild, WasmTerrainOptions } from '../dist/wasm/ptri_wasm.js';
-import { type BudgetStop, type MeshFormatName, Handle, budgetError, checkBytes, checkCount, checkStep, checkWord, floats, jobs, kind, live, named, needInit, nextTask, onlyKeys, settle, take, wasm, withBudget } from './core.js';
+import { type BudgetStop, type MeshFormatName, type JobOptions, Handle, budgetError, checkBytes, checkCount, checkStep, checkWord, floats, jobOptions, jobs, kind, live, named, needInit, nextTask, notAborted, onlyKeys, settle, take, wasm, withBudget } from './core.js';
 
 /** One resolution's mesh. */
 export interface TerrainMesh {
@@ -200,21 +200,35 @@ export function buildTerrain(heights: Float64Array | number[], width: number, he
  * Like `buildTerrain`, but asynchronous: on the threaded build (after `initThreads`) the
  * insertions run on a thread of the pool and its record on another, and this thread stays free
  * until the promise settles. The terrain is the one `buildTerrain` gives, version for version. On
- * the single-threaded build it runs on this thread, after the current task. Bad arguments reject
- * at once, with buildTerrain's errors; at the budget it rejects with the `TerrainBudgetError`.
+ * the single-threaded build it runs on this thread, after the current task. `signal` stops it
+ * and `onProgress(points, most)` follows it every 2,048 insertions (`most`: its point limit, or
+ * the grid's samples; it may end before). Bad arguments reject at once, with buildTerrain's
+ * errors; at the budget it rejects with the `TerrainBudgetError`.
  */
-export async function buildTerrainParallel(heights: Float64Array | number[], width: number, height: number, options: TerrainOptions = {}): Promise<TerrainHistory> {
+export async function buildTerrainParallel(heights: Float64Array | number[], width: number, height: number, options: TerrainOptions & JobOptions = {}): Promise<TerrainHistory> {
   const j = jobs();
   const wrap = (inner: WasmTerrain) => withBudget(inner, (i) => new TerrainHistory(i), 'terrain');
+  const { rest, signal, onProgress } = jobOptions(options);
   if (!j) {
     // the checks at once, the build (of the heights as they are now) after the current task
-    withTerrainInput(heights, width, height, options, () => null);
+    withTerrainInput(heights, width, height, rest, () => null);
     const h = floats(heights, 'heights').slice();
+    notAborted(signal);
     await nextTask();
-    return buildTerrain(h, width, height, options);
+    notAborted(signal);
+    const t = buildTerrain(h, width, height, rest);
+    if (onProgress) {
+      const lv = t.levels;
+      const points = lv[lv.length - 1].points;
+      onProgress(points, points);
+    }
+    return t;
   }
-  const job = withTerrainInput(heights, width, height, options, j.wasmTerrainJob);
-  return settle(job, (k) => wrap(k.takeTerrain() as WasmTerrain));
+  const job = withTerrainInput(heights, width, height, rest, (...a) => {
+    notAborted(signal); // the arguments' errors first, then the signal's
+    return j.wasmTerrainJob(...a);
+  });
+  return settle(job, (k) => wrap(k.takeTerrain() as WasmTerrain), onProgress, signal);
 }
 
 /** A terrain build in progress: advance it some insertions at a time, then finish it. */

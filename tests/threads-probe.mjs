@@ -67,11 +67,15 @@ function history(hs, every, triangles) {
   hs.free();
   return out;
 }
+// the 20K-point sphere's versions have ~40K faces each: every 29th of its hulls' versions hashed
+// (and every 61st of its forks'), which keeps a probe to a minute or two on a 2-core VM
+const SPHERE_EVERY = 29;
+const FORK_EVERY = 61;
 const hull = () => history(buildHull(points('in-ball', 20000, 3)), 7, (s) => s.indices);
 // a hull asking for two threads: on the threaded build its store is written on a pool thread while
 // this one plans each step (on the single-threaded build it runs on one thread); every version the same
-const hullApart = () => history(buildHull(points('on-sphere', 20000, 3), { threads: 2, light: 'priority' }), 7, (s) => s.indices);
-const hullOne = () => history(buildHull(points('on-sphere', 20000, 3), { threads: 1, light: 'priority' }), 7, (s) => s.indices);
+const hullApart = () => history(buildHull(points('on-sphere', 20000, 3), { threads: 2, light: 'priority' }), SPHERE_EVERY, (s) => s.indices);
+const hullOne = () => history(buildHull(points('on-sphere', 20000, 3), { threads: 1, light: 'priority' }), SPHERE_EVERY, (s) => s.indices);
 const delaunay = () => history(buildDelaunay(delaunayPoints('uniform', 5000, 2)), 11, (s) => s.triangles);
 // a Delaunay asking for two threads: each insertion planned here, made on the store by a pool
 // thread (on the single-threaded build, one thread); every version and counter the same
@@ -142,11 +146,11 @@ const baseHull = () => buildHull(points('on-sphere', 20000, 3), { light: 'priori
 let b = baseHull();
 const pendingAt = Array.from(b.snapshot(5000).states.entries()).filter(([, st]) => st === 0).map(([i]) => i);
 const hullEdit = { addPoints: points('in-ball', 3000, 8), removePoints: pendingAt.slice(0, 3) };
-const forkOne = history(b.fork(5000, hullEdit), 7, (s) => s.indices);
-const forkTwo = history(b.fork(5000, hullEdit, { threads: 2 }), 7, (s) => s.indices);
+const forkOne = history(b.fork(5000, hullEdit), FORK_EVERY, (s) => s.indices);
+const forkTwo = history(b.fork(5000, hullEdit, { threads: 2 }), FORK_EVERY, (s) => s.indices);
 let pending = b.forkParallel(5000, hullEdit);
 b.free();
-const forkAsync = history(await pending, 7, (s) => s.indices);
+const forkAsync = history(await pending, FORK_EVERY, (s) => s.indices);
 const baseDelaunay = () => buildDelaunay(delaunayPoints('gaussian', 20000, 4));
 let d = baseDelaunay();
 const dEdit = { addPoints: delaunayPoints('uniform', 2000, 6), removePoints: Array.from(d.pending(8000).slice(100, 102)) };
@@ -156,10 +160,10 @@ d.free();
 const dForkAsync = history(await pending, 13, (s) => s.triangles);
 // two futures of one version built at once (each a job on the pool; the paper's futures in parallel)
 b = baseHull();
-const reseeded = history(b.fork(5000, { reseed: 11 }), 7, (s) => s.indices);
+const reseeded = history(b.fork(5000, { reseed: 11 }), FORK_EVERY, (s) => s.indices);
 const [fa, fb] = await Promise.all([b.forkParallel(5000, hullEdit, { threads: 1 }), b.forkParallel(5000, { reseed: 11 }, { threads: 1 })]);
 b.free();
-const atOnce = { edited: history(fa, 7, (s) => s.indices), reseeded: history(fb, 7, (s) => s.indices), reseededInTurn: reseeded };
+const atOnce = { edited: history(fa, FORK_EVERY, (s) => s.indices), reseeded: history(fb, FORK_EVERY, (s) => s.indices), reseededInTurn: reseeded };
 const forkFailures = {};
 b = baseHull();
 d = baseDelaunay();
@@ -178,15 +182,90 @@ for (const [name, f] of Object.entries({
 b.free();
 d.free();
 const forks = { hull: { one: forkOne, two: forkTwo, async: forkAsync }, atOnce, delaunay: { one: dForkOne, async: dForkAsync }, failures: forkFailures };
+// stopping builds: an AbortSignal aborted before the call, right after it, or once the build has
+// reported progress; the promise rejects with the signal's reason, the pool goes on with the next
+// build (at once: the stopped job ends at its next look), whose versions are the same as ever
+const jobsBefore = core.wasm.threadsJobs ? core.wasm.threadsJobs() : 0;
+const outcome = (p) => p.then(
+  (r) => {
+    r.free();
+    return 'resolved';
+  },
+  (e) => `${e.name}: ${e.message}`,
+);
+const stops = {};
+stops.before = await outcome(buildHullParallel(points('on-sphere', 1000, 1), { signal: AbortSignal.abort() }));
+stops.jobsBefore = (core.wasm.threadsJobs ? core.wasm.threadsJobs() : 0) - jobsBefore;
+stops.badSignal = await outcome(buildHullParallel(points('on-sphere', 1000, 1), { signal: 3 }));
+stops.badProgress = await outcome(buildTerrainParallel(jacks.heights, jacks.width, jacks.height, { onProgress: 'x' }));
+{
+  const ac = new AbortController();
+  const p = buildDelaunayParallel(delaunayPoints('uniform', 5000, 1), { signal: ac.signal });
+  ac.abort(new Error('mine'));
+  stops.reason = await outcome(p);
+}
+const hullProgress = [];
+{
+  const ac = new AbortController();
+  const n = 200000;
+  let abortedAt = 0;
+  const p = buildHullParallel(points('on-sphere', n, 12), {
+    signal: ac.signal,
+    onProgress: (done, total) => {
+      hullProgress.push([done, total]);
+      if (!abortedAt && done > n / 10) {
+        abortedAt = performance.now();
+        ac.abort();
+      }
+    },
+  });
+  stops.midway = await outcome(p);
+  const rejectedMs = performance.now() - abortedAt;
+  // the next build on the pool: it starts once the stopped one has ended
+  const again = points('on-sphere', 20000, 3);
+  const t0 = performance.now();
+  const built = await buildHullParallel(again, { light: 'priority' });
+  const nextMs = performance.now() - t0;
+  // the whole build, unstopped, for its time
+  const t1 = performance.now();
+  (await buildHullParallel(points('on-sphere', n, 12))).free();
+  stops.after = { rejectedMs, nextMs, fullMs: performance.now() - t1, next: history(built, SPHERE_EVERY, (s) => s.indices), progress: hullProgress };
+}
+{
+  // a whole build's progress: rising, to every point considered
+  const seen = [];
+  const h = await buildHullParallel(points('in-ball', 100000, 4), { onProgress: (a, b) => seen.push([a, b]) });
+  h.free();
+  stops.progress = { calls: seen.length, rising: seen.every((p, i) => i === 0 || p[0] >= seen[i - 1][0]), first: seen[0] ?? null, last: seen.at(-1) ?? null };
+}
+for (const [name, start] of Object.entries({
+  delaunay: (signal) => buildDelaunayParallel(delaunayPoints('gaussian', 300000, 2), { signal }),
+  terrain: (signal) => buildTerrainParallel(jacks.heights, jacks.width, jacks.height, { maxError: 0, signal }),
+  fork: (signal) => {
+    const base = buildHull(points('on-sphere', 2000, 2), { history: 'none' });
+    const f = base.forkParallel(1000, { addPoints: points('on-sphere', 300000, 3) }, { signal });
+    base.free();
+    return f;
+  },
+})) {
+  const ac = new AbortController();
+  const t0 = performance.now();
+  setTimeout(() => ac.abort(), 40);
+  const r = await outcome(start(ac.signal));
+  stops[name] = { r, ms: performance.now() - t0 };
+}
 const parallel = {
   forks,
-  hull: history(hp.r, 7, (s) => s.indices),
+  hull: history(hp.r, SPHERE_EVERY, (s) => s.indices),
   delaunay: { ...history(dp.r, 13, (s) => s.triangles), counts: dpCounts },
   terrain: (({ ms, ...t }) => t)(terrainOut(tp.r, 997, 0)),
   times: { hull: hp.time, delaunay: dp.time, terrain: tp.time, big: big.time },
   progress: { calls: progress.length, rising: progress.every((p, i) => i === 0 || p[0] >= progress[i - 1][0]), last: progress.at(-1) ?? null },
   failures,
   budget,
-  jobs: (core.wasm.threadsJobs ? core.wasm.threadsJobs() : 0) - jobs,
+  stops,
+  // the jobs of the builds and forks above (the stops' are not counted: where a stop lands decides
+  // whether a stopped build had started its store's)
+  jobs: jobsBefore - jobs,
 };
 console.log(JSON.stringify({ loaded: { ...loaded, count: threadCount() }, jobs, ...built, parallel }));

@@ -16,7 +16,7 @@ const runs = new Map<string, Record<string, any>>();
 function run(...args: string[]): Record<string, any> {
   const key = args.join(' ');
   if (!runs.has(key)) {
-    const out = execFileSync(process.execPath, [probe, ...args], { encoding: 'utf8', timeout: 240_000 });
+    const out = execFileSync(process.execPath, [probe, ...args], { encoding: 'utf8', timeout: 420_000 });
     runs.set(key, JSON.parse(out.trim().split('\n').pop() ?? ''));
   }
   return runs.get(key)!;
@@ -27,7 +27,7 @@ describe('initThreads (Node)', () => {
   beforeAll(() => {
     expect(existsSync(mt), 'dist/wasm-mt is built by scripts/build-wasm.sh').toBe(true);
     single = run('single');
-  }, 240_000);
+  }, 420_000);
 
   it.each([1, 2])('%i thread(s): the threaded build loads and every version equals the single-threaded build', (n) => {
     const t = run('threads', String(n));
@@ -50,12 +50,12 @@ describe('initThreads (Node)', () => {
     expect(t.delaunayApart).toEqual(single.delaunayApart);
     expect(t.delaunayApart).toEqual(t.delaunayOne);
     expect(single.loaded).toMatchObject({ threaded: false, count: 0 });
-  }, 240_000);
+  }, 420_000);
 
   it.each([1, 2])('%i thread(s): buildHullParallel, buildDelaunayParallel and buildTerrainParallel give the synchronous builds\' versions while this thread keeps running', (n) => {
     const t = run('threads', String(n));
     for (const p of [t.parallel, single.parallel]) {
-      // the same versions as the synchronous builds (every 7th / 13th / 997th, every counter)
+      // the same versions as the synchronous builds (every 29th / 13th / 997th, every counter)
       expect(p.hull).toEqual(single.hullApart);
       expect(p.delaunay).toEqual(single.delaunayApart);
       expect(p.terrain).toEqual({ versions: single.jacksboro.versions, points: single.jacksboro.points, sha: single.jacksboro.sha });
@@ -105,7 +105,48 @@ describe('initThreads (Node)', () => {
     // asked for two threads
     expect(t.parallel.jobs).toBe(n === 2 ? 7 : 2);
     expect(single.parallel.jobs).toBe(0);
-  }, 240_000);
+  }, 420_000);
+
+  it.each([1, 2])('%i thread(s): an AbortSignal stops a parallel build or fork, and onProgress follows it', (n) => {
+    const t = run('threads', String(n));
+    for (const s of [t.parallel.stops, single.parallel.stops]) {
+      // aborted before the call: rejected with the signal's reason, no job started
+      expect(s.before).toMatch(/^AbortError: /);
+      expect(s.jobsBefore).toBe(0);
+      expect(s.reason).toBe('Error: mine');
+      expect(s.badSignal).toBe('TypeError: signal must be an AbortSignal, got number');
+      expect(s.badProgress).toBe('TypeError: onProgress must be a function (done, total), got string');
+      // a build after a stopped one: the same versions as ever
+      expect(s.after.next).toEqual(single.hullApart);
+    }
+    const s = t.parallel.stops;
+    // on the pool: stopped once a tenth of the points was considered; rejected at once, and the
+    // stopped job gave the pool back within a few hundred steps (the next build took a fraction of
+    // what the whole build takes)
+    expect(s.midway).toMatch(/^AbortError: /);
+    expect(s.after.rejectedMs).toBeLessThan(100);
+    expect(s.after.nextMs).toBeLessThan(s.after.fullMs / 3);
+    const seen: [number, number][] = s.after.progress;
+    expect(seen.length).toBeGreaterThan(3);
+    expect(seen.every(([d, tot], i) => tot === 200000 && (i === 0 || d >= seen[i - 1][0]))).toBe(true);
+    expect(seen.at(-1)![0]).toBeGreaterThan(20000);
+    expect(seen.at(-1)![0]).toBeLessThan(200000);
+    // a whole build's progress rises to every point considered
+    expect(s.progress.calls).toBeGreaterThan(1);
+    expect(s.progress.rising).toBe(true);
+    expect(s.progress.last).toEqual([100000, 100000]);
+    // a Delaunay build, a terrain and a hull fork stopped 40 ms in
+    for (const k of ['delaunay', 'terrain', 'fork']) {
+      expect(s[k].r, k).toMatch(/^AbortError: /);
+      expect(s[k].ms, k).toBeLessThan(1000);
+    }
+    // the single-threaded build runs a parallel build on this thread: a signal aborted before it
+    // starts stops it, one aborted once it runs cannot (it reports its progress once, at its end)
+    const one = single.parallel.stops;
+    expect(one.midway).toBe('resolved');
+    expect(one.progress).toMatchObject({ calls: 1, last: [100000, 100000] });
+    for (const k of ['delaunay', 'terrain', 'fork']) expect(one[k].r, k).toBe('resolved');
+  }, 420_000);
 
   it.each(['0', '65', '1.5', 'two'])('threads %s is refused with a RangeError', (bad) => {
     expect(run('threads', bad).loaded.error).toMatch(/^RangeError: threads must be an integer from 1 to 64/);

@@ -108,7 +108,8 @@ pub fn run(a: &DelaunayArgs) -> Result<(), UserError> {
         Some(t) => t,
         None => crate::default_threads(),
     };
-    let (built, stopped) = delaunay::build_on(pts.clone(), retention, a.max_bytes, threads, &mut |_, _| {})?;
+    let (built, stopped) =
+        delaunay::build_on(pts.clone(), retention, a.max_bytes, threads, &mut delaunay::no_progress)?;
     if let Some(e) = stopped {
         return Err(UserError(format!("--max-bytes: {e}")));
     }
@@ -279,11 +280,23 @@ pub fn bench(a: &BenchDelaunayArgs) -> Result<(), UserError> {
             for round in 0..a.rounds.max(1) {
                 for (ti, &th) in threads.iter().enumerate() {
                     let t = std::time::Instant::now();
-                    let d = delaunay::build_on(pts.clone(), ptri_hull::Retention::None, None, th, &mut |_, _| {})?;
+                    let d = delaunay::build_on(
+                        pts.clone(),
+                        ptri_hull::Retention::None,
+                        None,
+                        th,
+                        &mut delaunay::no_progress,
+                    )?;
                     best[ti].0 = best[ti].0.min(t.elapsed().as_secs_f64() * 1e3);
                     drop(d);
                     let t = std::time::Instant::now();
-                    let (d, _) = delaunay::build_on(pts.clone(), ptri_hull::Retention::FULL, None, th, &mut |_, _| {})?;
+                    let (d, _) = delaunay::build_on(
+                        pts.clone(),
+                        ptri_hull::Retention::FULL,
+                        None,
+                        th,
+                        &mut delaunay::no_progress,
+                    )?;
                     best[ti].1 = best[ti].1.min(t.elapsed().as_secs_f64() * 1e3);
                     if let Built::Planar(d) = &d {
                         let last = d.last();

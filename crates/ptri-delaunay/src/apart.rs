@@ -384,7 +384,7 @@ impl Keeper {
 pub(super) fn run(
     mut inner: Inner,
     last: u32,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &mut super::Progress,
     max_bytes: Option<u64>,
 ) -> Result<(Inner, Option<DelaunayError>), DelaunayError> {
     let pts = Arc::clone(&inner.internal);
@@ -442,8 +442,9 @@ pub(super) fn run(
     let mut over = None;
     let mut result = Ok(());
     for (pos, &i) in inner.order.iter().enumerate() {
-        if pos % 8192 == 0 && pos > 0 {
-            progress(pos, total);
+        if pos % super::PROGRESS_EVERY == 0 && pos > 0 && progress(pos, total).is_break() {
+            result = Err(DelaunayError::Cancelled { inserted: pos });
+            break;
         }
         if let Some(limit) = max_bytes
             && pos % BUDGET_EVERY == 0
@@ -505,7 +506,8 @@ pub(super) fn run(
         s.version = Some(k.v);
         k.store.freeze();
     }
-    progress(total, total);
+    // the last call cannot stop it: the build is made
+    let _ = progress(total, total);
     inner.stats = pl.stats;
     inner.steps = k.steps;
     inner.store = k.store;

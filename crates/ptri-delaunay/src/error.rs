@@ -46,6 +46,11 @@ pub enum DelaunayError {
     },
     /// A build asked to run on no thread ([`build_on`](crate::build_on) with `threads == 0`).
     NoThread,
+    /// A build stopped by its caller (its progress callback asked to stop): nothing is kept.
+    Cancelled {
+        /// Points considered when it stopped.
+        inserted: usize,
+    },
     /// A saved history that cannot be read ([`Delaunay::load`](crate::Delaunay::load)).
     File(ptri_geom::file::FileError),
     /// An internal inconsistency: a bug. The message says where.
@@ -71,6 +76,9 @@ impl fmt::Display for DelaunayError {
                 f.write_str(&ptri_geom::budget_message(*steps, *held, *limit, *need))
             }
             DelaunayError::NoThread => f.write_str("threads 0: a build runs on at least one thread"),
+            DelaunayError::Cancelled { inserted } => {
+                write!(f, "the build was cancelled after {inserted} points (nothing of it is kept)")
+            }
             DelaunayError::File(e) => e.fmt(f),
             DelaunayError::Internal(m) => write!(f, "internal error (a bug, please report): {m}"),
         }

@@ -226,7 +226,7 @@ impl Delaunay {
             stats: DelaunayStats::default(),
         };
         let clock = ptri_geom::clock::Clock::now();
-        let (mut d, stopped) = run(child, last, &mut |_, _| {}, max_bytes)?;
+        let (mut d, stopped) = run(child, last, &mut super::no_progress, max_bytes)?;
         d.stats.build_ms = clock.ms();
         Ok((Delaunay { inner: Arc::new(d) }, stopped))
     }

@@ -34,6 +34,7 @@ mod error;
 pub use error::DelaunayError;
 use ptri_complex::lean::{NIL, ReplaceScratch, Store, Version};
 pub use ptri_geom::Retention;
+use std::ops::ControlFlow;
 use std::sync::Arc;
 
 /// A point in the plane.
@@ -446,18 +447,28 @@ impl Builder<'_> {
 /// [`DelaunayError::NonFinite`] naming the first NaN or infinite coordinate;
 /// [`DelaunayError::TooManyPoints`].
 pub fn build(points: impl Into<Arc<[Point]>>, retention: Retention) -> Result<Built, DelaunayError> {
-    build_with_progress(points, retention, &mut |_, _| {})
+    build_with_progress(points, retention, &mut no_progress)
+}
+
+/// A build's progress callback: `(inserted, total)`, called every few thousand insertions and at
+/// the end; [`ControlFlow::Break`] stops the build there ([`DelaunayError::Cancelled`]: nothing
+/// of it is kept, its memory is given back).
+pub type Progress<'a> = dyn FnMut(usize, usize) -> ControlFlow<()> + 'a;
+
+/// The progress callback of a build that nobody follows (`&mut no_progress`).
+pub fn no_progress(_: usize, _: usize) -> ControlFlow<()> {
+    ControlFlow::Continue(())
 }
 
 /// [`build`], calling `progress(inserted, total)` every few thousand insertions (and at the end),
-/// for a viewer that shows how far a long build has got.
+/// for a viewer that shows how far a long build has got, and may stop it.
 ///
 /// # Errors
-/// As [`build`].
+/// As [`build`]; [`DelaunayError::Cancelled`] where `progress` stopped it.
 pub fn build_with_progress(
     points: impl Into<Arc<[Point]>>,
     retention: Retention,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &mut Progress,
 ) -> Result<Built, DelaunayError> {
     Ok(build_within(points, retention, None, progress)?.0)
 }
@@ -473,7 +484,7 @@ pub fn build_within(
     points: impl Into<Arc<[Point]>>,
     retention: Retention,
     max_bytes: Option<u64>,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &mut Progress,
 ) -> Result<(Built, Option<DelaunayError>), DelaunayError> {
     build_on(points, retention, max_bytes, 1, progress)
 }
@@ -492,7 +503,7 @@ pub fn build_on(
     retention: Retention,
     max_bytes: Option<u64>,
     threads: usize,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &mut Progress,
 ) -> Result<(Built, Option<DelaunayError>), DelaunayError> {
     if threads == 0 {
         return Err(DelaunayError::NoThread);
@@ -564,6 +575,9 @@ fn along_line(pts: &[Point], order: &[u32]) -> Vec<u32> {
     v
 }
 
+/// Insertions between two calls of a build's progress callback.
+const PROGRESS_EVERY: usize = 8192;
+
 /// Insertions between two checks of the memory budget.
 const BUDGET_EVERY: usize = 64;
 
@@ -572,7 +586,7 @@ const BUDGET_EVERY: usize = 64;
 fn run(
     mut inner: Inner,
     last: u32,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &mut Progress,
     max_bytes: Option<u64>,
 ) -> Result<(Inner, Option<DelaunayError>), DelaunayError> {
     let pts = Arc::clone(&inner.internal);
@@ -592,8 +606,8 @@ fn run(
     };
     let mut stopped = None;
     for (pos, &i) in inner.order.iter().enumerate() {
-        if pos % 8192 == 0 && pos > 0 {
-            progress(pos, total);
+        if pos % PROGRESS_EVERY == 0 && pos > 0 && progress(pos, total).is_break() {
+            return Err(DelaunayError::Cancelled { inserted: pos });
         }
         if let Some(limit) = max_bytes
             && pos % BUDGET_EVERY == 0
@@ -632,7 +646,8 @@ fn run(
         s.version = Some(b.v);
         b.store.freeze();
     }
-    progress(total, total);
+    // the last call cannot stop it: the build is made
+    let _ = progress(total, total);
     inner.stats = b.stats;
     inner.store = b.store;
     Ok((inner, stopped))

@@ -242,7 +242,7 @@ fn a_memory_budget_stops_the_build_and_keeps_what_fits() {
     let pts = Family::Uniform.points(20_000, 3);
     let full = planar(&pts, Retention::FULL);
     let limit = (full.store_bytes() / 4) as u64;
-    let (built, stopped) = build_within(pts.clone(), Retention::FULL, Some(limit), &mut |_, _| {}).unwrap();
+    let (built, stopped) = build_within(pts.clone(), Retention::FULL, Some(limit), &mut crate::no_progress).unwrap();
     let Built::Planar(d) = built else { panic!("planar") };
     let Some(DelaunayError::OverBudget { steps, held, limit: l, need }) = stopped else { panic!("{stopped:?}") };
     assert_eq!((steps + 1, l), (d.len(), limit));

@@ -4,7 +4,7 @@
 use ptri_delaunay::{Built, Delaunay, DelaunayError, Family, Point, Retention, build_on};
 
 fn planar(pts: &[Point], retention: Retention, threads: usize) -> Delaunay {
-    match build_on(pts.to_vec(), retention, None, threads, &mut |_, _| {}).unwrap().0 {
+    match build_on(pts.to_vec(), retention, None, threads, &mut ptri_delaunay::no_progress).unwrap().0 {
         Built::Planar(d) => d,
         Built::Degenerate(_) => panic!("degenerate"),
     }
@@ -33,7 +33,7 @@ fn the_store_written_apart_is_the_serial_builds_store() {
         for n in [3, 50, 3000] {
             let pts = f.points(n, 11);
             if matches!(
-                build_on(pts.clone(), Retention::None, None, 1, &mut |_, _| {}).unwrap().0,
+                build_on(pts.clone(), Retention::None, None, 1, &mut ptri_delaunay::no_progress).unwrap().0,
                 Built::Degenerate(_)
             ) {
                 continue;
@@ -66,7 +66,8 @@ fn forks_budgets_and_bad_thread_counts() {
     let (a, b) = (one.fork(1000, &edit).unwrap(), two.fork(1000, &edit).unwrap());
     assert_eq!(a.last().triangles(), b.last().triangles());
     for max in [2_500_000u64, 4_500_000] {
-        let (built, stopped) = build_on(pts.clone(), Retention::FULL, Some(max), 2, &mut |_, _| {}).unwrap();
+        let (built, stopped) =
+            build_on(pts.clone(), Retention::FULL, Some(max), 2, &mut ptri_delaunay::no_progress).unwrap();
         let Some(DelaunayError::OverBudget { steps, .. }) = stopped else { panic!("{max}: not stopped") };
         let Built::Planar(d) = built else { panic!("degenerate") };
         assert_eq!(d.len(), steps + 1);
@@ -76,7 +77,35 @@ fn forks_budgets_and_bad_thread_counts() {
             assert_eq!(d.snapshot(k).unwrap().triangles(), one.snapshot(k).unwrap().triangles(), "{max}: {k}");
         }
     }
-    let e = build_on(pts, Retention::FULL, None, 0, &mut |_, _| {}).err().unwrap();
+    let e = build_on(pts, Retention::FULL, None, 0, &mut ptri_delaunay::no_progress).err().unwrap();
     assert_eq!(e, DelaunayError::NoThread);
     assert!(e.to_string().contains("threads 0"), "{e}");
+}
+
+/// A progress callback that asks to stop ends the build there, on one thread and on two: the
+/// error names how far it got, and the callback is not called again.
+#[test]
+fn progress_can_stop_a_build() {
+    use std::ops::ControlFlow;
+    let pts = Family::Gaussian.points(30_000, 3);
+    for threads in [1, 2] {
+        let mut calls = Vec::new();
+        let r = build_on(pts.clone(), Retention::FULL, None, threads, &mut |done, total| {
+            calls.push((done, total));
+            if done >= 16_384 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+        });
+        let e = r.err().expect("stopped");
+        assert_eq!(e, DelaunayError::Cancelled { inserted: 16_384 }, "{threads} threads");
+        assert!(e.to_string().contains("cancelled after 16384 points"), "{e}");
+        assert_eq!(calls.iter().map(|c| c.0).collect::<Vec<_>>(), [8192, 16_384], "{threads} threads");
+        // a callback that never stops it sees the end
+        let mut last = (0, 0);
+        build_on(pts.clone(), Retention::None, None, threads, &mut |done, total| {
+            last = (done, total);
+            ControlFlow::Continue(())
+        })
+        .unwrap();
+        assert_eq!(last.0, last.1);
+        assert!(last.1 > 29_000, "{last:?}");
+    }
 }

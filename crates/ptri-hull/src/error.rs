@@ -57,6 +57,12 @@ pub enum HullError {
         /// About how many more bytes the points still pending would take at this rate.
         need: u64,
     },
+    /// A build asked to stop through its [`Watch`](crate::Watch): it stopped after a whole step,
+    /// and can still be finished into the history of the steps taken (or dropped).
+    Cancelled {
+        /// Steps taken.
+        steps: usize,
+    },
     /// A saved history that cannot be read ([`History::load`](crate::History::load)): what is
     /// wrong with the file.
     File(ptri_geom::file::FileError),
@@ -94,6 +100,7 @@ impl fmt::Display for HullError {
             HullError::OverBudget { steps, held, limit, need } => {
                 f.write_str(&ptri_geom::budget_message(*steps, *held, *limit, *need))
             }
+            HullError::Cancelled { steps } => write!(f, "the build was cancelled after {steps} steps"),
             HullError::File(e) => e.fmt(f),
             HullError::NoCompact(why) => {
                 write!(f, "this history cannot be saved compactly: {why}; save it in full")

@@ -48,8 +48,8 @@ pub use engine::store::{Across, ChangedFaces, FaceStore, Put};
 pub use engine::{Lit, Tent};
 pub use error::HullError;
 pub use history::{
-    Construction, Cursor, History, Hull, Patch, Snapshot, Started, StepSummary, build, build_on, start_build,
-    start_build_on,
+    Construction, Cursor, History, Hull, LOOK_EVERY, Patch, Snapshot, Started, StepSummary, Watch, build, build_on,
+    start_build, start_build_on,
 };
 pub use kernel::Point;
 pub use options::{BuildOptions, Diff, Edit, HullStats, Light, PointState, Retention, StepCounters, canon, priority};

@@ -595,3 +595,67 @@ fn the_store_written_apart_is_the_serial_builds_store() {
     }
     assert!(checked >= 3 * 3 * 5, "only {checked} builds compared");
 }
+
+/// A watched build (`Construction::set_watch`) is the unwatched build, word for word, on one
+/// thread, with its store apart and in rounds; its watch counts the points it considered, and a
+/// stop ends it after a whole step with `HullError::Cancelled` — from this thread before a call,
+/// or from another while it builds — its steps so far the unwatched build's.
+#[test]
+fn a_watch_follows_a_build_and_stops_it() {
+    use ptri_hull::{LOOK_EVERY, Light, Started, Watch, start_build};
+    use std::sync::Arc;
+    let pts = Distribution::OnSphere.points(20_000, 3);
+    let start = |threads: usize, rounds: bool| {
+        let opts = BuildOptions { seed: 5, retention: Retention::FULL, light: Light::Priority };
+        let Started::Construction(mut c) = start_build(pts.clone(), &opts).unwrap() else { panic!("3D") };
+        c.set_threads(threads);
+        c.set_rounds(rounds);
+        c
+    };
+    let plain = start(1, false).finish().unwrap();
+    for (threads, rounds) in [(1, false), (2, false), (2, true)] {
+        let how = format!("{threads} threads, rounds {rounds}");
+        // watched to its end: the same file; every point considered
+        let w = Watch::new();
+        let mut c = start(threads, rounds);
+        c.set_watch(Some(Arc::clone(&w)));
+        let h = c.finish().unwrap();
+        assert!(file_but_time(&h) == file_but_time(&plain), "{how}: a watched build differs");
+        let st = h.stats();
+        assert!(w.considered() > 0 && w.considered() <= st.steps + st.points_discarded, "{how}: {}", w.considered());
+        // stopped between two calls: the next call stops before its first step
+        let w = Watch::new();
+        let mut c = start(threads, rounds);
+        c.set_watch(Some(Arc::clone(&w)));
+        assert_eq!(c.advance(1000).unwrap(), 1000);
+        w.stop();
+        assert_eq!(c.advance(usize::MAX), Err(HullError::Cancelled { steps: 1000 }), "{how}");
+        let part = c.finish_here();
+        assert_eq!(part.len(), 1001);
+        for k in (0..part.len()).step_by(97) {
+            assert_eq!(part.snapshot(k).unwrap().faces(), plain.snapshot(k).unwrap().faces(), "{how}: version {k}");
+        }
+        // stopped from another thread once it has considered 5,000 points
+        let w = Watch::new();
+        let mut c = start(threads, rounds);
+        c.set_watch(Some(Arc::clone(&w)));
+        let watcher = {
+            let w = Arc::clone(&w);
+            std::thread::spawn(move || {
+                while w.considered() < 5000 {
+                    std::thread::yield_now();
+                }
+                w.stop();
+            })
+        };
+        let Err(HullError::Cancelled { steps }) = c.advance(usize::MAX) else { panic!("{how}: not stopped") };
+        watcher.join().unwrap();
+        assert!(steps >= 4000 && steps < plain.len() - 1, "{how}: {steps}");
+        if !rounds {
+            assert_eq!(steps % LOOK_EVERY, 0, "{how}: stopped between looks");
+        }
+        let part = c.finish_here();
+        assert_eq!(part.last().faces(), plain.snapshot(steps).unwrap().faces(), "{how}");
+        assert!(HullError::Cancelled { steps }.to_string().contains("cancelled after"));
+    }
+}

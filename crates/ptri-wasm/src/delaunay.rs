@@ -69,6 +69,7 @@ pub fn build_delaunay(
         if let Some(f) = &progress {
             f.report(&JsValue::NULL, done as f64, total as f64);
         }
+        std::ops::ControlFlow::Continue(())
     })
 }
 
@@ -91,8 +92,8 @@ impl DelaunayInput {
         })
     }
 
-    /// The build, calling `report(inserted, total)` as it goes.
-    pub(crate) fn build(self, report: &mut dyn FnMut(usize, usize)) -> Result<WasmDelaunay, Failure> {
+    /// The build, calling `report(inserted, total)` as it goes (which may stop it).
+    pub(crate) fn build(self, report: &mut delaunay::Progress) -> Result<WasmDelaunay, Failure> {
         let before = crate::alloc::net();
         let (built, stopped) =
             delaunay::build_on(std::sync::Arc::clone(&self.pts), self.retention, self.budget, self.threads, report)

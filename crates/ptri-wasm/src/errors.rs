@@ -81,9 +81,11 @@ impl std::fmt::Display for Failure {
 impl From<HullError> for Failure {
     fn from(e: HullError) -> Failure {
         let class = match e {
-            HullError::Internal(_) | HullError::NotPolytope | HullError::File(_) | HullError::NoCompact(_) => {
-                Class::Error
-            }
+            HullError::Internal(_)
+            | HullError::NotPolytope
+            | HullError::File(_)
+            | HullError::NoCompact(_)
+            | HullError::Cancelled { .. } => Class::Error,
             HullError::OverBudget { .. } => Class::Budget,
             _ => Class::Range,
         };
@@ -95,7 +97,7 @@ impl From<ptri_delaunay::DelaunayError> for Failure {
     fn from(e: ptri_delaunay::DelaunayError) -> Failure {
         use ptri_delaunay::DelaunayError as E;
         let class = match e {
-            E::Internal(_) | E::File(_) => Class::Error,
+            E::Internal(_) | E::File(_) | E::Cancelled { .. } => Class::Error,
             E::OverBudget { .. } => Class::Budget,
             _ => Class::Range,
         };
@@ -153,4 +155,10 @@ impl From<Failure> for JsValue {
             Class::Error => JsError::new(&f.message).into(),
         }
     }
+}
+
+/// A job stopped by its caller (`WasmJob::cancel`) after `count` of `what`: nothing of it is kept.
+#[cfg(feature = "threads")]
+pub(crate) fn cancelled(count: usize, what: &str) -> Failure {
+    Failure::error(format!("ptri: the build was cancelled after {count} {what} (nothing of it is kept)"))
 }

@@ -4,6 +4,7 @@
 use crate::errors::Failure;
 use crate::shapes::{WasmDiff, WasmHullStats, WasmRecords, WasmStepChange, WasmStepCounters};
 use ptri_hull::{BuildOptions, Construction, Degenerate, Edit, History, HullError, PointState, Started, start_build};
+use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
 fn err(e: HullError) -> Failure {
@@ -151,9 +152,14 @@ impl HullInput {
 
     /// Built to the end (or to the budget).
     pub(crate) fn build(self) -> Result<WasmHistory, Failure> {
+        self.build_watched(None)
+    }
+
+    /// Built to the end (or to the budget), followed as [`finish_watched`] says.
+    pub(crate) fn build_watched(self, follow: Option<Follow>) -> Result<WasmHistory, Failure> {
         let budget = self.budget;
         match self.start()? {
-            (Ok(c), before) => finish_within(c, before, budget),
+            (Ok(c), before) => finish_watched(c, before, budget, follow),
             (Err((d, n)), before) => Ok(WasmHistory {
                 kind: Kind::Degenerate(d, n),
                 retained: crate::alloc::net() - before,
@@ -512,17 +518,55 @@ impl WasmHistory {
 /// The future of `h` from version `step` with `edit`, built on `threads` (here, or on a pool
 /// thread: `jobs`).
 pub(crate) fn fork_checked(h: &History, step: u32, edit: &Edit, threads: usize) -> Result<WasmHistory, Failure> {
+    fork_watched(h, step, edit, threads, None)
+}
+
+/// [`fork_checked`], followed as [`finish_watched`] says.
+pub(crate) fn fork_watched(
+    h: &History,
+    step: u32,
+    edit: &Edit,
+    threads: usize,
+    follow: Option<Follow>,
+) -> Result<WasmHistory, Failure> {
     let before = crate::alloc::net();
     let mut c = h.fork_start(step as usize, edit).map_err(err)?;
     c.set_threads(threads);
-    finish_within(c, before, wasm_room())
+    finish_watched(c, before, wasm_room(), follow)
 }
 
 /// A construction (a build's, a fork's, a union's) built to the end within `budget` bytes: at
 /// the budget, the steps that fit, with the error for the caller. `before`: the allocator's count
 /// before the build, for the bytes it retained.
-fn finish_within(mut c: Construction, before: i64, budget: Option<u64>) -> Result<WasmHistory, Failure> {
+fn finish_within(c: Construction, before: i64, budget: Option<u64>) -> Result<WasmHistory, Failure> {
+    finish_watched(c, before, budget, None)
+}
+
+/// How a job follows a build ([`finish_watched`]): the watch the build notes its progress in
+/// (and looks at to stop), and `note(offset, points)`, called once the build is set up, before its
+/// first step: `offset + watch.considered()` is then the points it has considered, of `points`.
+pub(crate) type Follow<'a> = (&'a Arc<ptri_hull::Watch>, &'a mut dyn FnMut(i64, usize));
+
+/// [`finish_within`], followed as `follow` says (the same steps: the build looks at its watch
+/// between them); stopped through the watch, nothing of it is kept.
+///
+/// # Errors
+/// As the build; stopped by the watch.
+pub(crate) fn finish_watched(
+    mut c: Construction,
+    before: i64,
+    budget: Option<u64>,
+    follow: Option<Follow>,
+) -> Result<WasmHistory, Failure> {
     c.set_max_bytes(budget);
+    if let Some((watch, note)) = follow {
+        // the points considered before: those not pending (one pass over the faces with points);
+        // the watch counts steps and discards from the stats' count now
+        let n = c.points().len();
+        let counted = c.stats().steps + c.stats().points_discarded;
+        note((n - c.pending_count()) as i64 - counted as i64, n);
+        c.set_watch(Some(Arc::clone(watch)));
+    }
     let (h, budget_error) = match c.advance(usize::MAX) {
         Ok(_) => (c.finish().map_err(err)?, None),
         Err(e @ HullError::OverBudget { .. }) => (c.finish_here(), Some(e.to_string())),

@@ -8,14 +8,22 @@
 //! thread: a job that waits for a build must never be queued before that build.
 //!
 //! A page's worker or Node's main thread stays free meanwhile: it answers messages, serves
-//! requests, reads other histories. Nothing here blocks the caller: `done` and the progress are
-//! atomics, and the result's lock is taken only once the job has let it go.
+//! requests, reads other histories. Nothing here blocks the caller: `done`, the progress and
+//! [`WasmJob::cancel`] are atomics, and the result's lock is taken only once the job has let it
+//! go.
+//!
+//! A job notes how far it got and looks whether it was cancelled as it builds: a hull's every
+//! 256 steps ([`ptri_hull::Watch`]: one call, the store's thread never drained), a terrain's
+//! every [`TERRAIN_CHUNK`] insertions (its record's thread lives across them), a Delaunay's
+//! every 8192 (its progress callback). The steps are the same looked at or not. A cancelled job
+//! ends with an error at its next look; what it had built is dropped there.
 
 use crate::delaunay::{DelaunayInput, WasmDelaunay};
 use crate::errors::Failure;
 use crate::hull::{WasmBuildOptions, WasmEdit, WasmHistory};
 use crate::terrain::{WasmTerrain, WasmTerrainOptions};
-use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use ptri_hull::Watch;
+use std::sync::atomic::{AtomicBool, AtomicI64, AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 use wasm_bindgen::prelude::*;
 
@@ -31,9 +39,16 @@ enum Built {
 struct Slot {
     /// Set (release) once `out` holds the result and its lock is let go.
     finished: AtomicBool,
-    /// How far it got, for the caller's progress reports (the Delaunay's insertions).
+    /// How far it got, for the caller's progress reports: of `total`, the points considered
+    /// (a hull's: on the hull or discarded; a Delaunay's: inserted; a terrain's: inserted, of
+    /// at most its point limit).
     done: AtomicU32,
     total: AtomicU32,
+    /// A hull's: `offset + watch.considered()` is `done` (set once it is set up).
+    offset: AtomicI64,
+    hull: AtomicBool,
+    /// Stopped by the caller (every job looks at it; a hull's build itself).
+    watch: Arc<Watch>,
     out: Mutex<Option<Result<Built, Failure>>>,
 }
 
@@ -41,6 +56,29 @@ struct Slot {
 #[wasm_bindgen]
 pub struct WasmJob {
     slot: Arc<Slot>,
+}
+
+/// Terrain insertions between two looks.
+const TERRAIN_CHUNK: usize = 2048;
+
+fn clamp(x: usize) -> u32 {
+    u32::try_from(x).unwrap_or(u32::MAX)
+}
+
+impl Slot {
+    /// Notes how far the job got; whether it may go on.
+    fn report(&self, done: usize, total: usize) -> bool {
+        self.total.store(clamp(total), Ordering::Relaxed);
+        self.done.store(clamp(done), Ordering::Relaxed);
+        !self.watch.is_stopped()
+    }
+
+    /// Notes where a hull's count starts (its build set up): its progress is its watch's from now.
+    fn follow_hull(&self, offset: i64, total: usize) {
+        self.offset.store(offset, Ordering::Relaxed);
+        self.total.store(clamp(total), Ordering::Relaxed);
+        self.hull.store(true, Ordering::Release);
+    }
 }
 
 /// Hands `work` to the pool; the handle the caller polls.
@@ -66,7 +104,10 @@ fn start(work: impl FnOnce(&Slot) -> Result<Built, Failure> + Send + 'static) ->
 #[wasm_bindgen(js_name = wasmHullJob)]
 pub fn hull_job(xyz: &[f64], options: &WasmBuildOptions) -> Result<WasmJob, Failure> {
     let input = crate::hull::HullInput::of(xyz, options)?;
-    start(move |_| input.build().map(Built::Hull))
+    start(move |s| {
+        let mut note = |offset: i64, total: usize| s.follow_hull(offset, total);
+        input.build_watched(Some((&s.watch, &mut note))).map(Built::Hull)
+    })
 }
 
 /// Starts a Delaunay build (the arguments of `wasmBuildDelaunay`, no callback: the caller reads
@@ -79,8 +120,7 @@ pub fn delaunay_job(xy: &[f64], history: &str, max_bytes: f64, threads: f64) -> 
     let input = DelaunayInput::of(xy, history, max_bytes, threads)?;
     start(move |s| {
         let mut report = |done: usize, total: usize| {
-            s.total.store(u32::try_from(total).unwrap_or(u32::MAX), Ordering::Relaxed);
-            s.done.store(u32::try_from(done).unwrap_or(u32::MAX), Ordering::Relaxed);
+            if s.report(done, total) { std::ops::ControlFlow::Continue(()) } else { std::ops::ControlFlow::Break(()) }
         };
         input.build(&mut report).map(Built::Delaunay)
     })
@@ -94,8 +134,15 @@ pub fn delaunay_job(xy: &[f64], history: &str, max_bytes: f64, threads: f64) -> 
 #[wasm_bindgen(js_name = wasmTerrainJob)]
 pub fn terrain_job(heights: &[f64], width: u32, height: u32, options: &WasmTerrainOptions) -> Result<WasmJob, Failure> {
     let input = crate::terrain::TerrainInput::of(heights, width, height, options)?;
+    let most = input.most_points();
     // set up on the pool thread: its record's job is queued behind this one, never before it
-    start(move |_| Ok(Built::Terrain(Box::new(crate::terrain::run_terrain(input.start()?)))))
+    start(move |s| {
+        let mut go = |points: usize| s.report(points, most);
+        let t = crate::terrain::run_terrain_watched(input.start()?, TERRAIN_CHUNK, &mut go)?;
+        let points = t.points();
+        s.report(points, points);
+        Ok(Built::Terrain(Box::new(t)))
+    })
 }
 
 /// Starts the future of `history` from version `step` with `edit` (as `fork`) on a pool thread.
@@ -107,7 +154,10 @@ pub fn hull_fork_job(history: &WasmHistory, step: u32, edit: &WasmEdit, threads:
     let h = history.polytope()?.clone();
     let edit = edit.edit.clone();
     let threads = crate::hull::threads_of(threads)?;
-    start(move |_| crate::hull::fork_checked(&h, step, &edit, threads).map(Built::Hull))
+    start(move |s| {
+        let mut note = |offset: i64, total: usize| s.follow_hull(offset, total);
+        crate::hull::fork_watched(&h, step, &edit, threads, Some((&s.watch, &mut note))).map(Built::Hull)
+    })
 }
 
 /// Starts the future of `d` from version `step` (as `fork`) on a pool thread.
@@ -136,14 +186,28 @@ impl WasmJob {
         self.slot.finished.load(Ordering::Acquire)
     }
 
-    /// How far it got: points inserted so far (a Delaunay build's; 0 for the others).
+    /// How far it got, of [`total`](Self::total): the points considered so far (0 before its
+    /// first look; a Delaunay fork's stays 0).
     #[wasm_bindgen(getter)]
     #[must_use]
     pub fn inserted(&self) -> u32 {
-        self.slot.done.load(Ordering::Relaxed)
+        let s = &self.slot;
+        if s.hull.load(Ordering::Acquire) {
+            let done = s.offset.load(Ordering::Relaxed) + s.watch.considered() as i64;
+            done.clamp(0, i64::from(s.total.load(Ordering::Relaxed))) as u32
+        } else {
+            s.done.load(Ordering::Relaxed)
+        }
     }
 
-    /// Points to insert (a Delaunay build's, once it has started; 0 before and for the others).
+    /// Asks the job to stop: it ends at its next look with an error, and what it had built is
+    /// dropped (a job already done keeps its result until the handle is freed).
+    pub fn cancel(&self) {
+        self.slot.watch.stop();
+    }
+
+    /// The points the build considers (its input's, once it has started; a terrain's: at most
+    /// its point limit; 0 before its first look).
     #[wasm_bindgen(getter)]
     #[must_use]
     pub fn total(&self) -> u32 {

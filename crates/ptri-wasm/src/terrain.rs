@@ -113,6 +113,13 @@ impl TerrainInput {
         Ok(TerrainInput { grid, limits: o.limits, budget: o.budget, method: o.method, insert: o.insert })
     }
 
+    /// The most points the build can insert: its point limit, or the grid's samples with a height.
+    #[cfg(feature = "threads")]
+    pub(crate) fn most_points(&self) -> usize {
+        let samples = self.grid.heights.iter().filter(|z| !z.is_nan()).count();
+        self.limits.max_points.min(samples)
+    }
+
     /// The build, set up on this thread.
     pub(crate) fn start(self) -> Result<TerrainBuild, Failure> {
         let mut b = TerrainBuild::with_rules(Arc::new(self.grid), self.limits, self.method, self.insert)?;
@@ -140,6 +147,29 @@ pub(crate) fn run_terrain(b: TerrainBuild) -> WasmTerrain {
     // at the budget, the versions that fit are kept: the error goes to the caller with them
     let (t, stopped) = b.run();
     WasmTerrain { t, budget_error: stopped.map(|e| e.to_string()) }
+}
+
+/// [`run_terrain`], `go(points)` asked every `chunk` insertions: false stops the build there
+/// (nothing of it is kept).
+///
+/// # Errors
+/// Stopped by `go`.
+#[cfg(feature = "threads")]
+pub(crate) fn run_terrain_watched(
+    mut b: TerrainBuild,
+    chunk: usize,
+    go: &mut dyn FnMut(usize) -> bool,
+) -> Result<WasmTerrain, Failure> {
+    loop {
+        if !go(b.level().points) {
+            return Err(crate::errors::cancelled(b.level().points, "points inserted"));
+        }
+        match b.advance(chunk.max(1)) {
+            Ok(true) => {}
+            Ok(false) => return Ok(WasmTerrain { t: b.finish(), budget_error: None }),
+            Err(e) => return Ok(WasmTerrain { t: b.finish(), budget_error: Some(e.to_string()) }),
+        }
+    }
 }
 
 /// A terrain build in progress (advanced a chunk of insertions at a time, for progress reports).
@@ -186,6 +216,14 @@ impl WasmTerrainBuild {
     pub fn finish(&mut self) -> Result<WasmTerrain, Failure> {
         let b = self.b.take().ok_or_else(|| Failure::error("this terrain build has already been finished"))?;
         Ok(WasmTerrain { t: b.finish(), budget_error: None })
+    }
+}
+
+impl WasmTerrain {
+    /// Points of its last version.
+    #[cfg(feature = "threads")]
+    pub(crate) fn points(&self) -> usize {
+        self.t.level(self.t.len() - 1).points
     }
 }
 

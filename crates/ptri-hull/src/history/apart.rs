@@ -148,7 +148,7 @@ impl Construction<Lean> {
         let mut words = fresh(&spare);
         let (mut taken, mut in_batch, mut ended) = (0, 0, false);
         let mut result = Ok(());
-        let mut over = false;
+        let (mut over, mut cancelled) = (false, false);
         let Mirrored { mirror, scratch, .. } = &mut *m;
         while taken < max_steps {
             if self
@@ -156,6 +156,10 @@ impl Construction<Lean> {
                 .is_some_and(|max| taken % 64 == 0 && held.load(std::sync::atomic::Ordering::Relaxed) > max)
             {
                 over = true;
+                break;
+            }
+            if taken % LOOK_EVERY == 0 && self.looked() {
+                cancelled = true;
                 break;
             }
             let Some((p, f0, id0)) = pick_on(&self.o, &mut self.nonempty, &mut self.rng, mirror) else {
@@ -220,6 +224,9 @@ impl Construction<Lean> {
         }
         m.at = self.records.len();
         self.mirrored = Some(m);
+        if cancelled {
+            return Err(HullError::Cancelled { steps: self.records.len() });
+        }
         match self.over_budget() {
             Some(e) if over => Err(e),
             _ => Ok(taken),

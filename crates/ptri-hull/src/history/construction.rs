@@ -4,6 +4,44 @@
 use super::*;
 use crate::engine::Tent;
 use crate::setup::WorkCounts;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// Steps between two looks of a watched build ([`Construction::set_watch`]).
+pub const LOOK_EVERY: usize = 256;
+
+/// Another thread's view of a build ([`Construction::set_watch`]): how far it got, and a request to
+/// stop. Shared by an `Arc`; atomics only, so that reading it never waits on the build.
+#[derive(Debug, Default)]
+pub struct Watch {
+    considered: AtomicU64,
+    stop: AtomicBool,
+}
+
+impl Watch {
+    /// A watch of a build not yet looked at.
+    #[must_use]
+    pub fn new() -> Arc<Watch> {
+        Arc::default()
+    }
+
+    /// The points the build had considered at its last look: its steps (one point each) and the
+    /// points it discarded, counted as its [`HullStats`] count them.
+    #[must_use]
+    pub fn considered(&self) -> u64 {
+        self.considered.load(Ordering::Relaxed)
+    }
+
+    /// Asks the build to stop at its next look.
+    pub fn stop(&self) {
+        self.stop.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether [`stop`](Self::stop) was called.
+    #[must_use]
+    pub fn is_stopped(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+}
 
 impl<S: FaceStore> Construction<S> {
     #[allow(clippy::too_many_arguments)]
@@ -55,6 +93,7 @@ impl<S: FaceStore> Construction<S> {
             round: rounds::Round::default(),
             rounds: false,
             mirrored: None,
+            watch: None,
         };
         // the faces that have points, in map order (the order the random choices index)
         match nonempty {
@@ -102,6 +141,22 @@ impl<S: FaceStore> Construction<S> {
     /// (checked every 64 steps and before the first). `None`: no budget.
     pub fn set_max_bytes(&mut self, max: Option<u64>) {
         self.max_bytes = max;
+    }
+
+    /// Lets another thread follow the build and stop it: every [`LOOK_EVERY`] steps (and before
+    /// the first of each [`advance`](Self::advance)) the build notes in `watch` how many points it
+    /// has considered, and stops with [`HullError::Cancelled`] once [`Watch::stop`] was called.
+    /// The steps are the same watched or not. `None`: unwatched.
+    pub fn set_watch(&mut self, watch: Option<Arc<Watch>>) {
+        self.watch = watch;
+    }
+
+    /// Notes how far the build got in its watch; whether it was asked to stop.
+    pub(super) fn looked(&self) -> bool {
+        self.watch.as_ref().is_some_and(|w| {
+            w.considered.store(self.stats.steps + self.stats.points_discarded, Ordering::Relaxed);
+            w.stop.load(Ordering::Relaxed)
+        })
     }
 
     pub(super) fn over_budget(&self) -> Option<HullError> {
@@ -166,6 +221,9 @@ impl<S: FaceStore> Construction<S> {
                 && let Some(e) = self.over_budget()
             {
                 return Err(e);
+            }
+            if (taken == 0 || self.records.len().is_multiple_of(LOOK_EVERY)) && self.looked() {
+                return Err(HullError::Cancelled { steps: self.records.len() });
             }
             let Some((p, f0, id0)) = self.pick() else {
                 self.finish_steps();

@@ -39,6 +39,7 @@ mod tests;
 
 pub use changes::StepSummary;
 pub(crate) use changes::{Changes, Lineage};
+pub use construction::{LOOK_EVERY, Watch};
 pub use cursor::{Cursor, Patch};
 
 /// The versions a history keeps: every `every`-th step's (dense, from `first`), and the last one.
@@ -497,6 +498,8 @@ pub struct Construction<S: FaceStore = Lean> {
     rounds: bool,
     /// The mirror of a build whose store is written on a thread apart (lean store only).
     mirrored: Option<Box<apart::Mirrored>>,
+    /// Another thread's view of the build ([`set_watch`](Self::set_watch)).
+    watch: Option<Arc<Watch>>,
 }
 
 impl<S: FaceStore> History<S> {

@@ -78,6 +78,9 @@ impl<S: FaceStore> Construction<S> {
             if taken >= max_steps {
                 break Ok(());
             }
+            if self.looked() {
+                break Err(HullError::Cancelled { steps: self.records.len() });
+            }
             let now = match ready.take() {
                 Some(r) => r,
                 None => {
