@@ -72,6 +72,11 @@ describe.skipIf(!have && allowSkip)('initThreads in Chromium', () => {
     for (const w of [on.worker, off.worker]) expect(w.parallel).toMatchObject({ versions: on.worker.versions, digest: on.worker.digest });
     expect(on.worker.parallel.ticks).toBeGreaterThan(2);
     expect(off.worker.parallel.ticks).toBeLessThanOrEqual(2);
+    // an AbortSignal: on the pool the build stopped once it had inserted 4,096 points (reported as
+    // it went); on the worker's own thread it ran to its end (one report)
+    expect(on.worker.parallel.stopped).toBe('AbortError');
+    expect(on.worker.parallel.reports).toBeGreaterThanOrEqual(2);
+    expect(off.worker.parallel).toMatchObject({ stopped: 'resolved', reports: 1 });
     for (const p of [on.page, off.page]) {
       expect(p.threaded).toBe(false);
       expect(p.reason).toMatch(/main thread/);

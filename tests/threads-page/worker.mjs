@@ -1,6 +1,7 @@
 // The probe's worker: initThreads, then a terrain of a seeded grid, built synchronously and with
 // buildTerrainParallel (on the pool when threaded, while this worker's interval goes on ticking);
-// what it loaded and hashes of the last versions' meshes back to the page.
+// a larger one stopped by an AbortSignal; what it loaded and hashes of the last versions' meshes
+// back to the page.
 import { initThreads, threadCount, buildTerrain, buildTerrainParallel } from '/js/index.js';
 
 async function digestOf(t) {
@@ -20,7 +21,28 @@ try {
   const tick = setInterval(() => ticks++, 1);
   const p = await buildTerrainParallel(z, w, h, { maxError: 1 });
   clearInterval(tick);
-  const parallel = { versions: p.length, digest: await digestOf(p), ticks };
+  // stopped once it has inserted 4,096 points: on the pool it rejects with AbortError (it reported
+  // its progress as it went); on the worker's own thread it runs to its end (one report, at the end)
+  const W = 257;
+  const big = new Float64Array(W * W);
+  for (let y = 0; y < W; y++) for (let x = 0; x < W; x++) big[y * W + x] = Math.round(300 * Math.sin(x / 7) * Math.cos(y / 11) + ((x * 31 + y * 17) % 23));
+  const ac = new AbortController();
+  let reports = 0;
+  const stopped = await buildTerrainParallel(big, W, W, {
+    maxError: 0,
+    signal: ac.signal,
+    onProgress: (done) => {
+      reports++;
+      if (done > 4096) ac.abort();
+    },
+  }).then(
+    (r) => {
+      r.free();
+      return 'resolved';
+    },
+    (e) => e.name,
+  );
+  const parallel = { versions: p.length, digest: await digestOf(p), ticks, stopped, reports };
   postMessage({ loaded, count: threadCount(), versions: t.length, digest, parallel });
   t.free();
   p.free();
