@@ -24,7 +24,7 @@ type Probe = {
     count: number;
     versions: number;
     digest: string;
-    parallel: { versions: number; digest: string; ticks: number };
+    parallel: { versions: number; digest: string; ticks: number; stopped: string; reports: number };
     error?: string;
   };
 };
