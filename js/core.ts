@@ -337,7 +337,12 @@ export async function settle<T>(job: RawJob, take: (j: RawJob) => T, progress?: 
   }
 }
 
-/** @internal Resolves after the current task (where a parallel build runs on this thread instead). */
-export function nextTask(): Promise<void> {
-  return new Promise((r) => setTimeout(r, 0));
+/**
+ * @internal Resolves after the current task (where a parallel build runs on this thread instead);
+ * rejects with `signal`'s reason if it is aborted before that task ends or by then.
+ */
+export async function nextTask(signal?: AbortSignal): Promise<void> {
+  notAborted(signal);
+  await new Promise((r) => setTimeout(r, 0));
+  notAborted(signal);
 }

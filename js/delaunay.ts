@@ -232,8 +232,7 @@ export async function buildDelaunayParallel(pts: Float64Array | number[], option
   notAborted(signal);
   if (!j) {
     const now = xy.slice(); // the points as they are now
-    await nextTask();
-    notAborted(signal);
+    await nextTask(signal);
     return delaunayWithBudget(wasm.wasmBuildDelaunay(now, history, onProgress, maxBytes, threads), maxBytes);
   }
   return settle(j.wasmDelaunayJob(xy, history, maxBytes, threads), (job) => delaunayWithBudget(job.takeDelaunay() as WasmDelaunay, maxBytes), onProgress, signal);

@@ -570,7 +570,7 @@ export function buildHull(pts: Float64Array | number[], options: BuildOptions = 
  * stays free until the promise settles: a page's worker answers its messages, a server its
  * requests. The history is the one `buildHull` gives, version for version. `signal` stops the
  * build (the promise rejects with its reason, what was built is freed) and `onProgress(considered,
- * points)` follows it, every 2,048 steps or more (`JobOptions`). On the single-threaded build it
+ * points)` follows it, every 256 steps (`JobOptions`). On the single-threaded build it
  * runs on this thread, after the current task (a signal aborted by then rejects it; once started
  * it runs to its end). Bad arguments reject at once, with buildHull's errors; at the budget it
  * rejects with the `BudgetError`.
@@ -581,9 +581,7 @@ export async function buildHullParallel(pts: Float64Array | number[], options: B
   if (!j) {
     // the checks at once, the build (of the points as they are now) after the current task
     const xyz = withHullInput(pts, rest, 1, (xyz) => xyz.slice());
-    notAborted(signal);
-    await nextTask();
-    notAborted(signal);
+    await nextTask(signal);
     const h = buildHull(xyz, rest);
     onProgress?.(xyz.length / 3, xyz.length / 3);
     return h;

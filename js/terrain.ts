@@ -213,9 +213,7 @@ export async function buildTerrainParallel(heights: Float64Array | number[], wid
     // the checks at once, the build (of the heights as they are now) after the current task
     withTerrainInput(heights, width, height, rest, () => null);
     const h = floats(heights, 'heights').slice();
-    notAborted(signal);
-    await nextTask();
-    notAborted(signal);
+    await nextTask(signal);
     const t = buildTerrain(h, width, height, rest);
     if (onProgress) {
       const lv = t.levels;
